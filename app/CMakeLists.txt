@@ -1,0 +1,5 @@
+add_executable(blankflat
+  main.cpp
+)
+target_link_libraries(blankflat PRIVATE blankflat::cad blankflat::mesh blankflat::flatten
+  blankflat::export CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,0 +1,12 @@
+add_library(flatten
+  flatten.cpp
+  metrics.cpp
+)
+add_library(blankflat::flatten ALIAS flatten)
+set_target_properties(flatten PROPERTIES OUTPUT_NAME blankflat_flatten)
+target_link_libraries(flatten PUBLIC blankflat::mesh)
+if(BLANKFLAT_HAVE_CHOLMOD)
+  target_compile_definitions(flatten PRIVATE BLANKFLAT_HAVE_CHOLMOD=1)
+  target_include_directories(flatten PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(flatten PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+endif()

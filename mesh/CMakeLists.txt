@@ -1,0 +1,7 @@
+add_library(mesh
+  atomic_file.cpp
+)
+add_library(blankflat::mesh ALIAS mesh)
+set_target_properties(mesh PROPERTIES OUTPUT_NAME blankflat_mesh)
+target_include_directories(mesh PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fmt::fmt)

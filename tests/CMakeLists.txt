@@ -1,0 +1,25 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Debian's python3 has ezdxf; the python3 first on PATH may not.
+find_program(BLANKFLAT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BLANKFLAT_PYTHON)
+  find_program(BLANKFLAT_PYTHON python3 REQUIRED)
+endif()
+
+add_library(test_support STATIC catch_main.cpp support.cpp)
+target_link_libraries(test_support PUBLIC Catch2::Catch2 blankflat::mesh)
+target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_support PRIVATE
+  BLANKFLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BLANKFLAT_CAD_DATA_DIR="${BLANKFLAT_CAD_DATA_DIR}"
+  BLANKFLAT_PYTHON="${BLANKFLAT_PYTHON}")
+
+# blankflat_test(NAME SOURCES ... LIBS ...): one Catch2 program, each case its own CTest test.
+function(blankflat_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE test_support ${T_LIBS})
+  catch_discover_tests(${name} PROPERTIES ENVIRONMENT "BLANKFLAT_EXE=$<TARGET_FILE:blankflat>")
+endfunction()
+

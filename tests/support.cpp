@@ -1,0 +1,54 @@
+#include "support.hpp"
+
+#include <sys/wait.h>
+
+#include <array>
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+
+namespace blankflat::test {
+
+namespace fs = std::filesystem;
+
+std::optional<fs::path> cad_data_dir() {
+  const fs::path dir = BLANKFLAT_CAD_DATA_DIR;
+  if (fs::is_directory(dir)) return dir;
+  const char* ci = std::getenv("CI");
+  if (ci != nullptr && std::string(ci) == "true") {
+    FAIL("the real parts folder " << dir << " is missing; CI must have ../shared/data/cad");
+  }
+  WARN("skipped: the real parts folder " << dir << " is missing (it lives beside the checkout)");
+  return std::nullopt;
+}
+
+fs::path samples_dir() { return fs::path(BLANKFLAT_SOURCE_DIR) / "samples"; }
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("blankflat-test-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string python() { return BLANKFLAT_PYTHON; }
+
+fs::path blankflat_exe() {
+  const char* exe = std::getenv("BLANKFLAT_EXE");
+  REQUIRE(exe != nullptr);
+  return exe;
+}
+
+int run(const std::string& command, std::string* output) {
+  const std::string full = command + " 2>&1";
+  FILE* pipe = popen(full.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::array<char, 4096> buffer{};
+  std::string text;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) text += buffer.data();
+  const int status = pclose(pipe);
+  if (output != nullptr) *output = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace blankflat::test

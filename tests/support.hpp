@@ -1,0 +1,30 @@
+#pragma once
+// What the tests share: where the real parts and samples are, and how to run the tools.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace blankflat::test {
+
+/// The folder of real STEP/IGES parts (../shared/data/cad beside the checkout). When it is
+/// missing, the calling test fails under CI (CI=true) and is skipped with a message otherwise;
+/// in the skip case this returns nullopt and the test should return.
+std::optional<std::filesystem::path> cad_data_dir();
+
+/// The project's samples/ folder.
+std::filesystem::path samples_dir();
+
+/// A fresh empty temporary folder for one test, removed at the next call with the same name.
+std::filesystem::path scratch_dir(const std::string& name);
+
+/// A python3 interpreter that imports ezdxf (Debian's /usr/bin/python3).
+std::string python();
+
+/// The built blankflat program (for tests that drive the command line).
+std::filesystem::path blankflat_exe();
+
+/// Runs a shell command, returns its exit code; stdout+stderr go to `output` when given.
+int run(const std::string& command, std::string* output = nullptr);
+
+}  // namespace blankflat::test
