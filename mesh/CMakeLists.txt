@@ -1,5 +1,6 @@
 add_library(mesh
   atomic_file.cpp
+  topology.cpp
 )
 add_library(blankflat::mesh ALIAS mesh)
 set_target_properties(mesh PROPERTIES OUTPUT_NAME blankflat_mesh)

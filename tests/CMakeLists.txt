@@ -23,3 +23,5 @@ function(blankflat_test name)
   catch_discover_tests(${name} PROPERTIES ENVIRONMENT "BLANKFLAT_EXE=$<TARGET_FILE:blankflat>")
 endfunction()
 
+
+blankflat_test(test_mesh_topology SOURCES test_mesh_topology.cpp LIBS blankflat::mesh)
