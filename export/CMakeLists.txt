@@ -1,6 +1,11 @@
 add_library(export
+  contour.cpp
+  fit.cpp
   contours.cpp
+  orient.cpp
+  dxf.cpp
 )
 add_library(blankflat::export ALIAS export)
 set_target_properties(export PROPERTIES OUTPUT_NAME blankflat_export)
-target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten nlohmann_json::nlohmann_json
+                      PRIVATE CGAL::CGAL fmt::fmt)
