@@ -1,1 +1,687 @@
-// placeholder until the module lands
+#include "flatten/flatten.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+#include "flatten/element.hpp"
+#include "mesh/error.hpp"
+#include "mesh/topology.hpp"
+
+namespace blankflat {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+using Block6 = Eigen::Matrix<double, 6, 6>;
+
+// ---------------------------------------------------------------------------------------------
+// The sheet as the solver sees it: only vertices that some triangle uses, element geometry.
+
+struct Sheet {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> V;
+  std::vector<std::array<int, 3>> F;
+  std::vector<double> weight;  // 1 for real triangles, filler_stiffness for filler ones
+  std::vector<char> real;
+  std::vector<int> original;   // sheet vertex -> mesh vertex
+  std::vector<detail::LocalTriangle> ref;
+  double mean_edge = 0.0;
+  int n() const { return static_cast<int>(V.rows()); }
+  int m() const { return static_cast<int>(F.size()); }
+};
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+void check_options(const FlattenOptions& o) {
+  auto fail = [](const std::string& what) { throw Error("flatten: " + what); };
+  if (!(o.youngs_modulus > 0) || !std::isfinite(o.youngs_modulus))
+    fail("Young's modulus must be positive (got " + number(o.youngs_modulus) + " N/mm^2)");
+  if (!(o.poisson >= 0 && o.poisson < 0.5)) fail("Poisson ratio must be in [0, 0.5) (got " + number(o.poisson) + ")");
+  if (!(o.thickness > 0) || !std::isfinite(o.thickness))
+    fail("thickness must be positive (got " + number(o.thickness) + " mm)");
+  if (!(o.filler_stiffness > 0) || !std::isfinite(o.filler_stiffness))
+    fail("filler stiffness must be positive (got " + number(o.filler_stiffness) + ")");
+  if (o.relaxation >= 0 && !(o.relaxation > 0 && o.relaxation <= 1))
+    fail("relaxation must be in (0, 1] (got " + number(o.relaxation) + ")");
+  if (std::isnan(o.displacement_tolerance) || std::isnan(o.force_tolerance))
+    fail("tolerances must be numbers");
+  if (o.max_iterations < 0) fail("the iteration cap must not be negative");
+}
+
+Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
+  const int nv = mesh.vertex_count(), nf = mesh.triangle_count();
+  if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle");
+  if (!mesh.V.allFinite())
+    throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it");
+  if (mesh.face_tags.size() != 0 && mesh.face_tags.size() != nf)
+    throw std::invalid_argument("flatten: face_tags must be empty or have one entry per triangle");
+  if (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)
+    throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt");
+
+  int components = 0;
+  triangle_components(mesh, &components);
+  if (components > 1)
+    throw Error("flatten: the mesh has " + std::to_string(components) +
+                " separate pieces; flatten each piece on its own");
+  if (boundary_loops(mesh).empty())
+    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening");
+
+  Sheet s;
+  std::vector<int> index(nv, -1);
+  for (int t = 0; t < nf; ++t)
+    for (int k = 0; k < 3; ++k)
+      if (index[mesh.F(t, k)] < 0) {
+        index[mesh.F(t, k)] = static_cast<int>(s.original.size());
+        s.original.push_back(mesh.F(t, k));
+      }
+  s.V.resize(static_cast<int>(s.original.size()), 3);
+  for (int i = 0; i < s.n(); ++i) s.V.row(i) = mesh.V.row(s.original[i]);
+
+  s.F.resize(nf);
+  s.weight.resize(nf);
+  s.real.resize(nf);
+  s.ref.resize(nf);
+  double edge_sum = 0.0;
+  for (int t = 0; t < nf; ++t) {
+    for (int k = 0; k < 3; ++k) s.F[t][k] = index[mesh.F(t, k)];
+    const bool filler = mesh.face_tags.size() == nf && mesh.face_tags(t) == kFillerTag;
+    s.real[t] = !filler;
+    s.weight[t] = filler ? o.filler_stiffness : 1.0;
+    const Eigen::Vector3d p1 = s.V.row(s.F[t][0]), p2 = s.V.row(s.F[t][1]), p3 = s.V.row(s.F[t][2]);
+    const detail::LocalTriangle r = detail::local_triangle(p1, p2, p3);
+    const double longest = std::max({(p2 - p1).norm(), (p3 - p2).norm(), (p1 - p3).norm()});
+    // A triangle flatter than this has no usable angles; relative to its own size so that
+    // the check does not depend on units.
+    if (!(r.a > 0) || !(r.c > 1e-10 * longest))
+      throw Error("flatten: triangle " + std::to_string(t) +
+                  " is degenerate (zero area or repeated vertex); remove degenerate triangles first");
+    s.ref[t] = r;
+    edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
+  }
+  s.mean_edge = edge_sum / (3.0 * nf);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sparsity of the 2n x 2n systems (initial graph and stiffness share it: one symbolic analysis).
+// Lower triangle, column-major; the dofs of vertex v are 2v (x) and 2v + 1 (y).
+
+struct Pattern {
+  SpMat matrix;
+  std::vector<int> start, neighbours;  // neighbours w > v of v: neighbours[start[v] .. start[v+1])
+  std::vector<std::array<int, 3>> pair;  // per triangle: position of the larger vertex among the
+                                         // smaller's neighbours, for corner pairs (0,1),(1,2),(2,0)
+
+  explicit Pattern(const Sheet& s) {
+    const int n = s.n();
+    std::vector<std::vector<int>> adj(n);
+    for (const auto& f : s.F)
+      for (int k = 0; k < 3; ++k) {
+        const int u = std::min(f[k], f[(k + 1) % 3]), w = std::max(f[k], f[(k + 1) % 3]);
+        adj[u].push_back(w);
+      }
+    start.assign(n + 1, 0);
+    for (int v = 0; v < n; ++v) {
+      std::sort(adj[v].begin(), adj[v].end());
+      adj[v].erase(std::unique(adj[v].begin(), adj[v].end()), adj[v].end());
+      start[v + 1] = start[v] + static_cast<int>(adj[v].size());
+    }
+    neighbours.reserve(start[n]);
+    for (auto& a : adj) neighbours.insert(neighbours.end(), a.begin(), a.end());
+    adj.clear();
+    adj.shrink_to_fit();
+
+    matrix.resize(2 * n, 2 * n);
+    matrix.resizeNonZeros(6 * n + 4 * start[n] - 3 * n);
+    int* outer = matrix.outerIndexPtr();
+    int* inner = matrix.innerIndexPtr();
+    int p = 0;
+    for (int v = 0; v < n; ++v) {
+      for (int col = 0; col < 2; ++col) {
+        outer[2 * v + col] = p;
+        if (col == 0) inner[p++] = 2 * v;
+        inner[p++] = 2 * v + 1;
+        for (int q = start[v]; q < start[v + 1]; ++q) {
+          inner[p++] = 2 * neighbours[q];
+          inner[p++] = 2 * neighbours[q] + 1;
+        }
+      }
+    }
+    outer[2 * n] = p;
+    std::fill(matrix.valuePtr(), matrix.valuePtr() + p, 0.0);
+
+    pair.resize(s.m());
+    for (int t = 0; t < s.m(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int u = std::min(s.F[t][k], s.F[t][(k + 1) % 3]), w = std::max(s.F[t][k], s.F[t][(k + 1) % 3]);
+        const auto it = std::lower_bound(neighbours.begin() + start[u], neighbours.begin() + start[u + 1], w);
+        pair[t][k] = static_cast<int>(it - (neighbours.begin() + start[u]));
+      }
+  }
+
+  void clear() { std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), 0.0); }
+
+  /// Adds the symmetric 2x2 block `b` to the diagonal block of vertex v.
+  void add_diagonal(int v, const Eigen::Matrix2d& b) {
+    double* val = matrix.valuePtr();
+    const int* outer = matrix.outerIndexPtr();
+    val[outer[2 * v]] += b(0, 0);
+    val[outer[2 * v] + 1] += b(1, 0);
+    val[outer[2 * v + 1]] += b(1, 1);
+  }
+
+  /// Scatters a triangle's 6x6 element matrix (dofs x0 y0 x1 y1 x2 y2 of its corners).
+  void add_element(int t, const std::array<int, 3>& f, const Block6& k) {
+    double* val = matrix.valuePtr();
+    const int* outer = matrix.outerIndexPtr();
+    for (int i = 0; i < 3; ++i) add_diagonal(f[i], k.block<2, 2>(2 * i, 2 * i));
+    for (int e = 0; e < 3; ++e) {
+      const int i = e, j = (e + 1) % 3;
+      // Block with rows of the larger vertex and columns of the smaller one.
+      const bool swap = f[i] < f[j];
+      const int big = swap ? j : i, small = swap ? i : j;
+      const int u = f[small];
+      const Eigen::Matrix2d b = k.block<2, 2>(2 * big, 2 * small);
+      const int base0 = outer[2 * u] + 2 + 2 * pair[t][e];
+      const int base1 = outer[2 * u + 1] + 1 + 2 * pair[t][e];
+      val[base0] += b(0, 0);
+      val[base0 + 1] += b(1, 0);
+      val[base1] += b(0, 1);
+      val[base1 + 1] += b(1, 1);
+    }
+  }
+
+  double mean_diagonal() const {
+    const int* outer = matrix.outerIndexPtr();
+    const double* val = matrix.valuePtr();
+    double sum = 0.0;
+    for (int c = 0; c < matrix.cols(); ++c) sum += val[outer[c]];
+    return sum / static_cast<double>(matrix.cols());
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Sparse symmetric positive definite solves, symbolic analysis done once per pattern.
+
+class SpdSolver {
+ public:
+  explicit SpdSolver(bool want_cholmod) {
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+    if (want_cholmod) cholmod_ = std::make_unique<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>>();
+#else
+    (void)want_cholmod;
+#endif
+    if (!cholmod_) ldlt_ = std::make_unique<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>>();
+  }
+
+  /// Factorizes `a`; the first call also orders it. False when `a` is not positive definite.
+  bool factorize(const SpMat& a) {
+    if (cholmod_) {
+      if (!analysed_) cholmod_->analyzePattern(a);
+      analysed_ = true;
+      cholmod_->factorize(a);
+      return cholmod_->info() == Eigen::Success;
+    }
+    if (!analysed_) ldlt_->analyzePattern(a);
+    analysed_ = true;
+    ldlt_->factorize(a);
+    return ldlt_->info() == Eigen::Success && (ldlt_->vectorD().array() > 0).all();
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    if (cholmod_) return cholmod_->solve(b);
+    return ldlt_->solve(b);
+  }
+
+ private:
+  bool analysed_ = false;
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+  std::unique_ptr<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>> cholmod_;
+#else
+  std::unique_ptr<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>> cholmod_;  // never set
+#endif
+  std::unique_ptr<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>> ldlt_;
+};
+
+Layout from_dofs(const Eigen::VectorXd& x) {
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(x.data(), x.size() / 2, 2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Initial planar graph (paper eq. 1-8).
+
+/// The well-separated pair: the vertex farthest from the centroid, and the one farthest from
+/// it. Both depend on the 3D shape only, so a moved or rotated input picks the same pair.
+std::pair<int, int> far_pair(const Sheet& s) {
+  const Eigen::RowVector3d centre = s.V.colwise().mean();
+  int a = 0, b = 0;
+  (s.V.rowwise() - centre).rowwise().squaredNorm().maxCoeff(&a);
+  (s.V.rowwise() - s.V.row(a)).rowwise().squaredNorm().maxCoeff(&b);
+  return {a, b};
+}
+
+/// A patch of triangles around the vertex nearest the centroid, unfolded across its edges so
+/// that every patch triangle keeps its 3D shape: each added triangle brings one new vertex.
+std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
+  const Eigen::RowVector3d centre = s.V.colwise().mean();
+  int seed = 0;
+  (s.V.rowwise() - centre).rowwise().squaredNorm().minCoeff(&seed);
+  int first = 0;
+  while (first < s.m() && std::find(s.F[first].begin(), s.F[first].end(), seed) == s.F[first].end()) ++first;
+
+  const int target = std::clamp(s.n() / 100, 3, 100);
+  std::vector<char> placed(s.n(), 0);
+  std::vector<Eigen::Vector2d> pos(s.n());
+  std::vector<std::pair<int, Eigen::Vector2d>> held;
+  auto place = [&](int v, const Eigen::Vector2d& p) {
+    placed[v] = 1;
+    pos[v] = p;
+    held.emplace_back(v, p);
+  };
+  const auto& r0 = s.ref[first];
+  place(s.F[first][0], {0.0, 0.0});
+  place(s.F[first][1], {r0.a, 0.0});
+  place(s.F[first][2], {r0.b, r0.c});
+
+  // Triangles by vertex, to grow the patch.
+  std::vector<std::vector<int>> around(s.n());
+  for (int t = 0; t < s.m(); ++t)
+    for (int v : s.F[t]) around[v].push_back(t);
+  std::vector<int> queue{first};
+  std::vector<char> used(s.m(), 0);
+  used[first] = 1;
+  for (std::size_t q = 0; q < queue.size() && static_cast<int>(held.size()) < target; ++q)
+    for (int v : s.F[queue[q]])
+      for (int t : around[v]) {
+        if (used[t] || static_cast<int>(held.size()) >= target) continue;
+        int k = 0, unplaced = 0;
+        for (int c = 0; c < 3; ++c)
+          if (!placed[s.F[t][c]]) ++unplaced, k = c;
+        if (unplaced != 1) continue;
+        // Corner k is new; the other two are placed: map the local frame onto them.
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        const auto& r = s.ref[t];
+        const Eigen::Vector2d loc[3] = {{0.0, 0.0}, {r.a, 0.0}, {r.b, r.c}};
+        const Eigen::Vector2d du = loc[j] - loc[i], dp = pos[s.F[t][j]] - pos[s.F[t][i]];
+        const double ang = std::atan2(dp.y(), dp.x()) - std::atan2(du.y(), du.x());
+        const Eigen::Matrix2d rot = Eigen::Rotation2Dd(ang).toRotationMatrix();
+        place(s.F[t][k], pos[s.F[t][i]] + rot * (loc[k] - loc[i]));
+        used[t] = 1;
+        queue.push_back(t);
+      }
+  return held;
+}
+
+/// The 6x6 normal-equation block of one triangle: for every corner p1 (next p2, previous p3),
+/// p1p3 - lambda R(alpha) p1p2 = 0 with the 3D angle alpha and length ratio lambda (eq. 1, 3).
+Block6 intrinsic_block(const Sheet& s, int t) {
+  Block6 k = Block6::Zero();
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d p1 = s.V.row(s.F[t][c]), p2 = s.V.row(s.F[t][(c + 1) % 3]), p3 = s.V.row(s.F[t][(c + 2) % 3]);
+    const Eigen::Vector3d e2 = p2 - p1, e3 = p3 - p1;
+    const double l2 = e2.squaredNorm();
+    const double lc = e2.dot(e3) / l2, ls = e2.cross(e3).norm() / l2;  // lambda cos, lambda sin
+    Eigen::Matrix2d lr;
+    lr << lc, -ls, ls, lc;
+    Eigen::Matrix<double, 2, 6> row = Eigen::Matrix<double, 2, 6>::Zero();
+    row.block<2, 2>(0, 2 * c) = lr - Eigen::Matrix2d::Identity();
+    row.block<2, 2>(0, 2 * ((c + 1) % 3)) = -lr;
+    row.block<2, 2>(0, 2 * ((c + 2) % 3)) = Eigen::Matrix2d::Identity();
+    k.noalias() += s.weight[t] * row.transpose() * row;
+  }
+  return k;
+}
+
+double real_area_ratio(const Sheet& s, const Layout& X) {
+  double a3 = 0.0, a2 = 0.0;
+  for (int t = 0; t < s.m(); ++t) {
+    if (!s.real[t]) continue;
+    const auto& f = s.F[t];
+    a3 += s.ref[t].area();
+    a2 += 0.5 * detail::cross(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0]));
+  }
+  return a3 / a2;
+}
+
+/// Scales X about its centroid so that the real triangles have their 3D area.
+void scale_to_area(const Sheet& s, Layout& X) {
+  const double ratio = real_area_ratio(s, X);
+  if (!(ratio > 0) || !std::isfinite(ratio)) return;  // a degenerate start; the FEM sorts it out
+  const Eigen::RowVector2d c = X.colwise().mean();
+  X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
+}
+
+Layout initial_graph(const Sheet& s, Pattern& pattern, SpdSolver& solver, InitialConstraint constraint) {
+  pattern.clear();
+  for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
+
+  std::vector<std::pair<int, Eigen::Vector2d>> held;
+  if (constraint == InitialConstraint::two_nodes) {
+    const auto [a, b] = far_pair(s);
+    held = {{a, {0.0, 0.0}}, {b, {(s.V.row(a) - s.V.row(b)).norm(), 0.0}}};
+  } else {
+    held = unfold_region(s);
+  }
+  // Penalty theta of eq. 6: large against the intrinsic equations, so the held nodes stay put.
+  const double theta = 1e6 * pattern.mean_diagonal();
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * s.n());
+  for (const auto& [v, p] : held) {
+    pattern.add_diagonal(v, theta * Eigen::Matrix2d::Identity());
+    rhs.segment<2>(2 * v) = theta * p;
+  }
+  if (!solver.factorize(pattern.matrix))
+    throw Error("flatten: the initial planar graph could not be solved; the mesh may have near-degenerate triangles");
+  Layout X = from_dofs(solver.solve(rhs));
+  if (!X.allFinite()) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers");
+  scale_to_area(s, X);
+  return X;
+}
+
+/// A layout that is guaranteed free of flips for a disk: the longest boundary loop on a circle
+/// of its 3D length, every other vertex the average of its neighbours (Tutte's embedding).
+Layout convex_layout(const TriMesh& mesh, const Sheet& s) {
+  std::vector<int> index(mesh.vertex_count(), -1);
+  for (int i = 0; i < s.n(); ++i) index[s.original[i]] = i;
+  const auto loops = boundary_loops(mesh);
+  auto length = [&](const std::vector<int>& loop) {
+    double l = 0.0;
+    for (std::size_t i = 0; i < loop.size(); ++i) l += (mesh.V.row(loop[i]) - mesh.V.row(loop[(i + 1) % loop.size()])).norm();
+    return l;
+  };
+  const auto outer = *std::max_element(loops.begin(), loops.end(),
+                                       [&](const auto& x, const auto& y) { return length(x) < length(y); });
+  const double total = length(outer), radius = total / (2.0 * std::numbers::pi);
+  Layout X = Layout::Zero(s.n(), 2);
+  std::vector<int> unknown(s.n(), 0);
+  double run = 0.0;
+  for (std::size_t i = 0; i < outer.size(); ++i) {
+    const int v = index[outer[i]];
+    X.row(v) << radius * std::cos(2.0 * std::numbers::pi * run / total), radius * std::sin(2.0 * std::numbers::pi * run / total);
+    unknown[v] = -1;
+    run += (mesh.V.row(outer[i]) - mesh.V.row(outer[(i + 1) % outer.size()])).norm();
+  }
+  int nu = 0;
+  for (auto& u : unknown) u = u < 0 ? -1 : nu++;
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 2);
+  for (const auto& f : s.F)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[k], b = f[(k + 1) % 3];
+      // Each interior edge is met twice (once per side): unit weight per triangle side.
+      for (auto [p, q] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (unknown[p] < 0) continue;
+        entries.emplace_back(unknown[p], unknown[p], 1.0);
+        if (unknown[q] < 0)
+          rhs.row(unknown[p]) += X.row(q);
+        else
+          entries.emplace_back(unknown[p], unknown[q], -1.0);
+      }
+    }
+  SpMat L(nu, nu);
+  L.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<SpMat> ldlt(L);
+  const Eigen::MatrixXd inside = ldlt.solve(rhs);
+  for (int v = 0; v < s.n(); ++v)
+    if (unknown[v] >= 0) X.row(v) = inside.row(unknown[v]);
+  scale_to_area(s, X);
+  return X;
+}
+
+// ---------------------------------------------------------------------------------------------
+// FEM release (paper eq. 9-18).
+
+struct Material {
+  double d11, d12, d33;  // plane-stress elasticity matrix D, times the thickness h
+};
+
+struct Elements {
+  std::vector<Eigen::Matrix<double, 2, 3>> grad;  // shape-function gradients in the local frame
+  std::vector<double> volume;                     // A * weight (times h via Material)
+  std::vector<Eigen::Vector2d> rot;               // co-rotation (cos, sin) of the current step
+};
+
+/// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
+/// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
+/// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
+double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X,
+                       Eigen::VectorXd& f) {
+  f.setZero(2 * s.n());
+  double energy = 0.0;
+  for (int t = 0; t < s.m(); ++t) {
+    const auto& v = s.F[t];
+    const auto& g = el.grad[t];
+    Eigen::Matrix2d F = X.row(v[0]).transpose() * g.col(0).transpose() + X.row(v[1]).transpose() * g.col(1).transpose() +
+                        X.row(v[2]).transpose() * g.col(2).transpose();
+    Eigen::Vector2d r = edge_frames ? Eigen::Vector2d(F(0, 0), F(1, 0)) : Eigen::Vector2d(F(0, 0) + F(1, 1), F(1, 0) - F(0, 1));
+    const double len = r.norm();
+    r = len > 0 ? Eigen::Vector2d(r / len) : Eigen::Vector2d(1.0, 0.0);
+    el.rot[t] = r;
+    Eigen::Matrix2d R;
+    R << r.x(), -r.y(), r.y(), r.x();
+    const Eigen::Matrix2d S = R.transpose() * F;
+    const double exx = S(0, 0) - 1.0, eyy = S(1, 1) - 1.0, gxy = S(0, 1) + S(1, 0);
+    const double w = el.volume[t];
+    const double sxx = mat.d11 * exx + mat.d12 * eyy, syy = mat.d12 * exx + mat.d11 * eyy, txy = mat.d33 * gxy;
+    energy += 0.5 * w * (sxx * exx + syy * eyy + txy * gxy);
+    Eigen::Matrix2d stress;
+    stress << sxx, txy, txy, syy;
+    const Eigen::Matrix2d P = w * R * stress;  // f_i = h A R sigma grad N_i (eq. 15)
+    for (int i = 0; i < 3; ++i) f.segment<2>(2 * v[i]) += P * g.col(i);
+  }
+  return energy;
+}
+
+/// Global stiffness of eq. 16: element stiffness B^T D B h A (eq. 10) in each element's
+/// co-rotated frame. For an isotropic material that is the stiffness built from the rotated
+/// gradients, so no explicit T^T k T product is needed.
+void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat, Pattern& pattern) {
+  pattern.clear();
+  Block6 k;
+  for (int t = 0; t < s.m(); ++t) {
+    const Eigen::Vector2d r = el.rot[t];
+    Eigen::Matrix2d R;
+    R << r.x(), -r.y(), r.y(), r.x();
+    const Eigen::Matrix<double, 2, 3> g = R * el.grad[t];
+    const double w = el.volume[t];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const double xx = g(0, i) * g(0, j), yy = g(1, i) * g(1, j), xy = g(0, i) * g(1, j), yx = g(1, i) * g(0, j);
+        k(2 * i, 2 * j) = w * (mat.d11 * xx + mat.d33 * yy);
+        k(2 * i, 2 * j + 1) = w * (mat.d12 * xy + mat.d33 * yx);
+        k(2 * i + 1, 2 * j) = w * (mat.d12 * yx + mat.d33 * xy);
+        k(2 * i + 1, 2 * j + 1) = w * (mat.d11 * yy + mat.d33 * xx);
+      }
+    pattern.add_element(t, s.F[t], k);
+  }
+}
+
+/// Largest step in (0, limit] along D that keeps every counter-clockwise triangle
+/// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
+double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit) {
+  double step = limit;
+  for (const auto& f : s.F) {
+    const Eigen::Vector2d e1 = X.row(f[1]) - X.row(f[0]), e2 = X.row(f[2]) - X.row(f[0]);
+    const Eigen::Vector2d d1 = D.row(f[1]) - D.row(f[0]), d2 = D.row(f[2]) - D.row(f[0]);
+    const double c0 = detail::cross(e1, e2);
+    if (c0 <= 0) continue;  // already flipped: it is free to come back
+    const double c1 = detail::cross(e1, d2) + detail::cross(d1, e2), c2 = detail::cross(d1, d2);
+    // Smallest positive root of c0 + c1 x + c2 x^2.
+    double root = INFINITY;
+    if (std::abs(c2) < 1e-300) {
+      if (c1 < 0) root = -c0 / c1;
+    } else {
+      const double disc = c1 * c1 - 4.0 * c2 * c0;
+      if (disc >= 0) {
+        const double sq = std::sqrt(disc);
+        const double q = -0.5 * (c1 + (c1 >= 0 ? sq : -sq));
+        for (double x : {q / c2, c0 / q})
+          if (x > 0) root = std::min(root, x);
+      }
+    }
+    step = std::min(step, 0.8 * root);
+  }
+  return step;
+}
+
+int flipped(const Sheet& s, const Layout& X) {
+  int count = 0;
+  for (const auto& f : s.F)
+    if (detail::cross(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0])) <= 0) ++count;
+  return count;
+}
+
+struct Release {
+  bool converged = false;
+  int iterations = 0;
+};
+
+struct ReleaseSettings {
+  bool edge_frames = false;
+  bool line_search = false;
+  double relaxation = 1.0;
+  double displacement_tolerance = 0.0;
+  double force_tolerance = 0.0;
+  int max_iterations = 0;
+  std::pair<int, int> anchors;
+};
+
+Release release(const Sheet& s, Pattern& pattern, SpdSolver& solver, const Material& mat, const ReleaseSettings& set,
+                Layout& X, FlatResult& result, const std::function<void(const IterationInfo&)>& progress) {
+  Elements el;
+  el.grad.resize(s.m());
+  el.volume.resize(s.m());
+  el.rot.resize(s.m());
+  for (int t = 0; t < s.m(); ++t) {
+    el.grad[t] = s.ref[t].gradients();
+    el.volume[t] = s.ref[t].area() * s.weight[t];
+  }
+  const double n = s.n();
+  auto norm = [n](const Eigen::VectorXd& v) { return v.norm() / n; };  // eq. 17, 18
+
+  Eigen::VectorXd f;
+  double energy = internal_forces(s, el, mat, set.edge_frames, X, f);
+  Release out;
+  double force = norm(f);
+  if (force < set.force_tolerance) {
+    out.converged = true;
+    return out;
+  }
+  for (int it = 1; it <= set.max_iterations; ++it) {
+    assemble_stiffness(s, el, mat, pattern);
+    // Rigid-body modes: hold the anchor (both directions) and the far node across the line
+    // between them. Any positive stiffness does: the internal forces have no net force.
+    const double hold = pattern.mean_diagonal();
+    const auto [a, b] = set.anchors;
+    pattern.add_diagonal(a, hold * Eigen::Matrix2d::Identity());
+    Eigen::Vector2d across = X.row(b) - X.row(a);
+    across = Eigen::Vector2d(-across.y(), across.x()).normalized();
+    pattern.add_diagonal(b, hold * across * across.transpose());
+    if (!solver.factorize(pattern.matrix)) break;
+    const Eigen::VectorXd dq = -solver.solve(f);
+    if (!dq.allFinite()) break;
+    const Layout D = from_dofs(dq);
+    IterationInfo info;
+    info.iteration = it;
+    info.displacement_norm = norm(dq);
+    double step = safe_step(s, X, D, set.relaxation);
+    Layout trial = X + step * D;
+    Eigen::VectorXd f_trial;
+    double e_trial = internal_forces(s, el, mat, set.edge_frames, trial, f_trial);
+    // Backtrack while the step raises the elastic energy (the best-fit rotations make it a
+    // true potential; the paper's edge frames do not, so its mode keeps the fixed relaxation).
+    for (int halving = 0; set.line_search && e_trial > energy && halving < 20; ++halving) {
+      step *= 0.5;
+      trial = X + step * D;
+      e_trial = internal_forces(s, el, mat, set.edge_frames, trial, f_trial);
+    }
+    X = std::move(trial);
+    f = std::move(f_trial);
+    energy = e_trial;
+    force = norm(f);
+    info.force_norm = force;
+    info.step = step;
+    out.iterations = it;
+    result.history.push_back(info);
+    if (progress) progress(info);
+    if (force < set.force_tolerance || info.displacement_norm < set.displacement_tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  return out;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
+  check_options(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Sheet s = prepare(mesh, options);
+  Pattern pattern(s);
+  SpdSolver solver(options.use_cholmod);
+  Layout X = initial_graph(s, pattern, solver, options.constraint);
+  FlatResult result;
+  result.initial_seconds = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const bool paper = options.method == FlattenMethod::paper;
+  const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
+  const double d = E * h / (1.0 - nu * nu);
+  const Material mat{d, nu * d, 0.5 * (1.0 - nu) * d};
+  ReleaseSettings set;
+  set.edge_frames = paper;
+  set.line_search = !paper;
+  // The paper's precisions (section III.2) are absolute: 1e-2 for the displacement and 1e-3
+  // for the force criterion; it gives no value for omega (0 < omega < 1). The standard mode
+  // asks for equilibrium relative to the sheet: RMS force below 1e-9 of E h times the mean edge
+  // (the force a strain of 1e-9 makes), RMS step below 1e-9 of the mean edge.
+  const double rms = 1.0 / std::sqrt(static_cast<double>(s.n()));  // eq. 17/18 norm = RMS / sqrt(n)
+  set.relaxation = options.relaxation > 0 ? options.relaxation : paper ? 0.7 : 1.0;
+  set.displacement_tolerance = options.displacement_tolerance >= 0 ? options.displacement_tolerance
+                               : paper                             ? 1e-2
+                                                                   : 1e-9 * s.mean_edge * rms;
+  set.force_tolerance = options.force_tolerance >= 0 ? options.force_tolerance
+                        : paper                      ? 1e-3
+                                                     : 1e-9 * E * h * s.mean_edge * rms;
+  set.max_iterations = options.max_iterations;
+  set.anchors = far_pair(s);
+
+  // Orientation: the intrinsic equations lay counter-clockwise triangles out counter-clockwise,
+  // so flips can only come from a strongly curved sheet. The release may undo them; if it does
+  // not, it starts again from a layout that has none and keeps it so.
+  Release r = release(s, pattern, solver, mat, set, X, result, options.progress);
+  if (flipped(s, X) > 0) {
+    X = convex_layout(mesh, s);
+    result.history.clear();
+    r = release(s, pattern, solver, mat, set, X, result, options.progress);
+  }
+  result.converged = r.converged && flipped(s, X) == 0;
+  result.iterations = r.iterations;
+  result.fem_seconds = seconds_since(t1);
+
+  result.uv = Layout::Zero(mesh.vertex_count(), 2);
+  for (int i = 0; i < s.n(); ++i) result.uv.row(s.original[i]) = X.row(i);
+  result.distortion = measure_distortion(mesh, result.uv);
+  return result;
+}
+
+}  // namespace blankflat

@@ -25,3 +25,8 @@ endfunction()
 
 
 blankflat_test(test_mesh_topology SOURCES test_mesh_topology.cpp LIBS blankflat::mesh)
+
+if(NOT TARGET CGAL::Eigen3_support)
+  include(CGAL_Eigen3_support)
+endif()
+blankflat_test(test_flatten SOURCES test_flatten.cpp LIBS blankflat::flatten CGAL::CGAL CGAL::Eigen3_support)
