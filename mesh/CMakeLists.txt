@@ -1,5 +1,7 @@
 add_library(mesh
   atomic_file.cpp
+  clean.cpp
+  io.cpp
   topology.cpp
 )
 add_library(blankflat::mesh ALIAS mesh)

@@ -26,10 +26,16 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
                     "': the folder does not exist or is not writable");
       }
       write(out);
-      out.flush();
-      if (!out) throw Error("writing '" + path.string() + "' failed: is the disk full?");
+      // close() flushes the last buffer; a full disk may only show up here.
+      out.close();
+      if (out.fail()) throw Error("writing '" + path.string() + "' failed: is the disk full?");
     }
-    fs::rename(tmp, path);
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+      throw Error("cannot replace '" + path.string() + "': " + ec.message() +
+                  " (is it a folder, or read-only?)");
+    }
   } catch (...) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
