@@ -71,39 +71,36 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
   std::vector<int> next(static_cast<size_t>(nv), -1);
   CellMap cells(nv);
   const double limit = 9.0e18;  // cell numbers must fit an int64
-  auto cell_of = [&](int v) {
-    Cell c;
+  // Cells are 2 tol wide: a point within tol of x lies, along each axis, in x's cell or in
+  // the neighbour on the side of the nearer cell wall, so 8 cells cover the search.
+  const double width = 2.0 * tol;
+  const double tol2 = tol * tol;
+  for (int v = 0; v < nv; ++v) {
+    if (!mesh.V.row(v).allFinite()) {
+      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate");
+    }
+    Cell c, side{0, 0, 0};
     for (int d = 0; d < 3; ++d) {
       const double x = mesh.V(v, d) + 0.0;  // + 0.0 turns -0 into +0
       if (tol == 0.0) {
         std::memcpy(&c[d], &x, sizeof x);  // exact welding: the bits are the cell
         continue;
       }
-      const double q = std::floor(x / tol);
+      const double q = std::floor(x / width);
       if (!(std::abs(q) < limit)) {
         throw Error("the weld tolerance " + std::to_string(tol) +
                     " mm is too small for coordinates this large; raise it");
       }
       c[d] = static_cast<std::int64_t>(q);
+      side[d] = x / width - q < 0.5 ? -1 : 1;
     }
-    return c;
-  };
-  const double tol2 = tol * tol;
-  for (int v = 0; v < nv; ++v) {
-    if (!mesh.V.row(v).allFinite()) {
-      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate");
-    }
-    const Cell c = cell_of(v);
     int found = -1;
-    const int reach = tol == 0.0 ? 0 : 1;
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) {
-          for (int u = cells.find({c[0] + dx, c[1] + dy, c[2] + dz}); u >= 0; u = next[u]) {
-            if ((found < 0 || u < found) && (mesh.V.row(u) - mesh.V.row(v)).squaredNorm() <= tol2) {
-              found = u;
-            }
-          }
+    for (int corner = 0; corner < (tol == 0.0 ? 1 : 8); ++corner) {
+      const Cell n{c[0] + ((corner & 1) ? side[0] : 0), c[1] + ((corner & 2) ? side[1] : 0),
+                   c[2] + ((corner & 4) ? side[2] : 0)};
+      for (int u = cells.find(n); u >= 0; u = next[u]) {
+        if ((found < 0 || u < found) && (mesh.V.row(u) - mesh.V.row(v)).squaredNorm() <= tol2) {
+          found = u;
         }
       }
     }
