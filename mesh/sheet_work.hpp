@@ -1,0 +1,75 @@
+#pragma once
+// The working mesh of sheet preparation (used by sheet.cpp, holes.cpp and seams.cpp only).
+// Growable arrays plus a map of tagged edges, so that edges can be split and vertices
+// duplicated while every CAD edge tag and the link back to the input vertices are kept.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "mesh/trimesh.hpp"
+
+namespace blankflat::detail {
+
+/// Undirected edge {a, b} packed into one integer (smaller index first).
+using EdgeKey = std::uint64_t;
+inline EdgeKey edge_key(int a, int b) {
+  const auto lo = static_cast<std::uint32_t>(a < b ? a : b);
+  const auto hi = static_cast<std::uint32_t>(a < b ? b : a);
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
+}
+inline int key_lo(EdgeKey k) { return static_cast<int>(k >> 32); }
+inline int key_hi(EdgeKey k) { return static_cast<int>(k & 0xffffffffu); }
+
+using EdgeSet = std::unordered_set<EdgeKey>;
+
+struct SheetWork {
+  std::vector<Eigen::Vector3d> V;
+  std::vector<int> source;  ///< per vertex: its index in the input mesh, -1 when inserted
+  std::vector<std::array<int, 3>> F;
+  std::vector<int> face_tag;
+  std::unordered_map<EdgeKey, int> edge_curve;  ///< tagged edge -> index into curves
+  std::vector<CadCurve> curves;
+
+  static SheetWork from_mesh(const TriMesh& mesh);
+  /// The mesh as a TriMesh; edge tags are emitted for tagged edges that some triangle uses.
+  TriMesh to_mesh() const;
+  int add_vertex(const Eigen::Vector3d& p, int src = -1);
+  int vertex_count() const { return static_cast<int>(V.size()); }
+  int face_count() const { return static_cast<int>(F.size()); }
+  /// Keeps the triangles with keep[f] true and the vertices they use (renumbered in order).
+  SheetWork subset(const std::vector<char>& keep) const;
+};
+
+/// Triangles on each undirected edge.
+std::unordered_map<EdgeKey, std::vector<int>> edge_faces(const SheetWork& w);
+
+/// Per vertex: true when the vertex is on an edge used by exactly one triangle.
+std::vector<char> boundary_vertices(const SheetWork& w);
+
+/// Sum of the triangle corner angles at each vertex (radians).
+std::vector<double> angle_sums(const SheetWork& w);
+
+/// True when a triangle is degenerate for the solver: repeated vertex, or height below
+/// 1e-8 of its longest edge (zero-area caps and needles, coincident corners).
+bool is_degenerate(const SheetWork& w, const std::array<int, 3>& t);
+
+/// Drops degenerate triangles and repeated copies of a triangle; returns how many went.
+int drop_degenerate(SheetWork& w);
+
+/// Gives every fan of triangles around a vertex its own copy of the vertex. Fans are separated
+/// by boundary edges, edges with more than two triangles or inconsistently oriented triangles,
+/// and the edges in `cut`. Afterwards every vertex has one fan (the mesh is manifold).
+/// Returns how many vertices were added.
+int split_vertices(SheetWork& w, const EdgeSet& cut);
+
+/// Closes cracks narrower than `tolerance` (mm): boundary vertices closer than that are
+/// merged, and a boundary vertex lying that close to another boundary edge is stitched into
+/// it. Merging never shortens an edge below half its length. Returns how many vertices were
+/// merged or stitched.
+int stitch_gaps(SheetWork& w, double tolerance);
+
+}  // namespace blankflat::detail
