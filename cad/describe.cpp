@@ -1,0 +1,114 @@
+#include "cad/describe.hpp"
+
+#include <BRepBndLib.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <Bnd_Box.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cad/occt_read.hpp"
+#include "cad/occt_shapes.hpp"
+#include "cad/occt_sheet_solid.hpp"
+
+namespace blankflat {
+
+namespace fs = std::filesystem;
+using namespace cad_detail;
+
+CadInfo describe(const fs::path& path, bool verbose) {
+  OcctSession session(verbose);
+  ReadShape read = read_shape(path);
+  CadInfo info;
+  info.file = path;
+  info.format = read.format == CadFormat::step ? "STEP" : "IGES";
+  info.schema = read.schema;
+  info.file_unit = read.file_unit;
+  info.roots = read.roots;
+  info.failed_roots = read.failed_roots;
+  info.warnings = read.warnings;
+
+  guarded(path, "describing the part", [&] {
+    const TopoDS_Shape& shape = read.shape;
+    const TopTools_IndexedMapOfShape faces = face_map(shape);
+    TopTools_IndexedMapOfShape edges;
+    TopExp::MapShapes(shape, TopAbs_EDGE, edges);
+    info.edges = edges.Extent();
+    info.free_edges = free_edge_count(shape);
+    Bnd_Box box;
+    BRepBndLib::AddOptimal(shape, box, false, false);
+    if (!box.IsVoid()) {
+      double x0, y0, z0, x1, y1, z1;
+      box.Get(x0, y0, z0, x1, y1, z1);
+      info.bbox_min = {x0, y0, z0};
+      info.bbox_max = {x1, y1, z1};
+    }
+    const double diagonal = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
+
+    info.faces.resize(static_cast<size_t>(faces.Extent()));
+    for (int i = 1; i <= faces.Extent(); ++i) {
+      const TopoDS_Face& face = TopoDS::Face(faces.FindKey(i));
+      CadFaceInfo& f = info.faces[static_cast<size_t>(i - 1)];
+      f.index = i - 1;
+      f.surface = surface_name(face);
+      f.area = face_area(face);
+      int wires = 0;
+      for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) ++wires;
+      f.holes = std::max(wires - 1, 0);
+      f.valid = BRepCheck_Analyzer(face).IsValid();
+    }
+    const std::vector<Body> bodies = bodies_of(shape);
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      CadBodyInfo body;
+      body.index = static_cast<int>(b);
+      body.kind = bodies[b].kind;
+      for (TopExp_Explorer ex(bodies[b].shape, TopAbs_SHELL); ex.More(); ex.Next()) ++body.shells;
+      TopTools_IndexedMapOfShape own;
+      TopExp::MapShapes(bodies[b].shape, TopAbs_FACE, own);
+      body.faces = own.Extent();
+      for (int i = 1; i <= own.Extent(); ++i) {
+        CadFaceInfo& f = info.faces[static_cast<size_t>(faces.FindIndex(own(i)) - 1)];
+        if (f.body == 0 && b > 0 && f.index >= 0) f.body = static_cast<int>(b);
+        body.area += f.area;
+      }
+      body.free_edges = free_edge_count(bodies[b].shape);
+      body.closed = body.free_edges == 0;
+      if (body.kind == "solid") {
+        mesh_shape(bodies[b].shape, 1e-3 * diagonal, 0.5);
+        const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape, 0.0);
+        body.sheet = sheet.sheet;
+        body.thickness = sheet.sheet ? sheet.thickness : 0.0;
+        body.note = sheet.sheet ? "sheet-metal solid" : "not a sheet: " + sheet.note;
+      } else if (body.closed) {
+        body.note = "closed skin: it has no boundary, so it cannot be developed without a cut";
+      }
+      info.bodies.push_back(body);
+    }
+  });
+  return info;
+}
+
+void to_json(nlohmann::json& json, const CadInfo& info) {
+  json = nlohmann::json{{"file", info.file.string()},   {"format", info.format},
+                        {"schema", info.schema},        {"file_unit", info.file_unit},
+                        {"roots", info.roots},          {"failed_roots", info.failed_roots},
+                        {"edges", info.edges},          {"free_edges", info.free_edges},
+                        {"bbox_min", info.bbox_min},    {"bbox_max", info.bbox_max},
+                        {"warnings", info.warnings},    {"bodies", nlohmann::json::array()},
+                        {"faces", nlohmann::json::array()}};
+  for (const CadBodyInfo& b : info.bodies) {
+    json["bodies"].push_back({{"index", b.index}, {"kind", b.kind}, {"shells", b.shells}, {"faces", b.faces},
+                              {"free_edges", b.free_edges}, {"closed", b.closed}, {"area", b.area},
+                              {"sheet", b.sheet}, {"thickness", b.thickness}, {"note", b.note}});
+  }
+  for (const CadFaceInfo& f : info.faces) {
+    json["faces"].push_back({{"index", f.index}, {"body", f.body}, {"surface", f.surface}, {"area", f.area},
+                             {"holes", f.holes}, {"valid", f.valid}});
+  }
+}
+
+}  // namespace blankflat

@@ -1,0 +1,62 @@
+#pragma once
+// What is in a STEP or IGES file: bodies, shells, faces, free edges, sheet-metal solids.
+
+#include <array>
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+namespace blankflat {
+
+/// One face of the file, in the order of the file's face map (the indices CadOptions::faces
+/// takes).
+struct CadFaceInfo {
+  int index = 0;
+  int body = 0;          ///< index into CadInfo::bodies
+  std::string surface;   ///< plane, cylinder, cone, sphere, torus, bezier, bspline,
+                         ///< revolution, extrusion, offset, other
+  double area = 0.0;     ///< mm^2
+  int holes = 0;         ///< inner wires
+  bool valid = true;     ///< passes OpenCASCADE's BRepCheck
+};
+
+/// A body: a solid, or a shell or face that belongs to no solid.
+struct CadBodyInfo {
+  int index = 0;
+  std::string kind;      ///< solid, shell or face
+  int shells = 0;
+  int faces = 0;
+  int free_edges = 0;    ///< edges used by one face only (seams and degenerate edges excluded)
+  bool closed = false;   ///< no free edge: a closed skin, which has no blank boundary
+  double area = 0.0;     ///< mm^2
+  bool sheet = false;    ///< a solid of constant thickness (two opposite sides)
+  double thickness = 0.0;  ///< mm, when sheet
+  std::string note;      ///< why a solid is not a sheet, or other remarks
+};
+
+/// Everything `blankflat info` prints.
+struct CadInfo {
+  std::filesystem::path file;
+  std::string format;      ///< STEP or IGES
+  std::string schema;      ///< STEP: the FILE_SCHEMA name (AP203/AP214/AP242); IGES: version
+  std::string file_unit;   ///< length unit written in the file; all figures here are in mm
+  int roots = 0;           ///< entities offered for translation
+  int failed_roots = 0;    ///< of which OpenCASCADE could not translate
+  std::vector<CadBodyInfo> bodies;
+  std::vector<CadFaceInfo> faces;
+  int edges = 0;
+  int free_edges = 0;
+  std::array<double, 3> bbox_min{};  ///< mm
+  std::array<double, 3> bbox_max{};  ///< mm
+  std::vector<std::string> warnings;
+};
+
+/// Reads `path` like load_sheet() and describes it without tessellating the sheet. Throws
+/// blankflat::Error for a missing, empty, non-STEP/IGES or unreadable file, naming it.
+CadInfo describe(const std::filesystem::path& path, bool verbose = false);
+
+/// JSON form of a description (keys as the field names).
+void to_json(nlohmann::json& json, const CadInfo& info);
+
+}  // namespace blankflat

@@ -1,0 +1,74 @@
+#pragma once
+// Reading a STEP or IGES part and turning its sheet into one welded, tagged TriMesh (mm).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/trimesh.hpp"
+
+namespace blankflat {
+
+/// Which surface of a sheet-metal solid is developed.
+enum class SolidSide {
+  neutral,  ///< the layer k*t from the inner side of every bend (the default)
+  inner,    ///< the side with the smaller area (concave side of the bends)
+  outer,    ///< the side with the larger area
+};
+
+/// Options of load_sheet(); the defaults are the documented behaviour.
+struct CadOptions {
+  /// Faces to use, by the 0-based index describe() lists (the order of the file's face map).
+  /// Empty: every face. Faces picked from a solid are used as plain surfaces.
+  std::vector<int> faces;
+  /// Sewing tolerance in mm: face boundaries closer than this are joined into one sheet.
+  double sewing_tolerance = 0.01;
+  /// Chordal deflection of the tessellation in mm. The one in effect is the larger of this and
+  /// relative_deflection times the part's bounding-box diagonal, so a 60 m fuselage does not
+  /// turn into billions of triangles. 0.005 mm keeps the length error of a radius-50 mm
+  /// cylinder at about 3e-5 (deflection / (3 R)).
+  double chordal_deflection = 0.005;
+  /// Lower bound of the chordal deflection as a fraction of the bounding-box diagonal.
+  double relative_deflection = 2e-5;
+  /// Angular deflection in radians: the largest angle between neighbouring normals of a
+  /// triangle chain (small holes and fillets stay round).
+  double angular_deflection = 0.1;
+  /// Longest triangle edge in mm after tessellation: longer edges are bisected so flat
+  /// regions still get enough elements for the FEM. 0 picks 1/50 of the sheet's bounding-box
+  /// diagonal; a negative value turns the refinement off.
+  double max_edge_length = 0.0;
+  /// K-factor: the neutral layer of a bend lies k*t from its inner side (0 < k <= 1).
+  double k_factor = 0.5;
+  /// Sheet thickness in mm for solids; 0 detects it from the two opposite sides.
+  double thickness = 0.0;
+  /// Which surface of a sheet-metal solid is developed.
+  SolidSide side = SolidSide::neutral;
+  /// Let OpenCASCADE print its own messages to the console (silenced otherwise).
+  bool verbose = false;
+};
+
+/// The sheet of one part, ready for the mesh stages.
+struct CadSheet {
+  /// Welded triangles in mm, consistently oriented; face_tags are CAD face indices (as in
+  /// describe()); boundary edges on CAD edges carry edge_tags into curves (cad_edge numbers
+  /// the edges of the sewn sheet, 1-based).
+  TriMesh mesh;
+  /// Sheet thickness in mm: detected or given for solids, the option's value for surfaces.
+  double thickness = 0.0;
+  int cad_faces = 0;    ///< faces in the file
+  int faces_used = 0;   ///< faces tessellated into the mesh
+  int solids = 0;       ///< sheet-metal solids developed through one of their sides
+  double chordal_deflection = 0.0;  ///< the deflection in effect (mm)
+  double max_edge_length = 0.0;     ///< the edge length limit in effect (mm, 0 = none)
+  std::vector<std::string> warnings;  ///< things the user should know; the mesh is still usable
+};
+
+/// Reads the STEP (AP203/AP214/AP242) or IGES file at `path` (recognised by content), converts
+/// it to mm, picks the sheet (all faces, options.faces, or the chosen side of each sheet-metal
+/// solid), sews touching faces and tessellates them into one mesh welded along shared edges.
+/// Throws blankflat::Error naming the file when it is missing, empty, not STEP/IGES,
+/// unreadable, holds no surface, holds a solid that is not a sheet (a block), names faces that
+/// do not exist, or when OpenCASCADE fails on it.
+CadSheet load_sheet(const std::filesystem::path& path, const CadOptions& options = {});
+
+}  // namespace blankflat

@@ -1,0 +1,82 @@
+#include "cad/occt_shapes.hpp"
+
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <IMeshTools_Parameters.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+
+namespace blankflat::cad_detail {
+
+std::vector<Body> bodies_of(const TopoDS_Shape& shape) {
+  std::vector<Body> bodies;
+  TopTools_IndexedMapOfShape seen;
+  const auto add = [&](const TopoDS_Shape& s, const char* kind) {
+    if (seen.Add(s) > static_cast<int>(bodies.size())) bodies.push_back({s, kind});
+  };
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) add(ex.Current(), "solid");
+  for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next()) add(ex.Current(), "shell");
+  for (TopExp_Explorer ex(shape, TopAbs_FACE, TopAbs_SHELL); ex.More(); ex.Next()) add(ex.Current(), "face");
+  return bodies;
+}
+
+TopTools_IndexedMapOfShape face_map(const TopoDS_Shape& shape) {
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(shape, TopAbs_FACE, faces);
+  return faces;
+}
+
+std::string surface_name(const TopoDS_Face& face) {
+  switch (BRepAdaptor_Surface(face, false).GetType()) {
+    case GeomAbs_Plane: return "plane";
+    case GeomAbs_Cylinder: return "cylinder";
+    case GeomAbs_Cone: return "cone";
+    case GeomAbs_Sphere: return "sphere";
+    case GeomAbs_Torus: return "torus";
+    case GeomAbs_BezierSurface: return "bezier";
+    case GeomAbs_BSplineSurface: return "bspline";
+    case GeomAbs_SurfaceOfRevolution: return "revolution";
+    case GeomAbs_SurfaceOfExtrusion: return "extrusion";
+    case GeomAbs_OffsetSurface: return "offset";
+    default: return "other";
+  }
+}
+
+double face_area(const TopoDS_Face& face) {
+  GProp_GProps props;
+  BRepGProp::SurfaceProperties(face, props);
+  return std::abs(props.Mass());
+}
+
+int free_edge_count(const TopoDS_Shape& shape) {
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndUniqueAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  int count = 0;
+  for (int i = 1; i <= edge_faces.Extent(); ++i) {
+    const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(i));
+    const TopTools_ListOfShape& faces = edge_faces.FindFromIndex(i);
+    if (BRep_Tool::Degenerated(edge) || faces.Extent() != 1) continue;
+    if (BRep_Tool::IsClosed(edge, TopoDS::Face(faces.First()))) continue;  // a seam
+    ++count;
+  }
+  return count;
+}
+
+void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {
+  BRepTools::Clean(shape);
+  IMeshTools_Parameters params;
+  params.Deflection = deflection;
+  params.Angle = angle;
+  params.Relative = false;
+  params.InParallel = false;  // deterministic, and kind to machines shared by batch workers
+  BRepMesh_IncrementalMesh mesher(shape, params);
+}
+
+}  // namespace blankflat::cad_detail

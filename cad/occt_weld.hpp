@@ -1,0 +1,36 @@
+#pragma once
+// Internal to cad/: one TriMesh from the triangulations of a set of faces, welded exactly
+// along the edges they share.
+
+#include <TopoDS_Face.hxx>
+#include <gp_Pnt.hxx>
+#include <gp_Pnt2d.hxx>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mesh/trimesh.hpp"
+
+namespace blankflat::cad_detail {
+
+/// One face's view of a mesh vertex: the face and the vertex's surface parameters on it.
+struct NodeUse {
+  const TopoDS_Face* face = nullptr;
+  gp_Pnt2d uv;
+};
+
+/// Where a mesh vertex at p, seen by `uses` (one entry per face meeting there), goes in the
+/// mesh; used to move a solid's side onto its neutral layer.
+using NodeMap = std::function<gp_Pnt(const std::vector<NodeUse>& uses, const gp_Pnt& p)>;
+
+/// Welds the triangulations of `faces` (already meshed) into one mesh: nodes of a shared
+/// edge's polygon on triangulation become one vertex per polygon position, nodes on a CAD
+/// vertex one vertex, so faces meet exactly without any distance tolerance. Reversed faces
+/// get their triangles flipped. Triangles carry tags[i]; boundary edges lying on a CAD edge
+/// carry that edge (numbered 1-based over the edges of `faces`) with its line/circle kind.
+/// Faces with no triangulation are skipped and counted in *skipped.
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+                   const NodeMap* node_map, int* skipped, std::vector<std::string>& warnings);
+
+}  // namespace blankflat::cad_detail
