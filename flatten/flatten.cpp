@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <complex>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -23,6 +24,8 @@ namespace blankflat {
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Complex = std::complex<double>;
+using CSpMat = Eigen::SparseMatrix<Complex, Eigen::ColMajor, int>;
 using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 using Block6 = Eigen::Matrix<double, 6, 6>;
 
@@ -121,20 +124,16 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
 // Sparsity of the 2n x 2n systems (initial graph and stiffness share it: one symbolic analysis).
 // Lower triangle, column-major; the dofs of vertex v are 2v (x) and 2v + 1 (y).
 
-struct Pattern {
-  SpMat matrix;
+/// Vertex adjacency of the sheet, shared by both kinds of system.
+struct Adjacency {
   std::vector<int> start, neighbours;  // neighbours w > v of v: neighbours[start[v] .. start[v+1])
   std::vector<std::array<int, 3>> pair;  // per triangle: position of the larger vertex among the
                                          // smaller's neighbours, for corner pairs (0,1),(1,2),(2,0)
-
-  explicit Pattern(const Sheet& s) {
+  explicit Adjacency(const Sheet& s) {
     const int n = s.n();
     std::vector<std::vector<int>> adj(n);
     for (const auto& f : s.F)
-      for (int k = 0; k < 3; ++k) {
-        const int u = std::min(f[k], f[(k + 1) % 3]), w = std::max(f[k], f[(k + 1) % 3]);
-        adj[u].push_back(w);
-      }
+      for (int k = 0; k < 3; ++k) adj[std::min(f[k], f[(k + 1) % 3])].push_back(std::max(f[k], f[(k + 1) % 3]));
     start.assign(n + 1, 0);
     for (int v = 0; v < n; ++v) {
       std::sort(adj[v].begin(), adj[v].end());
@@ -143,9 +142,25 @@ struct Pattern {
     }
     neighbours.reserve(start[n]);
     for (auto& a : adj) neighbours.insert(neighbours.end(), a.begin(), a.end());
-    adj.clear();
-    adj.shrink_to_fit();
+    pair.resize(s.m());
+    for (int t = 0; t < s.m(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int u = std::min(s.F[t][k], s.F[t][(k + 1) % 3]), w = std::max(s.F[t][k], s.F[t][(k + 1) % 3]);
+        const auto it = std::lower_bound(neighbours.begin() + start[u], neighbours.begin() + start[u + 1], w);
+        pair[t][k] = static_cast<int>(it - (neighbours.begin() + start[u]));
+      }
+  }
+};
 
+/// The real 2n x 2n stiffness of the paper's Newton-Raphson step; the dofs of vertex v are
+/// 2v (x) and 2v + 1 (y). Lower triangle, column-major.
+struct Pattern {
+  SpMat matrix;
+  const Adjacency& adj;
+
+  Pattern(const Sheet& s, const Adjacency& a) : adj(a) {
+    const int n = s.n();
+    const auto& start = adj.start;
     matrix.resize(2 * n, 2 * n);
     matrix.resizeNonZeros(6 * n + 4 * start[n] - 3 * n);
     int* outer = matrix.outerIndexPtr();
@@ -157,21 +172,13 @@ struct Pattern {
         if (col == 0) inner[p++] = 2 * v;
         inner[p++] = 2 * v + 1;
         for (int q = start[v]; q < start[v + 1]; ++q) {
-          inner[p++] = 2 * neighbours[q];
-          inner[p++] = 2 * neighbours[q] + 1;
+          inner[p++] = 2 * adj.neighbours[q];
+          inner[p++] = 2 * adj.neighbours[q] + 1;
         }
       }
     }
     outer[2 * n] = p;
-    std::fill(matrix.valuePtr(), matrix.valuePtr() + p, 0.0);
-
-    pair.resize(s.m());
-    for (int t = 0; t < s.m(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const int u = std::min(s.F[t][k], s.F[t][(k + 1) % 3]), w = std::max(s.F[t][k], s.F[t][(k + 1) % 3]);
-        const auto it = std::lower_bound(neighbours.begin() + start[u], neighbours.begin() + start[u + 1], w);
-        pair[t][k] = static_cast<int>(it - (neighbours.begin() + start[u]));
-      }
+    clear();
   }
 
   void clear() { std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), 0.0); }
@@ -197,8 +204,8 @@ struct Pattern {
       const int big = swap ? j : i, small = swap ? i : j;
       const int u = f[small];
       const Eigen::Matrix2d b = k.block<2, 2>(2 * big, 2 * small);
-      const int base0 = outer[2 * u] + 2 + 2 * pair[t][e];
-      const int base1 = outer[2 * u + 1] + 1 + 2 * pair[t][e];
+      const int base0 = outer[2 * u] + 2 + 2 * adj.pair[t][e];
+      const int base1 = outer[2 * u + 1] + 1 + 2 * adj.pair[t][e];
       val[base0] += b(0, 0);
       val[base0 + 1] += b(1, 0);
       val[base1] += b(0, 1);
@@ -215,22 +222,78 @@ struct Pattern {
   }
 };
 
+
+/// Sparsity of the n x n complex Hermitian systems: a flat position is the complex number
+/// x + i y, and both the intrinsic equations (eq. 1) and the release's constant metric are
+/// complex-linear, so their systems are a quarter of the size of the real 2n x 2n ones.
+/// Lower triangle, column-major.
+struct HermitianPattern {
+  CSpMat matrix;
+  std::vector<std::array<int, 3>> slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
+
+  HermitianPattern(const Sheet& s, const Adjacency& p) {
+    const int n = s.n();
+    matrix.resize(n, n);
+    matrix.resizeNonZeros(n + p.start[n]);
+    int* outer = matrix.outerIndexPtr();
+    int* inner = matrix.innerIndexPtr();
+    int q = 0;
+    for (int v = 0; v < n; ++v) {
+      outer[v] = q;
+      inner[q++] = v;
+      for (int k = p.start[v]; k < p.start[v + 1]; ++k) inner[q++] = p.neighbours[k];
+    }
+    outer[n] = q;
+    slot.resize(s.m());
+    for (int t = 0; t < s.m(); ++t)
+      for (int e = 0; e < 3; ++e) {
+        const int u = std::min(s.F[t][e], s.F[t][(e + 1) % 3]);
+        slot[t][e] = outer[u] + 1 + p.pair[t][e];
+      }
+    clear();
+  }
+
+  void clear() { std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), Complex(0.0)); }
+  void add_diagonal(int v, double d) { matrix.valuePtr()[matrix.outerIndexPtr()[v]] += d; }
+
+  /// Adds the Hermitian form sum_ij conj(z_i) M_ij z_j of one triangle's corners.
+  void add_element(int t, const std::array<int, 3>& f, const Eigen::Matrix3cd& M) {
+    Complex* val = matrix.valuePtr();
+    const int* outer = matrix.outerIndexPtr();
+    for (int i = 0; i < 3; ++i) val[outer[f[i]]] += M(i, i).real();
+    for (int e = 0; e < 3; ++e) {
+      const int i = e, j = (e + 1) % 3;
+      // The stored entry is (row = larger vertex, column = smaller vertex).
+      val[slot[t][e]] += f[i] > f[j] ? M(i, j) : M(j, i);
+    }
+  }
+
+  double mean_diagonal() const {
+    double sum = 0.0;
+    for (int c = 0; c < matrix.cols(); ++c) sum += matrix.valuePtr()[matrix.outerIndexPtr()[c]].real();
+    return sum / static_cast<double>(matrix.cols());
+  }
+};
+
 // ---------------------------------------------------------------------------------------------
 // Sparse symmetric positive definite solves, symbolic analysis done once per pattern.
 
+template <class Matrix>
 class SpdSolver {
  public:
+  using Vector = Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, 1>;
+
   explicit SpdSolver(bool want_cholmod) {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
-    if (want_cholmod) cholmod_ = std::make_unique<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>>();
+    if (want_cholmod) cholmod_ = std::make_unique<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>>();
 #else
     (void)want_cholmod;
 #endif
-    if (!cholmod_) ldlt_ = std::make_unique<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>>();
+    if (!cholmod_) ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>>();
   }
 
   /// Factorizes `a`; the first call also orders it. False when `a` is not positive definite.
-  bool factorize(const SpMat& a) {
+  bool factorize(const Matrix& a) {
     if (cholmod_) {
       if (!analysed_) cholmod_->analyzePattern(a);
       analysed_ = true;
@@ -240,10 +303,10 @@ class SpdSolver {
     if (!analysed_) ldlt_->analyzePattern(a);
     analysed_ = true;
     ldlt_->factorize(a);
-    return ldlt_->info() == Eigen::Success && (ldlt_->vectorD().array() > 0).all();
+    return ldlt_->info() == Eigen::Success && (ldlt_->vectorD().real().array() > 0).all();
   }
 
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+  Vector solve(const Vector& b) const {
     if (cholmod_) return cholmod_->solve(b);
     return ldlt_->solve(b);
   }
@@ -251,11 +314,11 @@ class SpdSolver {
  private:
   bool analysed_ = false;
 #ifdef BLANKFLAT_HAVE_CHOLMOD
-  std::unique_ptr<Eigen::CholmodDecomposition<SpMat, Eigen::Lower>> cholmod_;
+  std::unique_ptr<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>> cholmod_;
 #else
-  std::unique_ptr<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>> cholmod_;  // never set
+  std::unique_ptr<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>> cholmod_;  // never set
 #endif
-  std::unique_ptr<Eigen::SimplicialLDLT<SpMat, Eigen::Lower>> ldlt_;
+  std::unique_ptr<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>> ldlt_;
 };
 
 Layout from_dofs(const Eigen::VectorXd& x) {
@@ -327,22 +390,22 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
   return held;
 }
 
-/// The 6x6 normal-equation block of one triangle: for every corner p1 (next p2, previous p3),
-/// p1p3 - lambda R(alpha) p1p2 = 0 with the 3D angle alpha and length ratio lambda (eq. 1, 3).
-Block6 intrinsic_block(const Sheet& s, int t) {
-  Block6 k = Block6::Zero();
+/// The Hermitian normal-equation block of one triangle: for every corner p1 (next p2,
+/// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the 3D angle alpha and length ratio
+/// lambda (eq. 1, 3). In complex positions that residual is z3 - z1 - w (z2 - z1) with
+/// w = lambda e^(i alpha).
+Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
+  Eigen::Matrix3cd k = Eigen::Matrix3cd::Zero();
   for (int c = 0; c < 3; ++c) {
     const Eigen::Vector3d p1 = s.V.row(s.F[t][c]), p2 = s.V.row(s.F[t][(c + 1) % 3]), p3 = s.V.row(s.F[t][(c + 2) % 3]);
     const Eigen::Vector3d e2 = p2 - p1, e3 = p3 - p1;
     const double l2 = e2.squaredNorm();
-    const double lc = e2.dot(e3) / l2, ls = e2.cross(e3).norm() / l2;  // lambda cos, lambda sin
-    Eigen::Matrix2d lr;
-    lr << lc, -ls, ls, lc;
-    Eigen::Matrix<double, 2, 6> row = Eigen::Matrix<double, 2, 6>::Zero();
-    row.block<2, 2>(0, 2 * c) = lr - Eigen::Matrix2d::Identity();
-    row.block<2, 2>(0, 2 * ((c + 1) % 3)) = -lr;
-    row.block<2, 2>(0, 2 * ((c + 2) % 3)) = Eigen::Matrix2d::Identity();
-    k.noalias() += s.weight[t] * row.transpose() * row;
+    const Complex w(e2.dot(e3) / l2, e2.cross(e3).norm() / l2);
+    Eigen::RowVector3cd row;
+    row(c) = w - 1.0;
+    row((c + 1) % 3) = -w;
+    row((c + 2) % 3) = 1.0;
+    k.noalias() += s.weight[t] * row.adjoint() * row;
   }
   return k;
 }
@@ -366,7 +429,7 @@ void scale_to_area(const Sheet& s, Layout& X) {
   X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
 }
 
-Layout initial_graph(const Sheet& s, Pattern& pattern, SpdSolver& solver, InitialConstraint constraint) {
+Layout initial_graph(const Sheet& s, HermitianPattern& pattern, SpdSolver<CSpMat>& solver, InitialConstraint constraint) {
   pattern.clear();
   for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
 
@@ -379,14 +442,17 @@ Layout initial_graph(const Sheet& s, Pattern& pattern, SpdSolver& solver, Initia
   }
   // Penalty theta of eq. 6: large against the intrinsic equations, so the held nodes stay put.
   const double theta = 1e6 * pattern.mean_diagonal();
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * s.n());
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(s.n());
   for (const auto& [v, p] : held) {
-    pattern.add_diagonal(v, theta * Eigen::Matrix2d::Identity());
-    rhs.segment<2>(2 * v) = theta * p;
+    pattern.add_diagonal(v, theta);
+    rhs(v) = theta * Complex(p.x(), p.y());
   }
   if (!solver.factorize(pattern.matrix))
     throw Error("flatten: the initial planar graph could not be solved; the mesh may have near-degenerate triangles");
-  Layout X = from_dofs(solver.solve(rhs));
+  const Eigen::VectorXcd z = solver.solve(rhs);
+  Layout X(s.n(), 2);
+  X.col(0) = z.real();
+  X.col(1) = z.imag();
   if (!X.allFinite()) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers");
   scale_to_area(s, X);
   return X;
@@ -551,17 +617,15 @@ struct Release {
 };
 
 struct ReleaseSettings {
-  bool edge_frames = false;
-  bool line_search = false;
   double relaxation = 1.0;
   double displacement_tolerance = 0.0;
   double force_tolerance = 0.0;
   int max_iterations = 0;
   std::pair<int, int> anchors;
+  const std::function<void(const IterationInfo&)>* progress = nullptr;
 };
 
-Release release(const Sheet& s, Pattern& pattern, SpdSolver& solver, const Material& mat, const ReleaseSettings& set,
-                Layout& X, FlatResult& result, const std::function<void(const IterationInfo&)>& progress) {
+Elements make_elements(const Sheet& s) {
   Elements el;
   el.grad.resize(s.m());
   el.volume.resize(s.m());
@@ -570,14 +634,46 @@ Release release(const Sheet& s, Pattern& pattern, SpdSolver& solver, const Mater
     el.grad[t] = s.ref[t].gradients();
     el.volume[t] = s.ref[t].area() * s.weight[t];
   }
-  const double n = s.n();
-  auto norm = [n](const Eigen::VectorXd& v) { return v.norm() / n; };  // eq. 17, 18
+  return el;
+}
 
+/// Bookkeeping shared by both releases: the eq. 17/18 norms, history, progress, criteria.
+class Monitor {
+ public:
+  Monitor(const Sheet& s, const ReleaseSettings& set, FlatResult& result) : n_(s.n()), set_(set), result_(result) {}
+  double norm(const Eigen::VectorXd& v) const { return v.norm() / n_; }
+  bool balanced(const Eigen::VectorXd& f) const { return norm(f) < set_.force_tolerance; }
+  /// Records one step; true when either criterion is met.
+  bool step(int it, const Eigen::VectorXd& dq, double step, const Eigen::VectorXd& f) {
+    IterationInfo info;
+    info.iteration = it;
+    info.displacement_norm = norm(dq);
+    info.force_norm = norm(f);
+    info.step = step;
+    result_.history.push_back(info);
+    if (set_.progress && *set_.progress) (*set_.progress)(info);
+    return info.force_norm < set_.force_tolerance || info.displacement_norm < set_.displacement_tolerance;
+  }
+
+ private:
+  double n_;
+  const ReleaseSettings& set_;
+  FlatResult& result_;
+};
+
+/// The paper's release (eq. 16): Newton-Raphson with the co-rotated stiffness of the current
+/// edge-aligned frames, refactorized every step, relaxed by omega (shortened only where a full
+/// step would flip a triangle).
+Release newton_release(const Sheet& s, const Adjacency& adj, bool cholmod, const Material& mat, const ReleaseSettings& set,
+                       Layout& X, FlatResult& result) {
+  Pattern pattern(s, adj);
+  SpdSolver<SpMat> solver(cholmod);
+  Elements el = make_elements(s);
+  Monitor monitor(s, set, result);
   Eigen::VectorXd f;
-  double energy = internal_forces(s, el, mat, set.edge_frames, X, f);
+  internal_forces(s, el, mat, true, X, f);
   Release out;
-  double force = norm(f);
-  if (force < set.force_tolerance) {
+  if (monitor.balanced(f)) {
     out.converged = true;
     return out;
   }
@@ -595,34 +691,104 @@ Release release(const Sheet& s, Pattern& pattern, SpdSolver& solver, const Mater
     const Eigen::VectorXd dq = -solver.solve(f);
     if (!dq.allFinite()) break;
     const Layout D = from_dofs(dq);
-    IterationInfo info;
-    info.iteration = it;
-    info.displacement_norm = norm(dq);
-    double step = safe_step(s, X, D, set.relaxation);
-    Layout trial = X + step * D;
-    Eigen::VectorXd f_trial;
-    double e_trial = internal_forces(s, el, mat, set.edge_frames, trial, f_trial);
-    // Backtrack while the step raises the elastic energy (the best-fit rotations make it a
-    // true potential; the paper's edge frames do not, so its mode keeps the fixed relaxation).
-    for (int halving = 0; set.line_search && e_trial > energy && halving < 20; ++halving) {
-      step *= 0.5;
-      trial = X + step * D;
-      e_trial = internal_forces(s, el, mat, set.edge_frames, trial, f_trial);
-    }
-    X = std::move(trial);
-    f = std::move(f_trial);
-    energy = e_trial;
-    force = norm(f);
-    info.force_norm = force;
-    info.step = step;
+    const double step = safe_step(s, X, D, set.relaxation);
+    X += step * D;
+    internal_forces(s, el, mat, true, X, f);
     out.iterations = it;
-    result.history.push_back(info);
-    if (progress) progress(info);
-    if (force < set.force_tolerance || info.displacement_norm < set.displacement_tolerance) {
+    if (monitor.step(it, dq, step, f)) {
       out.converged = true;
       break;
     }
   }
+  return out;
+}
+
+/// blankflat's release: the same equilibrium (internal forces of co-rotated CST elements with
+/// best-fit rotations, which are exactly the gradient of the co-rotated elastic energy), reached
+/// by L-BFGS. Its metric is the stiffness with the element rotations' coupling left out:
+/// h A (2 mu |a|^2 + 2 (mu + lambda) |c|^2) for the conformal part c and anti-conformal part a
+/// of each element's deformation gradient. That is constant and complex Hermitian, so it is
+/// factorized once, at a quarter of the size of the paper's refactorized 2n x 2n stiffness.
+/// Steps are cut back until the energy decreases (Armijo) and never flip a triangle.
+Release lbfgs_release(const Sheet& s, HermitianPattern& pattern, SpdSolver<CSpMat>& solver, const Material& mat,
+                      const ReleaseSettings& set, Layout& X, FlatResult& result) {
+  Elements el = make_elements(s);
+  Monitor monitor(s, set, result);
+  const int nd = 2 * s.n();
+
+  pattern.clear();
+  const double two_mu = 2.0 * mat.d33, two_mu_lambda = mat.d11 + mat.d12;
+  for (int t = 0; t < s.m(); ++t) {
+    const auto& g = el.grad[t];
+    Eigen::Vector3cd gc;  // df/dxi = sum z_i gc_i; df/dxi-bar = sum z_i conj(gc_i)
+    for (int i = 0; i < 3; ++i) gc(i) = 0.5 * Complex(g(0, i), -g(1, i));
+    const Eigen::Matrix3cd M = el.volume[t] * (two_mu_lambda * gc.conjugate() * gc.transpose() + two_mu * gc * gc.adjoint());
+    pattern.add_element(t, s.F[t], M);
+  }
+  pattern.add_diagonal(set.anchors.first, pattern.mean_diagonal());  // translations
+  if (!solver.factorize(pattern.matrix)) return {};
+  // The real Hessian of z^H M z is 2 M: the preconditioned direction is (2 M)^-1 g.
+  auto precondition = [&](const Eigen::VectorXd& g) {
+    const Eigen::Map<const Eigen::VectorXcd> gz(reinterpret_cast<const Complex*>(g.data()), s.n());
+    Eigen::VectorXcd r = solver.solve(gz);
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(reinterpret_cast<const double*>(r.data()), nd) * 0.5);
+  };
+
+  constexpr int memory = 8;
+  std::vector<Eigen::VectorXd> S, Y;
+  std::vector<double> rho;
+  Eigen::VectorXd f, f_new;
+  double energy = internal_forces(s, el, mat, false, X, f);
+  Release out;
+  if (monitor.balanced(f)) {
+    out.converged = true;
+    return out;
+  }
+  for (int it = 1; it <= set.max_iterations; ++it) {
+    // Two-loop recursion.
+    Eigen::VectorXd q = f;
+    std::vector<double> alpha(S.size());
+    for (int k = static_cast<int>(S.size()) - 1; k >= 0; --k) {
+      alpha[k] = rho[k] * S[k].dot(q);
+      q -= alpha[k] * Y[k];
+    }
+    Eigen::VectorXd d = precondition(q);
+    for (std::size_t k = 0; k < S.size(); ++k) d += (alpha[k] - rho[k] * Y[k].dot(d)) * S[k];
+    d = -d;
+    double slope = f.dot(d);
+    if (!(slope < 0)) {  // memory gone stale: restart from the metric alone
+      S.clear(), Y.clear(), rho.clear();
+      d = -precondition(f);
+      slope = f.dot(d);
+    }
+    const Layout D = from_dofs(d);
+    double step = safe_step(s, X, D, set.relaxation);
+    Layout trial = X + step * D;
+    double e_new = internal_forces(s, el, mat, false, trial, f_new);
+    for (int cut = 0; cut < 30 && !(e_new <= energy + 1e-4 * step * slope); ++cut) {
+      step *= 0.5;
+      trial = X + step * D;
+      e_new = internal_forces(s, el, mat, false, trial, f_new);
+    }
+    if (!(e_new <= energy)) break;  // no descent left: the energy is as low as it gets
+    Eigen::VectorXd sk = step * d, yk = f_new - f;
+    const double sy = sk.dot(yk);
+    if (sy > 1e-16 * sk.norm() * yk.norm()) {
+      if (static_cast<int>(S.size()) == memory) S.erase(S.begin()), Y.erase(Y.begin()), rho.erase(rho.begin());
+      S.push_back(std::move(sk));
+      Y.push_back(std::move(yk));
+      rho.push_back(1.0 / sy);
+    }
+    X = std::move(trial);
+    f.swap(f_new);
+    energy = e_new;
+    out.iterations = it;
+    if (monitor.step(it, step * d, step, f)) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.converged = out.converged || monitor.balanced(f);
   return out;
 }
 
@@ -636,8 +802,9 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
   const Sheet s = prepare(mesh, options);
-  Pattern pattern(s);
-  SpdSolver solver(options.use_cholmod);
+  const Adjacency adj(s);
+  HermitianPattern pattern(s, adj);
+  SpdSolver<CSpMat> solver(options.use_cholmod);
   Layout X = initial_graph(s, pattern, solver, options.constraint);
   FlatResult result;
   result.initial_seconds = seconds_since(t0);
@@ -648,8 +815,6 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   const double d = E * h / (1.0 - nu * nu);
   const Material mat{d, nu * d, 0.5 * (1.0 - nu) * d};
   ReleaseSettings set;
-  set.edge_frames = paper;
-  set.line_search = !paper;
   // The paper's precisions (section III.2) are absolute: 1e-2 for the displacement and 1e-3
   // for the force criterion; it gives no value for omega (0 < omega < 1). The standard mode
   // asks for equilibrium relative to the sheet: RMS force below 1e-9 of E h times the mean edge
@@ -664,15 +829,20 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                      : 1e-9 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
   set.anchors = far_pair(s);
+  set.progress = &options.progress;
 
+  auto release = [&](Layout& Y) {
+    return paper ? newton_release(s, adj, options.use_cholmod, mat, set, Y, result)
+                 : lbfgs_release(s, pattern, solver, mat, set, Y, result);
+  };
   // Orientation: the intrinsic equations lay counter-clockwise triangles out counter-clockwise,
   // so flips can only come from a strongly curved sheet. The release may undo them; if it does
   // not, it starts again from a layout that has none and keeps it so.
-  Release r = release(s, pattern, solver, mat, set, X, result, options.progress);
+  Release r = release(X);
   if (flipped(s, X) > 0) {
     X = convex_layout(mesh, s);
     result.history.clear();
-    r = release(s, pattern, solver, mat, set, X, result, options.progress);
+    r = release(X);
   }
   result.converged = r.converged && flipped(s, X) == 0;
   result.iterations = r.iterations;
