@@ -1,279 +1,32 @@
-// Sheet preparation: components, gaps, hole classification and filling, seams, refusals.
-// Every mesh here is built from an exact development (a planar domain wrapped onto a
-// cylinder or cone, or a grid on a surface of revolution), so the expected loops, shapes and
-// blanks are known without the code under test.
-
-#include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Delaunay_mesh_face_base_2.h>
-#include <CGAL/Delaunay_mesh_size_criteria_2.h>
-#include <CGAL/Delaunay_mesh_vertex_base_2.h>
-#include <CGAL/Delaunay_mesher_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+// Sheet preparation: components, gaps, hole classification and filling, seams, refusals, and
+// the flat blanks of prepared sheets against their exact developments.
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <map>
 #include <numbers>
-#include <set>
 
+#include "flatten/flatten.hpp"
 #include "mesh/error.hpp"
 #include "mesh/sheet.hpp"
 #include "mesh/topology.hpp"
+#include "test_sheet_meshes.hpp"
 
 using namespace blankflat;
+using namespace blankflat::test;
 using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+constexpr double kR = 50.0;  // radius of the cylinder patches
 
-// ---- builders -------------------------------------------------------------------------------
-
-using Poly = std::vector<Eigen::Vector2d>;
-
-struct Planar {
-  std::vector<Eigen::Vector2d> uv;
-  std::vector<std::array<int, 3>> F;
-};
-
-Poly circle(Eigen::Vector2d c, double r, int n, bool clockwise = false) {
-  Poly p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * kPi * i / n * (clockwise ? -1.0 : 1.0);
-    p.push_back(c + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
-  }
-  return p;
-}
-
-// A slot (stadium) of length `len` between its end centres' outer ends, width 2r, along u.
-Poly slot(Eigen::Vector2d c, double len, double r, int n_end) {
-  Poly p;
-  const double half = len / 2.0 - r;
-  for (int i = 0; i <= n_end; ++i) {
-    const double a = -kPi / 2 + kPi * i / n_end;
-    p.push_back(c + Eigen::Vector2d(half + r * std::cos(a), r * std::sin(a)));
-  }
-  for (int i = 0; i <= n_end; ++i) {
-    const double a = kPi / 2 + kPi * i / n_end;
-    p.push_back(c + Eigen::Vector2d(-half + r * std::cos(a), r * std::sin(a)));
-  }
-  return p;
-}
-
-Poly rectangle(double w, double h, int nu, int nv) {
-  Poly p;
-  for (int i = 0; i < nu; ++i) p.push_back({w * i / nu, 0});
-  for (int i = 0; i < nv; ++i) p.push_back({w, h * i / nv});
-  for (int i = nu; i > 0; --i) p.push_back({w * i / nu, h});
-  for (int i = nv; i > 0; --i) p.push_back({0, h * i / nv});
-  return p;
-}
-
-// Constrained Delaunay mesh of a domain (first polygon the outside) with size bound h; the
-// polygons' vertices are all kept and the holes are empty.
-Planar mesh_domain(const std::vector<Poly>& polys, const std::vector<Eigen::Vector2d>& hole_seeds, double h) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Tds = CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>,
-                                                   CGAL::Delaunay_mesh_face_base_2<K>>;
-  using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
-  using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
-  CDT cdt;
-  for (const Poly& p : polys)
-    for (size_t i = 0; i < p.size(); ++i) {
-      const auto& a = p[i];
-      const auto& b = p[(i + 1) % p.size()];
-      cdt.insert_constraint(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y()));
-    }
-  std::vector<K::Point_2> seeds;
-  for (const auto& s : hole_seeds) seeds.emplace_back(s.x(), s.y());
-  CGAL::refine_Delaunay_mesh_2(cdt, seeds.begin(), seeds.end(), Criteria(0.125, h));
-  Planar out;
-  std::map<CDT::Vertex_handle, int> index;
-  for (auto v : cdt.finite_vertex_handles()) {
-    index[v] = static_cast<int>(out.uv.size());
-    out.uv.push_back({v->point().x(), v->point().y()});
-  }
-  for (auto f : cdt.finite_face_handles())
-    if (f->is_in_domain()) out.F.push_back({index[f->vertex(0)], index[f->vertex(1)], index[f->vertex(2)]});
-  return out;
-}
-
-template <class Map>
-TriMesh embed(const Planar& p, Map map) {
-  TriMesh m;
-  // Drop vertices no triangle uses (inside the holes, if the mesher left any there).
-  std::vector<int> used(p.uv.size(), -1);
-  int n = 0;
-  for (const auto& t : p.F)
-    for (int v : t)
-      if (used[v] < 0) used[v] = n++;
-  m.V.resize(n, 3);
-  for (size_t v = 0; v < p.uv.size(); ++v)
-    if (used[v] >= 0) m.V.row(used[v]) = map(p.uv[v]).transpose();
-  m.F.resize(static_cast<int>(p.F.size()), 3);
-  for (size_t f = 0; f < p.F.size(); ++f)
-    for (int k = 0; k < 3; ++k) m.F(static_cast<int>(f), k) = used[p.F[f][k]];
-  m.face_tags = Eigen::VectorXi::Zero(m.triangle_count());
-  return m;
-}
-
-// Cylinder of radius R around z: developed u = R theta, v = z; normals point outwards.
-auto on_cylinder(double R) {
-  return [R](const Eigen::Vector2d& uv) {
-    return Eigen::Vector3d(R * std::cos(uv.x() / R), R * std::sin(uv.x() / R), uv.y());
-  };
-}
-
-struct CylinderPatch {
-  TriMesh mesh;
-  double R = 50.0;
-  Eigen::Vector2d hole_centre{35.0, 30.0};
-  double hole_diameter = 10.0;
-  Eigen::Vector2d slot_centre{75.0, 30.0};
-};
-
-CylinderPatch cylinder_patch_with_holes() {
-  CylinderPatch c;
-  const double width = c.R * 2.0 * kPi / 3.0;  // 120 degrees
-  const Poly outer = rectangle(width, 60.0, 40, 24);
-  const Poly hole = circle(c.hole_centre, c.hole_diameter / 2, 48, true);
-  Poly sl = slot(c.slot_centre, 20.0, 3.0, 12);
-  std::reverse(sl.begin(), sl.end());
-  const Planar p = mesh_domain({outer, hole, sl}, {c.hole_centre, c.slot_centre}, 2.5);
-  c.mesh = embed(p, on_cylinder(c.R));
-  return c;
-}
-
-// Closed tube: n_theta columns around, rows every L / n_z; odd rows turned by half a column so
-// that no chain of mesh edges runs along a generator (a seam over edges would zig-zag).
-TriMesh closed_tube(double R, double L, int n_theta, int n_z) {
-  TriMesh m;
-  m.V.resize(n_theta * (n_z + 1), 3);
-  for (int j = 0; j <= n_z; ++j)
-    for (int i = 0; i < n_theta; ++i) {
-      const double a = 2.0 * kPi * (i + 0.5 * (j % 2)) / n_theta;
-      m.V.row(j * n_theta + i) << R * std::cos(a), R * std::sin(a), L * j / n_z;
-    }
-  std::vector<std::array<int, 3>> F;
-  for (int j = 0; j < n_z; ++j)
-    for (int i = 0; i < n_theta; ++i) {
-      const int i1 = (i + 1) % n_theta;
-      const int a = j * n_theta + i, b = j * n_theta + i1;
-      const int c = (j + 1) * n_theta + i, d = (j + 1) * n_theta + i1;
-      if (j % 2 == 0) {  // upper row sits half a column ahead
-        F.push_back({a, b, c});
-        F.push_back({b, d, c});
-      } else {
-        F.push_back({a, d, c});
-        F.push_back({a, b, d});
-      }
-    }
-  m.F.resize(static_cast<int>(F.size()), 3);
-  for (size_t f = 0; f < F.size(); ++f) m.F.row(static_cast<int>(f)) << F[f][0], F[f][1], F[f][2];
-  m.face_tags = Eigen::VectorXi::Zero(m.triangle_count());
-  return m;
-}
-
-// Cone band: small-end radius r0, half-angle alpha (between axis and surface), slant length s.
-TriMesh cone_band(double r0, double alpha, double s, int n_theta, int n_s) {
-  TriMesh m;
-  m.V.resize(n_theta * (n_s + 1), 3);
-  for (int j = 0; j <= n_s; ++j)
-    for (int i = 0; i < n_theta; ++i) {
-      const double a = 2.0 * kPi * i / n_theta;
-      const double t = s * j / n_s;
-      const double r = r0 + t * std::sin(alpha);
-      m.V.row(j * n_theta + i) << r * std::cos(a), r * std::sin(a), t * std::cos(alpha);
-    }
-  m.F.resize(2 * n_theta * n_s, 3);
-  int f = 0;
-  for (int j = 0; j < n_s; ++j)
-    for (int i = 0; i < n_theta; ++i) {
-      const int i1 = (i + 1) % n_theta;
-      const int a = j * n_theta + i, b = j * n_theta + i1;
-      const int c = (j + 1) * n_theta + i, d = (j + 1) * n_theta + i1;
-      // Outward normals: (theta, slant) order is counter-clockwise seen from outside.
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
-  m.face_tags = Eigen::VectorXi::Zero(m.triangle_count());
-  return m;
-}
-
-// Flat grid of nx x ny squares of size h at `origin` in the plane z = 0.
-TriMesh flat_grid(Eigen::Vector3d origin, int nx, int ny, double hx, double hy) {
-  TriMesh m;
-  m.V.resize((nx + 1) * (ny + 1), 3);
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) m.V.row(j * (nx + 1) + i) = (origin + Eigen::Vector3d(i * hx, j * hy, 0)).transpose();
-  m.F.resize(2 * nx * ny, 3);
-  int f = 0;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
-  m.face_tags = Eigen::VectorXi::Zero(m.triangle_count());
-  return m;
-}
-
-TriMesh concat(const TriMesh& a, const TriMesh& b) {
-  TriMesh m;
-  m.V.resize(a.vertex_count() + b.vertex_count(), 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.triangle_count() + b.triangle_count(), 3);
-  m.F << a.F, (b.F.array() + a.vertex_count()).matrix();
-  m.face_tags.resize(m.triangle_count());
-  m.face_tags << a.face_tags, b.face_tags;
-  return m;
-}
-
-// Unit cube [0,a]^3, two triangles per face, outward normals; the 12 cube edges are tagged as
-// CAD edges 1..12 (lines).
-TriMesh closed_box(double a) {
-  TriMesh m;
-  m.V.resize(8, 3);
-  for (int i = 0; i < 8; ++i) m.V.row(i) << a * (i & 1), a * ((i >> 1) & 1), a * ((i >> 2) & 1);
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  m.F.resize(12, 3);
-  m.face_tags.resize(12);
-  for (int q = 0; q < 6; ++q) {
-    m.F.row(2 * q) << quads[q][0], quads[q][1], quads[q][2];
-    m.F.row(2 * q + 1) << quads[q][0], quads[q][2], quads[q][3];
-    m.face_tags[2 * q] = m.face_tags[2 * q + 1] = q;
-  }
-  const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-  for (int e = 0; e < 12; ++e) {
-    CadCurve c;
-    c.cad_edge = e + 1;
-    c.kind = CurveKind::line;
-    m.curves.push_back(c);
-    m.edge_tags.push_back({edges[e][0], edges[e][1], e});
-  }
-  return m;
-}
-
-double loop_length(const TriMesh& m, const std::vector<int>& loop) {
-  double len = 0;
-  for (size_t i = 0; i < loop.size(); ++i) len += (m.V.row(loop[(i + 1) % loop.size()]) - m.V.row(loop[i])).norm();
-  return len;
-}
-
-int real_triangles(const TriMesh& m) {
-  int n = 0;
-  for (int f = 0; f < m.triangle_count(); ++f) n += m.face_tags[f] != kFillerTag;
-  return n;
-}
-
-// ---- tests ------------------------------------------------------------------------------------
+HolePatch cylinder_patch() { return hole_patch(0.0, kR * 2.0 * kPi / 3.0, 60.0, on_cylinder(kR)); }
 
 }  // namespace
 
 TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by a faired patch", "[sheet]") {
-  const CylinderPatch c = cylinder_patch_with_holes();
+  const HolePatch c = cylinder_patch();
   SheetReport report;
   const auto sheets = prepare_sheets(c.mesh, {}, &report);
   REQUIRE(sheets.size() == 1);
@@ -287,7 +40,7 @@ TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by
 
   // Filled: a disk; the only boundary is the outer rectangle (perimeter 2 (120 deg * R + 60)).
   CHECK(disk_test(s.mesh).is_disk);
-  const double perimeter = 2.0 * (2.0 * kPi / 3.0 * c.R + 60.0);
+  const double perimeter = 2.0 * (2.0 * kPi / 3.0 * kR + 60.0);
   CHECK(loop_length(s.mesh, s.outer) == Approx(perimeter).epsilon(1e-3));
 
   // Each hole loop is made of the input's own hole vertices, unmoved, and has the hole's size.
@@ -301,17 +54,17 @@ TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by
   }
   std::sort(lengths.begin(), lengths.end());
   CHECK(lengths[0] == Approx(kPi * c.hole_diameter).epsilon(2e-3));
-  CHECK(lengths[1] == Approx(2 * 14.0 + 2 * kPi * 3.0).epsilon(2e-3));
+  CHECK(lengths[1] == Approx(2 * (c.slot_length - 6.0) + 2 * kPi * 3.0).epsilon(2e-3));
 
   // The faired filler continues the cylinder: its vertices stay within 0.02 mm of it.
   double worst = 0.0;
   for (int v = 0; v < s.mesh.vertex_count(); ++v)
-    if (s.source_vertex[v] < 0) worst = std::max(worst, std::abs(s.mesh.V.row(v).head<2>().norm() - c.R));
+    if (s.source_vertex[v] < 0) worst = std::max(worst, std::abs(s.mesh.V.row(v).head<2>().norm() - kR));
   CHECK(worst < 0.02);
 }
 
 TEST_CASE("cylinder patch with HoleHandling::keep stays perforated", "[sheet]") {
-  const CylinderPatch c = cylinder_patch_with_holes();
+  const HolePatch c = cylinder_patch();
   SheetOptions o;
   o.holes = HoleHandling::keep;
   const auto sheets = prepare_sheets(c.mesh, o);
@@ -496,4 +249,145 @@ TEST_CASE("a closed box with cut edges opens into a cross", "[sheet]") {
 
   o.cut_edges = {99};
   CHECK_THROWS_WITH(prepare_sheets(closed_box(20.0), o), Contains("cut edge 99"));
+}
+
+// ---- flat blanks of prepared sheets against their exact developments ------------------------
+
+namespace {
+
+using Flat = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+double widest(const Flat& uv, const std::vector<int>& loop) {
+  double d = 0.0;
+  for (int a : loop)
+    for (int b : loop) d = std::max(d, (uv.row(a) - uv.row(b)).norm());
+  return d;
+}
+
+// Largest distance between the flat positions of the input's vertices and their exact
+// development, after the best rigid motion (2D Procrustes, reflection excluded).
+double rigid_fit_error(const Sheet& s, const Flat& uv, const Flat& developed) {
+  std::vector<int> rows;
+  for (int v = 0; v < static_cast<int>(s.source_vertex.size()); ++v)
+    if (s.source_vertex[v] >= 0) rows.push_back(v);
+  Flat a(rows.size(), 2), b(rows.size(), 2);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    a.row(i) = uv.row(rows[i]);
+    b.row(i) = developed.row(s.source_vertex[rows[i]]);
+  }
+  const Eigen::RowVector2d ca = a.colwise().mean(), cb = b.colwise().mean();
+  a.rowwise() -= ca;
+  b.rowwise() -= cb;
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(a.transpose() * b, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d v = svd.matrixV();
+  if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(1) *= -1.0;
+  const Eigen::Matrix2d rot = v * svd.matrixU().transpose();
+  return ((a * rot.transpose()) - b).rowwise().norm().maxCoeff();
+}
+
+Flat developed_of(const Sheet& s, const Flat& developed) {
+  Flat d = Flat::Zero(s.mesh.vertex_count(), 2);
+  for (int v = 0; v < s.mesh.vertex_count(); ++v)
+    if (s.source_vertex[v] >= 0) d.row(v) = developed.row(s.source_vertex[v]);
+  return d;
+}
+
+// The other copy of each seam vertex (the vertex at the same 3D position).
+std::vector<std::pair<int, int>> seam_twins(const Sheet& s) {
+  std::vector<std::pair<int, int>> twins;
+  for (int v : s.seams.at(0).vertices)
+    for (int w = 0; w < s.mesh.vertex_count(); ++w)
+      if (w != v && (s.mesh.V.row(w) - s.mesh.V.row(v)).norm() == 0.0) twins.push_back({v, w});
+  return twins;
+}
+
+void check_holes_flatten_true(const HolePatch& c, HoleHandling holes, double filler_stiffness) {
+  SheetOptions so;
+  so.holes = holes;
+  const auto sheets = prepare_sheets(c.mesh, so);
+  REQUIRE(sheets.size() == 1);
+  const Sheet& s = sheets[0];
+  REQUIRE(s.holes.size() == 2);
+  FlattenOptions fo;
+  fo.filler_stiffness = filler_stiffness;
+  const FlatResult r = flatten(s.mesh, fo);
+  CHECK(r.converged);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_rms_percent < 0.01);
+  const Flat truth = developed_of(s, c.developed);
+  for (const auto& hole : s.holes) CHECK(widest(r.uv, hole) == Approx(widest(truth, hole)).margin(0.01));
+  CHECK(widest(truth, s.holes[0]) == Approx(c.hole_diameter).margin(1e-9));
+  CHECK(rigid_fit_error(s, r.uv, c.developed) < 0.01);
+}
+
+}  // namespace
+
+TEST_CASE("filled holes do not distort a cylinder patch, even with full-stiffness filler", "[sheet][flatten]") {
+  const HolePatch c = cylinder_patch();
+  check_holes_flatten_true(c, HoleHandling::fill, FlattenOptions{}.filler_stiffness);
+  // The faired patch continues the cylinder, so it is nearly developable itself: it passes at
+  // the stiffness of real sheet too (a fan from the hole's centroid does not; see the bench).
+  check_holes_flatten_true(c, HoleHandling::fill, 1.0);
+  check_holes_flatten_true(c, HoleHandling::keep, 1.0);
+}
+
+TEST_CASE("filled holes do not distort a cone patch", "[sheet][flatten]") {
+  const HolePatch c = hole_patch(60.0, 100.0, 60.0, on_cone(30.0 * kPi / 180.0));
+  check_holes_flatten_true(c, HoleHandling::fill, FlattenOptions{}.filler_stiffness);
+  check_holes_flatten_true(c, HoleHandling::fill, 1.0);
+}
+
+TEST_CASE("a closed tube flattens to a clean 2 pi R x L rectangle", "[sheet][flatten]") {
+  const double R = 30.0, L = 80.0;
+  const auto sheets = prepare_sheets(closed_tube(R, L, 96, 20));
+  REQUIRE(sheets.size() == 1);
+  const Sheet& s = sheets[0];
+  const FlatResult r = flatten(s.mesh);
+  CHECK(r.converged);
+  CHECK(r.distortion.flipped_triangles == 0);
+  const auto twins = seam_twins(s);
+  REQUIRE(twins.size() == s.seams[0].vertices.size());
+  // Width: every seam vertex lies 2 pi R from its twin, and the two seam sides are straight.
+  const auto& first = s.seams[0].vertices.front();
+  const auto& last = s.seams[0].vertices.back();
+  const Eigen::RowVector2d axis = (r.uv.row(last) - r.uv.row(first)).normalized();
+  for (const auto& [v, w] : twins) {
+    CHECK((r.uv.row(v) - r.uv.row(w)).norm() == Approx(2 * kPi * R).epsilon(5e-4));
+    const Eigen::RowVector2d off = r.uv.row(v) - r.uv.row(first);
+    CHECK(std::abs(off.x() * axis.y() - off.y() * axis.x()) < 0.01);
+  }
+  CHECK((r.uv.row(last) - r.uv.row(first)).norm() == Approx(L).epsilon(5e-4));
+}
+
+TEST_CASE("a cone band flattens to an annular sector", "[sheet][flatten]") {
+  const double r0 = 20.0, alpha = 40.0 * kPi / 180.0, slant = 30.0;
+  const auto sheets = prepare_sheets(cone_band(r0, alpha, slant, 120, 12));
+  REQUIRE(sheets.size() == 1);
+  const Sheet& s = sheets[0];
+  const FlatResult r = flatten(s.mesh);
+  CHECK(r.converged);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_rms_percent < 0.05);
+  // The sector spans 2 pi sin(alpha) between radii r0 / sin(alpha) and that plus the slant,
+  // so a seam vertex at slant distance t from the small end lies 2 rho sin(pi sin alpha) from
+  // its twin, rho = r0 / sin(alpha) + t. (The polygon of 120 chords is 0.01 % shorter.)
+  const auto twins = seam_twins(s);
+  REQUIRE(twins.size() == s.seams[0].vertices.size());
+  for (const auto& [v, w] : twins) {
+    const Eigen::Vector3d p = s.mesh.V.row(v);
+    const double t = (p.head<2>().norm() - r0) / std::sin(alpha);
+    const double rho = r0 / std::sin(alpha) + t;
+    CHECK((r.uv.row(v) - r.uv.row(w)).norm() == Approx(2 * rho * std::sin(kPi * std::sin(alpha))).epsilon(5e-4));
+  }
+}
+
+TEST_CASE("a box cut along seven edges flattens into its six squares", "[sheet][flatten]") {
+  SheetOptions o;
+  o.cut_edges = {9, 10, 11, 12, 3, 4, 7};
+  const auto sheets = prepare_sheets(closed_box(20.0), o);
+  REQUIRE(sheets.size() == 1);
+  const FlatResult r = flatten(sheets[0].mesh);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_max_percent < 1e-6);
+  CHECK(r.distortion.area == Approx(0.0).margin(1e-9));
 }
