@@ -1,0 +1,380 @@
+// Contours, orientation and DXF output, checked against analytic figures of flat test parts and
+// read back through ezdxf, an independent DXF reader.
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "export/contours.hpp"
+#include "export/dxf.hpp"
+#include "export/fit.hpp"
+#include "export/orient.hpp"
+#include "mesh/error.hpp"
+#include "support.hpp"
+#include "test_export_parts.hpp"
+
+using namespace blankflat;
+using namespace blankflat::test;
+using Catch::Matchers::Contains;
+using Eigen::Vector2d;
+
+namespace {
+
+nlohmann::json read_back(const std::filesystem::path& dxf) {
+  const auto script = samples_dir().parent_path() / "tests" / "dxf_roundtrip.py";
+  std::string out;
+  const int rc = run(python() + " '" + script.string() + "' '" + dxf.string() + "'", &out);
+  INFO(out);
+  REQUIRE(rc == 0);
+  return nlohmann::json::parse(out);
+}
+
+double blank_area(const Blank& b) {
+  double a = signed_area(b.outer);
+  for (const Contour& h : b.holes) a += signed_area(h);
+  return a;
+}
+
+int arcs_in(const Contour& c) {
+  return static_cast<int>(std::count_if(c.bulges.begin(), c.bulges.end(), [](double b) { return b != 0.0; }));
+}
+
+// A pie slice of radius r and opening `angle`, its arc in `segments` untagged edges.
+FlatPart pie(double r, double angle, int segments) {
+  Loop loop;
+  loop.corner(Vector2d::Zero(), -1);
+  loop.arc(Vector2d::Zero(), r, -angle / 2.0, angle / 2.0, segments, -1);
+  loop.corner(r * Vector2d(std::cos(angle / 2.0), std::sin(angle / 2.0)), -1);
+  FlatPart part;
+  add_flat_part(part, loop, {}, {}, kNoFaceTag);
+  return part;
+}
+
+}  // namespace
+
+TEST_CASE("plate contours are exact lines, arcs and a circle", "[export][contours]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  REQUIRE(blanks.size() == 1);
+  const Blank& b = blanks[0];
+  REQUIRE(b.holes.size() == 2);
+  CHECK(b.warnings.empty());
+  CHECK(b.features.empty());  // one CAD face: no face boundaries inside
+  // 4 corner arcs and 4 straight sides, each one segment.
+  CHECK(b.outer.segment_count() == 8);
+  CHECK(arcs_in(b.outer) == 4);
+  CHECK(signed_area(b.outer) > 0.0);
+  CHECK(blank_area(b) == Approx(plate.area()).epsilon(1e-9));
+  CHECK(length(b.outer) == Approx(plate.outer_length()).epsilon(1e-9));
+  int circles = 0;
+  for (const Contour& h : b.holes) {
+    CHECK(signed_area(h) < 0.0);
+    if (h.is_circle) {
+      ++circles;
+      CHECK(h.radius == Approx(plate.rh).epsilon(1e-9));
+      CHECK((h.centre - plate.hole).norm() < 1e-9);
+    } else {
+      CHECK(h.segment_count() == 4);  // slot: two half circles, two lines
+      CHECK(arcs_in(h) == 2);
+      CHECK(length(h) == Approx(plate.slot_length()).epsilon(1e-9));
+    }
+  }
+  CHECK(circles == 1);
+}
+
+TEST_CASE("a 1000-segment arc is reduced to one arc", "[export][contours]") {
+  const double angle = 2.0 * kPi / 3.0;
+  const FlatPart part = pie(50.0, angle, 1000);
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  REQUIRE(blanks.size() == 1);
+  const Contour& outer = blanks[0].outer;
+  CHECK(outer.segment_count() == 3);
+  REQUIRE(arcs_in(outer) == 1);
+  const double bulge = *std::find_if(outer.bulges.begin(), outer.bulges.end(), [](double x) { return x != 0.0; });
+  CHECK(bulge == Approx(std::tan(angle / 4.0)).epsilon(1e-6));
+  CHECK(signed_area(outer) == Approx(0.5 * angle * 50.0 * 50.0).epsilon(1e-6));
+}
+
+TEST_CASE("arc fitting keeps every point within the tolerance", "[export][fit]") {
+  // A quarter ellipse is no arc: the fit must split it, and stay within tolerance everywhere.
+  std::vector<Vector2d> points;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = kPi / 2.0 * k / 400.0;
+    points.emplace_back(60.0 * std::cos(t), 30.0 * std::sin(t));
+  }
+  for (const double tol : {0.1, 0.01, 0.001}) {
+    FitOptions options;
+    options.tolerance = tol;
+    const FittedRun run = fit_lines_and_arcs(points, options);
+    REQUIRE(run.breaks.front() == 0);
+    REQUIRE(run.breaks.back() == 400);
+    CHECK(run.bulges.size() > 1);
+    CHECK(run.bulges.size() < 100);
+    Contour c;
+    c.closed = false;
+    for (size_t s = 0; s + 1 < run.breaks.size(); ++s) {
+      c.points.push_back(points[run.breaks[s]]);
+      c.bulges.push_back(run.bulges[s]);
+    }
+    c.points.push_back(points.back());
+    // Distance of each input point to the fitted curve, through a fine tessellation.
+    const std::vector<Vector2d> fine = tessellate(c, tol / 100.0);
+    double worst = 0.0;
+    for (const Vector2d& p : points) {
+      double d = INFINITY;
+      for (size_t i = 0; i + 1 < fine.size(); ++i) {
+        const Vector2d ab = fine[i + 1] - fine[i];
+        const double t = std::clamp((p - fine[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        d = std::min(d, (p - fine[i] - t * ab).norm());
+      }
+      worst = std::max(worst, d);
+    }
+    CHECK(worst <= tol * 1.02);
+  }
+}
+
+TEST_CASE("a straight CAD edge stays one line even when the flat edge wiggles within tolerance",
+          "[export][contours]") {
+  Loop loop;
+  std::vector<CadCurve> curves = {line_curve(1), line_curve(2), line_curve(3)};
+  // Bottom side: 50 points wobbling by 4 um around y = 0.
+  for (int k = 0; k < 50; ++k) loop.corner(Vector2d(2.0 * k, k % 2 == 0 ? 0.0 : 0.004), 0);
+  loop.corner(Vector2d(100.0, 0.0), 1);
+  loop.corner(Vector2d(0.0, 50.0), 2);
+  FlatPart part;
+  add_flat_part(part, loop, {}, curves);
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  CHECK(blanks[0].outer.segment_count() == 3);
+  CHECK(arcs_in(blanks[0].outer) == 0);
+  CHECK(blanks[0].warnings.empty());
+
+  // Bent by 0.5 mm, the same edge is no longer straight: it is kept as a curve, with a warning.
+  for (int k = 1; k < 50; ++k) part.uv(k, 1) = 0.5 * std::sin(kPi * k / 50.0);
+  const std::vector<Blank> bent = extract_blanks(part.mesh, part.uv);
+  CHECK(bent[0].outer.segment_count() > 3);
+  REQUIRE(bent[0].warnings.size() == 1);
+  CHECK_THAT(bent[0].warnings[0], Contains("straight CAD edge 1"));
+}
+
+TEST_CASE("filler triangles are dropped, so a filled hole is a hole again", "[export][contours]") {
+  const Plate plate;
+  FlatPart part = plate.make();
+  // Fill the round hole with a fan of filler triangles around a new centre vertex.
+  const Eigen::Index centre = part.mesh.V.rows();
+  part.mesh.V.conservativeResize(centre + 1, 3);
+  part.mesh.V.row(centre) << plate.hole.x(), plate.hole.y(), 0.0;
+  part.uv.conservativeResize(centre + 1, 2);
+  part.uv.row(centre) = plate.hole.transpose();
+  std::vector<int> ring;
+  for (Eigen::Index v = 0; v < centre; ++v) {
+    if (std::abs((part.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9) ring.push_back(static_cast<int>(v));
+  }
+  std::sort(ring.begin(), ring.end());  // Loop::arc made them in counter-clockwise order
+  const Eigen::Index f0 = part.mesh.F.rows();
+  part.mesh.F.conservativeResize(f0 + static_cast<Eigen::Index>(ring.size()), 3);
+  part.mesh.face_tags.conservativeResize(part.mesh.F.rows());
+  for (size_t i = 0; i < ring.size(); ++i) {
+    part.mesh.F.row(f0 + static_cast<Eigen::Index>(i)) << static_cast<int>(centre), ring[i], ring[(i + 1) % ring.size()];
+    part.mesh.face_tags(f0 + static_cast<Eigen::Index>(i)) = kFillerTag;
+  }
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  REQUIRE(blanks.size() == 1);
+  CHECK(blanks[0].holes.size() == 2);
+  CHECK(blank_area(blanks[0]) == Approx(plate.area()).epsilon(1e-9));
+}
+
+TEST_CASE("a flat pattern that overlaps itself is refused", "[export][contours]") {
+  // A helical ramp: 400 degrees around, 10 mm wide. Laid flat it overlaps its own start.
+  FlatPart part;
+  const int n = 200;
+  const double turn = 400.0 * kPi / 180.0;
+  part.mesh.V.resize(2 * (n + 1), 3);
+  part.uv.resize(2 * (n + 1), 2);
+  for (int k = 0; k <= n; ++k) {
+    const double a = turn * k / n;
+    for (int side = 0; side < 2; ++side) {
+      const double r = side == 0 ? 40.0 : 50.0;
+      part.mesh.V.row(2 * k + side) << r * std::cos(a), r * std::sin(a), 30.0 * a;
+      part.uv.row(2 * k + side) << r * std::cos(a), r * std::sin(a);
+    }
+  }
+  part.mesh.F.resize(2 * n, 3);
+  for (int k = 0; k < n; ++k) {
+    part.mesh.F.row(2 * k) << 2 * k, 2 * k + 1, 2 * k + 3;
+    part.mesh.F.row(2 * k + 1) << 2 * k, 2 * k + 3, 2 * k + 2;
+  }
+  part.mesh.face_tags = Eigen::VectorXi::Zero(2 * n);
+  try {
+    extract_blanks(part.mesh, part.uv);
+    FAIL("an overlapping flat pattern was accepted");
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Contains("crosses itself"));
+  }
+
+  // A hole moved across the outline.
+  const Plate plate;
+  FlatPart moved_hole = plate.make();
+  for (Eigen::Index v = 0; v < moved_hole.uv.rows(); ++v) {
+    if (std::abs((moved_hole.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9) moved_hole.uv(v, 0) -= 25.0;
+  }
+  CHECK_THROWS_AS(extract_blanks(moved_hole.mesh, moved_hole.uv), Error);
+}
+
+TEST_CASE("blanks are turned to their minimum rectangle, long side on X", "[export][orient]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  for (const double angle : {0.0, 0.65, kPi / 2.0, 2.5}) {
+    const UV turned = orient_blanks(part.mesh, moved(part.uv, angle, Vector2d(-300.0, 77.0)));
+    const Vector2d lo = turned.colwise().minCoeff().transpose();
+    const Vector2d hi = turned.colwise().maxCoeff().transpose();
+    CHECK(lo.norm() < 1e-9);
+    CHECK(hi.x() == Approx(plate.w).epsilon(1e-9));
+    CHECK(hi.y() == Approx(plate.h).epsilon(1e-9));
+    // A rigid motion: every distance stays.
+    CHECK((turned.row(5) - turned.row(40)).norm() == Approx((part.uv.row(5) - part.uv.row(40)).norm()));
+  }
+  const MinRectangle rect = min_area_rectangle({{0, 0}, {3, 4}, {-4, 3}, {-1, 7}, {1, 3}});
+  CHECK(rect.width == Approx(5.0));
+  CHECK(rect.height == Approx(5.0));
+}
+
+TEST_CASE("a 3D direction is aligned with X through the flat map", "[export][orient]") {
+  const Plate plate;
+  FlatPart part = plate.make();
+  // Put the plate in a tilted plane in 3D; its flat pattern is the xy layout turned by 0.4 rad.
+  const Eigen::Matrix3d frame = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+  const UV xy = part.uv;
+  for (Eigen::Index v = 0; v < part.mesh.V.rows(); ++v) {
+    part.mesh.V.row(v) = (frame * Eigen::Vector3d(xy(v, 0), xy(v, 1), 0.0)).transpose();
+  }
+  OrientOptions options;
+  options.orientation = Orientation::direction;
+  options.direction = frame * Eigen::Vector3d(0.0, 1.0, 0.0);  // the plate's own y axis
+  const UV out = orient_blanks(part.mesh, moved(xy, 0.4, Vector2d(5.0, 5.0)), options);
+  // The plate's y axis now runs along +X: xy (x, y) -> (y, -x) up to a shift.
+  for (const Eigen::Index v : {Eigen::Index(3), Eigen::Index(50), Eigen::Index(90)}) {
+    const Vector2d d_in = (xy.row(v) - xy.row(0)).transpose();
+    const Vector2d d_out = (out.row(v) - out.row(0)).transpose();
+    CHECK((d_out - Vector2d(d_in.y(), -d_in.x())).norm() < 1e-9);
+  }
+  options.direction = frame * Eigen::Vector3d(0.0, 0.0, 1.0);  // the plate's normal
+  CHECK_THROWS_AS(orient_blanks(part.mesh, xy, options), Error);
+}
+
+TEST_CASE("keep leaves one blank as solved; a mirrored one is turned face up", "[export][orient]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  OrientOptions keep;
+  keep.orientation = Orientation::keep;
+  const UV shifted = moved(part.uv, 0.3, Vector2d(12.0, -4.0));
+  CHECK((orient_blanks(part.mesh, shifted, keep) - shifted).norm() < 1e-12);
+  UV mirrored = part.uv;
+  mirrored.col(0) *= -1.0;
+  CHECK_THROWS_AS(extract_blanks(part.mesh, mirrored), Error);
+  CHECK((orient_blanks(part.mesh, mirrored, keep) - part.uv).norm() < 1e-12);
+}
+
+TEST_CASE("several blanks are laid out in a row without overlap", "[export][orient]") {
+  const Plate plate;
+  FlatPart two = plate.make();
+  const FlatPart pie_part = pie(40.0, kPi / 2.0, 50);
+  Loop l;
+  for (Eigen::Index v = 0; v < pie_part.uv.rows(); ++v) l.corner(pie_part.uv.row(v).transpose(), -1);
+  add_flat_part(two, l, {}, {}, 1);  // a second sheet on top of the first
+  OrientOptions options;
+  options.gap = 7.5;
+  const UV laid = orient_blanks(two.mesh, two.uv, options);
+  const std::vector<Blank> blanks = extract_blanks(two.mesh, laid);
+  REQUIRE(blanks.size() == 2);
+  const auto [lo0, hi0] = bounding_box(blanks[0].outer);
+  const auto [lo1, hi1] = bounding_box(blanks[1].outer);
+  CHECK(lo0.norm() < 1e-9);
+  CHECK(lo1.y() == Approx(0.0).margin(1e-9));
+  CHECK(lo1.x() - hi0.x() == Approx(7.5).epsilon(1e-9));
+}
+
+TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[export][dxf]") {
+  const DxfVersion version = GENERATE(DxfVersion::r2000, DxfVersion::r12);
+  const bool r2000 = version == DxfVersion::r2000;
+  const Plate plate;
+  FlatPart two = plate.make();
+  // A second blank, made of one face each side of a bend line, for FEATURES.
+  Loop l;
+  for (const Vector2d& p : {Vector2d(200, 0), Vector2d(260, 0), Vector2d(260, 30), Vector2d(200, 30)}) l.corner(p, -1);
+  add_flat_part(two, l, {}, {}, 5);
+  {
+    const Eigen::Index t = two.mesh.F.rows() - 1;  // one of its two triangles onto another face
+    two.mesh.face_tags(t) = 6;
+  }
+  const std::vector<Blank> blanks = extract_blanks(two.mesh, two.uv);
+  REQUIRE(blanks.size() == 2);
+  REQUIRE(blanks[1].features.size() == 1);
+
+  DxfOptions options;
+  options.version = version;
+  options.notes = true;
+  options.part_name = "Halter f\xc3\xbcr Test";
+  options.thickness = 1.5;
+  const auto dir = scratch_dir(r2000 ? "export-dxf-r2000" : "export-dxf-r12");
+  write_dxf(dir / "part.dxf", blanks, options);
+  const nlohmann::json dxf = read_back(dir / "part.dxf");
+  INFO(dxf.dump(1));
+  CHECK(dxf["version"] == (r2000 ? "AC1015" : "AC1009"));
+  CHECK(dxf["recover_errors"] == 0);
+  CHECK(dxf["audit_errors"] == 0);
+  CHECK(dxf["audit_fixes"] == 0);
+  CHECK(dxf["insunits"] == 4);
+  CHECK(dxf["measurement"] == 1);
+  for (const char* layer : {"OUTLINE", "HOLES", "FEATURES", "NOTES"}) {
+    CHECK(std::count(dxf["layers"].begin(), dxf["layers"].end(), layer) == 1);
+  }
+  int outlines = 0, holes = 0, circles = 0, features = 0, texts = 0;
+  double outline_area = 0.0, hole_area = 0.0, outline_length = 0.0, hole_length = 0.0;
+  for (const auto& e : dxf["entities"]) {
+    CHECK(e["layer"] != "0");
+    CHECK(e["type"] != "SPLINE");
+    if (e["type"] == "TEXT") {
+      ++texts;
+      CHECK(e["layer"] == "NOTES");
+      continue;
+    }
+    CHECK(e["type"] == (e["type"] == "CIRCLE" ? "CIRCLE" : r2000 ? "LWPOLYLINE" : "POLYLINE"));
+    const double area = std::abs(e["area"].get<double>());
+    const double len = e["length"].get<double>();
+    if (e["layer"] == "OUTLINE") {
+      ++outlines;
+      CHECK(e["closed"] == true);
+      if (outlines == 1) {
+        outline_area += area;
+        outline_length += len;
+      }
+    } else if (e["layer"] == "HOLES") {
+      ++holes;
+      CHECK(e["closed"] == true);
+      hole_area += area;
+      hole_length += len;
+      if (e["type"] == "CIRCLE") {
+        ++circles;
+        CHECK(e["radius"].get<double>() == Approx(plate.rh).epsilon(1e-9));
+      }
+    } else if (e["layer"] == "FEATURES") {
+      ++features;
+      CHECK(e["closed"] == false);
+      CHECK(len == Approx(std::hypot(60.0, 30.0)).epsilon(1e-9));
+    }
+  }
+  CHECK(outlines == 2);
+  CHECK(holes == 2);
+  CHECK(circles == 1);
+  CHECK(features == 1);
+  CHECK(texts == 6);
+  // ezdxf flattens arcs to 0.5 um chords, so its areas and lengths sit a little inside.
+  const double tol = 0.01;
+  CHECK(outline_area - hole_area == Approx(plate.area()).margin(tol * (plate.outer_length() + plate.hole_length() + plate.slot_length())));
+  CHECK(outline_length == Approx(plate.outer_length()).margin(tol));
+  CHECK(hole_length == Approx(plate.hole_length() + plate.slot_length()).margin(tol));
+  CHECK(dxf["extmin"][0].get<double>() == Approx(0.0).margin(1e-9));
+  CHECK(dxf["extmax"][0].get<double>() == Approx(260.0));
+  CHECK(dxf["extmax"][1].get<double>() == Approx(plate.h));
+}
