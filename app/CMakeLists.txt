@@ -1,5 +1,9 @@
 add_executable(blankflat
   main.cpp
+  batch.cpp
+  info_text.cpp
+  pipeline.cpp
+  progress.cpp
 )
 target_link_libraries(blankflat PRIVATE blankflat::cad blankflat::mesh blankflat::flatten
   blankflat::export CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,8 +1,283 @@
+// blankflat: the command line. It parses options, calls the stages and reports; the work is
+// in the libraries (cad, mesh, flatten, export) and in pipeline.cpp / batch.cpp.
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fmt/core.h>
+#include <iostream>
+#include <new>
+#include <nlohmann/json.hpp>
+
+#include "app/batch.hpp"
+#include "app/info_text.hpp"
+#include "app/pipeline.hpp"
+#include "cad/describe.hpp"
+#include "mesh/error.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace blankflat;
+using nlohmann::json;
+
+constexpr const char* kPartGroup = "Part options";
+constexpr const char* kVersion = "0.1.0";
+
+// Exit codes (documented in --help and the README).
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+std::vector<int> parse_index_list(const std::string& text, const char* option) {
+  std::vector<int> indices;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      const size_t dash = item.find('-', 1);
+      if (dash == std::string::npos) {
+        indices.push_back(std::stoi(item));
+      } else {
+        const int first = std::stoi(item.substr(0, dash));
+        const int last = std::stoi(item.substr(dash + 1));
+        if (last < first) throw std::invalid_argument("descending range");
+        for (int i = first; i <= last; ++i) indices.push_back(i);
+      }
+    } catch (const std::logic_error&) {
+      throw Error(fmt::format("{} '{}' is not a list of indices: write e.g. 0,2,5-7", option, text));
+    }
+  }
+  return indices;
+}
+
+// Raw text of the options whose parsing needs more than CLI11's converters.
+struct RawPartOptions {
+  std::string thickness = "auto";
+  std::string faces;
+  std::string cut_edges;
+  std::string method = "default";
+  std::string holes = "fill";
+  std::string dxf_version = "R2000";
+  std::string orient = "min-rect";
+  std::string side = "neutral";
+  std::vector<double> rolling_direction;
+};
+
+void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& raw) {
+  auto add = [&](const std::string& name, auto& value, const std::string& help) {
+    return command->add_option(name, value, help)->capture_default_str()->group(kPartGroup);
+  };
+  // Reading and tessellation
+  add("--faces", raw.faces, "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
+  add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm");
+  add("--angular-deflection", o.cad.angular_deflection, "angular deflection of the tessellation, radians");
+  add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/50 of the part's size, <0: off)");
+  add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm");
+  add("--thickness", raw.thickness, "sheet thickness in mm, or auto (detected on solids)");
+  add("--k-factor", o.cad.k_factor, "K-factor: the neutral layer lies k*t from the inside of each bend")
+      ->check(CLI::Range(0.0, 1.0));
+  add("--side", raw.side, "surface of a sheet-metal solid to develop")
+      ->check(CLI::IsMember({"neutral", "inner", "outer"}));
+  add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles");
+  // Sheet preparation
+  add("--holes", raw.holes, "fill holes for the solve (pierced after forming) or keep them open")
+      ->check(CLI::IsMember({"fill", "keep"}));
+  add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm");
+  add("--cut-edges", raw.cut_edges, "CAD edges to cut a closed sheet open along (e.g. 4,9)");
+  // Flattening
+  add("--method", raw.method, "flattening method: blankflat's default or the paper's own choices")
+      ->check(CLI::IsMember({"default", "paper"}));
+  add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2");
+  add("--poisson", o.flatten.poisson, "Poisson ratio")->check(CLI::Range(0.0, 0.499));
+  add("--relaxation", o.flatten.relaxation, "relaxation factor omega of the Newton-Raphson update (<0: method's)");
+  add("--displacement-tolerance", o.flatten.displacement_tolerance, "convergence: displacement norm, mm (<0: method's)");
+  add("--force-tolerance", o.flatten.force_tolerance, "convergence: internal force norm, N (<0: method's)");
+  add("--max-iterations", o.flatten.max_iterations, "Newton-Raphson iteration cap")->check(CLI::PositiveNumber);
+  // Output
+  add("--tolerance", o.contours.tolerance, "chordal tolerance of the written contours, mm")
+      ->check(CLI::PositiveNumber);
+  add("--dxf-version", raw.dxf_version, "DXF flavour: R2000 (LWPOLYLINE) or R12 (POLYLINE)")
+      ->check(CLI::IsMember({"R2000", "R12"}, CLI::ignore_case));
+  add("--orient", raw.orient, "blank rotation: min-rect (long side on X), keep, or direction")
+      ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
+  add("--rolling-direction", raw.rolling_direction, "3D direction X Y Z laid along X (implies --orient direction)")
+      ->expected(3);
+  add("--gap", o.orient.gap, "space between blanks of one part, mm");
+  command->add_flag("--notes", o.dxf.notes, "add part name, thickness and area on DXF layer NOTES")->group(kPartGroup);
+  command->add_flag("--flat-mesh", o.flat_mesh, "also write <stem>.flat.obj and .flat.ply")->group(kPartGroup);
+  command->add_flag("--strain-map", o.strain_map, "also write <stem>.strain.svg")->group(kPartGroup);
+}
+
+void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
+  if (raw.thickness != "auto") {
+    try {
+      o.cad.thickness = std::stod(raw.thickness);
+    } catch (const std::logic_error&) {
+      o.cad.thickness = -1.0;
+    }
+    if (!(o.cad.thickness > 0)) {
+      throw Error("--thickness '" + raw.thickness + "' is not a thickness: give millimetres (> 0) or auto");
+    }
+  }
+  if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
+  if (!raw.cut_edges.empty()) o.sheet.cut_edges = parse_index_list(raw.cut_edges, "--cut-edges");
+  o.cad.side = raw.side == "inner" ? SolidSide::inner : raw.side == "outer" ? SolidSide::outer : SolidSide::neutral;
+  o.sheet.holes = raw.holes == "keep" ? HoleHandling::keep : HoleHandling::fill;
+  o.flatten.method = raw.method == "paper" ? FlattenMethod::paper : FlattenMethod::standard;
+  o.dxf.version = (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;
+  o.orient.orientation = raw.orient == "keep" ? Orientation::keep : Orientation::min_rectangle;
+  if (raw.orient == "direction" || !raw.rolling_direction.empty()) {
+    if (raw.rolling_direction.size() != 3) {
+      throw Error("--orient direction needs --rolling-direction X Y Z");
+    }
+    o.orient.orientation = Orientation::direction;
+    o.orient.direction = {raw.rolling_direction[0], raw.rolling_direction[1], raw.rolling_direction[2]};
+  }
+}
+
+// Identifies the part options in effect, so a batch rerun with other options redoes parts.
+std::string options_fingerprint(CLI::App* command) {
+  std::string text = std::string("blankflat ") + kVersion;
+  for (const CLI::Option* option : command->get_options()) {
+    if (option->get_group() != kPartGroup || option->count() == 0) continue;
+    text += ";" + option->get_name() + "=";
+    for (const std::string& result : option->results()) text += result + ",";
+  }
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", hash);
+}
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+void print_part_line(const fs::path& input, const fs::path& outdir, const json& report) {
+  const json& blank = report["blank"];
+  const json& distortion = report["distortion"];
+  fmt::print("{}: {} blank(s), {} hole(s), area {:.2f} mm2, strain rms {:.4f} % max {:.4f} %, {} iteration(s) -> {}\n",
+             input.filename().string(), blank.value("outer_contours", 0), blank.value("inner_contours", 0),
+             blank.value("area_mm2", 0.0), distortion.value("strain_rms_percent", 0.0),
+             distortion.value("strain_max_percent", 0.0), report["flatten"].value("iterations", 0),
+             (outdir / (input.stem().string() + ".dxf")).string());
+  for (const auto& warning : report.value("warnings", json::array())) {
+    fmt::print(stderr, "warning: {}: {}\n", input.filename().string(), warning.get<std::string>());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"blankflat: flat blanks from 3D sheet surfaces"};
-  app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+  CLI::App cli{"blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
+               "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
+  cli.set_version_flag("--version", kVersion);
+  cli.require_subcommand(1);
+  bool quiet = false;
+  bool verbose = false;
+  cli.add_flag("-q,--quiet", quiet, "print errors only");
+  cli.add_flag("-v,--verbose", verbose, "tell each stage, and let OpenCASCADE speak");
+
+  app::PartOptions part;
+  RawPartOptions raw;
+
+  CLI::App* flatten_cmd = cli.add_subcommand("flatten", "flatten one part into OUTDIR/<stem>.dxf, .svg, .json");
+  std::string input;
+  fs::path outdir = "out";
+  flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
+  flatten_cmd->add_option("-o,--output", outdir, "output folder")->capture_default_str();
+  add_part_options(flatten_cmd, part, raw);
+
+  CLI::App* info_cmd = cli.add_subcommand("info", "describe what a STEP or IGES file holds");
+  bool info_json = false;
+  info_cmd->add_option("INPUT", input, "STEP or IGES file")->required();
+  info_cmd->add_flag("--json", info_json, "print JSON instead of text");
+
+  CLI::App* batch_cmd = cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
+  std::vector<std::string> inputs;
+  app::BatchOptions batch;
+  std::string shard;
+  batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")->required();
+  batch_cmd->add_option("-o,--output", batch.outdir, "output folder")->required();
+  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)");
+  batch_cmd->add_option("--shard", shard, "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
+  batch_cmd->add_option("--timeout", batch.timeout_seconds, "seconds per part before it is stopped (0: none)");
+  batch_cmd->add_option("--max-memory", batch.max_memory_mb, "MB of address space per worker (0: memory / jobs)");
+  batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date");
+  add_part_options(batch_cmd, part, raw);
+
+  CLI::App* summary_cmd = cli.add_subcommand("summary", "merge the summaries of batch shards");
+  std::vector<fs::path> folders;
+  fs::path summary_out;
+  summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")->required();
+  summary_cmd->add_option("-o,--output", summary_out, "where summary.json/.csv/.txt go (default: first FOLDER)");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  try {
+    if (*info_cmd) {
+      const CadInfo info = describe(input, verbose);
+      if (info_json) {
+        json out = info;
+        std::cout << out.dump(2) << '\n';
+      } else {
+        std::cout << app::info_text(info);
+      }
+      return kExitOk;
+    }
+    if (*summary_cmd) {
+      return app::merge_summaries(folders, summary_out.empty() ? folders.front() : summary_out);
+    }
+
+    finish_part_options(part, raw);
+    part.cad.verbose = verbose;
+    CLI::App* command = *flatten_cmd ? flatten_cmd : batch_cmd;
+    part.options_fingerprint = options_fingerprint(command);
+
+    if (*flatten_cmd) {
+      auto status = [&](const std::string& what) {
+        if (verbose) fmt::print(stderr, "{}: {}\n", input, what);
+      };
+      const json report = app::flatten_part(input, outdir, part, status);
+      if (!quiet) print_part_line(input, outdir, report);
+      return kExitOk;
+    }
+
+    std::vector<app::BatchPart> parts = app::collect_parts(inputs);
+    if (!shard.empty()) {
+      int k = 0;
+      int n = 0;
+      char slash = 0;
+      std::stringstream in(shard);
+      if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
+        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4");
+      }
+      parts = app::shard_parts(parts, k, n);
+      batch.summary_name = fmt::format("summary.shard-{}-of-{}", k, n);
+    }
+    batch.quiet = quiet;
+    batch.verbose = verbose;
+    batch.options_fingerprint = part.options_fingerprint;
+    const app::PartOptions& options = part;
+    return app::run_batch(parts, batch, [&options](const fs::path& part_input, const fs::path& part_outdir) {
+      return app::flatten_part(part_input, part_outdir, options);
+    });
+  } catch (const Error& e) {
+    fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
+    return kExitFailed;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "blankflat: out of memory: coarsen the mesh with --deflection or --max-edge\n");
+    return kExitFailed;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "blankflat: unexpected failure ({}): please report it with the input file\n",
+               one_line(e.what()));
+    return kExitFailed;
+  }
 }

@@ -20,7 +20,7 @@ function(blankflat_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE test_support ${T_LIBS})
-  catch_discover_tests(${name} PROPERTIES ENVIRONMENT "BLANKFLAT_EXE=$<TARGET_FILE:blankflat>")
+  catch_discover_tests(${name} PROPERTIES ENVIRONMENT "BLANKFLAT_EXE=${PROJECT_BINARY_DIR}/app/blankflat")
 endfunction()
 
 

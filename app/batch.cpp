@@ -1,0 +1,495 @@
+#include "app/batch.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <new>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/progress.hpp"
+#include "mesh/atomic_file.hpp"
+#include "mesh/error.hpp"
+
+namespace blankflat::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+bool is_cad_file(const fs::path& path) {
+  const std::string ext = lower(path.extension().string());
+  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
+}
+
+// The name a folder input contributes to its parts' keys; "." and "dir/" have no filename().
+fs::path folder_name(const fs::path& folder) {
+  fs::path name = fs::weakly_canonical(folder).filename();
+  return name.empty() ? fs::path("root") : name;
+}
+
+void add_input(const fs::path& input, const fs::path& base, std::vector<BatchPart>& parts);
+
+void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
+  std::ifstream in(list);
+  if (!in) throw Error("cannot read the list file '" + list.string() + "': check the path after '@'");
+  std::string line;
+  bool any = false;
+  while (std::getline(in, line)) {
+    line.erase(0, line.find_first_not_of(" \t\r"));
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (line.empty() || line[0] == '#') continue;
+    add_input(line, list.parent_path(), parts);
+    any = true;
+  }
+  if (!any) throw Error("the list file '" + list.string() + "' names no parts: put one path per line");
+}
+
+void add_input(const fs::path& given, const fs::path& base, std::vector<BatchPart>& parts) {
+  const fs::path input = given.is_absolute() || base.empty() ? given : base / given;
+  if (!fs::exists(input)) {
+    throw Error("batch input '" + input.string() + "' does not exist: check the path");
+  }
+  if (fs::is_directory(input)) {
+    const fs::path name = folder_name(input);
+    for (const auto& entry : fs::recursive_directory_iterator(input)) {
+      if (entry.is_regular_file() && is_cad_file(entry.path())) {
+        parts.push_back({entry.path(), name / fs::relative(entry.path(), input)});
+      }
+    }
+    return;
+  }
+  parts.push_back({input, input.filename()});
+}
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// What the summary keeps of a part's report, so scripts can sort and filter parts.
+json key_figures(const json& report) {
+  json figures = json::object();
+  auto copy = [&](const char* section, const char* key) {
+    if (report.contains(section) && report[section].contains(key)) {
+      figures[key] = report[section][key];
+    }
+  };
+  for (const char* key : {"area_mm2", "perimeter_mm", "bbox_mm", "outer_contours", "inner_contours"}) {
+    copy("blank", key);
+  }
+  for (const char* key : {"angle", "area", "strain_rms_percent", "strain_max_percent",
+                          "thinning_max_percent", "flipped_triangles"}) {
+    copy("distortion", key);
+  }
+  copy("flatten", "iterations");
+  copy("flatten", "converged");
+  return figures;
+}
+
+struct Record {
+  std::string input;
+  std::string output;
+  std::string status;  // ok, failed, skipped
+  std::string error;
+  double seconds = 0.0;
+  json figures = json::object();
+};
+
+json to_json(const Record& record) {
+  return {{"input", record.input},    {"output", record.output},
+          {"status", record.status},  {"error", record.error},
+          {"seconds", record.seconds}, {"figures", record.figures}};
+}
+
+Record record_from_json(const json& part) {
+  Record record;
+  record.input = part.value("input", "");
+  record.output = part.value("output", "");
+  record.status = part.value("status", "");
+  record.error = part.value("error", "");
+  record.seconds = part.value("seconds", 0.0);
+  record.figures = part.value("figures", json::object());
+  return record;
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string figure_text(const json& figures, const char* key) {
+  if (!figures.contains(key)) return "";
+  const json& value = figures[key];
+  if (value.is_number_float()) {
+    std::ostringstream out;
+    out.precision(10);
+    out << value.get<double>();
+    return out.str();
+  }
+  return value.dump();
+}
+
+constexpr const char* kCsvFigures[] = {"area_mm2",           "perimeter_mm",         "angle",
+                                       "area",               "strain_rms_percent",   "strain_max_percent",
+                                       "thinning_max_percent", "flipped_triangles", "iterations",
+                                       "converged"};
+
+void write_summary(const fs::path& outdir, const std::string& stem, const std::vector<Record>& records,
+                   const std::string& fingerprint) {
+  json parts = json::array();
+  int counts[3] = {0, 0, 0};
+  for (const Record& record : records) {
+    parts.push_back(to_json(record));
+    counts[record.status == "ok" ? 0 : record.status == "skipped" ? 1 : 2]++;
+  }
+  const json summary = {{"options_fingerprint", fingerprint},
+                        {"counts", {{"ok", counts[0]}, {"skipped", counts[1]}, {"failed", counts[2]}}},
+                        {"parts", parts}};
+  fs::create_directories(outdir);
+  write_file_atomically(outdir / (stem + ".json"), [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+  write_file_atomically(outdir / (stem + ".csv"), [&](std::ostream& out) {
+    out << "input,output,status,seconds";
+    for (const char* key : kCsvFigures) out << ',' << key;
+    out << ",error\n";
+    for (const Record& record : records) {
+      out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << record.status << ','
+          << record.seconds;
+      for (const char* key : kCsvFigures) out << ',' << csv_field(figure_text(record.figures, key));
+      out << ',' << csv_field(record.error) << '\n';
+    }
+  });
+}
+
+// A worker that died mid-write leaves "<name>.tmp.<pid>.<n>" files behind; they are removed
+// so a folder only ever holds complete outputs.
+void remove_temporaries(const fs::path& folder, pid_t pid) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return;
+  const std::string marker = pid > 0 ? ".tmp." + std::to_string(pid) + "." : ".tmp.";
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.path().filename().string().find(marker) != std::string::npos) fs::remove(entry.path(), ec);
+  }
+}
+
+bool up_to_date(const fs::path& input, const fs::path& folder, const std::string& fingerprint,
+                json* report) {
+  const fs::path report_path = folder / report_name(input);
+  std::error_code ec;
+  if (!fs::exists(report_path, ec)) return false;
+  const fs::path stem = input.stem();
+  for (const char* ext : {".dxf", ".svg"}) {
+    if (!fs::exists(folder / (stem.string() + ext), ec)) return false;
+  }
+  if (fs::last_write_time(report_path, ec) < fs::last_write_time(input, ec)) return false;
+  try {
+    std::ifstream in(report_path);
+    *report = json::parse(in);
+  } catch (const json::exception&) {
+    return false;
+  }
+  return report->value("options_fingerprint", "") == fingerprint;
+}
+
+std::string signal_text(int signal) {
+  const char* name = strsignal(signal);
+  return "signal " + std::to_string(signal) + " (" + (name ? name : "unknown") + ")";
+}
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
+
+struct Worker {
+  size_t index;
+  int fd;
+  Clock::time_point start;
+  std::string output;
+  bool timed_out = false;
+};
+
+double default_memory_limit_mb(int jobs) {
+  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
+  const double page_size = static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  return pages * page_size / (1024.0 * 1024.0) / std::max(jobs, 1);
+}
+
+[[noreturn]] void run_worker(const BatchPart& part, const fs::path& folder, const BatchOptions& options,
+                             double memory_mb, int fd, const PartJob& job) {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!options.verbose) {
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+    }
+  }
+  if (memory_mb > 0) {
+    const rlim_t bytes = static_cast<rlim_t>(memory_mb * 1024.0 * 1024.0);
+    const rlimit limit{bytes, bytes};
+    setrlimit(RLIMIT_AS, &limit);
+  }
+  json message;
+  try {
+    message = {{"ok", true}, {"report", job(part.input, folder)}};
+  } catch (const std::bad_alloc&) {
+    message = {{"ok", false},
+               {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
+                             " MB per worker): raise --max-memory or coarsen with --deflection"}};
+  } catch (const std::exception& e) {
+    message = {{"ok", false}, {"error", e.what()}};
+  }
+  const std::string text = message.dump();
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = write(fd, text.data() + written, text.size() - written);
+    if (n <= 0) break;
+    written += static_cast<size_t>(n);
+  }
+  close(fd);
+  _exit(message["ok"].get<bool>() ? 0 : 1);
+}
+
+void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& parts,
+                   const BatchOptions& options, pid_t pid, Record& record) {
+  record.seconds = seconds_since(worker.start);
+  const fs::path folder = options.outdir / parts[worker.index].key;
+  json message;
+  try {
+    message = json::parse(worker.output);
+  } catch (const json::exception&) {
+    message = nullptr;
+  }
+  if (worker.timed_out) {
+    record.status = "failed";
+    record.error = "stopped after " + std::to_string(static_cast<long>(options.timeout_seconds)) +
+                   " s (--timeout): the part is too big or its reader hangs; raise --timeout";
+  } else if (WIFSIGNALED(status)) {
+    record.status = "failed";
+    record.error = "the worker crashed with " + signal_text(WTERMSIG(status)) +
+                   " while processing the part: the file is probably malformed; re-export it";
+  } else if (message.is_object() && message.value("ok", false)) {
+    record.status = "ok";
+    record.figures = key_figures(message["report"]);
+  } else {
+    record.status = "failed";
+    record.error = message.is_object() ? message.value("error", "unknown error")
+                                       : "the worker ended without a result (exit code " +
+                                             std::to_string(WEXITSTATUS(status)) + ")";
+  }
+  if (record.status == "failed") remove_temporaries(folder, pid);
+}
+
+}  // namespace
+
+fs::path report_name(const fs::path& input) { return input.stem().string() + ".json"; }
+
+std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs) {
+  std::vector<BatchPart> parts;
+  for (const std::string& input : inputs) {
+    if (!input.empty() && input[0] == '@') {
+      add_list(input.substr(1), parts);
+    } else {
+      add_input(input, {}, parts);
+    }
+  }
+  std::sort(parts.begin(), parts.end(), [](const BatchPart& a, const BatchPart& b) { return a.key < b.key; });
+  std::vector<BatchPart> unique;
+  for (const BatchPart& part : parts) {
+    if (!unique.empty() && unique.back().key == part.key) {
+      if (fs::equivalent(unique.back().input, part.input)) continue;
+      throw Error("batch inputs '" + unique.back().input.string() + "' and '" + part.input.string() +
+                  "' would both write to '" + part.key.string() + "': rename one or run them apart");
+    }
+    unique.push_back(part);
+  }
+  if (unique.empty()) throw Error("no STEP or IGES parts found in the batch inputs");
+  return unique;
+}
+
+std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, int n) {
+  if (n < 1 || k < 1 || k > n) {
+    throw Error("--shard " + std::to_string(k) + "/" + std::to_string(n) +
+                " is out of range: use K/N with 1 <= K <= N");
+  }
+  std::vector<BatchPart> slice;
+  for (size_t i = static_cast<size_t>(k - 1); i < parts.size(); i += static_cast<size_t>(n)) {
+    slice.push_back(parts[i]);
+  }
+  return slice;
+}
+
+int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job) {
+  const int jobs = options.jobs > 0 ? options.jobs
+                                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const double memory_mb = options.max_memory_mb > 0 ? options.max_memory_mb : default_memory_limit_mb(jobs);
+  std::vector<Record> records(parts.size());
+  Progress progress(parts.size(), options.quiet);
+  std::vector<size_t> pending;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    records[i].input = parts[i].input.string();
+    records[i].output = parts[i].key.string();
+    const fs::path folder = options.outdir / parts[i].key;
+    json report;
+    if (!options.force && up_to_date(parts[i].input, folder, options.options_fingerprint, &report)) {
+      records[i].status = "skipped";
+      records[i].figures = key_figures(report);
+      progress.part_done(records[i].output, records[i].status, "", 0.0);
+    } else {
+      pending.push_back(i);
+    }
+  }
+  std::reverse(pending.begin(), pending.end());  // pop_back takes parts in sorted order
+
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  std::map<pid_t, Worker> workers;
+  while ((!pending.empty() || !workers.empty()) && !g_interrupted) {
+    while (!pending.empty() && static_cast<int>(workers.size()) < jobs) {
+      const size_t index = pending.back();
+      pending.pop_back();
+      const fs::path folder = options.outdir / parts[index].key;
+      remove_temporaries(folder, 0);
+      int fds[2];
+      if (pipe(fds) != 0) throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
+      const pid_t pid = fork();
+      if (pid < 0) throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
+      if (pid == 0) {
+        close(fds[0]);
+        run_worker(parts[index], folder, options, memory_mb, fds[1], job);
+      }
+      close(fds[1]);
+      fcntl(fds[0], F_SETFL, O_NONBLOCK);
+      workers.emplace(pid, Worker{index, fds[0], Clock::now(), {}});
+    }
+
+    std::vector<pollfd> fds;
+    for (const auto& [pid, worker] : workers) fds.push_back({worker.fd, POLLIN, 0});
+    poll(fds.data(), fds.size(), 100);
+    for (auto& [pid, worker] : workers) {
+      char buffer[65536];
+      ssize_t n;
+      while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+      if (options.timeout_seconds > 0 && !worker.timed_out &&
+          seconds_since(worker.start) > options.timeout_seconds) {
+        worker.timed_out = true;
+        kill(pid, SIGKILL);
+      }
+    }
+    for (auto it = workers.begin(); it != workers.end();) {
+      int status = 0;
+      const pid_t pid = it->first;
+      if (waitpid(pid, &status, WNOHANG) != pid) {
+        ++it;
+        continue;
+      }
+      Worker& worker = it->second;
+      char buffer[65536];
+      ssize_t n;
+      while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+      close(worker.fd);
+      Record& record = records[worker.index];
+      finish_worker(worker, status, parts, options, pid, record);
+      progress.part_done(record.output, record.status, record.error, record.seconds);
+      it = workers.erase(it);
+    }
+    progress.tick();
+  }
+
+  if (g_interrupted) {
+    for (auto& [pid, worker] : workers) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      close(worker.fd);
+      remove_temporaries(options.outdir / parts[worker.index].key, pid);
+    }
+    progress.finish();
+    throw Error("interrupted: finished parts are complete; run the same command again to resume");
+  }
+  progress.finish();
+  write_summary(options.outdir, options.summary_name, records, options.options_fingerprint);
+  return std::any_of(records.begin(), records.end(), [](const Record& r) { return r.status == "failed"; })
+             ? 1
+             : 0;
+}
+
+int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir) {
+  std::map<std::string, Record> merged;
+  std::string fingerprint;
+  std::set<std::string> fingerprints;
+  for (const fs::path& folder : folders) {
+    if (!fs::is_directory(folder)) throw Error("summary folder '" + folder.string() + "' does not exist");
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("summary.shard-", 0) == 0 && entry.path().extension() == ".json") {
+        files.push_back(entry.path());
+      }
+    }
+    if (files.empty() && fs::exists(folder / "summary.json")) files.push_back(folder / "summary.json");
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      json summary;
+      try {
+        std::ifstream in(file);
+        summary = json::parse(in);
+      } catch (const json::exception&) {
+        throw Error("summary file '" + file.string() + "' is not valid JSON: rerun that shard");
+      }
+      fingerprints.insert(summary.value("options_fingerprint", ""));
+      fingerprint = summary.value("options_fingerprint", "");
+      for (const json& part : summary.value("parts", json::array())) {
+        Record record = record_from_json(part);
+        merged[record.output] = record;
+      }
+    }
+  }
+  if (merged.empty()) throw Error("no summary files found: run 'blankflat batch' into those folders first");
+  if (fingerprints.size() > 1) fingerprint = "mixed";
+  std::vector<Record> records;
+  for (auto& [key, record] : merged) records.push_back(record);
+  write_summary(outdir, "summary", records, fingerprint);
+
+  int counts[3] = {0, 0, 0};
+  for (const Record& record : records) counts[record.status == "ok" ? 0 : record.status == "skipped" ? 1 : 2]++;
+  write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
+    out << records.size() << " parts: " << counts[0] << " ok, " << counts[1] << " skipped (up to date), "
+        << counts[2] << " failed\n\n";
+    for (const Record& record : records) {
+      out << (record.status == "failed" ? "FAILED " : record.status == "ok" ? "ok     " : "skipped")
+          << "  " << record.output;
+      if (record.figures.contains("area_mm2")) out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";
+      if (record.figures.contains("strain_rms_percent")) {
+        out << "  strain rms " << figure_text(record.figures, "strain_rms_percent") << " %";
+      }
+      if (!record.error.empty()) out << "\n         " << record.error;
+      out << '\n';
+    }
+  });
+  return counts[2] > 0 ? 1 : 0;
+}
+
+}  // namespace blankflat::app

@@ -1,0 +1,57 @@
+#pragma once
+// Batch runs: many parts, each in its own worker process, resumable and shardable.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace blankflat::app {
+
+/// One part of a batch: where it is read from and where its outputs go under OUTDIR.
+struct BatchPart {
+  std::filesystem::path input;
+  std::filesystem::path key;  ///< relative output folder: <folder name>/<path inside folder>
+};
+
+/// Expands files, folders (searched recursively for STEP/IGES) and @list files (one path per
+/// line, '#' comments, relative paths taken from the list's folder) into parts sorted by key.
+/// Throws Error for a missing input, an empty list, or two inputs with the same key.
+std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs);
+
+/// The k-th (1-based) of n deterministic slices of `parts`: every n-th part from the k-th on,
+/// so slices are balanced and together cover the list exactly once.
+std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, int n);
+
+/// Does the work of one part in the worker process: writes the outputs into the folder it is
+/// given and returns the report's key figures. Throws Error (or anything) on failure.
+using PartJob =
+    std::function<nlohmann::json(const std::filesystem::path& input, const std::filesystem::path& outdir)>;
+
+struct BatchOptions {
+  std::filesystem::path outdir;
+  int jobs = 0;                  ///< worker processes; 0 = number of cores
+  double timeout_seconds = 0.0;  ///< per part; 0 = no limit
+  double max_memory_mb = 0.0;    ///< address-space limit per worker; 0 = physical memory / jobs
+  bool force = false;            ///< redo parts whose outputs are up to date
+  bool quiet = false;
+  bool verbose = false;
+  std::string options_fingerprint;  ///< identifies the flatten options; a change redoes parts
+  std::string summary_name = "summary";  ///< file name stem of summary.json / summary.csv
+};
+
+/// Runs `job` for every part in worker processes and writes the summary files into outdir.
+/// A part that fails, crashes, hangs past the timeout or runs out of memory is recorded as
+/// failed and the batch goes on. Returns 0 when no part failed, 1 otherwise.
+int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job);
+
+/// Merges the summary files (summary*.json) found in `folders` into one summary.json,
+/// summary.csv and summary.txt in `outdir`. Returns 0 when no part failed, 1 otherwise.
+int merge_summaries(const std::vector<std::filesystem::path>& folders,
+                    const std::filesystem::path& outdir);
+
+/// Where the report of a part lives, relative to its output folder: `<stem>.json`.
+std::filesystem::path report_name(const std::filesystem::path& input);
+
+}  // namespace blankflat::app

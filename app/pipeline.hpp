@@ -1,0 +1,47 @@
+#pragma once
+// One part through every stage: read, prepare the sheets, flatten, lay out, export.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cad/load_sheet.hpp"
+#include "export/contours.hpp"
+#include "export/dxf.hpp"
+#include "export/orient.hpp"
+#include "flatten/flatten.hpp"
+#include "mesh/clean.hpp"
+#include "mesh/sheet.hpp"
+
+namespace blankflat::app {
+
+/// Every stage's options, with the library's defaults.
+struct PartOptions {
+  CadOptions cad;
+  CleanOptions clean;  ///< mesh files only (STL needs welding)
+  SheetOptions sheet;
+  FlattenOptions flatten;
+  OrientOptions orient;
+  ContourOptions contours;
+  DxfOptions dxf;
+  bool flat_mesh = false;   ///< also write <stem>.flat.obj and <stem>.flat.ply
+  bool strain_map = false;  ///< also write <stem>.strain.svg
+  /// Parts whose mesh has more triangles than this are refused before the solve, so one huge
+  /// part cannot take the machine down; raise it or coarsen with --deflection.
+  int max_triangles = 3'000'000;
+  std::string options_fingerprint;  ///< stored in the report so batch can tell stale outputs
+};
+
+/// True for the mesh formats read_mesh() takes (.obj .off .stl .ply); everything else is read
+/// as STEP/IGES.
+bool is_mesh_file(const std::filesystem::path& path);
+
+/// Flattens `input` and writes <stem>.dxf, <stem>.svg and, last, <stem>.json into `outdir`
+/// (created when missing), plus the optional outputs. Nothing is written when a stage fails.
+/// Returns the report. Throws Error from any stage; `status` is told what runs now.
+nlohmann::json flatten_part(const std::filesystem::path& input, const std::filesystem::path& outdir,
+                            const PartOptions& options,
+                            const std::function<void(const std::string&)>& status = {});
+
+}  // namespace blankflat::app
