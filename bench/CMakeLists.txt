@@ -2,3 +2,13 @@
 
 add_executable(bench_mesh bench_mesh.cpp)
 target_link_libraries(bench_mesh PRIVATE blankflat::mesh)
+
+if(NOT TARGET CGAL::Eigen3_support)
+  include(CGAL_Eigen3_support)
+endif()
+add_executable(bench_flatten bench_flatten.cpp)
+target_link_libraries(bench_flatten PRIVATE blankflat::flatten CGAL::CGAL CGAL::Eigen3_support)
+
+add_executable(bench_sheet bench_sheet.cpp)
+target_link_libraries(bench_sheet PRIVATE blankflat::flatten CGAL::CGAL)
+target_include_directories(bench_sheet PRIVATE ${PROJECT_SOURCE_DIR}/tests)
