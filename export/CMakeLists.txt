@@ -4,6 +4,9 @@ add_library(export
   contours.cpp
   orient.cpp
   dxf.cpp
+  svg.cpp
+  flat_mesh.cpp
+  report.cpp
 )
 add_library(blankflat::export ALIAS export)
 set_target_properties(export PROPERTIES OUTPUT_NAME blankflat_export)

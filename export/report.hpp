@@ -1,0 +1,53 @@
+#pragma once
+// The JSON report of one part: what went in, how the flattening went, how much the sheet had to
+// stretch, and the blank's figures. Key names are fixed so scripts can rely on them.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "export/contours.hpp"
+#include "export/orient.hpp"
+#include "flatten/flatten.hpp"
+#include "mesh/trimesh.hpp"
+
+namespace blankflat {
+
+/// Figures of one or several blanks (several: summed, boxes around all of them).
+struct BlankFigures {
+  double area_mm2 = 0.0;       ///< material area: outer contours minus holes
+  double perimeter_mm = 0.0;   ///< length of the outer contours
+  double cut_length_mm = 0.0;  ///< length of all contours, holes included
+  Eigen::Vector2d bbox_mm = Eigen::Vector2d::Zero();  ///< axis-aligned box [w, h]
+  MinRectangle min_rect;       ///< minimum-area rotated rectangle around the outer contours
+  int outer_contours = 0;
+  int inner_contours = 0;
+  int lines = 0, arcs = 0, circles = 0;  ///< written entities' segments
+};
+
+/// Measures blanks exactly (arcs included); the minimum rectangle from the outer contours
+/// tessellated within `tolerance` / 10 mm.
+BlankFigures measure_blanks(const std::vector<Blank>& blanks, double tolerance = 0.01);
+
+struct ReportInfo {
+  std::string input;                  ///< the input file as the user named it
+  std::vector<std::string> warnings;  ///< from earlier stages (reading, hole filling, ...)
+  double tolerance = 0.01;            ///< the chordal tolerance the contours were made with
+};
+
+/// The report: `input`, `units` ("mm"), `mesh` {vertices, triangles (real ones), filled_holes
+/// (connected patches of filler triangles), filler_triangles}, `flatten` {iterations, converged,
+/// initial_seconds, fem_seconds}, `distortion` {angle, area, strain_rms_percent,
+/// strain_max_percent, area_change_percent, thinning_max_percent, flipped_triangles}, `blank`
+/// {area_mm2, perimeter_mm, cut_length_mm, bbox_mm [w, h], min_rect_mm [w, h], outer_contours,
+/// inner_contours, lines, arcs, circles}, `blanks` (the same per blank) and `warnings` (info's,
+/// the blanks', and non-convergence or flipped triangles).
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const std::vector<Blank>& blanks,
+                           const ReportInfo& info);
+
+/// Writes `report` (indented) through write_file_atomically. Throws Error when it cannot.
+void write_report(const std::filesystem::path& path, const nlohmann::json& report);
+
+}  // namespace blankflat

@@ -1,0 +1,222 @@
+#include "export/svg.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <ostream>
+
+#include "mesh/atomic_file.hpp"
+#include "mesh/error.hpp"
+
+namespace blankflat {
+
+using Eigen::Vector2d;
+using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+namespace {
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// Flat millimetres (y up) to SVG user units (y down), the box's top-left corner at the margin.
+struct Frame {
+  Vector2d lo, hi;
+  double margin;
+  double width() const { return hi.x() - lo.x() + 2.0 * margin; }
+  double height() const { return hi.y() - lo.y() + 2.0 * margin; }
+  Vector2d map(const Vector2d& p) const { return {p.x() - lo.x() + margin, hi.y() - p.y() + margin}; }
+};
+
+std::string num(double v) { return fmt::format("{:.6f}", v == 0.0 ? 0.0 : v); }
+
+void open_svg(std::ostream& out, double width, double height, const std::string& title) {
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out << fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{0}mm\" height=\"{1}mm\" "
+      "viewBox=\"0 0 {0} {1}\">\n",
+      num(width), num(height));
+  if (!title.empty()) out << "<title>" << escape(title) << "</title>\n";
+}
+
+std::string path_data(const Contour& c, const Frame& f) {
+  std::string d;
+  const Vector2d p0 = f.map(c.points[0]);
+  d += fmt::format("M {} {}", num(p0.x()), num(p0.y()));
+  for (int i = 0; i < c.segment_count(); ++i) {
+    const Vector2d q = f.map(c.end(i));
+    if (c.bulges[i] == 0.0) {
+      d += fmt::format(" L {} {}", num(q.x()), num(q.y()));
+      continue;
+    }
+    const Arc arc = arc_from_bulge(c.start(i), c.end(i), c.bulges[i]);
+    // Mirroring y turns counter-clockwise arcs into SVG's negative-angle direction: sweep 0.
+    const int large = std::abs(c.bulges[i]) > 1.0 ? 1 : 0;
+    const int sweep = c.bulges[i] > 0.0 ? 0 : 1;
+    d += fmt::format(" A {0} {0} 0 {1} {2} {3} {4}", num(arc.radius), large, sweep, num(q.x()), num(q.y()));
+  }
+  if (c.closed) d += " Z";
+  return d;
+}
+
+std::string hex(const Eigen::Vector3d& rgb) {
+  const auto c = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); };
+  return fmt::format("#{:02x}{:02x}{:02x}", c(rgb.x()), c(rgb.y()), c(rgb.z()));
+}
+
+// Colour at t in [0, 1] on a ramp through evenly spaced anchor colours.
+template <size_t N>
+Eigen::Vector3d ramp(const std::array<Eigen::Vector3d, N>& anchors, double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * (N - 1);
+  const size_t i = std::min(static_cast<size_t>(x), N - 2);
+  return anchors[i] + (x - static_cast<double>(i)) * (anchors[i + 1] - anchors[i]);
+}
+
+Eigen::Vector3d rgb(int hexcode) {
+  return Eigen::Vector3d((hexcode >> 16) & 0xff, (hexcode >> 8) & 0xff, hexcode & 0xff) / 255.0;
+}
+
+}  // namespace
+
+void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options) {
+  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
+  for (const Blank& b : blanks) {
+    const auto [lo, hi] = bounding_box(b.outer);
+    f.lo = f.lo.cwiseMin(lo);
+    f.hi = f.hi.cwiseMax(hi);
+  }
+  if (blanks.empty()) f.lo = f.hi = Vector2d::Zero();
+  open_svg(out, f.width(), f.height(), options.title);
+  struct Group {
+    const char* id;
+    const char* stroke;
+    const char* extra;
+  };
+  const Group groups[] = {{"outline", "#000000", ""}, {"holes", "#d01c1c", ""},
+                          {"features", "#1a9850", " stroke-dasharray=\"4 2\""}};
+  for (int g = 0; g < 3; ++g) {
+    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1\"{}>\n", groups[g].id,
+                       groups[g].stroke, groups[g].extra);
+    for (const Blank& b : blanks) {
+      auto write = [&](const Contour& c) {
+        out << "<path vector-effect=\"non-scaling-stroke\" d=\"" << path_data(c, f) << "\"/>\n";
+      };
+      if (g == 0) write(b.outer);
+      for (const Contour& c : g == 1 ? b.holes : g == 2 ? b.features : std::vector<Contour>{}) write(c);
+    }
+    out << "</g>\n";
+  }
+  out << "</svg>\n";
+}
+
+void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks, const SvgOptions& options) {
+  write_file_atomically(path, [&](std::ostream& out) { write_svg(out, blanks, options); });
+}
+
+void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, const Distortion& distortion,
+                      const StrainMapOptions& options) {
+  if (uv.rows() != mesh.V.rows()) {
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices", uv.rows(), mesh.V.rows()));
+  }
+  if (distortion.eps1.size() != mesh.F.rows() || distortion.eps2.size() != mesh.F.rows()) {
+    throw Error("the strain map needs the principal strains of every triangle; measure the distortion of this mesh first");
+  }
+  const bool thinning = options.quantity == StrainQuantity::thinning;
+  std::vector<int> tris;
+  std::vector<double> value;
+  double top = 0.0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    const double e1 = distortion.eps1(t);
+    const double e2 = distortion.eps2(t);
+    if (std::isnan(e1) || std::isnan(e2)) continue;  // filler triangles carry no strain
+    const double v = 100.0 * (thinning ? e1 + e2 : std::max(std::abs(e1), std::abs(e2)));
+    tris.push_back(t);
+    value.push_back(v);
+    top = std::max(top, std::abs(v));
+  }
+  if (options.scale_percent > 0.0) top = options.scale_percent;
+  if (!(top > 0.0)) top = 1e-3;  // an exact development: every triangle at the bottom colour
+
+  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
+  for (int t : tris) {
+    for (int k = 0; k < 3; ++k) {
+      f.lo = f.lo.cwiseMin(uv.row(mesh.F(t, k)).transpose());
+      f.hi = f.hi.cwiseMax(uv.row(mesh.F(t, k)).transpose());
+    }
+  }
+  if (tris.empty()) f.lo = f.hi = Vector2d::Zero();
+
+  // Sequential ramp for strain magnitude (viridis anchors), diverging blue-white-red for
+  // thinning: thickening blue, thinning red.
+  const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c), rgb(0x5ec962),
+                                                     rgb(0xfde725)};
+  const std::array<Eigen::Vector3d, 3> diverging = {rgb(0x2166ac), rgb(0xf7f7f7), rgb(0xb2182b)};
+  auto colour = [&](double v) {
+    return thinning ? ramp(diverging, 0.5 + 0.5 * v / top) : ramp(sequential, v / top);
+  };
+
+  const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
+  const double font = size / 30.0;
+  const double bar = size / 25.0;
+  const double legend = bar + 6.0 * font;  // bar, then tick labels like "-12.5 %"
+  const double height = std::max(f.height(), 10.0 * font);  // room for the legend on flat strips
+  open_svg(out, f.width() + legend, height, options.title);
+
+  out << "<g id=\"strain\" stroke-width=\"0.5\" stroke-linejoin=\"round\">\n";
+  for (size_t i = 0; i < tris.size(); ++i) {
+    const std::string c = hex(colour(value[i]));
+    std::string points;
+    for (int k = 0; k < 3; ++k) {
+      const Vector2d p = f.map(uv.row(mesh.F(tris[i], k)).transpose());
+      points += fmt::format("{}{},{}", k ? " " : "", num(p.x()), num(p.y()));
+    }
+    // A same-colour hairline closes the anti-aliasing seams between neighbours.
+    out << fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\" vector-effect=\"non-scaling-stroke\"/>\n",
+                       points, c, c);
+  }
+  out << "</g>\n";
+
+  // Legend: its name, then a vertical bar from the bottom of the scale up to its top, five labels.
+  const double x0 = f.width() + font;
+  const double y_top = options.margin + 2.2 * font;
+  const double y_bottom = height - options.margin - 0.5 * font;
+  const double lo = thinning ? -top : 0.0;
+  out << "<defs><linearGradient id=\"scale\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
+  for (int k = 0; k <= 10; ++k) {
+    const double v = lo + (top - lo) * k / 10.0;
+    out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n", num(k / 10.0), hex(colour(v)));
+  }
+  out << "</linearGradient></defs>\n";
+  out << fmt::format("<g id=\"legend\" font-family=\"sans-serif\" font-size=\"{}\">\n", num(font));
+  out << fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"url(#scale)\" stroke=\"#000\" "
+                     "stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>\n",
+                     num(x0), num(y_top), num(bar), num(y_bottom - y_top));
+  for (int k = 0; k <= 4; ++k) {
+    const double v = lo + (top - lo) * k / 4.0;
+    const double y = y_bottom - (y_bottom - y_top) * k / 4.0;
+    out << fmt::format("<text x=\"{}\" y=\"{}\" dominant-baseline=\"middle\">{:.3g} %</text>\n",
+                       num(x0 + bar + 0.5 * font), num(y), v == 0.0 ? 0.0 : v);
+  }
+  out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", num(x0), num(options.margin + font),
+                     thinning ? "thinning" : "strain");
+  out << "</g>\n</svg>\n";
+}
+
+void write_strain_svg(const std::filesystem::path& path, const TriMesh& mesh, const UV& uv,
+                      const Distortion& distortion, const StrainMapOptions& options) {
+  write_file_atomically(path, [&](std::ostream& out) { write_strain_svg(out, mesh, uv, distortion, options); });
+}
+
+}  // namespace blankflat

@@ -1,0 +1,51 @@
+#pragma once
+// SVG pictures of blanks at true size: the cut contours, and a strain map of the flat mesh.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "export/contours.hpp"
+#include "flatten/metrics.hpp"
+#include "mesh/trimesh.hpp"
+
+namespace blankflat {
+
+struct SvgOptions {
+  double margin = 1.0;  ///< mm of empty sheet around the blanks' bounding box
+  std::string title;    ///< written as the SVG <title> when not empty
+};
+
+/// Writes the blanks with width and height in mm and a viewBox of the same numbers, so one
+/// user unit is one millimetre and the picture prints and opens at true size. One <path> per
+/// contour (arcs as SVG arcs, circles as two half arcs); outer contours, holes and feature
+/// lines each in their own group and colour; strokes are hairlines (non-scaling, 1 px).
+void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options = {});
+/// The same, to `path` through write_file_atomically. Throws Error when it cannot be written.
+void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks,
+               const SvgOptions& options = {});
+
+enum class StrainQuantity {
+  strain,    ///< max(|eps1|, |eps2|) per triangle, 0 .. top of scale
+  thinning,  ///< eps1 + eps2 per triangle (> 0 thinner, < 0 thicker), -top .. top
+};
+
+struct StrainMapOptions {
+  StrainQuantity quantity = StrainQuantity::strain;
+  double margin = 1.0;        ///< mm around the flat mesh
+  double scale_percent = 0.0; ///< top of the colour scale in percent; 0 = the largest value
+  std::string title;
+};
+
+/// Writes the flat mesh (real triangles at `uv`, mm) filled by `distortion`'s per-triangle
+/// strain in true size, with a colour legend in percent to its right.
+/// Throws Error when uv or the strains do not match the mesh, or the file cannot be written.
+void write_strain_svg(std::ostream& out, const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                      const Distortion& distortion, const StrainMapOptions& options = {});
+void write_strain_svg(const std::filesystem::path& path, const TriMesh& mesh,
+                      const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const Distortion& distortion,
+                      const StrainMapOptions& options = {});
+
+}  // namespace blankflat

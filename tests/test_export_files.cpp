@@ -1,0 +1,280 @@
+// SVG, strain map, flat mesh and report files, checked by reading them back (and rendering the
+// SVGs with rsvg-convert, an independent renderer).
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "export/contours.hpp"
+#include "export/flat_mesh.hpp"
+#include "export/report.hpp"
+#include "export/svg.hpp"
+#include "mesh/error.hpp"
+#include "support.hpp"
+#include "test_export_parts.hpp"
+
+using namespace blankflat;
+using namespace blankflat::test;
+using Catch::Matchers::Contains;
+using Eigen::Vector2d;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Width and height in pixels of a PNG, from its IHDR chunk.
+std::pair<int, int> png_size(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), 24);
+  auto be = [&](int at) { return (h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3]; };
+  return {be(16), be(20)};
+}
+
+// Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
+std::pair<int, int> render(const std::filesystem::path& svg) {
+  const auto png = svg.parent_path() / (svg.stem().string() + ".png");
+  std::string out;
+  const int rc = run("rsvg-convert --dpi-x 254 --dpi-y 254 -o '" + png.string() + "' '" + svg.string() + "'", &out);
+  INFO(out);
+  REQUIRE(rc == 0);
+  return png_size(png);
+}
+
+std::array<double, 3> svg_size(const std::string& svg) {
+  std::smatch m;
+  const std::regex head(R"re(width="([0-9.]+)mm" height="([0-9.]+)mm" viewBox="0 0 ([0-9.]+) ([0-9.]+)")re");
+  REQUIRE(std::regex_search(svg, m, head));
+  CHECK(std::stod(m[1]) == Approx(std::stod(m[3])));  // 1 user unit = 1 mm
+  CHECK(std::stod(m[2]) == Approx(std::stod(m[4])));
+  return {std::stod(m[1]), std::stod(m[2]), 0.0};
+}
+
+// The plate's flat mesh with a made-up strain field: eps1 grows with x up to 2 %.
+Distortion strain_field(const FlatPart& part) {
+  Distortion d;
+  d.eps1.resize(part.mesh.F.rows());
+  d.eps2.resize(part.mesh.F.rows());
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    double x = 0.0;
+    for (int k = 0; k < 3; ++k) x += part.uv(part.mesh.F(t, k), 0) / 3.0;
+    d.eps1(t) = 0.02 * x / 120.0;
+    d.eps2(t) = -0.3 * d.eps1(t);
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("blank SVG is true size: mm width and height match the blank and its viewBox", "[export][svg]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  const auto dir = scratch_dir("export-svg");
+  SvgOptions options;
+  options.margin = 2.0;
+  options.title = "plate <test>";
+  write_svg(dir / "part.svg", blanks, options);
+  const std::string svg = slurp(dir / "part.svg");
+  const auto size = svg_size(svg);
+  const BlankFigures fig = measure_blanks(blanks);
+  CHECK(size[0] == Approx(fig.bbox_mm.x() + 4.0).epsilon(1e-9));
+  CHECK(size[1] == Approx(fig.bbox_mm.y() + 4.0).epsilon(1e-9));
+  CHECK(size[0] == Approx(plate.w + 4.0));
+  CHECK(count_of(svg, "<path ") == 3);  // one per contour
+  CHECK(count_of(svg, "non-scaling-stroke") == 3);
+  CHECK_THAT(svg, Contains("plate &lt;test&gt;"));
+  // An independent renderer agrees on the size: 10 px per mm at 254 dpi.
+  const auto [w, h] = render(dir / "part.svg");
+  CHECK(std::abs(w - 10.0 * (plate.w + 4.0)) <= 1.0);  // renderers round the pixel size either way
+  CHECK(std::abs(h - 10.0 * (plate.h + 4.0)) <= 1.0);
+}
+
+TEST_CASE("strain map colours every real triangle and has a legend in percent", "[export][svg]") {
+  const Plate plate;
+  FlatPart part = plate.make();
+  Distortion d = strain_field(part);
+  part.mesh.face_tags(0) = kFillerTag;  // a filler triangle has no strain and is not drawn
+  d.eps1(0) = d.eps2(0) = std::numeric_limits<double>::quiet_NaN();
+  const auto dir = scratch_dir("export-strain");
+  StrainMapOptions options;
+  options.scale_percent = 2.0;
+  write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d, options);
+  const std::string svg = slurp(dir / "strain.svg");
+  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count() - 1);
+  for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"}) CHECK_THAT(svg, Contains(label));
+  const auto size = svg_size(svg);
+  CHECK(size[0] > plate.w + 2.0);  // the legend sits to the right of the mesh
+  CHECK(size[1] == Approx(plate.h + 2.0));
+  const auto [w, h] = render(dir / "strain.svg");
+  CHECK(std::abs(w - 10.0 * size[0]) <= 1.0);  // renderers round the pixel size either way
+
+  options.quantity = StrainQuantity::thinning;
+  write_strain_svg(dir / "thinning.svg", part.mesh, part.uv, d, options);
+  const std::string thin = slurp(dir / "thinning.svg");
+  for (const char* label : {">-2 %<", ">0 %<", ">2 %<", ">thinning<"}) CHECK_THAT(thin, Contains(label));
+
+  Distortion missing;
+  CHECK_THROWS_AS(write_strain_svg(dir / "bad.svg", part.mesh, part.uv, missing), Error);
+  CHECK_FALSE(std::filesystem::exists(dir / "bad.svg"));
+}
+
+TEST_CASE("flat mesh OBJ and PLY carry 3D and flat positions", "[export][mesh]") {
+  const Plate plate;
+  FlatPart part = plate.make();
+  part.mesh.face_tags(0) = kFillerTag;
+  // Lift the plate into a tilted plane so 3D and flat differ.
+  for (Eigen::Index v = 0; v < part.mesh.V.rows(); ++v) part.mesh.V(v, 2) = 0.5 * part.mesh.V(v, 0);
+  const auto dir = scratch_dir("export-mesh");
+  write_flat_obj(dir / "flat.obj", part.mesh, part.uv);
+  std::ifstream obj(dir / "flat.obj");
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Vector2d> vt;
+  int faces = 0;
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream s(line);
+    std::string kind;
+    s >> kind;
+    if (kind == "v") {
+      Eigen::Vector3d p;
+      s >> p.x() >> p.y() >> p.z();
+      v.push_back(p);
+    } else if (kind == "vt") {
+      Vector2d p;
+      s >> p.x() >> p.y();
+      vt.push_back(p);
+    } else if (kind == "f") {
+      ++faces;
+      std::string corner;
+      s >> corner;
+      const auto slash = corner.find('/');
+      CHECK(corner.substr(0, slash) == corner.substr(slash + 1));
+    }
+  }
+  REQUIRE(v.size() == static_cast<size_t>(part.mesh.vertex_count()));
+  REQUIRE(vt.size() == v.size());
+  CHECK(faces == part.mesh.triangle_count() - 1);
+  for (size_t i = 0; i < v.size(); i += 17) {
+    CHECK((v[i] - part.mesh.V.row(static_cast<Eigen::Index>(i)).transpose()).norm() < 1e-6);
+    CHECK((vt[i] - part.uv.row(static_cast<Eigen::Index>(i)).transpose()).norm() < 1e-6);
+  }
+
+  FlatMeshOptions flat;
+  flat.positions = MeshPositions::flat;
+  flat.include_filler = true;
+  write_flat_ply(dir / "flat.ply", part.mesh, part.uv, flat);
+  std::ifstream ply(dir / "flat.ply");
+  std::string line;
+  int vertices = -1, face_count = -1;
+  while (std::getline(ply, line) && line != "end_header") {
+    std::istringstream s(line);
+    std::string a, b;
+    int n;
+    if (s >> a >> b >> n && a == "element") (b == "vertex" ? vertices : face_count) = n;
+  }
+  CHECK(vertices == part.mesh.vertex_count());
+  CHECK(face_count == part.mesh.triangle_count());
+  std::getline(ply, line);
+  std::istringstream first(line);
+  double x, y, z, u, w;
+  first >> x >> y >> z >> u >> w;
+  CHECK(x == Approx(part.uv(0, 0)));
+  CHECK(z == 0.0);
+  CHECK(u == Approx(part.uv(0, 0)));
+  CHECK(w == Approx(part.uv(0, 1)));
+}
+
+TEST_CASE("report has the fixed keys and the blank's exact figures", "[export][report]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  FlatResult flat;
+  flat.uv = part.uv;
+  flat.iterations = 7;
+  flat.converged = false;
+  flat.initial_seconds = 0.25;
+  flat.fem_seconds = 1.5;
+  flat.distortion.strain_max_percent = 0.8;
+  flat.distortion.flipped_triangles = 0;
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  ReportInfo info;
+  info.input = "plate.step";
+  info.warnings = {"read: one face skipped"};
+  const auto dir = scratch_dir("export-report");
+  write_report(dir / "part.json", make_report(part.mesh, flat, blanks, info));
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir / "part.json"));
+
+  const std::map<std::string, std::vector<std::string>> keys = {
+      {"mesh", {"vertices", "triangles", "filled_holes"}},
+      {"flatten", {"iterations", "converged", "initial_seconds", "fem_seconds"}},
+      {"distortion", {"angle", "area", "strain_rms_percent", "strain_max_percent", "area_change_percent",
+                      "thinning_max_percent", "flipped_triangles"}},
+      {"blank", {"area_mm2", "perimeter_mm", "bbox_mm", "min_rect_mm", "outer_contours", "inner_contours"}}};
+  for (const auto& [group, names] : keys) {
+    REQUIRE(r.contains(group));
+    for (const std::string& name : names) CHECK(r[group].contains(name));
+  }
+  CHECK(r["input"] == "plate.step");
+  CHECK(r["units"] == "mm");
+  CHECK(r["mesh"]["vertices"] == part.mesh.vertex_count());
+  CHECK(r["mesh"]["filled_holes"] == 0);
+  CHECK(r["flatten"]["iterations"] == 7);
+  CHECK(r["flatten"]["converged"] == false);
+  CHECK(r["distortion"]["strain_max_percent"] == 0.8);
+  const auto& b = r["blank"];
+  CHECK(b["area_mm2"].get<double>() == Approx(plate.area()).epsilon(1e-9));
+  CHECK(b["perimeter_mm"].get<double>() == Approx(plate.outer_length()).epsilon(1e-9));
+  CHECK(b["cut_length_mm"].get<double>() ==
+        Approx(plate.outer_length() + plate.hole_length() + plate.slot_length()).epsilon(1e-9));
+  CHECK(b["bbox_mm"][0].get<double>() == Approx(plate.w));
+  CHECK(b["bbox_mm"][1].get<double>() == Approx(plate.h));
+  // The rounded corners stay inside the box, so the minimum rectangle is the box.
+  CHECK(b["min_rect_mm"][0].get<double>() == Approx(plate.w).epsilon(1e-6));
+  CHECK(b["min_rect_mm"][1].get<double>() == Approx(plate.h).epsilon(1e-6));
+  CHECK(b["outer_contours"] == 1);
+  CHECK(b["inner_contours"] == 2);
+  CHECK(b["circles"] == 1);
+  CHECK(b["arcs"] == 6);
+  CHECK(b["lines"] == 6);
+  REQUIRE(r["warnings"].size() == 2);  // the reader's, and non-convergence
+  CHECK(r["warnings"][0] == "read: one face skipped");
+  CHECK_THAT(r["warnings"][1].get<std::string>(), Contains("did not reach equilibrium"));
+  CHECK(r["blanks"].size() == 1);
+
+  // Two filler triangles that share an edge are one filled hole; they are not counted as mesh.
+  TriMesh filled = part.mesh;
+  const int t0 = 0;
+  int t1 = -1;
+  for (int t = 1; t < filled.triangle_count() && t1 < 0; ++t) {
+    int shared = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) shared += filled.F(t, i) == filled.F(t0, j);
+    if (shared == 2) t1 = t;
+  }
+  REQUIRE(t1 > 0);
+  filled.face_tags(t0) = filled.face_tags(t1) = kFillerTag;
+  const nlohmann::json f = make_report(filled, flat, blanks, info);
+  CHECK(f["mesh"]["filled_holes"] == 1);
+  CHECK(f["mesh"]["triangles"] == part.mesh.triangle_count() - 2);
+}
+
+TEST_CASE("writing into a missing folder fails cleanly", "[export]") {
+  const Plate plate;
+  const FlatPart part = plate.make();
+  const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
+  const auto dir = scratch_dir("export-missing") / "no" / "such";
+  CHECK_THROWS_AS(write_svg(dir / "part.svg", blanks), Error);
+  CHECK_THROWS_AS(write_flat_obj(dir / "part.obj", part.mesh, part.uv), Error);
+}
