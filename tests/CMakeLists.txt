@@ -33,4 +33,4 @@ blankflat_test(test_flatten SOURCES test_flatten.cpp LIBS blankflat::flatten CGA
 blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh)
 blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh)
 blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::flatten CGAL::CGAL)
-blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp LIBS blankflat::export CGAL::CGAL)
+blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)
