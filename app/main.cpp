@@ -175,6 +175,7 @@ int main(int argc, char** argv) {
                "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
+  cli.fallthrough();  // -q and -v work after the subcommand too
   bool quiet = false;
   bool verbose = false;
   cli.add_flag("-q,--quiet", quiet, "print errors only");

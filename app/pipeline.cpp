@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 
+#include "export/flat_mesh.hpp"
+#include "export/report.hpp"
+#include "export/svg.hpp"
 #include "mesh/error.hpp"
 #include "mesh/io.hpp"
 
@@ -39,15 +42,11 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   return part;
 }
 
-// The flattened sheets as one mesh with one uv array: export and the figures see every blank
-// of the part at once.
+// The flattened sheets as one mesh with one result: export and the figures see every blank of
+// the part at once.
 struct FlatPart {
   TriMesh mesh;
-  Eigen::Matrix<double, Eigen::Dynamic, 2> uv;
-  int iterations = 0;
-  bool converged = true;
-  double initial_seconds = 0.0;
-  double fem_seconds = 0.0;
+  FlatResult result;
 };
 
 void append_sheet(FlatPart& part, const TriMesh& sheet, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
@@ -56,8 +55,8 @@ void append_sheet(FlatPart& part, const TriMesh& sheet, const Eigen::Matrix<doub
   const int curve_offset = static_cast<int>(part.mesh.curves.size());
   part.mesh.V.conservativeResize(vertex_offset + sheet.vertex_count(), 3);
   part.mesh.V.bottomRows(sheet.vertex_count()) = sheet.V;
-  part.uv.conservativeResize(vertex_offset + sheet.vertex_count(), 2);
-  part.uv.bottomRows(sheet.vertex_count()) = uv;
+  part.result.uv.conservativeResize(vertex_offset + sheet.vertex_count(), 2);
+  part.result.uv.bottomRows(sheet.vertex_count()) = uv;
   part.mesh.F.conservativeResize(face_offset + sheet.triangle_count(), 3);
   part.mesh.F.bottomRows(sheet.triangle_count()) = sheet.F.array() + vertex_offset;
   part.mesh.face_tags.conservativeResize(face_offset + sheet.triangle_count());
@@ -76,8 +75,10 @@ bool is_mesh_file(const fs::path& path) {
   return ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply";
 }
 
-json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptions& options,
-                  const std::function<void(const std::string&)>& status) {
+namespace {
+
+json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const PartOptions& options,
+                          const std::function<void(const std::string&)>& status) {
   auto tell = [&](const std::string& what) {
     if (status) status(what);
   };
@@ -94,35 +95,75 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
   const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, options.sheet, &sheet_report);
 
   FlatPart flat;
+  flat.result.converged = true;
   FlattenOptions flatten_options = options.flatten;
   flatten_options.thickness = loaded.thickness;
   for (size_t i = 0; i < sheets.size(); ++i) {
     tell("flattening sheet " + std::to_string(i + 1) + " of " + std::to_string(sheets.size()));
     const FlatResult result = flatten(sheets[i].mesh, flatten_options);
     append_sheet(flat, sheets[i].mesh, result.uv);
-    flat.iterations = std::max(flat.iterations, result.iterations);
-    flat.converged = flat.converged && result.converged;
-    flat.initial_seconds += result.initial_seconds;
-    flat.fem_seconds += result.fem_seconds;
-    if (!result.converged) {
-      loaded.warnings.push_back("sheet " + std::to_string(i + 1) + " did not reach equilibrium in " +
-                                std::to_string(result.iterations) + " iterations: raise --max-iterations");
-    }
+    flat.result.iterations = std::max(flat.result.iterations, result.iterations);
+    flat.result.converged = flat.result.converged && result.converged;
+    flat.result.initial_seconds += result.initial_seconds;
+    flat.result.fem_seconds += result.fem_seconds;
   }
 
   tell("writing the blank");
-  flat.uv = orient_blanks(flat.mesh, flat.uv, options.orient);
-  const std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.uv, options.contours);
-  const Distortion distortion = measure_distortion(flat.mesh, flat.uv);
+  flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
+  const std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
+  json report = make_report(flat.mesh, flat.result, blanks,
+                            {input.string(), loaded.warnings, options.contours.tolerance});
+  report["options_fingerprint"] = options.options_fingerprint;
+  report["sheet"] = {{"thickness_mm", loaded.thickness},
+                     {"sheets", sheet_report.sheets},
+                     {"holes", sheet_report.holes},
+                     {"seams", sheet_report.seams},
+                     {"gaps_closed", sheet_report.gaps_closed},
+                     {"stitched_vertices", sheet_report.stitched_vertices},
+                     {"degenerate_triangles", sheet_report.degenerate_triangles}};
 
-  fs::create_directories(outdir);
+  std::error_code ec;
+  fs::create_directories(outdir, ec);
+  if (ec) throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message());
   const std::string stem = input.stem().string();
+  std::vector<fs::path> written;
+  try {
   DxfOptions dxf = options.dxf;
   dxf.part_name = stem;
   dxf.thickness = loaded.thickness;
-  write_dxf(outdir / (stem + ".dxf"), blanks, dxf);
-  json report;
+    const auto out = [&](const char* suffix) { return written.emplace_back(outdir / (stem + suffix)); };
+    write_dxf(out(".dxf"), blanks, dxf);
+    write_svg(out(".svg"), blanks, {1.0, stem});
+    if (options.strain_map) {
+      write_strain_svg(out(".strain.svg"), flat.mesh, flat.result.uv, flat.result.distortion,
+                       {StrainQuantity::strain, 1.0, 0.0, stem + " strain"});
+    }
+    if (options.flat_mesh) {
+      write_flat_obj(out(".flat.obj"), flat.mesh, flat.result.uv);
+      write_flat_ply(out(".flat.ply"), flat.mesh, flat.result.uv);
+    }
+    // The report goes last: its presence tells a batch rerun that the part is complete.
+    write_report(out(".json"), report);
+  } catch (...) {
+    for (const fs::path& path : written) fs::remove(path, ec);  // no partial set of outputs
+    throw;
+  }
   return report;
+}
+
+}  // namespace
+
+json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptions& options,
+                  const std::function<void(const std::string&)>& status) {
+  try {
+    return flatten_part_unnamed(input, outdir, options, status);
+  } catch (const Error& e) {
+    // Stages after reading do not know the file; the user needs to know which part failed.
+    const std::string message = e.what();
+    if (message.find(input.filename().string()) != std::string::npos) throw;
+    throw Error(input.string() + ": " + message);
+  }
 }
 
 }  // namespace blankflat::app

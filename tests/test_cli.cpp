@@ -1,0 +1,276 @@
+// The blankflat program driven as a user drives it: exit codes, outputs, batch behaviour.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using blankflat::test::run;
+using nlohmann::json;
+
+namespace {
+
+std::string exe() { return blankflat::test::blankflat_exe().string(); }
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+std::vector<fs::path> sample_parts() {
+  std::vector<fs::path> parts;
+  for (const auto& entry : fs::directory_iterator(blankflat::test::samples_dir())) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges") parts.push_back(entry.path());
+  }
+  std::sort(parts.begin(), parts.end());
+  return parts;
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  return json::parse(in);
+}
+
+int count_lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::vector<fs::path> files_under(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  }
+  return files;
+}
+
+std::map<std::string, json> parts_by_output(const json& summary) {
+  std::map<std::string, json> parts;
+  for (const json& part : summary["parts"]) parts[part["output"].get<std::string>()] = part;
+  return parts;
+}
+
+}  // namespace
+
+TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
+  const auto parts = sample_parts();
+  REQUIRE(parts.size() >= 6);
+  for (const fs::path& part : parts) {
+    INFO(part);
+    const fs::path out = blankflat::test::scratch_dir("cli-flatten-" + part.stem().string());
+    std::string output;
+    const int code = run(exe() + " flatten " + quoted(part) + " -o " + quoted(out) + " --flat-mesh --strain-map", &output);
+    INFO(output);
+    REQUIRE(code == 0);
+    const std::string stem = part.stem().string();
+    for (const char* ext : {".dxf", ".svg", ".json", ".flat.obj", ".flat.ply", ".strain.svg"}) {
+      CHECK(fs::file_size(out / (stem + ext)) > 0);
+    }
+    const json report = read_json(out / (stem + ".json"));
+    CHECK(report["units"] == "mm");
+    CHECK(report["distortion"]["flipped_triangles"] == 0);
+    CHECK(report["blank"]["outer_contours"].get<int>() >= 1);
+    CHECK(report["blank"]["area_mm2"].get<double>() > 0.0);
+  }
+}
+
+TEST_CASE("info describes every sample, as text and as JSON", "[cli]") {
+  for (const fs::path& part : sample_parts()) {
+    INFO(part);
+    std::string text;
+    REQUIRE(run(exe() + " info " + quoted(part), &text) == 0);
+    CHECK(text.find("faces (") != std::string::npos);
+    std::string json_text;
+    REQUIRE(run(exe() + " info --json " + quoted(part) + " 2>/dev/null", &json_text) == 0);
+    const json info = json::parse(json_text);
+    CHECK(info["faces"].size() >= 1);
+  }
+}
+
+TEST_CASE("errors are one line on stderr with documented exit codes", "[cli]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-errors");
+  std::string output;
+  CHECK(run(exe() + " flatten", &output) == 2);
+  CHECK(run(exe() + " flatten x.step --poisson 0.7", &output) == 2);
+  CHECK(run(exe() + " frobnicate", &output) == 2);
+
+  const fs::path missing = out / "missing.step";
+  CHECK(run(exe() + " flatten " + quoted(missing) + " -o " + quoted(out / "o"), &output) == 1);
+  CHECK(count_lines(output) == 1);
+  CHECK(output.find("missing.step") != std::string::npos);
+
+  const fs::path empty = out / "empty.step";
+  std::ofstream(empty).close();
+  CHECK(run(exe() + " flatten " + quoted(empty) + " -o " + quoted(out / "o"), &output) == 1);
+  CHECK(count_lines(output) == 1);
+  CHECK(output.find("empty.step") != std::string::npos);
+
+  const fs::path text = out / "notes.igs";
+  std::ofstream(text) << "this is not an IGES file\n";
+  CHECK(run(exe() + " flatten " + quoted(text) + " -o " + quoted(out / "o"), &output) == 1);
+  CHECK(count_lines(output) == 1);
+  CHECK(!fs::exists(out / "o"));
+
+  CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) == 1);
+  CHECK(output.find("--thickness") != std::string::npos);
+}
+
+TEST_CASE("the same part moved gives the same blank figures", "[cli]") {
+  // A mesh file written twice, once shifted and rotated, must give the same blank.
+  const fs::path out = blankflat::test::scratch_dir("cli-invariance");
+  const auto write_strip = [](const fs::path& path, double angle, double dx) {
+    std::ofstream obj(path);
+    const int n = 24;
+    const double radius = 40.0;
+    const double length = 60.0;
+    for (int i = 0; i <= n; ++i) {
+      const double t = 1.5 * i / n;
+      for (double z : {0.0, length / 2, length}) {
+        const double x = radius * std::cos(t);
+        const double y = radius * std::sin(t);
+        obj << "v " << std::cos(angle) * x - std::sin(angle) * z + dx << ' ' << y << ' '
+            << std::sin(angle) * x + std::cos(angle) * z << '\n';
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        const int a = i * 3 + j + 1;
+        obj << "f " << a << ' ' << a + 3 << ' ' << a + 4 << "\nf " << a << ' ' << a + 4 << ' ' << a + 1 << '\n';
+      }
+    }
+  };
+  write_strip(out / "a.obj", 0.0, 0.0);
+  write_strip(out / "b.obj", 0.7, 250.0);
+  REQUIRE(run(exe() + " flatten " + quoted(out / "a.obj") + " -o " + quoted(out)) == 0);
+  REQUIRE(run(exe() + " flatten " + quoted(out / "b.obj") + " -o " + quoted(out)) == 0);
+  const json a = read_json(out / "a.json");
+  const json b = read_json(out / "b.json");
+  const double area = a["blank"]["area_mm2"].get<double>();
+  // The strip is a cylinder patch: 1.5 rad of chords of radius 40 times 60 mm.
+  const double chord_width = 24 * 2 * 40.0 * std::sin(1.5 / 24 / 2);
+  CHECK(area == Approx(chord_width * 60.0).epsilon(1e-6));
+  CHECK(b["blank"]["area_mm2"].get<double>() == Approx(area).epsilon(1e-9));
+  CHECK(b["blank"]["perimeter_mm"].get<double>() == Approx(a["blank"]["perimeter_mm"].get<double>()).epsilon(1e-9));
+  CHECK(b["blank"]["min_rect_mm"][0].get<double>() == Approx(60.0).epsilon(1e-6));
+}
+
+TEST_CASE("batch over the samples and every real part survives the bad ones and resumes", "[cli][batch]") {
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  const fs::path out = blankflat::test::scratch_dir("cli-batch");
+  const std::string inputs = quoted(blankflat::test::samples_dir()) + " " + quoted(*cad);
+  std::string output;
+  const int code = run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output);
+  INFO(output);
+  CHECK(code == 1);  // some real parts are unreadable
+  const json summary = read_json(out / "run" / "summary.json");
+  const auto parts = parts_by_output(summary);
+  size_t real_parts = 0;
+  for (const auto& entry : fs::directory_iterator(*cad)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".step" || ext == ".stp" || ext == ".igs") ++real_parts;
+  }
+  CHECK(parts.size() == real_parts + sample_parts().size());
+  for (const auto& [key, part] : parts) {
+    INFO(key << ": " << part.dump());
+    const fs::path folder = out / "run" / key;
+    const std::string stem = fs::path(key).stem().string();
+    if (part["status"] == "ok") {
+      CHECK(fs::exists(folder / (stem + ".dxf")));
+      CHECK(fs::exists(folder / (stem + ".svg")));
+      CHECK(part["figures"]["flipped_triangles"] == 0);
+    } else {
+      CHECK(part["status"] == "failed");
+      CHECK(!part["error"].get<std::string>().empty());
+      CHECK(!fs::exists(folder / (stem + ".json")));
+    }
+  }
+  for (const fs::path& sample : sample_parts()) {
+    CHECK(parts.at("samples/" + sample.filename().string())["status"] == "ok");
+  }
+  // Parts that must be refused or crash OpenCASCADE, and parts that must go through.
+  CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
+  CHECK(parts.at("cad/occt_corrupted_solids.stp")["status"] == "failed");
+  for (const char* good : {"cad/occt_cylinder_patch_cax.stp", "cad/occt_cone_band_face.stp",
+                           "cad/occt_extrusion_strip_w8.igs", "cad/mightyzap_ir-mb03-a_bracket.step"}) {
+    CHECK(parts.at(good)["status"] == "ok");
+  }
+  for (const fs::path& file : files_under(out / "run")) {
+    CHECK(file.filename().string().find(".tmp.") == std::string::npos);
+  }
+
+  // A second run redoes nothing that is complete.
+  REQUIRE(run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output) == 1);
+  const auto again = parts_by_output(read_json(out / "run" / "summary.json"));
+  for (const auto& [key, part] : parts) {
+    INFO(key);
+    CHECK(again.at(key)["status"] == (part["status"] == "ok" ? "skipped" : "failed"));
+  }
+
+  // Shards cover the sorted list exactly once, and their merged summary is the whole batch.
+  std::multiset<std::string> seen;
+  for (int k = 1; k <= 3; ++k) {
+    run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300 --shard " +
+        std::to_string(k) + "/3", &output);
+    const json shard = read_json(out / "run" / ("summary.shard-" + std::to_string(k) + "-of-3.json"));
+    for (const json& part : shard["parts"]) seen.insert(part["output"].get<std::string>());
+  }
+  CHECK(seen.size() == parts.size());
+  for (const auto& [key, part] : parts) CHECK(seen.count(key) == 1);
+  REQUIRE(run(exe() + " summary " + quoted(out / "run"), &output) == 1);
+  const auto merged = parts_by_output(read_json(out / "run" / "summary.json"));
+  CHECK(merged.size() == parts.size());
+  CHECK(fs::exists(out / "run" / "summary.txt"));
+}
+
+TEST_CASE("a batch killed half-way leaves only complete files and the rerun completes it", "[cli][batch]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-kill");
+  const std::string command = exe() + " batch " + quoted(blankflat::test::samples_dir()) + " -o " +
+                              quoted(out) + " -j 1 -q";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the first finished part, then interrupt the batch while it works on the next.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  auto reports = [&] {
+    int n = 0;
+    if (!fs::exists(out)) return 0;
+    for (const fs::path& file : files_under(out)) n += file.extension() == ".json" ? 1 : 0;
+    return n;
+  };
+  while (reports() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  for (const fs::path& file : files_under(out)) {
+    INFO(file);
+    CHECK(file.filename().string().find(".tmp.") == std::string::npos);
+  }
+  std::string output;
+  REQUIRE(run(command, &output) == 0);
+  const auto parts = parts_by_output(read_json(out / "summary.json"));
+  CHECK(parts.size() == sample_parts().size());
+  int skipped = 0;
+  for (const auto& [key, part] : parts) {
+    INFO(key);
+    CHECK(part["status"] != "failed");
+    skipped += part["status"] == "skipped" ? 1 : 0;
+    const std::string stem = fs::path(key).stem().string();
+    CHECK(fs::exists(out / key / (stem + ".json")));
+    CHECK(fs::exists(out / key / (stem + ".dxf")));
+  }
+  CHECK(skipped >= 1);
+}
