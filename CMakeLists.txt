@@ -13,6 +13,7 @@ option(BLANKFLAT_USE_CHOLMOD "Solve large sparse systems with SuiteSparse CHOLMO
 option(BLANKFLAT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BLANKFLAT_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(BLANKFLAT_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(BLANKFLAT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang++ only)" OFF)
 set(BLANKFLAT_CAD_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/cad"
     CACHE PATH "Folder of real STEP/IGES parts used by tests and benchmarks")
 
@@ -56,4 +57,7 @@ if(BLANKFLAT_BUILD_TESTS)
 endif()
 if(BLANKFLAT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(BLANKFLAT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

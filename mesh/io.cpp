@@ -92,8 +92,15 @@ MeshFormat format_of(const fs::path& path, std::string_view head, std::uintmax_t
       return MeshFormat::stl_binary;
     }
     // A binary header may also start with "solid"; NUL bytes give it away.
-    return starts_with_word(head, "solid") && !has_nul ? MeshFormat::stl_ascii
-                                                       : MeshFormat::stl_binary;
+    if (starts_with_word(head, "solid") && !has_nul) return MeshFormat::stl_ascii;
+    // Binary STL data nearly always holds NUL bytes (zero coordinates, padding); text that
+    // does not start with "solid" is another format under the wrong name (shorter than a
+    // binary header, it is reported as a cut binary STL).
+    if (!has_nul && size >= 84) {
+      fail(path, "not an STL file: it does not start with 'solid' (ASCII STL) and its size does not "
+                 "match a binary STL's triangle count; check the file's format and extension");
+    }
+    return MeshFormat::stl_binary;
   }
   if (ext == ".ply") {
     if (head.substr(0, 4) != "ply\n" && head.substr(0, 5) != "ply\r\n") {
@@ -237,6 +244,13 @@ struct Builder {
   }
 };
 
+// How many items to reserve room for when a header declares `declared` of them: no more than
+// `bytes` could hold at `min_bytes` each, so a lying header cannot make a small file allocate
+// gigabytes before it is found to be truncated.
+size_t plausible_count(long long declared, size_t bytes, size_t min_bytes) {
+  return static_cast<size_t>(std::clamp<long long>(declared, 0, static_cast<long long>(bytes / min_bytes)));
+}
+
 // "1 vertex", "3 vertices", "2 faces".
 std::string count_text(long long n, std::string_view what) {
   const std::string word(what);
@@ -297,7 +311,7 @@ TriMesh read_off(const fs::path& file, std::string_view data) {
   t.word();  // the edge count, unused and sometimes left out
   t.next_line();
   Builder b;
-  b.xyz.reserve(static_cast<size_t>(nv) * 3);
+  b.xyz.reserve(3 * plausible_count(nv, data.size(), 6));
   const std::string declared =
       "it declares " + count_text(nv, "vertex") + " and " + count_text(nf, "face");
   for (long long i = 0; i < nv; ++i) {
@@ -540,10 +554,17 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
   }
   if (ptag >= 0 && face->properties[ptag].list) fail(file, "the PLY face 'tag' is a list");
 
+  // Vertex indices and triangle numbers are ints.
+  constexpr long long max_count = std::numeric_limits<int>::max() / 3;
+  if (vertex->count > max_count || face->count > max_count) {
+    fail(file, "the PLY header declares more than " + std::to_string(max_count) +
+                   " vertices or faces; split the mesh");
+  }
   const long long nv = vertex->count;
   Builder b;
-  b.xyz.reserve(static_cast<size_t>(nv) * 3);
-  b.tri.reserve(static_cast<size_t>(face->count) * 3);
+  // Binary PLY needs at least 3 bytes per vertex (3 x int8) and 4 per triangle.
+  b.xyz.reserve(3 * plausible_count(nv, data.size(), 3));
+  b.tri.reserve(3 * plausible_count(face->count, data.size(), 4));
   Text t(file, data, false);
   if (!binary) {
     // Move the text cursor to the body.
@@ -554,27 +575,40 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
   const char* const end = data.data() + data.size();
   std::vector<double> values;
   for (const PlyElement& e : elements) {
+    // An element without properties takes no bytes, however many the header declares.
+    if (e.properties.empty()) continue;
     const bool is_vertex = &e == vertex, is_face = &e == face;
     for (long long i = 0; i < e.count; ++i) {
-      const std::string where = "it ends inside " + e.name + " " + std::to_string(i) + " of " +
-                                std::to_string(e.count);
+      const auto where = [&] {
+        return "it ends inside " + e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
+      };
       // Reads one value; properties nobody uses are stepped over unparsed.
       enum Use { coordinate, integer, skip };
       auto next = [&](PlyType type, Use use) -> double {
         if (binary) {
           const size_t n = ply_size(type);
-          if (static_cast<size_t>(end - p) < n) truncated(file, where);
+          if (static_cast<size_t>(end - p) < n) truncated(file, where());
           const double x = ply_value(type, p);
           p += n;
           if (use == coordinate && !std::isfinite(x)) {
             fail(file, e.name + " " + std::to_string(i) + " has a non-finite coordinate");
           }
+          // A count, index or tag stored as float must be a whole number an int can hold.
+          if (use == integer && !(std::abs(x) <= std::numeric_limits<int>::max() && x == std::floor(x))) {
+            fail(file, e.name + " " + std::to_string(i) + " has a count, index or tag that is not a whole number within the range of an int");
+          }
           return x;
         }
         const std::string_view w = t.token();
-        if (w.empty()) truncated(file, where);
+        if (w.empty()) truncated(file, where());
         if (use == coordinate) return t.coordinate(w, "a coordinate");
-        if (use == integer) return static_cast<double>(t.integer(w, "an integer"));
+        if (use == integer) {
+          const long long n = t.integer(w, "an integer");
+          if (n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max()) {
+            t.fail("integer " + std::to_string(n) + " is out of range");
+          }
+          return static_cast<double>(n);
+        }
         return 0.0;
       };
       int tag = kNoFaceTag;
@@ -589,7 +623,7 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
             const bool indices = is_face && slot == pindex;
             const double v = next(prop.type, indices ? integer : skip);
             if (indices) {
-              if (v < 0 || v >= static_cast<double>(nv) || v != std::floor(v)) {
+              if (v < 0 || v >= static_cast<double>(nv)) {
                 fail(file, "face " + std::to_string(i) + " refers to vertex " +
                                std::to_string(static_cast<long long>(v)) +
                                ", out of range (the file has " + count_text(nv, "vertex") + ")");
@@ -768,8 +802,12 @@ MeshFormat detect_mesh_format(const fs::path& path) {
 
 TriMesh read_mesh(const fs::path& path) {
   std::uintmax_t size = 0;
-  const std::string data = read_bytes(path, 0, &size);
-  switch (format_of(path, data, size)) {
+  return read_mesh_bytes(read_bytes(path, 0, &size), path);
+}
+
+TriMesh read_mesh_bytes(std::string_view data, const fs::path& path) {
+  if (data.empty()) throw Error("cannot read " + quoted(path) + ": the file is empty");
+  switch (format_of(path, data, data.size())) {
     case MeshFormat::obj: return read_obj(path, data);
     case MeshFormat::off: return read_off(path, data);
     case MeshFormat::stl_ascii: return read_stl_ascii(path, data);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "mesh/trimesh.hpp"
 
@@ -29,6 +30,11 @@ MeshFormat detect_mesh_format(const std::filesystem::path& path);
 /// empty, of an unknown or contradictory format, truncated, malformed, has a non-finite
 /// coordinate or an out-of-range vertex index, or holds no triangle.
 TriMesh read_mesh(const std::filesystem::path& path);
+
+/// read_mesh() for a file's content already in memory (a download, an archive member, a
+/// fuzzer's input): the extension of `name` picks the format exactly as for a file, and error
+/// messages name `name`. Throws Error as read_mesh() does.
+TriMesh read_mesh_bytes(std::string_view content, const std::filesystem::path& name);
 
 struct WriteMeshOptions {
   /// The format to write. `automatic` (the default) follows the extension: .obj, .off,

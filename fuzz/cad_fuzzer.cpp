@@ -1,0 +1,47 @@
+// Fuzzes the STEP/IGES entry of cad/: describe() and load_sheet() on the bytes written to a
+// temporary file (OpenCASCADE reads files only). Any input must either give a description and
+// a mesh whose triangles index its vertices, or throw blankflat::Error. Inputs above 64 KB are
+// skipped: OpenCASCADE's time grows fast with size, and small files reach the same code.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cad/describe.hpp"
+#include "cad/load_sheet.hpp"
+#include "mesh/error.hpp"
+
+namespace {
+
+const std::filesystem::path& input_path() {
+  static const std::filesystem::path path = std::filesystem::temp_directory_path() /
+      ("blankflat-fuzz-" + std::to_string(getpid()) + BLANKFLAT_FUZZ_EXTENSION);
+  return path;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > 64 * 1024) return 0;
+  const std::filesystem::path& path = input_path();
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    if (!out) std::abort();
+  }
+  try {
+    blankflat::describe(path);
+    const blankflat::CadSheet sheet = blankflat::load_sheet(path);
+    const blankflat::TriMesh& m = sheet.mesh;
+    if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count())) std::abort();
+    if (!m.V.allFinite()) std::abort();
+  } catch (const blankflat::Error&) {
+  }
+  std::filesystem::remove(path);
+  return 0;
+}

@@ -1,0 +1,81 @@
+// Fuzzes flatten() on small meshes: lifted grid sheets with holes and notches, raw triangle
+// soups (non-manifold, disconnected, closed, degenerate) and sheets with one arbitrary
+// coordinate (NaN, infinite, huge). flatten() must either throw blankflat::Error or return a
+// finite flat pattern in which no real triangle is flipped or collapsed, counted here from the
+// positions. Floating-point traps are on during the call, so a division by zero, an invalid
+// operation or an overflow anywhere inside is a crash, not a NaN in a blank.
+
+#include <fenv.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+
+#include "flatten/flatten.hpp"
+#include "fuzz_input.hpp"
+#include "mesh/error.hpp"
+
+namespace {
+
+using namespace blankflat;
+
+// Traps FE_DIVBYZERO, FE_INVALID and FE_OVERFLOW while alive; libFuzzer's own code runs untrapped.
+struct FloatingPointTraps {
+  FloatingPointTraps() {
+    feclearexcept(FE_ALL_EXCEPT);
+    feenableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW);
+  }
+  ~FloatingPointTraps() {
+    fedisableexcept(FE_ALL_EXCEPT);
+    feclearexcept(FE_ALL_EXCEPT);
+  }
+};
+
+TriMesh soup(fuzz::Bytes& in) {
+  TriMesh m;
+  const int nv = 3 + in.below(10), nf = 1 + in.below(16);
+  m.V.resize(nv, 3);
+  for (int v = 0; v < nv; ++v) {
+    for (int d = 0; d < 3; ++d) m.V(v, d) = in.offset(0.1);
+  }
+  m.F.resize(nf, 3);
+  for (int t = 0; t < nf; ++t) {
+    for (int k = 0; k < 3; ++k) m.F(t, k) = in.below(nv);
+  }
+  m.face_tags = Eigen::VectorXi::Constant(nf, kNoFaceTag);
+  return m;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Bytes in(data, size);
+  FlattenOptions options;
+  const int mode = in.below(4);
+  options.method = in.bit() ? FlattenMethod::paper : FlattenMethod::standard;
+  options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
+  options.max_iterations = 1 + in.below(30);
+  TriMesh mesh = mode == 2 ? soup(in) : fuzz::grid_sheet(in, true);
+  if (mode == 3) mesh.V(in.below(static_cast<int>(mesh.V.rows())), in.below(3)) = in.raw_double();
+
+  FlatResult result;
+  try {
+    const FloatingPointTraps traps;
+    result = flatten(mesh, options);
+  } catch (const Error&) {
+    return 0;
+  }
+  if (result.uv.rows() != mesh.V.rows() || !result.uv.allFinite()) std::abort();
+  int positive = 0, negative = 0, collapsed = 0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (mesh.face_tags[t] == kFillerTag) continue;
+    const Eigen::Vector2d a = result.uv.row(mesh.F(t, 0)), b = result.uv.row(mesh.F(t, 1)),
+                          c = result.uv.row(mesh.F(t, 2));
+    const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    (cross > 0 ? positive : cross < 0 ? negative : collapsed) += 1;
+  }
+  if ((positive > 0 && negative > 0) || collapsed > 0 || result.distortion.flipped_triangles != 0) {
+    std::abort();
+  }
+  return 0;
+}

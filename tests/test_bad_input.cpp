@@ -1,0 +1,538 @@
+// Bad input, written by the tests themselves, and the tricky real files (kind f of
+// ../shared/data/cad/SOURCES.md): each must give its specific error or its valid result, never
+// a crash, a hang or a wrong blank. The command line must turn every error into exit code 1
+// and one line on stderr, and write nothing.
+
+#include <fenv.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cad/describe.hpp"
+#include "cad/load_sheet.hpp"
+#include "flatten/flatten.hpp"
+#include "mesh/clean.hpp"
+#include "mesh/error.hpp"
+#include "mesh/io.hpp"
+#include "mesh/sheet.hpp"
+#include "mesh/topology.hpp"
+#include "support.hpp"
+
+using namespace blankflat;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_bytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  REQUIRE(out);
+}
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string read_error(const fs::path& path) {
+  try {
+    read_mesh(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  FAIL("read_mesh accepted " << path);
+  return {};
+}
+
+/// Division by zero, invalid operations and overflow trap while flatten() runs on bad input.
+struct TrapFloatingPoint {
+  TrapFloatingPoint() {
+    feclearexcept(FE_ALL_EXCEPT);
+    feenableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW);
+  }
+  ~TrapFloatingPoint() {
+    fedisableexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW);
+    feclearexcept(FE_ALL_EXCEPT);
+  }
+};
+
+std::string flatten_error(const TriMesh& mesh) {
+  try {
+    const TrapFloatingPoint traps;
+    flatten(mesh);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  FAIL("flatten accepted the mesh");
+  return {};
+}
+
+TriMesh mesh_of(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3i>& triangles) {
+  TriMesh m;
+  m.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = points[i];
+  m.F.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (size_t i = 0; i < triangles.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = triangles[i];
+  m.face_tags = Eigen::VectorXi::Constant(m.F.rows(), kNoFaceTag);
+  return m;
+}
+
+/// A 10 x 10 mm square of two triangles, offset by `at`.
+TriMesh square(const Eigen::Vector3d& at = Eigen::Vector3d::Zero()) {
+  return mesh_of({at, at + Eigen::Vector3d(10, 0, 0), at + Eigen::Vector3d(10, 10, 0), at + Eigen::Vector3d(0, 10, 0)},
+                 {{0, 1, 2}, {0, 2, 3}});
+}
+
+std::string noise(size_t n, unsigned seed) {
+  std::mt19937 random(seed);
+  std::string bytes(n, '\0');
+  for (char& c : bytes) c = static_cast<char>(random() & 0xff);
+  return bytes;
+}
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+bool folder_is_empty(const fs::path& dir) { return !fs::exists(dir) || fs::is_empty(dir); }
+
+/// Runs `blankflat ARGS` and returns its exit code; `err` gets what it wrote to stderr.
+int run_blankflat(const std::string& args, std::string* err) {
+  return test::run("{ " + quoted(test::blankflat_exe()) + " " + args + " >/dev/null; }", err);
+}
+
+/// `blankflat flatten INPUT -o OUT [extra]` must fail: exit 1, one line on stderr that names the
+/// file and says `what`, and nothing in OUT.
+void expect_cli_failure(const fs::path& input, const fs::path& out, const std::string& what,
+                        const std::string& extra = "") {
+  std::string err;
+  const int code = run_blankflat("flatten " + quoted(input) + " -o " + quoted(out) + " " + extra, &err);
+  INFO("blankflat flatten " << input << " said: " << err);
+  CHECK(code == 1);
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK_THAT(err, Contains(input.filename().string()) && Contains(what));
+  CHECK(folder_is_empty(out));
+}
+
+/// `blankflat flatten INPUT -o OUT` must succeed and write the DXF, SVG and JSON report;
+/// returns the report.
+nlohmann::json expect_cli_blank(const fs::path& input, const fs::path& out) {
+  std::string err;
+  const int code = run_blankflat("flatten " + quoted(input) + " -o " + quoted(out), &err);
+  INFO("blankflat flatten " << input << " said: " << err);
+  REQUIRE(code == 0);
+  const std::string stem = input.stem().string();
+  for (const char* suffix : {".dxf", ".svg", ".json"}) CHECK(fs::is_regular_file(out / (stem + suffix)));
+  const nlohmann::json report = nlohmann::json::parse(read_bytes(out / (stem + ".json")));
+  CHECK(report["distortion"]["flipped_triangles"] == 0);
+  return report;
+}
+
+const std::vector<const char*> kMeshExtensions = {".obj", ".off", ".stl", ".ply"};
+
+}  // namespace
+
+TEST_CASE("bad input: empty files", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-empty");
+  for (const char* ext : kMeshExtensions) {
+    const fs::path file = dir / (std::string("empty") + ext);
+    write_bytes(file, "");
+    CHECK_THAT(read_error(file), Contains("empty" + std::string(ext)) && Contains("the file is empty"));
+    CHECK_THROWS_WITH(read_mesh_bytes("", file), Contains("the file is empty"));
+  }
+  write_bytes(dir / "empty.step", "");
+  CHECK_THROWS_WITH(load_sheet(dir / "empty.step"), Contains("empty.step") && Contains("empty"));
+  expect_cli_failure(dir / "empty.stl", dir / "out", "the file is empty");
+  expect_cli_failure(dir / "empty.step", dir / "out", "the file is empty");
+}
+
+TEST_CASE("bad input: truncated files", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-truncated");
+  const TriMesh m = square();
+  for (const char* name : {"t.stl", "t.ply"}) {
+    write_mesh(dir / name, m);  // binary
+    const std::string whole = read_bytes(dir / name);
+    write_bytes(dir / name, whole.substr(0, whole.size() - 7));
+    CHECK_THAT(read_error(dir / name), Contains("truncated"));
+  }
+  write_mesh(dir / "t.off", m);
+  const std::string off = read_bytes(dir / "t.off");
+  write_bytes(dir / "t.off", off.substr(0, off.find("3 0 2 3")));
+  CHECK_THAT(read_error(dir / "t.off"),
+             Contains("truncated") && Contains("declares 4 vertices and 2 faces") && Contains("after 1 face"));
+  write_mesh(dir / "t.stl", m, {MeshFormat::stl_ascii});
+  const std::string stl = read_bytes(dir / "t.stl");
+  write_bytes(dir / "t.stl", stl.substr(0, stl.find("endsolid")));
+  CHECK_THAT(read_error(dir / "t.stl"), Contains("truncated") && Contains("endsolid"));
+  expect_cli_failure(dir / "t.stl", dir / "out", "truncated");
+
+  // A STEP file cut in half refers to instances it no longer defines.
+  write_bytes(dir / "half.step", R"(ISO-10303-21;
+HEADER;
+FILE_DESCRIPTION((''),'2;1');
+FILE_NAME('half.step','2026-01-01T00:00:00',(''),(''),'','','');
+FILE_SCHEMA(('AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }'));
+ENDSEC;
+DATA;
+#1=ADVANCED_FACE('',(#2),#3,.T.);
+#2=FACE_OUTER_BOUND('',#4,.T.);
+)");
+  CHECK_THROWS_WITH(load_sheet(dir / "half.step"), Contains("half.step") && Contains("does not define"));
+  expect_cli_failure(dir / "half.step", dir / "out", "does not define");
+}
+
+TEST_CASE("bad input: headers that declare more than the file holds", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-headers");
+  // Counts near the int limit in a tiny file: refused as truncated without reserving gigabytes.
+  write_bytes(dir / "many.off", "OFF\n2147483647 2147483647 0\n0 0 0\n");
+  CHECK_THAT(read_error(dir / "many.off"), Contains("truncated") && Contains("declares 2147483647 vertices"));
+  const std::string ply_head = "ply\nformat binary_little_endian 1.0\n";
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  write_bytes(dir / "many.ply", ply_head + "element vertex 700000000\n" + xyz +
+                                    "element face 700000000\nproperty list uchar int vertex_indices\nend_header\n" +
+                                    std::string(12, '\0'));
+  CHECK_THAT(read_error(dir / "many.ply"), Contains("truncated") && Contains("vertex 1 of 700000000"));
+  write_bytes(dir / "huge.ply", ply_head + "element vertex 3000000000\n" + xyz + "end_header\n");
+  CHECK_THAT(read_error(dir / "huge.ply"), Contains("declares more than"));
+  // An element without properties takes no bytes however many there are: skipped at once.
+  const std::string triangle = std::string(36, '\0') + "\x03" + std::string("\0\0\0\0\x01\0\0\0\x02\0\0\0", 12);
+  std::string empty_element = ply_head + "element vertex 3\n" + xyz + "element nothing 1000000000000000\n" +
+                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + triangle;
+  std::memcpy(empty_element.data() + empty_element.size() - 49 + 12, "\0\0\x80\x3f", 4);  // vertex 1: x = 1
+  std::memcpy(empty_element.data() + empty_element.size() - 49 + 28, "\0\0\x80\x3f", 4);  // vertex 2: y = 1
+  write_bytes(dir / "empty-element.ply", empty_element);
+  const TriMesh one = read_mesh(dir / "empty-element.ply");
+  CHECK(one.triangle_count() == 1);
+  CHECK(one.V(1, 0) == 1.0f);
+  CHECK(one.V(2, 1) == 1.0f);
+  // A list count stored as a float must be a whole number an int holds, not 1e30 or NaN.
+  std::string float_count = ply_head + "element vertex 3\n" + xyz +
+                            "element face 1\nproperty list float int vertex_indices\nend_header\n" +
+                            std::string(36, '\0');
+  for (const float count : {1e30f, NAN, 2.5f}) {
+    std::string bytes = float_count + std::string(4, '\0') + std::string(12, '\0');
+    std::memcpy(bytes.data() + float_count.size(), &count, 4);
+    write_bytes(dir / "float-count.ply", bytes);
+    CHECK_THAT(read_error(dir / "float-count.ply"), Contains("not a whole number"));
+  }
+}
+
+TEST_CASE("bad input: binary noise", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-noise");
+  const std::string bytes = noise(4096, 17);
+  for (const char* ext : kMeshExtensions) write_bytes(dir / (std::string("noise") + ext), bytes);
+  CHECK_THAT(read_error(dir / "noise.obj"), Contains("binary data, not obj text"));
+  CHECK_THAT(read_error(dir / "noise.off"), Contains("binary data, not off text"));
+  CHECK_THAT(read_error(dir / "noise.ply"), Contains("not a PLY file"));
+  // Random bytes as a binary STL: the header's triangle count is far more than the file holds.
+  CHECK_THAT(read_error(dir / "noise.stl"), Contains("truncated") && Contains("4096 bytes"));
+  write_bytes(dir / "noise.step", bytes);
+  write_bytes(dir / "noise.igs", bytes);
+  for (const char* name : {"noise.step", "noise.igs"}) {
+    CHECK_THROWS_WITH(load_sheet(dir / name), Contains(name) && Contains("not a STEP or IGES file"));
+    CHECK_THROWS_WITH(describe(dir / name), Contains("not a STEP or IGES file"));
+  }
+  expect_cli_failure(dir / "noise.ply", dir / "out", "not a PLY file");
+  expect_cli_failure(dir / "noise.igs", dir / "out", "not a STEP or IGES file");
+}
+
+TEST_CASE("bad input: files under the wrong extension", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-extension");
+  TriMesh m = square();
+  // A text mesh long enough to be mistaken for a binary STL header.
+  for (int i = 0; i < 3; ++i) m.V.row(i) += Eigen::RowVector3d(0.123456789, 0.987654321, 0.5);
+  write_mesh(dir / "part.obj", m);
+  fs::copy_file(dir / "part.obj", dir / "obj-as.stl");
+  fs::copy_file(dir / "part.obj", dir / "obj-as.ply");
+  fs::copy_file(dir / "part.obj", dir / "obj-as.step");
+  fs::copy_file(dir / "part.obj", dir / "obj-as.txt");
+  write_mesh(dir / "part.stl", m);
+  fs::copy_file(dir / "part.stl", dir / "stl-as.obj");
+  CHECK_THAT(read_error(dir / "obj-as.stl"), Contains("not an STL file") && Contains("extension"));
+  CHECK_THAT(read_error(dir / "obj-as.ply"), Contains("not a PLY file"));
+  CHECK_THAT(read_error(dir / "stl-as.obj"), Contains("binary data"));
+  CHECK_THAT(read_error(dir / "obj-as.txt"), Contains("unknown mesh format '.txt'"));
+  CHECK_THROWS_WITH(load_sheet(dir / "obj-as.step"), Contains("not a STEP or IGES file"));
+  // The same content under the right name is a square.
+  CHECK(read_mesh(dir / "part.obj").triangle_count() == 2);
+  expect_cli_failure(dir / "obj-as.stl", dir / "out", "not an STL file");
+  expect_cli_failure(dir / "obj-as.step", dir / "out", "not a STEP or IGES file");
+}
+
+TEST_CASE("bad input: huge coordinates", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-huge");
+  write_bytes(dir / "over.obj", "v 0 0 0\nv 1 0 0\nv 0 1e309 0\nf 1 2 3\n");
+  CHECK_THAT(read_error(dir / "over.obj"), Contains("line 3") && Contains("out of the range of a double"));
+
+  // Representable but absurd: the weld grid cannot number its cells; flatten() overflows its
+  // squared lengths unless it refuses first.
+  write_mesh(dir / "huge.obj", mesh_of({{1e300, 0, 0}, {1e300, 1e299, 0}, {-1e300, 0, 1e300}}, {{0, 1, 2}}));
+  CHECK(read_mesh(dir / "huge.obj").V(0, 0) == 1e300);
+  CHECK_THROWS_WITH(clean_mesh(read_mesh(dir / "huge.obj")), Contains("too small for coordinates this large"));
+  CHECK_THAT(flatten_error(mesh_of({{1e300, 0, 0}, {1e300, 1e299, 0}, {-1e300, 0, 1e300}}, {{0, 1, 2}})),
+             Contains("flatten:"));
+  expect_cli_failure(dir / "huge.obj", dir / "out", "too small for coordinates this large");
+
+  // Far from the origin but sane (10 km away, a 10 mm square): the blank is still the square.
+  write_mesh(dir / "far.obj", square(Eigen::Vector3d(1e7, -1e7, 5e6)));
+  const nlohmann::json report = expect_cli_blank(dir / "far.obj", dir / "far");
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(100.0).epsilon(1e-6));
+  CHECK(report["blank"]["perimeter_mm"].get<double>() == Approx(40.0).epsilon(1e-6));
+}
+
+TEST_CASE("bad input: NaN and infinity", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-nan");
+  write_bytes(dir / "nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n");
+  CHECK_THAT(read_error(dir / "nan.obj"), Contains("line 3") && Contains("non-finite coordinate 'nan'"));
+  write_bytes(dir / "inf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n");
+  CHECK_THAT(read_error(dir / "inf.off"), Contains("line 5") && Contains("non-finite coordinate '-inf'"));
+  write_bytes(dir / "nan.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 NaN 0\n0 1 0\n3 0 1 2\n");
+  CHECK_THAT(read_error(dir / "nan.ply"), Contains("non-finite coordinate"));
+  write_mesh(dir / "nan.stl", square());
+  std::string stl = read_bytes(dir / "nan.stl");
+  const float nan = NAN;
+  std::memcpy(stl.data() + 84 + 50 + 12 + 8, &nan, 4);  // triangle 1, first corner's z
+  write_bytes(dir / "nan.stl", stl);
+  CHECK_THAT(read_error(dir / "nan.stl"), Contains("triangle 1 has a non-finite coordinate"));
+  expect_cli_failure(dir / "nan.stl", dir / "out", "non-finite");
+
+  TriMesh m = square();
+  m.V(2, 1) = NAN;
+  CHECK_THAT(flatten_error(m), Contains("non-finite"));
+  CHECK_THROWS_WITH(clean_mesh(m), Contains("vertex 2 has a non-finite coordinate"));
+}
+
+TEST_CASE("bad input: zero-area triangles", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-zero-area");
+  // The square plus a sliver on its bottom edge (three collinear corners).
+  TriMesh m = mesh_of({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {0, 10, 0}, {5, 0, 0}}, {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}});
+  const CleanResult cleaned = clean_mesh(m);
+  CHECK(cleaned.report.zero_area_triangles == 1);
+  CHECK(cleaned.mesh.triangle_count() == 2);
+  CHECK(disk_test(cleaned.mesh).is_disk);
+  CHECK_THAT(flatten_error(m), Contains("triangle 2 is degenerate"));
+  // Through the command line the sliver is cleaned away and the square is the blank.
+  write_mesh(dir / "sliver.obj", m);
+  const nlohmann::json report = expect_cli_blank(dir / "sliver.obj", dir / "sliver");
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(100.0));
+
+  // Nothing but slivers: no triangle is left to flatten.
+  write_mesh(dir / "slivers.obj", mesh_of({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {{0, 1, 2}, {1, 2, 3}}));
+  expect_cli_failure(dir / "slivers.obj", dir / "out", "no triangles");
+}
+
+TEST_CASE("bad input: non-manifold fans", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-non-manifold");
+  // A fin: three right triangles (legs 10 mm) on the edge 0-1.
+  const TriMesh fin =
+      mesh_of({{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, -10, 0}, {0, 0, 10}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
+  const std::vector<NonManifoldEdge> edges = non_manifold_edges(fin);
+  REQUIRE(edges.size() == 1);
+  CHECK(edges[0].a == 0);
+  CHECK(edges[0].b == 1);
+  CHECK(edges[0].triangles == std::vector<int>{0, 1, 2});
+  CHECK(disk_test(fin).defect == DiskDefect::non_manifold);
+  // A bowtie: two triangles that touch at vertex 0 only.
+  const TriMesh bowtie = mesh_of({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {-10, 0, 0}, {-10, -10, 0}}, {{0, 1, 2}, {0, 3, 4}});
+  CHECK(non_manifold_vertices(bowtie) == std::vector<int>{0});
+  SheetReport sheet_report;
+  CHECK(prepare_sheets(bowtie, {}, &sheet_report).size() == 2);
+  CHECK(flatten_error(bowtie) == "flatten: the mesh has 2 separate pieces; flatten each piece on its own");
+
+  // The command line splits both into their flaps: every flap is its own exact blank.
+  write_mesh(dir / "fin.obj", fin);
+  nlohmann::json report = expect_cli_blank(dir / "fin.obj", dir / "fin");
+  CHECK(report["blank"]["outer_contours"] == 3);
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(150.0));
+  write_mesh(dir / "bowtie.obj", bowtie);
+  report = expect_cli_blank(dir / "bowtie.obj", dir / "bowtie");
+  CHECK(report["blank"]["outer_contours"] == 2);
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(100.0));
+}
+
+TEST_CASE("bad input: a million duplicate vertices", "[bad_input]") {
+  const fs::path dir = test::scratch_dir("bad-soup");
+  // A 500 x 334 grid of 1 mm squares written as binary STL: 334000 triangles that each repeat
+  // their corners, 1002000 vertices in all, which welding must bring back to 501 x 335.
+  const int nx = 500, ny = 334;
+  TriMesh grid;
+  grid.V.resize((nx + 1) * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) grid.V.row(j * (nx + 1) + i) << i, j, 0.0;
+  }
+  grid.F.resize(2 * nx * ny, 3);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i, t = 2 * (j * nx + i);
+      grid.F.row(t) << a, a + 1, a + nx + 2;
+      grid.F.row(t + 1) << a, a + nx + 2, a + nx + 1;
+    }
+  }
+  write_mesh(dir / "soup.stl", grid);
+  const TriMesh soup = read_mesh(dir / "soup.stl");
+  REQUIRE(soup.vertex_count() == 1'002'000);
+  const CleanResult cleaned = clean_mesh(soup);
+  CHECK(cleaned.mesh.vertex_count() == (nx + 1) * (ny + 1));
+  CHECK(cleaned.mesh.triangle_count() == 2 * nx * ny);
+  CHECK(cleaned.report.welded_vertices == 1'002'000 - (nx + 1) * (ny + 1));
+  CHECK(cleaned.report.removed_triangles() == 0);
+  const TopologyReport topology = analyze_topology(cleaned.mesh);
+  CHECK(topology.disk.is_disk);
+  REQUIRE(topology.boundary_loop_lengths.size() == 1);
+  CHECK(topology.boundary_loop_lengths[0] == Approx(2.0 * (nx + ny)));
+
+  // Every corner at one point: all triangles collapse and nothing is left.
+  TriMesh point = soup;
+  point.V.setConstant(3.25);
+  const CleanResult collapsed = clean_mesh(point);
+  CHECK(collapsed.report.welded_vertices == 1'002'000 - 1);
+  CHECK(collapsed.report.repeated_index_triangles == 2 * nx * ny);
+  CHECK(collapsed.mesh.triangle_count() == 0);
+
+  // The command line refuses the part before the solve when it is over its triangle budget.
+  expect_cli_failure(dir / "soup.stl", dir / "out", "more than --max-triangles 100000", "--max-triangles 100000");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tricky real files (kind f).
+
+TEST_CASE("bad input: a box declared as an open shell is a solid, not a sheet", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path file = *data / "occt_box_openshell_closed.stp";
+  const CadInfo info = describe(file);
+  REQUIRE(info.bodies.size() == 1);
+  CHECK(info.bodies[0].kind == "solid");
+  CHECK(info.bodies[0].closed);
+  CHECK_FALSE(info.bodies[0].sheet);
+  CHECK(info.faces.size() == 6);
+  CHECK(info.bodies[0].area == Approx(2400.0));
+  CHECK_THROWS_WITH(load_sheet(file), Contains("not a sheet of constant thickness"));
+  expect_cli_failure(file, test::scratch_dir("bad-box") / "out", "not a sheet of constant thickness");
+}
+
+TEST_CASE("bad input: a corrupted multi-solid file is refused before OpenCASCADE reads it", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path file = *data / "occt_corrupted_solids.stp";
+  CHECK_THROWS_WITH(describe(file), Contains("damaged STEP file") && Contains("does not define"));
+  CHECK_THROWS_WITH(load_sheet(file), Contains("damaged STEP file"));
+  expect_cli_failure(file, test::scratch_dir("bad-corrupted") / "out", "damaged STEP file");
+}
+
+TEST_CASE("bad input: faces that fail BRepCheck or OpenCASCADE's translation still flatten", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path dir = test::scratch_dir("bad-invalid-faces");
+  // A trimmed B-spline face whose trim loop fails BRepCheck.
+  const CadInfo f45 = describe(*data / "occt_invalid_face_f45.igs");
+  REQUIRE(f45.faces.size() == 1);
+  CHECK_FALSE(f45.faces[0].valid);
+  nlohmann::json report = expect_cli_blank(*data / "occt_invalid_face_f45.igs", dir / "f45");
+  CHECK(report["blank"]["outer_contours"] == 1);
+  // The blank of a curved face is about as large as the face (strain stays small).
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(f45.faces[0].area).epsilon(0.02));
+  // A CATIA trimmed surface that other OpenCASCADE readers turn into a null shape.
+  const CadInfo t1 = describe(*data / "occt_untranslatable_t1.igs");
+  REQUIRE(t1.faces.size() == 1);
+  CHECK(t1.free_edges == 20);
+  report = expect_cli_blank(*data / "occt_untranslatable_t1.igs", dir / "t1");
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(t1.faces[0].area).epsilon(0.02));
+}
+
+TEST_CASE("bad input: an IGES file with a malformed global section is read", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const CadInfo info = describe(*data / "occt_bad_header.igs");
+  CHECK(info.format == "IGES");
+  REQUIRE(info.faces.size() == 1);
+  CHECK(info.faces[0].valid);
+  CHECK(info.free_edges == 4);
+  CHECK(info.bbox_max[2] - info.bbox_min[2] == Approx(214.198).margin(0.01));
+}
+
+TEST_CASE("bad input: a file whose OpenCASCADE bounding box blows up", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const CadInfo info = describe(*data / "occt_rhino_infinite_bbox.stp");
+  CHECK(info.faces.size() == 8);
+  CHECK(info.bodies.size() == 3);
+  CHECK(info.file_unit == "centimetre");
+  // The sheets are a few metres across (11.4 m^2 of area in the largest shell): the described
+  // size must be theirs, not OpenCASCADE's "infinite" box of +-1e100.
+  for (int d = 0; d < 3; ++d) {
+    INFO("axis " << d << ": " << info.bbox_min[d] << " .. " << info.bbox_max[d]);
+    CHECK(std::isfinite(info.bbox_min[d]));
+    CHECK(info.bbox_max[d] - info.bbox_min[d] < 1e5);
+  }
+}
+
+TEST_CASE("bad input: a turbine shell with sliver faces and micro-edges is described", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const CadInfo info = describe(*data / "occt_turbine_open_shell.stp");
+  REQUIRE(info.bodies.size() == 1);
+  CHECK(info.bodies[0].kind == "shell");
+  CHECK_FALSE(info.bodies[0].closed);
+  CHECK(info.faces.size() == 53);
+  CHECK(info.bbox_max[0] - info.bbox_min[0] == Approx(64.0).margin(0.01));
+}
+
+TEST_CASE("bad input: a tiny shell with a reversed face never crashes the command line", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path file = *data / "occt_tiny_invalid_shell.stp";
+  const CadInfo info = describe(file);
+  CHECK(info.faces.size() == 16);
+  const fs::path out = test::scratch_dir("bad-tiny") / "out";
+  std::string err;
+  const int code = run_blankflat("flatten " + quoted(file) + " -o " + quoted(out), &err);
+  INFO("blankflat said: " << err);
+  // Either the blank (all three outputs) or a one-line error and nothing written.
+  REQUIRE((code == 0 || code == 1));
+  if (code == 0) {
+    for (const char* suffix : {".dxf", ".svg", ".json"}) {
+      CHECK(fs::is_regular_file(out / (std::string("occt_tiny_invalid_shell") + suffix)));
+    }
+  } else {
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+    CHECK(folder_is_empty(out));
+  }
+}
+
+TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  // OpenCASCADE 7.6 crashes on this file when it reads it, so it is only ever handed to the
+  // batch, whose worker processes contain the damage; the good part beside it must not suffer.
+  const fs::path dir = test::scratch_dir("bad-batch");
+  write_mesh(dir / "good.obj", square());
+  const fs::path bad = *data / "occt_msb_on_open_shell.step";
+  std::string err;
+  const int code = run_blankflat("batch -j 2 " + quoted(bad) + " " + quoted(dir / "good.obj") + " -o " +
+                                 quoted(dir / "out"), &err);
+  INFO("blankflat batch said: " << err);
+  CHECK(code == 1);
+  const nlohmann::json summary = nlohmann::json::parse(read_bytes(dir / "out" / "summary.json"));
+  CHECK(summary["counts"]["ok"] == 1);
+  CHECK(summary["counts"]["failed"] == 1);
+  for (const nlohmann::json& part : summary["parts"]) {
+    const std::string input = part["input"];
+    if (input.find("occt_msb_on_open_shell") != std::string::npos) {
+      CHECK(part["status"] == "failed");
+      CHECK_FALSE(part["error"].get<std::string>().empty());
+    } else {
+      CHECK(part["status"] == "ok");
+    }
+  }
+}
