@@ -121,8 +121,7 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sparsity of the 2n x 2n systems (initial graph and stiffness share it: one symbolic analysis).
-// Lower triangle, column-major; the dofs of vertex v are 2v (x) and 2v + 1 (y).
+// Sparsity of the systems: all follow the vertex adjacency of the sheet.
 
 /// Vertex adjacency of the sheet, shared by both kinds of system.
 struct Adjacency {
@@ -223,15 +222,16 @@ struct Pattern {
 };
 
 
-/// Sparsity of the n x n complex Hermitian systems: a flat position is the complex number
-/// x + i y, and both the intrinsic equations (eq. 1) and the release's constant metric are
-/// complex-linear, so their systems are a quarter of the size of the real 2n x 2n ones.
+/// Sparsity of the n x n systems, one unknown per vertex. The intrinsic equations (eq. 1) are
+/// complex-linear in the flat position x + i y, so their system is complex Hermitian, a quarter
+/// of the size of the real 2n x 2n one; the release's metric is real and the same for x and y.
 /// Lower triangle, column-major.
-struct HermitianPattern {
-  CSpMat matrix;
+template <class Scalar>
+struct VertexPattern {
+  Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> matrix;
   std::vector<std::array<int, 3>> slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
 
-  HermitianPattern(const Sheet& s, const Adjacency& p) {
+  VertexPattern(const Sheet& s, const Adjacency& p) {
     const int n = s.n();
     matrix.resize(n, n);
     matrix.resizeNonZeros(n + p.start[n]);
@@ -253,14 +253,14 @@ struct HermitianPattern {
     clear();
   }
 
-  void clear() { std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), Complex(0.0)); }
+  void clear() { std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), Scalar(0.0)); }
   void add_diagonal(int v, double d) { matrix.valuePtr()[matrix.outerIndexPtr()[v]] += d; }
 
   /// Adds the Hermitian form sum_ij conj(z_i) M_ij z_j of one triangle's corners.
-  void add_element(int t, const std::array<int, 3>& f, const Eigen::Matrix3cd& M) {
-    Complex* val = matrix.valuePtr();
+  void add_element(int t, const std::array<int, 3>& f, const Eigen::Matrix<Scalar, 3, 3>& M) {
+    Scalar* val = matrix.valuePtr();
     const int* outer = matrix.outerIndexPtr();
-    for (int i = 0; i < 3; ++i) val[outer[f[i]]] += M(i, i).real();
+    for (int i = 0; i < 3; ++i) val[outer[f[i]]] += std::real(M(i, i));
     for (int e = 0; e < 3; ++e) {
       const int i = e, j = (e + 1) % 3;
       // The stored entry is (row = larger vertex, column = smaller vertex).
@@ -270,7 +270,7 @@ struct HermitianPattern {
 
   double mean_diagonal() const {
     double sum = 0.0;
-    for (int c = 0; c < matrix.cols(); ++c) sum += matrix.valuePtr()[matrix.outerIndexPtr()[c]].real();
+    for (int c = 0; c < matrix.cols(); ++c) sum += std::real(matrix.valuePtr()[matrix.outerIndexPtr()[c]]);
     return sum / static_cast<double>(matrix.cols());
   }
 };
@@ -281,8 +281,6 @@ struct HermitianPattern {
 template <class Matrix>
 class SpdSolver {
  public:
-  using Vector = Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, 1>;
-
   explicit SpdSolver(bool want_cholmod) {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
     if (want_cholmod) cholmod_ = std::make_unique<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>>();
@@ -295,6 +293,9 @@ class SpdSolver {
   /// Factorizes `a`; the first call also orders it. False when `a` is not positive definite.
   bool factorize(const Matrix& a) {
     if (cholmod_) {
+      // The release solves many times per factorization; below this size CHOLMOD's simplicial
+      // factor solves faster than its supernodal one and factorizes about as fast.
+      if (!analysed_ && a.rows() < 200000) cholmod_->cholmod().supernodal = CHOLMOD_SIMPLICIAL;
       if (!analysed_) cholmod_->analyzePattern(a);
       analysed_ = true;
       cholmod_->factorize(a);
@@ -306,7 +307,8 @@ class SpdSolver {
     return ldlt_->info() == Eigen::Success && (ldlt_->vectorD().real().array() > 0).all();
   }
 
-  Vector solve(const Vector& b) const {
+  template <class Rhs>
+  Rhs solve(const Rhs& b) const {
     if (cholmod_) return cholmod_->solve(b);
     return ldlt_->solve(b);
   }
@@ -429,7 +431,7 @@ void scale_to_area(const Sheet& s, Layout& X) {
   X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
 }
 
-Layout initial_graph(const Sheet& s, HermitianPattern& pattern, SpdSolver<CSpMat>& solver, InitialConstraint constraint) {
+Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<CSpMat>& solver, InitialConstraint constraint) {
   pattern.clear();
   for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
 
@@ -519,36 +521,63 @@ struct Elements {
   std::vector<Eigen::Matrix<double, 2, 3>> grad;  // shape-function gradients in the local frame
   std::vector<double> volume;                     // A * weight (times h via Material)
   std::vector<Eigen::Vector2d> rot;               // co-rotation (cos, sin) of the current step
+  std::vector<Eigen::Vector4d> stress;            // h A R sigma of the current step (column-major)
+  std::vector<double> energy;                     // per element, summed in a fixed order
+  std::vector<int> first, corner;                 // vertex -> (triangle * 3 + corner) incidence
 };
 
 /// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
 /// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
 /// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
+/// Elements and then vertices are independent, so both loops run in parallel and the result
+/// does not depend on the number of threads.
 double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X,
                        Eigen::VectorXd& f) {
-  f.setZero(2 * s.n());
-  double energy = 0.0;
-  for (int t = 0; t < s.m(); ++t) {
+  const int m = s.m(), n = s.n();
+  const double* x = X.data();
+  const double* y = X.data() + n;
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < m; ++t) {
     const auto& v = s.F[t];
-    const auto& g = el.grad[t];
-    Eigen::Matrix2d F = X.row(v[0]).transpose() * g.col(0).transpose() + X.row(v[1]).transpose() * g.col(1).transpose() +
-                        X.row(v[2]).transpose() * g.col(2).transpose();
-    Eigen::Vector2d r = edge_frames ? Eigen::Vector2d(F(0, 0), F(1, 0)) : Eigen::Vector2d(F(0, 0) + F(1, 1), F(1, 0) - F(0, 1));
-    const double len = r.norm();
-    r = len > 0 ? Eigen::Vector2d(r / len) : Eigen::Vector2d(1.0, 0.0);
-    el.rot[t] = r;
-    Eigen::Matrix2d R;
-    R << r.x(), -r.y(), r.y(), r.x();
-    const Eigen::Matrix2d S = R.transpose() * F;
-    const double exx = S(0, 0) - 1.0, eyy = S(1, 1) - 1.0, gxy = S(0, 1) + S(1, 0);
+    const double* g = el.grad[t].data();  // gx0 gy0 gx1 gy1 gx2 gy2
+    const double F00 = x[v[0]] * g[0] + x[v[1]] * g[2] + x[v[2]] * g[4];
+    const double F01 = x[v[0]] * g[1] + x[v[1]] * g[3] + x[v[2]] * g[5];
+    const double F10 = y[v[0]] * g[0] + y[v[1]] * g[2] + y[v[2]] * g[4];
+    const double F11 = y[v[0]] * g[1] + y[v[1]] * g[3] + y[v[2]] * g[5];
+    double c = edge_frames ? F00 : F00 + F11, sn = edge_frames ? F10 : F10 - F01;
+    const double len = std::sqrt(c * c + sn * sn);
+    if (len > 0) {
+      c /= len;
+      sn /= len;
+    } else {
+      c = 1.0, sn = 0.0;
+    }
+    el.rot[t] = {c, sn};
+    // S = R^T F, strain in the co-rotated frame (eq. 13, 14).
+    const double exx = c * F00 + sn * F10 - 1.0, eyy = -sn * F01 + c * F11 - 1.0;
+    const double gxy = c * F01 + sn * F11 - sn * F00 + c * F10;
     const double w = el.volume[t];
     const double sxx = mat.d11 * exx + mat.d12 * eyy, syy = mat.d12 * exx + mat.d11 * eyy, txy = mat.d33 * gxy;
-    energy += 0.5 * w * (sxx * exx + syy * eyy + txy * gxy);
-    Eigen::Matrix2d stress;
-    stress << sxx, txy, txy, syy;
-    const Eigen::Matrix2d P = w * R * stress;  // f_i = h A R sigma grad N_i (eq. 15)
-    for (int i = 0; i < 3; ++i) f.segment<2>(2 * v[i]) += P * g.col(i);
+    el.energy[t] = 0.5 * w * (sxx * exx + syy * eyy + txy * gxy);
+    // f_i = h A R sigma grad N_i (eq. 15).
+    el.stress[t] = {w * (c * sxx - sn * txy), w * (sn * sxx + c * txy), w * (c * txy - sn * syy), w * (sn * txy + c * syy)};
   }
+  f.resize(2 * n);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    double fx = 0.0, fy = 0.0;
+    for (int k = el.first[i]; k < el.first[i + 1]; ++k) {
+      const int t = el.corner[k] / 3, c = el.corner[k] % 3;
+      const Eigen::Vector4d& P = el.stress[t];
+      const double gx = el.grad[t](0, c), gy = el.grad[t](1, c);
+      fx += P[0] * gx + P[2] * gy;
+      fy += P[1] * gx + P[3] * gy;
+    }
+    f[2 * i] = fx;
+    f[2 * i + 1] = fy;
+  }
+  double energy = 0.0;
+  for (double e : el.energy) energy += e;
   return energy;
 }
 
@@ -580,7 +609,9 @@ void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat,
 /// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
 double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit) {
   double step = limit;
-  for (const auto& f : s.F) {
+#pragma omp parallel for schedule(static) reduction(min : step)
+  for (int t = 0; t < s.m(); ++t) {
+    const auto& f = s.F[t];
     const Eigen::Vector2d e1 = X.row(f[1]) - X.row(f[0]), e2 = X.row(f[2]) - X.row(f[0]);
     const Eigen::Vector2d d1 = D.row(f[1]) - D.row(f[0]), d2 = D.row(f[2]) - D.row(f[0]);
     const double c0 = detail::cross(e1, e2);
@@ -595,8 +626,8 @@ double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit)
       if (disc >= 0) {
         const double sq = std::sqrt(disc);
         const double q = -0.5 * (c1 + (c1 >= 0 ? sq : -sq));
-        for (double x : {q / c2, c0 / q})
-          if (x > 0) root = std::min(root, x);
+        for (double r : {q / c2, c0 / q})
+          if (r > 0) root = std::min(root, r);
       }
     }
     step = std::min(step, 0.8 * root);
@@ -630,10 +661,20 @@ Elements make_elements(const Sheet& s) {
   el.grad.resize(s.m());
   el.volume.resize(s.m());
   el.rot.resize(s.m());
+  el.stress.resize(s.m());
+  el.energy.resize(s.m());
   for (int t = 0; t < s.m(); ++t) {
     el.grad[t] = s.ref[t].gradients();
     el.volume[t] = s.ref[t].area() * s.weight[t];
   }
+  el.first.assign(s.n() + 1, 0);
+  for (const auto& f : s.F)
+    for (int v : f) ++el.first[v + 1];
+  for (int i = 0; i < s.n(); ++i) el.first[i + 1] += el.first[i];
+  el.corner.resize(3 * s.m());
+  std::vector<int> fill(el.first.begin(), el.first.end() - 1);
+  for (int t = 0; t < s.m(); ++t)
+    for (int c = 0; c < 3; ++c) el.corner[fill[s.F[t][c]]++] = 3 * t + c;
   return el;
 }
 
@@ -705,33 +746,35 @@ Release newton_release(const Sheet& s, const Adjacency& adj, bool cholmod, const
 
 /// blankflat's release: the same equilibrium (internal forces of co-rotated CST elements with
 /// best-fit rotations, which are exactly the gradient of the co-rotated elastic energy), reached
-/// by L-BFGS. Its metric is the stiffness with the element rotations' coupling left out:
-/// h A (2 mu |a|^2 + 2 (mu + lambda) |c|^2) for the conformal part c and anti-conformal part a
-/// of each element's deformation gradient. That is constant and complex Hermitian, so it is
-/// factorized once, at a quarter of the size of the paper's refactorized 2n x 2n stiffness.
-/// Steps are cut back until the energy decreases (Armijo) and never flip a triangle.
-Release lbfgs_release(const Sheet& s, HermitianPattern& pattern, SpdSolver<CSpMat>& solver, const Material& mat,
-                      const ReleaseSettings& set, Layout& X, FlatResult& result) {
+/// by L-BFGS. Its metric is the part of the stiffness that neither the element rotations nor
+/// the coupling of x and y touch: (2 mu + lambda) h A |grad u|^2 / 2 per element, a real
+/// Laplacian shared by x and y, factorized once (a sixteenth of the work of refactorizing the
+/// paper's 2n x 2n stiffness every step). What it leaves out, the rotations and the lambda
+/// det(grad u) term (which sums to the boundary), L-BFGS learns. Steps are cut back until the
+/// energy decreases (Armijo) and never flip a triangle.
+Release lbfgs_release(const Sheet& s, const Adjacency& adj, bool cholmod, const Material& mat, const ReleaseSettings& set,
+                      Layout& X, FlatResult& result) {
   Elements el = make_elements(s);
   Monitor monitor(s, set, result);
-  const int nd = 2 * s.n();
+  const int n = s.n();
 
-  pattern.clear();
-  const double two_mu = 2.0 * mat.d33, two_mu_lambda = mat.d11 + mat.d12;
+  VertexPattern<double> pattern(s, adj);
+  SpdSolver<SpMat> solver(cholmod);
+  const double half_modulus = 0.5 * mat.d11;  // (2 mu + lambda) h / 2 in plane stress
   for (int t = 0; t < s.m(); ++t) {
     const auto& g = el.grad[t];
-    Eigen::Vector3cd gc;  // df/dxi = sum z_i gc_i; df/dxi-bar = sum z_i conj(gc_i)
-    for (int i = 0; i < 3; ++i) gc(i) = 0.5 * Complex(g(0, i), -g(1, i));
-    const Eigen::Matrix3cd M = el.volume[t] * (two_mu_lambda * gc.conjugate() * gc.transpose() + two_mu * gc * gc.adjoint());
+    const Eigen::Matrix3d M = el.volume[t] * half_modulus * (g.transpose() * g);
     pattern.add_element(t, s.F[t], M);
   }
   pattern.add_diagonal(set.anchors.first, pattern.mean_diagonal());  // translations
   if (!solver.factorize(pattern.matrix)) return {};
-  // The real Hessian of z^H M z is 2 M: the preconditioned direction is (2 M)^-1 g.
+  // The real Hessian of x^T M x is 2 M: the preconditioned direction is (2 M)^-1 g.
   auto precondition = [&](const Eigen::VectorXd& g) {
-    const Eigen::Map<const Eigen::VectorXcd> gz(reinterpret_cast<const Complex*>(g.data()), s.n());
-    Eigen::VectorXcd r = solver.solve(gz);
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(reinterpret_cast<const double*>(r.data()), nd) * 0.5);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>> gm(g.data(), n, 2);
+    const Eigen::MatrixXd r = solver.solve(Eigen::MatrixXd(gm));
+    Eigen::VectorXd d(2 * n);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(d.data(), n, 2) = 0.5 * r;
+    return d;
   };
 
   constexpr int memory = 8;
@@ -803,9 +846,12 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Sheet s = prepare(mesh, options);
   const Adjacency adj(s);
-  HermitianPattern pattern(s, adj);
-  SpdSolver<CSpMat> solver(options.use_cholmod);
-  Layout X = initial_graph(s, pattern, solver, options.constraint);
+  Layout X;
+  {
+    VertexPattern<Complex> pattern(s, adj);
+    SpdSolver<CSpMat> solver(options.use_cholmod);
+    X = initial_graph(s, pattern, solver, options.constraint);
+  }
   FlatResult result;
   result.initial_seconds = seconds_since(t0);
 
@@ -833,7 +879,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
 
   auto release = [&](Layout& Y) {
     return paper ? newton_release(s, adj, options.use_cholmod, mat, set, Y, result)
-                 : lbfgs_release(s, pattern, solver, mat, set, Y, result);
+                 : lbfgs_release(s, adj, options.use_cholmod, mat, set, Y, result);
   };
   // Orientation: the intrinsic equations lay counter-clockwise triangles out counter-clockwise,
   // so flips can only come from a strongly curved sheet. The release may undo them; if it does

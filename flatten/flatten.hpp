@@ -13,22 +13,34 @@
 
 namespace blankflat {
 
-/// `paper` reproduces the paper's choices (edge-aligned element frames, its relaxation and
-/// tolerances); `standard` is blankflat's default (see FlattenOptions for what differs).
+/// Both methods start from the paper's initial planar graph and reach the paper's equilibrium
+/// of co-rotated constant-strain triangles; they differ in how.
+/// `paper` reproduces the paper's choices: element frames aligned with each triangle's first
+/// edge, Newton-Raphson with the stiffness refactorized every step, relaxation omega = 0.7 (the
+/// paper asks for 0 < omega < 1 without a value), and its absolute precisions, 1e-2 for the
+/// displacement criterion (17) and 1e-3 for the force criterion (18), either one ending it.
+/// `standard` (the default) takes each element's best-fit rotation (polar decomposition), so
+/// the internal forces are exactly the gradient of the co-rotated elastic energy, and minimizes
+/// that energy by L-BFGS whose metric is the rotation-free part of the stiffness, constant and
+/// factorized once; steps are cut back until the energy decreases. Its precisions are relative
+/// to the sheet: RMS force below 1e-9 of E h times the mean edge length, or RMS step below 1e-9
+/// of the mean edge length.
+/// In both, a step never turns a triangle over.
 enum class FlattenMethod { standard, paper };
 
 /// How the initial planar graph is pinned down (paper eq. 5).
 enum class InitialConstraint {
   two_nodes,  ///< a well-separated vertex pair placed at its true 3D distance
-  region,     ///< a patch of triangles around a seed, laid out exactly and held
+  region,     ///< a patch around the vertex nearest the centroid (about 1 % of the vertices,
+              ///< 3 to 100), unfolded triangle by triangle with its exact 3D shape, and held
 };
 
 /// One Newton-Raphson step, as reported to FlattenOptions::progress and in the history.
 struct IterationInfo {
   int iteration = 0;
   double displacement_norm = 0.0;  ///< paper eq. 17, mm
-  double force_norm = 0.0;         ///< paper eq. 18, N
-  double step = 1.0;               ///< relaxation actually applied
+  double force_norm = 0.0;         ///< paper eq. 18 after the step, N
+  double step = 1.0;               ///< fraction of the solved increment actually applied
 };
 
 struct FlattenOptions {
@@ -37,13 +49,14 @@ struct FlattenOptions {
   double youngs_modulus = 210000.0;  ///< E in N/mm^2 (MPa); steel. Uniform E does not change the shape.
   double poisson = 0.3;              ///< Poisson ratio nu, in [0, 0.5)
   double thickness = 1.0;            ///< sheet thickness h, mm. Uniform h does not change the shape.
-  double filler_stiffness = 1e-3;    ///< stiffness factor of filler triangles (kFillerTag)
-  // The remaining defaults are documented in flatten.cpp next to where they act; a negative
-  // value means "the method's own default".
-  double relaxation = -1.0;          ///< omega of paper eq. 16
-  double displacement_tolerance = -1.0;  ///< epsilon of paper eq. 17, mm
-  double force_tolerance = -1.0;         ///< gamma of paper eq. 18, N
-  int max_iterations = 100;
+  /// Stiffness factor of filler triangles (kFillerTag): they hold the sheet together across a
+  /// filled hole without pulling much on it. Must be > 0.
+  double filler_stiffness = 1e-3;
+  // A negative value means "the method's own default" (see FlattenMethod).
+  double relaxation = -1.0;              ///< omega of paper eq. 16, in (0, 1]: the largest step taken
+  double displacement_tolerance = -1.0;  ///< epsilon of paper eq. 17, mm (norm: sqrt(sum |dq_k|^2) / n)
+  double force_tolerance = -1.0;         ///< gamma of paper eq. 18, N (norm: sqrt(sum |F_k|^2) / n)
+  int max_iterations = 100;              ///< cap on release iterations; reaching it is reported, not thrown
   bool use_cholmod = true;  ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
   std::function<void(const IterationInfo&)> progress;  ///< called after every iteration
 };
@@ -59,8 +72,12 @@ struct FlatResult {
   Distortion distortion;  ///< figures of the final pattern over real (non-filler) triangles
 };
 
-/// Flattens one connected sheet (a disk, or a disk with holes). Never returns a flipped
-/// triangle; non-convergence is reported in the result, not thrown.
+/// Flattens one connected sheet (a disk, or a disk with holes). Vertices that no triangle uses
+/// get (0, 0). Never returns a flipped triangle when the sheet is a disk: if the release cannot
+/// undo a flip of the initial graph, it starts again from Tutte's embedding (boundary on a
+/// circle) and keeps every triangle oriented; a sheet with holes where even that fails comes
+/// back with converged = false and the flips counted in the distortion. Non-convergence is
+/// reported in the result, not thrown.
 /// Throws Error when the mesh is empty, not connected, has no boundary, has degenerate
 /// triangles or non-finite coordinates, or an option is out of range.
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options = {});
