@@ -40,11 +40,19 @@ Layout peer(const TriMesh& m, reference::Peer p) {
 /// Largest distance between `a` moved rigidly onto `b` (best fit) and `b`; with `mirror` the
 /// motion includes a reflection.
 double rigid_misfit(const Layout& a, const Layout& b, bool mirror = false) {
-  Eigen::Matrix2Xd src = a.transpose(), dst = b.transpose();
-  if (mirror) src.row(0) *= -1.0;
-  const Eigen::Matrix3d T = Eigen::umeyama(src, dst, false);
-  const Eigen::Matrix2Xd moved = (T.topLeftCorner<2, 2>() * src).colwise() + T.topRightCorner<2, 1>();
-  return (moved - dst).colwise().norm().maxCoeff();
+  Layout p = a;
+  if (mirror) p.col(0) *= -1.0;
+  const Eigen::RowVector2d pc = p.colwise().mean(), bc = b.colwise().mean();
+  p.rowwise() -= pc;
+  const Layout q = b.rowwise() - bc;
+  // The best rotation in the plane turns by the angle of sum(p_i conj q_i) backwards.
+  double c = 0, s = 0;
+  for (int i = 0; i < p.rows(); ++i) {
+    c += p(i, 0) * q(i, 0) + p(i, 1) * q(i, 1);
+    s += p(i, 0) * q(i, 1) - p(i, 1) * q(i, 0);
+  }
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(std::atan2(s, c)).toRotationMatrix();
+  return ((p * R.transpose()) - q).rowwise().norm().maxCoeff();
 }
 
 double extent(const Layout& uv) { return (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(); }
