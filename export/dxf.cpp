@@ -45,12 +45,41 @@ std::string dxf_text(const std::string& utf8) {
   return out;
 }
 
+struct Note {
+  Vector2d at;  // insertion point: left end of the baseline
+  double height;
+  std::string text;
+};
+
+// Name, thickness and area in lines below the blank, sized to it.
+std::vector<Note> notes_of(const Blank& blank, const std::string& suffix, const DxfOptions& options) {
+  const auto [lo, hi] = bounding_box(blank.outer);
+  const double height = std::clamp(0.03 * std::max(hi.x() - lo.x(), hi.y() - lo.y()), 1.0, 20.0);
+  double area = signed_area(blank.outer);
+  for (const Contour& h : blank.holes) area += signed_area(h);
+  std::vector<std::string> lines;
+  lines.push_back(dxf_text(options.part_name.empty() ? "blank" : options.part_name) + suffix);
+  if (options.thickness > 0.0) lines.push_back(fmt::format("thickness {:.4g} mm", options.thickness));
+  lines.push_back(fmt::format("area {:.1f} mm2", area));
+  std::vector<Note> notes;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    notes.push_back({Vector2d(lo.x(), lo.y() - (1.6 * static_cast<double>(i) + 2.0) * height), height, lines[i]});
+  }
+  return notes;
+}
+
 class DxfWriter {
  public:
   explicit DxfWriter(const DxfOptions& options) : r2000_(options.version == DxfVersion::r2000) {}
 
   void write(std::ostream& out, const std::vector<Blank>& blanks, const DxfOptions& options) {
-    extents(blanks);
+    std::vector<std::vector<Note>> notes(blanks.size());
+    if (options.notes) {
+      for (size_t b = 0; b < blanks.size(); ++b) {
+        notes[b] = notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b + 1) : "", options);
+      }
+    }
+    extents(blanks, notes);
     allocate_handles();
     // Everything after the header first, so $HANDSEED can name the first unused handle.
     std::ostringstream body;
@@ -67,7 +96,7 @@ class DxfWriter {
       contour(blank.outer, "OUTLINE");
       for (const Contour& hole : blank.holes) contour(hole, "HOLES");
       for (const Contour& feature : blank.features) contour(feature, "FEATURES");
-      if (options.notes) notes(blank, blanks.size() > 1 ? fmt::format(" ({})", b + 1) : "", options);
+      for (const Note& note : notes[b]) text(note);
     }
     end_section();
     if (r2000_) objects();
@@ -102,13 +131,20 @@ class DxfWriter {
   }
 
   // --- layout of the drawing -----------------------------------------------------------------
-  void extents(const std::vector<Blank>& blanks) {
+  void extents(const std::vector<Blank>& blanks, const std::vector<std::vector<Note>>& notes) {
     lo_ = Vector2d::Constant(INFINITY);
     hi_ = Vector2d::Constant(-INFINITY);
     for (const Blank& b : blanks) {
       const auto [l, h] = bounding_box(b.outer);  // holes and features lie inside it
       lo_ = lo_.cwiseMin(l);
       hi_ = hi_.cwiseMax(h);
+    }
+    for (const auto& list : notes) {
+      for (const Note& n : list) {
+        // Text width estimated at 0.7 of the height per character: good enough for a zoom.
+        lo_ = lo_.cwiseMin(n.at);
+        hi_ = hi_.cwiseMax(n.at + Vector2d(0.7 * n.height * static_cast<double>(n.text.size()), n.height));
+      }
     }
     if (!lo_.allFinite()) lo_ = hi_ = Vector2d::Zero();
   }
@@ -375,23 +411,13 @@ class DxfWriter {
     entity("SEQEND", layer);
   }
 
-  void notes(const Blank& blank, const std::string& suffix, const DxfOptions& options) {
-    const auto [lo, hi] = bounding_box(blank.outer);
-    const double height = std::clamp(0.03 * std::max(hi.x() - lo.x(), hi.y() - lo.y()), 1.0, 20.0);
-    double area = signed_area(blank.outer);
-    for (const Contour& h : blank.holes) area += signed_area(h);
-    std::vector<std::string> lines;
-    lines.push_back(dxf_text(options.part_name.empty() ? "blank" : options.part_name) + suffix);
-    if (options.thickness > 0.0) lines.push_back(fmt::format("thickness {:.4g} mm", options.thickness));
-    lines.push_back(fmt::format("area {:.1f} mm2", area));
-    for (size_t i = 0; i < lines.size(); ++i) {
-      entity("TEXT", "NOTES");
-      subclass("AcDbText");
-      point(10, Vector2d(lo.x(), lo.y() - (1.6 * static_cast<double>(i) + 2.0) * height));
-      group(40, height);
-      group(1, lines[i]);
-      subclass("AcDbText");
-    }
+  void text(const Note& note) {
+    entity("TEXT", "NOTES");
+    subclass("AcDbText");
+    point(10, note.at);
+    group(40, note.height);
+    group(1, note.text);
+    subclass("AcDbText");
   }
 
   // --- objects (R2000) -----------------------------------------------------------------------
