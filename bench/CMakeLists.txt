@@ -12,3 +12,6 @@ target_link_libraries(bench_flatten PRIVATE blankflat::flatten CGAL::CGAL CGAL::
 add_executable(bench_sheet bench_sheet.cpp)
 target_link_libraries(bench_sheet PRIVATE blankflat::flatten CGAL::CGAL)
 target_include_directories(bench_sheet PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE blankflat::export fmt::fmt)
