@@ -37,8 +37,8 @@ TriMesh ring(int m, int rings) {
   for (int j = 0; j < rings; ++j) {
     for (int i = 0; i < m; ++i) {
       const int a = j * m + i, b = j * m + (i + 1) % m, c = a + m, d = b + m;
-      mesh.F.row(t++) << a, b, d;
-      mesh.F.row(t++) << a, d, c;
+      mesh.F.row(t++) << a, d, b;  // counter-clockwise: c and d lie outward of a and b
+      mesh.F.row(t++) << a, c, d;
     }
   }
   mesh.face_tags = Eigen::VectorXi::Zero(mesh.F.rows());
