@@ -4,6 +4,7 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <numbers>
@@ -69,9 +70,12 @@ int fill_holes(SheetWork& w, const std::vector<std::vector<int>>& loops) {
     PMP::triangulate_refine_and_fair_hole(sm, h, std::back_inserter(faces), std::back_inserter(added),
                                           CGAL::parameters::fairing_continuity(1));
   }
-  // Nothing is removed while filling, so w's own vertices and faces keep their indices; the
-  // patches' vertices and faces come after them.
-  std::vector<int> index(sm.number_of_vertices(), -1);
+  // Only patch elements are removed or added while filling, so w's own vertices and faces
+  // keep their indices and the patches' ones come after them.
+  // Remeshing leaves removed elements behind, so indices can exceed the live counts.
+  std::size_t slots = 0;
+  for (auto v : sm.vertices()) slots = std::max<std::size_t>(slots, v.idx() + 1);
+  std::vector<int> index(slots, -1);
   for (auto v : sm.vertices()) {
     if (v.idx() < vertices_before) {
       index[v.idx()] = static_cast<int>(v.idx());

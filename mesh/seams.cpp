@@ -17,8 +17,6 @@ namespace {
 
 enum Label : char { kInterior = 0, kFrom = 1, kTo = 2, kOther = 3 };
 
-using EdgeFaces = std::unordered_map<EdgeKey, std::vector<int>>;
-
 std::vector<char> label_vertices(const SheetWork& w, const std::vector<int>& from, const std::vector<int>& to) {
   std::vector<char> lab = boundary_vertices(w);
   for (char& l : lab) l = l ? kOther : kInterior;
@@ -31,7 +29,7 @@ std::vector<char> label_vertices(const SheetWork& w, const std::vector<int>& fro
 // labelled kTo, through interior vertices only. Empty when there is none.
 std::vector<int> shortest_path(const SheetWork& w, const EdgeFaces& ef, const std::vector<char>& lab,
                                const std::vector<int>& sources,
-                               const std::function<bool(EdgeKey, const std::vector<int>&)>& usable) {
+                               const std::function<bool(EdgeKey, const EdgeUse&)>& usable) {
   const int nv = w.vertex_count();
   std::vector<std::vector<int>> adj(static_cast<size_t>(nv));
   for (const auto& [k, fs] : ef) {
@@ -205,7 +203,7 @@ std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a, cons
   }
   ef = edge_faces(w);
   return shortest_path(w, ef, lab, {a},
-                       [&](EdgeKey k, const std::vector<int>&) { return d[key_lo(k)] == 0.0 && d[key_hi(k)] == 0.0; });
+                       [&](EdgeKey k, const EdgeUse&) { return d[key_lo(k)] == 0.0 && d[key_hi(k)] == 0.0; });
 }
 
 Eigen::Vector3d vertex_normal(const SheetWork& w, int v) {
@@ -259,7 +257,7 @@ SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<
   {
     const auto ef = edge_faces(w);
     const auto lab = label_vertices(w, from, to);
-    path = shortest_path(w, ef, lab, from, [&](EdgeKey k, const std::vector<int>& fs) {
+    path = shortest_path(w, ef, lab, from, [&](EdgeKey k, const EdgeUse& fs) {
       const int t0 = w.face_tag[fs[0]], t1 = w.face_tag[fs[1]];
       return w.edge_curve.count(k) != 0 || (t0 != t1 && t0 != kFillerTag && t1 != kFillerTag);
     });
@@ -272,7 +270,7 @@ SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<
     kind = SeamKind::shortest_edges;
     const auto ef = edge_faces(w);
     path = shortest_path(w, ef, label_vertices(w, from, to), from,
-                         [](EdgeKey, const std::vector<int>&) { return true; });
+                         [](EdgeKey, const EdgeUse&) { return true; });
   }
   if (path.size() < 2)
     throw Error(fmt::format("a sheet closed around an axis cannot be cut open: every path between its two "

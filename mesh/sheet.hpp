@@ -54,7 +54,9 @@ struct SheetOptions {
 /// One seam cut through a sheet.
 struct Seam {
   SeamSource source = SeamSource::straight;
-  std::vector<int> vertices;  ///< one side of the cut, from the outer loop to the other end loop
+  /// The cut's vertices from the outer loop to the other end loop, one copy of each (the
+  /// other copy is the vertex at the same position on the other side of the cut).
+  std::vector<int> vertices;
 };
 
 /// One connected sheet, ready for flatten().

@@ -53,7 +53,7 @@ std::array<long long, 3> cell_of(const Eigen::Vector3d& p, double size) {
           static_cast<long long>(std::floor(p.z() / size))};
 }
 
-std::vector<EdgeKey> boundary_edges(const std::unordered_map<EdgeKey, std::vector<int>>& ef) {
+std::vector<EdgeKey> boundary_edges(const EdgeFaces& ef) {
   std::vector<EdgeKey> out;
   for (const auto& [k, fs] : ef)
     if (fs.size() == 1) out.push_back(k);
@@ -283,11 +283,11 @@ SheetWork SheetWork::subset(const std::vector<char>& keep) const {
   return out;
 }
 
-std::unordered_map<EdgeKey, std::vector<int>> edge_faces(const SheetWork& w) {
-  std::unordered_map<EdgeKey, std::vector<int>> ef;
+EdgeFaces edge_faces(const SheetWork& w) {
+  EdgeFaces ef;
   ef.reserve(w.F.size() * 2);
   for (int f = 0; f < w.face_count(); ++f)
-    for (int k = 0; k < 3; ++k) ef[edge_key(w.F[f][k], w.F[f][(k + 1) % 3])].push_back(f);
+    for (int k = 0; k < 3; ++k) ef[edge_key(w.F[f][k], w.F[f][(k + 1) % 3])].add(f);
   return ef;
 }
 

@@ -44,8 +44,29 @@ struct SheetWork {
   SheetWork subset(const std::vector<char>& keep) const;
 };
 
+/// The triangles on one undirected edge: how many, and the first two of them (an edge with
+/// more is non-manifold; which of its triangles are kept then does not matter).
+class EdgeUse {
+ public:
+  void add(int f) {
+    if (count_ < 2) face_[count_] = f;
+    ++count_;
+  }
+  size_t size() const { return static_cast<size_t>(count_); }
+  int operator[](int i) const { return face_[i]; }
+  int front() const { return face_[0]; }
+  const int* begin() const { return face_; }
+  const int* end() const { return face_ + (count_ < 2 ? count_ : 2); }
+
+ private:
+  int face_[2] = {-1, -1};
+  int count_ = 0;
+};
+
+using EdgeFaces = std::unordered_map<EdgeKey, EdgeUse>;
+
 /// Triangles on each undirected edge.
-std::unordered_map<EdgeKey, std::vector<int>> edge_faces(const SheetWork& w);
+EdgeFaces edge_faces(const SheetWork& w);
 
 /// Per vertex: true when the vertex is on an edge used by exactly one triangle.
 std::vector<char> boundary_vertices(const SheetWork& w);

@@ -6,11 +6,14 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <set>
 
+#include "cad/load_sheet.hpp"
 #include "flatten/flatten.hpp"
 #include "mesh/error.hpp"
 #include "mesh/sheet.hpp"
 #include "mesh/topology.hpp"
+#include "support.hpp"
 #include "test_sheet_meshes.hpp"
 
 using namespace blankflat;
@@ -255,36 +258,6 @@ TEST_CASE("a closed box with cut edges opens into a cross", "[sheet]") {
 
 namespace {
 
-using Flat = Eigen::Matrix<double, Eigen::Dynamic, 2>;
-
-double widest(const Flat& uv, const std::vector<int>& loop) {
-  double d = 0.0;
-  for (int a : loop)
-    for (int b : loop) d = std::max(d, (uv.row(a) - uv.row(b)).norm());
-  return d;
-}
-
-// Largest distance between the flat positions of the input's vertices and their exact
-// development, after the best rigid motion (2D Procrustes, reflection excluded).
-double rigid_fit_error(const Sheet& s, const Flat& uv, const Flat& developed) {
-  std::vector<int> rows;
-  for (int v = 0; v < static_cast<int>(s.source_vertex.size()); ++v)
-    if (s.source_vertex[v] >= 0) rows.push_back(v);
-  Flat a(rows.size(), 2), b(rows.size(), 2);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    a.row(i) = uv.row(rows[i]);
-    b.row(i) = developed.row(s.source_vertex[rows[i]]);
-  }
-  const Eigen::RowVector2d ca = a.colwise().mean(), cb = b.colwise().mean();
-  a.rowwise() -= ca;
-  b.rowwise() -= cb;
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(a.transpose() * b, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d v = svd.matrixV();
-  if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(1) *= -1.0;
-  const Eigen::Matrix2d rot = v * svd.matrixU().transpose();
-  return ((a * rot.transpose()) - b).rowwise().norm().maxCoeff();
-}
-
 Flat developed_of(const Sheet& s, const Flat& developed) {
   Flat d = Flat::Zero(s.mesh.vertex_count(), 2);
   for (int v = 0; v < s.mesh.vertex_count(); ++v)
@@ -317,7 +290,7 @@ void check_holes_flatten_true(const HolePatch& c, HoleHandling holes, double fil
   const Flat truth = developed_of(s, c.developed);
   for (const auto& hole : s.holes) CHECK(widest(r.uv, hole) == Approx(widest(truth, hole)).margin(0.01));
   CHECK(widest(truth, s.holes[0]) == Approx(c.hole_diameter).margin(1e-9));
-  CHECK(rigid_fit_error(s, r.uv, c.developed) < 0.01);
+  CHECK(rigid_fit_error(s.source_vertex, r.uv, c.developed) < 0.01);
 }
 
 }  // namespace
@@ -390,4 +363,84 @@ TEST_CASE("a box cut along seven edges flattens into its six squares", "[sheet][
   CHECK(r.distortion.flipped_triangles == 0);
   CHECK(r.distortion.strain_max_percent < 1e-6);
   CHECK(r.distortion.area == Approx(0.0).margin(1e-9));
+}
+
+// ---- real parts -------------------------------------------------------------------------------
+
+namespace {
+
+// Coarse tessellation: these tests are about the sheet's topology, not about fine figures.
+CadSheet load_coarse(const std::filesystem::path& path) {
+  CadOptions o;
+  o.chordal_deflection = 0.5;
+  o.relative_deflection = 0.0;
+  o.max_edge_length = 40.0;
+  return load_sheet(path, o);
+}
+
+}  // namespace
+
+TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the large one", "[sheet][cad]") {
+  const auto dir = cad_data_dir();
+  if (!dir) return;
+  const CadSheet part = load_coarse(*dir / "occt_t4_panel_sewn.stp");
+  SheetReport report;
+  const auto sheets = prepare_sheets(part.mesh, {}, &report);
+  REQUIRE(sheets.size() == 3);  // the file's three open shells
+  CHECK(report.holes == 3);
+  CHECK(sheets[0].holes.size() == 3);
+  for (const Sheet& s : sheets) CHECK(disk_test(s.mesh).is_disk);
+  // Every hole boundary edge keeps its CAD edge tag through preparation.
+  for (const auto& hole : sheets[0].holes) {
+    std::set<std::pair<int, int>> tagged;
+    for (const EdgeTag& e : sheets[0].mesh.edge_tags) tagged.insert({std::min(e.a, e.b), std::max(e.a, e.b)});
+    for (size_t i = 0; i < hole.size(); ++i) {
+      const int a = hole[i], b = hole[(i + 1) % hole.size()];
+      CHECK(tagged.count({std::min(a, b), std::max(a, b)}) == 1);
+    }
+  }
+  // The perforated panel flattens (it is doubly curved: the strain is real, not a defect).
+  SheetOptions keep;
+  keep.holes = HoleHandling::keep;
+  for (const Sheet& s : prepare_sheets(part.mesh, keep)) {
+    const FlatResult r = flatten(s.mesh);
+    CHECK(r.converged);
+    CHECK(r.distortion.flipped_triangles == 0);
+  }
+}
+
+TEST_CASE("real part: the periodic cone band is cut along a generator and flattens", "[sheet][flatten][cad]") {
+  const auto dir = cad_data_dir();
+  if (!dir) return;
+  const CadSheet part = load_sheet(*dir / "occt_cone_band_face.stp");
+  const auto sheets = prepare_sheets(part.mesh);
+  REQUIRE(sheets.size() == 1);
+  REQUIRE(sheets[0].seams.size() == 1);
+  CHECK(sheets[0].holes.empty());
+  CHECK(disk_test(sheets[0].mesh).is_disk);
+  const FlatResult r = flatten(sheets[0].mesh);
+  CHECK(r.converged);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_rms_percent < 0.5);
+}
+
+TEST_CASE("real part: the two-face tube is cut along a face edge into a near-exact blank", "[sheet][flatten][cad]") {
+  const auto dir = cad_data_dir();
+  if (!dir) return;
+  const CadSheet part = load_coarse(*dir / "occt_tube_offset_surf.igs");
+  const auto sheets = prepare_sheets(part.mesh);
+  REQUIRE(sheets.size() == 1);
+  REQUIRE(sheets[0].seams.size() == 1);
+  CHECK(sheets[0].seams[0].source == SeamSource::cad_edges);
+  const FlatResult r = flatten(sheets[0].mesh);
+  CHECK(r.converged);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_rms_percent < 0.1);
+}
+
+TEST_CASE("real part: the closed box of planar faces is refused with what to do", "[sheet][cad]") {
+  const auto dir = cad_data_dir();
+  if (!dir) return;
+  const CadSheet part = load_coarse(*dir / "occt_planar_faces_with_holes.igs");
+  CHECK_THROWS_WITH(prepare_sheets(part.mesh), Contains("closed surface") && Contains("select only the faces"));
 }

@@ -11,6 +11,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -282,6 +284,39 @@ inline int real_triangles(const TriMesh& m) {
   int n = 0;
   for (int f = 0; f < m.triangle_count(); ++f) n += m.face_tags[f] != kFillerTag;
   return n;
+}
+
+// ---- measuring flat patterns against developments ----
+
+using Flat = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+inline double widest(const Flat& uv, const std::vector<int>& loop) {
+  double d = 0.0;
+  for (int a : loop)
+    for (int b : loop) d = std::max(d, (uv.row(a) - uv.row(b)).norm());
+  return d;
+}
+
+// Largest distance between the flat positions `uv` of a prepared sheet's input vertices
+// (`source[v]` >= 0: input vertex of v) and their exact development, after the best rigid
+// motion (2D Procrustes, reflection excluded).
+inline double rigid_fit_error(const std::vector<int>& source, const Flat& uv, const Flat& developed) {
+  std::vector<int> rows;
+  for (int v = 0; v < static_cast<int>(source.size()); ++v)
+    if (source[v] >= 0) rows.push_back(v);
+  Flat a(rows.size(), 2), b(rows.size(), 2);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    a.row(i) = uv.row(rows[i]);
+    b.row(i) = developed.row(source[rows[i]]);
+  }
+  const Eigen::RowVector2d ca = a.colwise().mean(), cb = b.colwise().mean();
+  a.rowwise() -= ca;
+  b.rowwise() -= cb;
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(a.transpose() * b, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d v = svd.matrixV();
+  if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(1) *= -1.0;
+  const Eigen::Matrix2d rot = v * svd.matrixU().transpose();
+  return ((a * rot.transpose()) - b).rowwise().norm().maxCoeff();
 }
 
 }  // namespace blankflat::test
