@@ -1,8 +1,6 @@
 #include "cad/load_sheet.hpp"
 
-#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
-#include <Bnd_Box.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS.hxx>
@@ -34,11 +32,14 @@ void check_options(const CadOptions& o) {
   if (std::isnan(o.max_edge_length)) fail("the maximum edge length must be a number");
 }
 
-double shape_diagonal(const TopoDS_Shape& shape) {
-  Bnd_Box box;
-  BRepBndLib::AddOptimal(shape, box, false, false);
-  if (box.IsVoid()) return 0.0;
-  return std::sqrt(box.SquareExtent());
+// A length of the part that bad bounding boxes (untrimmed surfaces) cannot inflate.
+double size_of(const std::vector<TopoDS_Face>& faces, const std::vector<TopoDS_Shape>& solids) {
+  double area = 0.0;
+  for (const TopoDS_Face& face : faces) area += face_area(face);
+  for (const TopoDS_Shape& solid : solids) {
+    for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) area += 0.5 * face_area(TopoDS::Face(ex.Current()));
+  }
+  return std::sqrt(area);
 }
 
 std::string plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
@@ -57,9 +58,6 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   guarded(path, "building the sheet mesh", [&] {
     const TopTools_IndexedMapOfShape all_faces = face_map(read.shape);
     sheet.cad_faces = all_faces.Extent();
-    const double diagonal = shape_diagonal(read.shape);
-    const double deflection = std::max(options.chordal_deflection, options.relative_deflection * diagonal);
-    sheet.chordal_deflection = deflection;
     const auto tag_of = [&all_faces](const TopoDS_Shape& face) { return all_faces.FindIndex(face) - 1; };
 
     std::vector<TopoDS_Face> loose;
@@ -82,6 +80,11 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
     }
 
+    const double size = size_of(loose, solids);
+    const double deflection = std::max(options.chordal_deflection, options.relative_deflection * size);
+    sheet.chordal_deflection = deflection;
+    sheet.max_edge_length = options.max_edge_length == 0.0 ? size / 40.0 : std::max(options.max_edge_length, 0.0);
+    const Refinement refinement{sheet.max_edge_length, deflection, options.angular_deflection};
     int skipped_total = 0;
     std::map<double, int> thicknesses;
     for (size_t s = 0; s < solids.size(); ++s) {
@@ -96,7 +99,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       std::vector<int> tags;
       for (const TopoDS_Face& face : choice.faces) tags.push_back(tag_of(face));
       int skipped = 0;
-      const TriMesh part = weld_faces(choice.faces, tags, choice.node_map ? &choice.node_map : nullptr, &skipped, sheet.warnings);
+      const TriMesh part = weld_faces(choice.faces, tags, refinement, choice.node_map ? &choice.node_map : nullptr, &skipped, sheet.warnings);
       skipped_total += skipped;
       append(sheet.mesh, part);
       sheet.faces_used += static_cast<int>(choice.faces.size()) - skipped;
@@ -105,6 +108,11 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       if (choice.adjusted_bends > 0) {
         sheet.warnings.push_back(plural(choice.adjusted_bends, "bend") +
                                  " turning the other way got a profile of neutral-layer length (the K-factor is not 0.5)");
+      }
+      if (choice.approximate_bends > 0) {
+        sheet.warnings.push_back(plural(choice.approximate_bends, "bend") +
+                                 " turning the other way could not be shortened to the neutral length (K-factor below 0.5 "
+                                 "with bends in both directions): their developed length is approximate");
       }
       if (choice.sharp_bends > 0) {
         sheet.warnings.push_back(plural(choice.sharp_bends, "sharp edge") +
@@ -135,7 +143,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
       mesh_shape(sewn, deflection, options.angular_deflection);
       int skipped = 0;
-      const TriMesh part = weld_faces(faces, tags, nullptr, &skipped, sheet.warnings);
+      const TriMesh part = weld_faces(faces, tags, refinement, nullptr, &skipped, sheet.warnings);
       skipped_total += skipped;
       append(sheet.mesh, part);
       sheet.faces_used += static_cast<int>(faces.size()) - skipped;
@@ -153,8 +161,6 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   orient_consistently(sheet.mesh, &orientable);
   if (!orientable) sheet.warnings.push_back("the sheet is not orientable (a Moebius-like band); triangle orientation is not consistent");
   remove_unused_vertices(sheet.mesh);
-  sheet.max_edge_length = options.max_edge_length == 0.0 ? bbox_diagonal(sheet.mesh) / 50.0 : std::max(options.max_edge_length, 0.0);
-  refine_long_edges(sheet.mesh, sheet.max_edge_length);
   return sheet;
 }
 

@@ -24,18 +24,19 @@ struct CadOptions {
   /// Sewing tolerance in mm: face boundaries closer than this are joined into one sheet.
   double sewing_tolerance = 0.01;
   /// Chordal deflection of the tessellation in mm. The one in effect is the larger of this and
-  /// relative_deflection times the part's bounding-box diagonal, so a 60 m fuselage does not
-  /// turn into billions of triangles. 0.005 mm keeps the length error of a radius-50 mm
-  /// cylinder at about 3e-5 (deflection / (3 R)).
+  /// relative_deflection times the part's size (the square root of its surface area), so a
+  /// 60 m fuselage does not turn into billions of triangles. 0.005 mm keeps the length error
+  /// of a radius-50 mm cylinder at about 3e-5 (deflection / (3 R)).
   double chordal_deflection = 0.005;
-  /// Lower bound of the chordal deflection as a fraction of the bounding-box diagonal.
-  double relative_deflection = 2e-5;
+  /// Lower bound of the chordal deflection as a fraction of the part's size.
+  double relative_deflection = 5e-5;
   /// Angular deflection in radians: the largest angle between neighbouring normals of a
   /// triangle chain (small holes and fillets stay round).
   double angular_deflection = 0.1;
-  /// Longest triangle edge in mm after tessellation: longer edges are bisected so flat
-  /// regions still get enough elements for the FEM. 0 picks 1/50 of the sheet's bounding-box
-  /// diagonal; a negative value turns the refinement off.
+  /// Longest triangle edge in mm: edges are subdivided and faces re-triangulated (constrained
+  /// Delaunay in their parameter plane) so flat regions still get enough elements for the
+  /// FEM. 0 picks 1/40 of the part's size (about 2000-4000 triangles on a compact sheet);
+  /// a negative value keeps BRepMesh's triangles as they are.
   double max_edge_length = 0.0;
   /// K-factor: the neutral layer of a bend lies k*t from its inner side (0 < k <= 1).
   double k_factor = 0.5;

@@ -284,11 +284,20 @@ SideChoice choose_side(const SheetSolid& solid, SolidSide side, double k) {
       return sum * h / 3.0;
     };
     double delta = 2.0 * (neutral - r);
+    bool reached = false;
     for (int iteration = 0; iteration < 30; ++iteration) {
       const double f = length(delta) - target;
-      if (std::abs(f) < 1e-12 * target) break;
+      if (std::abs(f) < 1e-9 * target) {
+        reached = true;
+        break;
+      }
       const double h = 1e-6 * (1.0 + std::abs(delta));
       delta -= f / ((length(delta + h) - length(delta - h)) / (2.0 * h));
+    }
+    // A profile between fixed ends cannot be shorter than its chord: there Newton stalls.
+    if (!reached || !std::isfinite(delta) || std::abs(delta) >= r) {
+      ++choice.approximate_bends;
+      delta = std::isfinite(delta) ? std::clamp(delta, -0.5 * r, 0.5 * r) : 0.0;
     }
     b.profile = delta;
     ++choice.adjusted_bends;

@@ -34,11 +34,13 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
 /// every cylindrical or conical bend lies k*t from its inner side. Bends that disagree with
 /// the common offset (bends turning the other way when k != 0.5) keep their angle and get a
 /// profile of the neutral arc length instead, so the developed width of every bend is
-/// theta (R + k t). Vertices on a sharp edge move to the point at the offset from both faces.
+/// theta (R + k t) - as long as that length exceeds the bend's chord (k >= 0.5, or small
+/// changes); shorter ones are counted as approximate. Vertices on a sharp edge move to the point at the offset from both faces.
 struct SideChoice {
   std::vector<TopoDS_Face> faces;
   NodeMap node_map;  ///< empty for inner and outer
   int adjusted_bends = 0;
+  int approximate_bends = 0;  ///< adjusted bends whose neutral length cannot be reached that way
   int sharp_bends = 0;  ///< sharp edges inside the offset side: no bend arc is developed there
 };
 SideChoice choose_side(const SheetSolid& solid, SolidSide side, double k_factor);

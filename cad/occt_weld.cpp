@@ -1,10 +1,13 @@
 #include "cad/occt_weld.hpp"
 
 #include <BRepAdaptor_Curve.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <Geom2d_Curve.hxx>
 #include <Poly_PolygonOnTriangulation.hxx>
 #include <Poly_Triangulation.hxx>
-#include <TColStd_HArray1OfReal.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
@@ -13,8 +16,12 @@
 #include <TopoDS_Vertex.hxx>
 #include <gp_Circ.hxx>
 
+#include <Eigen/Dense>
+#include <cmath>
 #include <map>
 #include <unordered_map>
+
+#include "cad/face_refine.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -44,26 +51,33 @@ CadCurve curve_of(const TopoDS_Edge& edge, int index) {
   return curve;
 }
 
+// A node of one face while it is being welded: its place in 3D and in the face's parameters.
+struct Node {
+  gp_Pnt p;
+  gp_Pnt2d uv;
+};
+
 }  // namespace
 
-TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const Refinement& refinement,
                    const NodeMap* node_map, int* skipped, std::vector<std::string>& warnings) {
   TopTools_IndexedMapOfShape edge_map, vertex_map;
   for (const TopoDS_Face& face : faces) {
     TopExp::MapShapes(face, TopAbs_EDGE, edge_map);
     TopExp::MapShapes(face, TopAbs_VERTEX, vertex_map);
   }
-  std::vector<gp_Pnt> raw;              // node positions on the CAD surface
+  std::vector<gp_Pnt> raw;                 // vertex positions on the CAD surfaces
   std::vector<std::vector<NodeUse>> uses;  // per vertex, when node_map is given
   std::vector<std::array<int, 3>> triangles;
   std::vector<int> triangle_tags;
   std::vector<int> vertex_global(vertex_map.Extent() + 1, -1);
-  std::map<Key, int> edge_node_global;  // (CAD edge, position along its polygon) -> vertex
+  std::map<Key, int> edge_node_global;  // (CAD edge, position along its refined polygon) -> vertex
   std::map<Key, int> segment_edge;      // mesh edge on a CAD edge -> that edge's index
-  int mismatches = 0;
+  int mismatches = 0, unrefined = 0;
   if (skipped != nullptr) *skipped = 0;
-
   double scale = 0.0;  // a length of the part, for the weld check below
+  const double max_edge = refinement.max_edge;
+
   for (size_t k = 0; k < faces.size(); ++k) {
     const TopoDS_Face& face = faces[k];
     TopLoc_Location location;
@@ -73,25 +87,17 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       continue;
     }
     const gp_Trsf trsf = location.Transformation();
-    const auto node_point = [&](int node) { return tri->Node(node).Transformed(trsf); };
-    if (scale == 0.0 && tri->NbNodes() > 1) scale = node_point(1).Distance(node_point(tri->NbNodes()));
-    std::vector<int> local(tri->NbNodes() + 1, -1);
     const bool has_uv = tri->HasUVNodes();
-    const auto new_vertex = [&](int node) {
-      raw.push_back(node_point(node));
-      if (node_map != nullptr) uses.emplace_back();
-      return static_cast<int>(raw.size()) - 1;
-    };
-    const auto note_use = [&](int vertex, int node) {
-      if (node_map == nullptr || !has_uv) return;
-      auto& list = uses[static_cast<size_t>(vertex)];
-      if (list.empty() || list.back().face != &face) list.push_back({&face, tri->UVNode(node)});
-    };
-    // An existing vertex is reused only if it really is this node (guards against two
-    // faces meshed with different edge discretisations).
-    const auto same_point = [&](int vertex, int node) {
-      return raw[vertex].Distance(node_point(node)) <= 1e-7 * std::max(scale, 1.0) + 1e-9;
-    };
+    const bool refine = max_edge > 0.0 && has_uv;
+    const BRepAdaptor_Surface surface(face);
+    std::vector<Node> nodes(static_cast<size_t>(tri->NbNodes()));
+    for (int i = 1; i <= tri->NbNodes(); ++i) {
+      nodes[i - 1] = {tri->Node(i).Transformed(trsf), has_uv ? tri->UVNode(i) : gp_Pnt2d()};
+    }
+    if (scale == 0.0 && nodes.size() > 1) scale = nodes.front().p.Distance(nodes.back().p);
+    std::vector<int> global(nodes.size(), -1);
+    std::vector<std::array<int, 2>> boundary;      // face-local node pairs along its edges
+    std::map<Key, std::vector<int>> inserted;      // original triangulation edge -> nodes added on it, from .first
 
     for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
@@ -105,47 +111,208 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       // Polygon order is normally the edge's parameter order; trust the geometry.
       bool backwards = false;
       if (!first.IsNull() && !last.IsNull() && !first.IsSame(last)) {
-        const gp_Pnt start = node_point(polygon->Node(1));
+        const gp_Pnt start = nodes[polygon->Node(1) - 1].p;
         backwards = start.Distance(BRep_Tool::Pnt(last)) < start.Distance(BRep_Tool::Pnt(first));
       } else if (polygon->HasParameters()) {
         backwards = polygon->Parameter(1) > polygon->Parameter(n);
       }
+      // The edge's nodes in parameter order, with nodes added where a segment is too long.
+      // The split depends on the edge alone, so every face on it splits it the same way.
+      std::vector<int> sequence;
+      const bool split = refine && !degenerated && polygon->HasParameters();
+      BRepAdaptor_Curve curve;
+      double pc_first = 0.0, pc_last = 0.0;
+      Handle(Geom2d_Curve) pcurve;
+      if (split) {
+        curve.Initialize(edge);
+        pcurve = BRep_Tool::CurveOnSurface(edge, face, pc_first, pc_last);
+      }
+      for (int pos = 0; pos < n; ++pos) {
+        const int i = backwards ? n - pos : pos + 1;
+        const int node = polygon->Node(i) - 1;
+        if (split && !pcurve.IsNull() && pos > 0) {
+          const int i_prev = backwards ? i + 1 : i - 1;
+          const double t0 = polygon->Parameter(i_prev), t1 = polygon->Parameter(i);
+          const int pieces = static_cast<int>(std::ceil(curve.Value(t0).Distance(curve.Value(t1)) / max_edge));
+          std::vector<int>& added = inserted[Key{polygon->Node(i_prev) - 1, node}];
+          for (int j = 1; j < pieces; ++j) {
+            const double t = t0 + (t1 - t0) * j / pieces;
+            nodes.push_back({curve.Value(t), pcurve->Value(t)});
+            global.push_back(-1);
+            sequence.push_back(static_cast<int>(nodes.size()) - 1);
+            added.push_back(sequence.back());
+          }
+        }
+        // On a periodic face one node may close an edge at both ends of the period (u = 0
+        // and u = 2 pi); the parameter plane needs the end it is at here.
+        if (split && !pcurve.IsNull() && nodes[node].uv.SquareDistance(pcurve->Value(polygon->Parameter(i))) > 1e-12) {
+          nodes.push_back({nodes[node].p, pcurve->Value(polygon->Parameter(i))});
+          global.push_back(-1);
+          sequence.push_back(static_cast<int>(nodes.size()) - 1);
+          continue;
+        }
+        sequence.push_back(node);
+      }
+      const int m = static_cast<int>(sequence.size());
       int previous = -1;
-      for (int i = 1; i <= n; ++i) {
-        const int node = polygon->Node(i);
-        const int position = backwards ? n - i : i - 1;
+      for (int pos = 0; pos < m; ++pos) {
+        const int node = sequence[pos];
         int* slot = nullptr;
-        if (degenerated || position == 0 || position == n - 1) {
-          const TopoDS_Vertex& v = (degenerated || position == 0) ? first : last;
+        if (degenerated || pos == 0 || pos == m - 1) {
+          const TopoDS_Vertex& v = (degenerated || pos == 0) ? first : last;
           if (!v.IsNull()) slot = &vertex_global[vertex_map.FindIndex(v)];
         }
-        if (slot == nullptr) slot = &edge_node_global.try_emplace({edge_index, position}, -1).first->second;
-        if (*slot >= 0 && !degenerated && !same_point(*slot, node)) {
+        if (slot == nullptr) slot = &edge_node_global.try_emplace({edge_index, pos}, -1).first->second;
+        // Reuse a vertex only if it is this node (guards against neighbours meshed apart).
+        if (*slot >= 0 && !degenerated && raw[*slot].Distance(nodes[node].p) > 1e-7 * std::max(scale, 1.0) + 1e-9) {
           ++mismatches;
           *slot = -1;
         }
-        if (*slot < 0) *slot = local[node] >= 0 ? local[node] : new_vertex(node);
-        const int vertex = *slot;
-        if (local[node] < 0) {
-          local[node] = vertex;
-          note_use(vertex, node);
+        if (*slot < 0) {
+          if (global[node] < 0) {
+            raw.push_back(nodes[node].p);
+            if (node_map != nullptr) uses.emplace_back();
+            global[node] = static_cast<int>(raw.size()) - 1;
+          }
+          *slot = global[node];
         }
-        if (!degenerated && previous >= 0 && previous != vertex) segment_edge[undirected(previous, vertex)] = edge_index;
-        previous = vertex;
+        if (global[node] < 0) global[node] = *slot;
+        if (pos > 0) boundary.push_back({sequence[pos - 1], node});
+        if (!degenerated && previous >= 0 && previous != *slot) segment_edge[undirected(previous, *slot)] = edge_index;
+        previous = *slot;
       }
     }
-    for (int node = 1; node <= tri->NbNodes(); ++node) {
-      if (local[node] < 0) {
-        local[node] = new_vertex(node);
-        note_use(local[node], node);
-      }
-    }
-    const bool flip = face.Orientation() == TopAbs_REVERSED;
+
+    // Triangles: refined in the parameter plane when asked, else BRepMesh's own.
+    std::vector<std::array<int, 3>> local;
     for (int t = 1; t <= tri->NbTriangles(); ++t) {
       int a = 0, b = 0, c = 0;
       tri->Triangle(t).Get(a, b, c);
-      if (flip) std::swap(b, c);
-      const std::array<int, 3> v{local[a], local[b], local[c]};
+      local.push_back({a - 1, b - 1, c - 1});
+    }
+    if (refine) {
+      // The parameter plane's metric (length^2 = E du^2 + 2F du dv + G dv^2) fitted to
+      // BRepMesh's triangle edges; mapping (u, v) through its Cholesky factor R makes the
+      // plane roughly isometric, so the size criterion below speaks of 3D lengths.
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (const auto& t : local) {
+        for (int j = 0; j < 3; ++j) {
+          const Node& p = nodes[t[j]];
+          const Node& q = nodes[t[(j + 1) % 3]];
+          const double du = p.uv.X() - q.uv.X(), dv = p.uv.Y() - q.uv.Y();
+          const Eigen::Vector3d row(du * du, 2.0 * du * dv, dv * dv);
+          normal += row * row.transpose();
+          rhs += row * p.p.SquareDistance(q.p);
+        }
+      }
+      const Eigen::Vector3d efg = normal.ldlt().solve(rhs);
+      double r11 = 0.0, r12 = 0.0, r22 = 0.0;
+      if (efg.allFinite() && efg[0] > 0.0 && efg[0] * efg[2] - efg[1] * efg[1] > 0.0) {
+        r11 = std::sqrt(efg[0]);
+        r12 = efg[1] / r11;
+        r22 = std::sqrt(efg[2] - r12 * r12);
+      } else {  // fall back to the derivatives at the middle
+        double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+        BRepTools::UVBounds(face, u0, u1, v0, v1);
+        gp_Pnt centre;
+        gp_Vec du, dv;
+        surface.D1(0.5 * (u0 + u1), 0.5 * (v0 + v1), centre, du, dv);
+        r11 = std::max(du.Magnitude(), 1e-9);
+        r22 = std::max(dv.Magnitude(), 1e-9);
+      }
+      const auto to_plane = [&](const gp_Pnt2d& uv) { return Eigen::Vector2d(r11 * uv.X() + r12 * uv.Y(), r22 * uv.Y()); };
+      const auto to_uv = [&](const Eigen::Vector2d& q) {
+        const double v = q.y() / r22;
+        return gp_Pnt2d((q.x() - r12 * v) / r11, v);
+      };
+      const auto area_3d = [&nodes](const std::vector<std::array<int, 3>>& tris) {
+        double area = 0.0;
+        for (const auto& t : tris) {
+          area += 0.5 * gp_Vec(nodes[t[0]].p, nodes[t[1]].p).Crossed(gp_Vec(nodes[t[0]].p, nodes[t[2]].p)).Magnitude();
+        }
+        return area;
+      };
+      FaceInParameters plane;
+      for (const Node& node : nodes) plane.nodes.push_back(to_plane(node.uv));
+      plane.boundary = boundary;
+      plane.triangles = local;
+      // The longest edge the deflections allow at the sharpest curvature met on the face.
+      double curvature = 0.0;
+      const size_t stride = std::max<size_t>(1, nodes.size() / 25);
+      for (size_t i = 0; i < nodes.size(); i += stride) {
+        BRepLProp_SLProps props(surface, nodes[i].uv.X(), nodes[i].uv.Y(), 2, 1e-9);
+        if (props.IsCurvatureDefined()) curvature = std::max({curvature, std::abs(props.MaxCurvature()), std::abs(props.MinCurvature())});
+      }
+      double size = max_edge;
+      if (curvature > 0.0) {
+        size = std::min({size, std::sqrt(8.0 * refinement.deflection / curvature), refinement.angle / curvature});
+      }
+      // About twice the points an isometric plane would need (an equilateral triangle of
+      // side `size` covers 0.43 size^2; two triangles per point).
+      plane.max_added = static_cast<size_t>(area_3d(local) / (0.43 * size * size)) + 100;
+      const RefinedFace refined = refine_in_parameters(plane, size);
+      bool accepted = false;
+      if (refined.refined) {
+        const size_t before = nodes.size();
+        for (const Eigen::Vector2d& q : refined.added) {
+          const gp_Pnt2d uv = to_uv(q);
+          nodes.push_back({surface.Value(uv.X(), uv.Y()), uv});
+        }
+        // Refinement can only move the area by about the deflection; anything more means
+        // the parameter plane folded somewhere (a bad pcurve): keep BRepMesh's triangles.
+        const double original = area_3d(local), now = area_3d(refined.triangles);
+        accepted = std::abs(now - original) <= 1e-3 * original;
+        if (accepted) {
+          global.resize(nodes.size(), -1);
+          local = refined.triangles;
+        } else {
+          nodes.resize(before);
+        }
+      }
+      if (!accepted) {
+        ++unrefined;
+        // Keep BRepMesh's triangles, fanning those whose edges got nodes around a centre.
+        std::vector<std::array<int, 3>> fanned;
+        for (const auto& t : local) {
+          std::vector<int> ring;
+          for (int j = 0; j < 3; ++j) {
+            const int a = t[j], b = t[(j + 1) % 3];
+            ring.push_back(a);
+            if (auto it = inserted.find(Key{a, b}); it != inserted.end()) {
+              ring.insert(ring.end(), it->second.begin(), it->second.end());
+            } else if (auto back = inserted.find(Key{b, a}); back != inserted.end()) {
+              ring.insert(ring.end(), back->second.rbegin(), back->second.rend());
+            }
+          }
+          if (ring.size() == 3) {
+            fanned.push_back(t);
+            continue;
+          }
+          const gp_XY uv = (nodes[t[0]].uv.XY() + nodes[t[1]].uv.XY() + nodes[t[2]].uv.XY()) / 3.0;
+          nodes.push_back({surface.Value(uv.X(), uv.Y()), gp_Pnt2d(uv)});
+          global.push_back(-1);
+          const int centre_node = static_cast<int>(nodes.size()) - 1;
+          for (size_t j = 0; j < ring.size(); ++j) fanned.push_back({ring[j], ring[(j + 1) % ring.size()], centre_node});
+        }
+        local = fanned;
+      }
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      if (global[i] < 0) {
+        raw.push_back(nodes[i].p);
+        if (node_map != nullptr) uses.emplace_back();
+        global[i] = static_cast<int>(raw.size()) - 1;
+      }
+      if (node_map != nullptr && has_uv) {
+        auto& list = uses[static_cast<size_t>(global[i])];
+        if (list.empty() || list.back().face != &face) list.push_back({&face, nodes[i].uv});
+      }
+    }
+    const bool flip = face.Orientation() == TopAbs_REVERSED;
+    for (const auto& t : local) {
+      std::array<int, 3> v{global[t[0]], global[t[1]], global[t[2]]};
+      if (flip) std::swap(v[1], v[2]);
       if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;  // collapsed at a pole or apex
       triangles.push_back(v);
       triangle_tags.push_back(tags[k]);
@@ -154,6 +321,10 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   if (mismatches > 0) {
     warnings.push_back(std::to_string(mismatches) +
                        " edge nodes of neighbouring faces did not coincide and were left unwelded");
+  }
+  if (unrefined > 0) {
+    warnings.push_back(std::to_string(unrefined) +
+                       " faces could not be refined in their parameter plane and kept coarser triangles");
   }
 
   TriMesh mesh;

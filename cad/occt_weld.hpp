@@ -29,8 +29,17 @@ using NodeMap = std::function<gp_Pnt(const std::vector<NodeUse>& uses, const gp_
 /// vertex one vertex, so faces meet exactly without any distance tolerance. Reversed faces
 /// get their triangles flipped. Triangles carry tags[i]; boundary edges lying on a CAD edge
 /// carry that edge (numbered 1-based over the edges of `faces`) with its line/circle kind.
+/// With max_edge > 0, edge polygons are first subdivided (at curve parameters, identically
+/// for every face on the edge) and each face is re-triangulated in its parameter plane with
+/// interior points so that no triangle edge is much longer than max_edge, nor than the
+/// chord that the deflections allow at the face's sharpest curvature.
 /// Faces with no triangulation are skipped and counted in *skipped.
-TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+struct Refinement {
+  double max_edge = 0.0;    ///< mm; 0 keeps BRepMesh's triangles
+  double deflection = 0.0;  ///< chordal deflection, mm
+  double angle = 0.0;       ///< angular deflection, rad
+};
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const Refinement& refinement,
                    const NodeMap* node_map, int* skipped, std::vector<std::string>& warnings);
 
 }  // namespace blankflat::cad_detail

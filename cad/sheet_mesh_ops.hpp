@@ -10,17 +10,10 @@ namespace blankflat::cad_detail {
 /// triangles were flipped; *orientable is false when some component is not orientable.
 int orient_consistently(TriMesh& mesh, bool* orientable);
 
-/// Splits every edge longer than max_length at its midpoint (conforming red/green splits,
-/// repeated until none is longer); face and edge tags follow the pieces.
-void refine_long_edges(TriMesh& mesh, double max_length);
-
 /// Drops vertices no triangle uses, renumbering triangles and edge tags.
 void remove_unused_vertices(TriMesh& mesh);
 
 /// Appends `part` to `mesh` (vertex and curve indices shifted).
 void append(TriMesh& mesh, const TriMesh& part);
-
-/// Length of the bounding-box diagonal of the vertices (0 for an empty mesh).
-double bbox_diagonal(const TriMesh& mesh);
 
 }  // namespace blankflat::cad_detail
