@@ -10,8 +10,3 @@ if(BLANKFLAT_HAVE_CHOLMOD)
   target_include_directories(flatten PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(flatten PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 endif()
-# The element loops of the release run on all cores.
-find_package(OpenMP)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(flatten PRIVATE OpenMP::OpenMP_CXX)
-endif()

@@ -529,14 +529,13 @@ struct Elements {
 /// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
 /// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
 /// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
-/// Elements and then vertices are independent, so both loops run in parallel and the result
-/// does not depend on the number of threads.
+/// Element stresses first, then a gather per vertex: no scattered writes, so either loop can
+/// be split across threads without changing the result.
 double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X,
                        Eigen::VectorXd& f) {
   const int m = s.m(), n = s.n();
   const double* x = X.data();
   const double* y = X.data() + n;
-#pragma omp parallel for schedule(static)
   for (int t = 0; t < m; ++t) {
     const auto& v = s.F[t];
     const double* g = el.grad[t].data();  // gx0 gy0 gx1 gy1 gx2 gy2
@@ -563,7 +562,6 @@ double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool e
     el.stress[t] = {w * (c * sxx - sn * txy), w * (sn * sxx + c * txy), w * (c * txy - sn * syy), w * (sn * txy + c * syy)};
   }
   f.resize(2 * n);
-#pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     double fx = 0.0, fy = 0.0;
     for (int k = el.first[i]; k < el.first[i + 1]; ++k) {
@@ -609,7 +607,6 @@ void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat,
 /// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
 double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit) {
   double step = limit;
-#pragma omp parallel for schedule(static) reduction(min : step)
   for (int t = 0; t < s.m(); ++t) {
     const auto& f = s.F[t];
     const Eigen::Vector2d e1 = X.row(f[1]) - X.row(f[0]), e2 = X.row(f[2]) - X.row(f[0]);
