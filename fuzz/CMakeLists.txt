@@ -22,9 +22,17 @@ function(blankflat_fuzzer name)
   target_link_libraries(${name} PRIVATE ${F_LIBS})
 endfunction()
 
+# The readers need only mesh I/O, cleaning and topology: built on their own, so the reader
+# targets do not wait for CGAL's hole filling to compile.
+add_library(fuzz_mesh_io STATIC ${PROJECT_SOURCE_DIR}/mesh/io.cpp ${PROJECT_SOURCE_DIR}/mesh/clean.cpp
+            ${PROJECT_SOURCE_DIR}/mesh/topology.cpp ${PROJECT_SOURCE_DIR}/mesh/atomic_file.cpp)
+target_include_directories(fuzz_mesh_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_mesh_io PUBLIC Eigen3::Eigen)
+target_compile_options(fuzz_mesh_io PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
+
 # One reader target per format: the extension of the name the bytes are read under picks it.
 foreach(format obj off stl ply)
-  blankflat_fuzzer(fuzz_read_${format} SOURCE read_mesh_fuzzer.cpp LIBS blankflat::mesh
+  blankflat_fuzzer(fuzz_read_${format} SOURCE read_mesh_fuzzer.cpp LIBS fuzz_mesh_io
                    DEFINITIONS BLANKFLAT_FUZZ_EXTENSION=".${format}")
 endforeach()
 # STEP and IGES are recognised by content; the two targets differ by their seeds and name.
