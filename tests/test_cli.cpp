@@ -39,6 +39,13 @@ json read_json(const fs::path& path) {
   return json::parse(in);
 }
 
+// Samples that are not sheets, so blankflat must refuse them (samples/expected.json says).
+bool refused_sample(const fs::path& part) {
+  static const json expected = read_json(blankflat::test::samples_dir() / "expected.json");
+  const std::string name = part.filename().string();
+  return expected.contains(name) && expected[name].value("kind", "") == "block";
+}
+
 int count_lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -68,6 +75,12 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     std::string output;
     const int code = run(exe() + " flatten " + quoted(part) + " -o " + quoted(out) + " --flat-mesh --strain-map", &output);
     INFO(output);
+    if (refused_sample(part)) {
+      CHECK(code == 1);
+      CHECK(output.find("not a sheet") != std::string::npos);
+      CHECK(fs::is_empty(out));
+      continue;
+    }
     REQUIRE(code == 0);
     const std::string stem = part.stem().string();
     for (const char* ext : {".dxf", ".svg", ".json", ".flat.obj", ".flat.ply", ".strain.svg"}) {
@@ -156,9 +169,11 @@ TEST_CASE("the same part moved gives the same blank figures", "[cli]") {
   // The strip is a cylinder patch: 1.5 rad of chords of radius 40 times 60 mm.
   const double chord_width = 24 * 2 * 40.0 * std::sin(1.5 / 24 / 2);
   CHECK(area == Approx(chord_width * 60.0).epsilon(1e-6));
-  CHECK(b["blank"]["area_mm2"].get<double>() == Approx(area).epsilon(1e-9));
-  CHECK(b["blank"]["perimeter_mm"].get<double>() == Approx(a["blank"]["perimeter_mm"].get<double>()).epsilon(1e-9));
-  CHECK(b["blank"]["min_rect_mm"][0].get<double>() == Approx(60.0).epsilon(1e-6));
+  // Equal up to the solver's equilibrium tolerance and the contour tolerance (0.01 mm).
+  CHECK(b["blank"]["area_mm2"].get<double>() == Approx(area).epsilon(1e-6));
+  CHECK(b["blank"]["perimeter_mm"].get<double>() == Approx(a["blank"]["perimeter_mm"].get<double>()).margin(0.01));
+  CHECK(b["blank"]["min_rect_mm"][0].get<double>() == Approx(60.0).margin(0.01));
+  CHECK(b["blank"]["min_rect_mm"][1].get<double>() == Approx(chord_width).margin(0.01));
 }
 
 TEST_CASE("batch over the samples and every real part survives the bad ones and resumes", "[cli][batch]") {
@@ -193,7 +208,7 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     }
   }
   for (const fs::path& sample : sample_parts()) {
-    CHECK(parts.at("samples/" + sample.filename().string())["status"] == "ok");
+    CHECK(parts.at("samples/" + sample.filename().string())["status"] == (refused_sample(sample) ? "failed" : "ok"));
   }
   // Parts that must be refused or crash OpenCASCADE, and parts that must go through.
   CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
@@ -260,12 +275,13 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
     CHECK(file.filename().string().find(".tmp.") == std::string::npos);
   }
   std::string output;
-  REQUIRE(run(command, &output) == 0);
+  REQUIRE(run(command, &output) == 1);  // the block sample is refused every time
   const auto parts = parts_by_output(read_json(out / "summary.json"));
   CHECK(parts.size() == sample_parts().size());
   int skipped = 0;
   for (const auto& [key, part] : parts) {
     INFO(key);
+    if (refused_sample(key)) continue;
     CHECK(part["status"] != "failed");
     skipped += part["status"] == "skipped" ? 1 : 0;
     const std::string stem = fs::path(key).stem().string();
