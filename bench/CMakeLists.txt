@@ -15,3 +15,6 @@ target_include_directories(bench_sheet PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE blankflat::export fmt::fmt)
+
+add_executable(bench_cad bench_cad.cpp)
+target_link_libraries(bench_cad PRIVATE blankflat::cad)

@@ -35,8 +35,10 @@ struct CadOptions {
   double angular_deflection = 0.1;
   /// Longest triangle edge in mm: edges are subdivided and faces re-triangulated (constrained
   /// Delaunay in their parameter plane) so flat regions still get enough elements for the
-  /// FEM. 0 picks 1/40 of the part's size (about 2000-4000 triangles on a compact sheet);
-  /// a negative value keeps BRepMesh's triangles as they are.
+  /// FEM; curved faces also get the chord length the deflections allow at their sharpest
+  /// curvature. Triangles on the boundary may keep edges up to about 1.2 times the limit.
+  /// 0 picks 1/40 of the part's size (some thousands of triangles on a compact sheet); a
+  /// negative value keeps BRepMesh's triangles as they are.
   double max_edge_length = 0.0;
   /// K-factor: the neutral layer of a bend lies k*t from its inner side (0 < k <= 1).
   double k_factor = 0.5;

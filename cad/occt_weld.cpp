@@ -248,9 +248,9 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       if (curvature > 0.0) {
         size = std::min({size, std::sqrt(8.0 * refinement.deflection / curvature), refinement.angle / curvature});
       }
-      // About twice the points an isometric plane would need (an equilateral triangle of
-      // side `size` covers 0.43 size^2; two triangles per point).
-      plane.max_added = static_cast<size_t>(area_3d(local) / (0.43 * size * size)) + 100;
+      // About six times the points an isometric plane would need (an equilateral triangle
+      // of side `size` covers 0.43 size^2; two triangles per point).
+      plane.max_added = static_cast<size_t>(3.0 * area_3d(local) / (0.43 * size * size)) + 100;
       const RefinedFace refined = refine_in_parameters(plane, size);
       bool accepted = false;
       if (refined.refined) {

@@ -220,10 +220,10 @@ int main(int argc, char** argv) {
     BRep_Builder builder;
     TopoDS_Compound compound;
     builder.MakeCompound(compound);
-    // The half cylinder spans x in [-r, r] below z = 0; walls rise from its two ends.
-    builder.Add(compound, face_of(new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), r), M_PI, 2 * M_PI, 0, l));
-    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(r, 0, 0), gp::DX(), gp::DY())), 0, l, -wall, 0));
-    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(-r, 0, 0), gp::DX(), gp::DY())), 0, l, -wall, 0));
+    // The half cylinder (axis y) spans x in [-r, r] below z = 0; walls rise from its ends.
+    builder.Add(compound, face_of(new Geom_CylindricalSurface(gp_Ax3(gp::Origin(), gp::DY(), gp::DX()), r), 0, M_PI, 0, l));
+    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(r, 0, 0), gp::DX(), gp::DY())), 0, l, 0, wall));
+    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(-r, 0, 0), gp::DX(), gp::DY())), 0, l, 0, wall));
     write_step(compound, out / "u_channel_faces.step");
     expected["u_channel_faces.step"] = {
         {"what", "U-channel: half cylinder R 20 plus two 40 mm walls, 60 long, three unsewn faces"}, {"kind", "surface"},

@@ -39,3 +39,4 @@ add_dependencies(test_cli blankflat)
 blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::flatten
   nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_input blankflat)
+blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad nlohmann_json::nlohmann_json)

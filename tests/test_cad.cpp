@@ -1,0 +1,286 @@
+// CAD import: the samples against their analytic developments, and every real part either
+// read into a mesh or refused with a clear message.
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cad/describe.hpp"
+#include "cad/file_check.hpp"
+#include "cad/load_sheet.hpp"
+#include "mesh/error.hpp"
+#include "mesh/topology.hpp"
+#include "support.hpp"
+
+using namespace blankflat;
+namespace fs = std::filesystem;
+
+namespace {
+
+const nlohmann::json& expected() {
+  static const nlohmann::json json = [] {
+    std::ifstream in(test::samples_dir() / "expected.json");
+    return nlohmann::json::parse(in);
+  }();
+  return json;
+}
+
+double mesh_area(const TriMesh& m) {
+  double area = 0.0;
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), c = m.V.row(m.F(t, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+// Every edge shared by two triangles is run once each way: one consistent orientation.
+bool consistently_oriented(const TriMesh& m) {
+  std::map<std::pair<int, int>, int> directed;
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    for (int j = 0; j < 3; ++j) ++directed[{m.F(t, j), m.F(t, (j + 1) % 3)}];
+  }
+  for (const auto& [edge, count] : directed) {
+    if (count > 1) return false;
+  }
+  return true;
+}
+
+double longest_edge(const TriMesh& m) {
+  double longest = 0.0;
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    for (int j = 0; j < 3; ++j) longest = std::max(longest, (m.V.row(m.F(t, j)) - m.V.row(m.F(t, (j + 1) % 3))).norm());
+  }
+  return longest;
+}
+
+std::string refusal(const fs::path& path, const CadOptions& options = {}) {
+  try {
+    load_sheet(path, options);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("every sample reads into a consistently oriented mesh of its analytic area", "[cad]") {
+  // Chordal error of a surface of radius R is about deflection/(3R) in length and area; the
+  // smallest radius here is 20 mm, so 2e-4 is a safe bound at the default 0.005 mm.
+  for (const char* name : {"cylinder_patch.step", "cone_patch.step", "closed_tube.step", "u_channel_faces.step",
+                           "plate_inch.step", "bspline_panel.step", "bspline_panel.igs"}) {
+    INFO(name);
+    const nlohmann::json& e = expected().at(name);
+    const CadSheet sheet = load_sheet(test::samples_dir() / name);
+    const TriMesh& m = sheet.mesh;
+    REQUIRE(m.triangle_count() > 0);
+    CHECK(mesh_area(m) == Approx(e.at("area").get<double>()).epsilon(2e-4));
+    CHECK(static_cast<int>(boundary_loops(m).size()) == e.at("boundary_loops").get<int>());
+    CHECK(consistently_oriented(m));
+    CHECK(sheet.faces_used == e.at("faces").get<int>());
+    int components = 0;
+    triangle_components(m, &components);
+    CHECK(components == 1);  // the U-channel's three unsewn faces are sewn into one sheet
+    std::set<int> tags(m.face_tags.data(), m.face_tags.data() + m.face_tags.size());
+    CHECK(static_cast<int>(tags.size()) == e.at("faces").get<int>());
+    CHECK(*tags.begin() >= 0);
+    CHECK(*tags.rbegin() < sheet.cad_faces);
+  }
+}
+
+TEST_CASE("cylinder patch: tagged circle edges, edge length limit, flat width from the mesh", "[cad]") {
+  const CadSheet sheet = load_sheet(test::samples_dir() / "cylinder_patch.step");
+  const TriMesh& m = sheet.mesh;
+  // The two boundary arcs are circles of radius 50 about the z axis; the straight sides lines.
+  int circles = 0, lines = 0;
+  for (const CadCurve& c : m.curves) {
+    if (c.kind == CurveKind::circle) {
+      ++circles;
+      CHECK(c.radius == Approx(50.0));
+      CHECK(std::abs(c.axis.z()) == Approx(1.0));
+      CHECK(c.centre.head<2>().norm() == Approx(0.0).margin(1e-9));
+    }
+    lines += c.kind == CurveKind::line;
+  }
+  CHECK(circles == 2);
+  CHECK(lines == 2);
+  const auto loops = boundary_loops(m);
+  REQUIRE(loops.size() == 1);
+  CHECK(m.edge_tags.size() == loops[0].size());  // every boundary edge lies on a CAD edge
+  // Boundary segments are never split by the parameter-plane mesher, so triangles on them
+  // may keep edges somewhat longer than the limit.
+  CHECK(longest_edge(m) <= sheet.max_edge_length * 1.25);
+  CHECK(m.triangle_count() > 2000);
+  // Arc length along the z = 0 boundary: 25 pi within the chordal bound.
+  double arc = 0.0;
+  const auto& loop = loops[0];
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const Eigen::Vector3d a = m.V.row(loop[i]), b = m.V.row(loop[(i + 1) % loop.size()]);
+    if (std::abs(a.z()) < 1e-9 && std::abs(b.z()) < 1e-9) arc += (a - b).norm();
+  }
+  CHECK(arc == Approx(25.0 * M_PI).epsilon(1e-4));
+  CHECK(arc < 25.0 * M_PI);  // inscribed polygon
+}
+
+TEST_CASE("a part written in inches reads in millimetres", "[cad]") {
+  const CadSheet sheet = load_sheet(test::samples_dir() / "plate_inch.step");
+  const Eigen::Vector3d extent = sheet.mesh.V.colwise().maxCoeff() - sheet.mesh.V.colwise().minCoeff();
+  CHECK(extent.x() == Approx(101.6).epsilon(1e-9));
+  CHECK(extent.y() == Approx(50.8).epsilon(1e-9));
+  const CadInfo info = describe(test::samples_dir() / "plate_inch.step");
+  CHECK(info.file_unit == "INCH");
+  CHECK(info.bbox_max[0] - info.bbox_min[0] == Approx(101.6).epsilon(1e-6));
+  // The hole is a true circle of radius 12.7 mm.
+  bool hole = false;
+  for (const CadCurve& c : sheet.mesh.curves) hole |= c.kind == CurveKind::circle && std::abs(c.radius - 12.7) < 1e-9;
+  CHECK(hole);
+}
+
+TEST_CASE("bracket solid: thickness, neutral surface of analytic area, holes, faces", "[cad]") {
+  const nlohmann::json& e = expected().at("bracket_z.step");
+  const fs::path path = test::samples_dir() / "bracket_z.step";
+  const CadSheet sheet = load_sheet(path);
+  CHECK(sheet.solids == 1);
+  CHECK(sheet.thickness == Approx(2.0).epsilon(1e-6));
+  CHECK(mesh_area(sheet.mesh) == Approx(e.at("neutral_area_k0.5").get<double>()).epsilon(1e-4));
+  CHECK(boundary_loops(sheet.mesh).size() == 3);  // outline and the two holes
+  CHECK(consistently_oriented(sheet.mesh));
+  std::set<int> tags(sheet.mesh.face_tags.data(), sheet.mesh.face_tags.data() + sheet.mesh.face_tags.size());
+  CHECK(tags.size() == 5);  // one side: three flanges and two bends
+
+  // K = 0.7: one bend is developed by offsetting the side, the other by a profile of the
+  // neutral length; both give a + b + c + 2 (pi/2)(R + k t).
+  CadOptions k7;
+  k7.k_factor = 0.7;
+  const double flat07 = 90.0 + M_PI * (3.0 + 0.7 * 2.0);
+  CHECK(mesh_area(load_sheet(path, k7).mesh) == Approx(40.0 * flat07 - 2 * M_PI * 16.0).epsilon(1e-4));
+
+  const CadInfo info = describe(path);
+  REQUIRE(info.bodies.size() == 1);
+  CHECK(info.bodies[0].kind == "solid");
+  CHECK(info.bodies[0].sheet);
+  CHECK(info.bodies[0].closed);
+  CHECK(info.bodies[0].thickness == Approx(2.0).epsilon(1e-6));
+  CHECK(info.faces.size() == 16);
+}
+
+TEST_CASE("a block is refused, named faces are used as surfaces", "[cad]") {
+  const std::string message = refusal(test::samples_dir() / "block.step");
+  CHECK(message.find("block.step") != std::string::npos);
+  CHECK(message.find("not a sheet") != std::string::npos);
+  const CadInfo info = describe(test::samples_dir() / "block.step");
+  REQUIRE(info.bodies.size() == 1);
+  CHECK_FALSE(info.bodies[0].sheet);
+
+  CadOptions one_face;
+  one_face.faces = {0};
+  const CadSheet face = load_sheet(test::samples_dir() / "block.step", one_face);
+  CHECK(mesh_area(face.mesh) == Approx(info.faces[0].area).epsilon(1e-9));
+  CHECK(boundary_loops(face.mesh).size() == 1);
+  one_face.faces = {6};
+  CHECK(refusal(test::samples_dir() / "block.step", one_face).find("no face 6") != std::string::npos);
+}
+
+TEST_CASE("files that are not STEP or IGES are refused before OpenCASCADE sees them", "[cad]") {
+  const fs::path dir = test::scratch_dir("cad-formats");
+  std::ofstream(dir / "empty.step").close();
+  std::ofstream(dir / "text.step") << "solid cube\nfacet normal 0 0 1\n";
+  CHECK(refusal(dir / "missing.step").find("no such file") != std::string::npos);
+  CHECK(refusal(dir / "empty.step").find("empty") != std::string::npos);
+  CHECK(refusal(dir / "text.step").find("not a STEP or IGES file") != std::string::npos);
+  // Content decides, not the extension.
+  fs::copy_file(test::samples_dir() / "cylinder_patch.step", dir / "patch.igs");
+  CHECK(detect_cad_format(dir / "patch.igs") == CadFormat::step);
+  CHECK(detect_cad_format(test::samples_dir() / "bspline_panel.igs") == CadFormat::iges);
+  CHECK(mesh_area(load_sheet(dir / "patch.igs").mesh) == Approx(expected()["cylinder_patch.step"]["area"].get<double>()).epsilon(2e-4));
+}
+
+TEST_CASE("every real part is read into a mesh or refused with a clear message", "[cad][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  // Coarse tessellation: this checks outcomes, not accuracy, and must stay fast.
+  CadOptions coarse;
+  coarse.chordal_deflection = 0.05;
+  coarse.relative_deflection = 1e-3;
+  coarse.max_edge_length = -1.0;
+  struct Case {
+    const char* file;
+    const char* refusal;  // nullptr: reads into a mesh
+  };
+  const Case cases[] = {
+      {"mightyzap_ir-mb03-a_bracket.step", nullptr},
+      {"mightyzap_ir-mb03-b_bracket.step", nullptr},
+      {"mightyzap_ir-mb03-c_bracket.step", nullptr},
+      {"mightyzap_ir-mb03_drawing.dxf", "not a STEP or IGES file"},
+      {"occt_xr2_l-bracket.stp", "not a sheet"},
+      {"occt_t4_panel_sewn.stp", nullptr},
+      {"occt_t4_panel_unsewn.stp", nullptr},
+      {"occt_fuselage_skin.stp", nullptr},
+      {"occt_ansa_body_faces.igs", nullptr},
+      {"occt_rhino_vz387_panel.igs", nullptr},
+      {"occt_catia_trimmed_face_l6.igs", nullptr},
+      {"occt_bspline_strip_face.stp", nullptr},
+      {"occt_planar_faces_with_holes.igs", nullptr},
+      {"occt_eni_plates_with_hole.stp", nullptr},
+      {"occt_cone_catia.igs", nullptr},
+      {"occt_cylinder_catia.igs", nullptr},
+      {"occt_cone_band_face.stp", nullptr},
+      {"occt_cylinder_patch_cax.stp", nullptr},
+      {"occt_tube_offset_surf.igs", nullptr},
+      {"occt_extrusion_strip_w8.igs", nullptr},
+      {"occt_turbine_open_shell.stp", nullptr},
+      {"occt_box_openshell_closed.stp", "not a sheet"},
+      {"occt_corrupted_solids.stp", "damaged STEP file"},
+      {"occt_invalid_face_f45.igs", nullptr},
+      {"occt_bad_header.igs", nullptr},
+      {"occt_untranslatable_t1.igs", nullptr},
+      {"occt_rhino_infinite_bbox.stp", nullptr},
+      {"occt_tiny_invalid_shell.stp", nullptr},
+  };
+  for (const Case& c : cases) {
+    INFO(c.file);
+    const fs::path path = *dir / c.file;
+    REQUIRE(fs::exists(path));
+    if (c.refusal == nullptr) {
+      const CadSheet sheet = load_sheet(path, coarse);
+      CHECK(sheet.mesh.triangle_count() > 0);
+      CHECK(mesh_area(sheet.mesh) > 0.0);
+    } else {
+      const std::string message = refusal(path, coarse);
+      CHECK(message.find(c.refusal) != std::string::npos);
+      CHECK(message.find(c.file) != std::string::npos);
+    }
+  }
+  // Crashes OpenCASCADE 7.6 inside its reader: checked as text only, never read here.
+  const std::string broken = find_step_dangling_reference(*dir / "occt_msb_on_open_shell.step");
+  CHECK(broken.find("#17 refers to #18") != std::string::npos);
+  CHECK(find_step_dangling_reference(*dir / "occt_box_openshell_closed.stp").empty());
+}
+
+TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn unsewn panel", "[cad][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  const CadInfo info = describe(*dir / "mightyzap_ir-mb03-a_bracket.step");
+  REQUIRE(info.bodies.size() == 1);
+  CHECK(info.bodies[0].sheet);
+  CHECK(info.bodies[0].thickness == Approx(1.5).epsilon(1e-3));
+  const CadSheet a = load_sheet(*dir / "mightyzap_ir-mb03-a_bracket.step");
+  CHECK(a.thickness == Approx(1.5).epsilon(1e-3));
+  CHECK(consistently_oriented(a.mesh));
+  // Ten inner wires in the file: five pierced holes and slots through the sheet, seen from
+  // one side, plus the outline.
+  CHECK(boundary_loops(a.mesh).size() == 6);
+
+  CadOptions coarse;
+  coarse.relative_deflection = 1e-3;
+  coarse.max_edge_length = -1.0;
+  const CadSheet panel = load_sheet(*dir / "occt_t4_panel_unsewn.stp", coarse);
+  int components = 0;
+  triangle_components(panel.mesh, &components);
+  CHECK(panel.faces_used == 12);
+  CHECK(components < 12);  // single-face shells are sewn together
+}
