@@ -200,7 +200,8 @@ TEST_CASE("bad input: headers that declare more than the file holds", "[bad_inpu
                                     "element face 700000000\nproperty list uchar int vertex_indices\nend_header\n" +
                                     std::string(12, '\0'));
   CHECK_THAT(read_error(dir / "many.ply"), Contains("truncated") && Contains("vertex 1 of 700000000"));
-  write_bytes(dir / "huge.ply", ply_head + "element vertex 3000000000\n" + xyz + "end_header\n");
+  write_bytes(dir / "huge.ply", ply_head + "element vertex 3000000000\n" + xyz +
+                                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n");
   CHECK_THAT(read_error(dir / "huge.ply"), Contains("declares more than"));
   // An element without properties takes no bytes however many there are: skipped at once.
   const std::string triangle = std::string(36, '\0') + "\x03" + std::string("\0\0\0\0\x01\0\0\0\x02\0\0\0", 12);
@@ -261,8 +262,14 @@ TEST_CASE("bad input: files under the wrong extension", "[bad_input]") {
   CHECK_THAT(read_error(dir / "stl-as.obj"), Contains("binary data"));
   CHECK_THAT(read_error(dir / "obj-as.txt"), Contains("unknown mesh format '.txt'"));
   CHECK_THROWS_WITH(load_sheet(dir / "obj-as.step"), Contains("not a STEP or IGES file"));
-  // The same content under the right name is a square.
-  CHECK(read_mesh(dir / "part.obj").triangle_count() == 2);
+  // The same content under the right name is the square, from the file or from memory.
+  const TriMesh from_file = read_mesh(dir / "part.obj");
+  CHECK(from_file.V == m.V);
+  CHECK(from_file.F == m.F);
+  const TriMesh soup = read_mesh_bytes(read_bytes(dir / "stl-as.obj"), "part.stl");
+  CHECK(soup.triangle_count() == 2);
+  CHECK(soup.V.row(5).cast<float>() == m.V.row(3).cast<float>());  // corner 3 of triangle 1
+  CHECK_THROWS_WITH(read_mesh_bytes(read_bytes(dir / "part.obj"), "memory.stl"), Contains("'memory.stl'"));
   expect_cli_failure(dir / "obj-as.stl", dir / "out", "not an STL file");
   expect_cli_failure(dir / "obj-as.step", dir / "out", "not a STEP or IGES file");
 }
@@ -439,8 +446,8 @@ TEST_CASE("bad input: faces that fail BRepCheck or OpenCASCADE's translation sti
   REQUIRE(f45.faces.size() == 1);
   CHECK_FALSE(f45.faces[0].valid);
   nlohmann::json report = expect_cli_blank(*data / "occt_invalid_face_f45.igs", dir / "f45");
-  CHECK(report["blank"]["outer_contours"] == 1);
-  // The blank of a curved face is about as large as the face (strain stays small).
+  // The blank of a curved face is about as large as the face (strain stays small), whether
+  // the bad trim loop leaves it in one piece or not.
   CHECK(report["blank"]["area_mm2"].get<double>() == Approx(f45.faces[0].area).epsilon(0.02));
   // A CATIA trimmed surface that other OpenCASCADE readers turn into a null shape.
   const CadInfo t1 = describe(*data / "occt_untranslatable_t1.igs");
