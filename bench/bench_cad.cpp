@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("%-34s %6s %10s %10s %10s\n", "file", "runs", "triangles", "seconds", "peak MB");
+  std::fflush(stdout);  // children must not inherit unflushed output
   for (const fs::path& file : files) {
     std::vector<double> seconds, memory;
     int triangles = 0;
@@ -104,6 +105,7 @@ int main(int argc, char** argv) {
     std::sort(memory.begin(), memory.end());
     std::printf("%-34s %6zu %10d %10.3f %10.1f\n", file.filename().string().c_str(), seconds.size(), triangles,
                 seconds[seconds.size() / 2], memory[memory.size() / 2]);
+    std::fflush(stdout);
   }
   return 0;
 }

@@ -244,10 +244,13 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         BRepLProp_SLProps props(surface, nodes[i].uv.X(), nodes[i].uv.Y(), 2, 1e-9);
         if (props.IsCurvatureDefined()) curvature = std::max({curvature, std::abs(props.MaxCurvature()), std::abs(props.MinCurvature())});
       }
+      // Never below a quarter of the limit: sliver faces and near-singular points report
+      // huge curvatures, and BRepMesh's own nodes already honour the deflection there.
       double size = max_edge;
       if (curvature > 0.0) {
         size = std::min({size, std::sqrt(8.0 * refinement.deflection / curvature), refinement.angle / curvature});
       }
+      size = std::max(size, 0.25 * max_edge);
       // About six times the points an isometric plane would need (an equilateral triangle
       // of side `size` covers 0.43 size^2; two triangles per point).
       plane.max_added = static_cast<size_t>(3.0 * area_3d(local) / (0.43 * size * size)) + 100;
