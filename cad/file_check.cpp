@@ -124,8 +124,13 @@ std::string find_step_dangling_reference(const fs::path& path) {
   }
   for (const auto& [from, to] : references) {
     if (from >= 0 && !defined.count(to)) {
-      return "#" + std::to_string(from) + " refers to #" + std::to_string(to) +
-             ", which the file does not define";
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "#" + std::string&&.
+      std::string message = "#";
+      message += std::to_string(from);
+      message += " refers to #";
+      message += std::to_string(to);
+      message += ", which the file does not define";
+      return message;
     }
   }
   return {};
