@@ -36,7 +36,7 @@ blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::
 blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)
 blankflat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli blankflat)
-blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::flatten
+blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::export
   nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_input blankflat)
 blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad nlohmann_json::nlohmann_json)

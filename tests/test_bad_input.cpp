@@ -19,7 +19,9 @@
 
 #include "cad/describe.hpp"
 #include "cad/load_sheet.hpp"
+#include "export/contours.hpp"
 #include "flatten/flatten.hpp"
+#include "fuzz/fuzz_input.hpp"
 #include "mesh/clean.hpp"
 #include "mesh/error.hpp"
 #include "mesh/io.hpp"
@@ -542,4 +544,42 @@ TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_in
       CHECK(part["status"] == "ok");
     }
   }
+}
+
+TEST_CASE("bad input: contours of a sheet found by fuzz_contours keep its area", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_contours/regression-area-mismatch: a jittered 2 x 5 grid with notches and
+  // CAD curve tags. The blanks' area (outer minus holes) must be the triangles' area within the
+  // chordal tolerance along the contours.
+  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-mismatch");
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  ContourOptions options;
+  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
+  options.tolerance = tolerances[in.below(4)];
+  options.fit_arcs = in.bit();
+  options.fit_circles = in.bit();
+  options.features = in.bit();
+  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
+  double expected = 0.0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (mesh.face_tags[t] == kFillerTag) continue;
+    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
+    expected += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  std::vector<Blank> blanks;
+  try {
+    blanks = extract_blanks(mesh, uv, options);
+  } catch (const Error&) {
+    return;  // refusing the sheet is allowed; a wrong blank is not
+  }
+  double area = 0.0, perimeter = 0.0;
+  for (const Blank& blank : blanks) {
+    area += signed_area(blank.outer);
+    perimeter += length(blank.outer);
+    for (const Contour& hole : blank.holes) {
+      area += signed_area(hole);
+      perimeter += length(hole);
+    }
+  }
+  CHECK(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter);
 }
