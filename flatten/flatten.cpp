@@ -71,6 +71,11 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle");
   if (!mesh.V.allFinite())
     throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it");
+  // Squared lengths of edges must stay finite: 1e9 mm (1000 km) is far beyond any sheet.
+  constexpr double kMaxCoordinate = 1e9;
+  if (mesh.V.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw Error("flatten: vertex coordinates reach beyond 1e9 mm; the part's units or geometry are broken, "
+                "re-export it in millimetres");
   if (mesh.face_tags.size() != 0 && mesh.face_tags.size() != nf)
     throw std::invalid_argument("flatten: face_tags must be empty or have one entry per triangle");
   if (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)
