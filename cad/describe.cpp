@@ -1,6 +1,7 @@
 #include "cad/describe.hpp"
 
 #include <BRepBndLib.hxx>
+#include <BRep_Tool.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <Bnd_Box.hxx>
 #include <TopExp.hxx>
@@ -41,6 +42,18 @@ CadInfo describe(const fs::path& path, bool verbose) {
     info.free_edges = free_edge_count(shape);
     Bnd_Box box;
     BRepBndLib::AddOptimal(shape, box, false, false);
+    // Degenerate edges of some exports carry curves that run off to 1e100; the box of the
+    // B-rep vertices is then the honest size of the part (it may miss a face's bulge).
+    Bnd_Box vertex_box;
+    for (TopExp_Explorer it(shape, TopAbs_VERTEX); it.More(); it.Next()) {
+      vertex_box.Add(BRep_Tool::Pnt(TopoDS::Vertex(it.Current())));
+    }
+    if (!box.IsVoid() && !vertex_box.IsVoid() &&
+        std::sqrt(box.SquareExtent()) > 1e3 * std::max(std::sqrt(vertex_box.SquareExtent()), 1.0)) {
+      box = vertex_box;
+      info.warnings.push_back("the geometry's bounding box runs off to infinity (degenerate curves); the size "
+                              "shown is that of the part's vertices");
+    }
     if (!box.IsVoid()) {
       double x0, y0, z0, x1, y1, z1;
       box.Get(x0, y0, z0, x1, y1, z1);
