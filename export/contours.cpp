@@ -126,9 +126,11 @@ class LoopSimplifier {
       return t >= 0 && mesh_.curves[t].kind == CurveKind::circle;
     });
     // Untagged loops must be round including their chords, and have enough points for that
-    // to mean something; CAD circles pass through their vertices.
+    // to mean something; CAD circles pass through their vertices, but a coarse one (a square
+    // of four points on the circle) must be round including its chords too, or the written
+    // circle would be far from the flat boundary.
     if (!(all_circle || (none_tagged && points.size() >= 8))) return std::nullopt;
-    const CircleFit fit = fit_circle(points, none_tagged);
+    const CircleFit fit = fit_circle(points, none_tagged || points.size() < 8);
     if (!(fit.max_deviation <= options_.tolerance)) return std::nullopt;
     return circle_contour(fit.centre, fit.radius, ccw);
   }
