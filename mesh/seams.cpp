@@ -226,7 +226,8 @@ std::vector<int> straight_seam(SheetWork& w, const std::vector<int>& from, const
   const int n = static_cast<int>(from.size());
   const int spacing = std::max(1, n / 16);
   std::vector<int> tried;
-  for (const auto& [dist, i] : order) {
+  for (const auto& entry : order) {
+    const int i = entry.second;  // a named copy: clang 14 cannot capture structured bindings
     if (tried.size() >= 8) break;
     const bool near = std::any_of(tried.begin(), tried.end(), [&](int j) {
       const int gap = std::abs(i - j);
