@@ -227,6 +227,20 @@ struct Worker {
   bool timed_out = false;
 };
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory: an address-space
+// limit would make every allocation of a sanitized worker fail.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 double default_memory_limit_mb(int jobs) {
   const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
   const double page_size = static_cast<double>(sysconf(_SC_PAGE_SIZE));
@@ -244,7 +258,7 @@ double default_memory_limit_mb(int jobs) {
       dup2(null, STDERR_FILENO);
     }
   }
-  if (memory_mb > 0) {
+  if (memory_mb > 0 && !kAddressSanitizer) {
     const rlim_t bytes = static_cast<rlim_t>(memory_mb * 1024.0 * 1024.0);
     const rlimit limit{bytes, bytes};
     setrlimit(RLIMIT_AS, &limit);
