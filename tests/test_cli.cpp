@@ -88,6 +88,38 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     }
     const json report = read_json(out / (stem + ".json"));
     CHECK(report["units"] == "mm");
+    // Both DXF flavours read back by ezdxf to the report's contours.
+    for (const char* version : {"R2000", "R12"}) {
+      INFO(version);
+      const fs::path dxf_dir = out / version;
+      REQUIRE(run(exe() + " flatten " + quoted(part) + " -o " + quoted(dxf_dir) + " --dxf-version " + version) == 0);
+      std::string text;
+      REQUIRE(run(blankflat::test::python() + " " + quoted(blankflat::test::samples_dir().parent_path() / "tests" /
+                                                          "dxf_roundtrip.py") + " " + quoted(dxf_dir / (stem + ".dxf")) +
+                      " 2>/dev/null",
+                  &text) == 0);
+      const json dxf = json::parse(text);
+      CHECK(dxf["audit_errors"] == 0);
+      CHECK(dxf["insunits"] == 4);
+      int outlines = 0;
+      int holes = 0;
+      double area = 0.0;
+      for (const json& entity : dxf["entities"]) {
+        CHECK(entity["layer"] != "0");
+        CHECK(entity["type"] != "SPLINE");
+        if (entity["layer"] == "OUTLINE") {
+          ++outlines;
+          area += std::abs(entity["area"].get<double>());
+        } else if (entity["layer"] == "HOLES") {
+          ++holes;
+          area -= std::abs(entity["area"].get<double>());
+        }
+      }
+      CHECK(outlines == report["blank"]["outer_contours"].get<int>());
+      CHECK(holes == report["blank"]["inner_contours"].get<int>());
+      CHECK(area == Approx(report["blank"]["area_mm2"].get<double>())
+                        .margin(0.01 * report["blank"]["cut_length_mm"].get<double>()));
+    }
     CHECK(report["distortion"]["flipped_triangles"] == 0);
     CHECK(report["blank"]["outer_contours"].get<int>() >= 1);
     CHECK(report["blank"]["area_mm2"].get<double>() > 0.0);
