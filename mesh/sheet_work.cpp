@@ -62,6 +62,19 @@ std::vector<EdgeKey> boundary_edges(const EdgeFaces& ef) {
 }
 
 // Merges boundary vertices closer than `tol`; returns how many were merged away.
+// The vertices of `edges`, each once, in increasing order.
+std::vector<int> edge_vertices(const std::vector<EdgeKey>& edges) {
+  std::vector<int> vertices;
+  vertices.reserve(2 * edges.size());
+  for (EdgeKey k : edges) {
+    vertices.push_back(key_lo(k));
+    vertices.push_back(key_hi(k));
+  }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  return vertices;
+}
+
 int merge_close_vertices(SheetWork& w, double tol) {
   const auto ef = edge_faces(w);
   const auto bedges = boundary_edges(ef);
@@ -72,13 +85,7 @@ int merge_close_vertices(SheetWork& w, double tol) {
     shortest[key_lo(k)] = std::min(shortest[key_lo(k)], l);
     shortest[key_hi(k)] = std::min(shortest[key_hi(k)], l);
   }
-  std::vector<int> bverts;
-  for (EdgeKey k : bedges) {
-    bverts.push_back(key_lo(k));
-    bverts.push_back(key_hi(k));
-  }
-  std::sort(bverts.begin(), bverts.end());
-  bverts.erase(std::unique(bverts.begin(), bverts.end()), bverts.end());
+  const std::vector<int> bverts = edge_vertices(bedges);
 
   Grid grid;
   for (int v : bverts) grid[cell_of(w.V[v], tol)].push_back(v);
@@ -137,13 +144,7 @@ int stitch_t_junctions(SheetWork& w, double tol) {
         for (long long y = lo[1]; y <= hi[1]; ++y)
           for (long long z = lo[2]; z <= hi[2]; ++z) grid[{x, y, z}].push_back(static_cast<int>(i));
     }
-    std::vector<int> bverts;
-    for (EdgeKey k : bedges) {
-      bverts.push_back(key_lo(k));
-      bverts.push_back(key_hi(k));
-    }
-    std::sort(bverts.begin(), bverts.end());
-    bverts.erase(std::unique(bverts.begin(), bverts.end()), bverts.end());
+    const std::vector<int> bverts = edge_vertices(bedges);
 
     // edge index -> (t, vertex) of vertices to insert
     std::unordered_map<int, std::vector<std::pair<double, int>>> inserts;
