@@ -241,6 +241,13 @@ constexpr bool kAddressSanitizer = false;
 constexpr bool kAddressSanitizer = false;
 #endif
 
+// Appends what the worker has written so far (its pipe is non-blocking).
+void drain(Worker& worker) {
+  char buffer[65536];
+  ssize_t n;
+  while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+}
+
 double default_memory_limit_mb(int jobs) {
   const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
   const double page_size = static_cast<double>(sysconf(_SC_PAGE_SIZE));
@@ -404,9 +411,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
     for (const auto& [pid, worker] : workers) fds.push_back({worker.fd, POLLIN, 0});
     poll(fds.data(), fds.size(), 100);
     for (auto& [pid, worker] : workers) {
-      char buffer[65536];
-      ssize_t n;
-      while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+      drain(worker);
       if (options.timeout_seconds > 0 && !worker.timed_out &&
           seconds_since(worker.start) > options.timeout_seconds) {
         worker.timed_out = true;
@@ -421,9 +426,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
         continue;
       }
       Worker& worker = it->second;
-      char buffer[65536];
-      ssize_t n;
-      while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+      drain(worker);
       close(worker.fd);
       Record& record = records[worker.index];
       finish_worker(worker, status, parts, options, pid, record);
