@@ -1,13 +1,16 @@
 #include "flatten/flatten.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <complex>
 #include <cmath>
+#include <cfenv>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -30,7 +33,99 @@ using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 using Block6 = Eigen::Matrix<double, 6, 6>;
 
 // ---------------------------------------------------------------------------------------------
-// The sheet as the solver sees it: only vertices that some triangle uses, element geometry.
+// The sheet as the solver sees it: only vertices that some triangle uses, numbered in a
+// fill-reducing order, with its edges and element geometry.
+
+/// Edges numbered by (smaller end, larger end): the edges from each vertex to its larger
+/// neighbours are consecutive and ascending, which is the column structure of every
+/// lower-triangular system below.
+struct Edges {
+  std::vector<int> start;              // edges whose smaller end is v: start[v] .. start[v + 1]
+  std::vector<int> larger;             // per edge: its larger end
+  std::vector<int> uses;               // per edge: how many triangle sides lie on it
+  std::vector<std::array<int, 3>> of;  // per triangle: edges of its sides (0,1), (1,2), (2,0)
+  int count() const { return static_cast<int>(larger.size()); }
+  /// Position of edge e among the larger neighbours of its smaller end u.
+  int rank(int e, int u) const { return e - start[u]; }
+};
+
+/// Counting sort of the triangle sides by smaller end, then a sort of each (short) bucket by
+/// larger end: linear in the mesh size, where sorting all sides at once is not.
+Edges edges_of(int n, const std::vector<std::array<int, 3>>& F) {
+  const int m = static_cast<int>(F.size());
+  std::vector<int> bucket(n + 1, 0);
+  for (const auto& f : F)
+    for (int k = 0; k < 3; ++k) ++bucket[std::min(f[k], f[(k + 1) % 3]) + 1];
+  for (int v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
+  std::vector<std::pair<int, int>> sides(3 * static_cast<std::size_t>(m));  // (larger end, side)
+  std::vector<int> fill(bucket.begin(), bucket.end() - 1);
+  for (int t = 0; t < m; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F[t][k], b = F[t][(k + 1) % 3];
+      sides[fill[std::min(a, b)]++] = {std::max(a, b), 3 * t + k};
+    }
+  Edges e;
+  e.start.assign(n + 1, 0);
+  e.of.resize(m);
+  e.larger.reserve(3 * static_cast<std::size_t>(m) / 2 + n);
+  e.uses.reserve(e.larger.capacity());
+  for (int v = 0; v < n; ++v) {
+    const auto first = sides.begin() + bucket[v], last = sides.begin() + bucket[v + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      if (it == first || it->first != (it - 1)->first) {
+        e.larger.push_back(it->first);
+        e.uses.push_back(0);
+      }
+      ++e.uses.back();
+      e.of[it->second / 3][it->second % 3] = e.count() - 1;
+    }
+    e.start[v + 1] = e.count();
+  }
+  return e;
+}
+
+/// Number of pieces connected across edges (triangles touching at a vertex only are apart).
+int piece_count(int m, const Edges& e) {
+  std::vector<int> parent(m), first(e.count(), -1);
+  for (int t = 0; t < m; ++t) parent[t] = t;
+  auto find = [&](int t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  int pieces = m;
+  for (int t = 0; t < m; ++t)
+    for (int k = 0; k < 3; ++k) {
+      int& other = first[e.of[t][k]];
+      if (other < 0) {
+        other = t;
+        continue;
+      }
+      const int a = find(t), b = find(other);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b), --pieces;
+    }
+  return pieces;
+}
+
+/// A fill-reducing elimination order of the vertex graph (approximate minimum degree):
+/// order[k] is the vertex eliminated k-th. Every system of the solver has this graph, so one
+/// ordering serves them all, and numbering the vertices by it also keeps each element's
+/// vertices close in memory.
+std::vector<int> elimination_order(int n, const Edges& e) {
+  SpMat lower(n, n);
+  lower.resizeNonZeros(n + e.count());
+  int q = 0;
+  for (int v = 0; v < n; ++v) {
+    lower.outerIndexPtr()[v] = q;
+    lower.innerIndexPtr()[q++] = v;
+    for (int k = e.start[v]; k < e.start[v + 1]; ++k) lower.innerIndexPtr()[q++] = e.larger[k];
+  }
+  lower.outerIndexPtr()[n] = q;
+  std::fill(lower.valuePtr(), lower.valuePtr() + q, 1.0);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
+  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), order);
+  return {order.indices().data(), order.indices().data() + n};
+}
 
 struct Sheet {
   Eigen::Matrix<double, Eigen::Dynamic, 3> V;
@@ -39,6 +134,7 @@ struct Sheet {
   std::vector<char> real;
   std::vector<int> original;   // sheet vertex -> mesh vertex
   std::vector<detail::LocalTriangle> ref;
+  Edges edges;
   double mean_edge = 0.0;
   int n() const { return static_cast<int>(V.rows()); }
   int m() const { return static_cast<int>(F.size()); }
@@ -81,14 +177,6 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   if (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)
     throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt");
 
-  int components = 0;
-  triangle_components(mesh, &components);
-  if (components > 1)
-    throw Error("flatten: the mesh has " + std::to_string(components) +
-                " separate pieces; flatten each piece on its own");
-  if (boundary_loops(mesh).empty())
-    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening");
-
   Sheet s;
   std::vector<int> index(nv, -1);
   for (int t = 0; t < nf; ++t)
@@ -122,49 +210,40 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
   }
   s.mean_edge = edge_sum / (3.0 * nf);
+
+  const Edges edges = edges_of(s.n(), s.F);
+  if (const int pieces = piece_count(nf, edges); pieces > 1)
+    throw Error("flatten: the mesh has " + std::to_string(pieces) + " separate pieces; flatten each piece on its own");
+  if (std::find(edges.uses.begin(), edges.uses.end(), 1) == edges.uses.end())
+    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening");
+
+  const std::vector<int> order = elimination_order(s.n(), edges);
+  std::vector<int> position(s.n());
+  for (int k = 0; k < s.n(); ++k) position[order[k]] = k;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> V = s.V;
+  const std::vector<int> original = s.original;
+  for (int k = 0; k < s.n(); ++k) {
+    s.V.row(k) = V.row(order[k]);
+    s.original[k] = original[order[k]];
+  }
+  for (auto& f : s.F)
+    for (int& v : f) v = position[v];
+  s.edges = edges_of(s.n(), s.F);
   return s;
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sparsity of the systems: all follow the vertex adjacency of the sheet.
-
-/// Vertex adjacency of the sheet, shared by both kinds of system.
-struct Adjacency {
-  std::vector<int> start, neighbours;  // neighbours w > v of v: neighbours[start[v] .. start[v+1])
-  std::vector<std::array<int, 3>> pair;  // per triangle: position of the larger vertex among the
-                                         // smaller's neighbours, for corner pairs (0,1),(1,2),(2,0)
-  explicit Adjacency(const Sheet& s) {
-    const int n = s.n();
-    std::vector<std::vector<int>> adj(n);
-    for (const auto& f : s.F)
-      for (int k = 0; k < 3; ++k) adj[std::min(f[k], f[(k + 1) % 3])].push_back(std::max(f[k], f[(k + 1) % 3]));
-    start.assign(n + 1, 0);
-    for (int v = 0; v < n; ++v) {
-      std::sort(adj[v].begin(), adj[v].end());
-      adj[v].erase(std::unique(adj[v].begin(), adj[v].end()), adj[v].end());
-      start[v + 1] = start[v] + static_cast<int>(adj[v].size());
-    }
-    neighbours.reserve(start[n]);
-    for (auto& a : adj) neighbours.insert(neighbours.end(), a.begin(), a.end());
-    pair.resize(s.m());
-    for (int t = 0; t < s.m(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const int u = std::min(s.F[t][k], s.F[t][(k + 1) % 3]), w = std::max(s.F[t][k], s.F[t][(k + 1) % 3]);
-        const auto it = std::lower_bound(neighbours.begin() + start[u], neighbours.begin() + start[u + 1], w);
-        pair[t][k] = static_cast<int>(it - (neighbours.begin() + start[u]));
-      }
-  }
-};
+// Sparsity of the systems: all follow the edges of the sheet.
 
 /// The real 2n x 2n stiffness of the paper's Newton-Raphson step; the dofs of vertex v are
 /// 2v (x) and 2v + 1 (y). Lower triangle, column-major.
 struct Pattern {
   SpMat matrix;
-  const Adjacency& adj;
+  const Edges& edges;
 
-  Pattern(const Sheet& s, const Adjacency& a) : adj(a) {
+  explicit Pattern(const Sheet& s) : edges(s.edges) {
     const int n = s.n();
-    const auto& start = adj.start;
+    const auto& start = edges.start;
     matrix.resize(2 * n, 2 * n);
     matrix.resizeNonZeros(6 * n + 4 * start[n] - 3 * n);
     int* outer = matrix.outerIndexPtr();
@@ -176,8 +255,8 @@ struct Pattern {
         if (col == 0) inner[p++] = 2 * v;
         inner[p++] = 2 * v + 1;
         for (int q = start[v]; q < start[v + 1]; ++q) {
-          inner[p++] = 2 * adj.neighbours[q];
-          inner[p++] = 2 * adj.neighbours[q] + 1;
+          inner[p++] = 2 * edges.larger[q];
+          inner[p++] = 2 * edges.larger[q] + 1;
         }
       }
     }
@@ -199,6 +278,7 @@ struct Pattern {
   /// Scatters a triangle's 6x6 element matrix (dofs x0 y0 x1 y1 x2 y2 of its corners).
   void add_element(int t, const std::array<int, 3>& f, const Block6& k) {
     double* val = matrix.valuePtr();
+    const auto& of = edges.of[t];
     const int* outer = matrix.outerIndexPtr();
     for (int i = 0; i < 3; ++i) add_diagonal(f[i], k.block<2, 2>(2 * i, 2 * i));
     for (int e = 0; e < 3; ++e) {
@@ -208,8 +288,8 @@ struct Pattern {
       const int big = swap ? j : i, small = swap ? i : j;
       const int u = f[small];
       const Eigen::Matrix2d b = k.block<2, 2>(2 * big, 2 * small);
-      const int base0 = outer[2 * u] + 2 + 2 * adj.pair[t][e];
-      const int base1 = outer[2 * u + 1] + 1 + 2 * adj.pair[t][e];
+      const int base0 = outer[2 * u] + 2 + 2 * edges.rank(of[e], u);
+      const int base1 = outer[2 * u + 1] + 1 + 2 * edges.rank(of[e], u);
       val[base0] += b(0, 0);
       val[base0 + 1] += b(1, 0);
       val[base1] += b(0, 1);
@@ -236,24 +316,25 @@ struct VertexPattern {
   Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> matrix;
   std::vector<std::array<int, 3>> slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
 
-  VertexPattern(const Sheet& s, const Adjacency& p) {
+  explicit VertexPattern(const Sheet& s) {
     const int n = s.n();
+    const Edges& e = s.edges;
     matrix.resize(n, n);
-    matrix.resizeNonZeros(n + p.start[n]);
+    matrix.resizeNonZeros(n + e.count());
     int* outer = matrix.outerIndexPtr();
     int* inner = matrix.innerIndexPtr();
     int q = 0;
     for (int v = 0; v < n; ++v) {
       outer[v] = q;
       inner[q++] = v;
-      for (int k = p.start[v]; k < p.start[v + 1]; ++k) inner[q++] = p.neighbours[k];
+      for (int k = e.start[v]; k < e.start[v + 1]; ++k) inner[q++] = e.larger[k];
     }
     outer[n] = q;
     slot.resize(s.m());
     for (int t = 0; t < s.m(); ++t)
-      for (int e = 0; e < 3; ++e) {
-        const int u = std::min(s.F[t][e], s.F[t][(e + 1) % 3]);
-        slot[t][e] = outer[u] + 1 + p.pair[t][e];
+      for (int k = 0; k < 3; ++k) {
+        const int u = std::min(s.F[t][k], s.F[t][(k + 1) % 3]);
+        slot[t][k] = outer[u] + 1 + e.rank(e.of[t][k], u);
       }
     clear();
   }
@@ -283,19 +364,27 @@ struct VertexPattern {
 // ---------------------------------------------------------------------------------------------
 // Sparse symmetric positive definite solves, symbolic analysis done once per pattern.
 
+/// The sheet's vertices are already numbered in a fill-reducing order (prepare), so every
+/// factorization keeps that order instead of computing one of its own.
 template <class Matrix>
 class SpdSolver {
  public:
   explicit SpdSolver(bool want_cholmod) {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
-    if (want_cholmod) cholmod_ = std::make_unique<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>>();
+    if (want_cholmod) {
+      cholmod_ = std::make_unique<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>>();
+      cholmod_common& c = cholmod_->cholmod();
+      c.nmethods = 1;
+      c.method[0].ordering = CHOLMOD_NATURAL;
+    }
 #else
     (void)want_cholmod;
 #endif
-    if (!cholmod_) ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>>();
+    if (!cholmod_) ldlt_ = std::make_unique<Ldlt>();
   }
 
-  /// Factorizes `a`; the first call also orders it. False when `a` is not positive definite.
+  /// Factorizes `a`; the first call also analyses its pattern. False when `a` is not positive
+  /// definite.
   bool factorize(const Matrix& a) {
     if (cholmod_) {
       // The release solves many times per factorization; below this size CHOLMOD's simplicial
@@ -319,18 +408,28 @@ class SpdSolver {
   }
 
  private:
+  using Ldlt = Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
   bool analysed_ = false;
 #ifdef BLANKFLAT_HAVE_CHOLMOD
   std::unique_ptr<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>> cholmod_;
 #else
-  std::unique_ptr<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>> cholmod_;  // never set
+  std::unique_ptr<Ldlt> cholmod_;  // never set
 #endif
-  std::unique_ptr<Eigen::SimplicialLDLT<Matrix, Eigen::Lower>> ldlt_;
+  std::unique_ptr<Ldlt> ldlt_;
 };
 
+/// Interleaved degrees of freedom (x0 y0 x1 y1 ...) of the paper's 2n x 2n system, to and
+/// from a layout.
 Layout from_dofs(const Eigen::VectorXd& x) {
   return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(x.data(), x.size() / 2, 2);
 }
+Eigen::VectorXd to_dofs(const Layout& X) {
+  Eigen::VectorXd x(2 * X.rows());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(x.data(), X.rows(), 2) = X;
+  return x;
+}
+
+double dot(const Layout& a, const Layout& b) { return (a.array() * b.array()).sum(); }
 
 // ---------------------------------------------------------------------------------------------
 // Initial planar graph (paper eq. 1-8).
@@ -536,8 +635,7 @@ struct Elements {
 /// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
 /// Element stresses first, then a gather per vertex: no scattered writes, so either loop can
 /// be split across threads without changing the result.
-double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X,
-                       Eigen::VectorXd& f) {
+double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X, Layout& f) {
   const int m = s.m(), n = s.n();
   const double* x = X.data();
   const double* y = X.data() + n;
@@ -566,7 +664,7 @@ double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool e
     // f_i = h A R sigma grad N_i (eq. 15).
     el.stress[t] = {w * (c * sxx - sn * txy), w * (sn * sxx + c * txy), w * (c * txy - sn * syy), w * (sn * txy + c * syy)};
   }
-  f.resize(2 * n);
+  f.resize(n, 2);
   for (int i = 0; i < n; ++i) {
     double fx = 0.0, fy = 0.0;
     for (int k = el.first[i]; k < el.first[i + 1]; ++k) {
@@ -576,8 +674,8 @@ double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool e
       fx += P[0] * gx + P[2] * gy;
       fy += P[1] * gx + P[3] * gy;
     }
-    f[2 * i] = fx;
-    f[2 * i + 1] = fy;
+    f(i, 0) = fx;
+    f(i, 1) = fy;
   }
   double energy = 0.0;
   for (double e : el.energy) energy += e;
@@ -684,10 +782,10 @@ Elements make_elements(const Sheet& s) {
 class Monitor {
  public:
   Monitor(const Sheet& s, const ReleaseSettings& set, FlatResult& result) : n_(s.n()), set_(set), result_(result) {}
-  double norm(const Eigen::VectorXd& v) const { return v.norm() / n_; }
-  bool balanced(const Eigen::VectorXd& f) const { return norm(f) < set_.force_tolerance; }
+  double norm(const Layout& v) const { return v.norm() / n_; }
+  bool balanced(const Layout& f) const { return norm(f) < set_.force_tolerance; }
   /// Records one step; true when either criterion is met.
-  bool step(int it, const Eigen::VectorXd& dq, double step, const Eigen::VectorXd& f) {
+  bool step(int it, const Layout& dq, double step, const Layout& f) {
     IterationInfo info;
     info.iteration = it;
     info.displacement_norm = norm(dq);
@@ -707,13 +805,12 @@ class Monitor {
 /// The paper's release (eq. 16): Newton-Raphson with the co-rotated stiffness of the current
 /// edge-aligned frames, refactorized every step, relaxed by omega (shortened only where a full
 /// step would flip a triangle).
-Release newton_release(const Sheet& s, const Adjacency& adj, bool cholmod, const Material& mat, const ReleaseSettings& set,
+Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat, const ReleaseSettings& set,
                        Layout& X, FlatResult& result) {
-  Pattern pattern(s, adj);
+  Pattern pattern(s);
   SpdSolver<SpMat> solver(cholmod);
-  Elements el = make_elements(s);
   Monitor monitor(s, set, result);
-  Eigen::VectorXd f;
+  Layout f;
   internal_forces(s, el, mat, true, X, f);
   Release out;
   if (monitor.balanced(f)) {
@@ -731,14 +828,13 @@ Release newton_release(const Sheet& s, const Adjacency& adj, bool cholmod, const
     across = Eigen::Vector2d(-across.y(), across.x()).normalized();
     pattern.add_diagonal(b, hold * across * across.transpose());
     if (!solver.factorize(pattern.matrix)) break;
-    const Eigen::VectorXd dq = -solver.solve(f);
-    if (!dq.allFinite()) break;
-    const Layout D = from_dofs(dq);
+    const Layout D = from_dofs(-solver.solve(to_dofs(f)));
+    if (!D.allFinite()) break;
     const double step = safe_step(s, X, D, set.relaxation);
     X += step * D;
     internal_forces(s, el, mat, true, X, f);
     out.iterations = it;
-    if (monitor.step(it, dq, step, f)) {
+    if (monitor.step(it, D, step, f)) {
       out.converged = true;
       break;
     }
@@ -746,43 +842,42 @@ Release newton_release(const Sheet& s, const Adjacency& adj, bool cholmod, const
   return out;
 }
 
-/// blankflat's release: the same equilibrium (internal forces of co-rotated CST elements with
-/// best-fit rotations, which are exactly the gradient of the co-rotated elastic energy), reached
-/// by L-BFGS. Its metric is the part of the stiffness that neither the element rotations nor
-/// the coupling of x and y touch: (2 mu + lambda) h A |grad u|^2 / 2 per element, a real
-/// Laplacian shared by x and y, factorized once (a sixteenth of the work of refactorizing the
-/// paper's 2n x 2n stiffness every step). What it leaves out, the rotations and the lambda
-/// det(grad u) term (which sums to the boundary), L-BFGS learns. Steps are cut back until the
-/// energy decreases (Armijo) and never flip a triangle.
-Release lbfgs_release(const Sheet& s, const Adjacency& adj, bool cholmod, const Material& mat, const ReleaseSettings& set,
-                      Layout& X, FlatResult& result) {
-  Elements el = make_elements(s);
-  Monitor monitor(s, set, result);
-  const int n = s.n();
-
-  VertexPattern<double> pattern(s, adj);
-  SpdSolver<SpMat> solver(cholmod);
+/// The metric of blankflat's release: the part of the stiffness that neither the element
+/// rotations nor the coupling of x and y touch, (2 mu + lambda) h A |grad u|^2 / 2 per element,
+/// a real Laplacian shared by x and y and held at the anchor against translation. It depends on
+/// the 3D sheet only, so it is factorized once, and can be while the initial graph is solved.
+/// Null when it is not positive definite.
+std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Elements& el, const Material& mat, int anchor,
+                                                   bool cholmod) {
+  VertexPattern<double> pattern(s);
   const double half_modulus = 0.5 * mat.d11;  // (2 mu + lambda) h / 2 in plane stress
   for (int t = 0; t < s.m(); ++t) {
     const auto& g = el.grad[t];
     const Eigen::Matrix3d M = el.volume[t] * half_modulus * (g.transpose() * g);
     pattern.add_element(t, s.F[t], M);
   }
-  pattern.add_diagonal(set.anchors.first, pattern.mean_diagonal());  // translations
-  if (!solver.factorize(pattern.matrix)) return {};
+  pattern.add_diagonal(anchor, pattern.mean_diagonal());
+  auto solver = std::make_unique<SpdSolver<SpMat>>(cholmod);
+  if (!solver->factorize(pattern.matrix)) return nullptr;
+  return solver;
+}
+
+/// blankflat's release: the same equilibrium (internal forces of co-rotated CST elements with
+/// best-fit rotations, which are exactly the gradient of the co-rotated elastic energy), reached
+/// by L-BFGS over the metric above (a sixteenth of the work of refactorizing the paper's
+/// 2n x 2n stiffness every step). What the metric leaves out, the rotations and the lambda
+/// det(grad u) term (which sums to the boundary), L-BFGS learns. Steps are cut back until the
+/// energy decreases (Armijo) and never flip a triangle.
+Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metric, const Material& mat,
+                      const ReleaseSettings& set, Layout& X, FlatResult& result) {
+  Monitor monitor(s, set, result);
   // The real Hessian of x^T M x is 2 M: the preconditioned direction is (2 M)^-1 g.
-  auto precondition = [&](const Eigen::VectorXd& g) {
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>> gm(g.data(), n, 2);
-    const Eigen::MatrixXd r = solver.solve(Eigen::MatrixXd(gm));
-    Eigen::VectorXd d(2 * n);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(d.data(), n, 2) = 0.5 * r;
-    return d;
-  };
+  auto precondition = [&](const Layout& g) -> Layout { return 0.5 * metric.solve(g); };
 
   constexpr int memory = 8;
-  std::vector<Eigen::VectorXd> S, Y;
+  std::vector<Layout> S, Y;
   std::vector<double> rho;
-  Eigen::VectorXd f, f_new;
+  Layout f, f_new, trial;
   double energy = internal_forces(s, el, mat, false, X, f);
   Release out;
   if (monitor.balanced(f)) {
@@ -791,40 +886,39 @@ Release lbfgs_release(const Sheet& s, const Adjacency& adj, bool cholmod, const 
   }
   for (int it = 1; it <= set.max_iterations; ++it) {
     // Two-loop recursion.
-    Eigen::VectorXd q = f;
+    Layout q = f;
     std::vector<double> alpha(S.size());
     for (int k = static_cast<int>(S.size()) - 1; k >= 0; --k) {
-      alpha[k] = rho[k] * S[k].dot(q);
+      alpha[k] = rho[k] * dot(S[k], q);
       q -= alpha[k] * Y[k];
     }
-    Eigen::VectorXd d = precondition(q);
-    for (std::size_t k = 0; k < S.size(); ++k) d += (alpha[k] - rho[k] * Y[k].dot(d)) * S[k];
+    Layout d = precondition(q);
+    for (std::size_t k = 0; k < S.size(); ++k) d += (alpha[k] - rho[k] * dot(Y[k], d)) * S[k];
     d = -d;
-    double slope = f.dot(d);
+    double slope = dot(f, d);
     if (!(slope < 0)) {  // memory gone stale: restart from the metric alone
       S.clear(), Y.clear(), rho.clear();
       d = -precondition(f);
-      slope = f.dot(d);
+      slope = dot(f, d);
     }
-    const Layout D = from_dofs(d);
-    double step = safe_step(s, X, D, set.relaxation);
-    Layout trial = X + step * D;
+    double step = safe_step(s, X, d, set.relaxation);
+    trial = X + step * d;
     double e_new = internal_forces(s, el, mat, false, trial, f_new);
     for (int cut = 0; cut < 30 && !(e_new <= energy + 1e-4 * step * slope); ++cut) {
       step *= 0.5;
-      trial = X + step * D;
+      trial = X + step * d;
       e_new = internal_forces(s, el, mat, false, trial, f_new);
     }
     if (!(e_new <= energy)) break;  // no descent left: the energy is as low as it gets
-    Eigen::VectorXd sk = step * d, yk = f_new - f;
-    const double sy = sk.dot(yk);
+    Layout sk = step * d, yk = f_new - f;
+    const double sy = dot(sk, yk);
     if (sy > 1e-16 * sk.norm() * yk.norm()) {
       if (static_cast<int>(S.size()) == memory) S.erase(S.begin()), Y.erase(Y.begin()), rho.erase(rho.begin());
       S.push_back(std::move(sk));
       Y.push_back(std::move(yk));
       rho.push_back(1.0 / sy);
     }
-    X = std::move(trial);
+    X.swap(trial);
     f.swap(f_new);
     energy = e_new;
     out.iterations = it;
@@ -847,10 +941,28 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
   const Sheet s = prepare(mesh, options);
-  const Adjacency adj(s);
+  const bool paper = options.method == FlattenMethod::paper;
+  const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
+  const double d = E * h / (1.0 - nu * nu);
+  const Material mat{d, nu * d, 0.5 * (1.0 - nu) * d};
+  Elements el = make_elements(s);
+  ReleaseSettings set;
+  set.anchors = far_pair(s);
+
+  // The metric does not depend on the initial graph: factorize both at once. The second thread
+  // takes the caller's floating-point environment, so traps the caller enabled hold there too.
+  std::future<std::unique_ptr<SpdSolver<SpMat>>> metric;
+  if (!paper) {
+    std::fenv_t caller;
+    std::fegetenv(&caller);
+    metric = std::async(options.parallel ? std::launch::async : std::launch::deferred, [&, caller] {
+      std::fesetenv(&caller);
+      return factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
+    });
+  }
   Layout X;
   {
-    VertexPattern<Complex> pattern(s, adj);
+    VertexPattern<Complex> pattern(s);
     SpdSolver<CSpMat> solver(options.use_cholmod);
     X = initial_graph(s, pattern, solver, options.constraint);
   }
@@ -858,15 +970,11 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   result.initial_seconds = seconds_since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
-  const bool paper = options.method == FlattenMethod::paper;
-  const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
-  const double d = E * h / (1.0 - nu * nu);
-  const Material mat{d, nu * d, 0.5 * (1.0 - nu) * d};
-  ReleaseSettings set;
   // The paper's precisions (section III.2) are absolute: 1e-2 for the displacement and 1e-3
   // for the force criterion; it gives no value for omega (0 < omega < 1). The standard mode
-  // asks for equilibrium relative to the sheet: RMS force below 1e-9 of E h times the mean edge
-  // (the force a strain of 1e-9 makes), RMS step below 1e-9 of the mean edge.
+  // asks for equilibrium relative to the sheet: RMS force below 1e-6 of E h times the mean edge
+  // (the force a strain of 1e-6 makes; on a 1.2 m panel the blank is then within 1 um of its
+  // exact equilibrium), RMS step below 1e-9 of the mean edge.
   const double rms = 1.0 / std::sqrt(static_cast<double>(s.n()));  // eq. 17/18 norm = RMS / sqrt(n)
   set.relaxation = options.relaxation > 0 ? options.relaxation : paper ? 0.7 : 1.0;
   set.displacement_tolerance = options.displacement_tolerance >= 0 ? options.displacement_tolerance
@@ -874,14 +982,15 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                                    : 1e-9 * s.mean_edge * rms;
   set.force_tolerance = options.force_tolerance >= 0 ? options.force_tolerance
                         : paper                      ? 1e-3
-                                                     : 1e-9 * E * h * s.mean_edge * rms;
+                                                     : 1e-6 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
-  set.anchors = far_pair(s);
   set.progress = &options.progress;
+  const std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
 
-  auto release = [&](Layout& Y) {
-    return paper ? newton_release(s, adj, options.use_cholmod, mat, set, Y, result)
-                 : lbfgs_release(s, adj, options.use_cholmod, mat, set, Y, result);
+  auto release = [&](Layout& Y) -> Release {
+    if (paper) return newton_release(s, el, options.use_cholmod, mat, set, Y, result);
+    if (!metric_solver) return {};
+    return lbfgs_release(s, el, *metric_solver, mat, set, Y, result);
   };
   // Orientation: the intrinsic equations lay counter-clockwise triangles out counter-clockwise,
   // so flips can only come from a strongly curved sheet. The release may undo them; if it does

@@ -23,8 +23,8 @@ namespace blankflat {
 /// the internal forces are exactly the gradient of the co-rotated elastic energy, and minimizes
 /// that energy by L-BFGS whose metric is the rotation-free part of the stiffness, constant and
 /// factorized once; steps are cut back until the energy decreases. Its precisions are relative
-/// to the sheet: RMS force below 1e-9 of E h times the mean edge length, or RMS step below 1e-9
-/// of the mean edge length.
+/// to the sheet: RMS force below 1e-6 of E h times the mean edge length (the force a strain of
+/// 1e-6 makes), or RMS step below 1e-9 of the mean edge length.
 /// In both, a step never turns a triangle over.
 enum class FlattenMethod { standard, paper };
 
@@ -58,6 +58,9 @@ struct FlattenOptions {
   double force_tolerance = -1.0;         ///< gamma of paper eq. 18, N (norm: sqrt(sum |F_k|^2) / n)
   int max_iterations = 100;              ///< cap on release iterations; reaching it is reported, not thrown
   bool use_cholmod = true;  ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
+  /// Factorize the standard release's metric on a second thread while the initial planar graph
+  /// is solved. The result does not depend on it.
+  bool parallel = true;
   std::function<void(const IterationInfo&)> progress;  ///< called after every iteration
 };
 

@@ -4,8 +4,10 @@
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "bench/reference.hpp"
 #include "flatten/flatten.hpp"
@@ -186,6 +188,43 @@ TEST_CASE("flatten: moving or rotating the sheet moves the blank rigidly", "[fla
   check_sound(a);
   check_sound(b);
   CHECK(rigid_misfit(a.uv, b.uv) < 1e-8 * extent(a.uv));
+}
+
+TEST_CASE("flatten: the vertex numbering of the input does not change the blank", "[flatten]") {
+  TrapFloatingPoint trap;
+  const TriMesh m = grid_surface(19, 15, [](double u, double v) {
+    const double x = 140 * u, y = 100 * v;
+    return Eigen::Vector3d(x, y, 18 * std::exp(-((x - 50) * (x - 50) + (y - 40) * (y - 40)) / 900.0));
+  });
+  std::vector<int> order(m.vertex_count());
+  for (int i = 0; i < m.vertex_count(); ++i) order[i] = i;
+  std::mt19937 random(7);
+  std::shuffle(order.begin(), order.end(), random);
+  TriMesh shuffled = m;  // vertex order[i] of m is vertex i of shuffled
+  std::vector<int> position(order.size());
+  for (int i = 0; i < m.vertex_count(); ++i) {
+    shuffled.V.row(i) = m.V.row(order[i]);
+    position[order[i]] = i;
+  }
+  for (int t = 0; t < m.triangle_count(); ++t)
+    for (int k = 0; k < 3; ++k) shuffled.F(t, k) = position[m.F(t, k)];
+  const FlatResult a = flatten(m), b = flatten(shuffled);
+  check_sound(a);
+  check_sound(b);
+  Layout back(m.vertex_count(), 2);
+  for (int i = 0; i < m.vertex_count(); ++i) back.row(order[i]) = b.uv.row(i);
+  CHECK(rigid_misfit(back, a.uv) < 1e-8 * extent(a.uv));
+}
+
+TEST_CASE("flatten: factorizing on a second thread gives the very same blank", "[flatten]") {
+  TrapFloatingPoint trap;
+  const TriMesh m = saddle(23);
+  FlattenOptions serial;
+  serial.parallel = false;
+  const FlatResult a = flatten(m), b = flatten(m, serial);
+  check_sound(a);
+  CHECK(a.iterations == b.iterations);
+  CHECK((a.uv - b.uv).cwiseAbs().maxCoeff() == 0.0);
 }
 
 TEST_CASE("flatten: reversing the triangles mirrors the blank", "[flatten]") {
