@@ -364,6 +364,41 @@ struct VertexPattern {
 // ---------------------------------------------------------------------------------------------
 // Sparse symmetric positive definite solves, symbolic analysis done once per pattern.
 
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+/// Eigen's CHOLMOD decomposition, with solves that reuse their result and workspace
+/// (cholmod_solve2) where Eigen's allocate them afresh: the release solves dozens of times with
+/// one factor, and first touches of fresh pages cost as much as the solve on large sheets.
+template <class Matrix>
+class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
+ public:
+  Cholmod() = default;
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+  ~Cholmod() {
+    for (cholmod_dense** d : {&x_, &y_, &e_})
+      if (*d) cholmod_free_dense(d, &this->cholmod());
+  }
+  bool solve_into(const Layout& b, Layout& x) const {
+    cholmod_dense rhs{};
+    rhs.nrow = rhs.d = static_cast<std::size_t>(b.rows());
+    rhs.ncol = 2;
+    rhs.nzmax = rhs.nrow * 2;
+    rhs.x = const_cast<double*>(b.data());
+    rhs.xtype = CHOLMOD_REAL;
+    rhs.dtype = CHOLMOD_DOUBLE;
+    if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &rhs, nullptr, &x_, nullptr, &y_, &e_,
+                        &const_cast<Cholmod*>(this)->cholmod()))
+      return false;
+    x.resize(b.rows(), 2);
+    std::copy_n(static_cast<const double*>(x_->x), 2 * b.rows(), x.data());
+    return true;
+  }
+
+ private:
+  mutable cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+};
+#endif
+
 /// The sheet's vertices are already numbered in a fill-reducing order (prepare), so every
 /// factorization keeps that order instead of computing one of its own.
 template <class Matrix>
@@ -372,7 +407,7 @@ class SpdSolver {
   explicit SpdSolver(bool want_cholmod) {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
     if (want_cholmod) {
-      cholmod_ = std::make_unique<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>>();
+      cholmod_ = std::make_unique<Cholmod<Matrix>>();
       cholmod_common& c = cholmod_->cholmod();
       c.nmethods = 1;
       c.method[0].ordering = CHOLMOD_NATURAL;
@@ -407,11 +442,20 @@ class SpdSolver {
     return ldlt_->solve(b);
   }
 
+  /// x = A^-1 b for the two columns of a layout, into x's storage. False if the solve failed.
+  bool solve_into(const Layout& b, Layout& x) const {
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+    if (cholmod_) return cholmod_->solve_into(b, x);
+#endif
+    x = ldlt_->solve(b);
+    return true;
+  }
+
  private:
   using Ldlt = Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
   bool analysed_ = false;
 #ifdef BLANKFLAT_HAVE_CHOLMOD
-  std::unique_ptr<Eigen::CholmodDecomposition<Matrix, Eigen::Lower>> cholmod_;
+  std::unique_ptr<Cholmod<Matrix>> cholmod_;
 #else
   std::unique_ptr<Ldlt> cholmod_;  // never set
 #endif
@@ -871,13 +915,18 @@ std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Element
 Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metric, const Material& mat,
                       const ReleaseSettings& set, Layout& X, FlatResult& result) {
   Monitor monitor(s, set, result);
-  // The real Hessian of x^T M x is 2 M: the preconditioned direction is (2 M)^-1 g.
-  auto precondition = [&](const Layout& g) -> Layout { return 0.5 * metric.solve(g); };
+  // The real Hessian of x^T M x is 2 M: the preconditioned direction is (2 M)^-1 g. Every
+  // buffer below keeps its storage from one iteration to the next.
+  auto precondition = [&](const Layout& g, Layout& d) {
+    if (!metric.solve_into(g, d)) return false;
+    d *= 0.5;
+    return true;
+  };
 
   constexpr int memory = 8;
-  std::vector<Layout> S, Y;
-  std::vector<double> rho;
-  Layout f, f_new, trial;
+  std::vector<Layout> S, Y;  // oldest first
+  std::vector<double> rho, alpha;
+  Layout f, f_new, trial, q, d;
   double energy = internal_forces(s, el, mat, false, X, f);
   Release out;
   if (monitor.balanced(f)) {
@@ -886,19 +935,20 @@ Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metr
   }
   for (int it = 1; it <= set.max_iterations; ++it) {
     // Two-loop recursion.
-    Layout q = f;
-    std::vector<double> alpha(S.size());
+    q = f;
+    alpha.resize(S.size());
     for (int k = static_cast<int>(S.size()) - 1; k >= 0; --k) {
       alpha[k] = rho[k] * dot(S[k], q);
       q -= alpha[k] * Y[k];
     }
-    Layout d = precondition(q);
+    if (!precondition(q, d)) break;
     for (std::size_t k = 0; k < S.size(); ++k) d += (alpha[k] - rho[k] * dot(Y[k], d)) * S[k];
     d = -d;
     double slope = dot(f, d);
     if (!(slope < 0)) {  // memory gone stale: restart from the metric alone
       S.clear(), Y.clear(), rho.clear();
-      d = -precondition(f);
+      if (!precondition(f, d)) break;
+      d = -d;
       slope = dot(f, d);
     }
     double step = safe_step(s, X, d, set.relaxation);
@@ -910,19 +960,26 @@ Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metr
       e_new = internal_forces(s, el, mat, false, trial, f_new);
     }
     if (!(e_new <= energy)) break;  // no descent left: the energy is as low as it gets
-    Layout sk = step * d, yk = f_new - f;
-    const double sy = dot(sk, yk);
-    if (sy > 1e-16 * sk.norm() * yk.norm()) {
-      if (static_cast<int>(S.size()) == memory) S.erase(S.begin()), Y.erase(Y.begin()), rho.erase(rho.begin());
-      S.push_back(std::move(sk));
-      Y.push_back(std::move(yk));
-      rho.push_back(1.0 / sy);
+    d *= step;                      // the step taken
+    q = f_new - f;                  // the change of gradient
+    const double sy = dot(d, q);
+    if (sy > 1e-16 * d.norm() * q.norm()) {
+      if (static_cast<int>(S.size()) < memory) {
+        S.emplace_back(), Y.emplace_back(), rho.emplace_back();
+      } else {  // the oldest pair's storage takes the newest
+        std::rotate(S.begin(), S.begin() + 1, S.end());
+        std::rotate(Y.begin(), Y.begin() + 1, Y.end());
+        std::rotate(rho.begin(), rho.begin() + 1, rho.end());
+      }
+      S.back() = d;
+      Y.back() = q;
+      rho.back() = 1.0 / sy;
     }
     X.swap(trial);
     f.swap(f_new);
     energy = e_new;
     out.iterations = it;
-    if (monitor.step(it, step * d, step, f)) {
+    if (monitor.step(it, d, step, f)) {
       out.converged = true;
       break;
     }
