@@ -399,21 +399,34 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
 };
 #endif
 
+/// How a factor will be used, which decides CHOLMOD's kind of factor.
+enum class Solves {
+  one,   ///< one solve: the supernodal factor, faster to compute, where its blocks are large
+  many,  ///< dozens of solves: the simplicial factor, whose solves are faster
+};
+
 /// The sheet's vertices are already numbered in a fill-reducing order (prepare), so every
 /// factorization keeps that order instead of computing one of its own.
 template <class Matrix>
 class SpdSolver {
  public:
-  explicit SpdSolver(bool want_cholmod) {
+  SpdSolver(bool want_cholmod, Solves solves) {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
     if (want_cholmod) {
       cholmod_ = std::make_unique<Cholmod<Matrix>>();
       cholmod_common& c = cholmod_->cholmod();
       c.nmethods = 1;
       c.method[0].ordering = CHOLMOD_NATURAL;
+      // Measured for the initial graph's complex factor: simplicial twice as fast at 13k
+      // vertices (47 flops per factor entry), supernodal 1.45x faster at 126k (158 flops per
+      // entry); CHOLMOD's automatic choice with the switch between the two. The release's
+      // repeated solves are faster with the simplicial factor at every size measured.
+      c.supernodal = solves == Solves::one ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
+      c.supernodal_switch = 100;
     }
 #else
     (void)want_cholmod;
+    (void)solves;
 #endif
     if (!cholmod_) ldlt_ = std::make_unique<Ldlt>();
   }
@@ -422,9 +435,6 @@ class SpdSolver {
   /// definite.
   bool factorize(const Matrix& a) {
     if (cholmod_) {
-      // The release solves many times per factorization; below this size CHOLMOD's simplicial
-      // factor solves faster than its supernodal one and factorizes about as fast.
-      if (!analysed_ && a.rows() < 200000) cholmod_->cholmod().supernodal = CHOLMOD_SIMPLICIAL;
       if (!analysed_) cholmod_->analyzePattern(a);
       analysed_ = true;
       cholmod_->factorize(a);
@@ -852,7 +862,7 @@ class Monitor {
 Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat, const ReleaseSettings& set,
                        Layout& X, FlatResult& result) {
   Pattern pattern(s);
-  SpdSolver<SpMat> solver(cholmod);
+  SpdSolver<SpMat> solver(cholmod, Solves::one);
   Monitor monitor(s, set, result);
   Layout f;
   internal_forces(s, el, mat, true, X, f);
@@ -901,7 +911,7 @@ std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Element
     pattern.add_element(t, s.F[t], M);
   }
   pattern.add_diagonal(anchor, pattern.mean_diagonal());
-  auto solver = std::make_unique<SpdSolver<SpMat>>(cholmod);
+  auto solver = std::make_unique<SpdSolver<SpMat>>(cholmod, Solves::many);
   if (!solver->factorize(pattern.matrix)) return nullptr;
   return solver;
 }
@@ -1020,7 +1030,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   Layout X;
   {
     VertexPattern<Complex> pattern(s);
-    SpdSolver<CSpMat> solver(options.use_cholmod);
+    SpdSolver<CSpMat> solver(options.use_cholmod, Solves::one);
     X = initial_graph(s, pattern, solver, options.constraint);
   }
   FlatResult result;
