@@ -1039,9 +1039,10 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   const auto t1 = std::chrono::steady_clock::now();
   // The paper's precisions (section III.2) are absolute: 1e-2 for the displacement and 1e-3
   // for the force criterion; it gives no value for omega (0 < omega < 1). The standard mode
-  // asks for equilibrium relative to the sheet: RMS force below 1e-6 of E h times the mean edge
-  // (the force a strain of 1e-6 makes; on a 1.2 m panel the blank is then within 1 um of its
-  // exact equilibrium), RMS step below 1e-9 of the mean edge.
+  // asks for equilibrium relative to the sheet: RMS force below 1e-7 of E h times the mean edge
+  // (the force a strain of 1e-7 makes; on a 1.2 m floor panel the blank is then within 0.1 um
+  // of its exact equilibrium, and a sliver-edged part whose contour still crossed itself at
+  // 1e-6 comes out clean), RMS step below 1e-9 of the mean edge.
   const double rms = 1.0 / std::sqrt(static_cast<double>(s.n()));  // eq. 17/18 norm = RMS / sqrt(n)
   set.relaxation = options.relaxation > 0 ? options.relaxation : paper ? 0.7 : 1.0;
   set.displacement_tolerance = options.displacement_tolerance >= 0 ? options.displacement_tolerance
@@ -1049,7 +1050,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                                    : 1e-9 * s.mean_edge * rms;
   set.force_tolerance = options.force_tolerance >= 0 ? options.force_tolerance
                         : paper                      ? 1e-3
-                                                     : 1e-6 * E * h * s.mean_edge * rms;
+                                                     : 1e-7 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
   set.progress = &options.progress;
   const std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();

@@ -23,8 +23,8 @@ namespace blankflat {
 /// the internal forces are exactly the gradient of the co-rotated elastic energy, and minimizes
 /// that energy by L-BFGS whose metric is the rotation-free part of the stiffness, constant and
 /// factorized once; steps are cut back until the energy decreases. Its precisions are relative
-/// to the sheet: RMS force below 1e-6 of E h times the mean edge length (the force a strain of
-/// 1e-6 makes), or RMS step below 1e-9 of the mean edge length.
+/// to the sheet: RMS force below 1e-7 of E h times the mean edge length (the force a strain of
+/// 1e-7 makes), or RMS step below 1e-9 of the mean edge length.
 /// In both, a step never turns a triangle over.
 enum class FlattenMethod { standard, paper };
 
