@@ -1,8 +1,12 @@
 // Fuzzes contour building and the DXF and SVG writers on random flat sheets (fuzz_input.hpp).
-// extract_blanks() must either throw blankflat::Error or return blanks that pass check_blank(),
-// whose areas (outer minus holes) match the area of the real triangles within the chordal
-// tolerance along the contours, and whose DXF and SVG hold no non-finite number.
+// extract_blanks() must either throw blankflat::Error or return blanks that pass check_blank()
+// and whose DXF and SVG hold no non-finite number. Unless some edge is tagged as a CAD curve other
+// than a line, the blanks' areas (outer minus holes) must also match the area of the real
+// triangles within the chordal tolerance along the contours. Edges on a CAD curve are fitted
+// through their vertices only (those lie on the true curve, the chords do not), so a tag on a
+// coarse run may bulge the contour away from the chords by much more than the tolerance.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -69,8 +73,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       perimeter += length(hole);
     }
   }
+  const bool curve_tags = std::any_of(mesh.edge_tags.begin(), mesh.edge_tags.end(), [&](const EdgeTag& e) {
+    return e.curve >= 0 && mesh.curves[e.curve].kind != CurveKind::line;
+  });
   const double expected = real_area(mesh, uv);
-  if (!(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter + 1e-9 * expected)) std::abort();
+  if (!curve_tags && !(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter + 1e-9 * expected)) {
+    std::abort();
+  }
 
   DxfOptions dxf;
   dxf.version = in.bit() ? DxfVersion::r12 : DxfVersion::r2000;
