@@ -1016,13 +1016,16 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   ReleaseSettings set;
   set.anchors = far_pair(s);
 
-  // The metric does not depend on the initial graph: factorize both at once. The second thread
-  // takes the caller's floating-point environment, so traps the caller enabled hold there too.
+  // The metric does not depend on the initial graph: factorize both at once on large sheets
+  // (on small ones a second thread costs more than it saves). The second thread takes the
+  // caller's floating-point environment, so traps the caller enabled hold there too.
   std::future<std::unique_ptr<SpdSolver<SpMat>>> metric;
   if (!paper) {
+    constexpr int kParallelVertices = 50000;
+    const bool parallel = options.parallel && s.n() >= kParallelVertices;
     std::fenv_t caller;
     std::fegetenv(&caller);
-    metric = std::async(options.parallel ? std::launch::async : std::launch::deferred, [&, caller] {
+    metric = std::async(parallel ? std::launch::async : std::launch::deferred, [&, caller] {
       std::fesetenv(&caller);
       return factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
     });

@@ -218,7 +218,7 @@ TEST_CASE("flatten: the vertex numbering of the input does not change the blank"
 
 TEST_CASE("flatten: factorizing on a second thread gives the very same blank", "[flatten]") {
   TrapFloatingPoint trap;
-  const TriMesh m = saddle(23);
+  const TriMesh m = saddle(230);  // 52 900 vertices: large enough for the second thread
   FlattenOptions serial;
   serial.parallel = false;
   const FlatResult a = flatten(m), b = flatten(m, serial);
