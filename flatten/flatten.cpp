@@ -107,21 +107,31 @@ int piece_count(int m, const Edges& e) {
   return pieces;
 }
 
+/// The n x n lower-triangular pattern of the vertex graph, column-major: per column v the
+/// diagonal first, then v's larger neighbours in ascending order. Values are left unset.
+template <class Scalar>
+Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> lower_pattern(int n, const Edges& e) {
+  Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> lower(n, n);
+  lower.resizeNonZeros(n + e.count());
+  int* outer = lower.outerIndexPtr();
+  int* inner = lower.innerIndexPtr();
+  int q = 0;
+  for (int v = 0; v < n; ++v) {
+    outer[v] = q;
+    inner[q++] = v;
+    for (int k = e.start[v]; k < e.start[v + 1]; ++k) inner[q++] = e.larger[k];
+  }
+  outer[n] = q;
+  return lower;
+}
+
 /// A fill-reducing elimination order of the vertex graph (approximate minimum degree):
 /// order[k] is the vertex eliminated k-th. Every system of the solver has this graph, so one
 /// ordering serves them all, and numbering the vertices by it also keeps each element's
 /// vertices close in memory.
 std::vector<int> elimination_order(int n, const Edges& e) {
-  SpMat lower(n, n);
-  lower.resizeNonZeros(n + e.count());
-  int q = 0;
-  for (int v = 0; v < n; ++v) {
-    lower.outerIndexPtr()[v] = q;
-    lower.innerIndexPtr()[q++] = v;
-    for (int k = e.start[v]; k < e.start[v + 1]; ++k) lower.innerIndexPtr()[q++] = e.larger[k];
-  }
-  lower.outerIndexPtr()[n] = q;
-  std::fill(lower.valuePtr(), lower.valuePtr() + q, 1.0);
+  SpMat lower = lower_pattern<double>(n, e);
+  std::fill(lower.valuePtr(), lower.valuePtr() + lower.nonZeros(), 1.0);
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
   Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), order);
   return {order.indices().data(), order.indices().data() + n};
@@ -316,20 +326,9 @@ struct VertexPattern {
   Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> matrix;
   std::vector<std::array<int, 3>> slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
 
-  explicit VertexPattern(const Sheet& s) {
-    const int n = s.n();
+  explicit VertexPattern(const Sheet& s) : matrix(lower_pattern<Scalar>(s.n(), s.edges)) {
     const Edges& e = s.edges;
-    matrix.resize(n, n);
-    matrix.resizeNonZeros(n + e.count());
-    int* outer = matrix.outerIndexPtr();
-    int* inner = matrix.innerIndexPtr();
-    int q = 0;
-    for (int v = 0; v < n; ++v) {
-      outer[v] = q;
-      inner[q++] = v;
-      for (int k = e.start[v]; k < e.start[v + 1]; ++k) inner[q++] = e.larger[k];
-    }
-    outer[n] = q;
+    const int* outer = matrix.outerIndexPtr();
     slot.resize(s.m());
     for (int t = 0; t < s.m(); ++t)
       for (int k = 0; k < 3; ++k) {
