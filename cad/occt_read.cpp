@@ -58,7 +58,9 @@ std::string step_unit(STEPControl_Reader& reader) {
   return units;
 }
 
-// Counts the roots and transfers them; returns the translated shape.
+// Counts the roots and transfers them; returns the translated shape: the one shape, or a
+// compound of them all. Built here rather than by OneShape(), which adds the null shapes of
+// roots that translated to nothing to its compound and crashes there.
 template <class Reader>
 TopoDS_Shape transfer(Reader& reader, ReadShape& out) {
   out.roots = reader.NbRootsForTransfer();
@@ -67,7 +69,19 @@ TopoDS_Shape transfer(Reader& reader, ReadShape& out) {
     if (reader.TransferOneRoot(i)) ++done;
   }
   out.failed_roots = out.roots - done;
-  return reader.NbShapes() > 0 ? reader.OneShape() : TopoDS_Shape();
+  TopoDS_Shape single;
+  TopoDS_Compound all;
+  BRep_Builder builder;
+  builder.MakeCompound(all);
+  int shapes = 0;
+  for (int i = 1; i <= reader.NbShapes(); ++i) {
+    const TopoDS_Shape shape = reader.Shape(i);
+    if (shape.IsNull()) continue;
+    builder.Add(all, shape);
+    single = shape;
+    ++shapes;
+  }
+  return shapes == 1 ? single : shapes == 0 ? TopoDS_Shape() : TopoDS_Shape(all);
 }
 }  // namespace
 

@@ -107,7 +107,9 @@ std::vector<Vector2d> tessellate(const Contour& contour, double chord_tolerance)
     const Arc arc = arc_from_bulge(a, contour.end(i), contour.bulges[i]);
     // A chord spanning angle d lies r (1 - cos(d/2)) inside its arc.
     const double ratio = std::clamp(1.0 - chord_tolerance / arc.radius, 0.0, 1.0);
-    const double max_step = std::min(2.0 * std::acos(ratio), std::numbers::pi / 4.0);
+    // At least a thousandth of a radian: a radius that dwarfs the tolerance (ratio 1) needs no
+    // finer steps, and a zero step would make the step count infinite.
+    const double max_step = std::clamp(2.0 * std::acos(ratio), 1e-3, std::numbers::pi / 4.0);
     const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(arc.sweep) / max_step)));
     const Vector2d from = a - arc.centre;
     for (int k = 1; k < steps; ++k) {

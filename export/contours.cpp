@@ -169,7 +169,9 @@ class LoopSimplifier {
     FitOptions fit;
     fit.tolerance = options_.tolerance;
     fit.arcs = options_.fit_arcs;
-    fit.check_midpoints = check_midpoints.value_or(curve < 0);
+    // Vertices on a CAD curve lie on the true curve, chords do not; a CAD line that bent in the
+    // flat pattern is no CAD curve any more, so its fit must follow the chords like an untagged run.
+    fit.check_midpoints = check_midpoints.value_or(curve < 0 || kind == CurveKind::line);
     const FittedRun fitted = fit_lines_and_arcs(run, fit);
     for (size_t s = 0; s < fitted.bulges.size(); ++s) {
       out.points.push_back(run[fitted.breaks[s]]);

@@ -140,6 +140,8 @@ nlohmann::json expect_cli_blank(const fs::path& input, const fs::path& out) {
 
 const std::vector<const char*> kMeshExtensions = {".obj", ".off", ".stl", ".ply"};
 
+const char* const kNullRootError = "holds no surface geometry";
+
 }  // namespace
 
 TEST_CASE("bad input: empty files", "[bad_input]") {
@@ -546,12 +548,13 @@ TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_in
   }
 }
 
-// Known defect: a coarse loop tagged as a CAD circle is still written as the true circle, whose
-// area differs from the flat boundary's by more than the tolerance allows.
-TEST_CASE("bad input: contours of a sheet found by fuzz_contours keep its area", "[bad_input][fuzz][!mayfail]") {
-  // fuzz/corpus/fuzz_contours/regression-area-mismatch: a jittered 2 x 5 grid with notches and
-  // CAD curve tags. The blanks' area (outer minus holes) must be the triangles' area within the
-  // chordal tolerance along the contours.
+TEST_CASE("bad input: a coarse run on a CAD curve is written as the arc through its vertices", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_contours/regression-area-mismatch (once reported by fuzz_contours as an
+  // area mismatch): a jittered 2 x 5 grid with notches and filler in which the two legs of the
+  // right triangle 12-13-15 are tagged as one CAD curve. A CAD curve passes through its
+  // vertices, so the run 15-12-13 is the arc through those three points: by Thales, the half
+  // circle on the hypotenuse 13-15. That blank is the chord plus the half disc; every other blank
+  // is its triangle.
   const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-mismatch");
   fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   ContourOptions options;
@@ -561,27 +564,156 @@ TEST_CASE("bad input: contours of a sheet found by fuzz_contours keep its area",
   options.fit_circles = in.bit();
   options.features = in.bit();
   const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  REQUIRE(mesh.edge_tags.size() == 4);
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
-  double expected = 0.0;
+  const auto triangle_area = [&](int a, int b, int c) {
+    const Eigen::Vector2d u = uv.row(b) - uv.row(a), v = uv.row(c) - uv.row(a);
+    return 0.5 * (u.x() * v.y() - u.y() * v.x());
+  };
+  double triangles = 0.0;
+  int real = 0;
   for (int t = 0; t < mesh.triangle_count(); ++t) {
     if (mesh.face_tags[t] == kFillerTag) continue;
-    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
-    expected += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    triangles += triangle_area(mesh.F(t, 0), mesh.F(t, 1), mesh.F(t, 2));
+    ++real;
   }
-  std::vector<Blank> blanks;
-  try {
-    blanks = extract_blanks(mesh, uv, options);
-  } catch (const Error&) {
-    return;  // refusing the sheet is allowed; a wrong blank is not
-  }
-  double area = 0.0, perimeter = 0.0;
+  const Eigen::Vector2d p13 = uv.row(13).transpose(), p15 = uv.row(15).transpose();
+  const double radius = 0.5 * (p15 - p13).norm();
+  REQUIRE((uv.row(12) - 0.5 * (uv.row(13) + uv.row(15))).norm() == Approx(radius));  // right angle at 12
+
+  const std::vector<Blank> blanks = extract_blanks(mesh, uv, options);
+  REQUIRE(static_cast<int>(blanks.size()) == real);
+  double area = 0.0;
+  int half_discs = 0;
   for (const Blank& blank : blanks) {
+    CHECK(blank.holes.empty());
     area += signed_area(blank.outer);
-    perimeter += length(blank.outer);
-    for (const Contour& hole : blank.holes) {
-      area += signed_area(hole);
-      perimeter += length(hole);
-    }
+    if (blank.outer.points.size() == 3) continue;
+    ++half_discs;
+    REQUIRE(blank.outer.points.size() == 2);
+    CHECK((blank.outer.points[0] - p13).norm() < 1e-9);
+    CHECK((blank.outer.points[1] - p15).norm() < 1e-9);
+    REQUIRE(blank.outer.bulges.size() == 2);
+    CHECK(blank.outer.bulges[0] == 0.0);           // the chord 13-15
+    CHECK(blank.outer.bulges[1] == Approx(1.0));  // then 180 degrees counter-clockwise through 12
+    CHECK(signed_area(blank.outer) == Approx(M_PI * radius * radius / 2));
   }
-  CHECK(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter);
+  CHECK(half_discs == 1);
+  CHECK(area == Approx(triangles - triangle_area(12, 13, 15) + M_PI * radius * radius / 2).epsilon(1e-9));
+}
+
+TEST_CASE("bad input: an IGES file whose roots translate to nothing is refused, not a crash", "[bad_input][fuzz][cad]") {
+  // fuzz/corpus/fuzz_cad_igs/regression-null-root.igs (found by fuzz_cad_igs): a damaged copy of
+  // samples/plate.igs whose roots give null shapes. Putting those into one compound crashed;
+  // with them left out, nothing with a surface is left.
+  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/regression-null-root.igs";
+  CHECK_THROWS_WITH(describe(file), Contains("regression-null-root.igs") && Contains(kNullRootError));
+  CHECK_THROWS_WITH(load_sheet(file), Contains("regression-null-root.igs") && Contains(kNullRootError));
+  expect_cli_failure(file, test::scratch_dir("bad-null-root") / "out", kNullRootError);
+}
+
+TEST_CASE("bad input: a STEP file that OpenCASCADE crashes on fails alone in a batch", "[bad_input][fuzz][cad]") {
+  // fuzz/known-crashes/edge_loop_lists_a_representation.step (found by fuzz_cad_step): the
+  // closed tube sample with an EDGE_LOOP that lists a shape representation instead of an
+  // ORIENTED_EDGE. OpenCASCADE 7.6 dereferences the null edge while translating the loop; only
+  // a worker process can contain that, and the good part beside it must not suffer.
+  const fs::path dir = test::scratch_dir("bad-step-crash");
+  write_mesh(dir / "good.obj", square());
+  const fs::path bad = test::samples_dir().parent_path() / "fuzz/known-crashes/edge_loop_lists_a_representation.step";
+  std::string err;
+  const int code = run_blankflat("batch -j 2 " + quoted(bad) + " " + quoted(dir / "good.obj") + " -o " +
+                                 quoted(dir / "out"), &err);
+  INFO("blankflat batch said: " << err);
+  CHECK(code == 1);
+  const nlohmann::json summary = nlohmann::json::parse(read_bytes(dir / "out" / "summary.json"));
+  CHECK(summary["counts"]["ok"] == 1);
+  CHECK(summary["counts"]["failed"] == 1);
+}
+
+// Known defect of flatten(): it returns one flipped triangle on this disk.
+TEST_CASE("bad input: a lifted grid disk found by fuzz_flatten flattens without a flip", "[bad_input][fuzz][!mayfail]") {
+  // A fuzz_flatten input: a jittered, lifted 4 x 4 grid with notches (25 vertices, 30
+  // triangles, one boundary loop), standard method, two-node constraint, 21 iterations.
+  const std::string hex =
+      "00000014020201027c2999fdafe593253cd654af4dfad71427a0aeb3fee9232f8af2211f9ee491c5b10becb5563b"
+      "fc1e6f93407e7c2999fdafe593253cd654af4d5dfad71427a0aeb3fee9232f8af2211fcbc8fe295546dccd8ee5fe"
+      "ffff7f8ed4b7c2764d2a5a4d767706f8d6bda3ff24ff24ff24ff24ff2cff24ff24ff24ff24ff24ff24ff24ff24ff"
+      "24ff24ff2400";
+  std::vector<std::uint8_t> bytes;
+  for (size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  fuzz::Bytes in(bytes.data(), bytes.size());
+  REQUIRE(in.below(4) == 0);  // the fuzzer's grid mode
+  FlattenOptions options;
+  options.method = in.bit() ? FlattenMethod::paper : FlattenMethod::standard;
+  options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
+  options.max_iterations = 1 + in.below(30);
+  const TriMesh mesh = fuzz::grid_sheet(in, true);
+  REQUIRE(mesh.triangle_count() == 30);
+  REQUIRE(boundary_loops(mesh).size() == 1);
+  FlatResult result;
+  {
+    const TrapFloatingPoint traps;
+    result = flatten(mesh, options);
+  }
+  int flipped = 0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (mesh.face_tags[t] == kFillerTag) continue;
+    const Eigen::Vector2d a = result.uv.row(mesh.F(t, 0)), b = result.uv.row(mesh.F(t, 1)), c = result.uv.row(mesh.F(t, 2));
+    if ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x() <= 0.0) ++flipped;
+  }
+  CHECK(flipped == 0);
+  CHECK(result.distortion.flipped_triangles == 0);
+}
+
+TEST_CASE("bad input: a CAD line that bends in the flat pattern follows its chords", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_contours/regression-bent-line (found by fuzz_contours): one right triangle
+  // (legs 10 mm) whose two legs are tagged as the same straight CAD edge. That edge bends by 90
+  // degrees, so it is written as what it became, the two legs, and not as an arc through the
+  // three corners, which added a half disc of 78.5 mm^2 to the 50 mm^2 triangle.
+  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-bent-line");
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  ContourOptions options;
+  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
+  options.tolerance = tolerances[in.below(4)];
+  options.fit_arcs = in.bit();
+  options.fit_circles = in.bit();
+  options.features = in.bit();
+  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  REQUIRE(mesh.triangle_count() == 1);
+  REQUIRE(mesh.curves[0].kind == CurveKind::line);
+  const std::vector<Blank> blanks = extract_blanks(mesh, mesh.V.leftCols(2), options);
+  REQUIRE(blanks.size() == 1);
+  const Contour& outer = blanks[0].outer;
+  CHECK(outer.points.size() == 3);
+  CHECK(std::all_of(outer.bulges.begin(), outer.bulges.end(), [](double b) { return b == 0.0; }));
+  CHECK(signed_area(outer) == Approx(50.0).epsilon(1e-3));
+  REQUIRE(blanks[0].warnings.size() == 1);
+  CHECK_THAT(blanks[0].warnings[0], Contains("straight CAD edge 1 bends"));
+}
+
+TEST_CASE("bad input: an arc of a radius that dwarfs the tolerance tessellates", "[bad_input][fuzz]") {
+  // Found by fuzz_contours (fuzz/corpus/fuzz_contours/regression-flat-arc): a fitted segment of
+  // bulge 2.5e-16, whose radius makes 1 - tolerance / radius round to 1, asked for an infinite
+  // number of steps. A 10 mm chord of bulge 1e-17 sags by 2.5e-17 mm: it is its chord.
+  Contour c;
+  c.points = {{0.0, 0.0}, {10.0, 0.0}};
+  c.bulges = {1e-17, 0.0};
+  const std::vector<Eigen::Vector2d> points = tessellate(c, 0.01);
+  REQUIRE(points.size() >= 2);
+  REQUIRE(points.size() < 10);
+  for (const Eigen::Vector2d& p : points) {
+    CHECK(p.allFinite());
+    CHECK(std::abs(p.y()) < 1e-12);
+  }
+  // The sheet it came from gives its blanks.
+  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-flat-arc");
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  ContourOptions options;
+  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
+  options.tolerance = tolerances[in.below(4)];
+  options.fit_arcs = in.bit();
+  options.fit_circles = in.bit();
+  options.features = in.bit();
+  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  CHECK(extract_blanks(mesh, mesh.V.leftCols(2), options).size() == 1);
 }
