@@ -142,6 +142,31 @@ const std::vector<const char*> kMeshExtensions = {".obj", ".off", ".stl", ".ply"
 
 const char* const kNullRootError = "holds no surface geometry";
 
+/// The options and the sheet that fuzz_contours makes of the bytes in `file`.
+std::pair<ContourOptions, TriMesh> contour_case(const fs::path& file) {
+  const std::string bytes = read_bytes(file);
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  ContourOptions options;
+  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
+  options.tolerance = tolerances[in.below(4)];
+  options.fit_arcs = in.bit();
+  options.fit_circles = in.bit();
+  options.features = in.bit();
+  const bool lift = in.bit();
+  return {options, fuzz::grid_sheet(in, lift)};
+}
+
+/// Area of the real (not filler) triangles of `mesh` laid flat at `uv`.
+double real_triangle_area(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
+  double area = 0.0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (mesh.face_tags[t] == kFillerTag) continue;
+    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
+    area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  return area;
+}
+
 }  // namespace
 
 TEST_CASE("bad input: empty files", "[bad_input]") {
@@ -555,15 +580,7 @@ TEST_CASE("bad input: a coarse run on a CAD curve is written as the arc through 
   // vertices, so the run 15-12-13 is the arc through those three points: by Thales, the half
   // circle on the hypotenuse 13-15. That blank is the chord plus the half disc; every other blank
   // is its triangle.
-  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-mismatch");
-  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-  ContourOptions options;
-  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
-  options.tolerance = tolerances[in.below(4)];
-  options.fit_arcs = in.bit();
-  options.fit_circles = in.bit();
-  options.features = in.bit();
-  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-mismatch");
   REQUIRE(mesh.edge_tags.size() == 4);
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
   const auto triangle_area = [&](int a, int b, int c) {
@@ -670,15 +687,7 @@ TEST_CASE("bad input: a CAD line that bends in the flat pattern follows its chor
   // (legs 10 mm) whose two legs are tagged as the same straight CAD edge. That edge bends by 90
   // degrees, so it is written as what it became, the two legs, and not as an arc through the
   // three corners, which added a half disc of 78.5 mm^2 to the 50 mm^2 triangle.
-  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-bent-line");
-  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-  ContourOptions options;
-  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
-  options.tolerance = tolerances[in.below(4)];
-  options.fit_arcs = in.bit();
-  options.fit_circles = in.bit();
-  options.features = in.bit();
-  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-bent-line");
   REQUIRE(mesh.triangle_count() == 1);
   REQUIRE(mesh.curves[0].kind == CurveKind::line);
   const std::vector<Blank> blanks = extract_blanks(mesh, mesh.V.leftCols(2), options);
@@ -706,14 +715,25 @@ TEST_CASE("bad input: an arc of a radius that dwarfs the tolerance tessellates",
     CHECK(std::abs(p.y()) < 1e-12);
   }
   // The sheet it came from gives its blanks.
-  const std::string bytes = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-flat-arc");
-  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-  ContourOptions options;
-  const double tolerances[] = {0.01, 0.001, 0.1, 1.0};
-  options.tolerance = tolerances[in.below(4)];
-  options.fit_arcs = in.bit();
-  options.fit_circles = in.bit();
-  options.features = in.bit();
-  const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
+  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-flat-arc");
   CHECK(extract_blanks(mesh, mesh.V.leftCols(2), options).size() == 1);
+}
+
+// Known defect of extract_blanks(): a quarter of the sheet's area goes missing.
+TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep its area", "[bad_input][fuzz][!mayfail]") {
+  // fuzz/known-crashes/contours_area_loss: a jittered 5 x 6 grid with notches, no CAD tags,
+  // tolerance 0.01 mm. Its 12 blanks hold 1056 mm^2 of the triangles' 1409 mm^2.
+  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/known-crashes/contours_area_loss");
+  REQUIRE(mesh.edge_tags.empty());
+  const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
+  double area = 0.0, perimeter = 0.0;
+  for (const Blank& blank : extract_blanks(mesh, uv, options)) {
+    area += signed_area(blank.outer);
+    perimeter += length(blank.outer);
+    for (const Contour& hole : blank.holes) {
+      area += signed_area(hole);
+      perimeter += length(hole);
+    }
+  }
+  CHECK(std::abs(area - real_triangle_area(mesh, uv)) <= 2.0 * options.tolerance * perimeter);
 }
