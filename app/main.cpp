@@ -10,6 +10,7 @@
 
 #include "app/batch.hpp"
 #include "app/info_text.hpp"
+#include "app/memory_policy.hpp"
 #include "app/pipeline.hpp"
 #include "cad/describe.hpp"
 #include "mesh/error.hpp"
@@ -171,6 +172,7 @@ void print_part_line(const fs::path& input, const fs::path& outdir, const json& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  blankflat::keep_freed_memory();
   CLI::App cli{"blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
                "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
   cli.set_version_flag("--version", kVersion);

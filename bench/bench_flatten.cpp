@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "app/memory_policy.hpp"
 #include "bench/reference.hpp"
 #include "flatten/flatten.hpp"
 
@@ -194,6 +195,7 @@ void print(const char* who, const Sample& s, const Sample* ours) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory();  // as the blankflat program does
   int runs = 5, peer_runs = -1;
   long arap_max = 300000, max_tris = 2000000;
   bool paper = false;
