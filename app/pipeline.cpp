@@ -112,12 +112,6 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
   const std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
-  if (flat.result.distortion.flipped_triangles > 0) {
-    // A folded pattern cannot be cut; better no blank than a wrong one.
-    throw Error("the flattening folded " + std::to_string(flat.result.distortion.flipped_triangles) +
-                " triangles over, so no blank is written: try --method paper, --holes keep, or pick fewer faces "
-                "with --faces");
-  }
   json report = make_report(flat.mesh, flat.result, blanks,
                             {input.string(), loaded.warnings, options.contours.tolerance});
   report["options_fingerprint"] = options.options_fingerprint;

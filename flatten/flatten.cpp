@@ -1078,6 +1078,12 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   result.uv = Layout::Zero(mesh.vertex_count(), 2);
   for (int i = 0; i < s.n(); ++i) result.uv.row(s.original[i]) = X.row(i);
   result.distortion = measure_distortion(mesh, result.uv);
+  // Seen on sheets that only look like disks: a hole or notch touching the boundary at one
+  // vertex, where Tutte's circle visits that vertex twice.
+  if (result.distortion.flipped_triangles > 0)
+    throw Error("flatten: every flat layout tried folds " + std::to_string(result.distortion.flipped_triangles) +
+                " triangles over, so the sheet is not a plain disk (a hole or notch may touch its edge at one "
+                "vertex); cut it into simpler pieces");
   return result;
 }
 

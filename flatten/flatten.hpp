@@ -76,13 +76,13 @@ struct FlatResult {
 };
 
 /// Flattens one connected sheet (a disk, or a disk with holes). Vertices that no triangle uses
-/// get (0, 0). Never returns a flipped triangle when the sheet is a disk: if the release cannot
-/// undo a flip of the initial graph, it starts again from Tutte's embedding (boundary on a
-/// circle) and keeps every triangle oriented; a sheet with holes where even that fails comes
-/// back with converged = false and the flips counted in the distortion. Non-convergence is
-/// reported in the result, not thrown.
+/// get (0, 0). Never returns a flipped real triangle: if the release cannot undo a flip of the
+/// initial graph, it starts again from Tutte's embedding (boundary on a circle) and keeps every
+/// triangle oriented; where even that leaves a flip (a sheet that is not a plain disk), it
+/// throws. Non-convergence is reported in the result, not thrown.
 /// Throws Error when the mesh is empty, not connected, has no boundary, has degenerate
-/// triangles or non-finite coordinates, or an option is out of range.
+/// triangles or non-finite coordinates, an option is out of range, or no flip-free layout was
+/// found.
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options = {});
 
 }  // namespace blankflat

@@ -102,7 +102,13 @@ std::string noise(size_t n, unsigned seed) {
   return bytes;
 }
 
-std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+// Built by appending: GCC 12 warns of a false overlap (-Wrestrict) in "'" + string.
+std::string quoted(const fs::path& path) {
+  std::string q = "'";
+  q += path.string();
+  q += '\'';
+  return q;
+}
 
 bool folder_is_empty(const fs::path& dir) { return !fs::exists(dir) || fs::is_empty(dir); }
 
@@ -546,22 +552,28 @@ TEST_CASE("bad input: a tiny shell with a reversed face never crashes the comman
   }
 }
 
-TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_input][cad]") {
-  const auto data = test::cad_data_dir();
-  if (!data) return;
-  // OpenCASCADE 7.6 crashes on this file when it reads it, so it is only ever handed to the
-  // batch, whose worker processes contain the damage; the good part beside it must not suffer.
-  const fs::path dir = test::scratch_dir("bad-batch");
+/// Batches `bad` beside a good square in a fresh scratch folder `name`: the run fails (exit 1),
+/// the good part comes out, the bad one alone fails. Returns the batch summary.
+nlohmann::json batch_beside_good_part(const fs::path& bad, const std::string& name) {
+  const fs::path dir = test::scratch_dir(name);
   write_mesh(dir / "good.obj", square());
-  const fs::path bad = *data / "occt_msb_on_open_shell.step";
   std::string err;
-  const int code = run_blankflat("batch -j 2 " + quoted(bad) + " " + quoted(dir / "good.obj") + " -o " +
-                                 quoted(dir / "out"), &err);
+  const int code =
+      run_blankflat("batch -j 2 " + quoted(bad) + " " + quoted(dir / "good.obj") + " -o " + quoted(dir / "out"), &err);
   INFO("blankflat batch said: " << err);
   CHECK(code == 1);
   const nlohmann::json summary = nlohmann::json::parse(read_bytes(dir / "out" / "summary.json"));
   CHECK(summary["counts"]["ok"] == 1);
   CHECK(summary["counts"]["failed"] == 1);
+  return summary;
+}
+
+TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  // OpenCASCADE 7.6 crashes on this file when it reads it, so it is only ever handed to the
+  // batch, whose worker processes contain the damage; the good part beside it must not suffer.
+  const nlohmann::json summary = batch_beside_good_part(*data / "occt_msb_on_open_shell.step", "bad-batch");
   for (const nlohmann::json& part : summary["parts"]) {
     const std::string input = part["input"];
     if (input.find("occt_msb_on_open_shell") != std::string::npos) {
@@ -634,30 +646,24 @@ TEST_CASE("bad input: a STEP file that OpenCASCADE crashes on fails alone in a b
   // closed tube sample with an EDGE_LOOP that lists a shape representation instead of an
   // ORIENTED_EDGE. OpenCASCADE 7.6 dereferences the null edge while translating the loop; only
   // a worker process can contain that, and the good part beside it must not suffer.
-  const fs::path dir = test::scratch_dir("bad-step-crash");
-  write_mesh(dir / "good.obj", square());
-  const fs::path bad = test::samples_dir().parent_path() / "fuzz/known-crashes/edge_loop_lists_a_representation.step";
-  std::string err;
-  const int code = run_blankflat("batch -j 2 " + quoted(bad) + " " + quoted(dir / "good.obj") + " -o " +
-                                 quoted(dir / "out"), &err);
-  INFO("blankflat batch said: " << err);
-  CHECK(code == 1);
-  const nlohmann::json summary = nlohmann::json::parse(read_bytes(dir / "out" / "summary.json"));
-  CHECK(summary["counts"]["ok"] == 1);
-  CHECK(summary["counts"]["failed"] == 1);
+  batch_beside_good_part(test::samples_dir().parent_path() / "fuzz/known-crashes/edge_loop_lists_a_representation.step",
+                         "bad-step-crash");
 }
 
-// Known defect of flatten(): it returns one flipped triangle on this disk.
-TEST_CASE("bad input: a lifted grid disk found by fuzz_flatten flattens without a flip", "[bad_input][fuzz][!mayfail]") {
+TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout is refused", "[bad_input][fuzz]") {
   // A fuzz_flatten input: a jittered, lifted 4 x 4 grid with notches (25 vertices, 30
-  // triangles, one boundary loop), standard method, two-node constraint, 21 iterations.
+  // triangles, one boundary walk), standard method, two-node constraint, 21 iterations. Its
+  // Euler characteristic is 0, not a disk's 1: a notch touches a hole at one vertex, and both
+  // the initial graph and Tutte's circle fold a triangle. flatten refuses it instead of
+  // returning the folded pattern.
   const std::string hex =
       "00000014020201027c2999fdafe593253cd654af4dfad71427a0aeb3fee9232f8af2211f9ee491c5b10becb5563b"
       "fc1e6f93407e7c2999fdafe593253cd654af4d5dfad71427a0aeb3fee9232f8af2211fcbc8fe295546dccd8ee5fe"
       "ffff7f8ed4b7c2764d2a5a4d767706f8d6bda3ff24ff24ff24ff24ff2cff24ff24ff24ff24ff24ff24ff24ff24ff"
       "24ff24ff2400";
   std::vector<std::uint8_t> bytes;
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  auto nibble = [](char c) { return c <= '9' ? c - '0' : c - 'a' + 10; };
+  for (size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<std::uint8_t>(16 * nibble(hex[i]) + nibble(hex[i + 1])));
   fuzz::Bytes in(bytes.data(), bytes.size());
   REQUIRE(in.below(4) == 0);  // the fuzzer's grid mode
   FlattenOptions options;
@@ -667,19 +673,9 @@ TEST_CASE("bad input: a lifted grid disk found by fuzz_flatten flattens without 
   const TriMesh mesh = fuzz::grid_sheet(in, true);
   REQUIRE(mesh.triangle_count() == 30);
   REQUIRE(boundary_loops(mesh).size() == 1);
-  FlatResult result;
-  {
-    const TrapFloatingPoint traps;
-    result = flatten(mesh, options);
-  }
-  int flipped = 0;
-  for (int t = 0; t < mesh.triangle_count(); ++t) {
-    if (mesh.face_tags[t] == kFillerTag) continue;
-    const Eigen::Vector2d a = result.uv.row(mesh.F(t, 0)), b = result.uv.row(mesh.F(t, 1)), c = result.uv.row(mesh.F(t, 2));
-    if ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x() <= 0.0) ++flipped;
-  }
-  CHECK(flipped == 0);
-  CHECK(result.distortion.flipped_triangles == 0);
+  REQUIRE(euler_characteristic(mesh) == 0);
+  const TrapFloatingPoint traps;
+  CHECK_THROWS_WITH(flatten(mesh, options), Contains("folds") && Contains("not a plain disk"));
 }
 
 TEST_CASE("bad input: a CAD line that bends in the flat pattern follows its chords", "[bad_input][fuzz]") {
