@@ -51,4 +51,12 @@ int run(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+std::string quoted(const std::filesystem::path& path) {
+  // Built by appending: GCC 12 warns of a false overlap (-Wrestrict) in "'" + string.
+  std::string q = "'";
+  q += path.string();
+  q += '\'';
+  return q;
+}
+
 }  // namespace blankflat::test

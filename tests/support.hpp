@@ -27,4 +27,7 @@ std::filesystem::path blankflat_exe();
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output` when given.
 int run(const std::string& command, std::string* output = nullptr);
 
+/// `path` in single quotes, for a shell command.
+std::string quoted(const std::filesystem::path& path);
+
 }  // namespace blankflat::test

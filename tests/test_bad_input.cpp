@@ -31,6 +31,7 @@
 
 using namespace blankflat;
 using Catch::Matchers::Contains;
+using blankflat::test::quoted;
 namespace fs = std::filesystem;
 
 namespace {
@@ -100,14 +101,6 @@ std::string noise(size_t n, unsigned seed) {
   std::string bytes(n, '\0');
   for (char& c : bytes) c = static_cast<char>(random() & 0xff);
   return bytes;
-}
-
-// Built by appending: GCC 12 warns of a false overlap (-Wrestrict) in "'" + string.
-std::string quoted(const fs::path& path) {
-  std::string q = "'";
-  q += path.string();
-  q += '\'';
-  return q;
 }
 
 bool folder_is_empty(const fs::path& dir) { return !fs::exists(dir) || fs::is_empty(dir); }

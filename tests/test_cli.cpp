@@ -14,6 +14,7 @@
 #include "support.hpp"
 
 namespace fs = std::filesystem;
+using blankflat::test::quoted;
 using blankflat::test::run;
 using nlohmann::json;
 
@@ -21,7 +22,6 @@ namespace {
 
 std::string exe() { return blankflat::test::blankflat_exe().string(); }
 
-std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
 std::vector<fs::path> sample_parts() {
   std::vector<fs::path> parts;
