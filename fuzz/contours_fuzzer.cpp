@@ -25,16 +25,6 @@ namespace {
 
 using namespace blankflat;
 
-double real_area(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
-  double area = 0.0;
-  for (int t = 0; t < mesh.triangle_count(); ++t) {
-    if (mesh.face_tags[t] == kFillerTag) continue;
-    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
-    area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-  }
-  return area;
-}
-
 void check_finite_text(const std::string& text) {
   if (text.find("nan") != std::string::npos || text.find("inf") != std::string::npos) std::abort();
 }
@@ -76,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool curve_tags = std::any_of(mesh.edge_tags.begin(), mesh.edge_tags.end(), [&](const EdgeTag& e) {
     return e.curve >= 0 && mesh.curves[e.curve].kind != CurveKind::line;
   });
-  const double expected = real_area(mesh, uv);
+  const double expected = fuzz::real_flat_area(mesh, uv);
   if (!curve_tags && !(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter + 1e-9 * expected)) {
     std::abort();
   }

@@ -96,4 +96,16 @@ inline TriMesh grid_sheet(Bytes& in, bool lift) {
   return m;
 }
 
+/// Area of the real (not filler) triangles of `mesh` laid flat at `uv`: what the blank's
+/// contours must enclose.
+inline double real_flat_area(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
+  double area = 0.0;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (mesh.face_tags[t] == kFillerTag) continue;
+    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
+    area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  return area;
+}
+
 }  // namespace blankflat::fuzz

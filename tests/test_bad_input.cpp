@@ -155,17 +155,6 @@ std::pair<ContourOptions, TriMesh> contour_case(const fs::path& file) {
   return {options, fuzz::grid_sheet(in, lift)};
 }
 
-/// Area of the real (not filler) triangles of `mesh` laid flat at `uv`.
-double real_triangle_area(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
-  double area = 0.0;
-  for (int t = 0; t < mesh.triangle_count(); ++t) {
-    if (mesh.face_tags[t] == kFillerTag) continue;
-    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
-    area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
-  }
-  return area;
-}
-
 }  // namespace
 
 TEST_CASE("bad input: empty files", "[bad_input]") {
@@ -724,5 +713,5 @@ TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep 
       perimeter += length(hole);
     }
   }
-  CHECK(std::abs(area - real_triangle_area(mesh, uv)) <= 2.0 * options.tolerance * perimeter);
+  CHECK(std::abs(area - fuzz::real_flat_area(mesh, uv)) <= 2.0 * options.tolerance * perimeter);
 }
