@@ -172,6 +172,7 @@ void print_part_line(const fs::path& input, const fs::path& outdir, const json& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  blankflat::use_transparent_huge_pages(argv);
   blankflat::keep_freed_memory();
   CLI::App cli{"blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
                "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};

@@ -1,7 +1,13 @@
 #pragma once
 // The allocator policy of blankflat's programs (the command line and the flattening benchmark).
+// Process-wide, so it belongs in a program's main, not in the library.
 
 #include <malloc.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 namespace blankflat {
 
@@ -9,11 +15,29 @@ namespace blankflat {
 /// flattening frees and reallocates buffers of up to tens of megabytes; giving each back and
 /// faulting it in again took about a quarter of the time of a small sheet on the development
 /// machine, a virtual machine where every return of memory flushes the other core's TLB.
-/// Process-wide, so it belongs in a program's main, not in the library.
 inline void keep_freed_memory() {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);   // blocks below 64 MB come from the heap,
   mallopt(M_TRIM_THRESHOLD, 512 << 20);  // which shrinks only past 512 MB unused at its top
   mallopt(M_TOP_PAD, 16 << 20);          // and grows 16 MB at a time
+}
+
+/// Restarts the program once with glibc's `glibc.malloc.hugetlb=1` tunable, so that malloc
+/// asks for transparent huge pages on the memory it takes from the kernel. A large sheet's
+/// factors run to hundreds of megabytes; in 4 KB pages, faulting them in took a third of the
+/// flattening time of a 250 000-triangle panel. glibc reads tunables only at start-up, hence
+/// the restart. Does nothing where the kernel gives huge pages only on request ("madvise" in
+/// /sys/kernel/mm/transparent_hugepage/enabled is the one setting it helps), where the tunable
+/// is already set, or where the restart fails (the program then goes on as it is).
+inline void use_transparent_huge_pages(char** argv) {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const std::string current = tunables ? tunables : "";
+  if (current.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  std::string mode;
+  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+  if (mode.find("[madvise]") == std::string::npos) return;
+  const std::string wanted = (current.empty() ? "" : current + ":") + "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", wanted.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
 }
 
 }  // namespace blankflat

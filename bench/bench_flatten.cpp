@@ -4,7 +4,8 @@
 //   bench_flatten [--runs N] [--arap-max-triangles N] [--max-triangles N] [--paper]
 //
 // Each measurement runs in a child process so that its peak memory (getrusage) is its own.
-// Times are medians over the runs; peers are run as often as blankflat unless --peer-runs says.
+// Times are medians over the runs; peers are run as often as blankflat unless --peer-runs says
+// (0 leaves them out).
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -195,7 +196,8 @@ void print(const char* who, const Sample& s, const Sample* ours) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  keep_freed_memory();  // as the blankflat program does
+  use_transparent_huge_pages(argv);  // as the blankflat program does
+  keep_freed_memory();
   int runs = 5, peer_runs = -1;
   long arap_max = 300000, max_tris = 2000000;
   bool paper = false;
@@ -218,10 +220,10 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases = {
       {"three bumps (paper: 790 nodes)", [] { return three_bumps(28); }},
       {"floor panel (paper: 6262 nodes)", [] { return floor_panel(97, 65); }},
-      {"fender (paper: 15096 nodes)", [] { return fender(160, 100); }},
-      {"fender 30k triangles", [] { return fender(180, 90); }},
+      {"fender (paper: 15096 nodes)", [] { return fender(191, 95); }},
+      {"fender 30k triangles", [] { return fender(193, 96); }},
       {"floor 250k triangles", [] { return floor_panel(432, 291); }},
-      {"fender 1M triangles", [] { return fender(1000, 530); }},
+      {"fender 1M triangles", [] { return fender(1080, 572); }},
   };
   std::printf("bench_flatten: medians of %d runs (peers %d); blankflat default method%s\n", runs, peer_runs,
               paper ? " and method=paper" : "");
@@ -234,6 +236,7 @@ int main(int argc, char** argv) {
     print("blankflat", ours, nullptr);
     std::fflush(stdout);
     if (paper) print("paper", run_blankflat(m, FlattenMethod::paper, runs), nullptr);
+    if (peer_runs == 0) continue;
     print("CGAL LSCM", run_peer(m, reference::Peer::lscm, peer_runs), &ours);
     std::fflush(stdout);
     if (m.triangle_count() <= arap_max)
