@@ -1,7 +1,7 @@
 // bench_flatten: speed, memory and distortion of blankflat's flattening on generated panels of
 // the paper's sizes and larger, beside CGAL's ARAP and LSCM on the same meshes.
 //
-//   bench_flatten [--runs N] [--arap-max-triangles N] [--max-triangles N] [--paper]
+//   bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper] [--serial]
 //
 // Each measurement runs in a child process so that its peak memory (getrusage) is its own.
 // Times are medians over the runs; peers are run as often as blankflat unless --peer-runs says
@@ -144,11 +144,12 @@ Sample median(std::vector<Sample> runs) {
   return m;
 }
 
-Sample run_blankflat(const TriMesh& m, FlattenMethod method, int runs) {
+Sample run_blankflat(const TriMesh& m, FlattenMethod method, bool parallel, int runs) {
   std::vector<Sample> all;
   for (int i = 0; i < runs; ++i)
     all.push_back(in_child([&] {
       FlattenOptions o;
+      o.parallel = parallel;
       o.method = method;
       const auto t0 = std::chrono::steady_clock::now();
       const FlatResult r = flatten(m, o);
@@ -200,7 +201,7 @@ int main(int argc, char** argv) {
   keep_freed_memory();
   int runs = 5, peer_runs = -1;
   long arap_max = 300000, max_tris = 2000000;
-  bool paper = false;
+  bool paper = false, serial = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::atol(argv[++i]) : 0L; };
@@ -209,9 +210,10 @@ int main(int argc, char** argv) {
     else if (a == "--arap-max-triangles") arap_max = next();
     else if (a == "--max-triangles") max_tris = next();
     else if (a == "--paper") paper = true;
+    else if (a == "--serial") serial = true;
     else {
       std::fprintf(stderr,
-                   "usage: bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper]\n");
+                   "usage: bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper] [--serial]\n");
       return 2;
     }
   }
@@ -225,17 +227,17 @@ int main(int argc, char** argv) {
       {"floor 250k triangles", [] { return floor_panel(432, 291); }},
       {"fender 1M triangles", [] { return fender(1080, 572); }},
   };
-  std::printf("bench_flatten: medians of %d runs (peers %d); blankflat default method%s\n", runs, peer_runs,
-              paper ? " and method=paper" : "");
+  std::printf("bench_flatten: medians of %d runs (peers %d); blankflat default method%s%s\n", runs, peer_runs,
+              paper ? " and method=paper" : "", serial ? ", one thread" : "");
   for (const auto& c : cases) {
     const TriMesh m = c.make();
     if (m.triangle_count() > max_tris) continue;
     std::printf("%s: %d nodes, %d triangles\n", c.name.c_str(), m.vertex_count(), m.triangle_count());
     std::fflush(stdout);
-    const Sample ours = run_blankflat(m, FlattenMethod::standard, runs);
+    const Sample ours = run_blankflat(m, FlattenMethod::standard, !serial, runs);
     print("blankflat", ours, nullptr);
     std::fflush(stdout);
-    if (paper) print("paper", run_blankflat(m, FlattenMethod::paper, runs), nullptr);
+    if (paper) print("paper", run_blankflat(m, FlattenMethod::paper, !serial, runs), nullptr);
     if (peer_runs == 0) continue;
     print("CGAL LSCM", run_peer(m, reference::Peer::lscm, peer_runs), &ours);
     std::fflush(stdout);
