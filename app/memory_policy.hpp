@@ -35,7 +35,9 @@ inline void use_transparent_huge_pages(char** argv) {
   std::string mode;
   std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
   if (mode.find("[madvise]") == std::string::npos) return;
-  const std::string wanted = (current.empty() ? "" : current + ":") + "glibc.malloc.hugetlb=1";
+  std::string wanted = current;  // built by appends: GCC 12 warns falsely on a + b + c here
+  if (!wanted.empty()) wanted += ':';
+  wanted += "glibc.malloc.hugetlb=1";
   if (setenv("GLIBC_TUNABLES", wanted.c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);
 }
