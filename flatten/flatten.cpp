@@ -1015,12 +1015,13 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   ReleaseSettings set;
   set.anchors = far_pair(s);
 
-  // The metric does not depend on the initial graph: factorize both at once on large sheets
-  // (on small ones a second thread costs more than it saves). The second thread takes the
-  // caller's floating-point environment, so traps the caller enabled hold there too.
+  // The metric does not depend on the initial graph: factorize both at once, except on small
+  // sheets, where starting a thread costs about what it saves (measured: 10 % faster at 6 000
+  // and 15 000 vertices). The second thread takes the caller's floating-point environment, so
+  // traps the caller enabled hold there too.
   std::future<std::unique_ptr<SpdSolver<SpMat>>> metric;
   if (!paper) {
-    constexpr int kParallelVertices = 50000;
+    constexpr int kParallelVertices = 5000;
     const bool parallel = options.parallel && s.n() >= kParallelVertices;
     std::fenv_t caller;
     std::fegetenv(&caller);

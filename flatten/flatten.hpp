@@ -59,7 +59,7 @@ struct FlattenOptions {
   int max_iterations = 100;              ///< cap on release iterations; reaching it is reported, not thrown
   bool use_cholmod = true;  ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
   /// Factorize the standard release's metric on a second thread while the initial planar graph
-  /// is solved, on sheets of 50 000 vertices or more. The result does not depend on it.
+  /// is solved, on sheets of 5 000 vertices or more. The result does not depend on it.
   bool parallel = true;
   std::function<void(const IterationInfo&)> progress;  ///< called after every iteration
 };
