@@ -68,20 +68,29 @@ class RunFitter {
     if (denom == 0.0) return std::nullopt;
     double t = (am.squaredNorm() - 2.0 * (mid - a).dot(am)) / denom;
 
+    // Distance of q from the circle, |q - c| - r, computed as (|q - c|^2 - r^2) / (|q - c| + r)
+    // with the squares' difference expanded: a nearly straight arc has a huge t, and |q - c|
+    // and r then agree in all their digits, so their plain difference would call every point
+    // (even one far off the chord) on the circle. Also gives the derivative by t.
+    struct OffCircle {
+      double distance, derivative;
+    };
+    const auto off_circle = [&](const Vector2d& q, double at) {
+      const Vector2d e = q - mid;
+      const double dist = (e - at * normal).norm(), r = std::hypot(half, at);
+      const double distance = (e.squaredNorm() - half * half - 2.0 * at * normal.dot(e)) / (dist + r);
+      const double sum_by_t = (dist > 0.0 ? (at - normal.dot(e)) / dist : 0.0) + at / r;
+      return OffCircle{distance, (-2.0 * normal.dot(e) - distance * sum_by_t) / (dist + r)};
+    };
+
     // Gauss-Newton on t over all interior points: the arc keeps its end points exactly.
     for (int iter = 0; iter < 8; ++iter) {
-      const Vector2d c = mid + t * normal;
-      const double r = std::hypot(half, t);
       double jtj = 0.0;
       double jtr = 0.0;
       for (int k = i + 1; k < j; ++k) {
-        const Vector2d d = p_[k] - c;
-        const double dist = d.norm();
-        if (dist == 0.0) continue;
-        const double res = dist - r;
-        const double jac = -d.dot(normal) / dist - t / r;
-        jtj += jac * jac;
-        jtr += jac * res;
+        const OffCircle off = off_circle(p_[k], t);
+        jtj += off.derivative * off.derivative;
+        jtr += off.derivative * off.distance;
       }
       if (jtj == 0.0) break;
       const double step = jtr / jtj;
@@ -106,14 +115,14 @@ class RunFitter {
     };
     double previous = 0.0;
     for (int k = i + 1; k < j; ++k) {
-      if (std::abs((p_[k] - c).norm() - r) > o_.tolerance) return std::nullopt;
+      if (!(std::abs(off_circle(p_[k], t).distance) <= o_.tolerance)) return std::nullopt;
       const double s = along(p_[k]);
       if (s < previous - slack || s > sweep + slack) return std::nullopt;
       previous = std::max(previous, s);
     }
     if (o_.check_midpoints) {
       for (int k = i; k < j; ++k) {
-        if (std::abs((0.5 * (p_[k] + p_[k + 1]) - c).norm() - r) > o_.tolerance) return std::nullopt;
+        if (!(std::abs(off_circle(0.5 * (p_[k] + p_[k + 1]), t).distance) <= o_.tolerance)) return std::nullopt;
       }
     }
     const double bulge = std::tan(sweep / 4.0);

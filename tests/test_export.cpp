@@ -134,6 +134,20 @@ TEST_CASE("arc fitting keeps every point within the tolerance", "[export][fit]")
   }
 }
 
+TEST_CASE("a nearly straight arc is no excuse to skip a corner", "[export][fit]") {
+  // The run of a notched grid's outline found by fuzz_contours (regression-area-loss): a
+  // straight stretch, a 10 mm step down and a rise to the end. Gauss-Newton drives the arc from
+  // the first to the last point towards a straight one; measured as |q - c| - r, with c and r
+  // some 1e17 mm, every point of the run was "on" that circle and the step's 100 mm^2 were cut off.
+  const std::vector<Vector2d> points = {{-4.248, 35.752}, {5.752, 35.752}, {15.752, 35.752}, {25.752, 35.752},
+                                        {35.752, 35.752}, {35.752, 25.752}, {45.752, 25.752}, {53.888, 44.212}};
+  FitOptions options;
+  options.check_midpoints = true;
+  const FittedRun run = fit_lines_and_arcs(points, options);
+  CHECK(run.breaks == std::vector<int>{0, 4, 5, 6, 7});
+  CHECK(run.bulges == std::vector<double>{0.0, 0.0, 0.0, 0.0});
+}
+
 TEST_CASE("a straight CAD edge stays one line even when the flat edge wiggles within tolerance",
           "[export][contours]") {
   Loop loop;
