@@ -4,6 +4,7 @@
 add_library(cad
   file_check.cpp
   occt_read.cpp
+  occt_model_check.cpp
   occt_shapes.cpp
   occt_weld.cpp
   occt_sheet_solid.cpp

@@ -1,9 +1,14 @@
 #include "cad/file_check.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <string>
+#include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "mesh/error.hpp"
@@ -62,6 +67,46 @@ bool looks_like_iges(const std::string& head) {
   return false;
 }
 
+// The instances of the first cycle of references found (a -> b -> ... -> a), or none. Shape
+// data in a STEP file refers only downwards (face to loop to edge to vertex to point), and
+// OpenCASCADE follows such a cycle until its stack overflows.
+std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& references) {
+  std::unordered_map<long, std::vector<long>> refers_to;
+  for (const auto& [from, to] : references) {
+    if (from >= 0) refers_to[from].push_back(to);
+  }
+  // Depth-first, without recursion (the chains are as long as the file is deep): 1 while an
+  // instance is on the path, 2 once everything below it is done.
+  std::unordered_map<long, int> state;
+  for (const auto& [root, unused] : refers_to) {
+    if (state[root] != 0) continue;
+    std::vector<std::pair<long, size_t>> path = {{root, 0}};  // (instance, next reference to follow)
+    state[root] = 1;
+    while (!path.empty()) {
+      auto& [id, next] = path.back();
+      const auto it = refers_to.find(id);
+      if (it == refers_to.end() || next == it->second.size()) {
+        state[id] = 2;
+        path.pop_back();
+        continue;
+      }
+      const long to = it->second[next++];
+      if (state[to] == 1) {
+        std::vector<long> cycle;
+        size_t start = 0;
+        while (path[start].first != to) ++start;
+        for (size_t k = start; k < path.size(); ++k) cycle.push_back(path[k].first);
+        return cycle;
+      }
+      if (state[to] == 0) {
+        state[to] = 1;
+        path.emplace_back(to, 0);
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 CadFormat detect_cad_format(const fs::path& path) {
@@ -81,8 +126,25 @@ CadFormat detect_cad_format(const fs::path& path) {
   return CadFormat::unknown;
 }
 
-std::string find_step_dangling_reference(const fs::path& path) {
+std::string find_step_broken_reference(const fs::path& path) {
   const std::string s = read_all(path);
+  // A STEP file is text; OpenCASCADE's reader takes a NUL for the end of a token and loses
+  // the instance around it without a word.
+  const auto control = std::find_if(s.begin(), s.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u < 0x20 && !std::isspace(u)) || u == 0x7f;
+  });
+  if (control != s.end()) {
+    const auto u = static_cast<unsigned char>(*control);
+    const char* const hex = "0123456789abcdef";
+    std::string message = "byte ";
+    message += std::to_string(control - s.begin() + 1);
+    message += " is the control character 0x";
+    message += hex[u >> 4];
+    message += hex[u & 15];
+    message += ", which no STEP text holds";
+    return message;
+  }
   size_t i = s.find("DATA;");
   if (i == std::string::npos) return {};
   i += 5;
@@ -90,21 +152,51 @@ std::string find_step_dangling_reference(const fs::path& path) {
   // One pass over the DATA section: the instances defined, and the ones each refers to.
   std::unordered_set<long> defined;
   std::vector<std::pair<long, long>> references;  // (referring instance, referred instance)
+  // A damaged file may hold an instance number of any length: it saturates instead of overflowing.
   const auto read_number = [&s](size_t& at) {
     long n = 0;
-    for (; at < s.size() && std::isdigit(static_cast<unsigned char>(s[at])); ++at) n = n * 10 + (s[at] - '0');
+    for (; at < s.size() && std::isdigit(static_cast<unsigned char>(s[at])); ++at) {
+      n = n > (std::numeric_limits<long>::max() - 9) / 10 ? std::numeric_limits<long>::max() : n * 10 + (s[at] - '0');
+    }
     return n;
   };
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "#" + std::string&&.
+  const auto label = [](long id) {
+    std::string text = "#";
+    text += std::to_string(id);
+    return text;
+  };
+  // OpenCASCADE's reader makes records of the pieces of a statement it cannot parse (a
+  // runaway string, unbalanced parentheses, text after the section) and leaks some of them.
+  std::string syntax_fault;
+  long last = -1;  // the last instance whose definition starts
+  bool ended = false;
   while (true) {
     i = skip_blank(s, i);
-    if (i >= s.size() || s.compare(i, 6, "ENDSEC") == 0) break;
+    if (i >= s.size()) break;
+    if (s.compare(i, 6, "ENDSEC") == 0) {
+      // Edition 3 allows further DATA sections; only they or the file's end may follow.
+      i = skip_blank(s, i + 6);
+      if (i < s.size() && s[i] == ';') i = skip_blank(s, i + 1);
+      if (s.compare(i, 4, "DATA") == 0 && s.find(';', i) != std::string::npos) {
+        i = s.find(';', i) + 1;
+        continue;
+      }
+      ended = true;
+      if (s.compare(i, 16, "END-ISO-10303-21") != 0 && syntax_fault.empty()) {
+        syntax_fault = "something other than END-ISO-10303-21 follows the DATA section";
+      }
+      break;
+    }
     long id = -1;
     if (s[i] == '#') {
       ++i;
       id = read_number(i);
       defined.insert(id);
+      last = id;
     }
     // Scan to the statement's ';', skipping strings ('' escapes a quote inside one).
+    int depth = 0;
     while (i < s.size() && s[i] != ';') {
       if (s[i] == '\'') {
         for (++i; i < s.size(); ++i) {
@@ -117,22 +209,64 @@ std::string find_step_dangling_reference(const fs::path& path) {
         ++i;
         references.emplace_back(id, read_number(i));
       } else {
+        depth += s[i] == '(' ? 1 : s[i] == ')' ? -1 : 0;
         ++i;
       }
+    }
+    if (depth != 0 && i < s.size() && syntax_fault.empty()) {
+      syntax_fault = (id >= 0 ? label(id) : std::string("a statement")) + " opens and closes different numbers of parentheses";
     }
     ++i;
   }
   for (const auto& [from, to] : references) {
     if (from >= 0 && !defined.count(to)) {
-      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "#" + std::string&&.
-      std::string message = "#";
-      message += std::to_string(from);
-      message += " refers to #";
-      message += std::to_string(to);
+      std::string message = label(from);
+      message += " refers to ";
+      message += label(to);
       message += ", which the file does not define";
       return message;
     }
   }
+  if (!ended) {
+    std::string message = "the DATA section does not end (no ENDSEC after ";
+    message += last >= 0 ? label(last) : std::string("its start");
+    message += "): the file is cut short, or a quote or a ';' is missing";
+    return message;
+  }
+  if (!syntax_fault.empty()) return syntax_fault;
+  const std::vector<long> cycle = reference_cycle(references);
+  if (cycle.empty()) return {};
+  std::string message = label(cycle.front());
+  message += " refers back to itself (";
+  for (size_t k = 0; k < cycle.size() && k < 8; ++k) message += label(cycle[k]) + " -> ";
+  message += cycle.size() > 8 ? "... -> " : "";
+  message += label(cycle.front());
+  message += ")";
+  return message;
+}
+
+std::string find_iges_broken_directory(const fs::path& path) {
+  std::istringstream lines(read_all(path));
+  std::string line;
+  long expected = 1, number = 0;  // the D section's sequence numbers run 1, 2, 3, ...
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() < 80 || line[72] != 'D') continue;
+    const std::string digits = line.substr(73, 7);
+    const size_t first = digits.find_first_not_of(' ');
+    number = first == std::string::npos || digits.find_first_not_of("0123456789", first) != std::string::npos
+                 ? -1
+                 : std::stol(digits.substr(first));
+    if (number != expected) {
+      std::string message = "directory line ";
+      message += std::to_string(expected);
+      message += number < 0 ? " has no sequence number" : " is missing (the next one is numbered " + std::to_string(number) + ")";
+      return message;
+    }
+    ++expected;
+  }
+  // Each entity takes two directory lines.
+  if (expected % 2 == 0) return "the directory ends in the middle of an entity (line " + std::to_string(expected - 1) + ")";
   return {};
 }
 

@@ -14,10 +14,20 @@ enum class CadFormat { unknown, step, iges };
 CadFormat detect_cad_format(const std::filesystem::path& path);
 
 /// Looks for an instance of a STEP file's DATA section that refers to an instance the file
-/// never defines (a truncated or hand-edited file). OpenCASCADE 7.6 dereferences such a
-/// missing face bound without checking and crashes inside its reader, so load_sheet() and
-/// describe() refuse these files before OpenCASCADE sees them. Returns a one-line
-/// description of the first one found, or an empty string. Only scans text.
-std::string find_step_dangling_reference(const std::filesystem::path& path);
+/// never defines (a truncated or hand-edited file), then for a DATA section that runs to the
+/// end of the file without its ENDSEC (inside a string that never closes), then for instances
+/// that refer back to themselves through their references (an oriented edge whose edge is
+/// itself). OpenCASCADE 7.6 dereferences such a missing face bound without checking, leaks
+/// parts of the records it makes of a runaway string, and follows such a cycle until its
+/// stack overflows, so load_sheet() and describe() refuse these files before OpenCASCADE sees
+/// them. Returns a one-line description of the first one found, or an empty string. Only
+/// scans text.
+std::string find_step_broken_reference(const std::filesystem::path& path);
+
+/// Looks for a gap in the numbering of an IGES file's directory entries (lines lost or run
+/// together) and for an entry cut in half. OpenCASCADE 7.6 reads a pointer to a lost entry
+/// as a null entity and crashes on it while still reading the file. Returns a one-line
+/// description of the first fault, or an empty string. Only scans text.
+std::string find_iges_broken_directory(const std::filesystem::path& path);
 
 }  // namespace blankflat

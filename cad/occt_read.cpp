@@ -21,6 +21,8 @@
 
 #include <mutex>
 
+#include "cad/occt_model_check.hpp"
+
 namespace blankflat::cad_detail {
 
 namespace fs = std::filesystem;
@@ -115,9 +117,14 @@ ReadShape read_shape(const fs::path& path) {
                 "export the part as STEP (AP203/AP214/AP242) or IGES");
   }
   if (out.format == CadFormat::step) {
-    const std::string broken = find_step_dangling_reference(path);
+    const std::string broken = find_step_broken_reference(path);
     if (!broken.empty()) {
       throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system");
+    }
+  } else {
+    const std::string broken = find_iges_broken_directory(path);
+    if (!broken.empty()) {
+      throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
     }
   }
 
@@ -131,6 +138,10 @@ ReadShape read_shape(const fs::path& path) {
         throw Error(name + ": the STEP file could not be parsed (syntax errors); export it again "
                     "or check it with a STEP validator");
       }
+      const std::string broken = find_unread_step_reference(reader.StepModel());
+      if (!broken.empty()) {
+        throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system");
+      }
       out.schema = step_schema(reader);
       out.file_unit = step_unit(reader);
       shape = transfer(reader, out);
@@ -138,9 +149,20 @@ ReadShape read_shape(const fs::path& path) {
   } else {
     guarded(path, "reading the IGES file", [&] {
       IGESControl_Reader reader;
+      // Frees the entities however this block is left (they may refer to each other in cycles).
+      struct Release {
+        IGESControl_Reader& reader;
+        ~Release() {
+          if (!reader.IGESModel().IsNull()) release_iges_references(reader.IGESModel());
+        }
+      } release{reader};
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
       if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
         throw Error(name + ": the IGES file could not be parsed; export it again");
+      }
+      const std::string broken = find_broken_iges_topology(reader.IGESModel());
+      if (!broken.empty()) {
+        throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
       }
       const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
       out.schema = "IGES 5.x flag " + std::to_string(global.IGESVersion());

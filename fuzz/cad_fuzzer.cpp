@@ -2,6 +2,9 @@
 // temporary file (OpenCASCADE reads files only). Any input must either give a description and
 // a mesh whose triangles index its vertices, or throw blankflat::Error. Inputs above 64 KB are
 // skipped: OpenCASCADE's time grows fast with size, and small files reach the same code.
+// The sheet is meshed coarsely and without the refinement to FEM element size: that
+// refinement took nine tenths of each input's time (some 8,000 triangles on a sample part),
+// and the tests of the samples and real parts cover it.
 
 #include <unistd.h>
 
@@ -36,7 +39,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     blankflat::describe(path);
-    const blankflat::CadSheet sheet = blankflat::load_sheet(path);
+    blankflat::CadOptions options;
+    options.chordal_deflection = 0.05;
+    options.relative_deflection = 1e-3;
+    options.angular_deflection = 0.5;
+    options.max_edge_length = -1.0;
+    const blankflat::CadSheet sheet = blankflat::load_sheet(path, options);
     const blankflat::TriMesh& m = sheet.mesh;
     if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count())) std::abort();
     if (!m.V.allFinite()) std::abort();

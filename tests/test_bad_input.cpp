@@ -139,8 +139,6 @@ nlohmann::json expect_cli_blank(const fs::path& input, const fs::path& out) {
 
 const std::vector<const char*> kMeshExtensions = {".obj", ".off", ".stl", ".ply"};
 
-const char* const kNullRootError = "holds no surface geometry";
-
 /// The options and the sheet that fuzz_contours makes of the bytes in `file`.
 std::pair<ContourOptions, TriMesh> contour_case(const fs::path& file) {
   const std::string bytes = read_bytes(file);
@@ -613,23 +611,112 @@ TEST_CASE("bad input: a coarse run on a CAD curve is written as the arc through 
   CHECK(area == Approx(triangles - triangle_area(12, 13, 15) + M_PI * radius * radius / 2).epsilon(1e-9));
 }
 
-TEST_CASE("bad input: an IGES file whose roots translate to nothing is refused, not a crash", "[bad_input][fuzz][cad]") {
-  // fuzz/corpus/fuzz_cad_igs/regression-null-root.igs (found by fuzz_cad_igs): a damaged copy of
-  // samples/plate.igs whose roots give null shapes. Putting those into one compound crashed;
-  // with them left out, nothing with a surface is left.
-  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/regression-null-root.igs";
-  CHECK_THROWS_WITH(describe(file), Contains("regression-null-root.igs") && Contains(kNullRootError));
-  CHECK_THROWS_WITH(load_sheet(file), Contains("regression-null-root.igs") && Contains(kNullRootError));
-  expect_cli_failure(file, test::scratch_dir("bad-null-root") / "out", kNullRootError);
+/// describe(), load_sheet() and `blankflat flatten` all refuse the fuzz regression `name` of
+/// fuzz/corpus/<target>/ with an error that names the file and says `what`.
+void expect_cad_refusal(const std::string& target, const std::string& name, const std::string& what) {
+  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus" / target / name;
+  CHECK_THROWS_WITH(describe(file), Contains(name) && Contains(what));
+  CHECK_THROWS_WITH(load_sheet(file), Contains(name) && Contains(what));
+  expect_cli_failure(file, test::scratch_dir("bad-" + fs::path(name).stem().string()) / "out", what);
 }
 
-TEST_CASE("bad input: a STEP file that OpenCASCADE crashes on fails alone in a batch", "[bad_input][fuzz][cad]") {
-  // fuzz/known-crashes/edge_loop_lists_a_representation.step (found by fuzz_cad_step): the
-  // closed tube sample with an EDGE_LOOP that lists a shape representation instead of an
-  // ORIENTED_EDGE. OpenCASCADE 7.6 dereferences the null edge while translating the loop; only
-  // a worker process can contain that, and the good part beside it must not suffer.
-  batch_beside_good_part(test::samples_dir().parent_path() / "fuzz/known-crashes/edge_loop_lists_a_representation.step",
-                         "bad-step-crash");
+TEST_CASE("bad input: an IGES file whose roots translate to nothing is refused, not a crash", "[bad_input][fuzz][cad]") {
+  // regression-null-root.igs (found by fuzz_cad_igs): a damaged copy of samples/plate.igs whose
+  // roots give null shapes. Putting those into one compound crashed; now its entity that
+  // OpenCASCADE could not read stops it first.
+  expect_cad_refusal("fuzz_cad_igs", "regression-null-root.igs",
+                     "damaged IGES file: entity 190 at directory line 3: OpenCASCADE could not read it");
+}
+
+TEST_CASE("bad input: STEP references of the wrong type are refused before OpenCASCADE translates them", "[bad_input][fuzz][cad]") {
+  // OpenCASCADE 7.6 keeps a reference of the wrong type as a null handle and crashes
+  // dereferencing it in the translation. The closed tube sample with an EDGE_LOOP that lists a
+  // CARTESIAN_POINT instead of an ORIENTED_EDGE (made by hand from the find below; crashed in
+  // StepShape_OrientedEdge::EdgeElement):
+  expect_cad_refusal("fuzz_cad_step", "regression-edge-loop-lists-a-point.step",
+                     "damaged STEP file: #19 (EDGE_LOOP): parameter 1 (oriented_edge): Entity has illegal type");
+  // Found by fuzz_cad_step: a pcurve whose definitional representation lists #86, a LINE
+  // written with "`" for "=" that OpenCASCADE keeps as an unknown entity; the representation
+  // may hold any item, so the read records no fault (crashed in StepToGeom::MakeCurve2d):
+  expect_cad_refusal("fuzz_cad_step", "regression-pcurve-of-a-broken-line.step",
+                     "damaged STEP file: #84 (PCURVE): its definitional representation does not start with a curve");
+}
+
+TEST_CASE("bad input: STEP instances that refer back to themselves are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+  // Found by fuzz_cad_step. OpenCASCADE 7.6 follows such a cycle until its stack overflows, or
+  // reaches a reference of the wrong type on the way. An oriented edge whose edge is itself:
+  expect_cad_refusal("fuzz_cad_step", "regression-oriented-edge-of-itself.step",
+                     "damaged STEP file: #91 refers back to itself (#91 -> #91)");
+  // The tube's EDGE_LOOP listing the representation that holds it (crashed in
+  // StepShape_OrientedEdge::EdgeElement):
+  expect_cad_refusal("fuzz_cad_step", "regression-edge-loop-lists-a-representation.step", "#19 -> #10");
+  // A pcurve's VECTOR whose direction is the SURFACE_CURVE of that pcurve (crashed in
+  // StepGeom_Direction::NbDirectionRatios):
+  expect_cad_refusal("fuzz_cad_step", "regression-vector-along-its-own-curve.step", "#88 -> #78");
+}
+
+TEST_CASE("bad input: a STEP instance number longer than any integer is read without overflow", "[bad_input][fuzz][cad]") {
+  // Found by fuzz_cad_step: a reference of 111 digits overflowed the text check's number (a
+  // failure under UndefinedBehaviorSanitizer). It saturates, and names no instance of the file.
+  const fs::path file = test::scratch_dir("bad-long-number") / "long.step";
+  write_bytes(file, "ISO-10303-21;\nHEADER;\nENDSEC;\nDATA;\n#1=ADVANCED_FACE('',(#" + std::string(111, '1') +
+                        "),#1,.T.);\nENDSEC;\nEND-ISO-10303-21;\n");
+  CHECK_THROWS_WITH(load_sheet(file), Contains("damaged STEP file: #1 refers to #9223372036854775807, which the file does not define"));
+}
+
+TEST_CASE("bad input: STEP statements that OpenCASCADE cannot parse are refused before it reads them", "[bad_input][fuzz][cad]") {
+  // Found by fuzz_cad_step (reduced by hand). OpenCASCADE 7.6 makes records of the pieces and
+  // leaks some of them; under LeakSanitizer this test fails if it reads such a file. A string
+  // that never closes, so the DATA section runs to the end of the file:
+  expect_cad_refusal("fuzz_cad_step", "regression-runaway-string.step",
+                     "damaged STEP file: the DATA section does not end (no ENDSEC after #1)");
+  // Found by fuzz_cad_step, made from the tube sample by hand: NUL bytes after an instance's
+  // number, which OpenCASCADE takes for the end of a token; it lost the point and crashed in
+  // StepToTopoDS_TranslateVertex.
+  expect_cad_refusal("fuzz_cad_step", "regression-nul-in-an-instance.step",
+                     "damaged STEP file: byte 1362 is the control character 0x00, which no STEP text holds");
+  // A string that swallows half of the next instance, an ENDSEC, and after it a complex
+  // instance without its closing parenthesis:
+  expect_cad_refusal("fuzz_cad_step", "regression-records-after-the-data.step",
+                     "damaged STEP file: #1 opens and closes different numbers of parentheses");
+}
+
+TEST_CASE("bad input: IGES directory entries lost or run together are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+  // Found by fuzz_cad_igs. OpenCASCADE 7.6 reads a pointer to a lost entry as a null entity:
+  // a loop whose edge list is gone (crashed in IGESSolid_ToolLoop::ReadOwnParams, while
+  // reading the file),
+  expect_cad_refusal("fuzz_cad_igs", "regression-lost-directory-entries.igs",
+                     "damaged IGES file: directory line 13 is missing (the next one is numbered 15)");
+  // an edge list whose curves and vertex lists point at the wrong entries (crashed in
+  // IGESSolid_VertexList::NbVertices),
+  expect_cad_refusal("fuzz_cad_igs", "regression-null-vertex-list.igs",
+                     "damaged IGES file: directory line 15 is missing (the next one is numbered 16)");
+  // a trimmed surface whose entities have no parameter data, so its curve on the surface
+  // lacks its 3D curve (crashed in IGESToBRep_TopoCurve::TransferCurveOnSurface),
+  expect_cad_refusal("fuzz_cad_igs", "regression-curve-on-empty-entities.igs",
+                     "damaged IGES file: directory line 19 is missing (the next one is numbered 0)");
+  // and a trimmed surface whose directory repeats, so that it lists itself among its
+  // properties (leaked every entity).
+  expect_cad_refusal("fuzz_cad_igs", "regression-entities-leak.igs",
+                     "damaged IGES file: directory line 33 is missing (the next one is numbered 3)");
+}
+
+TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
+  // The plate sample by hand, its edge list's first edge starting at vertex 9 of 4, which
+  // OpenCASCADE would read from beyond the end of the list:
+  expect_cad_refusal("fuzz_cad_igs", "regression-vertex-out-of-range.igs",
+                     "damaged IGES file: entity 504 at directory line 13: edge 1: its start vertex is number 9 of a list of 4");
+}
+
+TEST_CASE("bad input: an IGES vertex list that is its own property is read and freed", "[bad_input][fuzz][cad]") {
+  // The plate sample by hand, its vertex list naming itself as its one property (as the
+  // repeated directory of regression-entities-leak.igs did). OpenCASCADE's reference-counted
+  // entities never free such a cycle; the reader drops those references when it is done, and
+  // under LeakSanitizer this test fails if any entity is left behind.
+  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/regression-own-property.igs";
+  CHECK(describe(file).faces.size() == 1);
+  const CadSheet sheet = load_sheet(file);
+  CHECK(sheet.mesh.triangle_count() > 0);
 }
 
 TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout is refused", "[bad_input][fuzz]") {
@@ -697,11 +784,12 @@ TEST_CASE("bad input: an arc of a radius that dwarfs the tolerance tessellates",
   CHECK(extract_blanks(mesh, mesh.V.leftCols(2), options).size() == 1);
 }
 
-// Known defect of extract_blanks(): a quarter of the sheet's area goes missing.
-TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep its area", "[bad_input][fuzz][!mayfail]") {
-  // fuzz/known-crashes/contours_area_loss: a jittered 5 x 6 grid with notches, no CAD tags,
-  // tolerance 0.01 mm. Its 12 blanks hold 1056 mm^2 of the triangles' 1409 mm^2.
-  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/known-crashes/contours_area_loss");
+TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep its area", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_contours/regression-area-loss: a jittered 5 x 6 grid with notches, no CAD
+  // tags, tolerance 0.01 mm. Its 12 blanks held 1056 mm^2 of the triangles' 1409 mm^2: nearly
+  // straight arcs were fitted across corners (see "a nearly straight arc is no excuse to skip a
+  // corner" in test_export.cpp).
+  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-loss");
   REQUIRE(mesh.edge_tags.empty());
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
   double area = 0.0, perimeter = 0.0;

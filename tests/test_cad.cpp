@@ -256,9 +256,9 @@ TEST_CASE("every real part is read into a mesh or refused with a clear message",
     }
   }
   // Crashes OpenCASCADE 7.6 inside its reader: checked as text only, never read here.
-  const std::string broken = find_step_dangling_reference(*dir / "occt_msb_on_open_shell.step");
+  const std::string broken = find_step_broken_reference(*dir / "occt_msb_on_open_shell.step");
   CHECK(broken.find("#17 refers to #18") != std::string::npos);
-  CHECK(find_step_dangling_reference(*dir / "occt_box_openshell_closed.stp").empty());
+  CHECK(find_step_broken_reference(*dir / "occt_box_openshell_closed.stp").empty());
 }
 
 TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn unsewn panel", "[cad][real]") {
