@@ -723,8 +723,10 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   // A fuzz_flatten input: a jittered, lifted 4 x 4 grid with notches (25 vertices, 30
   // triangles, one boundary walk), standard method, two-node constraint, 21 iterations. Its
   // Euler characteristic is 0, not a disk's 1: a notch touches a hole at one vertex, and both
-  // the initial graph and Tutte's circle fold a triangle. flatten refuses it instead of
-  // returning the folded pattern.
+  // the initial graph and Tutte's circle fold a triangle. Without release iterations those are
+  // the only layouts tried, and flatten refuses the sheet instead of returning a folded
+  // pattern. With the fuzzer's 21 iterations the release may unfold it; then the pattern must
+  // be free of flips.
   const std::string hex =
       "00000014020201027c2999fdafe593253cd654af4dfad71427a0aeb3fee9232f8af2211f9ee491c5b10becb5563b"
       "fc1e6f93407e7c2999fdafe593253cd654af4d5dfad71427a0aeb3fee9232f8af2211fcbc8fe295546dccd8ee5fe"
@@ -744,6 +746,14 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   REQUIRE(boundary_loops(mesh).size() == 1);
   REQUIRE(euler_characteristic(mesh) == 0);
   const TrapFloatingPoint traps;
+  try {
+    const FlatResult r = flatten(mesh, options);
+    CHECK(r.uv.allFinite());
+    CHECK(r.distortion.flipped_triangles == 0);
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Contains("folds") && Contains("not a plain disk"));
+  }
+  options.max_iterations = 0;
   CHECK_THROWS_WITH(flatten(mesh, options), Contains("folds") && Contains("not a plain disk"));
 }
 
