@@ -644,7 +644,8 @@ TEST_CASE("bad input: STEP references of the wrong type are refused before OpenC
 
 TEST_CASE("bad input: STEP instances that refer back to themselves are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
   // Found by fuzz_cad_step. OpenCASCADE 7.6 follows such a cycle until its stack overflows, or
-  // reaches a reference of the wrong type on the way. An oriented edge whose edge is itself:
+  // reaches a reference of the wrong type on the way. An oriented edge whose edge is itself
+  // (the find's stray NUL bytes taken out):
   expect_cad_refusal("fuzz_cad_step", "regression-oriented-edge-of-itself.step",
                      "damaged STEP file: #91 refers back to itself (#91 -> #91)");
   // The tube's EDGE_LOOP listing the representation that holds it (crashed in
