@@ -220,6 +220,10 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
   }
   s.mean_edge = edge_sum / (3.0 * nf);
+  // The blank's area and every figure are measured over real triangles: filler alone has none.
+  if (std::find(s.real.begin(), s.real.end(), 1) == s.real.end())
+    throw Error("flatten: every triangle is hole filler, so the sheet has no material to flatten; "
+                "give the part's own triangles");
 
   const Edges edges = edges_of(s.n(), s.F);
   if (const int pieces = piece_count(nf, edges); pieces > 1)

@@ -81,8 +81,8 @@ struct FlatResult {
 /// triangle oriented; where even that leaves a flip (a sheet that is not a plain disk), it
 /// throws. Non-convergence is reported in the result, not thrown.
 /// Throws Error when the mesh is empty, not connected, has no boundary, has degenerate
-/// triangles or non-finite coordinates, an option is out of range, or no flip-free layout was
-/// found.
+/// triangles or non-finite coordinates, has only filler triangles, an option is out of range,
+/// or no flip-free layout was found.
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options = {});
 
 }  // namespace blankflat

@@ -758,6 +758,28 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   CHECK_THROWS_WITH(flatten(mesh, options), Contains("folds") && Contains("not a plain disk"));
 }
 
+TEST_CASE("bad input: a sheet made only of hole filler is refused, not divided by its zero area", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_flatten/regression-all-filler (found by fuzz_flatten): a flat 2 x 2 grid
+  // whose triangles are all tagged as filler. The initial graph was scaled by the real area
+  // over the flat real area, 0 / 0, which the floating-point traps caught.
+  TriMesh mesh;
+  mesh.V.resize(9, 3);
+  for (int i = 0; i < 9; ++i) mesh.V.row(i) << 10.0 * (i % 3), 10.0 * (i / 3), 0.0;
+  mesh.F.resize(8, 3);
+  for (int cell = 0; cell < 4; ++cell) {
+    const int v = cell % 2 + 3 * (cell / 2);
+    mesh.F.row(2 * cell) << v, v + 1, v + 4;
+    mesh.F.row(2 * cell + 1) << v, v + 4, v + 3;
+  }
+  mesh.face_tags = Eigen::VectorXi::Constant(8, kFillerTag);
+  const TrapFloatingPoint traps;
+  CHECK_THROWS_WITH(flatten(mesh), Contains("every triangle is hole filler"));
+  mesh.face_tags(3) = 0;  // one real triangle is enough
+  const FlatResult r = flatten(mesh);
+  CHECK(r.distortion.flipped_triangles == 0);
+  CHECK(r.distortion.strain_max_percent < 1e-6);
+}
+
 TEST_CASE("bad input: a CAD line that bends in the flat pattern follows its chords", "[bad_input][fuzz]") {
   // fuzz/corpus/fuzz_contours/regression-bent-line (found by fuzz_contours): one right triangle
   // (legs 10 mm) whose two legs are tagged as the same straight CAD edge. That edge bends by 90
