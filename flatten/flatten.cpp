@@ -440,7 +440,13 @@ class SpdSolver {
     if (cholmod_) {
       if (!analysed_) cholmod_->analyzePattern(a);
       analysed_ = true;
+      // CHOLMOD divides by a pivot before it knows the pivot is not positive, and then reports
+      // the failure; floating-point traps the caller enabled would stop the process there
+      // instead (fuzz_flatten). They are held for the factorization and restored, unraised.
+      std::fenv_t caller;
+      std::feholdexcept(&caller);
       cholmod_->factorize(a);
+      std::fesetenv(&caller);
       return cholmod_->info() == Eigen::Success;
     }
     if (!analysed_) ldlt_->analyzePattern(a);

@@ -31,32 +31,11 @@ struct FloatingPointTraps {
   }
 };
 
-TriMesh soup(fuzz::Bytes& in) {
-  TriMesh m;
-  const int nv = 3 + in.below(10), nf = 1 + in.below(16);
-  m.V.resize(nv, 3);
-  for (int v = 0; v < nv; ++v) {
-    for (int d = 0; d < 3; ++d) m.V(v, d) = in.offset(0.1);
-  }
-  m.F.resize(nf, 3);
-  for (int t = 0; t < nf; ++t) {
-    for (int k = 0; k < 3; ++k) m.F(t, k) = in.below(nv);
-  }
-  m.face_tags = Eigen::VectorXi::Constant(nf, kNoFaceTag);
-  return m;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::Bytes in(data, size);
-  FlattenOptions options;
-  const int mode = in.below(4);
-  options.method = in.bit() ? FlattenMethod::paper : FlattenMethod::standard;
-  options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
-  options.max_iterations = 1 + in.below(30);
-  TriMesh mesh = mode == 2 ? soup(in) : fuzz::grid_sheet(in, true);
-  if (mode == 3) mesh.V(in.below(static_cast<int>(mesh.V.rows())), in.below(3)) = in.raw_double();
+  auto [options, mesh] = fuzz::flatten_case(in);
 
   FlatResult result;
   try {

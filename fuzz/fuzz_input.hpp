@@ -9,6 +9,7 @@
 #include <cstring>
 #include <vector>
 
+#include "flatten/flatten.hpp"
 #include "mesh/trimesh.hpp"
 
 namespace blankflat::fuzz {
@@ -106,6 +107,39 @@ inline double real_flat_area(const TriMesh& mesh, const Eigen::Matrix<double, Ei
     area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
   }
   return area;
+}
+
+/// Up to 12 vertices at random small coordinates and up to 16 triangles on them: non-manifold,
+/// disconnected, closed and degenerate meshes all come out of this.
+inline TriMesh triangle_soup(Bytes& in) {
+  TriMesh m;
+  const int nv = 3 + in.below(10), nf = 1 + in.below(16);
+  m.V.resize(nv, 3);
+  for (int v = 0; v < nv; ++v)
+    for (int d = 0; d < 3; ++d) m.V(v, d) = in.offset(0.1);
+  m.F.resize(nf, 3);
+  for (int t = 0; t < nf; ++t)
+    for (int k = 0; k < 3; ++k) m.F(t, k) = in.below(nv);
+  m.face_tags = Eigen::VectorXi::Constant(nf, kNoFaceTag);
+  return m;
+}
+
+/// What fuzz_flatten flattens: options and a mesh, which is a lifted grid sheet, a triangle soup
+/// or a grid sheet with one arbitrary coordinate (NaN, infinite, huge).
+struct FlattenCase {
+  FlattenOptions options;
+  TriMesh mesh;
+};
+
+inline FlattenCase flatten_case(Bytes& in) {
+  FlattenCase c;
+  const int mode = in.below(4);
+  c.options.method = in.bit() ? FlattenMethod::paper : FlattenMethod::standard;
+  c.options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
+  c.options.max_iterations = 1 + in.below(30);
+  c.mesh = mode == 2 ? triangle_soup(in) : grid_sheet(in, true);
+  if (mode == 3) c.mesh.V(in.below(static_cast<int>(c.mesh.V.rows())), in.below(3)) = in.raw_double();
+  return c;
 }
 
 }  // namespace blankflat::fuzz

@@ -737,12 +737,9 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   auto nibble = [](char c) { return c <= '9' ? c - '0' : c - 'a' + 10; };
   for (size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<std::uint8_t>(16 * nibble(hex[i]) + nibble(hex[i + 1])));
   fuzz::Bytes in(bytes.data(), bytes.size());
-  REQUIRE(in.below(4) == 0);  // the fuzzer's grid mode
-  FlattenOptions options;
-  options.method = in.bit() ? FlattenMethod::paper : FlattenMethod::standard;
-  options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
-  options.max_iterations = 1 + in.below(30);
-  const TriMesh mesh = fuzz::grid_sheet(in, true);
+  auto [options, mesh] = fuzz::flatten_case(in);
+  REQUIRE(options.method == FlattenMethod::standard);
+  REQUIRE(options.max_iterations == 21);
   REQUIRE(mesh.triangle_count() == 30);
   REQUIRE(boundary_loops(mesh).size() == 1);
   REQUIRE(euler_characteristic(mesh) == 0);
@@ -756,6 +753,24 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   }
   options.max_iterations = 0;
   CHECK_THROWS_WITH(flatten(mesh, options), Contains("folds") && Contains("not a plain disk"));
+}
+
+TEST_CASE("bad input: a zero pivot in the initial graph is reported, not trapped", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_flatten/regression-zero-pivot-under-traps (found by fuzz_flatten): CHOLMOD
+  // divides by a pivot before it finds the pivot is not positive and reports it; with the
+  // caller's floating-point traps on, that division stopped the process.
+  const std::string bytes =
+      read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_flatten/regression-zero-pivot-under-traps");
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  auto [options, mesh] = fuzz::flatten_case(in);
+  const TrapFloatingPoint traps;
+  try {
+    const FlatResult r = flatten(mesh, options);
+    CHECK(r.uv.allFinite());
+    CHECK(r.distortion.flipped_triangles == 0);
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::StartsWith("flatten: "));
+  }
 }
 
 TEST_CASE("bad input: a sheet made only of hole filler is refused, not divided by its zero area", "[bad_input][fuzz]") {
