@@ -720,6 +720,19 @@ TEST_CASE("bad input: an IGES vertex list that is its own property is read and f
   CHECK(sheet.mesh.triangle_count() > 0);
 }
 
+/// fuzz_flatten's contract: flatten() returns a finite pattern with no flipped triangle, or
+/// throws Error with a message `refusal` matches.
+template <class Matcher>
+void flattens_or_refuses(const TriMesh& mesh, const FlattenOptions& options, const Matcher& refusal) {
+  try {
+    const FlatResult r = flatten(mesh, options);
+    CHECK(r.uv.allFinite());
+    CHECK(r.distortion.flipped_triangles == 0);
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), refusal);
+  }
+}
+
 TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout is refused", "[bad_input][fuzz]") {
   // A fuzz_flatten input: a jittered, lifted 4 x 4 grid with notches (25 vertices, 30
   // triangles, one boundary walk), standard method, two-node constraint, 21 iterations. Its
@@ -744,13 +757,7 @@ TEST_CASE("bad input: a sheet found by fuzz_flatten that folds in every layout i
   REQUIRE(boundary_loops(mesh).size() == 1);
   REQUIRE(euler_characteristic(mesh) == 0);
   const TrapFloatingPoint traps;
-  try {
-    const FlatResult r = flatten(mesh, options);
-    CHECK(r.uv.allFinite());
-    CHECK(r.distortion.flipped_triangles == 0);
-  } catch (const Error& e) {
-    CHECK_THAT(e.what(), Contains("folds") && Contains("not a plain disk"));
-  }
+  flattens_or_refuses(mesh, options, Contains("folds") && Contains("not a plain disk"));
   options.max_iterations = 0;
   CHECK_THROWS_WITH(flatten(mesh, options), Contains("folds") && Contains("not a plain disk"));
 }
@@ -764,13 +771,7 @@ TEST_CASE("bad input: a zero pivot in the initial graph is reported, not trapped
   fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   auto [options, mesh] = fuzz::flatten_case(in);
   const TrapFloatingPoint traps;
-  try {
-    const FlatResult r = flatten(mesh, options);
-    CHECK(r.uv.allFinite());
-    CHECK(r.distortion.flipped_triangles == 0);
-  } catch (const Error& e) {
-    CHECK_THAT(e.what(), Catch::Matchers::StartsWith("flatten: "));
-  }
+  flattens_or_refuses(mesh, options, Catch::Matchers::StartsWith("flatten: "));
 }
 
 TEST_CASE("bad input: a sheet made only of hole filler is refused, not divided by its zero area", "[bad_input][fuzz]") {
