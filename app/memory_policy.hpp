@@ -25,9 +25,10 @@ inline void keep_freed_memory() {
 /// asks for transparent huge pages on the memory it takes from the kernel. A large sheet's
 /// factors run to hundreds of megabytes; in 4 KB pages, faulting them in took a third of the
 /// flattening time of a 250 000-triangle panel. glibc reads tunables only at start-up, hence
-/// the restart. Does nothing where the kernel gives huge pages only on request ("madvise" in
-/// /sys/kernel/mm/transparent_hugepage/enabled is the one setting it helps), where the tunable
-/// is already set, or where the restart fails (the program then goes on as it is).
+/// the restart. Does nothing unless the kernel gives huge pages on request ("[madvise]" in
+/// /sys/kernel/mm/transparent_hugepage/enabled; under "always" they come anyway, under "never"
+/// not at all), nor where the tunable is already set; if the restart fails, the program goes on
+/// as it is.
 inline void use_transparent_huge_pages(char** argv) {
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const std::string current = tunables ? tunables : "";
