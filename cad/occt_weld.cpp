@@ -22,6 +22,7 @@
 #include <unordered_map>
 
 #include "cad/face_refine.hpp"
+#include "mesh/trimesh.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -208,7 +209,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       }
       const Eigen::Vector3d efg = normal.ldlt().solve(rhs);
       double r11 = 0.0, r12 = 0.0, r22 = 0.0;
-      if (efg.allFinite() && efg[0] > 0.0 && efg[0] * efg[2] - efg[1] * efg[1] > 0.0) {
+      if (all_finite(efg) && efg[0] > 0.0 && efg[0] * efg[2] - efg[1] * efg[1] > 0.0) {
         r11 = std::sqrt(efg[0]);
         r12 = efg[1] / r11;
         r22 = std::sqrt(efg[2] - r12 * r12);

@@ -16,6 +16,7 @@
 #include "export/fit.hpp"
 #include "mesh/error.hpp"
 #include "mesh/topology.hpp"
+#include "mesh/trimesh.hpp"
 
 namespace blankflat {
 
@@ -250,7 +251,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
     throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
                             "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
   }
-  if (!uv.allFinite()) {
+  if (!all_finite(uv)) {
     throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to write");
   }
   if (!(options.tolerance > 0.0)) {

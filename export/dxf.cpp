@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mesh/atomic_file.hpp"
+#include "mesh/trimesh.hpp"
 
 namespace blankflat {
 
@@ -146,7 +147,7 @@ class DxfWriter {
         hi_ = hi_.cwiseMax(n.at + Vector2d(0.7 * n.height * static_cast<double>(n.text.size()), n.height));
       }
     }
-    if (!lo_.allFinite()) lo_ = hi_ = Vector2d::Zero();
+    if (!all_finite(lo_)) lo_ = hi_ = Vector2d::Zero();
   }
 
   struct Handles {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <optional>
 
+#include "mesh/trimesh.hpp"
+
 namespace blankflat {
 
 using Eigen::Vector2d;
@@ -201,7 +203,7 @@ CircleFit fit_circle(const std::vector<Vector2d>& points, bool check_midpoints) 
   const Eigen::Vector3d s = A.colPivHouseholderQr().solve(rhs);
   Vector2d c(-0.5 * s(0), -0.5 * s(1));
   double r2 = c.squaredNorm() - s(2);
-  if (!(r2 > 0.0) || !c.allFinite()) return fit;
+  if (!(r2 > 0.0) || !all_finite(c)) return fit;
   double r = std::sqrt(r2);
   // Geometric refinement: minimise sum (|q - c| - r)^2 over (cx, cy, r).
   for (int iter = 0; iter < 20; ++iter) {
@@ -216,7 +218,7 @@ CircleFit fit_circle(const std::vector<Vector2d>& points, bool check_midpoints) 
       jtr += jac * (dist - r);
     }
     const Eigen::Vector3d step = jtj.ldlt().solve(jtr);
-    if (!step.allFinite()) break;
+    if (!all_finite(step)) break;
     c -= step.head<2>();
     r -= step(2);
     if (step.norm() < 1e-13 * r) break;

@@ -8,6 +8,7 @@
 
 #include "mesh/error.hpp"
 #include "mesh/topology.hpp"
+#include "mesh/trimesh.hpp"
 
 namespace blankflat {
 
@@ -104,7 +105,7 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
     throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
                             "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
   }
-  if (!uv.allFinite()) {
+  if (!all_finite(uv)) {
     throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to place");
   }
   if (!(options.gap >= 0.0)) {

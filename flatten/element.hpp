@@ -3,6 +3,7 @@
 // Internal to flatten/: not part of the library's interface.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -15,6 +16,14 @@ inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return
 struct LocalTriangle {
   double a = 0.0, b = 0.0, c = 0.0;
   double area() const { return 0.5 * a * c; }
+  /// True when the triangle is too thin to have usable angles: its smallest height is below
+  /// 1e-10 of its longest edge, or it is NaN. Relative, so it does not depend on units; it
+  /// catches needles (one tiny edge) as well as caps (a corner on the opposite edge), whose
+  /// smallest angle rounds to zero.
+  bool too_thin() const {
+    const double longest = std::max({a, std::hypot(b, c), std::hypot(a - b, c)});
+    return !(a * c > 1e-10 * longest * longest);
+  }
   /// Gradients of the linear shape functions N1, N2, N3 (the columns of the paper's B, eq. 11).
   Eigen::Matrix<double, 2, 3> gradients() const {
     Eigen::Matrix<double, 2, 3> g;

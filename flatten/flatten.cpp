@@ -175,7 +175,7 @@ void check_options(const FlattenOptions& o) {
 Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   const int nv = mesh.vertex_count(), nf = mesh.triangle_count();
   if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle");
-  if (!mesh.V.allFinite())
+  if (!all_finite(mesh.V))
     throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it");
   // Squared lengths of edges must stay finite: 1e9 mm (1000 km) is far beyond any sheet.
   constexpr double kMaxCoordinate = 1e9;
@@ -210,12 +210,9 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     s.weight[t] = filler ? o.filler_stiffness : 1.0;
     const Eigen::Vector3d p1 = s.V.row(s.F[t][0]), p2 = s.V.row(s.F[t][1]), p3 = s.V.row(s.F[t][2]);
     const detail::LocalTriangle r = detail::local_triangle(p1, p2, p3);
-    const double longest = std::max({(p2 - p1).norm(), (p3 - p2).norm(), (p1 - p3).norm()});
-    // A triangle flatter than this has no usable angles; relative to its own size so that
-    // the check does not depend on units.
-    if (!(r.a > 0) || !(r.c > 1e-10 * longest))
+    if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
-                  " is degenerate (zero area or repeated vertex); remove degenerate triangles first");
+                  " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first");
     s.ref[t] = r;
     edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
   }
@@ -622,7 +619,7 @@ Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<
   Layout X(s.n(), 2);
   X.col(0) = z.real();
   X.col(1) = z.imag();
-  if (!X.allFinite()) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers");
+  if (!all_finite(X)) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers");
   scale_to_area(s, X);
   return X;
 }
@@ -892,7 +889,7 @@ Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Materia
     pattern.add_diagonal(b, hold * across * across.transpose());
     if (!solver.factorize(pattern.matrix)) break;
     const Layout D = from_dofs(-solver.solve(to_dofs(f)));
-    if (!D.allFinite()) break;
+    if (!all_finite(D)) break;
     const double step = safe_step(s, X, D, set.relaxation);
     X += step * D;
     internal_forces(s, el, mat, true, X, f);

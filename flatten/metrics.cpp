@@ -39,8 +39,8 @@ Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, E
     if (tagged && mesh.face_tags(t) == kFillerTag) continue;
     const detail::LocalTriangle ref = detail::local_triangle(mesh.V.row(mesh.F(t, 0)).transpose(), mesh.V.row(mesh.F(t, 1)).transpose(),
                                                              mesh.V.row(mesh.F(t, 2)).transpose());
+    if (ref.too_thin()) continue;  // a degenerate 3D triangle has no angles or strain to compare
     const double a3 = ref.area();
-    if (!(a3 > 0)) continue;  // a degenerate 3D triangle has no angles or strain to compare
     ++counted;
     const double a2 = sign * 0.5 * flat_area2[t];
     if (a2 <= 0) ++d.flipped_triangles;

@@ -84,7 +84,8 @@ inline TriMesh grid_sheet(Bytes& in, bool lift) {
     CadCurve curve;
     curve.cad_edge = c + 1;
     curve.kind = static_cast<CurveKind>(in.below(4));
-    curve.centre = Eigen::Vector3d(in.offset(0.5), in.offset(0.5), 0.0);
+    const double x = in.offset(0.5);  // apart: a constructor's arguments have no fixed order
+    curve.centre = Eigen::Vector3d(x, in.offset(0.5), 0.0);
     curve.radius = in.byte() * 0.25;
     m.curves.push_back(curve);
   }
@@ -138,7 +139,14 @@ inline FlattenCase flatten_case(Bytes& in) {
   c.options.constraint = in.bit() ? InitialConstraint::region : InitialConstraint::two_nodes;
   c.options.max_iterations = 1 + in.below(30);
   c.mesh = mode == 2 ? triangle_soup(in) : grid_sheet(in, true);
-  if (mode == 3) c.mesh.V(in.below(static_cast<int>(c.mesh.V.rows())), in.below(3)) = in.raw_double();
+  if (mode == 3) {
+    // One read per statement: the order of a call's arguments is up to the compiler, and the
+    // same bytes must give the same case in the clang fuzz build and the gcc tests.
+    const double value = in.raw_double();
+    const int row = in.below(static_cast<int>(c.mesh.V.rows()));
+    const int column = in.below(3);
+    c.mesh.V(row, column) = value;
+  }
   return c;
 }
 

@@ -76,7 +76,7 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
   const double width = 2.0 * tol;
   const double tol2 = tol * tol;
   for (int v = 0; v < nv; ++v) {
-    if (!mesh.V.row(v).allFinite()) {
+    if (!all_finite(mesh.V.row(v))) {
       throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate");
     }
     Cell c, side{0, 0, 0};

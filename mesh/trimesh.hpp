@@ -2,6 +2,8 @@
 // TriMesh: the plain triangle mesh every stage passes along.
 
 #include <Eigen/Core>
+#include <bit>
+#include <cstdint>
 #include <vector>
 
 namespace blankflat {
@@ -44,5 +46,20 @@ struct TriMesh {
   int vertex_count() const { return static_cast<int>(V.rows()); }
   int triangle_count() const { return static_cast<int>(F.rows()); }
 };
+
+/// True when `x` is neither infinite nor NaN, read from its exponent bits: std::isfinite may
+/// compare, and comparing a signalling NaN raises FE_INVALID.
+inline bool is_finite(double x) {
+  constexpr std::uint64_t exponent = 0x7ff0000000000000;
+  return (std::bit_cast<std::uint64_t>(x) & exponent) != exponent;
+}
+
+/// True when every coefficient of `m` is finite. Eigen's allFinite() computes x - x, which
+/// raises FE_INVALID on an infinity and so kills a caller running with floating-point traps;
+/// this one raises nothing.
+template <class Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& m) {
+  return m.derived().unaryExpr([](double x) { return is_finite(x); }).all();
+}
 
 }  // namespace blankflat

@@ -774,6 +774,21 @@ TEST_CASE("bad input: a zero pivot in the initial graph is reported, not trapped
   flattens_or_refuses(mesh, options, Catch::Matchers::StartsWith("flatten: "));
 }
 
+TEST_CASE("bad input: a needle triangle is refused, not divided by its zero angle", "[bad_input][fuzz]") {
+  // fuzz/corpus/fuzz_flatten/regression-needle-triangle (found by fuzz_flatten): a lifted 2 x 2
+  // grid with vertex 1 moved onto vertex 0 but for -5.3e-137 mm, so triangle 0 is a needle. Its
+  // height onto that short edge passed the degenerate check; its zero angle at the far corner
+  // reached the angle distortion as 0 / 0.
+  const std::string bytes =
+      read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_flatten/regression-needle-triangle");
+  fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  auto [options, mesh] = fuzz::flatten_case(in);
+  REQUIRE(mesh.vertex_count() == 9);
+  REQUIRE(std::abs(mesh.V(1, 0)) < 1e-136);
+  const TrapFloatingPoint traps;
+  CHECK_THROWS_WITH(flatten(mesh, options), Contains("triangle 0 is degenerate"));
+}
+
 TEST_CASE("bad input: a sheet made only of hole filler is refused, not divided by its zero area", "[bad_input][fuzz]") {
   // fuzz/corpus/fuzz_flatten/regression-all-filler (found by fuzz_flatten): a flat 2 x 2 grid
   // whose triangles are all tagged as filler. The initial graph was scaled by the real area

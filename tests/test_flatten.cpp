@@ -383,6 +383,21 @@ TEST_CASE("measure_distortion: figures of known maps", "[flatten]") {
   CHECK(f.flipped_triangles > 0);
   CHECK(f.flipped_triangles < m.triangle_count() / 2);
   CHECK(f.eps2.minCoeff() < -1.0);  // a mirrored triangle has a negative stretch
+
+  // A needle (one edge 1e-137 mm, angle zero at the far corner) has no angles to compare; it
+  // is left out of every figure instead of dividing by its zero angle.
+  TriMesh needle;
+  needle.V.resize(4, 3);
+  needle.V << 0, 0, 0, 1e-137, 0, 0, -10, 15, 0, 10, 10, 0;
+  needle.F.resize(2, 3);
+  needle.F << 0, 1, 2, 0, 3, 2;
+  Layout stretched = needle.V.leftCols<2>();
+  stretched.col(0) *= 1.1;
+  const Distortion n = measure_distortion(needle, stretched);
+  CHECK(std::isnan(n.eps1(0)));
+  CHECK(n.eps1(1) == Approx(0.1));
+  CHECK(n.strain_rms_percent == Approx(10.0));
+  CHECK(n.angle > 0);
 }
 
 TEST_CASE("flatten: unusable sheets are refused with a blankflat::Error", "[flatten]") {
@@ -409,9 +424,22 @@ TEST_CASE("flatten: unusable sheets are refused with a blankflat::Error", "[flat
   sliver.V.row(sliver.F(0, 2)) = 0.5 * (sliver.V.row(sliver.F(0, 0)) + sliver.V.row(sliver.F(0, 1)));
   CHECK_THROWS_WITH(flatten(sliver), Catch::Contains("degenerate"));
 
+  // A needle: its first edge 1e-137 mm long, so its height onto that edge looks healthy while
+  // its angle at the far corner rounds to zero.
+  TriMesh needle = good;
+  needle.V.row(needle.F(0, 1)) = needle.V.row(needle.F(0, 0)) + Eigen::RowVector3d(1e-137, 0, 0);
+  CHECK_THROWS_WITH(flatten(needle), Catch::Contains("triangle 0 is degenerate"));
+
   TriMesh nan = good;
   nan.V(3, 1) = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(flatten(nan), Catch::Contains("non-finite"));
+  // An infinity and a signalling NaN are refused the same way, without raising FE_INVALID
+  // under the traps on here (found by fuzz_flatten: the check itself computed x - x).
+  TriMesh inf = good;
+  inf.V(3, 1) = -std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(flatten(inf), Catch::Contains("non-finite"));
+  inf.V(3, 1) = std::numeric_limits<double>::signaling_NaN();
+  CHECK_THROWS_WITH(flatten(inf), Catch::Contains("non-finite"));
 
   FlattenOptions o;
   o.poisson = 0.5;
