@@ -4,6 +4,7 @@
 #include <cctype>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -65,6 +66,126 @@ bool looks_like_iges(const std::string& head) {
            number.find_first_of("0123456789") != std::string::npos;
   }
   return false;
+}
+
+// IGES: the lines of the global (G), directory (D) and parameter (P) sections. A section line
+// has 80 columns, its section letter in column 73 and its sequence number in 74-80.
+struct IgesSections {
+  std::string global;  // columns 1-72 of the G lines, joined
+  std::vector<std::string> directory, parameter;
+};
+
+IgesSections iges_sections(const std::string& text) {
+  IgesSections out;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() < 80) continue;
+    if (line[72] == 'G') out.global += line.substr(0, 72);
+    if (line[72] == 'D') out.directory.push_back(line);
+    if (line[72] == 'P') out.parameter.push_back(line);
+  }
+  return out;
+}
+
+// The whole number in columns [first, first + width) of a line, spaces around it allowed.
+std::optional<long> field_number(const std::string& line, size_t first, size_t width) {
+  if (line.size() < first + width) return std::nullopt;
+  std::string field = line.substr(first, width);
+  const size_t begin = field.find_first_not_of(' '), last = field.find_last_not_of(' ');
+  if (begin == std::string::npos) return std::nullopt;
+  field = field.substr(begin, last - begin + 1);
+  const size_t digits = field[0] == '-' || field[0] == '+' ? 1 : 0;
+  if (field.size() == digits || field.size() > 10 || field.find_first_not_of("0123456789", digits) != std::string::npos)
+    return std::nullopt;
+  return std::stol(field);
+}
+
+// A gap in a section's sequence numbers, which must run 1, 2, 3, ...: lines lost or run together.
+std::string sequence_fault(const std::vector<std::string>& lines, const std::string& section) {
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const std::optional<long> number = field_number(lines[k], 73, 7);
+    if (number == static_cast<long>(k + 1)) continue;
+    std::string message = section + " line " + std::to_string(k + 1);
+    if (!number || *number < 0) return message + " has no sequence number";
+    return message + " is missing (the next one is numbered " + std::to_string(*number) + ")";
+  }
+  return {};
+}
+
+// The parameter and record delimiters the global section declares (',' and ';' unless it says).
+std::pair<char, char> iges_delimiters(const std::string& global) {
+  char separator = ',', terminator = ';';
+  size_t next = 0;
+  if (global.compare(0, 2, "1H") == 0 && global.size() > 2) {
+    separator = global[2];
+    next = 3;
+  }
+  if (global.compare(next + 1, 2, "1H") == 0 && global.size() > next + 3) terminator = global[next + 3];
+  return {separator, terminator};
+}
+
+// One entity's parameters: columns 1-64 of the parameter lines from `first` on, split at the
+// separator, up to the terminator. A Hollerith string (nH followed by n characters) is one
+// parameter, whatever it holds. Read like OpenCASCADE does, to the terminator: some writers
+// give wrong line counts in the directory.
+std::vector<std::string> entity_parameters(const std::vector<std::string>& lines, long first, char separator,
+                                           char terminator) {
+  std::string text;
+  for (size_t k = first - 1; k < lines.size() && text.find(terminator) == std::string::npos; ++k)
+    text += lines[k].substr(0, 64);
+  std::vector<std::string> out;
+  std::string token;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == separator || c == terminator) {
+      out.push_back(token);
+      token.clear();
+      if (c == terminator) return out;
+      continue;
+    }
+    if (c == 'H' && !token.empty() && token.size() < 6 && std::all_of(token.begin(), token.end(), ::isdigit)) {
+      const size_t length = std::stoul(token);
+      token += text.substr(i, length + 1);
+      i += length;
+      continue;
+    }
+    if (c != ' ') token += c;
+  }
+  out.push_back(token);
+  return out;
+}
+
+// What is wrong with the entity whose first directory line is directory[d] (0-based): its
+// parameters outside the file, or a B-spline that promises more parameters than it has
+// (OpenCASCADE 7.6 then initialises it from arrays it never made).
+std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator) {
+  const std::optional<long> type = field_number(file.directory[d], 0, 8), start = field_number(file.directory[d], 8, 8);
+  const std::string line = "directory line " + std::to_string(d + 1);
+  if (!type || !start) return line + ": its entity type or parameter line is not a number";
+  const long lines = static_cast<long>(file.parameter.size());
+  const std::string entity = "entity " + std::to_string(*type) + " at " + line;
+  if (*start < 1 || *start > lines)
+    return entity + ": its parameters start on line " + std::to_string(*start) + " of the file's " +
+           std::to_string(lines) + " parameter lines";
+  if (*type != 126 && *type != 128) return {};
+
+  const std::vector<std::string> p = entity_parameters(file.parameter, *start, separator, terminator);
+  std::vector<long long> head;  // the upper indices and degrees
+  for (size_t k = 1; k <= (*type == 126 ? 2u : 4u); ++k) {
+    const std::optional<long> n = k < p.size() ? field_number(p[k], 0, p[k].size()) : std::nullopt;
+    if (!n || *n < 0) return entity + ": its upper indices and degrees are not all whole numbers of at least 0";
+    head.push_back(*n);
+  }
+  // Type, indices, degrees and flags; knots; weights and poles (x, y, z); parameter range.
+  const long long needed = *type == 126 ? 7 + (head[0] + head[1] + 2) + 4 * (head[0] + 1) + 2
+                                        : 10 + (head[0] + head[2] + 2) + (head[1] + head[3] + 2) +
+                                              4 * (head[0] + 1) * (head[1] + 1) + 4;
+  if (static_cast<long long>(p.size()) < needed)
+    return entity + ": the B-spline has " + std::to_string(p.size()) + " of the " + std::to_string(needed) +
+           " parameters its indices and degrees call for";
+  return {};
 }
 
 // The instances of the first cycle of references found (a -> b -> ... -> a), or none. Shape
@@ -245,28 +366,17 @@ std::string find_step_broken_reference(const fs::path& path) {
   return message;
 }
 
-std::string find_iges_broken_directory(const fs::path& path) {
-  std::istringstream lines(read_all(path));
-  std::string line;
-  long expected = 1, number = 0;  // the D section's sequence numbers run 1, 2, 3, ...
-  while (std::getline(lines, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.size() < 80 || line[72] != 'D') continue;
-    const std::string digits = line.substr(73, 7);
-    const size_t first = digits.find_first_not_of(' ');
-    number = first == std::string::npos || digits.find_first_not_of("0123456789", first) != std::string::npos
-                 ? -1
-                 : std::stol(digits.substr(first));
-    if (number != expected) {
-      std::string message = "directory line ";
-      message += std::to_string(expected);
-      message += number < 0 ? " has no sequence number" : " is missing (the next one is numbered " + std::to_string(number) + ")";
-      return message;
-    }
-    ++expected;
-  }
+std::string find_iges_broken_structure(const fs::path& path) {
+  const IgesSections file = iges_sections(read_all(path));
+  if (std::string fault = sequence_fault(file.directory, "directory"); !fault.empty()) return fault;
   // Each entity takes two directory lines.
-  if (expected % 2 == 0) return "the directory ends in the middle of an entity (line " + std::to_string(expected - 1) + ")";
+  if (file.directory.size() % 2 == 1)
+    return "the directory ends in the middle of an entity (line " + std::to_string(file.directory.size()) + ")";
+  if (std::string fault = sequence_fault(file.parameter, "parameter"); !fault.empty()) return fault;
+  const auto [separator, terminator] = iges_delimiters(file.global);
+  for (size_t d = 0; d < file.directory.size(); d += 2) {
+    if (std::string fault = entity_fault(file, d, separator, terminator); !fault.empty()) return fault;
+  }
   return {};
 }
 

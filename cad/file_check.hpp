@@ -24,10 +24,12 @@ CadFormat detect_cad_format(const std::filesystem::path& path);
 /// scans text.
 std::string find_step_broken_reference(const std::filesystem::path& path);
 
-/// Looks for a gap in the numbering of an IGES file's directory entries (lines lost or run
-/// together) and for an entry cut in half. OpenCASCADE 7.6 reads a pointer to a lost entry
-/// as a null entity and crashes on it while still reading the file. Returns a one-line
-/// description of the first fault, or an empty string. Only scans text.
-std::string find_iges_broken_directory(const std::filesystem::path& path);
+/// Looks for a gap in the numbering of an IGES file's directory or parameter lines (lines lost
+/// or run together), a directory entry cut in half, an entity whose parameters start outside
+/// the file, and a B-spline curve or surface (126, 128) with fewer parameters than its indices
+/// and degrees call for. OpenCASCADE 7.6 crashes on each of them
+/// while still reading the file. Returns a one-line description of the first fault, or an
+/// empty string. Only scans text.
+std::string find_iges_broken_structure(const std::filesystem::path& path);
 
 }  // namespace blankflat

@@ -122,7 +122,7 @@ ReadShape read_shape(const fs::path& path) {
       throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system");
     }
   } else {
-    const std::string broken = find_iges_broken_directory(path);
+    const std::string broken = find_iges_broken_structure(path);
     if (!broken.empty()) {
       throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
     }

@@ -9,11 +9,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -700,6 +702,52 @@ TEST_CASE("bad input: IGES directory entries lost or run together are refused be
   // properties (leaked every entity).
   expect_cad_refusal("fuzz_cad_igs", "regression-entities-leak.igs",
                      "damaged IGES file: directory line 33 is missing (the next one is numbered 3)");
+}
+
+/// samples/bspline_panel.igs with `from` replaced by `to` on its parameter line `line` (1-based,
+/// within the data columns 1-64), every column after them kept in place.
+fs::path damaged_bspline_panel(const std::string& name, int line, const std::string& from, const std::string& to) {
+  std::istringstream in(read_bytes(test::samples_dir() / "bspline_panel.igs"));
+  std::string text, record;
+  char sequence[9];
+  std::snprintf(sequence, sizeof sequence, "P%07d", line);
+  while (std::getline(in, record)) {
+    if (record.size() == 80 && record.compare(72, 8, sequence) == 0) {
+      std::string data = record.substr(0, 64);
+      REQUIRE(data.find(from) != std::string::npos);
+      data.replace(data.find(from), from.size(), to);
+      data = data.substr(0, data.find_last_not_of(' ') + 1);
+      REQUIRE(data.size() <= 64);
+      record = data + std::string(64 - data.size(), ' ') + record.substr(64);
+    }
+    text += record + "\n";
+  }
+  const fs::path file = test::scratch_dir("bad-iges-bspline") / name;
+  write_bytes(file, text);
+  return file;
+}
+
+TEST_CASE("bad input: IGES parameter lines lost and B-splines short of parameters are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+  // regression-parameter-lines-lost.igs (found by fuzz_cad_igs): samples/bspline_panel.igs with
+  // 64 parameter lines gone and its end cut off. Its B-spline curves then read other entities'
+  // parameters, and OpenCASCADE 7.6 crashed in IGESGeom_BSplineCurve::Init on the weights it
+  // never read.
+  expect_cad_refusal("fuzz_cad_igs", "regression-parameter-lines-lost.igs",
+                     "damaged IGES file: parameter line 20 is missing (the next one is numbered 84)");
+  // The same crash from one number: the panel's first trim curve (upper index 6) claiming an
+  // upper index of 60.
+  const fs::path curve = damaged_bspline_panel("curve-index-60.igs", 53, "126,6,3,", "126,60,3,");
+  const std::string short_of =
+      "damaged IGES file: entity 126 at directory line 11: the B-spline has 51 of the 318 parameters its indices and degrees call for";
+  CHECK_THROWS_WITH(describe(curve), Contains(short_of));
+  CHECK_THROWS_WITH(load_sheet(curve), Contains(short_of));
+  // A negative degree, and a surface (type 128) claiming more poles than it lists.
+  CHECK_THROWS_WITH(load_sheet(damaged_bspline_panel("curve-degree-minus-3.igs", 53, "126,6,3,", "126,6,-3,")),
+                    Contains("entity 126 at directory line 11: its upper indices and degrees are not all whole numbers of at least 0"));
+  CHECK_THROWS_WITH(load_sheet(damaged_bspline_panel("surface-index-80.igs", 3, "128,8,6,3,3,", "128,80,6,3,3,")),
+                    Contains("entity 128 at directory line 5: the B-spline has 290 of the 2378 parameters"));
+  // The untouched panel passes the same checks.
+  CHECK(load_sheet(damaged_bspline_panel("unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
 }
 
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
