@@ -157,9 +157,51 @@ std::vector<std::string> entity_parameters(const std::vector<std::string>& lines
   return out;
 }
 
-// What is wrong with the entity whose first directory line is directory[d] (0-based): its
-// parameters outside the file, or a B-spline that promises more parameters than it has
-// (OpenCASCADE 7.6 then initialises it from arrays it never made).
+// The whole number parameter p[k], if there is one.
+std::optional<long> parameter_number(const std::vector<std::string>& p, size_t k) {
+  return k < p.size() ? field_number(p[k], 0, p[k].size()) : std::nullopt;
+}
+
+// What is wrong with the parameters p of a B-spline curve (126) or surface (128), or "": indices
+// or degrees below 0, or fewer parameters than they call for, which OpenCASCADE 7.6 meets by
+// initialising the B-spline from arrays it never made.
+std::string bspline_fault(long type, const std::vector<std::string>& p) {
+  std::vector<long long> head;  // the upper indices, then the degrees
+  for (size_t k = 1; k <= (type == 126 ? 2u : 4u); ++k) {
+    const std::optional<long> n = parameter_number(p, k);
+    if (!n || *n < 0) return ": its upper indices and degrees are not all whole numbers of at least 0";
+    head.push_back(*n);
+  }
+  // Type, indices, degrees and flags; knots; weights and poles (x, y, z); parameter range.
+  const long long needed = type == 126 ? 7 + (head[0] + head[1] + 2) + 4 * (head[0] + 1) + 2
+                                       : 10 + (head[0] + head[2] + 2) + (head[1] + head[3] + 2) +
+                                             4 * (head[0] + 1) * (head[1] + 1) + 4;
+  if (static_cast<long long>(p.size()) >= needed) return {};
+  return ": the B-spline has " + std::to_string(p.size()) + " of the " + std::to_string(needed) +
+         " parameters its indices and degrees call for";
+}
+
+// What is wrong with the parameters p of a B-rep loop (508), or "": an edge whose list pointer
+// is missing or names no vertex or edge list (502, 504), which OpenCASCADE 7.6 dereferences
+// while still reading the file.
+std::string loop_fault(const IgesSections& file, const std::vector<std::string>& p) {
+  const std::optional<long> edges = parameter_number(p, 1);
+  if (!edges || *edges < 1) return {};  // OpenCASCADE reports an empty loop itself
+  size_t k = 2;
+  for (long e = 1; e <= *edges; ++e) {
+    const std::optional<long> list = parameter_number(p, k + 1), curves = parameter_number(p, k + 4);
+    const std::string edge = ": edge " + std::to_string(e) + " of " + std::to_string(*edges);
+    if (!list || !curves) return edge + " is missing or not given in numbers";
+    const bool in_directory = *list > 0 && *list % 2 == 1 && static_cast<size_t>(*list) < file.directory.size();
+    const std::optional<long> type = in_directory ? field_number(file.directory[*list - 1], 0, 8) : std::nullopt;
+    if (type != 502L && type != 504L)
+      return edge + ": its list pointer " + std::to_string(*list) + " names no vertex or edge list";
+    k += 5 + 2 * static_cast<size_t>(std::max(0L, std::min(*curves, 1000000L)));
+  }
+  return {};
+}
+
+// What is wrong with the entity whose first directory line is directory[d] (0-based), or "".
 std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator) {
   const std::optional<long> type = field_number(file.directory[d], 0, 8), start = field_number(file.directory[d], 8, 8);
   const std::string line = "directory line " + std::to_string(d + 1);
@@ -169,23 +211,10 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   if (*start < 1 || *start > lines)
     return entity + ": its parameters start on line " + std::to_string(*start) + " of the file's " +
            std::to_string(lines) + " parameter lines";
-  if (*type != 126 && *type != 128) return {};
-
-  const std::vector<std::string> p = entity_parameters(file.parameter, *start, separator, terminator);
-  std::vector<long long> head;  // the upper indices and degrees
-  for (size_t k = 1; k <= (*type == 126 ? 2u : 4u); ++k) {
-    const std::optional<long> n = k < p.size() ? field_number(p[k], 0, p[k].size()) : std::nullopt;
-    if (!n || *n < 0) return entity + ": its upper indices and degrees are not all whole numbers of at least 0";
-    head.push_back(*n);
-  }
-  // Type, indices, degrees and flags; knots; weights and poles (x, y, z); parameter range.
-  const long long needed = *type == 126 ? 7 + (head[0] + head[1] + 2) + 4 * (head[0] + 1) + 2
-                                        : 10 + (head[0] + head[2] + 2) + (head[1] + head[3] + 2) +
-                                              4 * (head[0] + 1) * (head[1] + 1) + 4;
-  if (static_cast<long long>(p.size()) < needed)
-    return entity + ": the B-spline has " + std::to_string(p.size()) + " of the " + std::to_string(needed) +
-           " parameters its indices and degrees call for";
-  return {};
+  std::string fault;
+  if (*type == 126 || *type == 128) fault = bspline_fault(*type, entity_parameters(file.parameter, *start, separator, terminator));
+  if (*type == 508) fault = loop_fault(file, entity_parameters(file.parameter, *start, separator, terminator));
+  return fault.empty() ? fault : entity + fault;
 }
 
 // The instances of the first cycle of references found (a -> b -> ... -> a), or none. Shape

@@ -553,14 +553,16 @@ nlohmann::json batch_beside_good_part(const fs::path& bad, const std::string& na
 TEST_CASE("bad input: a solid on an open shell fails alone in a batch", "[bad_input][cad]") {
   const auto data = test::cad_data_dir();
   if (!data) return;
-  // OpenCASCADE 7.6 crashes on this file when it reads it, so it is only ever handed to the
-  // batch, whose worker processes contain the damage; the good part beside it must not suffer.
+  // OpenCASCADE 7.6 crashes reading this file (a solid on an open shell that refers to an
+  // instance the file never defines). The text check refuses it before OpenCASCADE sees it;
+  // should that ever miss, the batch's worker processes still contain the crash. Either way the
+  // good part beside it must not suffer.
   const nlohmann::json summary = batch_beside_good_part(*data / "occt_msb_on_open_shell.step", "bad-batch");
   for (const nlohmann::json& part : summary["parts"]) {
     const std::string input = part["input"];
     if (input.find("occt_msb_on_open_shell") != std::string::npos) {
       CHECK(part["status"] == "failed");
-      CHECK_FALSE(part["error"].get<std::string>().empty());
+      CHECK_THAT(part["error"].get<std::string>(), Contains("damaged STEP file: #17 refers to #18"));
     } else {
       CHECK(part["status"] == "ok");
     }
@@ -704,10 +706,10 @@ TEST_CASE("bad input: IGES directory entries lost or run together are refused be
                      "damaged IGES file: directory line 33 is missing (the next one is numbered 3)");
 }
 
-/// samples/bspline_panel.igs with `from` replaced by `to` on its parameter line `line` (1-based,
-/// within the data columns 1-64), every column after them kept in place.
-fs::path damaged_bspline_panel(const std::string& name, int line, const std::string& from, const std::string& to) {
-  std::istringstream in(read_bytes(test::samples_dir() / "bspline_panel.igs"));
+/// A copy of the IGES file `source` with `from` replaced by `to` on its parameter line `line`
+/// (1-based, within the data columns 1-64), every column after them kept in place.
+fs::path damaged_iges(const fs::path& source, const std::string& name, int line, const std::string& from, const std::string& to) {
+  std::istringstream in(read_bytes(source));
   std::string text, record;
   char sequence[9];
   std::snprintf(sequence, sizeof sequence, "P%07d", line);
@@ -722,7 +724,7 @@ fs::path damaged_bspline_panel(const std::string& name, int line, const std::str
     }
     text += record + "\n";
   }
-  const fs::path file = test::scratch_dir("bad-iges-bspline") / name;
+  const fs::path file = test::scratch_dir("bad-iges-edits") / name;
   write_bytes(file, text);
   return file;
 }
@@ -736,18 +738,32 @@ TEST_CASE("bad input: IGES parameter lines lost and B-splines short of parameter
                      "damaged IGES file: parameter line 20 is missing (the next one is numbered 84)");
   // The same crash from one number: the panel's first trim curve (upper index 6) claiming an
   // upper index of 60.
-  const fs::path curve = damaged_bspline_panel("curve-index-60.igs", 53, "126,6,3,", "126,60,3,");
+  const fs::path panel = test::samples_dir() / "bspline_panel.igs";
+  const fs::path curve = damaged_iges(panel, "curve-index-60.igs", 53, "126,6,3,", "126,60,3,");
   const std::string short_of =
       "damaged IGES file: entity 126 at directory line 11: the B-spline has 51 of the 318 parameters its indices and degrees call for";
   CHECK_THROWS_WITH(describe(curve), Contains(short_of));
   CHECK_THROWS_WITH(load_sheet(curve), Contains(short_of));
   // A negative degree, and a surface (type 128) claiming more poles than it lists.
-  CHECK_THROWS_WITH(load_sheet(damaged_bspline_panel("curve-degree-minus-3.igs", 53, "126,6,3,", "126,6,-3,")),
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(panel, "curve-degree-minus-3.igs", 53, "126,6,3,", "126,6,-3,")),
                     Contains("entity 126 at directory line 11: its upper indices and degrees are not all whole numbers of at least 0"));
-  CHECK_THROWS_WITH(load_sheet(damaged_bspline_panel("surface-index-80.igs", 3, "128,8,6,3,3,", "128,80,6,3,3,")),
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(panel, "surface-index-80.igs", 3, "128,8,6,3,3,", "128,80,6,3,3,")),
                     Contains("entity 128 at directory line 5: the B-spline has 290 of the 2378 parameters"));
   // The untouched panel passes the same checks.
-  CHECK(load_sheet(damaged_bspline_panel("unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
+  CHECK(load_sheet(damaged_iges(panel, "unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
+}
+
+TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
+  // regression-loop-runs-out.igs (found by fuzz_cad_igs): the plate's loop claiming 103
+  // parameter curves on its third edge, so that its fourth edge is read from beyond its
+  // parameters; OpenCASCADE 7.6 crashed in IGESSolid_ToolLoop::ReadOwnParams on the null edge
+  // list it got.
+  expect_cad_refusal("fuzz_cad_igs", "regression-loop-runs-out.igs",
+                     "damaged IGES file: entity 508 at directory line 11: edge 4 of 4 is missing or not given in numbers");
+  // The plate by hand, its loop's first edge naming directory line 0 (the same null).
+  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "loop-edge-0.igs", 6, "508,4,0,13,", "508,4,0,0,")),
+                    Contains("entity 508 at directory line 11: edge 1 of 4: its list pointer 0 names no vertex or edge list"));
 }
 
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
