@@ -117,12 +117,12 @@ std::string sequence_fault(const std::vector<std::string>& lines, const std::str
 // The parameter and record delimiters the global section declares (',' and ';' unless it says).
 std::pair<char, char> iges_delimiters(const std::string& global) {
   char separator = ',', terminator = ';';
-  size_t next = 0;
-  if (global.compare(0, 2, "1H") == 0 && global.size() > 2) {
+  size_t next = 0;  // where the separator after the first field stands
+  if (global.size() > 2 && global.compare(0, 2, "1H") == 0) {
     separator = global[2];
     next = 3;
   }
-  if (global.compare(next + 1, 2, "1H") == 0 && global.size() > next + 3) terminator = global[next + 3];
+  if (global.size() > next + 3 && global.compare(next + 1, 2, "1H") == 0) terminator = global[next + 3];
   return {separator, terminator};
 }
 

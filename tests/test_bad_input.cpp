@@ -753,6 +753,12 @@ TEST_CASE("bad input: IGES parameter lines lost and B-splines short of parameter
   CHECK(load_sheet(damaged_iges(panel, "unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
 }
 
+TEST_CASE("bad input: an IGES file without a global section is refused with a clear message", "[bad_input][fuzz][cad]") {
+  // regression-no-global-section.igs (found by fuzz_cad_igs): the plate with its global lines
+  // garbled. Looking for the delimiters the global section declares threw std::out_of_range.
+  expect_cad_refusal("fuzz_cad_igs", "regression-no-global-section.igs", "the file holds no geometry to translate");
+}
+
 TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
   // regression-loop-runs-out.igs (found by fuzz_cad_igs): the plate's loop claiming 103
   // parameter curves on its third edge, so that its fourth edge is read from beyond its
