@@ -73,14 +73,19 @@ bool looks_like_iges(const std::string& head) {
 struct IgesSections {
   std::string global;  // columns 1-72 of the G lines, joined
   std::vector<std::string> directory, parameter;
+  size_t odd_line = 0, odd_width = 0;  // the first non-empty line not 80 columns wide, if any
 };
 
 IgesSections iges_sections(const std::string& text) {
   IgesSections out;
   std::istringstream lines(text);
   std::string line;
-  while (std::getline(lines, line)) {
+  for (size_t number = 1; std::getline(lines, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line.size() != 80 && out.odd_line == 0) {
+      out.odd_line = number;
+      out.odd_width = line.size();
+    }
     if (line.size() < 80) continue;
     if (line[72] == 'G') out.global += line.substr(0, 72);
     if (line[72] == 'D') out.directory.push_back(line);
@@ -406,6 +411,10 @@ std::string find_iges_broken_structure(const fs::path& path) {
   for (size_t d = 0; d < file.directory.size(); d += 2) {
     if (std::string fault = entity_fault(file, d, separator, terminator); !fault.empty()) return fault;
   }
+  // Last, so that a lost line is named as such. OpenCASCADE's line reader overruns on others.
+  if (file.odd_line != 0)
+    return "line " + std::to_string(file.odd_line) + " has " + std::to_string(file.odd_width) +
+           " columns, not the 80 of every IGES line (the file is cut short, or lines were joined or split)";
   return {};
 }
 

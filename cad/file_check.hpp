@@ -27,7 +27,8 @@ std::string find_step_broken_reference(const std::filesystem::path& path);
 /// Looks for a gap in the numbering of an IGES file's directory or parameter lines (lines lost
 /// or run together), a directory entry cut in half, an entity whose parameters start outside
 /// the file, a B-spline curve or surface (126, 128) with fewer parameters than its indices
-/// and degrees call for, and a B-rep loop (508) with an edge that names no vertex or edge list. OpenCASCADE 7.6 crashes on each of them
+/// and degrees call for, a B-rep loop (508) with an edge that names no vertex or edge list,
+/// and a line that is not 80 columns wide. OpenCASCADE 7.6 crashes on each of them
 /// while still reading the file. Returns a one-line description of the first fault, or an
 /// empty string. Only scans text.
 std::string find_iges_broken_structure(const std::filesystem::path& path);

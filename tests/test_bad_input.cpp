@@ -753,10 +753,16 @@ TEST_CASE("bad input: IGES parameter lines lost and B-splines short of parameter
   CHECK(load_sheet(damaged_iges(panel, "unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
 }
 
-TEST_CASE("bad input: an IGES file without a global section is refused with a clear message", "[bad_input][fuzz][cad]") {
-  // regression-no-global-section.igs (found by fuzz_cad_igs): the plate with its global lines
-  // garbled. Looking for the delimiters the global section declares threw std::out_of_range.
-  expect_cad_refusal("fuzz_cad_igs", "regression-no-global-section.igs", "the file holds no geometry to translate");
+TEST_CASE("bad input: IGES files whose lines are not 80 columns wide are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+  // Both found by fuzz_cad_igs. regression-no-global-section.igs: the plate reduced to two
+  // garbled lines; looking for the delimiters its missing global section declares threw
+  // std::out_of_range.
+  expect_cad_refusal("fuzz_cad_igs", "regression-no-global-section.igs",
+                     "damaged IGES file: line 1 has 96 columns, not the 80 of every IGES line");
+  // regression-short-lines.igs: three lines of 96, 39 and 43 columns, on which OpenCASCADE
+  // 7.6's line reader crashed (in iges_newparam).
+  expect_cad_refusal("fuzz_cad_igs", "regression-short-lines.igs",
+                     "damaged IGES file: line 1 has 96 columns, not the 80 of every IGES line");
 }
 
 TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
