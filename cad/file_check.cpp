@@ -68,6 +68,27 @@ bool looks_like_iges(const std::string& head) {
   return false;
 }
 
+// The first control character in a CAD file's text, or "". STEP and IGES files are text;
+// OpenCASCADE's readers take a NUL for the end of a token and lose or misread what is around it.
+std::string control_character_fault(const std::string& s, const char* format) {
+  const auto control = std::find_if(s.begin(), s.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u < 0x20 && !std::isspace(u)) || u == 0x7f;
+  });
+  if (control == s.end()) return {};
+  const auto u = static_cast<unsigned char>(*control);
+  const char* const hex = "0123456789abcdef";
+  std::string message = "byte ";
+  message += std::to_string(control - s.begin() + 1);
+  message += " is the control character 0x";
+  message += hex[u >> 4];
+  message += hex[u & 15];
+  message += ", which no ";
+  message += format;
+  message += " text holds";
+  return message;
+}
+
 // IGES: the lines of the global (G), directory (D) and parameter (P) sections. A section line
 // has 80 columns, its section letter in column 73 and its sequence number in 74-80.
 struct IgesSections {
@@ -138,8 +159,10 @@ std::pair<char, char> iges_delimiters(const std::string& global) {
 std::vector<std::string> entity_parameters(const std::vector<std::string>& lines, long first, char separator,
                                            char terminator) {
   std::string text;
-  for (size_t k = first - 1; k < lines.size() && text.find(terminator) == std::string::npos; ++k)
+  for (size_t k = first - 1; k < lines.size(); ++k) {
     text += lines[k].substr(0, 64);
+    if (lines[k].find(terminator) < 64) break;
+  }
   std::vector<std::string> out;
   std::string token;
   for (size_t i = 0; i < text.size(); ++i) {
@@ -206,6 +229,14 @@ std::string loop_fault(const IgesSections& file, const std::vector<std::string>&
   return {};
 }
 
+// What is wrong with the parameters p of a B-rep face (510), or "": no loops, for which
+// OpenCASCADE 7.6 makes no loop array and then initialises the face from it.
+std::string face_fault(const std::vector<std::string>& p) {
+  const std::optional<long> loops = parameter_number(p, 2);
+  if (loops && *loops >= 1) return {};
+  return ": its number of loops is not a whole number of at least 1";
+}
+
 // What is wrong with the entity whose first directory line is directory[d] (0-based), or "".
 std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator) {
   const std::optional<long> type = field_number(file.directory[d], 0, 8), start = field_number(file.directory[d], 8, 8);
@@ -219,6 +250,7 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   std::string fault;
   if (*type == 126 || *type == 128) fault = bspline_fault(*type, entity_parameters(file.parameter, *start, separator, terminator));
   if (*type == 508) fault = loop_fault(file, entity_parameters(file.parameter, *start, separator, terminator));
+  if (*type == 510) fault = face_fault(entity_parameters(file.parameter, *start, separator, terminator));
   return fault.empty() ? fault : entity + fault;
 }
 
@@ -283,23 +315,7 @@ CadFormat detect_cad_format(const fs::path& path) {
 
 std::string find_step_broken_reference(const fs::path& path) {
   const std::string s = read_all(path);
-  // A STEP file is text; OpenCASCADE's reader takes a NUL for the end of a token and loses
-  // the instance around it without a word.
-  const auto control = std::find_if(s.begin(), s.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return (u < 0x20 && !std::isspace(u)) || u == 0x7f;
-  });
-  if (control != s.end()) {
-    const auto u = static_cast<unsigned char>(*control);
-    const char* const hex = "0123456789abcdef";
-    std::string message = "byte ";
-    message += std::to_string(control - s.begin() + 1);
-    message += " is the control character 0x";
-    message += hex[u >> 4];
-    message += hex[u & 15];
-    message += ", which no STEP text holds";
-    return message;
-  }
+  if (std::string fault = control_character_fault(s, "STEP"); !fault.empty()) return fault;
   size_t i = s.find("DATA;");
   if (i == std::string::npos) return {};
   i += 5;
@@ -401,7 +417,9 @@ std::string find_step_broken_reference(const fs::path& path) {
 }
 
 std::string find_iges_broken_structure(const fs::path& path) {
-  const IgesSections file = iges_sections(read_all(path));
+  const std::string text = read_all(path);
+  if (std::string fault = control_character_fault(text, "IGES"); !fault.empty()) return fault;
+  const IgesSections file = iges_sections(text);
   if (std::string fault = sequence_fault(file.directory, "directory"); !fault.empty()) return fault;
   // Each entity takes two directory lines.
   if (file.directory.size() % 2 == 1)

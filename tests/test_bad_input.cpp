@@ -778,6 +778,18 @@ TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused bef
                     Contains("entity 508 at directory line 11: edge 1 of 4: its list pointer 0 names no vertex or edge list"));
 }
 
+TEST_CASE("bad input: an IGES face without loops and an IGES file holding a NUL are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+  // regression-nul-in-directory.igs (found by fuzz_cad_igs): the plate with a NUL in its
+  // directory, which OpenCASCADE 7.6 reads as a face without loops; it made no loop array and
+  // crashed in IGESSolid_Face::Init on it.
+  expect_cad_refusal("fuzz_cad_igs", "regression-nul-in-directory.igs",
+                     "damaged IGES file: byte 1280 is the control character 0x00, which no IGES text holds");
+  // The same crash by hand: the plate's face claiming 0 loops.
+  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "face-without-loops.igs", 1, "510,3,1,1,11;", "510,3,0,1,11;")),
+                    Contains("entity 510 at directory line 1: its number of loops is not a whole number of at least 1"));
+}
+
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
   // The plate sample by hand, its edge list's first edge starting at vertex 9 of 4, which
   // OpenCASCADE would read from beyond the end of the list:
