@@ -95,6 +95,7 @@ struct IgesSections {
   std::string global;  // columns 1-72 of the G lines, joined
   std::vector<std::string> directory, parameter;
   size_t odd_line = 0, odd_width = 0;  // the first non-empty line not 80 columns wide, if any
+  size_t unlettered_line = 0;          // the first 80-column line without a section letter, if any
 };
 
 IgesSections iges_sections(const std::string& text) {
@@ -108,6 +109,7 @@ IgesSections iges_sections(const std::string& text) {
       out.odd_width = line.size();
     }
     if (line.size() < 80) continue;
+    if (std::string("SGDPT").find(line[72]) == std::string::npos && out.unlettered_line == 0) out.unlettered_line = number;
     if (line[72] == 'G') out.global += line.substr(0, 72);
     if (line[72] == 'D') out.directory.push_back(line);
     if (line[72] == 'P') out.parameter.push_back(line);
@@ -185,6 +187,44 @@ std::vector<std::string> entity_parameters(const std::vector<std::string>& lines
   return out;
 }
 
+// True for an IGES integer or real: digits with an optional sign, point and exponent (E or D).
+bool is_iges_number(const std::string& t) {
+  size_t i = t[0] == '+' || t[0] == '-' ? 1 : 0;
+  const size_t integer = t.find_first_not_of("0123456789", i);
+  size_t digits = std::min(integer, t.size()) - i;
+  i = std::min(integer, t.size());
+  if (i < t.size() && t[i] == '.') {
+    const size_t fraction = std::min(t.find_first_not_of("0123456789", i + 1), t.size());
+    digits += fraction - i - 1;
+    i = fraction;
+  }
+  if (digits == 0) return false;
+  if (i < t.size() && (t[i] == 'E' || t[i] == 'e' || t[i] == 'D' || t[i] == 'd')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    const size_t exponent = std::min(t.find_first_not_of("0123456789", i), t.size());
+    if (exponent == i) return false;
+    i = exponent;
+  }
+  return i == t.size();
+}
+
+// The first parameter that is neither empty (a default), a number nor a Hollerith string, or "".
+// OpenCASCADE 7.6 reads such a coordinate of a line as a failed entity and later crashes
+// building a wire from it.
+std::string parameter_fault(const std::vector<std::string>& p) {
+  for (size_t k = 0; k < p.size(); ++k) {
+    const std::string& t = p[k];
+    const size_t h = t.find('H');
+    const bool hollerith = h > 0 && h != std::string::npos && t.find_first_not_of("0123456789") == h;
+    if (t.empty() || hollerith || is_iges_number(t)) continue;
+    std::string shown;
+    for (const char c : t.substr(0, 24)) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+    return ": its parameter " + std::to_string(k) + " (\"" + shown + "\") is neither a number nor a string";
+  }
+  return {};
+}
+
 // The whole number parameter p[k], if there is one.
 std::optional<long> parameter_number(const std::vector<std::string>& p, size_t k) {
   return k < p.size() ? field_number(p[k], 0, p[k].size()) : std::nullopt;
@@ -247,10 +287,11 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   if (*start < 1 || *start > lines)
     return entity + ": its parameters start on line " + std::to_string(*start) + " of the file's " +
            std::to_string(lines) + " parameter lines";
-  std::string fault;
-  if (*type == 126 || *type == 128) fault = bspline_fault(*type, entity_parameters(file.parameter, *start, separator, terminator));
-  if (*type == 508) fault = loop_fault(file, entity_parameters(file.parameter, *start, separator, terminator));
-  if (*type == 510) fault = face_fault(entity_parameters(file.parameter, *start, separator, terminator));
+  const std::vector<std::string> p = entity_parameters(file.parameter, *start, separator, terminator);
+  std::string fault = parameter_fault(p);
+  if (fault.empty() && (*type == 126 || *type == 128)) fault = bspline_fault(*type, p);
+  if (fault.empty() && *type == 508) fault = loop_fault(file, p);
+  if (fault.empty() && *type == 510) fault = face_fault(p);
   return fault.empty() ? fault : entity + fault;
 }
 
@@ -433,6 +474,8 @@ std::string find_iges_broken_structure(const fs::path& path) {
   if (file.odd_line != 0)
     return "line " + std::to_string(file.odd_line) + " has " + std::to_string(file.odd_width) +
            " columns, not the 80 of every IGES line (the file is cut short, or lines were joined or split)";
+  if (file.unlettered_line != 0)
+    return "line " + std::to_string(file.unlettered_line) + " has no section letter (S, G, D, P or T) in column 73";
   return {};
 }
 

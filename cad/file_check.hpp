@@ -24,13 +24,14 @@ CadFormat detect_cad_format(const std::filesystem::path& path);
 /// scans text.
 std::string find_step_broken_reference(const std::filesystem::path& path);
 
-/// Looks for damage in an IGES file that OpenCASCADE 7.6 crashes on while still reading it: a
-/// control character, a gap in the numbering of its directory or parameter lines (lines lost
-/// or run together), a directory entry cut in half, an entity whose parameters start outside
-/// the file, a B-spline curve or surface (126, 128) with fewer parameters than its indices and
-/// degrees call for, a B-rep loop (508) with an edge that names no vertex or edge list, a B-rep
-/// face (510) without loops, and a line that is not 80 columns wide. Returns a one-line
-/// description of the first fault found, or an empty string. Only scans text.
+/// Looks for damage in an IGES file that OpenCASCADE 7.6 crashes on while reading or
+/// translating it: a control character, a gap in the numbering of its directory or parameter
+/// lines (lines lost or run together), a directory entry cut in half, an entity whose
+/// parameters start outside the file, a parameter that is neither a number nor a string, a
+/// B-spline curve or surface (126, 128) with fewer parameters than its indices and degrees call
+/// for, a B-rep loop (508) with an edge that names no vertex or edge list, a B-rep face (510)
+/// without loops, and a line that is not 80 columns wide or has no section letter. Returns a
+/// one-line description of the first fault found, or an empty string. Only scans text.
 std::string find_iges_broken_structure(const std::filesystem::path& path);
 
 }  // namespace blankflat

@@ -16,11 +16,13 @@ struct Distortion {
   double area_change_percent = 0.0;  ///< (sum A' - sum A) / sum A
   double thinning_max_percent = 0.0; ///< max over triangles of eps1 + eps2 (thinning = -eps3)
   int flipped_triangles = 0;         ///< flat triangles oriented against the majority
-  Eigen::VectorXd eps1;  ///< #F major principal strain (NaN for filler triangles)
-  Eigen::VectorXd eps2;  ///< #F minor principal strain (NaN for filler triangles)
+  Eigen::VectorXd eps1;  ///< #F major principal strain (NaN for filler and degenerate triangles)
+  Eigen::VectorXd eps2;  ///< #F minor principal strain (NaN for filler and degenerate triangles)
 };
 
-/// Measures the flat positions `uv` (#V x 2) of `mesh` against its 3D geometry.
+/// Measures the flat positions `uv` (#V x 2) of `mesh` against its 3D geometry. Filler
+/// triangles and degenerate ones (smallest height below 1e-10 of the longest edge, whose
+/// angles mean nothing) are left out of every figure.
 Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv);
 
 }  // namespace blankflat

@@ -753,7 +753,7 @@ TEST_CASE("bad input: IGES parameter lines lost and B-splines short of parameter
   CHECK(load_sheet(damaged_iges(panel, "unchanged.igs", 53, "126,6,3,", "126,6,3,")).mesh.triangle_count() > 0);
 }
 
-TEST_CASE("bad input: IGES files whose lines are not 80 columns wide are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
+TEST_CASE("bad input: IGES lines not 80 columns wide or without a section letter are refused before OpenCASCADE reads them", "[bad_input][fuzz][cad]") {
   // Both found by fuzz_cad_igs. regression-no-global-section.igs: the plate reduced to two
   // garbled lines; looking for the delimiters its missing global section declares threw
   // std::out_of_range.
@@ -763,6 +763,18 @@ TEST_CASE("bad input: IGES files whose lines are not 80 columns wide are refused
   // 7.6's line reader crashed (in iges_newparam).
   expect_cad_refusal("fuzz_cad_igs", "regression-short-lines.igs",
                      "damaged IGES file: line 1 has 96 columns, not the 80 of every IGES line");
+  // The plate by hand, its fourth line's section letter G a Q (as in a find of fuzz_cad_igs).
+  std::string plate = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs");
+  const size_t fourth = [&] {
+    size_t at = 0;
+    for (int k = 0; k < 3; ++k) at = plate.find('\n', at) + 1;
+    return at;
+  }();
+  REQUIRE(plate[fourth + 72] == 'G');
+  plate[fourth + 72] = 'Q';
+  const fs::path unlettered = test::scratch_dir("bad-iges-edits") / "no-section-letter.igs";
+  write_bytes(unlettered, plate);
+  CHECK_THROWS_WITH(load_sheet(unlettered), Contains("damaged IGES file: line 4 has no section letter (S, G, D, P or T) in column 73"));
 }
 
 TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
@@ -788,6 +800,21 @@ TEST_CASE("bad input: an IGES face without loops and an IGES file holding a NUL 
   const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
   CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "face-without-loops.igs", 1, "510,3,1,1,11;", "510,3,0,1,11;")),
                     Contains("entity 510 at directory line 1: its number of loops is not a whole number of at least 1"));
+}
+
+TEST_CASE("bad input: an IGES parameter that is neither a number nor a string is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
+  // regression-garbled-coordinate.igs (cut down from a find of fuzz_cad_igs): the plate with
+  // the last coordinate of one edge's line (110) ending in byte 0xae instead of '.'.
+  // OpenCASCADE 7.6 read the line as a failed entity and crashed building the loop's wire
+  // from it (in ShapeExtend_WireData::NbEdges, during the translation).
+  expect_cad_refusal("fuzz_cad_igs", "regression-garbled-coordinate.igs",
+                     "damaged IGES file: entity 110 at directory line 15: its parameter 6 (\"0?\") is neither a number nor a string");
+  // The same by hand, a letter for that coordinate; numbers in every IGES form still pass.
+  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "coordinate-x.igs", 8, "10.,0.;", "10.,x;")),
+                    Contains("its parameter 6 (\"x\") is neither a number nor a string"));
+  CHECK(load_sheet(damaged_iges(plate, "coordinate-forms.igs", 8, "110,0.,0.,0.,0.,10.,0.;", "110,+0,.0,0.0E0,0D+0,1.0D1,-0.;"))
+            .mesh.triangle_count() > 0);
 }
 
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
