@@ -278,7 +278,30 @@ std::string face_fault(const std::vector<std::string>& p) {
 }
 
 // What is wrong with the entity whose first directory line is directory[d] (0-based), or "".
-std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator) {
+// The entities a composite curve (102), a curve on a surface (142) or a trimmed surface (144)
+// is made of, as directory line numbers: the references through which a damaged file can lead
+// back to where it started, a cycle that OpenCASCADE's reference-counted entities never free.
+std::vector<long> part_pointers(long type, const std::vector<std::string>& p) {
+  const auto count = [&p](size_t k) { return static_cast<size_t>(std::clamp(parameter_number(p, k).value_or(0), 0L, static_cast<long>(p.size()))); };
+  std::vector<size_t> at;
+  if (type == 102)
+    for (size_t k = 0; k < count(1); ++k) at.push_back(2 + k);
+  if (type == 142) at = {2, 3, 4};
+  if (type == 144) {
+    at = {1, 4};
+    for (size_t k = 0; k < count(3); ++k) at.push_back(5 + k);
+  }
+  std::vector<long> pointers;
+  for (const size_t k : at) {
+    const std::optional<long> pointer = parameter_number(p, k);
+    if (pointer && *pointer > 0) pointers.push_back(*pointer);
+  }
+  return pointers;
+}
+
+// `parts` gains the entity's (directory line, part) pairs.
+std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator,
+                         std::vector<std::pair<long, long>>& parts) {
   const std::optional<long> type = field_number(file.directory[d], 0, 8), start = field_number(file.directory[d], 8, 8);
   const std::string line = "directory line " + std::to_string(d + 1);
   if (!type || !start) return line + ": its entity type or parameter line is not a number";
@@ -292,6 +315,7 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   if (fault.empty() && (*type == 126 || *type == 128)) fault = bspline_fault(*type, p);
   if (fault.empty() && *type == 508) fault = loop_fault(file, p);
   if (fault.empty() && *type == 510) fault = face_fault(p);
+  for (const long part : part_pointers(*type, p)) parts.emplace_back(static_cast<long>(d + 1), part);
   return fault.empty() ? fault : entity + fault;
 }
 
@@ -467,8 +491,15 @@ std::string find_iges_broken_structure(const fs::path& path) {
     return "the directory ends in the middle of an entity (line " + std::to_string(file.directory.size()) + ")";
   if (std::string fault = sequence_fault(file.parameter, "parameter"); !fault.empty()) return fault;
   const auto [separator, terminator] = iges_delimiters(file.global);
+  std::vector<std::pair<long, long>> parts;
   for (size_t d = 0; d < file.directory.size(); d += 2) {
-    if (std::string fault = entity_fault(file, d, separator, terminator); !fault.empty()) return fault;
+    if (std::string fault = entity_fault(file, d, separator, terminator, parts); !fault.empty()) return fault;
+  }
+  if (const std::vector<long> cycle = reference_cycle(parts); !cycle.empty()) {
+    std::string message = "directory line " + std::to_string(cycle.front()) + " is a part of itself (";
+    for (size_t k = 0; k < cycle.size() && k < 8; ++k) message += std::to_string(cycle[k]) + " -> ";
+    message += cycle.size() > 8 ? "... -> " : "";
+    return message + std::to_string(cycle.front()) + ")";
   }
   // Last, so that a lost line is named as such. OpenCASCADE's line reader overruns on others.
   if (file.odd_line != 0)

@@ -30,8 +30,10 @@ std::string find_step_broken_reference(const std::filesystem::path& path);
 /// parameters start outside the file, a parameter that is neither a number nor a string, a
 /// B-spline curve or surface (126, 128) with fewer parameters than its indices and degrees call
 /// for, a B-rep loop (508) with an edge that names no vertex or edge list, a B-rep face (510)
-/// without loops, and a line that is not 80 columns wide or has no section letter. Returns a
-/// one-line description of the first fault found, or an empty string. Only scans text.
+/// without loops, a line that is not 80 columns wide or has no section letter, and a composite
+/// curve, curve on a surface or trimmed surface (102, 142, 144) that is a part of itself, which
+/// OpenCASCADE never frees. Returns a one-line description of the first fault found, or an
+/// empty string. Only scans text.
 std::string find_iges_broken_structure(const std::filesystem::path& path);
 
 }  // namespace blankflat

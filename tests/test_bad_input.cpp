@@ -817,6 +817,18 @@ TEST_CASE("bad input: an IGES parameter that is neither a number nor a string is
             .mesh.triangle_count() > 0);
 }
 
+TEST_CASE("bad input: an IGES trimmed surface that is a part of itself is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
+  // regression-part-of-itself.igs (found by fuzz_cad_igs): the cylinder patch whose boundary
+  // (a curve on a surface, 142) names the trimmed surface (144) it bounds as its surface.
+  // OpenCASCADE's reference-counted entities never free such a cycle: a leak on every read.
+  expect_cad_refusal("fuzz_cad_igs", "regression-part-of-itself.igs",
+                     "damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)");
+  // That one change by hand.
+  const fs::path patch = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/cylinder_patch.igs";
+  CHECK_THROWS_WITH(load_sheet(damaged_iges(patch, "boundary-on-itself.igs", 5, "142,0,3,", "142,0,1,")),
+                    Contains("damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)"));
+}
+
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused", "[bad_input][fuzz][cad]") {
   // The plate sample by hand, its edge list's first edge starting at vertex 9 of 4, which
   // OpenCASCADE would read from beyond the end of the list:
