@@ -167,11 +167,16 @@ std::vector<std::string> entity_parameters(const std::vector<std::string>& lines
   }
   std::vector<std::string> out;
   std::string token;
+  // Blanks around a parameter do not count; a blank inside one (as in "1 1") makes it neither
+  // a number nor a string, as it does for OpenCASCADE.
+  const auto finish = [&out, &token] {
+    out.push_back(token.substr(0, token.find_last_not_of(' ') + 1));
+    token.clear();
+  };
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == separator || c == terminator) {
-      out.push_back(token);
-      token.clear();
+      finish();
       if (c == terminator) return out;
       continue;
     }
@@ -181,9 +186,9 @@ std::vector<std::string> entity_parameters(const std::vector<std::string>& lines
       i += length;
       continue;
     }
-    if (c != ' ') token += c;
+    if (c != ' ' || !token.empty()) token += c;
   }
-  out.push_back(token);
+  finish();
   return out;
 }
 

@@ -800,6 +800,10 @@ TEST_CASE("bad input: an IGES face without loops and an IGES file holding a NUL 
   const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
   CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "face-without-loops.igs", 1, "510,3,1,1,11;", "510,3,0,1,11;")),
                     Contains("entity 510 at directory line 1: its number of loops is not a whole number of at least 1"));
+  // regression-blank-inside-a-number.igs (found by fuzz_cad_igs): the face's loop count "1 1",
+  // which OpenCASCADE cannot read as a number either, so the face had no loops again.
+  expect_cad_refusal("fuzz_cad_igs", "regression-blank-inside-a-number.igs",
+                     "damaged IGES file: entity 510 at directory line 1: its parameter 2 (\"1 1\") is neither a number nor a string");
 }
 
 TEST_CASE("bad input: an IGES parameter that is neither a number nor a string is refused before OpenCASCADE reads it", "[bad_input][fuzz][cad]") {
