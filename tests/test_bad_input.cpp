@@ -49,6 +49,11 @@ std::string read_bytes(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+/// A seed of a fuzz target: fuzz/corpus/<target>/<name>.
+fs::path corpus_file(const std::string& target, const std::string& name) {
+  return test::samples_dir().parent_path() / "fuzz/corpus" / target / name;
+}
+
 std::string read_error(const fs::path& path) {
   try {
     read_mesh(path);
@@ -576,7 +581,7 @@ TEST_CASE("bad input: a coarse run on a CAD curve is written as the arc through 
   // vertices, so the run 15-12-13 is the arc through those three points: by Thales, the half
   // circle on the hypotenuse 13-15. That blank is the chord plus the half disc; every other blank
   // is its triangle.
-  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-mismatch");
+  const auto [options, mesh] = contour_case(corpus_file("fuzz_contours", "regression-area-mismatch"));
   REQUIRE(mesh.edge_tags.size() == 4);
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
   const auto triangle_area = [&](int a, int b, int c) {
@@ -618,7 +623,7 @@ TEST_CASE("bad input: a coarse run on a CAD curve is written as the arc through 
 /// describe(), load_sheet() and `blankflat flatten` all refuse the fuzz regression `name` of
 /// fuzz/corpus/<target>/ with an error that names the file and says `what`.
 void expect_cad_refusal(const std::string& target, const std::string& name, const std::string& what) {
-  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus" / target / name;
+  const fs::path file = corpus_file(target, name);
   CHECK_THROWS_WITH(describe(file), Contains(name) && Contains(what));
   CHECK_THROWS_WITH(load_sheet(file), Contains(name) && Contains(what));
   expect_cli_failure(file, test::scratch_dir("bad-" + fs::path(name).stem().string()) / "out", what);
@@ -764,7 +769,7 @@ TEST_CASE("bad input: IGES lines not 80 columns wide or without a section letter
   expect_cad_refusal("fuzz_cad_igs", "regression-short-lines.igs",
                      "damaged IGES file: line 1 has 96 columns, not the 80 of every IGES line");
   // The plate by hand, its fourth line's section letter G a Q (as in a find of fuzz_cad_igs).
-  std::string plate = read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs");
+  std::string plate = read_bytes(corpus_file("fuzz_cad_igs", "plate.igs"));
   const size_t fourth = [&] {
     size_t at = 0;
     for (int k = 0; k < 3; ++k) at = plate.find('\n', at) + 1;
@@ -785,7 +790,7 @@ TEST_CASE("bad input: an IGES B-rep loop whose edge names no list is refused bef
   expect_cad_refusal("fuzz_cad_igs", "regression-loop-runs-out.igs",
                      "damaged IGES file: entity 508 at directory line 11: edge 4 of 4 is missing or not given in numbers");
   // The plate by hand, its loop's first edge naming directory line 0 (the same null).
-  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  const fs::path plate = corpus_file("fuzz_cad_igs", "plate.igs");
   CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "loop-edge-0.igs", 6, "508,4,0,13,", "508,4,0,0,")),
                     Contains("entity 508 at directory line 11: edge 1 of 4: its list pointer 0 names no vertex or edge list"));
 }
@@ -797,7 +802,7 @@ TEST_CASE("bad input: an IGES face without loops and an IGES file holding a NUL 
   expect_cad_refusal("fuzz_cad_igs", "regression-nul-in-directory.igs",
                      "damaged IGES file: byte 1280 is the control character 0x00, which no IGES text holds");
   // The same crash by hand: the plate's face claiming 0 loops.
-  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  const fs::path plate = corpus_file("fuzz_cad_igs", "plate.igs");
   CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "face-without-loops.igs", 1, "510,3,1,1,11;", "510,3,0,1,11;")),
                     Contains("entity 510 at directory line 1: its number of loops is not a whole number of at least 1"));
   // regression-blank-inside-a-number.igs (found by fuzz_cad_igs): the face's loop count "1 1",
@@ -814,7 +819,7 @@ TEST_CASE("bad input: an IGES parameter that is neither a number nor a string is
   expect_cad_refusal("fuzz_cad_igs", "regression-garbled-coordinate.igs",
                      "damaged IGES file: entity 110 at directory line 15: its parameter 6 (\"0?\") is neither a number nor a string");
   // The same by hand, a letter for that coordinate; numbers in every IGES form still pass.
-  const fs::path plate = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/plate.igs";
+  const fs::path plate = corpus_file("fuzz_cad_igs", "plate.igs");
   CHECK_THROWS_WITH(load_sheet(damaged_iges(plate, "coordinate-x.igs", 8, "10.,0.;", "10.,x;")),
                     Contains("its parameter 6 (\"x\") is neither a number nor a string"));
   CHECK(load_sheet(damaged_iges(plate, "coordinate-forms.igs", 8, "110,0.,0.,0.,0.,10.,0.;", "110,+0,.0,0.0E0,0D+0,1.0D1,-0.;"))
@@ -828,7 +833,7 @@ TEST_CASE("bad input: an IGES trimmed surface that is a part of itself is refuse
   expect_cad_refusal("fuzz_cad_igs", "regression-part-of-itself.igs",
                      "damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)");
   // That one change by hand.
-  const fs::path patch = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/cylinder_patch.igs";
+  const fs::path patch = corpus_file("fuzz_cad_igs", "cylinder_patch.igs");
   CHECK_THROWS_WITH(load_sheet(damaged_iges(patch, "boundary-on-itself.igs", 5, "142,0,3,", "142,0,1,")),
                     Contains("damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)"));
 }
@@ -845,7 +850,7 @@ TEST_CASE("bad input: an IGES vertex list that is its own property is read and f
   // repeated directory of regression-entities-leak.igs did). OpenCASCADE's reference-counted
   // entities never free such a cycle; the reader drops those references when it is done, and
   // under LeakSanitizer this test fails if any entity is left behind.
-  const fs::path file = test::samples_dir().parent_path() / "fuzz/corpus/fuzz_cad_igs/regression-own-property.igs";
+  const fs::path file = corpus_file("fuzz_cad_igs", "regression-own-property.igs");
   CHECK(describe(file).faces.size() == 1);
   const CadSheet sheet = load_sheet(file);
   CHECK(sheet.mesh.triangle_count() > 0);
@@ -898,7 +903,7 @@ TEST_CASE("bad input: a zero pivot in the initial graph is reported, not trapped
   // divides by a pivot before it finds the pivot is not positive and reports it; with the
   // caller's floating-point traps on, that division stopped the process.
   const std::string bytes =
-      read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_flatten/regression-zero-pivot-under-traps");
+      read_bytes(corpus_file("fuzz_flatten", "regression-zero-pivot-under-traps"));
   fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   auto [options, mesh] = fuzz::flatten_case(in);
   const TrapFloatingPoint traps;
@@ -911,7 +916,7 @@ TEST_CASE("bad input: a needle triangle is refused, not divided by its zero angl
   // height onto that short edge passed the degenerate check; its zero angle at the far corner
   // reached the angle distortion as 0 / 0.
   const std::string bytes =
-      read_bytes(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_flatten/regression-needle-triangle");
+      read_bytes(corpus_file("fuzz_flatten", "regression-needle-triangle"));
   fuzz::Bytes in(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   auto [options, mesh] = fuzz::flatten_case(in);
   REQUIRE(mesh.vertex_count() == 9);
@@ -947,7 +952,7 @@ TEST_CASE("bad input: a CAD line that bends in the flat pattern follows its chor
   // (legs 10 mm) whose two legs are tagged as the same straight CAD edge. That edge bends by 90
   // degrees, so it is written as what it became, the two legs, and not as an arc through the
   // three corners, which added a half disc of 78.5 mm^2 to the 50 mm^2 triangle.
-  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-bent-line");
+  const auto [options, mesh] = contour_case(corpus_file("fuzz_contours", "regression-bent-line"));
   REQUIRE(mesh.triangle_count() == 1);
   REQUIRE(mesh.curves[0].kind == CurveKind::line);
   const std::vector<Blank> blanks = extract_blanks(mesh, mesh.V.leftCols(2), options);
@@ -975,7 +980,7 @@ TEST_CASE("bad input: an arc of a radius that dwarfs the tolerance tessellates",
     CHECK(std::abs(p.y()) < 1e-12);
   }
   // The sheet it came from gives its blanks.
-  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-flat-arc");
+  const auto [options, mesh] = contour_case(corpus_file("fuzz_contours", "regression-flat-arc"));
   CHECK(extract_blanks(mesh, mesh.V.leftCols(2), options).size() == 1);
 }
 
@@ -984,7 +989,7 @@ TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep 
   // tags, tolerance 0.01 mm. Its 12 blanks held 1056 mm^2 of the triangles' 1409 mm^2: nearly
   // straight arcs were fitted across corners (see "a nearly straight arc is no excuse to skip a
   // corner" in test_export.cpp).
-  const auto [options, mesh] = contour_case(test::samples_dir().parent_path() / "fuzz/corpus/fuzz_contours/regression-area-loss");
+  const auto [options, mesh] = contour_case(corpus_file("fuzz_contours", "regression-area-loss"));
   REQUIRE(mesh.edge_tags.empty());
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
   double area = 0.0, perimeter = 0.0;
