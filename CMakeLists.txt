@@ -16,6 +16,8 @@ option(BLANKFLAT_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(BLANKFLAT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang++ only)" OFF)
 set(BLANKFLAT_CAD_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/cad"
     CACHE PATH "Folder of real STEP/IGES parts used by tests and benchmarks")
+set(BLANKFLAT_CRASH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/crashes"
+    CACHE PATH "Folder of STEP/IGES files that crash OpenCASCADE's readers, replayed by tests")
 
 add_compile_options(-Wall -Wextra)
 if(BLANKFLAT_SANITIZE)

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +20,7 @@
 
 #include "app/progress.hpp"
 #include "mesh/atomic_file.hpp"
+#include "mesh/child_process.hpp"
 #include "mesh/error.hpp"
 
 namespace blankflat::app {
@@ -211,11 +211,6 @@ bool up_to_date(const fs::path& input, const fs::path& folder, const std::string
   return report->value("options_fingerprint", "") == fingerprint;
 }
 
-std::string signal_text(int signal) {
-  const char* name = strsignal(signal);
-  return "signal " + std::to_string(signal) + " (" + (name ? name : "unknown") + ")";
-}
-
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
 
@@ -226,20 +221,6 @@ struct Worker {
   std::string output;
   bool timed_out = false;
 };
-
-// AddressSanitizer reserves terabytes of address space for its shadow memory: an address-space
-// limit would make every allocation of a sanitized worker fail.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
 
 // Appends what the worker has written so far (its pipe is non-blocking).
 void drain(Worker& worker) {
@@ -265,11 +246,7 @@ double default_memory_limit_mb(int jobs) {
       dup2(null, STDERR_FILENO);
     }
   }
-  if (memory_mb > 0 && !kAddressSanitizer) {
-    const rlim_t bytes = static_cast<rlim_t>(memory_mb * 1024.0 * 1024.0);
-    const rlimit limit{bytes, bytes};
-    setrlimit(RLIMIT_AS, &limit);
-  }
+  limit_address_space(memory_mb);
   json message;
   try {
     message = {{"ok", true}, {"report", job(part.input, folder)}};

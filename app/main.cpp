@@ -12,7 +12,7 @@
 #include "app/info_text.hpp"
 #include "app/memory_policy.hpp"
 #include "app/pipeline.hpp"
-#include "cad/describe.hpp"
+#include "cad/isolated_read.hpp"
 #include "mesh/error.hpp"
 
 namespace {
@@ -80,6 +80,8 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
   add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles");
+  add("--read-timeout", o.reading.timeout_seconds, "seconds a STEP/IGES file may take to read and tessellate (0: none)")
+      ->check(CLI::NonNegativeNumber);
   // Sheet preparation
   add("--holes", raw.holes, "fill holes for the solve (pierced after forming) or keep them open")
       ->check(CLI::IsMember({"fill", "keep"}));
@@ -198,6 +200,8 @@ int main(int argc, char** argv) {
   bool info_json = false;
   info_cmd->add_option("INPUT", input, "STEP or IGES file")->required();
   info_cmd->add_flag("--json", info_json, "print JSON instead of text");
+  info_cmd->add_option("--read-timeout", part.reading.timeout_seconds, "seconds the file may take to read (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
 
   CLI::App* batch_cmd = cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
   std::vector<std::string> inputs;
@@ -227,7 +231,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*info_cmd) {
-      const CadInfo info = describe(input, verbose);
+      const CadInfo info = describe_isolated(input, verbose, part.reading);
       if (info_json) {
         json out = info;
         std::cout << out.dump(2) << '\n';

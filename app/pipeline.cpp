@@ -35,7 +35,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
     }
     return part;
   }
-  CadSheet sheet = load_sheet(input, options.cad);
+  CadSheet sheet = load_sheet_isolated(input, options.cad, options.reading);
   part.mesh = std::move(sheet.mesh);
   part.thickness = sheet.thickness > 0 ? sheet.thickness : options.flatten.thickness;
   part.warnings = std::move(sheet.warnings);

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cad/load_sheet.hpp"
+#include "cad/isolated_read.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/orient.hpp"
@@ -19,6 +19,8 @@ namespace blankflat::app {
 /// Every stage's options, with the library's defaults.
 struct PartOptions {
   CadOptions cad;
+  /// STEP and IGES are read in a child process (load_sheet_isolated) within these limits.
+  IsolationOptions reading;
   CleanOptions clean;  ///< mesh files only (STL needs welding)
   SheetOptions sheet;
   FlattenOptions flatten;

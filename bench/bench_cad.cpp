@@ -1,5 +1,7 @@
 // Reading and tessellating CAD parts with the default options: seconds and peak memory
-// (median of several runs, each in a fresh child process so peak memory is its own).
+// (median of several runs, each in a fresh child process so peak memory is its own), in this
+// process (load_sheet) and in a reader process of its own as the command line reads
+// (load_sheet_isolated), so the cost of the isolation shows as a ratio of the two.
 //
 //   bench_cad [runs] [file ...]   (default: the largest sample and the largest real part)
 
@@ -14,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "cad/load_sheet.hpp"
+#include "cad/isolated_read.hpp"
 #include "mesh/error.hpp"
 
 namespace fs = std::filesystem;
@@ -43,8 +45,9 @@ struct Run {
 };
 
 // One run in a child process: wall time and triangle count come back through a pipe,
-// peak resident memory from the child's rusage.
-Run run_once(const fs::path& file) {
+// peak resident memory from the child's rusage (for an isolated run, the larger of the
+// child's and its reader's).
+Run run_once(const fs::path& file, bool isolated) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   const pid_t pid = fork();
@@ -53,7 +56,7 @@ Run run_once(const fs::path& file) {
     Run r;
     const auto start = std::chrono::steady_clock::now();
     try {
-      r.triangles = blankflat::load_sheet(file).mesh.triangle_count();
+      r.triangles = (isolated ? blankflat::load_sheet_isolated(file) : blankflat::load_sheet(file)).mesh.triangle_count();
       r.ok = true;
     } catch (const blankflat::Error&) {
     }
@@ -85,26 +88,33 @@ int main(int argc, char** argv) {
       if (!f.empty()) files.push_back(f);
     }
   }
-  std::printf("%-34s %6s %10s %10s %10s\n", "file", "runs", "triangles", "seconds", "peak MB");
+  std::printf("%-34s %6s %10s %12s %12s %7s %10s %10s\n", "file", "runs", "triangles", "in-process s", "isolated s",
+              "ratio", "peak MB", "isol. MB");
   std::fflush(stdout);  // children must not inherit unflushed output
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   for (const fs::path& file : files) {
-    std::vector<double> seconds, memory;
+    std::vector<double> seconds[2], memory[2];
     int triangles = 0;
     for (int i = 0; i < runs; ++i) {
-      const Run r = run_once(file);
-      if (!r.ok) continue;
-      seconds.push_back(r.seconds);
-      memory.push_back(r.peak_mb);
-      triangles = r.triangles;
+      for (const bool isolated : {false, true}) {
+        const Run r = run_once(file, isolated);
+        if (!r.ok) continue;
+        seconds[isolated].push_back(r.seconds);
+        memory[isolated].push_back(r.peak_mb);
+        triangles = r.triangles;
+      }
     }
-    if (seconds.empty()) {
+    if (seconds[0].empty() || seconds[1].empty()) {
       std::printf("%-34s failed\n", file.filename().string().c_str());
       continue;
     }
-    std::sort(seconds.begin(), seconds.end());
-    std::sort(memory.begin(), memory.end());
-    std::printf("%-34s %6zu %10d %10.3f %10.1f\n", file.filename().string().c_str(), seconds.size(), triangles,
-                seconds[seconds.size() / 2], memory[memory.size() / 2]);
+    const double here = median(seconds[0]);
+    const double there = median(seconds[1]);
+    std::printf("%-34s %6zu %10d %12.3f %12.3f %7.3f %10.1f %10.1f\n", file.filename().string().c_str(),
+                seconds[0].size(), triangles, here, there, there / here, median(memory[0]), median(memory[1]));
     std::fflush(stdout);
   }
   return 0;

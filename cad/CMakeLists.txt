@@ -1,6 +1,6 @@
 # STEP/IGES import with OpenCASCADE. Only the occt_*.cpp files (and their internal occt_*.hpp
 # headers) see OpenCASCADE; face_refine.cpp alone uses CGAL (2D constrained Delaunay); the public headers (load_sheet.hpp, describe.hpp,
-# file_check.hpp) do not, so users of this library compile without it.
+# isolated_read.hpp, file_check.hpp) do not, so users of this library compile without it.
 add_library(cad
   file_check.cpp
   occt_read.cpp
@@ -12,6 +12,7 @@ add_library(cad
   face_refine.cpp
   load_sheet.cpp
   describe.cpp
+  isolated_read.cpp
 )
 add_library(blankflat::cad ALIAS cad)
 set_target_properties(cad PROPERTIES OUTPUT_NAME blankflat_cad)

@@ -124,4 +124,41 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
   }
 }
 
+void from_json(const nlohmann::json& json, CadInfo& info) {
+  info = CadInfo{};
+  info.file = json.at("file").get<std::string>();
+  json.at("format").get_to(info.format);
+  json.at("schema").get_to(info.schema);
+  json.at("file_unit").get_to(info.file_unit);
+  json.at("roots").get_to(info.roots);
+  json.at("failed_roots").get_to(info.failed_roots);
+  json.at("edges").get_to(info.edges);
+  json.at("free_edges").get_to(info.free_edges);
+  json.at("bbox_min").get_to(info.bbox_min);
+  json.at("bbox_max").get_to(info.bbox_max);
+  json.at("warnings").get_to(info.warnings);
+  for (const nlohmann::json& b : json.at("bodies")) {
+    CadBodyInfo& body = info.bodies.emplace_back();
+    b.at("index").get_to(body.index);
+    b.at("kind").get_to(body.kind);
+    b.at("shells").get_to(body.shells);
+    b.at("faces").get_to(body.faces);
+    b.at("free_edges").get_to(body.free_edges);
+    b.at("closed").get_to(body.closed);
+    b.at("area").get_to(body.area);
+    b.at("sheet").get_to(body.sheet);
+    b.at("thickness").get_to(body.thickness);
+    b.at("note").get_to(body.note);
+  }
+  for (const nlohmann::json& f : json.at("faces")) {
+    CadFaceInfo& face = info.faces.emplace_back();
+    f.at("index").get_to(face.index);
+    f.at("body").get_to(face.body);
+    f.at("surface").get_to(face.surface);
+    f.at("area").get_to(face.area);
+    f.at("holes").get_to(face.holes);
+    f.at("valid").get_to(face.valid);
+  }
+}
+
 }  // namespace blankflat

@@ -59,4 +59,8 @@ CadInfo describe(const std::filesystem::path& path, bool verbose = false);
 /// JSON form of a description (keys as the field names).
 void to_json(nlohmann::json& json, const CadInfo& info);
 
+/// The description back from its JSON form. Throws nlohmann::json::exception when a key is
+/// missing or of the wrong type.
+void from_json(const nlohmann::json& json, CadInfo& info);
+
 }  // namespace blankflat

@@ -383,6 +383,22 @@ CadFormat detect_cad_format(const fs::path& path) {
   return CadFormat::unknown;
 }
 
+CadFormat check_cad_file(const fs::path& path) {
+  const std::string name = path.string();
+  const CadFormat format = detect_cad_format(path);
+  if (format == CadFormat::unknown) {
+    throw Error(name + ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
+                "export the part as STEP (AP203/AP214/AP242) or IGES");
+  }
+  const bool step = format == CadFormat::step;
+  const std::string broken = step ? find_step_broken_reference(path) : find_iges_broken_structure(path);
+  if (!broken.empty()) {
+    throw Error(name + ": damaged " + (step ? "STEP" : "IGES") + " file: " + broken +
+                "; export it again from the CAD system");
+  }
+  return format;
+}
+
 std::string find_step_broken_reference(const fs::path& path) {
   const std::string s = read_all(path);
   if (std::string fault = control_character_fault(s, "STEP"); !fault.empty()) return fault;

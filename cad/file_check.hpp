@@ -13,6 +13,10 @@ enum class CadFormat { unknown, step, iges };
 /// missing or cannot be read.
 CadFormat detect_cad_format(const std::filesystem::path& path);
 
+/// detect_cad_format(), then the damage checks below for that format. Throws blankflat::Error
+/// naming the file when it is missing, empty, neither STEP nor IGES, or damaged.
+CadFormat check_cad_file(const std::filesystem::path& path);
+
 /// Looks for an instance of a STEP file's DATA section that refers to an instance the file
 /// never defines (a truncated or hand-edited file), then for a DATA section that runs to the
 /// end of the file without its ENDSEC (inside a string that never closes), then for instances

@@ -111,22 +111,7 @@ OcctSession::~OcctSession() {
 ReadShape read_shape(const fs::path& path) {
   ReadShape out;
   const std::string name = path.string();
-  out.format = detect_cad_format(path);
-  if (out.format == CadFormat::unknown) {
-    throw Error(name + ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
-                "export the part as STEP (AP203/AP214/AP242) or IGES");
-  }
-  if (out.format == CadFormat::step) {
-    const std::string broken = find_step_broken_reference(path);
-    if (!broken.empty()) {
-      throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system");
-    }
-  } else {
-    const std::string broken = find_iges_broken_structure(path);
-    if (!broken.empty()) {
-      throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
-    }
-  }
+  out.format = check_cad_file(path);
 
   TopoDS_Shape shape;
   if (out.format == CadFormat::step) {

@@ -1,10 +1,14 @@
-// Fuzzes the STEP/IGES entry of cad/: describe() and load_sheet() on the bytes written to a
-// temporary file (OpenCASCADE reads files only). Any input must either give a description and
-// a mesh whose triangles index its vertices, or throw blankflat::Error. Inputs above 64 KB are
-// skipped: OpenCASCADE's time grows fast with size, and small files reach the same code.
-// The sheet is meshed coarsely and without the refinement to FEM element size: that
-// refinement took nine tenths of each input's time (some 8,000 triangles on a sample part),
-// and the tests of the samples and real parts cover it.
+// Fuzzes the STEP/IGES entry of cad/ as the command line uses it: describe_isolated() and
+// load_sheet_isolated() on the bytes written to a temporary file (OpenCASCADE reads files
+// only), then sheet preparation on the mesh that comes back. Any input must either give a
+// description and a mesh whose triangles index its vertices, or throw blankflat::Error.
+// OpenCASCADE's translation runs in a child process, whose coverage the fuzzer does not see
+// and whose crashes are refusals: what this target explores in-process is blankflat's own
+// code, the checks of the text before reading and everything after a successful read. Inputs
+// above 64 KB are skipped: OpenCASCADE's time grows fast with size, and small files reach the
+// same code. The sheet is meshed coarsely and without the refinement to FEM element size:
+// that refinement took nine tenths of each input's time (some 8,000 triangles on a sample
+// part), and the tests of the samples and real parts cover it.
 
 #include <unistd.h>
 
@@ -15,9 +19,9 @@
 #include <fstream>
 #include <string>
 
-#include "cad/describe.hpp"
-#include "cad/load_sheet.hpp"
+#include "cad/isolated_read.hpp"
 #include "mesh/error.hpp"
+#include "mesh/sheet.hpp"
 
 namespace {
 
@@ -37,17 +41,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     if (!out) std::abort();
   }
+  // Below libFuzzer's -timeout, so a hanging reader is a refusal, not a fuzz failure.
+  blankflat::IsolationOptions isolation;
+  isolation.timeout_seconds = 20.0;
   try {
-    blankflat::describe(path);
+    blankflat::describe_isolated(path, false, isolation);
     blankflat::CadOptions options;
     options.chordal_deflection = 0.05;
     options.relative_deflection = 1e-3;
     options.angular_deflection = 0.5;
     options.max_edge_length = -1.0;
-    const blankflat::CadSheet sheet = blankflat::load_sheet(path, options);
+    const blankflat::CadSheet sheet = blankflat::load_sheet_isolated(path, options, isolation);
     const blankflat::TriMesh& m = sheet.mesh;
     if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count())) std::abort();
-    if (!m.V.allFinite()) std::abort();
+    if (!blankflat::all_finite(m.V)) std::abort();
+    for (const blankflat::Sheet& prepared : blankflat::prepare_sheets(m)) {
+      const blankflat::TriMesh& p = prepared.mesh;
+      if (p.triangle_count() > 0 && (p.F.minCoeff() < 0 || p.F.maxCoeff() >= p.vertex_count())) std::abort();
+    }
   } catch (const blankflat::Error&) {
   }
   std::filesystem::remove(path);

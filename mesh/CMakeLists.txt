@@ -1,5 +1,6 @@
 add_library(mesh
   atomic_file.cpp
+  child_process.cpp
   clean.cpp
   io.cpp
   topology.cpp

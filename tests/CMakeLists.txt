@@ -18,6 +18,7 @@ target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_support PRIVATE
   BLANKFLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BLANKFLAT_CAD_DATA_DIR="${BLANKFLAT_CAD_DATA_DIR}"
+  BLANKFLAT_CRASH_DATA_DIR="${BLANKFLAT_CRASH_DATA_DIR}"
   BLANKFLAT_PYTHON="${BLANKFLAT_PYTHON}")
 
 # blankflat_test(NAME SOURCES ... LIBS ...): one Catch2 program, each case its own CTest test.
@@ -36,6 +37,7 @@ if(NOT TARGET CGAL::Eigen3_support)
 endif()
 blankflat_test(test_flatten SOURCES test_flatten.cpp LIBS blankflat::flatten CGAL::CGAL CGAL::Eigen3_support)
 blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh)
+blankflat_test(test_child_process SOURCES test_child_process.cpp LIBS blankflat::mesh)
 blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh)
 blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::flatten CGAL::CGAL)
 blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)

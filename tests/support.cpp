@@ -11,16 +11,24 @@ namespace blankflat::test {
 
 namespace fs = std::filesystem;
 
-std::optional<fs::path> cad_data_dir() {
-  const fs::path dir = BLANKFLAT_CAD_DATA_DIR;
+namespace {
+
+// A folder beside the checkout that CI must have and a fresh clone may lack.
+std::optional<fs::path> shared_folder(const fs::path& dir, const char* what) {
   if (fs::is_directory(dir)) return dir;
   const char* ci = std::getenv("CI");
   if (ci != nullptr && std::string(ci) == "true") {
-    FAIL("the real parts folder " << dir << " is missing; CI must have ../shared/data/cad");
+    FAIL("the " << what << " folder " << dir << " is missing; CI must have it beside the checkout");
   }
-  WARN("skipped: the real parts folder " << dir << " is missing (it lives beside the checkout)");
+  WARN("skipped: the " << what << " folder " << dir << " is missing (it lives beside the checkout)");
   return std::nullopt;
 }
+
+}  // namespace
+
+std::optional<fs::path> cad_data_dir() { return shared_folder(BLANKFLAT_CAD_DATA_DIR, "real parts"); }
+
+std::optional<fs::path> crash_data_dir() { return shared_folder(BLANKFLAT_CRASH_DATA_DIR, "OpenCASCADE crashers"); }
 
 fs::path samples_dir() { return fs::path(BLANKFLAT_SOURCE_DIR) / "samples"; }
 

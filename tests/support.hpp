@@ -12,6 +12,10 @@ namespace blankflat::test {
 /// in the skip case this returns nullopt and the test should return.
 std::optional<std::filesystem::path> cad_data_dir();
 
+/// The folder of files that crash OpenCASCADE's readers (../shared/data/crashes), with the
+/// same rule when it is missing.
+std::optional<std::filesystem::path> crash_data_dir();
+
 /// The project's samples/ folder.
 std::filesystem::path samples_dir();
 

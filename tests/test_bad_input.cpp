@@ -1003,3 +1003,35 @@ TEST_CASE("bad input: contours of an untagged sheet found by fuzz_contours keep 
   }
   CHECK(std::abs(area - fuzz::real_flat_area(mesh, uv)) <= 2.0 * options.tolerance * perimeter);
 }
+
+TEST_CASE("bad input: every file known to crash OpenCASCADE is refused in one line by flatten, info and batch",
+          "[bad_input][cad][crash]") {
+  std::vector<fs::path> crashers;
+  const fs::path known = test::samples_dir().parent_path() / "fuzz/known-crashes";
+  if (fs::is_directory(known)) {
+    for (const auto& entry : fs::directory_iterator(known)) crashers.push_back(entry.path());
+  }
+  if (const auto shared = test::crash_data_dir()) {
+    for (const auto& entry : fs::directory_iterator(*shared)) {
+      if (entry.path().extension() != ".md") crashers.push_back(entry.path());
+    }
+  }
+  if (crashers.empty()) return;
+  for (const fs::path& file : crashers) {
+    // The message says the reader crashed, or, under AddressSanitizer (whose own handler ends the
+    // reader with its exit code), that it stopped without a result: damaged either way.
+    const std::string damaged = "the file is probably damaged";
+    expect_cli_failure(file, test::scratch_dir("crash-flatten") / "out", damaged);
+    std::string err;
+    const int code = run_blankflat("info " + quoted(file), &err);
+    INFO("blankflat info " << file << " said: " << err);
+    CHECK(code == 1);
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+    CHECK_THAT(err, Contains(file.filename().string()) && Contains(damaged));
+
+    const nlohmann::json summary = batch_beside_good_part(file, "crash-batch");
+    for (const nlohmann::json& part : summary["parts"]) {
+      if (part["status"] == "failed") CHECK_THAT(part["error"].get<std::string>(), Contains(damaged));
+    }
+  }
+}

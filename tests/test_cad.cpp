@@ -10,6 +10,7 @@
 
 #include "cad/describe.hpp"
 #include "cad/file_check.hpp"
+#include "cad/isolated_read.hpp"
 #include "cad/load_sheet.hpp"
 #include "mesh/error.hpp"
 #include "mesh/topology.hpp"
@@ -283,4 +284,70 @@ TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn u
   triangle_components(panel.mesh, &components);
   CHECK(panel.faces_used == 12);
   CHECK(components < 12);  // single-face shells are sewn together
+}
+
+TEST_CASE("reading in a child process gives what reading in this process gives", "[cad][isolated]") {
+  CadOptions bracket;
+  bracket.k_factor = 0.4;
+  for (const auto& [name, options] : {std::pair{"bracket_z.step", bracket}, std::pair{"bspline_panel.igs", CadOptions{}},
+                                      std::pair{"cylinder_patch.step", CadOptions{}}}) {
+    INFO(name);
+    const fs::path file = test::samples_dir() / name;
+    const CadSheet here = load_sheet(file, options);
+    const CadSheet there = load_sheet_isolated(file, options);
+    CHECK(there.mesh.V == here.mesh.V);
+    CHECK(there.mesh.F == here.mesh.F);
+    CHECK(there.mesh.face_tags == here.mesh.face_tags);
+    REQUIRE(there.mesh.curves.size() == here.mesh.curves.size());
+    for (size_t i = 0; i < here.mesh.curves.size(); ++i) {
+      const CadCurve& a = here.mesh.curves[i];
+      const CadCurve& b = there.mesh.curves[i];
+      CHECK((b.cad_edge == a.cad_edge && b.kind == a.kind && b.centre == a.centre && b.axis == a.axis &&
+             b.radius == a.radius));
+    }
+    REQUIRE(there.mesh.edge_tags.size() == here.mesh.edge_tags.size());
+    for (size_t i = 0; i < here.mesh.edge_tags.size(); ++i) {
+      const EdgeTag& a = here.mesh.edge_tags[i];
+      const EdgeTag& b = there.mesh.edge_tags[i];
+      CHECK((b.a == a.a && b.b == a.b && b.curve == a.curve));
+    }
+    CHECK(there.thickness == here.thickness);
+    CHECK(there.cad_faces == here.cad_faces);
+    CHECK(there.faces_used == here.faces_used);
+    CHECK(there.solids == here.solids);
+    CHECK(there.chordal_deflection == here.chordal_deflection);
+    CHECK(there.max_edge_length == here.max_edge_length);
+    CHECK(there.warnings == here.warnings);
+    CHECK(nlohmann::json(describe_isolated(file)) == nlohmann::json(describe(file)));
+  }
+}
+
+TEST_CASE("reading in a child process refuses what reading in this process refuses, with the same words",
+          "[cad][isolated]") {
+  const fs::path dir = test::scratch_dir("cad-isolated-refusals");
+  std::ofstream(dir / "empty.step").close();
+  CadOptions no_face;
+  no_face.faces = {99};
+  for (const auto& [file, options] : {std::pair{test::samples_dir() / "block.step", CadOptions{}},
+                                      std::pair{test::samples_dir() / "block.step", no_face},
+                                      std::pair{dir / "missing.step", CadOptions{}},
+                                      std::pair{dir / "empty.step", CadOptions{}}}) {
+    INFO(file);
+    const std::string here = refusal(file, options);
+    std::string there;
+    try {
+      load_sheet_isolated(file, options);
+    } catch (const Error& e) {
+      there = e.what();
+    }
+    CHECK(there == here);
+  }
+}
+
+TEST_CASE("a reader that runs past its time is stopped with a message that says so", "[cad][isolated]") {
+  IsolationOptions isolation;
+  isolation.timeout_seconds = 0.001;  // no part reads and tessellates in a millisecond
+  CHECK_THROWS_WITH(load_sheet_isolated(test::samples_dir() / "bracket_z.step", {}, isolation),
+                    Catch::Contains("bracket_z.step: reading this STEP file took longer than") &&
+                        Catch::Contains("--read-timeout"));
 }
