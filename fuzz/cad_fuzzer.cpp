@@ -41,9 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     if (!out) std::abort();
   }
-  // Below libFuzzer's -timeout, so a hanging reader is a refusal, not a fuzz failure.
+  // Twice this stays below the -timeout scripts/fuzz gives: a hanging reader is a refusal.
   blankflat::IsolationOptions isolation;
-  isolation.timeout_seconds = 20.0;
+  isolation.timeout_seconds = 10.0;
   try {
     blankflat::describe_isolated(path, false, isolation);
     blankflat::CadOptions options;

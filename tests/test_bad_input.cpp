@@ -1008,14 +1008,13 @@ TEST_CASE("bad input: every file known to crash OpenCASCADE is refused in one li
           "[bad_input][cad][crash]") {
   std::vector<fs::path> crashers;
   const fs::path known = test::samples_dir().parent_path() / "fuzz/known-crashes";
-  if (fs::is_directory(known)) {
-    for (const auto& entry : fs::directory_iterator(known)) crashers.push_back(entry.path());
-  }
-  if (const auto shared = test::crash_data_dir()) {
-    for (const auto& entry : fs::directory_iterator(*shared)) {
+  const auto add_parts = [&crashers](const fs::path& folder) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
       if (entry.path().extension() != ".md") crashers.push_back(entry.path());
     }
-  }
+  };
+  add_parts(known);
+  if (const auto shared = test::crash_data_dir()) add_parts(*shared);
   if (crashers.empty()) return;
   for (const fs::path& file : crashers) {
     // The message says the reader crashed, or, under AddressSanitizer (whose own handler ends the
