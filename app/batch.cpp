@@ -237,16 +237,7 @@ double default_memory_limit_mb(int jobs) {
 
 [[noreturn]] void run_worker(const BatchPart& part, const fs::path& folder, const BatchOptions& options,
                              double memory_mb, int fd, const PartJob& job) {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  if (!options.verbose) {
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
-    }
-  }
-  limit_address_space(memory_mb);
+  become_worker(options.verbose, memory_mb);
   json message;
   try {
     message = {{"ok", true}, {"report", job(part.input, folder)}};

@@ -52,17 +52,8 @@ void write_all(int fd, const char* data, size_t size) {
                             pid_t parent) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(1);  // the caller died before the line above took effect
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   std::signal(SIGPIPE, SIG_DFL);
-  if (!limits.keep_output) {
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, STDOUT_FILENO);
-      dup2(null, STDERR_FILENO);
-    }
-  }
-  limit_address_space(limits.max_memory_mb);
+  become_worker(limits.keep_output, limits.max_memory_mb);
   std::string message;
   try {
     message = kResult + work();
@@ -80,6 +71,19 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 }  // namespace
+
+void become_worker(bool keep_output, double max_memory_mb) {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!keep_output) {
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+    }
+  }
+  limit_address_space(max_memory_mb);
+}
 
 void limit_address_space(double megabytes) {
   if (megabytes <= 0 || kAddressSanitizer) return;

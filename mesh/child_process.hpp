@@ -42,6 +42,11 @@ struct ChildOutcome {
 /// may hold locks the work needs. Throws Error when no process or pipe can be made.
 ChildOutcome run_in_child(const std::function<std::string()>& work, const ChildLimits& limits = {});
 
+/// What a forked worker process does first: Ctrl-C and SIGTERM end it at once (not the
+/// caller's handlers), its stdout and stderr go to /dev/null unless `keep_output`, and its
+/// address space is limited to `max_memory_mb` (see limit_address_space).
+void become_worker(bool keep_output, double max_memory_mb);
+
 /// Limits the calling process's address space to `megabytes` (never above its hard limit).
 /// Does nothing for megabytes <= 0, and under AddressSanitizer, which reserves terabytes of
 /// address space for its shadow memory so that any limit would fail every allocation.
