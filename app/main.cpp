@@ -61,6 +61,8 @@ struct RawPartOptions {
   std::string dxf_version = "R2000";
   std::string orient = "min-rect";
   std::string side = "neutral";
+  std::string k_factor;
+  std::string k_factor_table;
   std::vector<double> rolling_direction;
 };
 
@@ -75,8 +77,10 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/50 of the part's size, <0: off)");
   add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm");
   add("--thickness", raw.thickness, "sheet thickness in mm, or auto (detected on solids)");
-  add("--k-factor", o.cad.k_factor, "K-factor: the neutral layer lies k*t from the inside of each bend")
-      ->check(CLI::Range(0.0, 1.0));
+  add("--k-factor", raw.k_factor,
+      "K-factor: the neutral layer lies K*t from the inside of each bend (default 0.5), or din6935 "
+      "(DIN's k = 0.65 + 0.5 log10(R/t) below R/t 5, else 1, in units of t/2: K = k/2)");
+  add("--k-factor-table", raw.k_factor_table, "CSV file of rows r_over_t,K: each bend's K, linear between rows");
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
   add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles");
@@ -121,6 +125,26 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     }
   }
   if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
+  if (!raw.k_factor.empty() && !raw.k_factor_table.empty()) {
+    throw Error("give --k-factor or --k-factor-table, not both");
+  }
+  if (raw.k_factor == "din6935") {
+    o.cad.k_factor.source = KFactorRule::Source::din6935;
+  } else if (!raw.k_factor.empty()) {
+    o.cad.k_factor.source = KFactorRule::Source::value;
+    try {
+      o.cad.k_factor.value = std::stod(raw.k_factor);
+    } catch (const std::logic_error&) {
+      o.cad.k_factor.value = -1.0;
+    }
+    if (!(o.cad.k_factor.value > 0 && o.cad.k_factor.value <= 1)) {
+      throw Error("--k-factor '" + raw.k_factor + "' is not a K-factor: give a number in (0, 1] or din6935");
+    }
+  }
+  if (!raw.k_factor_table.empty()) {
+    o.cad.k_factor.source = KFactorRule::Source::table;
+    o.cad.k_factor.table = read_k_factor_table(raw.k_factor_table);
+  }
   if (!raw.cut_edges.empty()) o.sheet.cut_edges = parse_index_list(raw.cut_edges, "--cut-edges");
   o.cad.side = raw.side == "inner" ? SolidSide::inner : raw.side == "outer" ? SolidSide::outer : SolidSide::neutral;
   o.sheet.holes = raw.holes == "keep" ? HoleHandling::keep : HoleHandling::fill;

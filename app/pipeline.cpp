@@ -18,7 +18,8 @@ namespace {
 
 struct LoadedPart {
   TriMesh mesh;
-  double thickness = 1.0;
+  double thickness = 0.0;  ///< 0: a surface given none
+  std::vector<SheetBend> bends;
   std::vector<std::string> warnings;
 };
 
@@ -27,7 +28,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   if (is_mesh_file(input)) {
     CleanResult cleaned = clean_mesh(read_mesh(input), options.clean);
     part.mesh = std::move(cleaned.mesh);
-    part.thickness = options.cad.thickness > 0 ? options.cad.thickness : options.flatten.thickness;
+    part.thickness = options.cad.thickness;
     if (cleaned.report.welded_vertices > 0 || cleaned.report.removed_triangles() > 0) {
       part.warnings.push_back("mesh cleaned: " + std::to_string(cleaned.report.welded_vertices) +
                               " vertices welded, " + std::to_string(cleaned.report.removed_triangles()) +
@@ -37,7 +38,8 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   }
   CadSheet sheet = load_sheet(input, options.cad);
   part.mesh = std::move(sheet.mesh);
-  part.thickness = sheet.thickness > 0 ? sheet.thickness : options.flatten.thickness;
+  part.thickness = sheet.thickness;
+  part.bends = std::move(sheet.bends);
   part.warnings = std::move(sheet.warnings);
   return part;
 }
@@ -97,7 +99,7 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   FlatPart flat;
   flat.result.converged = true;
   FlattenOptions flatten_options = options.flatten;
-  flatten_options.thickness = loaded.thickness;
+  if (loaded.thickness > 0) flatten_options.thickness = loaded.thickness;  // uniform: it never changes the shape
   for (size_t i = 0; i < sheets.size(); ++i) {
     tell("flattening sheet " + std::to_string(i + 1) + " of " + std::to_string(sheets.size()));
     const FlatResult result = flatten(sheets[i].mesh, flatten_options);
@@ -109,13 +111,20 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   }
 
   tell("writing the blank");
+  flat.mesh.charts = loaded.mesh.charts;  // face tags are the part's, in every sheet
   flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
   const std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   json report = make_report(flat.mesh, flat.result, blanks,
                             {input.string(), loaded.warnings, options.contours.tolerance});
   report["options_fingerprint"] = options.options_fingerprint;
-  report["sheet"] = {{"thickness_mm", loaded.thickness},
+  json bends = json::array();
+  for (const SheetBend& bend : loaded.bends) {
+    bends.push_back({{"face", bend.face}, {"shape", bend.shape}, {"inner_radius_mm", bend.inner_radius},
+                     {"angle_deg", bend.angle_deg}, {"k_factor", bend.k_factor}});
+  }
+  report["sheet"] = {{"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
+                     {"bends", bends},
                      {"sheets", sheet_report.sheets},
                      {"holes", sheet_report.holes},
                      {"seams", sheet_report.seams},

@@ -3,6 +3,7 @@
 # file_check.hpp) do not, so users of this library compile without it.
 add_library(cad
   file_check.cpp
+  k_factor.cpp
   occt_read.cpp
   occt_model_check.cpp
   occt_shapes.cpp

@@ -92,7 +92,7 @@ CadInfo describe(const fs::path& path, bool verbose) {
       body.closed = body.free_edges == 0;
       if (body.kind == "solid") {
         mesh_shape(bodies[b].shape, 1e-3 * diagonal, 0.5);
-        const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape, 0.0);
+        const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape);
         body.sheet = sheet.sheet;
         body.thickness = sheet.sheet ? sheet.thickness : 0.0;
         body.note = sheet.sheet ? "sheet-metal solid" : "not a sheet: " + sheet.note;

@@ -5,7 +5,9 @@
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS.hxx>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "cad/occt_read.hpp"
@@ -27,9 +29,26 @@ void check_options(const CadOptions& o) {
   if (!(o.chordal_deflection > 0.0)) fail("the chordal deflection must be > 0 mm");
   if (!(o.relative_deflection >= 0.0)) fail("the relative deflection must be >= 0");
   if (!(o.angular_deflection > 0.0 && o.angular_deflection < M_PI)) fail("the angular deflection must lie in (0, pi) rad");
-  if (!(o.k_factor > 0.0 && o.k_factor <= 1.0)) fail("the K-factor must lie in (0, 1]");
   if (!(o.thickness >= 0.0)) fail("the thickness must be >= 0 mm (0 detects it)");
   if (std::isnan(o.max_edge_length)) fail("the maximum edge length must be a number");
+  check_k_factor_rule(o.k_factor);
+}
+
+std::string mm(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g mm", x);
+  return text;
+}
+
+// The thickness to develop solid `index` with: the measured one, unless the user gave one,
+// which must then agree with it.
+double checked_thickness(const std::string& name, int index, double measured, double given) {
+  if (given == 0.0) return measured;
+  if (std::abs(given - measured) > std::max(0.02 * measured, 1e-3)) {
+    throw Error(name + ": solid " + std::to_string(index) + " is " + mm(measured) + " thick (measured between its sides), "
+                "but the thickness given is " + mm(given) + "; leave the thickness out or give the measured one");
+  }
+  return given;
 }
 
 // A length of the part that bad bounding boxes (untrimmed surfaces) cannot inflate.
@@ -43,6 +62,24 @@ double size_of(const std::vector<TopoDS_Face>& faces, const std::vector<TopoDS_S
 }
 
 std::string plural(int n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
+
+void report(const Development& development, std::vector<std::string>& warnings) {
+  if (development.freeform > 0) {
+    warnings.push_back(plural(development.freeform, "curved face") +
+                       " of a sheet-metal solid are neither cylinders nor cones: they develop as the meshed side, "
+                       "not on the neutral layer");
+  }
+  if (development.walls > 0) {
+    warnings.push_back(plural(development.walls, "face") +
+                       " picked from a sheet-metal solid lie across its thickness (its edge or a hole's side), "
+                       "not on one of its sides: they are developed as plain surfaces joined to the blank");
+  }
+  if (development.sharp > 0) {
+    warnings.push_back(plural(development.sharp, "sharp edge") +
+                       " without a bend radius on either side developed as sharp corners: the blank length there "
+                       "leaves out their bend allowance");
+  }
+}
 
 }  // namespace
 
@@ -58,72 +95,97 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   guarded(path, "building the sheet mesh", [&] {
     const TopTools_IndexedMapOfShape all_faces = face_map(read.shape);
     sheet.cad_faces = all_faces.Extent();
-    const auto tag_of = [&all_faces](const TopoDS_Shape& face) { return all_faces.FindIndex(face) - 1; };
+    const TagOf tag_of = [&all_faces](const TopoDS_Face& face) { return all_faces.FindIndex(face) - 1; };
 
-    std::vector<TopoDS_Face> loose;
+    std::vector<TopoDS_Face> loose, picked;
     std::vector<TopoDS_Shape> solids;
+    for (const Body& body : bodies_of(read.shape)) {
+      if (body.kind == "solid") {
+        solids.push_back(body.shape);
+        continue;
+      }
+      for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next()) loose.push_back(TopoDS::Face(ex.Current()));
+    }
     if (!options.faces.empty()) {
       for (const int i : options.faces) {
         if (i < 0 || i >= all_faces.Extent()) {
           throw Error(name + ": there is no face " + std::to_string(i) + "; the file has faces 0 to " +
                       std::to_string(all_faces.Extent() - 1) + " (see blankflat info)");
         }
-        loose.push_back(TopoDS::Face(all_faces.FindKey(i + 1)));
+        picked.push_back(TopoDS::Face(all_faces.FindKey(i + 1)));
       }
-    } else {
-      for (const Body& body : bodies_of(read.shape)) {
-        if (body.kind == "solid") {
-          solids.push_back(body.shape);
-          continue;
-        }
-        for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next()) loose.push_back(TopoDS::Face(ex.Current()));
-      }
+      loose = picked;
     }
 
-    const double size = size_of(loose, solids);
+    const double size = picked.empty() ? size_of(loose, solids) : size_of(picked, {});
     const double deflection = std::max(options.chordal_deflection, options.relative_deflection * size);
     sheet.chordal_deflection = deflection;
     sheet.max_edge_length = options.max_edge_length == 0.0 ? size / 40.0 : std::max(options.max_edge_length, 0.0);
     const Refinement refinement{sheet.max_edge_length, deflection, options.angular_deflection};
     int skipped_total = 0;
     std::map<double, int> thicknesses;
+    Development loose_development;
+    std::vector<TopoDS_Face> developed;  // loose faces a sheet solid's development covers
     for (size_t s = 0; s < solids.size(); ++s) {
+      std::vector<TopoDS_Face> own;  // picked faces of this solid, as oriented in it
+      if (!picked.empty()) {
+        for (TopExp_Explorer ex(solids[s], TopAbs_FACE); ex.More(); ex.Next()) {
+          const TopoDS_Face& face = TopoDS::Face(ex.Current());
+          const bool wanted = std::any_of(picked.begin(), picked.end(), [&](const TopoDS_Face& f) { return f.IsSame(face); });
+          const bool seen = std::any_of(own.begin(), own.end(), [&](const TopoDS_Face& f) { return f.IsSame(face); });
+          if (wanted && !seen) own.push_back(face);
+        }
+        if (own.empty()) continue;
+      }
       mesh_shape(solids[s], deflection, options.angular_deflection);
-      const SheetSolid analysis = analyse_sheet_solid(solids[s], options.thickness);
+      const SheetSolid analysis = analyse_sheet_solid(solids[s]);
       if (!analysis.sheet) {
+        if (!picked.empty()) continue;  // its faces are plain surfaces
         throw Error(name + ": solid " + std::to_string(s + 1) + " is not a sheet of constant thickness (" +
                     analysis.note + "); blankflat develops surfaces and sheet-metal solids, so export "
                     "the sheet's surface or pick its faces");
       }
-      const SideChoice choice = choose_side(analysis, options.side, options.k_factor);
+      const double t = checked_thickness(name, static_cast<int>(s) + 1, analysis.thickness, options.thickness);
+      ++thicknesses[std::round(t * 1e6) / 1e6];
+      sheet.thickness = t;
+      const std::vector<TopoDS_Face> faces = picked.empty() ? side_faces(analysis, options.side) : own;
+      const Development development = develop_side(analysis, t, faces, options.side, options.k_factor, tag_of);
+      report(development, sheet.warnings);
+      sheet.bends.insert(sheet.bends.end(), development.bends.begin(), development.bends.end());
+      if (!picked.empty()) {
+        // Meshed with the other picked faces, sewn to them.
+        loose_development.charts.insert(loose_development.charts.end(), development.charts.begin(), development.charts.end());
+        loose_development.strips.insert(loose_development.strips.end(), development.strips.begin(), development.strips.end());
+        developed.insert(developed.end(), own.begin(), own.end());
+        continue;
+      }
       std::vector<int> tags;
-      for (const TopoDS_Face& face : choice.faces) tags.push_back(tag_of(face));
+      for (const TopoDS_Face& face : faces) tags.push_back(tag_of(face));
       int skipped = 0;
-      const TriMesh part = weld_faces(choice.faces, tags, refinement, choice.node_map ? &choice.node_map : nullptr, &skipped, sheet.warnings);
+      TriMesh part = weld_faces(faces, tags, refinement, &skipped, sheet.warnings);
+      open_creases(part, development.strips, t);
+      part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
       skipped_total += skipped;
       append(sheet.mesh, part);
-      sheet.faces_used += static_cast<int>(choice.faces.size()) - skipped;
-      ++thicknesses[std::round(analysis.thickness * 1e6) / 1e6];
-      if (options.thickness == 0.0) sheet.thickness = analysis.thickness;
-      if (choice.adjusted_bends > 0) {
-        sheet.warnings.push_back(plural(choice.adjusted_bends, "bend") +
-                                 " turning the other way got a profile of neutral-layer length (the K-factor is not 0.5)");
-      }
-      if (choice.approximate_bends > 0) {
-        sheet.warnings.push_back(plural(choice.approximate_bends, "bend") +
-                                 " turning the other way could not be shortened to the neutral length (K-factor below 0.5 "
-                                 "with bends in both directions): their developed length is approximate");
-      }
-      if (choice.sharp_bends > 0) {
-        sheet.warnings.push_back(plural(choice.sharp_bends, "sharp edge") +
-                                 " (bends without inner radius on both sides) developed as sharp corners of the "
-                                 "neutral layer: the blank length there is approximate");
-      }
+      sheet.faces_used += static_cast<int>(faces.size()) - skipped;
       ++sheet.solids;
     }
     if (thicknesses.size() > 1) sheet.warnings.push_back("the sheet-metal solids differ in thickness; the last one is reported");
+    const bool solid_sheet = !thicknesses.empty();
+    if (!solid_sheet && options.k_factor.source != KFactorRule::Source::none) {
+      sheet.warnings.push_back("the K-factor changes nothing here: a surface develops as it is, bends at their own "
+                               "radius; develop the sheet-metal solid to put each bend on its neutral layer");
+    }
 
     if (!loose.empty()) {
+      std::vector<TopoDS_Face> surfaces;
+      for (const TopoDS_Face& face : loose) {
+        if (std::none_of(developed.begin(), developed.end(), [&](const TopoDS_Face& f) { return f.IsSame(face); })) {
+          surfaces.push_back(face);
+        }
+      }
+      const Development own = develop_surfaces(surfaces, tag_of);
+      loose_development.charts.insert(loose_development.charts.end(), own.charts.begin(), own.charts.end());
       BRepBuilderAPI_Sewing sewing(options.sewing_tolerance);
       for (const TopoDS_Face& face : loose) sewing.Add(face);
       sewing.Perform();
@@ -143,7 +205,9 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
       mesh_shape(sewn, deflection, options.angular_deflection);
       int skipped = 0;
-      const TriMesh part = weld_faces(faces, tags, refinement, nullptr, &skipped, sheet.warnings);
+      TriMesh part = weld_faces(faces, tags, refinement, &skipped, sheet.warnings);
+      open_creases(part, loose_development.strips, sheet.thickness);
+      part.charts.insert(part.charts.end(), loose_development.charts.begin(), loose_development.charts.end());
       skipped_total += skipped;
       append(sheet.mesh, part);
       sheet.faces_used += static_cast<int>(faces.size()) - skipped;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cad/k_factor.hpp"
 #include "mesh/trimesh.hpp"
 
 namespace blankflat {
@@ -19,7 +20,8 @@ enum class SolidSide {
 /// Options of load_sheet(); the defaults are the documented behaviour.
 struct CadOptions {
   /// Faces to use, by the 0-based index describe() lists (the order of the file's face map).
-  /// Empty: every face. Faces picked from a solid are used as plain surfaces.
+  /// Empty: every face. Faces picked from a sheet-metal solid keep its thickness and develop
+  /// like its `side`; faces of other solids are surfaces.
   std::vector<int> faces;
   /// Sewing tolerance in mm: face boundaries closer than this are joined into one sheet.
   double sewing_tolerance = 0.01;
@@ -40,9 +42,11 @@ struct CadOptions {
   /// 0 picks 1/40 of the part's size (some thousands of triangles on a compact sheet); a
   /// negative value keeps BRepMesh's triangles as they are.
   double max_edge_length = 0.0;
-  /// K-factor: the neutral layer of a bend lies k*t from its inner side (0 < k <= 1).
-  double k_factor = 0.5;
-  /// Sheet thickness in mm for solids; 0 detects it from the two opposite sides.
+  /// K-factor of each bend of a sheet-metal solid: its neutral layer lies K t from its inner
+  /// side. Surfaces develop as they are, so it changes nothing there (a warning says so).
+  KFactorRule k_factor;
+  /// Sheet thickness in mm; 0 measures it on solids (surfaces then have none). A solid whose
+  /// measured thickness differs from it by more than 2 % is refused with both figures.
   double thickness = 0.0;
   /// Which surface of a sheet-metal solid is developed.
   SolidSide side = SolidSide::neutral;
@@ -50,14 +54,27 @@ struct CadOptions {
   bool verbose = false;
 };
 
+/// One bend of a sheet-metal solid as it was developed.
+struct SheetBend {
+  int face = -1;  ///< CAD face (as describe() lists): the meshed side's bend face; for a sharp bend, the other side's
+  std::string shape;          ///< "cylinder", "cone", or "sharp" (the meshed side has an inner corner without radius)
+  double inner_radius = 0.0;  ///< mm (a cone's at the middle of its face)
+  double angle_deg = 0.0;     ///< bend angle (a cylinder's or cone's sweep about its axis)
+  double k_factor = 0.5;      ///< the K it develops at: arc length angle x (inner_radius + K t)
+};
+
 /// The sheet of one part, ready for the mesh stages.
 struct CadSheet {
   /// Welded triangles in mm, consistently oriented; face_tags are CAD face indices (as in
   /// describe()); boundary edges on CAD edges carry edge_tags into curves (cad_edge numbers
-  /// the edges of the sewn sheet, 1-based).
+  /// the edges of the sewn sheet, 1-based). Cylinders and cones carry charts of their exact
+  /// development (on a solid's neutral layer, their neutral radius), and a sharp bend of a
+  /// solid is opened into a strip of triangles with a chart of its developed width.
   TriMesh mesh;
-  /// Sheet thickness in mm: detected or given for solids, the option's value for surfaces.
+  /// Sheet thickness in mm: measured (or given and confirmed) on solids, the option's value on
+  /// surfaces, 0 when a surface was given none.
   double thickness = 0.0;
+  std::vector<SheetBend> bends;  ///< every bend of the sheet-metal solids developed on their neutral layer
   int cad_faces = 0;    ///< faces in the file
   int faces_used = 0;   ///< faces tessellated into the mesh
   int solids = 0;       ///< sheet-metal solids developed through one of their sides

@@ -15,14 +15,18 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Vertex.hxx>
+#include <gp_Cone.hxx>
 #include <gp_Cylinder.hxx>
+#include <gp_Lin.hxx>
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <numeric>
+#include <optional>
 
+#include "cad/k_factor.hpp"
 #include "cad/occt_shapes.hpp"
 
 namespace blankflat::cad_detail {
@@ -119,7 +123,11 @@ int find_root(std::vector<int>& parent, int i) {
 
 }  // namespace
 
-SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint) {
+int SheetSolid::creases_on(bool b) const {
+  return static_cast<int>(std::count_if(creases.begin(), creases.end(), [b](const Crease& c) { return c.on_b == b; }));
+}
+
+SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   SheetSolid out;
   TopTools_IndexedMapOfShape faces;
   TopExp::MapShapes(solid, TopAbs_FACE, faces);
@@ -138,7 +146,11 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   const double smooth = std::cos(3.0 * M_PI / 180.0);
-  std::vector<std::pair<int, int>> creases;
+  struct Sharp {
+    TopoDS_Edge edge;
+    int i1, i2;
+  };
+  std::vector<Sharp> creases;
   for (int e = 1; e <= edge_faces.Extent(); ++e) {
     const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(e));
     const TopTools_ListOfShape& around = edge_faces.FindFromIndex(e);
@@ -149,7 +161,7 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
     if (!normal_on_edge(edge, f1, n1) || !normal_on_edge(edge, f2, n2)) continue;
     const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
     const bool tangent = n1.Dot(n2) > smooth;
-    if (!tangent) creases.emplace_back(i1, i2);
+    if (!tangent) creases.push_back({edge, i1, i2});
     if (tangent || concave_edge(edge, f1, f2)) parent[find_root(parent, i1)] = find_root(parent, i2);
   }
   std::vector<double> region_area(n, 0.0);
@@ -168,11 +180,10 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
     if (root == regions[0]) out.side_a.push_back(oriented[i]);
     if (root == regions[1]) out.side_b.push_back(oriented[i]);
   }
-  for (const auto& [i1, i2] : creases) {
-    const int root = find_root(parent, i1);
-    if (root != find_root(parent, i2)) continue;
-    if (root == regions[0]) ++out.creases_a;
-    if (root == regions[1]) ++out.creases_b;
+  for (const Sharp& c : creases) {
+    const int root = find_root(parent, c.i1);
+    if (root != find_root(parent, c.i2) || (root != regions[0] && root != regions[1])) continue;
+    out.creases.push_back({c.edge, oriented[c.i1], oriented[c.i2], root == regions[1]});
   }
   out.area_a = region_area[regions[0]];
   out.area_b = region_area[regions[1]];
@@ -186,7 +197,7 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
   }
   std::vector<double> sorted = d;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double t = thickness_hint > 0.0 ? thickness_hint : sorted[sorted.size() / 2];
+  const double t = sorted[sorted.size() / 2];
   const double tolerance = std::max(0.02 * t, 1e-3);
   const auto close = std::count_if(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= tolerance; });
   out.thickness = t;
@@ -207,144 +218,149 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint)
   return out;
 }
 
-SideChoice choose_side(const SheetSolid& solid, SolidSide side, double k) {
-  SideChoice choice;
-  if (side == SolidSide::outer || side == SolidSide::inner) {
-    choice.faces = side == SolidSide::outer ? solid.side_a : solid.side_b;
-    return choice;
-  }
-  const bool use_b = solid.creases_b < solid.creases_a;
-  choice.faces = use_b ? solid.side_b : solid.side_a;
-  choice.sharp_bends = use_b ? solid.creases_b : solid.creases_a;
-  const double t = solid.thickness;
+namespace {
 
-  // Per curved face of side a: the offset towards side b that puts it on its neutral layer.
-  struct Bend {
-    bool cylinder = false;
-    double offset = 0.0;
-    double area = 0.0;
-    bool inner = false;
-    double radius = 0.0;
-    gp_Ax1 axis;
-    double u_min = 0.0, sweep = 0.0;
-    double profile = 0.0;  // sin^2 bulge amplitude (mm) when the common offset does not fit
-  };
-  const int n = static_cast<int>(choice.faces.size());
-  std::vector<Bend> bends(n);
-  std::vector<std::shared_ptr<BRepAdaptor_Surface>> surfaces(n);
-  auto index = std::make_shared<TopTools_IndexedMapOfShape>();
-  double vote_k = 0.0, vote_other = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const TopoDS_Face& face = choice.faces[i];
-    index->Add(face);
-    surfaces[i] = std::make_shared<BRepAdaptor_Surface>(face);
-    const BRepAdaptor_Surface& s = *surfaces[i];
-    if (s.GetType() != GeomAbs_Cylinder && s.GetType() != GeomAbs_Cone) continue;
-    double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-    BRepTools::UVBounds(face, u0, u1, v0, v1);
-    gp_Pnt p;
-    gp_Vec normal;
-    if (!oriented_normal(s, face, 0.5 * (u0 + u1), 0.5 * (v0 + v1), p, normal)) continue;
-    Bend& b = bends[i];
-    b.axis = s.GetType() == GeomAbs_Cylinder ? s.Cylinder().Axis() : s.Cone().Axis();
-    gp_Vec radial(b.axis.Location(), p);
-    radial -= gp_Vec(b.axis.Direction()) * radial.Dot(gp_Vec(b.axis.Direction()));
-    // The outward normal of the inner (concave) side points towards the axis.
-    b.inner = normal.Dot(radial) < 0.0;
-    b.offset = b.inner ? k * t : (1.0 - k) * t;
-    b.area = face_area(face);
-    (b.inner ? vote_k : vote_other) += b.area;
-    if (s.GetType() == GeomAbs_Cylinder) {
-      b.cylinder = true;
-      b.radius = s.Cylinder().Radius();
-      b.u_min = u0;
-      b.sweep = u1 - u0;
-    }
-  }
-  const bool any_bend = vote_k + vote_other > 0.0;
-  const double offset = !any_bend ? 0.5 * t : vote_k >= vote_other ? k * t : (1.0 - k) * t;
+// A cylinder or cone face: its axis, which side of it the material lies on, and its sweep.
+struct Curved {
+  bool cylinder = false;
+  gp_Ax1 axis;
+  gp_Pnt apex;              // cone
+  double semi_angle = 0.0;  // cone, > 0
+  gp_Pnt middle;            // the face's middle
+  double radius = 0.0;      // distance of the face's middle from the axis
+  double sweep = 0.0;       // angle about the axis, rad
+  bool inner = false;       // concave side: the material lies away from the axis
+};
 
-  for (Bend& b : bends) {
-    if (!b.cylinder || std::abs(b.offset - offset) < 1e-12 || b.sweep <= 0.0) continue;
-    // Radius after the common offset, and the neutral radius the bend should develop to.
-    const double r = b.inner ? b.radius + offset : b.radius - offset;
-    const double neutral = b.inner ? b.radius + k * t : b.radius - t + k * t;
-    const double target = b.sweep * neutral;
-    const auto length = [&](double delta) {  // arc length of r + delta sin^2(pi phi / sweep)
-      const int steps = 512;
-      const double h = b.sweep / steps;
-      double sum = 0.0;
-      for (int j = 0; j <= steps; ++j) {
-        const double phi = j * h, w = M_PI / b.sweep;
-        const double rr = r + delta * std::pow(std::sin(w * phi), 2);
-        const double dr = delta * w * std::sin(2.0 * w * phi);
-        const double f = std::sqrt(rr * rr + dr * dr);
-        sum += f * ((j == 0 || j == steps) ? 1.0 : (j % 2 == 1 ? 4.0 : 2.0));
-      }
-      return sum * h / 3.0;
-    };
-    double delta = 2.0 * (neutral - r);
-    bool reached = false;
-    for (int iteration = 0; iteration < 30; ++iteration) {
-      const double f = length(delta) - target;
-      if (std::abs(f) < 1e-9 * target) {
-        reached = true;
-        break;
-      }
-      const double h = 1e-6 * (1.0 + std::abs(delta));
-      delta -= f / ((length(delta + h) - length(delta - h)) / (2.0 * h));
-    }
-    // A profile between fixed ends cannot be shorter than its chord: there Newton stalls.
-    if (!reached || !std::isfinite(delta) || std::abs(delta) >= r) {
-      ++choice.approximate_bends;
-      delta = std::isfinite(delta) ? std::clamp(delta, -0.5 * r, 0.5 * r) : 0.0;
-    }
-    b.profile = delta;
-    ++choice.adjusted_bends;
+std::optional<Curved> curved_face(const TopoDS_Face& face) {
+  const BRepAdaptor_Surface s(face);
+  if (s.GetType() != GeomAbs_Cylinder && s.GetType() != GeomAbs_Cone) return std::nullopt;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  gp_Pnt p;
+  gp_Vec normal;
+  if (!oriented_normal(s, face, 0.5 * (u0 + u1), 0.5 * (v0 + v1), p, normal)) return std::nullopt;
+  Curved c;
+  c.cylinder = s.GetType() == GeomAbs_Cylinder;
+  c.axis = c.cylinder ? s.Cylinder().Axis() : s.Cone().Axis();
+  if (!c.cylinder) {
+    c.apex = s.Cone().Apex();
+    c.semi_angle = std::abs(s.Cone().SemiAngle());
   }
-
-  // One face's placement: offset along its normal, then the bend profile if it has one.
-  const auto place = [surfaces, bends, offset](int i, const TopoDS_Face& face, const gp_Pnt2d& uv, const gp_Pnt& p) {
-    gp_Pnt on;
-    gp_Vec normal;
-    if (!oriented_normal(*surfaces[i], face, uv.X(), uv.Y(), on, normal)) return p;
-    const gp_Pnt q = p.Translated(-offset * normal);  // inwards, towards the other side
-    const Bend& b = bends[i];
-    if (b.profile == 0.0) return q;
-    const gp_Vec axis(b.axis.Direction());
-    const gp_Vec w(b.axis.Location(), q);
-    const gp_Vec along = axis * w.Dot(axis);
-    const gp_Vec radial = w - along;
-    const double r = radial.Magnitude();
-    if (r < 1e-12) return q;
-    const double s = std::sin(M_PI * (uv.X() - b.u_min) / b.sweep);
-    return b.axis.Location().Translated(along + radial * ((r + b.profile * s * s) / r));
-  };
-  choice.node_map = [index, surfaces, place, offset](const std::vector<NodeUse>& uses, const gp_Pnt& p) {
-    std::vector<gp_Vec> normals;
-    for (const NodeUse& use : uses) {
-      const int i = index->FindIndex(*use.face) - 1;
-      gp_Pnt on;
-      gp_Vec normal;
-      if (i >= 0 && oriented_normal(*surfaces[i], *use.face, use.uv.X(), use.uv.Y(), on, normal)) normals.push_back(normal);
-    }
-    const bool smooth = std::all_of(normals.begin(), normals.end(), [&](const gp_Vec& n) { return n.Dot(normals[0]) > 1.0 - 1e-9; });
-    if (smooth) {
-      const int i = index->FindIndex(*uses[0].face) - 1;
-      return i < 0 ? p : place(i, *uses[0].face, uses[0].uv, p);
-    }
-    // On a sharp edge: the point `offset` inside every face meeting here (least squares).
-    Eigen::Matrix3d a = 1e-9 * Eigen::Matrix3d::Identity();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    for (const gp_Vec& n : normals) {
-      const Eigen::Vector3d e(n.X(), n.Y(), n.Z());
-      a += e * e.transpose();
-      rhs -= offset * e;
-    }
-    const Eigen::Vector3d y = a.ldlt().solve(rhs);
-    return gp_Pnt(p.X() + y.x(), p.Y() + y.y(), p.Z() + y.z());
-  };
-  return choice;
+  gp_Vec radial(c.axis.Location(), p);
+  radial -= gp_Vec(c.axis.Direction()) * radial.Dot(gp_Vec(c.axis.Direction()));
+  c.middle = p;
+  c.radius = radial.Magnitude();
+  c.inner = normal.Dot(radial) < 0.0;  // the outward normal of the concave side points at the axis
+  c.sweep = u1 - u0;
+  return c;
 }
 
+Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
+
+// The chart of a curved face whose neutral layer lies `offset` from it (mm, positive away
+// from the axis).
+FaceChart chart_of(const Curved& c, int tag, double offset) {
+  FaceChart chart;
+  chart.face = tag;
+  chart.direction = vec(c.axis.Direction().XYZ());
+  if (c.cylinder) {
+    chart.kind = FaceChart::Kind::cylinder;
+    chart.origin = vec(c.axis.Location().XYZ());
+    chart.radius = c.radius + offset;
+  } else {
+    chart.kind = FaceChart::Kind::cone;
+    chart.origin = vec(c.apex.XYZ());
+    if (chart.direction.dot(vec(c.middle.XYZ()) - chart.origin) < 0.0) chart.direction = -chart.direction;
+    chart.sin_half_angle = std::sin(c.semi_angle);
+    chart.cos_half_angle = std::cos(c.semi_angle);
+    // Offsetting a cone by d along its normal moves its apex d cot(half-angle) along the slant.
+    chart.slant_offset = offset * chart.cos_half_angle / chart.sin_half_angle;
+  }
+  return chart;
+}
+
+bool contains(const std::vector<TopoDS_Face>& faces, const TopoDS_Shape& face) {
+  return std::any_of(faces.begin(), faces.end(), [&](const TopoDS_Face& f) { return f.IsSame(face); });
+}
+
+// The face of `side` that is the outer face of the bend whose inner corner is `edge`: a
+// cylinder whose axis is the edge.
+const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<TopoDS_Face>& side, double thickness) {
+  TopoDS_Vertex first, last;
+  TopExp::Vertices(edge, first, last);
+  if (first.IsNull() || last.IsNull()) return nullptr;
+  const double tolerance = 1e-2 * thickness;
+  for (const TopoDS_Face& face : side) {
+    const std::optional<Curved> c = curved_face(face);
+    if (!c || !c->cylinder || c->inner) continue;
+    const gp_Lin axis(c->axis);
+    if (axis.Distance(BRep_Tool::Pnt(first)) < tolerance && axis.Distance(BRep_Tool::Pnt(last)) < tolerance) return &face;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side) {
+  if (side == SolidSide::outer) return solid.side_a;
+  if (side == SolidSide::inner) return solid.side_b;
+  return solid.creases_on(true) < solid.creases_on(false) ? solid.side_b : solid.side_a;
+}
+
+Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces, SolidSide side,
+                         const KFactorRule& rule, const TagOf& tag_of) {
+  Development out;
+  const bool neutral = side == SolidSide::neutral;
+  for (const TopoDS_Face& face : faces) {
+    if (!contains(solid.side_a, face) && !contains(solid.side_b, face)) {
+      ++out.walls;
+      continue;
+    }
+    const std::optional<Curved> c = curved_face(face);
+    if (!c) {
+      if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) ++out.freeform;
+      continue;
+    }
+    if (!neutral) {
+      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
+      continue;
+    }
+    // The inner radius is the concave side's curvature radius (a cone's across its generator).
+    const double curvature_radius = c->cylinder ? c->radius : c->radius / std::cos(c->semi_angle);
+    const double inner_radius = std::max(c->inner ? curvature_radius : curvature_radius - t, 0.0);
+    const double k = k_factor_for(rule, inner_radius, t);
+    out.charts.push_back(chart_of(*c, tag_of(face), c->inner ? k * t : -(1.0 - k) * t));
+    out.bends.push_back({tag_of(face), c->cylinder ? "cylinder" : "cone", inner_radius, c->sweep * 180.0 / M_PI, k});
+  }
+  if (!neutral) return out;
+  for (const Crease& crease : solid.creases) {
+    if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
+    const TopoDS_Face* outer = concave_edge(crease.edge, crease.f1, crease.f2)
+                                   ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
+                                   : nullptr;
+    gp_Vec n1, n2;
+    if (outer == nullptr || !normal_on_edge(crease.edge, crease.f1, n1) || !normal_on_edge(crease.edge, crease.f2, n2)) {
+      ++out.sharp;
+      continue;
+    }
+    const double angle = n1.Angle(n2);
+    const double k = k_factor_for(rule, 0.0, t);
+    out.strips.push_back({tag_of(crease.f1), tag_of(crease.f2), tag_of(*outer), angle * k * t});
+    out.bends.push_back({tag_of(*outer), "sharp", 0.0, angle * 180.0 / M_PI, k});
+  }
+  return out;
+}
+
+Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf& tag_of) {
+  Development out;
+  for (const TopoDS_Face& face : faces) {
+    if (const std::optional<Curved> c = curved_face(face)) {
+      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
+    } else if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) {
+      ++out.freeform;
+    }
+  }
+  return out;
+}
 }  // namespace blankflat::cad_detail

@@ -1,48 +1,70 @@
 #pragma once
 // Internal to cad/: recognising a sheet-metal solid (two opposite sides a constant thickness
-// apart) and mapping one side onto the neutral layer.
+// apart), and how the faces of one of its sides, or loose faces, develop.
 
+#include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "cad/load_sheet.hpp"
-#include "cad/occt_weld.hpp"
+#include "cad/sheet_mesh_ops.hpp"
 
 namespace blankflat::cad_detail {
 
+/// A sharp (non-tangent) edge between two faces of one side.
+struct Crease {
+  TopoDS_Edge edge;
+  TopoDS_Face f1, f2;  ///< as oriented in the solid
+  bool on_b = false;   ///< on side_b, else side_a
+};
+
 struct SheetSolid {
   bool sheet = false;
-  double thickness = 0.0;
-  std::string note;  ///< why it is not a sheet
-  std::vector<TopoDS_Face> side_a, side_b;  ///< side_a has the larger area
+  double thickness = 0.0;  ///< measured: the median distance between the two sides
+  std::string note;        ///< why it is not a sheet
+  std::vector<TopoDS_Face> side_a, side_b;  ///< as oriented in the solid; side_a has the larger area
   double area_a = 0.0, area_b = 0.0, area_total = 0.0;
-  int creases_a = 0, creases_b = 0;  ///< sharp (non-tangent) edges inside each side
+  std::vector<Crease> creases;
+  int creases_on(bool b) const;
 };
 
 /// Splits the faces of `solid` into regions joined across tangent edges and across concave
 /// edges (the inner corner of a bend without radius; walls and hole sides always meet a side
-/// at a convex edge), takes the two largest as the sides and checks that every sampled point of each lies `thickness` from the
-/// other (measured when thickness_hint is 0). The solid must be tessellated already (samples
-/// are taken at triangle centres on the surface).
-SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid, double thickness_hint);
+/// at a convex edge), takes the two largest as the sides, measures their distance and checks
+/// that nearly every sampled point of each lies that far from the other. The solid must be
+/// tessellated already (samples are taken at triangle centres on the surface).
+SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
 
-/// The faces to tessellate for `side` and how to move their nodes: the side itself for inner
-/// and outer; for neutral, the side with fewer sharp edges, offset towards the other so that
-/// every cylindrical or conical bend lies k*t from its inner side. Bends that disagree with
-/// the common offset (bends turning the other way when k != 0.5) keep their angle and get a
-/// profile of the neutral arc length instead, so the developed width of every bend is
-/// theta (R + k t) - as long as that length exceeds the bend's chord (k >= 0.5, or small
-/// changes); shorter ones are counted as approximate. Vertices on a sharp edge move to the point at the offset from both faces.
-struct SideChoice {
-  std::vector<TopoDS_Face> faces;
-  NodeMap node_map;  ///< empty for inner and outer
-  int adjusted_bends = 0;
-  int approximate_bends = 0;  ///< adjusted bends whose neutral length cannot be reached that way
-  int sharp_bends = 0;  ///< sharp edges inside the offset side: no bend arc is developed there
+/// The faces to mesh for `side`: side_a (outer), side_b (inner), or for neutral the side with
+/// fewer sharp edges, which then need the fewest strips.
+std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side);
+
+/// How a set of faces develops: the charts of its curved faces, its bends, and the sharp
+/// bends to open into strips after meshing.
+struct Development {
+  std::vector<FaceChart> charts;
+  std::vector<SheetBend> bends;
+  std::vector<CreaseStrip> strips;
+  int freeform = 0;  ///< curved faces that are neither cylinders nor cones: they rest as meshed
+  int sharp = 0;     ///< sharp edges left sharp: no bend face on the other side stands for them
+  int walls = 0;     ///< faces across the thickness (edges, hole sides): they rest as meshed
 };
-SideChoice choose_side(const SheetSolid& solid, SolidSide side, double k_factor);
+
+using TagOf = std::function<int(const TopoDS_Face&)>;
+
+/// Development of `faces`, each a face of one of `solid`'s sides (others, the walls, rest as
+/// meshed). For neutral, every cylinder and cone develops on its neutral radius R + K t at the
+/// K the rule gives for its R / t, and every sharp inner corner inside `faces` whose other
+/// side has the bend's outer face becomes a strip of width theta K t; for inner and outer,
+/// every face develops as it is. `thickness` is the sheet's (measured or given).
+Development develop_side(const SheetSolid& solid, double thickness, const std::vector<TopoDS_Face>& faces,
+                         SolidSide side, const KFactorRule& rule, const TagOf& tag_of);
+
+/// Development of loose faces: every cylinder and cone at its own radius.
+Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf& tag_of);
 
 }  // namespace blankflat::cad_detail

@@ -61,14 +61,13 @@ struct Node {
 }  // namespace
 
 TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const Refinement& refinement,
-                   const NodeMap* node_map, int* skipped, std::vector<std::string>& warnings) {
+                   int* skipped, std::vector<std::string>& warnings) {
   TopTools_IndexedMapOfShape edge_map, vertex_map;
   for (const TopoDS_Face& face : faces) {
     TopExp::MapShapes(face, TopAbs_EDGE, edge_map);
     TopExp::MapShapes(face, TopAbs_VERTEX, vertex_map);
   }
   std::vector<gp_Pnt> raw;                 // vertex positions on the CAD surfaces
-  std::vector<std::vector<NodeUse>> uses;  // per vertex, when node_map is given
   std::vector<std::array<int, 3>> triangles;
   std::vector<int> triangle_tags;
   std::vector<int> vertex_global(vertex_map.Extent() + 1, -1);
@@ -172,7 +171,6 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         if (*slot < 0) {
           if (global[node] < 0) {
             raw.push_back(nodes[node].p);
-            if (node_map != nullptr) uses.emplace_back();
             global[node] = static_cast<int>(raw.size()) - 1;
           }
           *slot = global[node];
@@ -305,12 +303,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
     for (size_t i = 0; i < nodes.size(); ++i) {
       if (global[i] < 0) {
         raw.push_back(nodes[i].p);
-        if (node_map != nullptr) uses.emplace_back();
         global[i] = static_cast<int>(raw.size()) - 1;
-      }
-      if (node_map != nullptr && has_uv) {
-        auto& list = uses[static_cast<size_t>(global[i])];
-        if (list.empty() || list.back().face != &face) list.push_back({&face, nodes[i].uv});
       }
     }
     const bool flip = face.Orientation() == TopAbs_REVERSED;
@@ -334,8 +327,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   TriMesh mesh;
   mesh.V.resize(static_cast<Eigen::Index>(raw.size()), 3);
   for (size_t i = 0; i < raw.size(); ++i) {
-    const gp_Pnt p = node_map != nullptr && !uses[i].empty() ? (*node_map)(uses[i], raw[i]) : raw[i];
-    mesh.V.row(static_cast<Eigen::Index>(i)) << p.X(), p.Y(), p.Z();
+    mesh.V.row(static_cast<Eigen::Index>(i)) << raw[i].X(), raw[i].Y(), raw[i].Z();
   }
   mesh.F.resize(static_cast<Eigen::Index>(triangles.size()), 3);
   mesh.face_tags.resize(static_cast<Eigen::Index>(triangles.size()));

@@ -3,26 +3,13 @@
 // along the edges they share.
 
 #include <TopoDS_Face.hxx>
-#include <gp_Pnt.hxx>
-#include <gp_Pnt2d.hxx>
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "mesh/trimesh.hpp"
 
 namespace blankflat::cad_detail {
-
-/// One face's view of a mesh vertex: the face and the vertex's surface parameters on it.
-struct NodeUse {
-  const TopoDS_Face* face = nullptr;
-  gp_Pnt2d uv;
-};
-
-/// Where a mesh vertex at p, seen by `uses` (one entry per face meeting there), goes in the
-/// mesh; used to move a solid's side onto its neutral layer.
-using NodeMap = std::function<gp_Pnt(const std::vector<NodeUse>& uses, const gp_Pnt& p)>;
 
 /// Welds the triangulations of `faces` (already meshed) into one mesh: nodes of a shared
 /// edge's polygon on triangulation become one vertex per polygon position, nodes on a CAD
@@ -40,6 +27,6 @@ struct Refinement {
   double angle = 0.0;       ///< angular deflection, rad
 };
 TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const Refinement& refinement,
-                   const NodeMap* node_map, int* skipped, std::vector<std::string>& warnings);
+                   int* skipped, std::vector<std::string>& warnings);
 
 }  // namespace blankflat::cad_detail

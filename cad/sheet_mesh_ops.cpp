@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -96,6 +97,105 @@ void remove_unused_vertices(TriMesh& mesh) {
   mesh.edge_tags = tags;
 }
 
+int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double thickness) {
+  int opened = 0;
+  for (const CreaseStrip& crease : creases) {
+    const Eigen::Index nf = mesh.F.rows();
+    const auto tag = [&mesh](Eigen::Index t) { return mesh.face_tags(t); };
+    std::map<Key, Eigen::Index> runs;  // directed edge -> the triangle that runs it
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      for (int j = 0; j < 3; ++j) runs[{mesh.F(t, j), mesh.F(t, (j + 1) % 3)}] = t;
+    }
+    std::vector<Key> edges;  // as face_a's triangles run them
+    for (const auto& [edge, t] : runs) {
+      const auto other = runs.find({edge.second, edge.first});
+      if (tag(t) == crease.face_a && other != runs.end() && tag(other->second) == crease.face_b) edges.push_back(edge);
+    }
+    if (edges.empty()) continue;
+    ++opened;
+    std::vector<int> on_crease;
+    for (const auto& [a, b] : edges) on_crease.insert(on_crease.end(), {a, b});
+    std::sort(on_crease.begin(), on_crease.end());
+    on_crease.erase(std::unique(on_crease.begin(), on_crease.end()), on_crease.end());
+    const Eigen::Vector3d o = mesh.V.row(on_crease.front());
+    int far = on_crease.front();
+    for (const int v : on_crease) {
+      if ((mesh.V.row(v).transpose() - o).squaredNorm() > (mesh.V.row(far).transpose() - o).squaredNorm()) far = v;
+    }
+    const Eigen::Vector3d d = (mesh.V.row(far).transpose() - o).normalized();
+    // Directions from the crease into each face, and the lowest triangle standing on it.
+    const auto across = [&](Eigen::Index t, const Key& edge) {
+      int third = 0;
+      for (int j = 0; j < 3; ++j) {
+        if (mesh.F(t, j) != edge.first && mesh.F(t, j) != edge.second) third = mesh.F(t, j);
+      }
+      const Eigen::Vector3d w = mesh.V.row(third).transpose() - o;
+      return Eigen::Vector3d(w - w.dot(d) * d);
+    };
+    Eigen::Vector3d u1 = Eigen::Vector3d::Zero(), u2 = Eigen::Vector3d::Zero();
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Key& edge : edges) {
+      const Eigen::Vector3d w1 = across(runs[edge], edge), w2 = across(runs[{edge.second, edge.first}], edge);
+      u1 += w1.normalized();
+      u2 += w2.normalized();
+      lowest = std::min({lowest, w1.norm(), w2.norm()});
+    }
+    u1.normalize();
+    u2.normalize();
+    const double delta = std::min(0.05 * thickness, 0.25 * lowest);
+
+    // Triangles on face_b's side of the crease take the copies; so do their boundary edges.
+    std::vector<int> copy(static_cast<size_t>(mesh.V.rows()), -1);
+    int count = static_cast<int>(mesh.V.rows());
+    for (const int v : on_crease) copy[v] = count++;
+    std::vector<char> on_b(static_cast<size_t>(nf), 0);
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      bool touches = false;
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int j = 0; j < 3; ++j) {
+        touches = touches || copy[mesh.F(t, j)] >= 0;
+        centre += mesh.V.row(mesh.F(t, j)).transpose() / 3.0;
+      }
+      if (!touches) continue;
+      on_b[t] = tag(t) == crease.face_b || (tag(t) != crease.face_a && (centre - o).dot(u2 - u1) > 0.0);
+    }
+    for (EdgeTag& edge : mesh.edge_tags) {
+      if (copy[edge.a] < 0 && copy[edge.b] < 0) continue;
+      auto t = runs.find({edge.a, edge.b});  // a boundary edge: one triangle runs it, one way
+      if (t == runs.end()) t = runs.find({edge.b, edge.a});
+      if (t == runs.end() || !on_b[t->second]) continue;
+      if (copy[edge.a] >= 0) edge.a = copy[edge.a];
+      if (copy[edge.b] >= 0) edge.b = copy[edge.b];
+    }
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      for (int j = 0; j < 3 && on_b[t]; ++j) {
+        if (copy[mesh.F(t, j)] >= 0) mesh.F(t, j) = copy[mesh.F(t, j)];
+      }
+    }
+    mesh.V.conservativeResize(count, 3);
+    for (const int v : on_crease) {
+      mesh.V.row(copy[v]) = mesh.V.row(v) + delta * u2.transpose();
+      mesh.V.row(v) += delta * u1.transpose();
+    }
+    // The strip, run against face_a's triangles along the crease.
+    mesh.F.conservativeResize(nf + 2 * static_cast<Eigen::Index>(edges.size()), 3);
+    mesh.face_tags.conservativeResize(mesh.F.rows());
+    Eigen::Index row = nf;
+    for (const auto& [a, b] : edges) {
+      mesh.F.row(row++) << b, a, copy[a];
+      mesh.F.row(row++) << b, copy[a], copy[b];
+    }
+    mesh.face_tags.tail(mesh.F.rows() - nf).setConstant(crease.strip_face);
+    FaceChart strip;
+    strip.face = crease.strip_face;
+    strip.kind = FaceChart::Kind::stretch;
+    strip.direction = (u2 - u1).normalized();
+    strip.factor = (crease.width + 2.0 * delta) / (delta * (u2 - u1).norm());
+    mesh.charts.push_back(strip);
+  }
+  return opened;
+}
+
 void append(TriMesh& mesh, const TriMesh& part) {
   const int v0 = mesh.vertex_count(), f0 = mesh.triangle_count(), c0 = static_cast<int>(mesh.curves.size());
   mesh.V.conservativeResize(v0 + part.V.rows(), 3);
@@ -105,6 +205,7 @@ void append(TriMesh& mesh, const TriMesh& part) {
   mesh.face_tags.conservativeResize(f0 + part.F.rows());
   mesh.face_tags.tail(part.F.rows()) = part.face_tags;
   mesh.curves.insert(mesh.curves.end(), part.curves.begin(), part.curves.end());
+  mesh.charts.insert(mesh.charts.end(), part.charts.begin(), part.charts.end());
   for (EdgeTag tag : part.edge_tags) mesh.edge_tags.push_back({tag.a + v0, tag.b + v0, tag.curve + c0});
 }
 

@@ -1,6 +1,7 @@
 add_library(flatten
   flatten.cpp
   metrics.cpp
+  rest.cpp
 )
 add_library(blankflat::flatten ALIAS flatten)
 set_target_properties(flatten PROPERTIES OUTPUT_NAME blankflat_flatten)

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
+
+#include "mesh/trimesh.hpp"
 
 namespace blankflat::detail {
 
@@ -42,6 +45,10 @@ inline LocalTriangle local_triangle(const Eigen::Vector3d& p1, const Eigen::Vect
   t.c = (e2 - t.b * ex).norm();
   return t;
 }
+
+/// Every triangle's rest shape in the paper's local frame: from the chart of its face tag
+/// (mesh.charts) where there is one, else its 3D triangle.
+std::vector<LocalTriangle> rest_triangles(const TriMesh& mesh);
 
 /// Deformation gradient of the map from the triangle's local frame to flat positions x1..x3.
 inline Eigen::Matrix2d deformation_gradient(const LocalTriangle& t, const Eigen::Vector2d& x1, const Eigen::Vector2d& x2,

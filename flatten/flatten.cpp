@@ -201,20 +201,18 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   s.F.resize(nf);
   s.weight.resize(nf);
   s.real.resize(nf);
-  s.ref.resize(nf);
+  s.ref = detail::rest_triangles(mesh);
   double edge_sum = 0.0;
   for (int t = 0; t < nf; ++t) {
     for (int k = 0; k < 3; ++k) s.F[t][k] = index[mesh.F(t, k)];
     const bool filler = mesh.face_tags.size() == nf && mesh.face_tags(t) == kFillerTag;
     s.real[t] = !filler;
     s.weight[t] = filler ? o.filler_stiffness : 1.0;
-    const Eigen::Vector3d p1 = s.V.row(s.F[t][0]), p2 = s.V.row(s.F[t][1]), p3 = s.V.row(s.F[t][2]);
-    const detail::LocalTriangle r = detail::local_triangle(p1, p2, p3);
+    const detail::LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
                   " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first");
-    s.ref[t] = r;
-    edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
+    edge_sum += r.a + std::hypot(r.b, r.c) + std::hypot(r.a - r.b, r.c);
   }
   s.mean_edge = edge_sum / (3.0 * nf);
   // The blank's area and every figure are measured over real triangles: filler alone has none.
@@ -557,16 +555,17 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
 }
 
 /// The Hermitian normal-equation block of one triangle: for every corner p1 (next p2,
-/// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the 3D angle alpha and length ratio
-/// lambda (eq. 1, 3). In complex positions that residual is z3 - z1 - w (z2 - z1) with
-/// w = lambda e^(i alpha).
+/// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the rest shape's angle alpha and length
+/// ratio lambda (eq. 1, 3; the paper's 3D triangle, or its chart's exact shape). In complex
+/// positions that residual is z3 - z1 - w (z2 - z1) with w = lambda e^(i alpha).
 Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
   Eigen::Matrix3cd k = Eigen::Matrix3cd::Zero();
+  const detail::LocalTriangle& r = s.ref[t];
+  const Eigen::Vector2d q[3] = {{0.0, 0.0}, {r.a, 0.0}, {r.b, r.c}};  // counter-clockwise
   for (int c = 0; c < 3; ++c) {
-    const Eigen::Vector3d p1 = s.V.row(s.F[t][c]), p2 = s.V.row(s.F[t][(c + 1) % 3]), p3 = s.V.row(s.F[t][(c + 2) % 3]);
-    const Eigen::Vector3d e2 = p2 - p1, e3 = p3 - p1;
+    const Eigen::Vector2d e2 = q[(c + 1) % 3] - q[c], e3 = q[(c + 2) % 3] - q[c];
     const double l2 = e2.squaredNorm();
-    const Complex w(e2.dot(e3) / l2, e2.cross(e3).norm() / l2);
+    const Complex w(e2.dot(e3) / l2, detail::cross(e2, e3) / l2);
     Eigen::RowVector3cd row;
     row(c) = w - 1.0;
     row((c + 1) % 3) = -w;

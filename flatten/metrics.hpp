@@ -20,7 +20,8 @@ struct Distortion {
   Eigen::VectorXd eps2;  ///< #F minor principal strain (NaN for filler and degenerate triangles)
 };
 
-/// Measures the flat positions `uv` (#V x 2) of `mesh` against its 3D geometry. Filler
+/// Measures the flat positions `uv` (#V x 2) of `mesh` against its rest shapes (the charts of
+/// its faces, else its 3D triangles). Filler
 /// triangles and degenerate ones (smallest height below 1e-10 of the longest edge, whose
 /// angles mean nothing) are left out of every figure.
 Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv);

@@ -218,6 +218,7 @@ CleanResult clean_mesh(const TriMesh& mesh, const CleanOptions& options) {
   for (int v = 0; v < nv; ++v) result.vertex_map[v] = number[rep[v]];
 
   out.curves = mesh.curves;
+  out.charts = mesh.charts;
   for (const EdgeTag& e : mesh.edge_tags) {
     const bool valid = e.a >= 0 && e.a < nv && e.b >= 0 && e.b < nv;
     const int a = valid ? result.vertex_map[e.a] : -1, b = valid ? result.vertex_map[e.b] : -1;

@@ -41,7 +41,7 @@ struct CleanReport {
 };
 
 struct CleanResult {
-  TriMesh mesh;  ///< face_tags, curves and edge_tags carried over (renumbered)
+  TriMesh mesh;  ///< face_tags, curves, edge_tags and charts carried over (renumbered)
   CleanReport report;
   Eigen::VectorXi vertex_map;       ///< per input vertex: its output vertex, or -1 if removed
   Eigen::VectorXi triangle_source;  ///< per output triangle: the input triangle it is

@@ -230,6 +230,7 @@ SheetWork SheetWork::from_mesh(const TriMesh& mesh) {
     if (tagged) w.face_tag[f] = mesh.face_tags[f];
   }
   w.curves = mesh.curves;
+  w.charts = mesh.charts;
   for (const EdgeTag& e : mesh.edge_tags) w.edge_curve[edge_key(e.a, e.b)] = e.curve;
   return w;
 }
@@ -253,6 +254,7 @@ TriMesh SheetWork::to_mesh() const {
     m.face_tags[f] = face_tag[f];
   }
   m.curves = curves;
+  m.charts = charts;
   return m;
 }
 
@@ -265,6 +267,7 @@ int SheetWork::add_vertex(const Eigen::Vector3d& p, int src) {
 SheetWork SheetWork::subset(const std::vector<char>& keep) const {
   SheetWork out;
   out.curves = curves;
+  out.charts = charts;
   std::vector<int> map(V.size(), -1);
   for (int f = 0; f < face_count(); ++f)
     if (keep[f])

@@ -33,6 +33,7 @@ struct SheetWork {
   std::vector<int> face_tag;
   std::unordered_map<EdgeKey, int> edge_curve;  ///< tagged edge -> index into curves
   std::vector<CadCurve> curves;
+  std::vector<FaceChart> charts;  ///< carried through unchanged (face tags survive every step)
 
   static SheetWork from_mesh(const TriMesh& mesh);
   /// The mesh as a TriMesh; edge tags are emitted for tagged edges that some triangle uses.

@@ -34,6 +34,35 @@ struct EdgeTag {
   int curve = -1;
 };
 
+/// The exact flat metric of a CAD face that develops without strain. Triangles on the face take
+/// their rest shape from it instead of from their 3D chord triangle, which is short by the chord
+/// error on a curved face and cannot know the neutral radius of a bend. A face with no chart
+/// (a plane, a freeform face) rests in its 3D shape.
+struct FaceChart {
+  enum class Kind {
+    /// (radius x angle about the axis, position along the axis).
+    cylinder,
+    /// Polar coordinates about the apex: angle sin_half_angle x the angle about the axis, and
+    /// slant h cos_half_angle + r sin_half_angle + slant_offset, h being the distance along the
+    /// axis and r from it (the slant along the generator, whatever a point's distance from the
+    /// surface: on a cone of 1 degree r / sin would multiply that by 57).
+    cone,
+    /// The 3D shape stretched by `factor` along `direction`: a strip of triangles that stands in
+    /// for a bend the meshed side shows as a sharp edge.
+    stretch,
+  };
+  int face = -1;  ///< the face tag this chart is for
+  Kind kind = Kind::cylinder;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();     ///< a point of the axis (cylinder), the apex (cone)
+  /// Unit axis (cylinder; cone: from the apex towards the face) or stretch direction.
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+  double radius = 0.0;          ///< cylinder: developed radius, mm
+  double sin_half_angle = 1.0;  ///< cone, > 0
+  double cos_half_angle = 0.0;  ///< cone, > 0
+  double slant_offset = 0.0;    ///< cone: mm added to every slant
+  double factor = 1.0;          ///< stretch: > 0
+};
+
 /// Triangle mesh in millimetres. Triangles are counter-clockwise seen from the sheet's front.
 /// Plain data: V and F go straight into Eigen or libigl-style code.
 struct TriMesh {
@@ -42,6 +71,7 @@ struct TriMesh {
   Eigen::VectorXi face_tags;  ///< #F: CAD face index (>= 0), kNoFaceTag or kFillerTag
   std::vector<CadCurve> curves;      ///< CAD edges referred to by edge_tags
   std::vector<EdgeTag> edge_tags;    ///< boundary edges that lie on a known CAD edge
+  std::vector<FaceChart> charts;     ///< developed metrics of face tags, at most one per tag
 
   int vertex_count() const { return static_cast<int>(V.rows()); }
   int triangle_count() const { return static_cast<int>(F.rows()); }

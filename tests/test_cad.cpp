@@ -140,24 +140,17 @@ TEST_CASE("a part written in inches reads in millimetres", "[cad]") {
   CHECK(hole);
 }
 
-TEST_CASE("bracket solid: thickness, neutral surface of analytic area, holes, faces", "[cad]") {
-  const nlohmann::json& e = expected().at("bracket_z.step");
+// Its developed area and length at several K-factors: test_sheet_metal.cpp.
+TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   const fs::path path = test::samples_dir() / "bracket_z.step";
   const CadSheet sheet = load_sheet(path);
   CHECK(sheet.solids == 1);
   CHECK(sheet.thickness == Approx(2.0).epsilon(1e-6));
-  CHECK(mesh_area(sheet.mesh) == Approx(e.at("neutral_area_k0.5").get<double>()).epsilon(1e-4));
   CHECK(boundary_loops(sheet.mesh).size() == 3);  // outline and the two holes
   CHECK(consistently_oriented(sheet.mesh));
   std::set<int> tags(sheet.mesh.face_tags.data(), sheet.mesh.face_tags.data() + sheet.mesh.face_tags.size());
   CHECK(tags.size() == 5);  // one side: three flanges and two bends
-
-  // K = 0.7: one bend is developed by offsetting the side, the other by a profile of the
-  // neutral length; both give a + b + c + 2 (pi/2)(R + k t).
-  CadOptions k7;
-  k7.k_factor = 0.7;
-  const double flat07 = 90.0 + M_PI * (3.0 + 0.7 * 2.0);
-  CHECK(mesh_area(load_sheet(path, k7).mesh) == Approx(40.0 * flat07 - 2 * M_PI * 16.0).epsilon(1e-4));
+  REQUIRE(sheet.mesh.charts.size() == 2);  // the bends develop on their neutral radius
 
   const CadInfo info = describe(path);
   REQUIRE(info.bodies.size() == 1);

@@ -21,7 +21,7 @@ void check_bracket_z(double k) {
   {
     INFO("k-factor " << k);
     CadOptions cad;
-    cad.k_factor = k;
+    cad.k_factor = {KFactorRule::Source::value, k, {}};
     const CadSheet part = load_sheet(test::samples_dir() / "bracket_z.step", cad);
     CHECK(part.thickness == Approx(expected["thickness"].get<double>()).margin(1e-6));
     const std::vector<Sheet> sheets = prepare_sheets(part.mesh);
@@ -36,8 +36,8 @@ void check_bracket_z(double k) {
     REQUIRE(blanks.size() == 1);
     const auto [low, high] = bounding_box(blanks[0].outer);
     const double flat_length = expected["flat_length"][k == 0.3 ? "k0.3" : "k0.5"].get<double>();
-    CHECK(high.x() - low.x() == Approx(flat_length).margin(0.02));
-    CHECK(high.y() - low.y() == Approx(expected["width"].get<double>()).margin(0.02));
+    CHECK(high.x() - low.x() == Approx(flat_length).margin(1e-3));
+    CHECK(high.y() - low.y() == Approx(expected["width"].get<double>()).margin(1e-3));
     REQUIRE(blanks[0].holes.size() == 2);
     for (const Contour& hole : blanks[0].holes) {
       CHECK(hole.is_circle);
@@ -52,8 +52,6 @@ TEST_CASE("the Z bracket develops to its analytic flat length with true holes", 
   check_bracket_z(0.5);
 }
 
-// Known defect: with bends turning both ways, a K-factor other than 0.5 gives an approximate
-// neutral layer (cad warns about it); the Z bracket at k = 0.3 comes out 0.8 mm long.
-TEST_CASE("the Z bracket at K-factor 0.3 develops to its analytic flat length", "[library][!mayfail]") {
+TEST_CASE("the Z bracket at K-factor 0.3 develops to its analytic flat length", "[library]") {
   check_bracket_z(0.3);
 }

@@ -1,0 +1,182 @@
+// Sheet-metal blanks: every bend develops to theta (R + K t) at its own K, flat regions keep
+// their size, and nothing strains. The truths are worked out by hand from the vendor's drawing
+// of the real brackets (../shared/data/cad/mightyzap_ir-mb03_drawing.dxf) and from the sample
+// generator's analytic developments (samples/expected.json), never from blankflat.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cad/load_sheet.hpp"
+#include "export/contours.hpp"
+#include "export/orient.hpp"
+#include "flatten/flatten.hpp"
+#include "mesh/error.hpp"
+#include "mesh/sheet.hpp"
+#include "support.hpp"
+
+using namespace blankflat;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kLength = 1e-3;   // mm: the blank's length and width
+constexpr double kStrain = 1e-3;   // percent
+
+const nlohmann::json& expected() {
+  static const nlohmann::json json = [] {
+    std::ifstream in(test::samples_dir() / "expected.json");
+    return nlohmann::json::parse(in);
+  }();
+  return json;
+}
+
+struct Developed {
+  double length = 0.0, width = 0.0;  // of the blank's outline, long side first
+  double area = 0.0;                 // of the written contours, holes taken out
+  double strain_max_percent = 0.0;
+  bool converged = false;
+  int holes = 0;
+  CadSheet part;
+};
+
+Developed develop(const fs::path& path, const CadOptions& cad = {}) {
+  Developed d;
+  d.part = load_sheet(path, cad);
+  const std::vector<Sheet> sheets = prepare_sheets(d.part.mesh);
+  REQUIRE(sheets.size() == 1);
+  const TriMesh& mesh = sheets[0].mesh;
+  const FlatResult flat = flatten(mesh);
+  d.converged = flat.converged;
+  d.strain_max_percent = flat.distortion.strain_max_percent;
+  const auto uv = orient_blanks(mesh, flat.uv);
+  const std::vector<Blank> blanks = extract_blanks(mesh, uv);
+  REQUIRE(blanks.size() == 1);
+  const auto [low, high] = bounding_box(blanks[0].outer);
+  d.length = high.x() - low.x();
+  d.width = high.y() - low.y();
+  d.holes = static_cast<int>(blanks[0].holes.size());
+  d.area = signed_area(blanks[0].outer);
+  for (const Contour& hole : blanks[0].holes) d.area += signed_area(hole);  // clockwise: negative
+  return d;
+}
+
+CadOptions with_k(double k) {
+  CadOptions o;
+  o.k_factor = {KFactorRule::Source::value, k, {}};
+  return o;
+}
+
+CadOptions with_side(SolidSide side) {
+  CadOptions o;
+  o.side = side;
+  return o;
+}
+
+void check_exact(const Developed& d, double length, double width) {
+  CHECK(d.converged);
+  CHECK(d.length == Approx(length).margin(kLength));
+  CHECK(d.width == Approx(width).margin(kLength));
+  CHECK(d.strain_max_percent < kStrain);
+}
+
+// The real brackets B and C are hats of 1.5 mm sheet, 10 mm wide, with four 90 degree bends
+// whose inside corners are sharp (inner radius 0, outer radius t). The drawing gives B's
+// outside dimensions as flanges 10 + top 27.9 + 10 (47.9 over all) and height 19.5, and C's as
+// 10 + 21.3 + 10 and 26.6. Each wall and the top lose t at each end to the corners, so the
+// flat regions add up to 10 + 10 + top + 2 height - 6 t, and each bend adds (pi/2) K t.
+struct Hat {
+  const char* file;
+  double top, height;
+};
+constexpr double kBracketT = 1.5;
+constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5}, {"mightyzap_ir-mb03-c_bracket.step", 21.3, 26.6}};
+
+double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
+constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
+
+}  // namespace
+
+TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 0.5", "[sheet-metal][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  for (const Hat& hat : kHats) {
+    INFO(hat.file);
+    const fs::path path = *dir / hat.file;
+    std::map<double, double> length;
+    for (const double k : {0.33, 0.5, 0.7}) {
+      INFO("K " << k);
+      const Developed d = develop(path, with_k(k));
+      check_exact(d, hat_flats(hat) + k * kSumThetaT, 10.0);
+      length[k] = d.length;
+      REQUIRE(d.part.bends.size() == 4);
+      for (const SheetBend& bend : d.part.bends) CHECK(bend.k_factor == k);
+    }
+    // Each side has two bends on their outer radius t and two sharp inner corners: at
+    // K 0.5 both are as long as the neutral layer.
+    for (const SolidSide side : {SolidSide::inner, SolidSide::outer}) {
+      check_exact(develop(path, with_side(side)), hat_flats(hat) + 0.5 * kSumThetaT, 10.0);
+    }
+    CHECK((length[0.7] - length[0.33]) / (0.7 - 0.33) == Approx(kSumThetaT).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("Z bracket: both bends on their own neutral radius at every K", "[sheet-metal]") {
+  const nlohmann::json& e = expected().at("bracket_z.step");
+  const fs::path path = test::samples_dir() / "bracket_z.step";
+  const double t = e.at("thickness"), r = e.at("inner_radius"), width = e.at("width");
+  for (const auto& [k, key] : {std::pair{0.3, "k0.3"}, std::pair{0.5, "k0.5"}}) {
+    INFO("K " << k);
+    const Developed d = develop(path, with_k(k));
+    check_exact(d, e.at("flat_length").at(key), width);
+    CHECK(d.holes == 2);
+    CHECK(d.area == Approx(e.at(std::string("neutral_area_") + key).get<double>()).epsilon(1e-6));
+    CHECK(d.part.thickness == Approx(t).margin(1e-9));
+    REQUIRE(d.part.bends.size() == 2);
+    for (const SheetBend& bend : d.part.bends) {
+      CHECK(bend.inner_radius == Approx(r).margin(1e-9));
+      CHECK(bend.angle_deg == Approx(90.0).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one is refused", "[sheet-metal]") {
+  const fs::path patch = test::samples_dir() / "cylinder_patch.step";
+  const CadSheet surface = load_sheet(patch);
+  CHECK(surface.thickness == 0.0);
+  CHECK(surface.warnings.empty());
+  const CadSheet with_k_factor = load_sheet(patch, with_k(0.33));
+  REQUIRE(with_k_factor.warnings.size() == 1);
+  CHECK_THAT(with_k_factor.warnings[0], Contains("K-factor changes nothing"));
+  CadOptions given;
+  given.thickness = 3.0;
+  CHECK(load_sheet(patch, given).thickness == 3.0);
+
+  const fs::path bracket = test::samples_dir() / "bracket_z.step";
+  given.thickness = 2.5;
+  CHECK_THROWS_WITH(load_sheet(bracket, given), Contains("is 2 mm thick") && Contains("given is 2.5 mm"));
+  given.thickness = 2.0;
+  CHECK(load_sheet(bracket, given).thickness == 2.0);
+}
+
+TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K", "[sheet-metal][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  // One 90 degree bend with a sharp inside corner; the outside dimensions are 26.5 (drawing)
+  // and 11.5 (the part's size), so the flats add up to 26.5 + 11.5 - 2 t, 20 mm wide.
+  const fs::path path = *dir / "mightyzap_ir-mb03-a_bracket.step";
+  const double flats = 26.5 + 11.5 - 2 * kBracketT;
+  for (const double k : {0.33, 0.5}) {
+    INFO("K " << k);
+    CadOptions o = with_k(k);
+    check_exact(develop(path, o), flats + k * (M_PI / 2) * kBracketT, 20.0);
+    o.faces = {5, 6};  // the two flanges' inner faces, which meet at the sharp corner
+    const Developed picked = develop(path, o);
+    check_exact(picked, flats + k * (M_PI / 2) * kBracketT, 20.0);
+    CHECK(picked.part.thickness == Approx(kBracketT).margin(1e-6));
+    REQUIRE(picked.part.bends.size() == 1);
+    CHECK(picked.part.bends[0].k_factor == k);
+  }
+}
