@@ -46,4 +46,5 @@ blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad bla
 add_dependencies(test_bad_input blankflat)
 blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad nlohmann_json::nlohmann_json)
 blankflat_test(test_sheet_metal SOURCES test_sheet_metal.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)
+add_dependencies(test_sheet_metal blankflat)
 blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cad/k_factor.hpp"
 #include "cad/load_sheet.hpp"
 #include "export/contours.hpp"
 #include "export/orient.hpp"
@@ -179,4 +180,92 @@ TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K"
     REQUIRE(picked.part.bends.size() == 1);
     CHECK(picked.part.bends[0].k_factor == k);
   }
+}
+
+TEST_CASE("K-factor rules: one value, DIN 6935 in units of t/2, a table linear between rows", "[sheet-metal]") {
+  const KFactorRule value{KFactorRule::Source::value, 0.42, {}};
+  CHECK(k_factor_for(value, 7.0, 2.0) == 0.42);
+  CHECK(k_factor_for(KFactorRule{}, 7.0, 2.0) == 0.5);
+
+  // DIN 6935: k = 0.65 + 0.5 log10(R/t) below R/t 5, else 1; K = k / 2.
+  const KFactorRule din{KFactorRule::Source::din6935, 0.0, {}};
+  CHECK(k_factor_for(din, 2.0, 2.0) == Approx(0.325).margin(1e-12));          // log10(1) = 0
+  CHECK(k_factor_for(din, 6.0, 2.0) == Approx(0.44428).margin(1e-5));        // 0.65 + 0.5 x 0.47712
+  CHECK(k_factor_for(din, 4.99, 1.0) == Approx(0.5 * (0.65 + 0.5 * std::log10(4.99))).margin(1e-12));
+  CHECK(k_factor_for(din, 5.0, 1.0) == 0.5);                                   // 1 from R/t 5 on
+  CHECK(k_factor_for(din, 1.0, 10.0) == Approx(0.5 * 0.15).margin(1e-12));     // log10(0.1) = -1
+  CHECK_THROWS_WITH(k_factor_for(din, 0.0, 1.5), Contains("DIN 6935 gives no K-factor") && Contains("--k-factor"));
+
+  const KFactorRule table{KFactorRule::Source::table, 0.0, {{{0.5, 0.3}, {1.0, 0.4}, {3.0, 0.45}, {10.0, 0.5}}}};
+  CHECK(k_factor_for(table, 0.0, 1.0) == 0.3);                           // held below the first row
+  CHECK(k_factor_for(table, 0.75, 1.0) == Approx(0.35).margin(1e-12));
+  CHECK(k_factor_for(table, 4.0, 2.0) == Approx(0.425).margin(1e-12));   // R/t 2, the second segment
+  CHECK(k_factor_for(table, 5.0, 1.0) == Approx(0.45 + 0.05 * 2.0 / 7.0).margin(1e-12));  // the third
+  CHECK(k_factor_for(table, 30.0, 1.0) == 0.5);                          // held beyond the last
+}
+
+TEST_CASE("K-factor tables are read from CSV, and wrong ones refused with the line", "[sheet-metal]") {
+  const fs::path dir = test::scratch_dir("k-factor-tables");
+  std::ofstream(dir / "shop.csv") << "r_over_t,k\n# air bending, steel\n0.5,0.3\n1,0.4\n\n3, 0.45\n";
+  const auto rows = read_k_factor_table(dir / "shop.csv");
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[1][0] == 1.0);
+  CHECK(rows[2][1] == 0.45);
+  std::ofstream(dir / "unsorted.csv") << "1,0.4\n0.5,0.3\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "unsorted.csv"), Contains("row 2") && Contains("sort the rows"));
+  std::ofstream(dir / "range.csv") << "1,1.4\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "range.csv"), Contains("k in (0, 1]"));
+  std::ofstream(dir / "text.csv") << "0.5,0.3\nnot,a row\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "text.csv"), Contains("line 2") && Contains("r_over_t,k"));
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "missing.csv"), Contains("cannot read"));
+}
+
+TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the report and notes", "[sheet-metal][cli]") {
+  const fs::path out = test::scratch_dir("sheet-metal-cli");
+  const auto flatten_part = [&](const fs::path& part, const std::string& options) {
+    std::string output;
+    const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
+                                   test::quoted(out) + " " + options,
+                               &output);
+    INFO(output);
+    REQUIRE(code == 0);
+    std::ifstream in(out / (part.stem().string() + ".json"));
+    return nlohmann::json::parse(in);
+  };
+  const auto dxf_text = [&](const fs::path& part) {
+    std::ifstream in(out / (part.stem().string() + ".dxf"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+
+  const fs::path patch = test::samples_dir() / "cylinder_patch.step";
+  nlohmann::json report = flatten_part(patch, "--notes --k-factor 0.4");
+  CHECK(report["sheet"]["thickness_mm"].is_null());
+  REQUIRE(report["warnings"].size() == 1);
+  CHECK_THAT(report["warnings"][0].get<std::string>(), Contains("K-factor changes nothing"));
+  CHECK(dxf_text(patch).find("thickness") == std::string::npos);
+  report = flatten_part(patch, "--notes --thickness 10");
+  CHECK(report["sheet"]["thickness_mm"] == 10.0);
+  CHECK(dxf_text(patch).find("thickness 10 mm") != std::string::npos);
+
+  // The Z bracket's bends: inner radius 3 in 2 mm sheet, R/t 1.5.
+  const fs::path z = test::samples_dir() / "bracket_z.step";
+  const nlohmann::json& e = expected().at("bracket_z.step");
+  const double flats = 30.0 + 25.0 + 35.0, r = e.at("inner_radius"), t = e.at("thickness");
+  const double din = 0.5 * (0.65 + 0.5 * std::log10(1.5));
+  report = flatten_part(z, "--k-factor din6935");
+  CHECK(report["sheet"]["thickness_mm"] == t);
+  REQUIRE(report["sheet"]["bends"].size() == 2);
+  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + din * t)).margin(kLength));
+
+  std::ofstream(out / "shop.csv") << "r_over_t,k\n0.5,0.3\n1,0.36\n2,0.44\n";
+  report = flatten_part(z, "--k-factor-table " + test::quoted(out / "shop.csv"));
+  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + 0.40 * t)).margin(kLength));
+
+  std::string output;
+  CHECK(test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(z) + " -o " + test::quoted(out) +
+                      " --k-factor 1.5",
+                  &output) != 0);
+  CHECK_THAT(output, Contains("not a K-factor"));
 }
