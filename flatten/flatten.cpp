@@ -1016,7 +1016,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
-  const Sheet s = prepare(mesh, options);
+  Sheet s = prepare(mesh, options);
   const bool paper = options.method == FlattenMethod::paper;
   const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
   const double d = E * h / (1.0 - nu * nu);
@@ -1066,7 +1066,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                      : 1e-7 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
   set.progress = &options.progress;
-  const std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
+  std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
 
   auto release = [&](Layout& Y) -> Release {
     if (paper) return newton_release(s, el, options.use_cholmod, mat, set, Y, result);
@@ -1081,6 +1081,24 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
     X = convex_layout(mesh, s);
     result.history.clear();
     r = release(X);
+  }
+  // Filler rests in the shape of a patch faired over the hole in 3D, which need not be the
+  // shape the sheet around it develops to (a hole across a bend developed on its neutral
+  // radius), so it pulls on the hole's edge a little. Released once, it takes the flat shape
+  // it reached as its rest shape and the release runs again: it then holds the hole without
+  // pulling, and the sheet settles at its own equilibrium.
+  if (std::find(s.real.begin(), s.real.end(), 0) != s.real.end() && flipped(s, X) == 0) {
+    for (int t = 0; t < s.m(); ++t) {
+      if (s.real[t]) continue;
+      const auto corner = [&](int k) { return Eigen::Vector3d(X(s.F[t][k], 0), X(s.F[t][k], 1), 0.0); };
+      const detail::LocalTriangle flat = detail::local_triangle(corner(0), corner(1), corner(2));
+      if (!flat.too_thin()) s.ref[t] = flat;
+    }
+    el = make_elements(s);
+    if (!paper) metric_solver = factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
+    const int before = r.iterations;
+    r = release(X);
+    r.iterations += before;
   }
   result.converged = r.converged && flipped(s, X) == 0;
   result.iterations = r.iterations;

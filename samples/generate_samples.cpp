@@ -5,6 +5,8 @@
 //   generate_samples <output folder>
 
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
@@ -12,6 +14,7 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <BRepPrimAPI_MakeRevol.hxx>
 #include <BRep_Builder.hxx>
 #include <GC_MakeArcOfCircle.hxx>
 #include <GC_MakeSegment.hxx>
@@ -28,8 +31,10 @@
 #include <Message_Messenger.hxx>
 #include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <gp_Ax2.hxx>
@@ -40,6 +45,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -119,6 +125,111 @@ TopoDS_Face z_section(double l1, double l2, double l3, double r, double t) {
   BRepBuilderAPI_MakeFace face(wire.Wire(), true);
   if (!face.IsDone()) throw std::runtime_error("cannot make the bracket section");
   return face.Face();
+}
+
+// One piece of a bent strip's middle line: a straight flange of `length`, or (length 0) a
+// bend of `angle` (radians, > 0 turning left) and inner radius `radius` (0: a sharp inside
+// corner, its outside of radius t).
+struct Piece {
+  double length = 0.0;
+  double angle = 0.0;
+  double radius = 0.0;
+};
+
+// The cross-section (XZ plane, starting at the origin along +x) of a strip of thickness t
+// bent as `pieces` say: both sides walked from the middle line at +-t/2.
+TopoDS_Face strip_section(const std::vector<Piece>& pieces, double t) {
+  struct Pose {
+    double x, z, heading;
+    gp_Pnt side(double offset) const {  // offset > 0: to the left of the heading
+      return gp_Pnt(x - offset * std::sin(heading), 0.0, z + offset * std::cos(heading));
+    }
+  };
+  std::vector<Pose> poses{{0.0, 0.0, 0.0}};
+  for (const Piece& piece : pieces) {
+    Pose p = poses.back();
+    if (piece.length > 0.0) {
+      p.x += piece.length * std::cos(p.heading);
+      p.z += piece.length * std::sin(p.heading);
+    } else {
+      // The middle line turns about a centre at the middle radius on the inside.
+      const double rm = piece.radius + 0.5 * t, side = piece.angle > 0 ? 1.0 : -1.0;
+      const double cx = p.x - side * rm * std::sin(p.heading), cz = p.z + side * rm * std::cos(p.heading);
+      p.heading += piece.angle;
+      p.x = cx + side * rm * std::sin(p.heading);
+      p.z = cz - side * rm * std::cos(p.heading);
+    }
+    poses.push_back(p);
+  }
+  BRepBuilderAPI_MakeWire wire;
+  const auto edge = [&](const gp_Pnt& a, const gp_Pnt& m, const gp_Pnt& b, bool arc) {
+    if (a.Distance(b) < 1e-9) return;  // the inside of a sharp bend is a corner
+    wire.Add(arc ? BRepBuilderAPI_MakeEdge(GC_MakeArcOfCircle(a, m, b).Value()).Edge()
+                 : BRepBuilderAPI_MakeEdge(GC_MakeSegment(a, b).Value()).Edge());
+  };
+  // Walks one side, forwards (left, offset +t/2) or backwards (right, -t/2).
+  const auto walk = [&](double offset, bool forwards) {
+    const int n = static_cast<int>(pieces.size());
+    for (int k = 0; k < n; ++k) {
+      const int i = forwards ? k : n - 1 - k;
+      Pose a = poses[i], b = poses[i + 1];
+      if (!forwards) std::swap(a, b);
+      Pose m = a;
+      m.heading = 0.5 * (a.heading + b.heading);
+      if (pieces[i].length == 0.0) {  // the middle of the arc, on the side
+        const double rm = pieces[i].radius + 0.5 * t, side = pieces[i].angle > 0 ? 1.0 : -1.0;
+        const double cx = a.x - side * rm * std::sin(a.heading), cz = a.z + side * rm * std::cos(a.heading);
+        m.x = cx + side * rm * std::sin(m.heading);
+        m.z = cz - side * rm * std::cos(m.heading);
+      }
+      edge(a.side(offset), m.side(offset), b.side(offset), pieces[i].length == 0.0);
+    }
+  };
+  walk(0.5 * t, true);
+  edge(poses.back().side(0.5 * t), gp_Pnt(), poses.back().side(-0.5 * t), false);  // end cap
+  walk(-0.5 * t, false);
+  edge(poses.front().side(-0.5 * t), gp_Pnt(), poses.front().side(0.5 * t), false);  // start cap
+  BRepBuilderAPI_MakeFace face(wire.Wire(), true);
+  if (!face.IsDone()) throw std::runtime_error("cannot make a strip section");
+  return face.Face();
+}
+
+// K-factors of one bend of inner radius r in sheet t, by each rule the tests use: values,
+// DIN 6935 (k = 0.65 + 0.5 log10(r / t) below r / t 5, else 1, in units of t / 2) and the
+// table below, linear between its rows and held beyond its ends.
+const std::vector<std::array<double, 2>> kTable = {{0.0, 0.3}, {0.5, 0.33}, {1.0, 0.38}, {2.0, 0.42}, {4.0, 0.46}};
+
+std::map<std::string, double> k_factors(double r, double t) {
+  const double ratio = r / t;
+  double table = kTable.back()[1];
+  if (ratio <= kTable.front()[0]) table = kTable.front()[1];
+  for (size_t i = 1; i < kTable.size(); ++i) {
+    if (ratio > kTable[i - 1][0] && ratio <= kTable[i][0]) {
+      table = kTable[i - 1][1] + (kTable[i][1] - kTable[i - 1][1]) * (ratio - kTable[i - 1][0]) / (kTable[i][0] - kTable[i - 1][0]);
+    }
+  }
+  std::map<std::string, double> k = {{"k0.33", 0.33}, {"k0.42", 0.42}, {"table", table}};
+  if (ratio > 0.0) k["din6935"] = 0.5 * (ratio < 5 ? 0.65 + 0.5 * std::log10(ratio) : 1.0);
+  return k;
+}
+
+// The flat length of a strip at each rule: its flanges plus theta (R + K t) per bend.
+json strip_flat_length(const std::vector<Piece>& pieces, double t) {
+  std::map<std::string, double> length;
+  for (const char* rule : {"k0.33", "k0.42", "din6935", "table"}) length[rule] = 0.0;
+  for (const Piece& piece : pieces) {
+    const auto k = k_factors(piece.radius, t);
+    for (auto& [rule, sum] : length) {
+      if (piece.length > 0.0) sum += piece.length;
+      else if (k.count(rule)) sum += std::abs(piece.angle) * (piece.radius + k.at(rule) * t);
+      else sum = std::nan("");  // DIN 6935 has no K at r = 0
+    }
+  }
+  json out = json::object();
+  for (const auto& [rule, sum] : length) {
+    if (!std::isnan(sum)) out[rule] = sum;
+  }
+  return out;
 }
 
 }  // namespace
@@ -243,6 +354,133 @@ int main(int argc, char** argv) {
   {
     write_step(BRepPrimAPI_MakeBox(40, 30, 20).Shape(), out / "block.step");
     expected["block.step"] = {{"what", "40 x 30 x 20 mm block, not a sheet"}, {"kind", "block"}};
+  }
+
+  // 9. Bent strips, each a solid extruded 30 mm along y: a Z profile and a hat section (bends
+  //    both ways), 45 and 120 degree bends, sharp inside corners (inner radius 0), a hem
+  //    (180 degrees), and a flange with a hole crossing its bend.
+  {
+    struct Strip {
+      const char* file;
+      const char* what;
+      double t;
+      std::vector<Piece> pieces;
+    };
+    const double q = M_PI / 2;
+    const std::vector<Strip> strips = {
+        {"strip_z.step", "Z profile, t 1.5, inner radius 2, flanges 40/30/50", 1.5,
+         {{40}, {0, q, 2}, {30}, {0, -q, 2}, {50}}},
+        {"strip_hat.step", "hat section, t 1, inner radius 1.5, flanges 20/25/40/25/20", 1.0,
+         {{20}, {0, q, 1.5}, {25}, {0, -q, 1.5}, {40}, {0, -q, 1.5}, {25}, {0, q, 1.5}, {20}}},
+        {"strip_odd_angles.step", "45 and 120 degree bends, t 2, inner radius 3, flanges 50/40/60", 2.0,
+         {{50}, {0, M_PI / 4, 3}, {40}, {0, -2 * M_PI / 3, 3}, {60}}},
+        {"strip_sharp.step", "two sharp bends (inner radius 0) both ways, t 2, flanges 30/40/30", 2.0,
+         {{30}, {0, q, 0}, {40}, {0, -q, 0}, {30}}},
+        {"strip_hem.step", "a hem: 180 degree bend, t 1, inner radius 1, flanges 60/25", 1.0,
+         {{60}, {0, M_PI, 1}, {25}}},
+    };
+    for (const Strip& strip : strips) {
+      const double w = 30;
+      const TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(strip.pieces, strip.t), gp_Vec(0, w, 0)).Shape();
+      write_step(solid, out / strip.file);
+      expected[strip.file] = {{"what", strip.what}, {"kind", "sheet solid"}, {"thickness", strip.t}, {"width", w},
+                              {"flat_length", strip_flat_length(strip.pieces, strip.t)}, {"k_table", kTable}};
+    }
+    // The flange with a hole of diameter 10 through its bend (inner radius 4, t 2, 90
+    // degrees), centred on the bend's middle along its normal: the outline stays whole.
+    const double t = 2, r = 4, w = 40;
+    const std::vector<Piece> pieces = {{40}, {0, q, r}, {35}};
+    TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    const double rm = r + 0.5 * t, s = std::sqrt(0.5);
+    const gp_Pnt middle(40 + rm * s, w / 2, rm - rm * s);
+    const gp_Dir normal(-s, 0, s);
+    const TopoDS_Shape tool = BRepPrimAPI_MakeCylinder(gp_Ax2(middle.Translated(gp_Vec(normal) * -10), normal), 5, 20).Shape();
+    solid = BRepAlgoAPI_Cut(solid, tool).Shape();
+    write_step(solid, out / "strip_hole_across_bend.step");
+    expected["strip_hole_across_bend.step"] = {
+        {"what", "90 degree flange, t 2, inner radius 4, flanges 40/35, a 10 mm hole through its bend"},
+        {"kind", "sheet solid"}, {"thickness", t}, {"width", w}, {"holes", 1},
+        {"flat_length", strip_flat_length(pieces, t)}, {"k_table", kTable}};
+  }
+
+  // 10. A tray: a 120 x 80 base, t 1.5, with a 20 mm flange bent up 90 degrees (inner radius
+  //     2) on each side and open corners, and two holes of diameter 12 in the base. Flat: the
+  //     base plus on each side the bend's theta (R + K t) and the flange.
+  {
+    const double a = 120, b = 80, t = 1.5, r = 2, h = 20;
+    const std::vector<Piece> side = {{0, M_PI / 2, r}, {h}};
+    BRepAlgoAPI_Fuse fuse;
+    TopTools_ListOfShape arguments, tools;
+    arguments.Append(BRepPrimAPI_MakeBox(gp_Pnt(0, 0, -0.5 * t), a, b, t).Shape());
+    // Each side's bend and flange: the strip section swept along the side, turned to face out.
+    const struct {
+      gp_Pnt start;
+      double turn;  // about z: the direction the flange's base runs away from the base
+      double along;
+    } sides[] = {{gp_Pnt(a, 0, 0), 0.0, b}, {gp_Pnt(a, b, 0), M_PI / 2, a}, {gp_Pnt(0, b, 0), M_PI, b}, {gp_Pnt(0, 0, 0), 3 * M_PI / 2, a}};
+    for (const auto& s : sides) {
+      TopoDS_Shape flange = BRepPrimAPI_MakePrism(strip_section(side, t), gp_Vec(0, s.along, 0)).Shape();
+      gp_Trsf turn, move;
+      turn.SetRotation(gp::OZ(), s.turn);
+      move.SetTranslation(gp_Vec(s.start.XYZ()));
+      tools.Append(BRepBuilderAPI_Transform(flange, move * turn).Shape());
+    }
+    fuse.SetArguments(arguments);
+    fuse.SetTools(tools);
+    fuse.Build();
+    if (!fuse.IsDone()) throw std::runtime_error("cannot fuse the tray");
+    TopoDS_Shape tray = fuse.Shape();
+    ShapeUpgrade_UnifySameDomain unify(tray, true, true, true);  // the base and its flanges' feet: one face each
+    unify.Build();
+    tray = cut_holes_z(unify.Shape(), {{35, 40, 6}, {85, 40, 6}}, -5, 10);
+    write_step(tray, out / "tray.step");
+    json length = json::object(), width = json::object();
+    for (const auto& [rule, k] : k_factors(r, t)) {
+      const double flange = (M_PI / 2) * (r + k * t) + h;
+      length[rule] = a + 2 * flange;
+      width[rule] = b + 2 * flange;
+    }
+    expected["tray.step"] = {{"what", "tray 120 x 80, t 1.5, four 20 mm flanges (inner radius 2), open corners, two 12 mm holes"},
+                             {"kind", "sheet solid"}, {"thickness", t}, {"holes", 2}, {"flat_length", length},
+                             {"flat_width", width}, {"k_table", kTable}};
+  }
+
+  // 11. A conical bend: t 2, its inside a cone of half-angle 5 degrees about z (apex at the
+  //     origin) from slant 100 to 140, turned 90 degrees about its axis, between two 30 mm
+  //     flanges tangent to it. Flat: two 30 x 40 rectangles and the neutral cone's annular
+  //     sector, of slants s + K t cot(5 deg) and angle 90 deg x sin(5 deg); K by each rule at
+  //     the bend's inner radius at its middle (slant 120: 120 tan(5 deg)).
+  {
+    const double alpha = 5 * M_PI / 180, s0 = 100, s1 = 140, t = 2, phi = M_PI / 2, l = 30;
+    const gp_Vec generator(std::sin(alpha), 0, std::cos(alpha)), normal(std::cos(alpha), 0, -std::sin(alpha));
+    const gp_Pnt a(gp::Origin().Translated(generator * s0)), b(gp::Origin().Translated(generator * s1));
+    const gp_Pnt c = b.Translated(normal * t), d = a.Translated(normal * t);
+    BRepBuilderAPI_MakeWire quad;
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, d}, std::pair{d, a}}) {
+      quad.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p, q).Value()).Edge());
+    }
+    const TopoDS_Face section = BRepBuilderAPI_MakeFace(quad.Wire(), true).Face();
+    gp_Trsf turn;
+    turn.SetRotation(gp::OZ(), phi);
+    TopTools_ListOfShape arguments, tools;
+    arguments.Append(BRepPrimAPI_MakeRevol(section, gp::OZ(), phi).Shape());
+    tools.Append(BRepPrimAPI_MakePrism(section, gp_Vec(0, -l, 0)).Shape());
+    tools.Append(BRepPrimAPI_MakePrism(BRepBuilderAPI_Transform(section, turn).Shape(), gp_Vec(-l, 0, 0)).Shape());
+    BRepAlgoAPI_Fuse fuse;
+    fuse.SetArguments(arguments);
+    fuse.SetTools(tools);
+    fuse.Build();
+    if (!fuse.IsDone()) throw std::runtime_error("cannot fuse the conical bend");
+    ShapeUpgrade_UnifySameDomain unify(fuse.Shape(), true, true, true);
+    unify.Build();
+    write_step(unify.Shape(), out / "cone_bend.step");
+    json area = json::object();
+    for (const auto& [rule, k] : k_factors(0.5 * (s0 + s1) * std::tan(alpha), t)) {
+      const double shift = k * t / std::tan(alpha);
+      area[rule] = 2 * l * (s1 - s0) + 0.5 * phi * std::sin(alpha) * (std::pow(s1 + shift, 2) - std::pow(s0 + shift, 2));
+    }
+    expected["cone_bend.step"] = {{"what", "conical bend, t 2, half-angle 5 deg, slants 100 to 140, 90 deg about its axis, 30 mm flanges"},
+                                  {"kind", "sheet solid"}, {"thickness", t}, {"flat_area", area}, {"k_table", kTable}};
   }
 
   std::ofstream(out / "expected.json") << expected.dump(2) << "\n";

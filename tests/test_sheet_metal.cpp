@@ -269,3 +269,50 @@ TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the re
                   &output) != 0);
   CHECK_THAT(output, Contains("not a K-factor"));
 }
+
+namespace {
+
+// The K-factor rule that samples/expected.json names a development by.
+CadOptions rule_named(const std::string& rule, const nlohmann::json& entry) {
+  CadOptions o;
+  if (rule == "din6935") {
+    o.k_factor.source = KFactorRule::Source::din6935;
+  } else if (rule == "table") {
+    o.k_factor.source = KFactorRule::Source::table;
+    for (const auto& row : entry.at("k_table")) o.k_factor.table.push_back({row[0].get<double>(), row[1].get<double>()});
+  } else {
+    o = with_k(std::stod(rule.substr(1)));  // "k0.33"
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("samples: bends both ways, odd angles, sharp corners, a hem, a tray, a hole across a bend", "[sheet-metal]") {
+  for (const char* name : {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step", "strip_hem.step",
+                           "strip_hole_across_bend.step", "tray.step"}) {
+    const nlohmann::json& e = expected().at(name);
+    for (const auto& [rule, length] : e.at("flat_length").items()) {
+      INFO(name << " at " << rule);
+      const Developed d = develop(test::samples_dir() / name, rule_named(rule, e));
+      const double width = e.contains("flat_width") ? e.at("flat_width").at(rule).get<double>() : e.at("width").get<double>();
+      check_exact(d, length.get<double>(), width);
+      CHECK(d.holes == e.value("holes", 0));
+    }
+    // DIN 6935 has no K for an inner radius of 0, and says so.
+    if (!e.at("flat_length").contains("din6935")) {
+      CHECK_THROWS_WITH(load_sheet(test::samples_dir() / name, rule_named("din6935", e)), Contains("DIN 6935 gives no K-factor"));
+    }
+  }
+}
+
+TEST_CASE("sample: a conical bend develops to its neutral cone's annular sector", "[sheet-metal]") {
+  const nlohmann::json& e = expected().at("cone_bend.step");
+  for (const auto& [rule, area] : e.at("flat_area").items()) {
+    INFO("at " << rule);
+    const Developed d = develop(test::samples_dir() / "cone_bend.step", rule_named(rule, e));
+    CHECK(d.converged);
+    CHECK(d.strain_max_percent < kStrain);
+    CHECK(d.area == Approx(area.get<double>()).epsilon(1e-7));
+  }
+}
