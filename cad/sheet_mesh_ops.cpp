@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <vector>
@@ -194,6 +195,28 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     mesh.charts.push_back(strip);
   }
   return opened;
+}
+
+int strongly_curved_vertices(const TriMesh& mesh) {
+  std::map<Key, int> uses;
+  std::vector<double> angles(static_cast<size_t>(mesh.V.rows()), 0.0);
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    for (int j = 0; j < 3; ++j) {
+      const int a = mesh.F(t, j), b = mesh.F(t, (j + 1) % 3), c = mesh.F(t, (j + 2) % 3);
+      ++uses[undirected(a, b)];
+      const Eigen::Vector3d u = mesh.V.row(b) - mesh.V.row(a), v = mesh.V.row(c) - mesh.V.row(a);
+      angles[a] += std::atan2(u.cross(v).norm(), u.dot(v));
+    }
+  }
+  std::vector<char> boundary(angles.size(), 0);
+  for (const auto& [edge, count] : uses) {
+    if (count != 2) boundary[edge.first] = boundary[edge.second] = 1;
+  }
+  int count = 0;
+  for (size_t v = 0; v < angles.size(); ++v) {
+    if (!boundary[v] && angles[v] > 0.0 && std::abs(angles[v] - 2.0 * M_PI) > 0.5) ++count;
+  }
+  return count;
 }
 
 void append(TriMesh& mesh, const TriMesh& part) {

@@ -29,6 +29,12 @@ int orient_consistently(TriMesh& mesh, bool* orientable);
 /// Drops vertices no triangle uses, renumbering triangles and edge tags.
 void remove_unused_vertices(TriMesh& mesh);
 
+/// Interior vertices whose triangles' corner angles add up to more than 0.5 rad away from
+/// 2 pi: a tessellation folded over itself, or a cone's apex. No smooth sheet meshed at the
+/// deflections' chord lengths comes near that (its defect is its Gaussian curvature times
+/// the area around the vertex).
+int strongly_curved_vertices(const TriMesh& mesh);
+
 /// Appends `part` to `mesh` (vertex and curve indices shifted).
 void append(TriMesh& mesh, const TriMesh& part);
 

@@ -40,6 +40,7 @@ struct Developed {
   double strain_max_percent = 0.0;
   bool converged = false;
   int holes = 0;
+  std::vector<Eigen::Vector2d> hole_centres;  // of round holes, from the outline's lower left corner
   CadSheet part;
 };
 
@@ -60,7 +61,10 @@ Developed develop(const fs::path& path, const CadOptions& cad = {}) {
   d.width = high.y() - low.y();
   d.holes = static_cast<int>(blanks[0].holes.size());
   d.area = signed_area(blanks[0].outer);
-  for (const Contour& hole : blanks[0].holes) d.area += signed_area(hole);  // clockwise: negative
+  for (const Contour& hole : blanks[0].holes) {
+    d.area += signed_area(hole);  // clockwise: negative
+    if (hole.is_circle) d.hole_centres.push_back(hole.centre - low);
+  }
   return d;
 }
 
@@ -132,7 +136,16 @@ TEST_CASE("Z bracket: both bends on their own neutral radius at every K", "[shee
     INFO("K " << k);
     const Developed d = develop(path, with_k(k));
     check_exact(d, e.at("flat_length").at(key), width);
-    CHECK(d.holes == 2);
+    // Each end flange's hole stays in its middle: 15 mm from one end, 17.5 from the other.
+    REQUIRE(d.hole_centres.size() == 2);
+    std::vector<double> from_end;
+    for (const Eigen::Vector2d& c : d.hole_centres) {
+      from_end.push_back(std::min(c.x(), d.length - c.x()));
+      CHECK(c.y() == Approx(0.5 * width).margin(kLength));
+    }
+    std::sort(from_end.begin(), from_end.end());
+    CHECK(from_end[0] == Approx(15.0).margin(kLength));
+    CHECK(from_end[1] == Approx(17.5).margin(kLength));
     CHECK(d.area == Approx(e.at(std::string("neutral_area_") + key).get<double>()).epsilon(1e-6));
     CHECK(d.part.thickness == Approx(t).margin(1e-9));
     REQUIRE(d.part.bends.size() == 2);
@@ -159,7 +172,9 @@ TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one 
   given.thickness = 2.5;
   CHECK_THROWS_WITH(load_sheet(bracket, given), Contains("is 2 mm thick") && Contains("given is 2.5 mm"));
   given.thickness = 2.0;
-  CHECK(load_sheet(bracket, given).thickness == 2.0);
+  const CadSheet confirmed = load_sheet(bracket, given);
+  CHECK(confirmed.thickness == 2.0);
+  CHECK(confirmed.warnings.empty());
 }
 
 TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K", "[sheet-metal][real]") {
