@@ -9,6 +9,7 @@
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepGProp.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
@@ -481,6 +482,38 @@ int main(int argc, char** argv) {
     }
     expected["cone_bend.step"] = {{"what", "conical bend, t 2, half-angle 5 deg, slants 100 to 140, 90 deg about its axis, 30 mm flanges"},
                                   {"kind", "sheet solid"}, {"thickness", t}, {"flat_area", area}, {"k_table", kTable}};
+  }
+
+  // 12. A panel with a flange, as three surfaces: a B-spline panel z = y^2 / 500 over 100 x 60
+  //     (curved one way only, so it has an exact blank; blankflat sees a freeform face), a
+  //     cylinder bend of radius 10 tangent to it along y = 0 and a 20 mm plane flange. Flat:
+  //     100 long, the parabola's arc length plus (pi/2) 10 plus 20 across.
+  {
+    const double c = 1.0 / 500, a = 100, b = 60, r = 10, h = 20;
+    TColgp_Array2OfPnt grid(1, 11, 1, 13);
+    for (int i = 1; i <= 11; ++i) {
+      for (int j = 1; j <= 13; ++j) {
+        const double x = a * (i - 1) / 10, y = b * (j - 1) / 12;
+        grid(i, j) = gp_Pnt(x, y, c * y * y);
+      }
+    }
+    const Handle(Geom_BSplineSurface) panel = GeomAPI_PointsToBSplineSurface(grid, 3, 3, GeomAbs_C2, 1e-9).Surface();
+    double u0, u1, v0, v1;
+    panel->Bounds(u0, u1, v0, v1);
+    BRep_Builder builder;
+    TopoDS_Compound compound;
+    builder.MakeCompound(compound);
+    builder.Add(compound, face_of(panel, u0, u1, v0, v1));
+    // Axis along x at (y, z) = (0, -r); u = 0 is the panel's edge, u = pi/2 the flange's top.
+    builder.Add(compound, face_of(new Geom_CylindricalSurface(gp_Ax3(gp_Pnt(0, 0, -r), gp::DX(), gp::DZ()), r), 0, M_PI / 2, 0, a));
+    builder.Add(compound, BRepBuilderAPI_MakeFace(BRepBuilderAPI_MakePolygon(gp_Pnt(0, -r, -r), gp_Pnt(a, -r, -r), gp_Pnt(a, -r, -r - h),
+                                                                            gp_Pnt(0, -r, -r - h), true).Wire()).Face());
+    write_step(compound, out / "panel_flange_faces.step");
+    const double k = 2 * c;  // the parabola's arc length: y/2 sqrt(1 + k^2 y^2) + asinh(k y) / (2 k)
+    const double arc = 0.5 * b * std::sqrt(1 + k * k * b * b) + std::asinh(k * b) / (2 * k);
+    expected["panel_flange_faces.step"] = {
+        {"what", "B-spline panel z = y^2/500 over 100 x 60, a cylinder bend R 10 and a 20 mm flange, three unsewn faces"},
+        {"kind", "surface"}, {"faces", 3}, {"flat", {{"shape", "rectangle"}, {"width", a}, {"height", arc + M_PI / 2 * r + h}}}};
   }
 
   std::ofstream(out / "expected.json") << expected.dump(2) << "\n";

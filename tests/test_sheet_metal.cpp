@@ -331,3 +331,11 @@ TEST_CASE("sample: a conical bend develops to its neutral cone's annular sector"
     CHECK(d.area == Approx(area.get<double>()).epsilon(1e-7));
   }
 }
+
+TEST_CASE("sample: a freeform panel with a flange develops through one release", "[sheet-metal]") {
+  // The panel is a B-spline (it rests in its 3D shape), the bend a cylinder (in its chart).
+  const nlohmann::json& flat = expected().at("panel_flange_faces.step").at("flat");
+  const Developed d = develop(test::samples_dir() / "panel_flange_faces.step");
+  check_exact(d, flat.at("width"), flat.at("height"));
+  CHECK(d.part.mesh.charts.size() == 1);
+}
