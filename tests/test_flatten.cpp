@@ -12,6 +12,7 @@
 #include "bench/reference.hpp"
 #include "flatten/flatten.hpp"
 #include "mesh/error.hpp"
+#include "mesh_shapes.hpp"
 
 using namespace blankflat;
 using reference::grid_surface;
@@ -179,6 +180,76 @@ TEST_CASE("flatten: a cone patch develops to its annular sector", "[flatten]") {
     // The sector's radii are the slant lengths: the apex-side rim is at s0 from the centre.
     CHECK(r.distortion.strain_max_percent < 1e-6);
   }
+}
+
+// Charts: the faces' exact developments, on any radius (a bend's neutral one), replace the
+// chord triangles as rest shapes.
+TEST_CASE("flatten: a charted cylinder develops to its arc length on the chart's radius", "[flatten]") {
+  TrapFloatingPoint trap;
+  TriMesh m = cylinder();
+  m.face_tags = Eigen::VectorXi::Constant(m.triangle_count(), 3);
+  for (const double radius : {R, R + 0.7 * 2.0}) {
+    INFO("radius " << radius);
+    FaceChart chart;
+    chart.face = 3;
+    chart.radius = radius;  // axis z through the origin
+    m.charts = {chart};
+    Layout exact(cyl_nu * cyl_nv, 2);
+    for (int j = 0; j < cyl_nv; ++j)
+      for (int i = 0; i < cyl_nu; ++i) exact.row(j * cyl_nu + i) << radius * phi * i / (cyl_nu - 1), L * j / (cyl_nv - 1);
+    const FlatResult r = flatten(m);
+    check_sound(r);
+    CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
+    CHECK(r.distortion.strain_max_percent < 1e-6);
+  }
+}
+
+TEST_CASE("flatten: a charted cone develops to the sector of its offset slants", "[flatten]") {
+  TrapFloatingPoint trap;
+  TriMesh m = cone();
+  m.face_tags = Eigen::VectorXi::Zero(m.triangle_count());
+  FaceChart chart;
+  chart.face = 0;
+  chart.kind = FaceChart::Kind::cone;
+  chart.sin_half_angle = std::sin(alpha);
+  chart.cos_half_angle = std::cos(alpha);
+  chart.slant_offset = 3.0;
+  m.charts = {chart};
+  Layout exact(cone_nu * cone_nv, 2);
+  for (int j = 0; j < cone_nv; ++j)
+    for (int i = 0; i < cone_nu; ++i) {
+      const double s = 3.0 + s0 + (s1 - s0) * j / (cone_nv - 1), t = phi * std::sin(alpha) * i / (cone_nu - 1);
+      exact.row(j * cone_nu + i) << s * std::cos(t), -s * std::sin(t);
+    }
+  const FlatResult r = flatten(m);
+  check_sound(r);
+  CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
+  CHECK(r.distortion.strain_max_percent < 1e-6);
+}
+
+TEST_CASE("flatten: a stretch chart widens its strip and nothing else", "[flatten]") {
+  TrapFloatingPoint trap;
+  TriMesh m = test::grid(9, 5);  // unit cells in the xy plane
+  m.face_tags.resize(m.triangle_count());
+  for (int t = 0; t < m.triangle_count(); ++t) {
+    const double x = (m.V(m.F(t, 0), 0) + m.V(m.F(t, 1), 0) + m.V(m.F(t, 2), 0)) / 3.0;
+    m.face_tags(t) = x > 3.0 && x < 4.0 ? 1 : 0;  // the column of cells between x = 3 and 4
+  }
+  FaceChart strip;
+  strip.face = 1;
+  strip.kind = FaceChart::Kind::stretch;
+  strip.direction = Eigen::Vector3d::UnitX();
+  strip.factor = 2.5;
+  m.charts = {strip};
+  Layout exact(m.vertex_count(), 2);
+  for (int v = 0; v < m.vertex_count(); ++v) {
+    const double x = m.V(v, 0);
+    exact.row(v) << (x <= 3.0 ? x : x + 1.5), m.V(v, 1);
+  }
+  const FlatResult r = flatten(m);
+  check_sound(r);
+  CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
+  CHECK(r.distortion.strain_max_percent < 1e-6);
 }
 
 TEST_CASE("flatten: moving or rotating the sheet moves the blank rigidly", "[flatten]") {
