@@ -135,6 +135,14 @@ void check_sound(const FlatResult& r) {
   CHECK(r.uv.allFinite());
 }
 
+// Flattens `m` and checks that it lands on `exact` up to a rigid motion, without strain.
+void check_unstrained_development(const TriMesh& m, const Layout& exact) {
+  const FlatResult r = flatten(m);
+  check_sound(r);
+  CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
+  CHECK(r.distortion.strain_max_percent < 1e-6);
+}
+
 }  // namespace
 
 TEST_CASE("flatten: a plane comes back unchanged up to a rigid motion", "[flatten]") {
@@ -197,10 +205,7 @@ TEST_CASE("flatten: a charted cylinder develops to its arc length on the chart's
     Layout exact(cyl_nu * cyl_nv, 2);
     for (int j = 0; j < cyl_nv; ++j)
       for (int i = 0; i < cyl_nu; ++i) exact.row(j * cyl_nu + i) << radius * phi * i / (cyl_nu - 1), L * j / (cyl_nv - 1);
-    const FlatResult r = flatten(m);
-    check_sound(r);
-    CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
-    CHECK(r.distortion.strain_max_percent < 1e-6);
+    check_unstrained_development(m, exact);
   }
 }
 
@@ -221,10 +226,7 @@ TEST_CASE("flatten: a charted cone develops to the sector of its offset slants",
       const double s = 3.0 + s0 + (s1 - s0) * j / (cone_nv - 1), t = phi * std::sin(alpha) * i / (cone_nu - 1);
       exact.row(j * cone_nu + i) << s * std::cos(t), -s * std::sin(t);
     }
-  const FlatResult r = flatten(m);
-  check_sound(r);
-  CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
-  CHECK(r.distortion.strain_max_percent < 1e-6);
+  check_unstrained_development(m, exact);
 }
 
 TEST_CASE("flatten: a stretch chart widens its strip and nothing else", "[flatten]") {
@@ -246,10 +248,7 @@ TEST_CASE("flatten: a stretch chart widens its strip and nothing else", "[flatte
     const double x = m.V(v, 0);
     exact.row(v) << (x <= 3.0 ? x : x + 1.5), m.V(v, 1);
   }
-  const FlatResult r = flatten(m);
-  check_sound(r);
-  CHECK(rigid_misfit(r.uv, exact) < 1e-9 * extent(exact));
-  CHECK(r.distortion.strain_max_percent < 1e-6);
+  check_unstrained_development(m, exact);
 }
 
 TEST_CASE("flatten: moving or rotating the sheet moves the blank rigidly", "[flatten]") {
