@@ -21,7 +21,8 @@ namespace {
 constexpr char kErrorReply = 'E';
 constexpr char kResultReply = 'S';
 
-// Flat binary form of a CadSheet: the mesh of a large panel is megabytes, and the same machine
+// Flat binary form of a CadSheet, field by field (keep it in step with load_sheet.hpp and
+// trimesh.hpp; a test compares every field after the trip): the mesh of a large panel is megabytes, and the same machine
 // reads what it wrote, so neither text nor byte order matters.
 class Writer {
  public:
@@ -97,7 +98,27 @@ std::string encode(const CadSheet& sheet) {
   }
   out.put(mesh.edge_tags.size());
   for (const EdgeTag& tag : mesh.edge_tags) out.put(tag);
+  out.put(mesh.charts.size());
+  for (const FaceChart& chart : mesh.charts) {
+    out.put(chart.face);
+    out.put(chart.kind);
+    out.put_matrix(chart.origin);
+    out.put_matrix(chart.direction);
+    out.put(chart.radius);
+    out.put(chart.sin_half_angle);
+    out.put(chart.cos_half_angle);
+    out.put(chart.slant_offset);
+    out.put(chart.factor);
+  }
   out.put(sheet.thickness);
+  out.put(sheet.bends.size());
+  for (const SheetBend& bend : sheet.bends) {
+    out.put(bend.face);
+    out.put(bend.shape);
+    out.put(bend.inner_radius);
+    out.put(bend.angle_deg);
+    out.put(bend.k_factor);
+  }
   out.put(sheet.cad_faces);
   out.put(sheet.faces_used);
   out.put(sheet.solids);
@@ -125,7 +146,27 @@ CadSheet decode(std::string_view bytes) {
   }
   mesh.edge_tags.resize(in.get<size_t>());
   for (EdgeTag& tag : mesh.edge_tags) tag = in.get<EdgeTag>();
+  mesh.charts.resize(in.get<size_t>());
+  for (FaceChart& chart : mesh.charts) {
+    chart.face = in.get<int>();
+    chart.kind = in.get<FaceChart::Kind>();
+    in.get_matrix(chart.origin);
+    in.get_matrix(chart.direction);
+    chart.radius = in.get<double>();
+    chart.sin_half_angle = in.get<double>();
+    chart.cos_half_angle = in.get<double>();
+    chart.slant_offset = in.get<double>();
+    chart.factor = in.get<double>();
+  }
   sheet.thickness = in.get<double>();
+  sheet.bends.resize(in.get<size_t>());
+  for (SheetBend& bend : sheet.bends) {
+    bend.face = in.get<int>();
+    bend.shape = in.get_string();
+    bend.inner_radius = in.get<double>();
+    bend.angle_deg = in.get<double>();
+    bend.k_factor = in.get<double>();
+  }
   sheet.cad_faces = in.get<int>();
   sheet.faces_used = in.get<int>();
   sheet.solids = in.get<int>();

@@ -201,20 +201,18 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   s.F.resize(nf);
   s.weight.resize(nf);
   s.real.resize(nf);
-  s.ref.resize(nf);
+  s.ref = detail::rest_triangles(mesh);
   double edge_sum = 0.0;
   for (int t = 0; t < nf; ++t) {
     for (int k = 0; k < 3; ++k) s.F[t][k] = index[mesh.F(t, k)];
     const bool filler = mesh.face_tags.size() == nf && mesh.face_tags(t) == kFillerTag;
     s.real[t] = !filler;
     s.weight[t] = filler ? o.filler_stiffness : 1.0;
-    const Eigen::Vector3d p1 = s.V.row(s.F[t][0]), p2 = s.V.row(s.F[t][1]), p3 = s.V.row(s.F[t][2]);
-    const detail::LocalTriangle r = detail::local_triangle(p1, p2, p3);
+    const detail::LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
                   " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first");
-    s.ref[t] = r;
-    edge_sum += (p2 - p1).norm() + (p3 - p2).norm() + (p1 - p3).norm();
+    edge_sum += r.a + std::hypot(r.b, r.c) + std::hypot(r.a - r.b, r.c);
   }
   s.mean_edge = edge_sum / (3.0 * nf);
   // The blank's area and every figure are measured over real triangles: filler alone has none.
@@ -557,16 +555,17 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
 }
 
 /// The Hermitian normal-equation block of one triangle: for every corner p1 (next p2,
-/// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the 3D angle alpha and length ratio
-/// lambda (eq. 1, 3). In complex positions that residual is z3 - z1 - w (z2 - z1) with
-/// w = lambda e^(i alpha).
+/// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the rest shape's angle alpha and length
+/// ratio lambda (eq. 1, 3; the paper's 3D triangle, or its chart's exact shape). In complex
+/// positions that residual is z3 - z1 - w (z2 - z1) with w = lambda e^(i alpha).
 Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
   Eigen::Matrix3cd k = Eigen::Matrix3cd::Zero();
+  const detail::LocalTriangle& r = s.ref[t];
+  const Eigen::Vector2d q[3] = {{0.0, 0.0}, {r.a, 0.0}, {r.b, r.c}};  // counter-clockwise
   for (int c = 0; c < 3; ++c) {
-    const Eigen::Vector3d p1 = s.V.row(s.F[t][c]), p2 = s.V.row(s.F[t][(c + 1) % 3]), p3 = s.V.row(s.F[t][(c + 2) % 3]);
-    const Eigen::Vector3d e2 = p2 - p1, e3 = p3 - p1;
+    const Eigen::Vector2d e2 = q[(c + 1) % 3] - q[c], e3 = q[(c + 2) % 3] - q[c];
     const double l2 = e2.squaredNorm();
-    const Complex w(e2.dot(e3) / l2, e2.cross(e3).norm() / l2);
+    const Complex w(e2.dot(e3) / l2, detail::cross(e2, e3) / l2);
     Eigen::RowVector3cd row;
     row(c) = w - 1.0;
     row((c + 1) % 3) = -w;
@@ -1017,7 +1016,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
-  const Sheet s = prepare(mesh, options);
+  Sheet s = prepare(mesh, options);
   const bool paper = options.method == FlattenMethod::paper;
   const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
   const double d = E * h / (1.0 - nu * nu);
@@ -1067,7 +1066,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                      : 1e-7 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
   set.progress = &options.progress;
-  const std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
+  std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
 
   auto release = [&](Layout& Y) -> Release {
     if (paper) return newton_release(s, el, options.use_cholmod, mat, set, Y, result);
@@ -1082,6 +1081,24 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
     X = convex_layout(mesh, s);
     result.history.clear();
     r = release(X);
+  }
+  // Filler rests in the shape of a patch faired over the hole in 3D, which need not be the
+  // shape the sheet around it develops to (a hole across a bend developed on its neutral
+  // radius), so it pulls on the hole's edge a little. Released once, it takes the flat shape
+  // it reached as its rest shape and the release runs again: it then holds the hole without
+  // pulling, and the sheet settles at its own equilibrium.
+  if (std::find(s.real.begin(), s.real.end(), 0) != s.real.end() && flipped(s, X) == 0) {
+    for (int t = 0; t < s.m(); ++t) {
+      if (s.real[t]) continue;
+      const auto corner = [&](int k) { return Eigen::Vector3d(X(s.F[t][k], 0), X(s.F[t][k], 1), 0.0); };
+      const detail::LocalTriangle flat = detail::local_triangle(corner(0), corner(1), corner(2));
+      if (!flat.too_thin()) s.ref[t] = flat;
+    }
+    el = make_elements(s);
+    if (!paper) metric_solver = factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
+    const int before = r.iterations;
+    r = release(X);
+    r.iterations += before;
   }
   result.converged = r.converged && flipped(s, X) == 0;
   result.iterations = r.iterations;

@@ -141,24 +141,17 @@ TEST_CASE("a part written in inches reads in millimetres", "[cad]") {
   CHECK(hole);
 }
 
-TEST_CASE("bracket solid: thickness, neutral surface of analytic area, holes, faces", "[cad]") {
-  const nlohmann::json& e = expected().at("bracket_z.step");
+// Its developed area and length at several K-factors: test_sheet_metal.cpp.
+TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   const fs::path path = test::samples_dir() / "bracket_z.step";
   const CadSheet sheet = load_sheet(path);
   CHECK(sheet.solids == 1);
   CHECK(sheet.thickness == Approx(2.0).epsilon(1e-6));
-  CHECK(mesh_area(sheet.mesh) == Approx(e.at("neutral_area_k0.5").get<double>()).epsilon(1e-4));
   CHECK(boundary_loops(sheet.mesh).size() == 3);  // outline and the two holes
   CHECK(consistently_oriented(sheet.mesh));
   std::set<int> tags(sheet.mesh.face_tags.data(), sheet.mesh.face_tags.data() + sheet.mesh.face_tags.size());
   CHECK(tags.size() == 5);  // one side: three flanges and two bends
-
-  // K = 0.7: one bend is developed by offsetting the side, the other by a profile of the
-  // neutral length; both give a + b + c + 2 (pi/2)(R + k t).
-  CadOptions k7;
-  k7.k_factor = 0.7;
-  const double flat07 = 90.0 + M_PI * (3.0 + 0.7 * 2.0);
-  CHECK(mesh_area(load_sheet(path, k7).mesh) == Approx(40.0 * flat07 - 2 * M_PI * 16.0).epsilon(1e-4));
+  REQUIRE(sheet.mesh.charts.size() == 2);  // the bends develop on their neutral radius
 
   const CadInfo info = describe(path);
   REQUIRE(info.bodies.size() == 1);
@@ -288,13 +281,18 @@ TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn u
 
 TEST_CASE("reading in a child process gives what reading in this process gives", "[cad][isolated]") {
   CadOptions bracket;
-  bracket.k_factor = 0.4;
-  for (const auto& [name, options] : {std::pair{"bracket_z.step", bracket}, std::pair{"bspline_panel.igs", CadOptions{}},
+  bracket.k_factor = {KFactorRule::Source::value, 0.4, {}};
+  // Cylinder, cone and stretch charts, bends, a B-spline surface and tagged circles.
+  for (const auto& [name, options] : {std::pair{"bracket_z.step", bracket}, std::pair{"cone_bend.step", bracket},
+                                      std::pair{"strip_sharp.step", bracket}, std::pair{"bspline_panel.igs", CadOptions{}},
                                       std::pair{"cylinder_patch.step", CadOptions{}}}) {
     INFO(name);
     const fs::path file = test::samples_dir() / name;
     const CadSheet here = load_sheet(file, options);
     const CadSheet there = load_sheet_isolated(file, options);
+    if (std::string(name) != "bspline_panel.igs" && std::string(name) != "cylinder_patch.step") {
+      CHECK_FALSE(here.mesh.charts.empty());
+    }
     CHECK(there.mesh.V == here.mesh.V);
     CHECK(there.mesh.F == here.mesh.F);
     CHECK(there.mesh.face_tags == here.mesh.face_tags);
@@ -310,6 +308,21 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
       const EdgeTag& a = here.mesh.edge_tags[i];
       const EdgeTag& b = there.mesh.edge_tags[i];
       CHECK((b.a == a.a && b.b == a.b && b.curve == a.curve));
+    }
+    REQUIRE(there.mesh.charts.size() == here.mesh.charts.size());
+    for (size_t i = 0; i < here.mesh.charts.size(); ++i) {
+      const FaceChart& a = here.mesh.charts[i];
+      const FaceChart& b = there.mesh.charts[i];
+      CHECK((b.face == a.face && b.kind == a.kind && b.origin == a.origin && b.direction == a.direction &&
+             b.radius == a.radius && b.sin_half_angle == a.sin_half_angle && b.cos_half_angle == a.cos_half_angle &&
+             b.slant_offset == a.slant_offset && b.factor == a.factor));
+    }
+    REQUIRE(there.bends.size() == here.bends.size());
+    for (size_t i = 0; i < here.bends.size(); ++i) {
+      const SheetBend& a = here.bends[i];
+      const SheetBend& b = there.bends[i];
+      CHECK((b.face == a.face && b.shape == a.shape && b.inner_radius == a.inner_radius &&
+             b.angle_deg == a.angle_deg && b.k_factor == a.k_factor));
     }
     CHECK(there.thickness == here.thickness);
     CHECK(there.cad_faces == here.cad_faces);

@@ -1,0 +1,341 @@
+// Sheet-metal blanks: every bend develops to theta (R + K t) at its own K, flat regions keep
+// their size, and nothing strains. The truths are worked out by hand from the vendor's drawing
+// of the real brackets (../shared/data/cad/mightyzap_ir-mb03_drawing.dxf) and from the sample
+// generator's analytic developments (samples/expected.json), never from blankflat.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cad/k_factor.hpp"
+#include "cad/load_sheet.hpp"
+#include "export/contours.hpp"
+#include "export/orient.hpp"
+#include "flatten/flatten.hpp"
+#include "mesh/error.hpp"
+#include "mesh/sheet.hpp"
+#include "support.hpp"
+
+using namespace blankflat;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kLength = 1e-3;   // mm: the blank's length and width
+constexpr double kStrain = 1e-3;   // percent
+
+const nlohmann::json& expected() {
+  static const nlohmann::json json = [] {
+    std::ifstream in(test::samples_dir() / "expected.json");
+    return nlohmann::json::parse(in);
+  }();
+  return json;
+}
+
+struct Developed {
+  double length = 0.0, width = 0.0;  // of the blank's outline, long side first
+  double area = 0.0;                 // of the written contours, holes taken out
+  double strain_max_percent = 0.0;
+  bool converged = false;
+  int holes = 0;
+  std::vector<Eigen::Vector2d> hole_centres;  // of round holes, from the outline's lower left corner
+  CadSheet part;
+};
+
+Developed develop(const fs::path& path, const CadOptions& cad = {}) {
+  Developed d;
+  d.part = load_sheet(path, cad);
+  const std::vector<Sheet> sheets = prepare_sheets(d.part.mesh);
+  REQUIRE(sheets.size() == 1);
+  const TriMesh& mesh = sheets[0].mesh;
+  const FlatResult flat = flatten(mesh);
+  d.converged = flat.converged;
+  d.strain_max_percent = flat.distortion.strain_max_percent;
+  const auto uv = orient_blanks(mesh, flat.uv);
+  const std::vector<Blank> blanks = extract_blanks(mesh, uv);
+  REQUIRE(blanks.size() == 1);
+  const auto [low, high] = bounding_box(blanks[0].outer);
+  d.length = high.x() - low.x();
+  d.width = high.y() - low.y();
+  d.holes = static_cast<int>(blanks[0].holes.size());
+  d.area = signed_area(blanks[0].outer);
+  for (const Contour& hole : blanks[0].holes) {
+    d.area += signed_area(hole);  // clockwise: negative
+    if (hole.is_circle) d.hole_centres.push_back(hole.centre - low);
+  }
+  return d;
+}
+
+CadOptions with_k(double k) {
+  CadOptions o;
+  o.k_factor = {KFactorRule::Source::value, k, {}};
+  return o;
+}
+
+CadOptions with_side(SolidSide side) {
+  CadOptions o;
+  o.side = side;
+  return o;
+}
+
+void check_exact(const Developed& d, double length, double width) {
+  CHECK(d.converged);
+  CHECK(d.length == Approx(length).margin(kLength));
+  CHECK(d.width == Approx(width).margin(kLength));
+  CHECK(d.strain_max_percent < kStrain);
+}
+
+// The real brackets B and C are hats of 1.5 mm sheet, 10 mm wide, with four 90 degree bends
+// whose inside corners are sharp (inner radius 0, outer radius t). The drawing gives B's
+// outside dimensions as flanges 10 + top 27.9 + 10 (47.9 over all) and height 19.5, and C's as
+// 10 + 21.3 + 10 and 26.6. Each wall and the top lose t at each end to the corners, so the
+// flat regions add up to 10 + 10 + top + 2 height - 6 t, and each bend adds (pi/2) K t.
+struct Hat {
+  const char* file;
+  double top, height;
+};
+constexpr double kBracketT = 1.5;
+constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5}, {"mightyzap_ir-mb03-c_bracket.step", 21.3, 26.6}};
+
+double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
+constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
+
+}  // namespace
+
+TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 0.5", "[sheet-metal][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  for (const Hat& hat : kHats) {
+    INFO(hat.file);
+    const fs::path path = *dir / hat.file;
+    std::map<double, double> length;
+    for (const double k : {0.33, 0.5, 0.7}) {
+      INFO("K " << k);
+      const Developed d = develop(path, with_k(k));
+      check_exact(d, hat_flats(hat) + k * kSumThetaT, 10.0);
+      length[k] = d.length;
+      REQUIRE(d.part.bends.size() == 4);
+      for (const SheetBend& bend : d.part.bends) CHECK(bend.k_factor == k);
+    }
+    // Each side has two bends on their outer radius t and two sharp inner corners: at
+    // K 0.5 both are as long as the neutral layer.
+    for (const SolidSide side : {SolidSide::inner, SolidSide::outer}) {
+      check_exact(develop(path, with_side(side)), hat_flats(hat) + 0.5 * kSumThetaT, 10.0);
+    }
+    CHECK((length[0.7] - length[0.33]) / (0.7 - 0.33) == Approx(kSumThetaT).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("Z bracket: both bends on their own neutral radius at every K", "[sheet-metal]") {
+  const nlohmann::json& e = expected().at("bracket_z.step");
+  const fs::path path = test::samples_dir() / "bracket_z.step";
+  const double t = e.at("thickness"), r = e.at("inner_radius"), width = e.at("width");
+  for (const auto& [k, key] : {std::pair{0.3, "k0.3"}, std::pair{0.5, "k0.5"}}) {
+    INFO("K " << k);
+    const Developed d = develop(path, with_k(k));
+    check_exact(d, e.at("flat_length").at(key), width);
+    // Each end flange's hole stays in its middle: 15 mm from one end, 17.5 from the other.
+    REQUIRE(d.hole_centres.size() == 2);
+    std::vector<double> from_end;
+    for (const Eigen::Vector2d& c : d.hole_centres) {
+      from_end.push_back(std::min(c.x(), d.length - c.x()));
+      CHECK(c.y() == Approx(0.5 * width).margin(kLength));
+    }
+    std::sort(from_end.begin(), from_end.end());
+    CHECK(from_end[0] == Approx(15.0).margin(kLength));
+    CHECK(from_end[1] == Approx(17.5).margin(kLength));
+    CHECK(d.area == Approx(e.at(std::string("neutral_area_") + key).get<double>()).epsilon(1e-6));
+    CHECK(d.part.thickness == Approx(t).margin(1e-9));
+    REQUIRE(d.part.bends.size() == 2);
+    for (const SheetBend& bend : d.part.bends) {
+      CHECK(bend.inner_radius == Approx(r).margin(1e-9));
+      CHECK(bend.angle_deg == Approx(90.0).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one is refused", "[sheet-metal]") {
+  const fs::path patch = test::samples_dir() / "cylinder_patch.step";
+  const CadSheet surface = load_sheet(patch);
+  CHECK(surface.thickness == 0.0);
+  CHECK(surface.warnings.empty());
+  const CadSheet with_k_factor = load_sheet(patch, with_k(0.33));
+  REQUIRE(with_k_factor.warnings.size() == 1);
+  CHECK_THAT(with_k_factor.warnings[0], Contains("K-factor changes nothing"));
+  CadOptions given;
+  given.thickness = 3.0;
+  CHECK(load_sheet(patch, given).thickness == 3.0);
+
+  const fs::path bracket = test::samples_dir() / "bracket_z.step";
+  given.thickness = 2.5;
+  CHECK_THROWS_WITH(load_sheet(bracket, given), Contains("is 2 mm thick") && Contains("given is 2.5 mm"));
+  given.thickness = 2.0;
+  const CadSheet confirmed = load_sheet(bracket, given);
+  CHECK(confirmed.thickness == 2.0);
+  CHECK(confirmed.warnings.empty());
+}
+
+TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K", "[sheet-metal][real]") {
+  const auto dir = test::cad_data_dir();
+  if (!dir) return;
+  // One 90 degree bend with a sharp inside corner; the outside dimensions are 26.5 (drawing)
+  // and 11.5 (the part's size), so the flats add up to 26.5 + 11.5 - 2 t, 20 mm wide.
+  const fs::path path = *dir / "mightyzap_ir-mb03-a_bracket.step";
+  const double flats = 26.5 + 11.5 - 2 * kBracketT;
+  for (const double k : {0.33, 0.5}) {
+    INFO("K " << k);
+    CadOptions o = with_k(k);
+    check_exact(develop(path, o), flats + k * (M_PI / 2) * kBracketT, 20.0);
+    o.faces = {5, 6};  // the two flanges' inner faces, which meet at the sharp corner
+    const Developed picked = develop(path, o);
+    check_exact(picked, flats + k * (M_PI / 2) * kBracketT, 20.0);
+    CHECK(picked.part.thickness == Approx(kBracketT).margin(1e-6));
+    REQUIRE(picked.part.bends.size() == 1);
+    CHECK(picked.part.bends[0].k_factor == k);
+  }
+}
+
+TEST_CASE("K-factor rules: one value, DIN 6935 in units of t/2, a table linear between rows", "[sheet-metal]") {
+  const KFactorRule value{KFactorRule::Source::value, 0.42, {}};
+  CHECK(k_factor_for(value, 7.0, 2.0) == 0.42);
+  CHECK(k_factor_for(KFactorRule{}, 7.0, 2.0) == 0.5);
+
+  // DIN 6935: k = 0.65 + 0.5 log10(R/t) below R/t 5, else 1; K = k / 2.
+  const KFactorRule din{KFactorRule::Source::din6935, 0.0, {}};
+  CHECK(k_factor_for(din, 2.0, 2.0) == Approx(0.325).margin(1e-12));          // log10(1) = 0
+  CHECK(k_factor_for(din, 6.0, 2.0) == Approx(0.44428).margin(1e-5));        // 0.65 + 0.5 x 0.47712
+  CHECK(k_factor_for(din, 4.99, 1.0) == Approx(0.5 * (0.65 + 0.5 * std::log10(4.99))).margin(1e-12));
+  CHECK(k_factor_for(din, 5.0, 1.0) == 0.5);                                   // 1 from R/t 5 on
+  CHECK(k_factor_for(din, 1.0, 10.0) == Approx(0.5 * 0.15).margin(1e-12));     // log10(0.1) = -1
+  CHECK_THROWS_WITH(k_factor_for(din, 0.0, 1.5), Contains("DIN 6935 gives no K-factor") && Contains("--k-factor"));
+
+  const KFactorRule table{KFactorRule::Source::table, 0.0, {{{0.5, 0.3}, {1.0, 0.4}, {3.0, 0.45}, {10.0, 0.5}}}};
+  CHECK(k_factor_for(table, 0.0, 1.0) == 0.3);                           // held below the first row
+  CHECK(k_factor_for(table, 0.75, 1.0) == Approx(0.35).margin(1e-12));
+  CHECK(k_factor_for(table, 4.0, 2.0) == Approx(0.425).margin(1e-12));   // R/t 2, the second segment
+  CHECK(k_factor_for(table, 5.0, 1.0) == Approx(0.45 + 0.05 * 2.0 / 7.0).margin(1e-12));  // the third
+  CHECK(k_factor_for(table, 30.0, 1.0) == 0.5);                          // held beyond the last
+}
+
+TEST_CASE("K-factor tables are read from CSV, and wrong ones refused with the line", "[sheet-metal]") {
+  const fs::path dir = test::scratch_dir("k-factor-tables");
+  std::ofstream(dir / "shop.csv") << "r_over_t,k\n# air bending, steel\n0.5,0.3\n1,0.4\n\n3, 0.45\n";
+  const auto rows = read_k_factor_table(dir / "shop.csv");
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[1][0] == 1.0);
+  CHECK(rows[2][1] == 0.45);
+  std::ofstream(dir / "unsorted.csv") << "1,0.4\n0.5,0.3\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "unsorted.csv"), Contains("row 2") && Contains("sort the rows"));
+  std::ofstream(dir / "range.csv") << "1,1.4\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "range.csv"), Contains("k in (0, 1]"));
+  std::ofstream(dir / "text.csv") << "0.5,0.3\nnot,a row\n";
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "text.csv"), Contains("line 2") && Contains("r_over_t,k"));
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "missing.csv"), Contains("cannot read"));
+}
+
+TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the report and notes", "[sheet-metal][cli]") {
+  const fs::path out = test::scratch_dir("sheet-metal-cli");
+  const auto flatten_part = [&](const fs::path& part, const std::string& options) {
+    std::string output;
+    const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
+                                   test::quoted(out) + " " + options,
+                               &output);
+    INFO(output);
+    REQUIRE(code == 0);
+    std::ifstream in(out / (part.stem().string() + ".json"));
+    return nlohmann::json::parse(in);
+  };
+  const auto dxf_text = [&](const fs::path& part) {
+    std::ifstream in(out / (part.stem().string() + ".dxf"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+
+  const fs::path patch = test::samples_dir() / "cylinder_patch.step";
+  nlohmann::json report = flatten_part(patch, "--notes --k-factor 0.4");
+  CHECK(report["sheet"]["thickness_mm"].is_null());
+  REQUIRE(report["warnings"].size() == 1);
+  CHECK_THAT(report["warnings"][0].get<std::string>(), Contains("K-factor changes nothing"));
+  CHECK(dxf_text(patch).find("thickness") == std::string::npos);
+  report = flatten_part(patch, "--notes --thickness 10");
+  CHECK(report["sheet"]["thickness_mm"] == 10.0);
+  CHECK(dxf_text(patch).find("thickness 10 mm") != std::string::npos);
+
+  // The Z bracket's bends: inner radius 3 in 2 mm sheet, R/t 1.5.
+  const fs::path z = test::samples_dir() / "bracket_z.step";
+  const nlohmann::json& e = expected().at("bracket_z.step");
+  const double flats = 30.0 + 25.0 + 35.0, r = e.at("inner_radius"), t = e.at("thickness");
+  const double din = 0.5 * (0.65 + 0.5 * std::log10(1.5));
+  report = flatten_part(z, "--k-factor din6935");
+  CHECK(report["sheet"]["thickness_mm"] == t);
+  REQUIRE(report["sheet"]["bends"].size() == 2);
+  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + din * t)).margin(kLength));
+
+  std::ofstream(out / "shop.csv") << "r_over_t,k\n0.5,0.3\n1,0.36\n2,0.44\n";
+  report = flatten_part(z, "--k-factor-table " + test::quoted(out / "shop.csv"));
+  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + 0.40 * t)).margin(kLength));
+
+  std::string output;
+  CHECK(test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(z) + " -o " + test::quoted(out) +
+                      " --k-factor 1.5",
+                  &output) != 0);
+  CHECK_THAT(output, Contains("not a K-factor"));
+}
+
+namespace {
+
+// The K-factor rule that samples/expected.json names a development by.
+CadOptions rule_named(const std::string& rule, const nlohmann::json& entry) {
+  CadOptions o;
+  if (rule == "din6935") {
+    o.k_factor.source = KFactorRule::Source::din6935;
+  } else if (rule == "table") {
+    o.k_factor.source = KFactorRule::Source::table;
+    for (const auto& row : entry.at("k_table")) o.k_factor.table.push_back({row[0].get<double>(), row[1].get<double>()});
+  } else {
+    o = with_k(std::stod(rule.substr(1)));  // "k0.33"
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("samples: bends both ways, odd angles, sharp corners, a hem, a tray, a hole across a bend", "[sheet-metal]") {
+  for (const char* name : {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step", "strip_hem.step",
+                           "strip_hole_across_bend.step", "tray.step"}) {
+    const nlohmann::json& e = expected().at(name);
+    for (const auto& [rule, length] : e.at("flat_length").items()) {
+      INFO(name << " at " << rule);
+      const Developed d = develop(test::samples_dir() / name, rule_named(rule, e));
+      const double width = e.contains("flat_width") ? e.at("flat_width").at(rule).get<double>() : e.at("width").get<double>();
+      check_exact(d, length.get<double>(), width);
+      CHECK(d.holes == e.value("holes", 0));
+    }
+    // DIN 6935 has no K for an inner radius of 0, and says so.
+    if (!e.at("flat_length").contains("din6935")) {
+      CHECK_THROWS_WITH(load_sheet(test::samples_dir() / name, rule_named("din6935", e)), Contains("DIN 6935 gives no K-factor"));
+    }
+  }
+}
+
+TEST_CASE("sample: a conical bend develops to its neutral cone's annular sector", "[sheet-metal]") {
+  const nlohmann::json& e = expected().at("cone_bend.step");
+  for (const auto& [rule, area] : e.at("flat_area").items()) {
+    INFO("at " << rule);
+    const Developed d = develop(test::samples_dir() / "cone_bend.step", rule_named(rule, e));
+    CHECK(d.converged);
+    CHECK(d.strain_max_percent < kStrain);
+    CHECK(d.area == Approx(area.get<double>()).epsilon(1e-7));
+  }
+}
+
+TEST_CASE("sample: a freeform panel with a flange develops through one release", "[sheet-metal]") {
+  // The panel is a B-spline (it rests in its 3D shape), the bend a cylinder (in its chart).
+  const nlohmann::json& flat = expected().at("panel_flange_faces.step").at("flat");
+  const Developed d = develop(test::samples_dir() / "panel_flange_faces.step");
+  check_exact(d, flat.at("width"), flat.at("height"));
+  CHECK(d.part.mesh.charts.size() == 1);
+}
