@@ -146,8 +146,9 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
     value.push_back(v);
     top = std::max(top, std::abs(v));
   }
-  if (options.scale_percent > 0.0) top = options.scale_percent;
-  if (!(top > 0.0)) top = 1e-3;  // an exact development: every triangle at the bottom colour
+  // An exact development (strains of solver noise) shows as no strain at all, not as noise
+  // stretched over the whole colour scale.
+  top = options.scale_percent > 0.0 ? options.scale_percent : std::max(top, kSmallestStrainScalePercent);
 
   Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
   for (int t : tris) {
@@ -170,7 +171,7 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
   const double font = size / 30.0;
   const double bar = size / 25.0;
-  const double legend = bar + 6.0 * font;  // bar, then tick labels like "-12.5 %"
+  const double legend = bar + 9.0 * font;  // bar, then tick labels like "-0.0075 %"
   const double height = std::max(f.height(), 10.0 * font);  // room for the legend on flat strips
   open_svg(out, f.width() + legend, height, options.title);
 

@@ -32,10 +32,17 @@ enum class StrainQuantity {
   thinning,  ///< eps1 + eps2 per triangle (> 0 thinner, < 0 thicker), -top .. top
 };
 
+/// The smallest top of an automatic strain colour scale, in percent: strains below it are no
+/// concern in sheet forming, and an exact development's solver noise (1e-7 %) then shows as
+/// no strain instead of as bands.
+inline constexpr double kSmallestStrainScalePercent = 0.01;
+
 struct StrainMapOptions {
   StrainQuantity quantity = StrainQuantity::strain;
   double margin = 1.0;        ///< mm around the flat mesh
-  double scale_percent = 0.0; ///< top of the colour scale in percent; 0 = the largest value
+  /// Top of the colour scale in percent; 0 = the largest value, but at least
+  /// kSmallestStrainScalePercent.
+  double scale_percent = 0.0;
   std::string title;
 };
 

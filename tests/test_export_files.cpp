@@ -1,6 +1,7 @@
 // SVG, strain map, flat mesh and report files, checked by reading them back (and rendering the
 // SVGs with rsvg-convert, an independent renderer).
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -130,6 +131,41 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   Distortion missing;
   CHECK_THROWS_AS(write_strain_svg(dir / "bad.svg", part.mesh, part.uv, missing), Error);
   CHECK_FALSE(std::filesystem::exists(dir / "bad.svg"));
+}
+
+TEST_CASE("strain map of an exact development is one colour, its scale at least 0.01 %", "[export][svg]") {
+  const Plate plate;
+  FlatPart part = plate.make();
+  Distortion d = strain_field(part);
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {  // solver noise, with one larger speck
+    d.eps1(t) = 1e-9 * (t % 7);
+    d.eps2(t) = -1e-9 * (t % 5);
+  }
+  d.eps1(3) = 2e-7;
+  const auto dir = scratch_dir("export-strain-exact");
+  write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d);
+  const std::string svg = slurp(dir / "strain.svg");
+  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count());
+  // Every triangle within a shade of the bottom of the ramp (#440154), the speck too.
+  int bottom = 0;
+  for (size_t at = svg.find("<polygon "); at != std::string::npos; at = svg.find("<polygon ", at + 1)) {
+    const size_t fill = svg.find("fill=\"#", at) + 7;
+    int far = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int channel = std::stoi(svg.substr(fill + 2 * c, 2), nullptr, 16);
+      far = std::max(far, std::abs(channel - std::array{0x44, 0x01, 0x54}[c]));
+    }
+    if (far <= 1) ++bottom;
+  }
+  CHECK(bottom == part.mesh.triangle_count());
+  CHECK_THAT(svg, Contains(">0.01 %<") && Contains(">0.005 %<"));
+
+  // A real strain above the floor still takes the whole scale.
+  d.eps1(3) = 0.02;
+  write_strain_svg(dir / "strained.svg", part.mesh, part.uv, d);
+  const std::string strained = slurp(dir / "strained.svg");
+  CHECK_THAT(strained, Contains(">2 %<"));
+  CHECK(count_of(strained, "fill=\"#fde725\"") == 1);  // the top of the ramp, the strained triangle alone
 }
 
 TEST_CASE("flat mesh OBJ and PLY carry 3D and flat positions", "[export][mesh]") {
