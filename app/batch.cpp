@@ -102,6 +102,17 @@ json key_figures(const json& report) {
   }
   copy("flatten", "iterations");
   copy("flatten", "converged");
+  if (report.contains("cut_list")) {
+    const json& cut = report["cut_list"];
+    figures["bend_count"] = cut.value("bends", 0);
+    for (const char* key : {"holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "mass_kg", "warnings"}) {
+      if (cut.contains(key)) figures[key] = cut[key];
+    }
+    if (cut.contains("min_rect_mm") && cut["min_rect_mm"].size() == 2) {
+      figures["min_rect_w_mm"] = cut["min_rect_mm"][0];
+      figures["min_rect_h_mm"] = cut["min_rect_mm"][1];
+    }
+  }
   return figures;
 }
 
@@ -139,7 +150,7 @@ std::string csv_field(const std::string& text) {
 }
 
 std::string figure_text(const json& figures, const char* key) {
-  if (!figures.contains(key)) return "";
+  if (!figures.contains(key) || figures[key].is_null()) return "";
   const json& value = figures[key];
   if (value.is_number_float()) {
     std::ostringstream out;
@@ -150,10 +161,11 @@ std::string figure_text(const json& figures, const char* key) {
   return value.dump();
 }
 
-constexpr const char* kCsvFigures[] = {"area_mm2",           "perimeter_mm",         "angle",
-                                       "area",               "strain_rms_percent",   "strain_max_percent",
-                                       "thinning_max_percent", "flipped_triangles", "iterations",
-                                       "converged"};
+// The figures, then the cut list.
+constexpr const char* kCsvFigures[] = {
+    "area_mm2",   "perimeter_mm", "angle",         "area",          "strain_rms_percent", "strain_max_percent",
+    "thinning_max_percent", "flipped_triangles", "iterations", "converged", "bend_count", "holes", "cutouts",
+    "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm", "min_rect_h_mm", "mass_kg", "warnings"};
 
 void write_summary(const fs::path& outdir, const std::string& stem, const std::vector<Record>& records,
                    const std::string& fingerprint) {

@@ -64,6 +64,8 @@ struct RawPartOptions {
   std::string k_factor;
   std::string k_factor_table;
   std::vector<double> rolling_direction;
+  std::string bend_lines = "center";
+  std::string layers = "blankflat";
 };
 
 void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& raw) {
@@ -110,7 +112,20 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--rolling-direction", raw.rolling_direction, "3D direction X Y Z laid along X (implies --orient direction)")
       ->expected(3);
   add("--gap", o.orient.gap, "space between blanks of one part, mm");
-  command->add_flag("--notes", o.dxf.notes, "add part name, thickness and area on DXF layer NOTES")->group(kPartGroup);
+  add("--bend-lines", raw.bend_lines, "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
+      "two tangent lines (BEND_TANGENT), both, or none")
+      ->check(CLI::IsMember({"center", "tangent", "both", "none"}));
+  add("--layers", raw.layers, "DXF layer names: blankflat, inventor (IV_OUTER_PROFILE, IV_BEND, ...), or a JSON "
+      "file mapping roles (outline, holes, bend_up, bend_down, bend_tangent, bend_notes, face_lines, center_marks, "
+      "notes) to names or {\"name\", \"color\"}");
+  add("--density", o.density, "material density in kg/m^3 for the cut list's mass (e.g. 7850 for steel; 0: no mass)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--notes", o.dxf.notes, "add part name, thickness and area on DXF layer NOTES, and a label "
+                    "per bend (e.g. UP 90° R2.5) on BEND_NOTES")->group(kPartGroup);
+  command->add_flag("--face-lines", o.dxf.content.face_lines, "also draw CAD face boundaries that are not bends, "
+                    "on layer FACE_LINES")->group(kPartGroup);
+  command->add_flag("--center-marks", o.dxf.content.center_marks, "draw a cross at each round hole's centre, on "
+                    "layer CENTER_MARKS")->group(kPartGroup);
   command->add_flag("--flat-mesh", o.flat_mesh, "also write <stem>.flat.obj and .flat.ply")->group(kPartGroup);
   command->add_flag("--strain-map", o.strain_map, "also write <stem>.strain.svg")->group(kPartGroup);
 }
@@ -152,6 +167,13 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
   o.sheet.holes = raw.holes == "keep" ? HoleHandling::keep : HoleHandling::fill;
   o.flatten.method = raw.method == "paper" ? FlattenMethod::paper : FlattenMethod::standard;
   o.dxf.version = (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;
+  const std::string& lines = raw.bend_lines;
+  o.dxf.content.bend_lines = lines == "tangent" ? BendLineStyle::tangent
+                             : lines == "both"  ? BendLineStyle::both
+                             : lines == "none"  ? BendLineStyle::none
+                                                : BendLineStyle::center;
+  o.dxf.content.bend_labels = o.dxf.notes;
+  o.dxf.layers = layer_set(raw.layers);
   o.orient.orientation = raw.orient == "keep" ? Orientation::keep : Orientation::min_rectangle;
   if (raw.orient == "direction" || !raw.rolling_direction.empty()) {
     if (raw.rolling_direction.size() != 3) {
@@ -268,7 +290,12 @@ int main(int argc, char** argv) {
       return app::merge_summaries(folders, summary_out.empty() ? folders.front() : summary_out);
     }
 
-    finish_part_options(part, raw);
+    try {
+      finish_part_options(part, raw);
+    } catch (const Error& e) {
+      fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
+      return kExitUsage;  // an option's value is wrong: nothing was read yet
+    }
     part.cad.verbose = verbose;
     CLI::App* command = *flatten_cmd ? flatten_cmd : batch_cmd;
     part.options_fingerprint = options_fingerprint(command);

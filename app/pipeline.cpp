@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "export/bend_lines.hpp"
 #include "export/flat_mesh.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
@@ -20,6 +21,7 @@ struct LoadedPart {
   TriMesh mesh;
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
+  int solids = 0;  ///< sheet-metal solids developed (their thickness is measured or confirmed)
   std::vector<std::string> warnings;
 };
 
@@ -40,6 +42,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.mesh = std::move(sheet.mesh);
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
+  part.solids = sheet.solids;
   part.warnings = std::move(sheet.warnings);
   return part;
 }
@@ -67,6 +70,33 @@ void append_sheet(FlatPart& part, const TriMesh& sheet, const Eigen::Matrix<doub
   for (const EdgeTag& tag : sheet.edge_tags) {
     part.mesh.edge_tags.push_back({tag.a + vertex_offset, tag.b + vertex_offset, tag.curve + curve_offset});
   }
+}
+
+// How the blank was made, so that a report alone says it.
+json settings_json(const PartOptions& options, const LoadedPart& part) {
+  const KFactorRule& rule = options.cad.k_factor;
+  const char* source = rule.source == KFactorRule::Source::value     ? "value"
+                       : rule.source == KFactorRule::Source::din6935 ? "din6935"
+                       : rule.source == KFactorRule::Source::table   ? "table"
+                                                                     : "default";
+  const SolidSide side = options.cad.side;
+  const char* thickness = part.solids > 0 ? (options.cad.thickness > 0 ? "given, confirmed on the solid" : "measured")
+                          : part.thickness > 0 ? "given"
+                                               : "none";
+  const BendLineStyle lines = options.dxf.content.bend_lines;
+  return {{"k_factor_source", source},
+          {"k_factor", rule.source == KFactorRule::Source::value ? json(rule.value)
+                       : rule.source == KFactorRule::Source::none ? json(0.5)
+                                                                  : json(nullptr)},
+          {"side", side == SolidSide::inner ? "inner" : side == SolidSide::outer ? "outer" : "neutral"},
+          {"thickness_source", thickness},
+          {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
+          {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
+                         : lines == BendLineStyle::both  ? "both"
+                         : lines == BendLineStyle::none  ? "none"
+                                                         : "center"},
+          {"outline_layer", options.dxf.layers[LayerRole::outline].name},
+          {"tolerance_mm", options.contours.tolerance}};
 }
 
 }  // namespace
@@ -113,24 +143,21 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   tell("writing the blank");
   flat.mesh.charts = loaded.mesh.charts;  // face tags are the part's, in every sheet
   flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
-  const std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
-  json report = make_report(flat.mesh, flat.result, blanks,
-                            {input.string(), loaded.warnings, options.contours.tolerance});
+  ReportInfo info{input.string(), loaded.warnings, options.contours.tolerance, loaded.bends, loaded.thickness,
+                  options.density};
+  json report = make_report(flat.mesh, flat.result, blanks, info);
   report["options_fingerprint"] = options.options_fingerprint;
-  json bends = json::array();
-  for (const SheetBend& bend : loaded.bends) {
-    bends.push_back({{"face", bend.face}, {"shape", bend.shape}, {"inner_radius_mm", bend.inner_radius},
-                     {"angle_deg", bend.angle_deg}, {"k_factor", bend.k_factor}});
-  }
   report["sheet"] = {{"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
-                     {"bends", bends},
                      {"sheets", sheet_report.sheets},
                      {"holes", sheet_report.holes},
                      {"seams", sheet_report.seams},
                      {"gaps_closed", sheet_report.gaps_closed},
                      {"stitched_vertices", sheet_report.stitched_vertices},
                      {"degenerate_triangles", sheet_report.degenerate_triangles}};
+  report["settings"] = settings_json(options, loaded);
 
   std::error_code ec;
   fs::create_directories(outdir, ec);
@@ -138,12 +165,14 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   const std::string stem = input.stem().string();
   std::vector<fs::path> written;
   try {
-  DxfOptions dxf = options.dxf;
-  dxf.part_name = stem;
-  dxf.thickness = loaded.thickness;
+    DxfOptions dxf = options.dxf;
+    dxf.part_name = stem;
+    dxf.thickness = loaded.thickness;
+    SvgOptions svg{1.0, stem, options.dxf.content};
+    svg.content.bend_labels = true;  // a picture is read by people: always say what each bend is
     const auto out = [&](const char* suffix) { return written.emplace_back(outdir / (stem + suffix)); };
     write_dxf(out(".dxf"), blanks, dxf);
-    write_svg(out(".svg"), blanks, {1.0, stem});
+    write_svg(out(".svg"), blanks, svg);
     if (options.strain_map) {
       write_strain_svg(out(".strain.svg"), flat.mesh, flat.result.uv, flat.result.distortion,
                        {StrainQuantity::strain, 1.0, 0.0, stem + " strain"});

@@ -29,6 +29,7 @@ struct PartOptions {
   DxfOptions dxf;
   bool flat_mesh = false;   ///< also write <stem>.flat.obj and <stem>.flat.ply
   bool strain_map = false;  ///< also write <stem>.strain.svg
+  double density = 0.0;     ///< kg/m^3 for the cut list's mass; 0 gives none
   /// Parts whose mesh has more triangles than this are refused before the solve, so one huge
   /// part cannot take the machine down; raise it or coarsen with --deflection.
   int max_triangles = 3'000'000;

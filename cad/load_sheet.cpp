@@ -164,6 +164,11 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       int skipped = 0;
       TriMesh part = weld_faces(faces, tags, refinement, &skipped, sheet.warnings);
       open_creases(part, development.strips, t);
+      // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
+      // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
+      if (!faces.empty() && !analysis.side_a.empty() && faces.front().IsSame(analysis.side_a.front())) {
+        part.F.col(1).swap(part.F.col(2));
+      }
       part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
       skipped_total += skipped;
       append(sheet.mesh, part);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cad/k_factor.hpp"
+#include "mesh/bend.hpp"
 #include "mesh/trimesh.hpp"
 
 namespace blankflat {
@@ -54,18 +55,11 @@ struct CadOptions {
   bool verbose = false;
 };
 
-/// One bend of a sheet-metal solid as it was developed.
-struct SheetBend {
-  int face = -1;  ///< CAD face (as describe() lists): the meshed side's bend face; for a sharp bend, the other side's
-  std::string shape;          ///< "cylinder", "cone", or "sharp" (the meshed side has an inner corner without radius)
-  double inner_radius = 0.0;  ///< mm (a cone's at the middle of its face)
-  double angle_deg = 0.0;     ///< bend angle (a cylinder's or cone's sweep about its axis)
-  double k_factor = 0.5;      ///< the K it develops at: arc length angle x (inner_radius + K t)
-};
-
 /// The sheet of one part, ready for the mesh stages.
 struct CadSheet {
-  /// Welded triangles in mm, consistently oriented; face_tags are CAD face indices (as in
+  /// Welded triangles in mm, consistently oriented: counter-clockwise seen from the inner side
+  /// of a sheet-metal solid (the side of smaller area, the inside of a tray), seen from the
+  /// CAD faces' normal side on surfaces; face_tags are CAD face indices (as in
   /// describe()); boundary edges on CAD edges carry edge_tags into curves (cad_edge numbers
   /// the edges of the sewn sheet, 1-based). Cylinders and cones carry charts of their exact
   /// development (on a solid's neutral layer, their neutral radius), and a sharp bend of a
@@ -74,7 +68,7 @@ struct CadSheet {
   /// Sheet thickness in mm: measured (or given and confirmed) on solids, the option's value on
   /// surfaces, 0 when a surface was given none.
   double thickness = 0.0;
-  std::vector<SheetBend> bends;  ///< every bend of the sheet-metal solids developed on their neutral layer
+  std::vector<SheetBend> bends;  ///< every curved or sharp bend of the sheet-metal solids developed through a side
   int cad_faces = 0;    ///< faces in the file
   int faces_used = 0;   ///< faces tessellated into the mesh
   int solids = 0;       ///< sheet-metal solids developed through one of their sides

@@ -322,16 +322,19 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
       if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) ++out.freeform;
       continue;
     }
-    if (!neutral) {
-      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
-      continue;
-    }
     // The inner radius is the concave side's curvature radius (a cone's across its generator).
     const double curvature_radius = c->cylinder ? c->radius : c->radius / std::cos(c->semi_angle);
     const double inner_radius = std::max(c->inner ? curvature_radius : curvature_radius - t, 0.0);
+    const char* shape = c->cylinder ? "cylinder" : "cone";
+    if (!neutral) {
+      // The face develops at its own radius: the inner one (K 0) or the inner one plus t (K 1).
+      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
+      out.bends.push_back({tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, c->inner ? 0.0 : 1.0});
+      continue;
+    }
     const double k = k_factor_for(rule, inner_radius, t);
     out.charts.push_back(chart_of(*c, tag_of(face), c->inner ? k * t : -(1.0 - k) * t));
-    out.bends.push_back({tag_of(face), c->cylinder ? "cylinder" : "cone", inner_radius, c->sweep * 180.0 / M_PI, k});
+    out.bends.push_back({tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, k});
   }
   if (!neutral) return out;
   for (const Crease& crease : solid.creases) {

@@ -2,6 +2,8 @@ add_library(export
   contour.cpp
   fit.cpp
   contours.cpp
+  bend_lines.cpp
+  layers.cpp
   orient.cpp
   dxf.cpp
   svg.cpp

@@ -192,16 +192,24 @@ class LoopSimplifier {
   std::unordered_map<std::uint64_t, int> curve_of_edge_;
 };
 
-// Chains of interior edges where two different CAD faces meet, per component.
-std::vector<std::vector<std::vector<int>>> face_boundary_chains(const TriMesh& real,
-                                                                const Eigen::VectorXi& comp,
-                                                                int components) {
+// Chains of interior edges where two different CAD faces meet, per component; each chain runs
+// between one pair of faces.
+struct FaceChain {
+  int face_a, face_b;
+  std::vector<int> vertices;
+};
+std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real, const Eigen::VectorXi& comp,
+                                                         int components) {
   std::map<std::uint64_t, std::vector<int>> tris_of_edge;
   for (int t = 0; t < real.triangle_count(); ++t) {
     for (int k = 0; k < 3; ++k) tris_of_edge[undirected_key(real.F(t, k), real.F(t, (k + 1) % 3))].push_back(t);
   }
-  std::map<int, std::vector<int>> next;  // feature-edge adjacency
-  std::map<int, int> comp_of_vertex;
+  // Per face pair, the adjacency of its edges and the component of its vertices.
+  struct PairEdges {
+    std::map<int, std::vector<int>> next;
+    int component = 0;
+  };
+  std::map<std::pair<int, int>, PairEdges> pairs;
   for (const auto& [key, tris] : tris_of_edge) {
     if (tris.size() != 2) continue;
     const int fa = real.face_tags(tris[0]);
@@ -209,35 +217,40 @@ std::vector<std::vector<std::vector<int>>> face_boundary_chains(const TriMesh& r
     if (fa < 0 || fb < 0 || fa == fb) continue;
     const int a = static_cast<int>(key >> 32);
     const int b = static_cast<int>(key & 0xffffffffu);
-    next[a].push_back(b);
-    next[b].push_back(a);
-    comp_of_vertex[a] = comp(tris[0]);
-    comp_of_vertex[b] = comp(tris[0]);
+    PairEdges& edges = pairs[{std::min(fa, fb), std::max(fa, fb)}];
+    edges.next[a].push_back(b);
+    edges.next[b].push_back(a);
+    edges.component = comp(tris[0]);
   }
-  std::vector<std::vector<std::vector<int>>> chains(static_cast<size_t>(components));
-  std::map<std::uint64_t, bool> used;
-  auto walk = [&](int start, int second) {
-    std::vector<int> chain = {start};
-    int prev = start;
-    int cur = second;
-    used[undirected_key(start, second)] = true;
-    while (true) {
-      chain.push_back(cur);
-      if (cur == start || next[cur].size() != 2) break;
-      const int after = next[cur][0] == prev ? next[cur][1] : next[cur][0];
-      if (used[undirected_key(cur, after)]) break;
-      used[undirected_key(cur, after)] = true;
-      prev = cur;
-      cur = after;
-    }
-    chains[comp_of_vertex[start]].push_back(std::move(chain));
-  };
-  // Open chains start at ends and junctions; what is left are closed cycles.
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const auto& [v, adjacent] : next) {
-      if (pass == 0 && adjacent.size() == 2) continue;
-      for (int w : adjacent) {
-        if (!used[undirected_key(v, w)]) walk(v, w);
+  std::vector<std::vector<FaceChain>> chains(static_cast<size_t>(components));
+  for (auto& pair : pairs) {
+    const std::pair<int, int> faces = pair.first;
+    const int component = pair.second.component;
+    auto& next = pair.second.next;
+    std::map<std::uint64_t, bool> used;
+    auto walk = [&](int start, int second) {
+      std::vector<int> chain = {start};
+      int prev = start;
+      int cur = second;
+      used[undirected_key(start, second)] = true;
+      while (true) {
+        chain.push_back(cur);
+        if (cur == start || next[cur].size() != 2) break;
+        const int after = next[cur][0] == prev ? next[cur][1] : next[cur][0];
+        if (used[undirected_key(cur, after)]) break;
+        used[undirected_key(cur, after)] = true;
+        prev = cur;
+        cur = after;
+      }
+      chains[component].push_back({faces.first, faces.second, std::move(chain)});
+    };
+    // Open chains start at ends and junctions; what is left are closed cycles.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const auto& [v, adjacent] : next) {
+        if (pass == 0 && adjacent.size() == 2) continue;
+        for (int w : adjacent) {
+          if (!used[undirected_key(v, w)]) walk(v, w);
+        }
       }
     }
   }
@@ -343,20 +356,22 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
     check_blank(blank, options.tolerance, name);
   }
 
-  if (options.features) {
+  if (options.face_lines) {
     const auto chains = face_boundary_chains(real, comp, components);
     for (int c = 0; c < components; ++c) {
-      for (const std::vector<int>& chain : chains[c]) {
+      for (const FaceChain& chain : chains[c]) {
         std::vector<Vector2d> points;
-        for (int v : chain) points.push_back(uv.row(v).transpose());
+        for (int v : chain.vertices) points.push_back(uv.row(v).transpose());
+        auto add = [&](std::vector<Vector2d> run) {
+          blanks[c].face_lines.push_back({simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
+        };
         if ((points.back() - points.front()).norm() <= 1e-12 * scale && points.size() > 2) {
-          // A closed feature loop: write it as two open halves so every run has two ends.
+          // A closed loop: written as two open halves so every run has two ends.
           const size_t half = points.size() / 2;
-          blanks[c].features.push_back(
-              simplifier.simplify_open({points.begin(), points.begin() + half + 1}, blanks[c].warnings));
-          blanks[c].features.push_back(simplifier.simplify_open({points.begin() + half, points.end()}, blanks[c].warnings));
+          add({points.begin(), points.begin() + half + 1});
+          add({points.begin() + half, points.end()});
         } else {
-          blanks[c].features.push_back(simplifier.simplify_open(points, blanks[c].warnings));
+          add(points);
         }
       }
     }

@@ -17,17 +17,36 @@ struct ContourOptions {
   double tolerance = 0.01;
   bool fit_arcs = true;     ///< replace runs of boundary edges by arcs where one fits
   bool fit_circles = true;  ///< write round holes (CAD circles, or untagged round loops) as circles
-  /// Feature lines: the interior edges where two CAD faces meet (bend and tangent lines of
-  /// sheet-metal parts), as open curves.
-  bool features = true;
+  /// Face lines: the interior edges where two CAD faces meet (a bend's tangent lines, and
+  /// plain face boundaries), as open curves.
+  bool face_lines = true;
+};
+
+/// A line inside a blank where two CAD faces meet.
+struct FaceLine {
+  Contour curve;  ///< open
+  int face_a = -1, face_b = -1;  ///< the two faces' tags, face_a < face_b
+};
+
+/// A bend's centre line in a blank: the middle of its developed width, where a press brake's
+/// punch meets the sheet.
+struct BendLine {
+  /// Indices into the part's bend list: one, or several faces of one bend (a hole across a
+  /// bend cuts its face in two); the first gives the figures.
+  std::vector<int> bends;
+  std::vector<int> faces;  ///< their face tags
+  Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();  ///< mm
+  bool up = true;     ///< the flanges rise towards whoever looks at the drawing
+  std::string label;  ///< e.g. "UP 90° R2.5" (UTF-8)
 };
 
 /// One blank: a connected sheet of the flat pattern.
 struct Blank {
-  Contour outer;                  ///< closed, counter-clockwise
-  std::vector<Contour> holes;     ///< closed, clockwise
-  std::vector<Contour> features;  ///< open
-  int component = 0;              ///< id of its triangles in triangle_components(real triangles)
+  Contour outer;                     ///< closed, counter-clockwise
+  std::vector<Contour> holes;        ///< closed, clockwise
+  std::vector<FaceLine> face_lines;  ///< bend tangent lines and other face boundaries
+  std::vector<BendLine> bend_lines;  ///< filled by locate_bend_lines(), ordered along the blank
+  int component = 0;                 ///< id of its triangles in triangle_components(real triangles)
   std::vector<std::string> warnings;  ///< what the simplification could not honour exactly
 };
 
@@ -35,7 +54,8 @@ struct Blank {
 /// are dropped first, so filled holes are holes again. Boundary edges tagged as CAD lines
 /// become single straight segments when they are straight within the tolerance; CAD circles
 /// (or, with no tags, loops that are round including their chord midpoints) become circles;
-/// the rest is fitted with lines and arcs. Blanks are ordered by component id.
+/// the rest is fitted with lines and arcs. A face line runs between one pair of faces. Blanks
+/// are ordered by component id; their bend lines are left empty.
 ///
 /// Throws Error when uv does not match the mesh or is not finite, when no real triangle is
 /// left, when a sheet lies mirrored (clockwise triangles), or when the written contours would

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <ostream>
 #include <sstream>
@@ -16,12 +17,14 @@ using Eigen::Vector2d;
 
 namespace {
 
-struct Layer {
+// The linetypes beside Continuous: a bend's centre line, and its tangent lines.
+struct Linetype {
   const char* name;
-  int colour;  // AutoCAD colour index
+  const char* description;
+  std::array<double, 4> pattern;  // dash lengths (> 0) and gaps (< 0), as fractions of one period
 };
-// Layer 0 must exist in every drawing; the cut geometry never goes there.
-constexpr Layer kLayers[] = {{"0", 7}, {"OUTLINE", 7}, {"HOLES", 1}, {"FEATURES", 3}, {"NOTES", 8}};
+constexpr Linetype kCenter{"CENTER", "Center ____ _ ____ _ ____", {0.64, -0.12, 0.12, -0.12}};
+constexpr Linetype kDashed{"DASHED", "Dashed __ __ __ __ __", {0.6, -0.4, 0.0, 0.0}};
 
 // Non-ASCII characters as the \U+XXXX escapes DXF text understands, so the file stays
 // plain ASCII whatever code page the reader assumes.
@@ -71,9 +74,19 @@ std::vector<Note> notes_of(const Blank& blank, const std::string& suffix, const 
 
 class DxfWriter {
  public:
-  explicit DxfWriter(const DxfOptions& options) : r2000_(options.version == DxfVersion::r2000) {}
+  explicit DxfWriter(const DxfOptions& options) : r2000_(options.version == DxfVersion::r2000), options_(options) {
+    // Layer 0 must exist in every drawing; the cut geometry never goes there. Roles may share a
+    // layer; the first role's colour wins.
+    layers_.push_back({"0", 7});
+    for (const Layer& layer : options.layers.layers) {
+      if (std::none_of(layers_.begin(), layers_.end(), [&](const Layer& l) { return l.name == layer.name; })) {
+        layers_.push_back(layer);
+      }
+    }
+  }
 
-  void write(std::ostream& out, const std::vector<Blank>& blanks, const DxfOptions& options) {
+  void write(std::ostream& out, const std::vector<Blank>& blanks) {
+    const DxfOptions& options = options_;
     std::vector<std::vector<Note>> notes(blanks.size());
     if (options.notes) {
       for (size_t b = 0; b < blanks.size(); ++b) {
@@ -81,6 +94,8 @@ class DxfWriter {
       }
     }
     extents(blanks, notes);
+    // One period of the dashed linetypes: a few per bend line on a bracket, not hundreds on a panel.
+    period_ = std::clamp((hi_ - lo_).maxCoeff() / 30.0, 2.0, 50.0);
     allocate_handles();
     // Everything after the header first, so $HANDSEED can name the first unused handle.
     std::ostringstream body;
@@ -92,12 +107,38 @@ class DxfWriter {
     tables();
     blocks();
     section("ENTITIES");
+    const DrawingContent& content = options.content;
+    const bool centres = content.bend_lines == BendLineStyle::center || content.bend_lines == BendLineStyle::both;
+    const bool tangents = content.bend_lines == BendLineStyle::tangent || content.bend_lines == BendLineStyle::both;
     for (size_t b = 0; b < blanks.size(); ++b) {
       const Blank& blank = blanks[b];
-      contour(blank.outer, "OUTLINE");
-      for (const Contour& hole : blank.holes) contour(hole, "HOLES");
-      for (const Contour& feature : blank.features) contour(feature, "FEATURES");
-      for (const Note& note : notes[b]) text(note);
+      contour(blank.outer, layer(LayerRole::outline));
+      for (const Contour& hole : blank.holes) contour(hole, layer(LayerRole::holes));
+      for (const FaceLine& line : blank.face_lines) {
+        if (is_bend_tangent(blank, line)) {
+          if (tangents) contour(line.curve, layer(LayerRole::bend_tangent), kDashed.name);
+        } else if (content.face_lines) {
+          contour(line.curve, layer(LayerRole::face_lines));
+        }
+      }
+      for (const BendLine& bend : blank.bend_lines) {
+        if (centres) {
+          segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down), kCenter.name);
+        }
+        if (!content.bend_labels) continue;
+        if (const auto place = place_bend_label(blank, bend)) {
+          text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes), place->angle_deg, true);
+        }
+      }
+      if (content.center_marks) {
+        for (const Contour& hole : blank.holes) {
+          if (!hole.is_circle) continue;
+          const double arm = 0.5 * hole.radius;
+          segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0), layer(LayerRole::center_marks));
+          segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm), layer(LayerRole::center_marks));
+        }
+      }
+      for (const Note& note : notes[b]) text(note, layer(LayerRole::notes));
     }
     end_section();
     if (r2000_) objects();
@@ -154,7 +195,8 @@ class DxfWriter {
     unsigned root, groups, layouts, plot_styles, normal_style, model_layout, paper_layout;
     unsigned vport_table, ltype_table, layer_table, style_table, view_table, ucs_table, appid_table,
         dimstyle_table, block_record_table;
-    unsigned vport, ltypes[3], layers[std::size(kLayers)], style, appid, dimstyle;
+    unsigned vport, ltypes[5], style, appid, dimstyle;
+    std::vector<unsigned> layers;
     unsigned model_record, paper_record, model_block, model_end, paper_block, paper_end;
   };
 
@@ -170,6 +212,7 @@ class DxfWriter {
       *field = take();
     }
     for (unsigned& l : h.ltypes) l = take();
+    h.layers.resize(layers_.size());
     for (unsigned& l : h.layers) l = take();
     next_entity_ = next;
   }
@@ -266,26 +309,41 @@ class DxfWriter {
     group(78, 0);
     end_table();
 
-    table("LTYPE", h_.ltype_table, r2000_ ? 3 : 1);
-    const char* ltypes[] = {"ByBlock", "ByLayer", "Continuous"};
+    table("LTYPE", h_.ltype_table, r2000_ ? 5 : 3);
+    const char* standard[] = {"ByBlock", "ByLayer", "Continuous"};
     for (int i = r2000_ ? 0 : 2; i < 3; ++i) {
       record("LTYPE", h_.ltypes[i], h_.ltype_table, "AcDbLinetypeTableRecord");
-      group(2, r2000_ ? std::string(ltypes[i]) : std::string("CONTINUOUS"));
+      group(2, r2000_ ? std::string(standard[i]) : std::string("CONTINUOUS"));
       group(70, 0);
       group(3, i == 2 ? "Solid line" : "");
       group(72, 65);
       group(73, 0);
       group(40, 0.0);
     }
+    int index = 3;
+    for (const Linetype& type : {kCenter, kDashed}) {
+      record("LTYPE", h_.ltypes[index++], h_.ltype_table, "AcDbLinetypeTableRecord");
+      group(2, type.name);
+      group(70, 0);
+      group(3, type.description);
+      group(72, 65);
+      const int elements = type.pattern[2] == 0.0 ? 2 : 4;
+      group(73, elements);
+      group(40, period_);
+      for (int e = 0; e < elements; ++e) {
+        group(49, type.pattern[e] * period_);
+        if (r2000_) group(74, 0);
+      }
+    }
     end_table();
 
-    table("LAYER", h_.layer_table, static_cast<int>(std::size(kLayers)));
-    for (size_t i = 0; i < std::size(kLayers); ++i) {
+    table("LAYER", h_.layer_table, static_cast<int>(layers_.size()));
+    for (size_t i = 0; i < layers_.size(); ++i) {
       record("LAYER", h_.layers[i], h_.layer_table, "AcDbLayerTableRecord");
-      group(2, kLayers[i].name);
+      group(2, dxf_text(layers_[i].name));
       group(70, 0);
-      group(62, kLayers[i].colour);
-      group(6, r2000_ ? "Continuous" : "CONTINUOUS");
+      group(62, layers_[i].colour);
+      group(6, linetype_of(layers_[i].name));
       if (r2000_) {
         group(370, -3);
         handle(390, h_.normal_style);
@@ -367,7 +425,29 @@ class DxfWriter {
   }
 
   // --- entities ------------------------------------------------------------------------------
-  void entity(const char* type, const char* layer) {
+  // --- layers --------------------------------------------------------------------------------
+  std::string layer(LayerRole role) const { return dxf_text(options_.layers[role].name); }
+
+  // Centre lines draw in CENTER and tangent lines in DASHED by their layer too, for readers
+  // that ignore an entity's own linetype; a layer shared with other roles stays continuous.
+  std::string linetype_of(const std::string& name) const {
+    const LayerSet& set = options_.layers;
+    auto only = [&](std::initializer_list<LayerRole> roles) {
+      bool used = false;
+      for (int r = 0; r < kLayerRoles; ++r) {
+        if (set.layers[r].name != name) continue;
+        if (std::find(roles.begin(), roles.end(), static_cast<LayerRole>(r)) == roles.end()) return false;
+        used = true;
+      }
+      return used;
+    };
+    if (only({LayerRole::bend_up, LayerRole::bend_down})) return kCenter.name;
+    if (only({LayerRole::bend_tangent})) return kDashed.name;
+    return r2000_ ? "Continuous" : "CONTINUOUS";
+  }
+
+  // --- entities ------------------------------------------------------------------------------
+  void entity(const char* type, const std::string& layer, const char* linetype = nullptr) {
     group(0, type);
     if (r2000_) {
       handle(5, entity_handle());
@@ -375,11 +455,19 @@ class DxfWriter {
       group(100, "AcDbEntity");
     }
     group(8, layer);
+    if (linetype != nullptr) group(6, linetype);
   }
 
-  void contour(const Contour& c, const char* layer) {
+  void segment(const Vector2d& a, const Vector2d& b, const std::string& layer, const char* linetype = nullptr) {
+    entity("LINE", layer, linetype);
+    subclass("AcDbLine");
+    point(10, a);
+    point(11, b);
+  }
+
+  void contour(const Contour& c, const std::string& layer, const char* linetype = nullptr) {
     if (c.is_circle) {
-      entity("CIRCLE", layer);
+      entity("CIRCLE", layer, linetype);
       subclass("AcDbCircle");
       point(10, c.centre);
       group(40, c.radius);
@@ -388,7 +476,7 @@ class DxfWriter {
     const int n = static_cast<int>(c.points.size());
     auto bulge = [&](int i) { return i < c.segment_count() ? c.bulges[i] : 0.0; };
     if (r2000_) {
-      entity("LWPOLYLINE", layer);
+      entity("LWPOLYLINE", layer, linetype);
       subclass("AcDbPolyline");
       group(90, n);
       group(70, c.closed ? 1 : 0);
@@ -399,7 +487,7 @@ class DxfWriter {
       }
       return;
     }
-    entity("POLYLINE", layer);
+    entity("POLYLINE", layer, linetype);
     group(66, 1);
     point(10, Vector2d::Zero());
     group(70, c.closed ? 1 : 0);
@@ -412,12 +500,18 @@ class DxfWriter {
     entity("SEQEND", layer);
   }
 
-  void text(const Note& note) {
-    entity("TEXT", "NOTES");
+  // A note, or with `centred` a label whose baseline is centred on note.at.
+  void text(const Note& note, const std::string& layer, double angle_deg = 0.0, bool centred = false) {
+    entity("TEXT", layer);
     subclass("AcDbText");
     point(10, note.at);
     group(40, note.height);
     group(1, note.text);
+    if (angle_deg != 0.0) group(50, angle_deg);
+    if (centred) {
+      group(72, 1);
+      point(11, note.at);
+    }
     subclass("AcDbText");
   }
 
@@ -504,6 +598,9 @@ class DxfWriter {
  private:
   std::ostream* out_ = nullptr;
   bool r2000_;
+  const DxfOptions& options_;
+  std::vector<Layer> layers_;
+  double period_ = 10.0;
   Vector2d lo_, hi_;
   Handles h_{};
   unsigned next_entity_ = 0;
@@ -512,7 +609,7 @@ class DxfWriter {
 }  // namespace
 
 void write_dxf(std::ostream& out, const std::vector<Blank>& blanks, const DxfOptions& options) {
-  DxfWriter(options).write(out, blanks, options);
+  DxfWriter(options).write(out, blanks);
 }
 
 void write_dxf(const std::filesystem::path& path, const std::vector<Blank>& blanks, const DxfOptions& options) {

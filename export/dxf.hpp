@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "export/bend_lines.hpp"
 #include "export/contours.hpp"
+#include "export/layers.hpp"
 
 namespace blankflat {
 
@@ -17,16 +19,21 @@ enum class DxfVersion {
 
 struct DxfOptions {
   DxfVersion version = DxfVersion::r2000;
-  bool notes = false;      ///< TEXT on layer NOTES below each blank: name, thickness, area
+  bool notes = false;      ///< TEXT below each blank: name, thickness, area
   std::string part_name;   ///< for the notes
   double thickness = 0.0;  ///< sheet thickness for the notes, mm; 0 leaves it out
+  DrawingContent content;  ///< bend lines and labels, face lines, centre marks
+  LayerSet layers = blankflat_layers();
 };
 
-/// Writes the blanks at 1:1 in millimetres ($INSUNITS 4, $MEASUREMENT 1): outer contours on
-/// layer OUTLINE, inner contours on HOLES (true circles as CIRCLE), feature lines on FEATURES
-/// (open polylines), notes on NOTES; nothing on layer 0, never a SPLINE. The header carries
-/// the extents and the tables a CAM reader expects for the version (VPORT, LTYPE, LAYER,
-/// STYLE, APPID, ...); R2000 adds handles, $HANDSEED, block records and layouts.
+/// Writes the blanks at 1:1 in millimetres ($INSUNITS 4, $MEASUREMENT 1), each entity on its
+/// role's layer: outer contours and inner contours as closed polylines (true circles as
+/// CIRCLE); bend centre lines as LINEs in linetype CENTER (defined in the LTYPE table, on the
+/// up and down layers), bend tangent lines as open polylines in DASHED, face lines as open
+/// polylines, centre marks as two LINEs, notes and bend labels as TEXT. Nothing goes on layer 0,
+/// never a SPLINE. The header carries the extents and the tables a CAM reader expects for the
+/// version (VPORT, LTYPE, LAYER, STYLE, APPID, ...); R2000 adds handles, $HANDSEED, block
+/// records and layouts.
 void write_dxf(std::ostream& out, const std::vector<Blank>& blanks, const DxfOptions& options = {});
 
 /// The same, to `path` through write_file_atomically. Throws Error when it cannot be written.

@@ -4,6 +4,7 @@
 
 #include <ostream>
 
+#include "export/bend_lines.hpp"
 #include "mesh/atomic_file.hpp"
 #include "mesh/topology.hpp"
 
@@ -61,6 +62,26 @@ nlohmann::json figures_json(const BlankFigures& f) {
           {"circles", f.circles}};
 }
 
+using nlohmann::json;
+
+json or_null(bool known, double value) { return known ? json(value) : json(nullptr); }
+
+json bend_json(const SheetBend& bend, const BendLine* line, int blank, double thickness) {
+  const BendFigures figures = bend_figures(bend, thickness);
+  return {{"blank", line != nullptr ? json(blank + 1) : json(nullptr)},
+          {"faces", {bend.face}},
+          {"shape", bend.shape},
+          {"angle_deg", bend.angle_deg},
+          {"inner_radius_mm", bend.inner_radius},
+          {"direction", line == nullptr ? json(nullptr) : json(line->up ? "up" : "down")},
+          {"k_factor", bend.k_factor},
+          {"allowance_mm", figures.allowance_mm},
+          {"deduction_mm", or_null(figures.deduction_mm.has_value(), figures.deduction_mm.value_or(0.0))},
+          {"length_mm", or_null(line != nullptr, line != nullptr ? (line->end - line->start).norm() : 0.0)},
+          {"line", line == nullptr ? json(nullptr)
+                                   : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}}};
+}
+
 }  // namespace
 
 nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const std::vector<Blank>& blanks,
@@ -89,10 +110,32 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const st
   nlohmann::json per_blank = nlohmann::json::array();
   for (size_t b = 0; b < blanks.size(); ++b) {
     per_blank.push_back(figures_json(measure_blanks({blanks[b]}, info.tolerance)));
+    per_blank.back()["bend_count"] = blanks[b].bend_lines.size();
     for (const std::string& w : blanks[b].warnings) {
       warnings.push_back(blanks.size() > 1 ? fmt::format("blank {}: {}", b + 1, w) : w);
     }
   }
+  json bends = json::array();
+  std::vector<char> drawn(info.bends.size(), 0);
+  for (size_t b = 0; b < blanks.size(); ++b) {
+    for (const BendLine& line : blanks[b].bend_lines) {
+      bends.push_back(bend_json(info.bends.at(static_cast<size_t>(line.bends.front())), &line, static_cast<int>(b),
+                                info.thickness));
+      bends.back()["faces"] = line.faces;
+      for (int i : line.bends) drawn.at(static_cast<size_t>(i)) = 1;
+    }
+  }
+  for (size_t i = 0; i < info.bends.size(); ++i) {
+    if (!drawn[i]) bends.push_back(bend_json(info.bends[i], nullptr, -1, info.thickness));
+  }
+  const BlankFigures all = measure_blanks(blanks, info.tolerance);
+  int round_holes = 0, cutouts = 0;
+  for (const Blank& blank : blanks) {
+    for (const Contour& hole : blank.holes) ++(hole.is_circle ? round_holes : cutouts);
+  }
+  const bool weighed = info.density > 0.0 && info.thickness > 0.0;
+  json figures = figures_json(all);
+  figures["bend_count"] = bends.size();
   const Distortion& d = flat.distortion;
   return {
       {"input", info.input},
@@ -115,8 +158,21 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const st
         {"area_change_percent", d.area_change_percent},
         {"thinning_max_percent", d.thinning_max_percent},
         {"flipped_triangles", d.flipped_triangles}}},
-      {"blank", figures_json(measure_blanks(blanks, info.tolerance))},
+      {"blank", figures},
       {"blanks", per_blank},
+      {"bends", bends},
+      {"cut_list",
+       {{"bends", bends.size()},
+        {"holes", round_holes},
+        {"cutouts", cutouts},
+        {"outer_cut_mm", all.perimeter_mm},
+        {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
+        {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},
+        {"area_mm2", all.area_mm2},
+        {"thickness_mm", or_null(info.thickness > 0.0, info.thickness)},
+        // mm^2 x mm = 1e-9 m^3
+        {"mass_kg", or_null(weighed, all.area_mm2 * info.thickness * 1e-9 * info.density)},
+        {"warnings", warnings.size()}}},
       {"warnings", warnings},
   };
 }

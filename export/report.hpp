@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "export/contours.hpp"
+#include "mesh/bend.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
 #include "mesh/trimesh.hpp"
@@ -35,6 +36,9 @@ struct ReportInfo {
   std::string input;                  ///< the input file as the user named it
   std::vector<std::string> warnings;  ///< from earlier stages (reading, hole filling, ...)
   double tolerance = 0.01;            ///< the chordal tolerance the contours were made with
+  std::vector<SheetBend> bends;       ///< the part's bends; the blanks' bend lines index them
+  double thickness = 0.0;             ///< sheet thickness, mm; 0 when unknown
+  double density = 0.0;               ///< kg/m^3 for the mass; 0 when not given
 };
 
 /// The report: `input`, `units` ("mm"), `mesh` {vertices, triangles (real ones), filled_holes
@@ -42,8 +46,13 @@ struct ReportInfo {
 /// initial_seconds, fem_seconds}, `distortion` {angle, area, strain_rms_percent,
 /// strain_max_percent, area_change_percent, thinning_max_percent, flipped_triangles}, `blank`
 /// {area_mm2, perimeter_mm, cut_length_mm, bbox_mm [w, h], min_rect_mm [w, h], outer_contours,
-/// inner_contours, lines, arcs, circles}, `blanks` (the same per blank) and `warnings` (info's,
-/// the blanks', and non-convergence or flipped triangles).
+/// inner_contours, lines, arcs, circles, bend_count}, `blanks` (the same per blank), `bends`
+/// (one per bend in the blanks' order, then bends without a line: blank (1-based), faces, shape,
+/// angle_deg, inner_radius_mm, direction "up"/"down", k_factor, allowance_mm, deduction_mm,
+/// length_mm, line [[x, y], [x, y]]; null where unknown), `cut_list` {bends, holes (round),
+/// cutouts (other inner contours), outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2,
+/// thickness_mm, mass_kg, warnings} and `warnings` (info's, the blanks', and non-convergence or
+/// flipped triangles).
 nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const std::vector<Blank>& blanks,
                            const ReportInfo& info);
 

@@ -99,24 +99,70 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
   }
   if (blanks.empty()) f.lo = f.hi = Vector2d::Zero();
   open_svg(out, f.width(), f.height(), options.title);
+  const DrawingContent& content = options.content;
+  const bool centres = content.bend_lines == BendLineStyle::center || content.bend_lines == BendLineStyle::both;
+  const bool tangents = content.bend_lines == BendLineStyle::tangent || content.bend_lines == BendLineStyle::both;
+  const double size = std::max((f.hi - f.lo).maxCoeff(), 1.0);
+  const std::string dash = num(size / 60.0), gap = num(size / 200.0);
   struct Group {
     const char* id;
     const char* stroke;
-    const char* extra;
+    std::string extra;
   };
-  const Group groups[] = {{"outline", "#000000", ""}, {"holes", "#d01c1c", ""},
-                          {"features", "#1a9850", " stroke-dasharray=\"4 2\""}};
-  for (int g = 0; g < 3; ++g) {
-    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1\"{}>\n", groups[g].id,
-                       groups[g].stroke, groups[g].extra);
+  const Group groups[] = {{"outline", "#000000", ""},
+                          {"holes", "#d01c1c", ""},
+                          {"face-lines", "#969696", ""},
+                          {"bend-tangents", "#7a7a7a", fmt::format(" stroke-dasharray=\"{} {}\"", dash, gap)},
+                          {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
+                          {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
+                          {"center-marks", "#b000b0", ""}};
+  for (int g = 0; g < 7; ++g) {
+    std::string paths;
+    auto write = [&](const std::string& d) { paths += "<path vector-effect=\"non-scaling-stroke\" d=\"" + d + "\"/>\n"; };
+    auto segment = [&](const Vector2d& a, const Vector2d& b) {
+      const Vector2d p = f.map(a), q = f.map(b);
+      write(fmt::format("M {} {} L {} {}", num(p.x()), num(p.y()), num(q.x()), num(q.y())));
+    };
     for (const Blank& b : blanks) {
-      auto write = [&](const Contour& c) {
-        out << "<path vector-effect=\"non-scaling-stroke\" d=\"" << path_data(c, f) << "\"/>\n";
-      };
-      if (g == 0) write(b.outer);
-      for (const Contour& c : g == 1 ? b.holes : g == 2 ? b.features : std::vector<Contour>{}) write(c);
+      if (g == 0) write(path_data(b.outer, f));
+      if (g == 1) {
+        for (const Contour& c : b.holes) write(path_data(c, f));
+      }
+      for (const FaceLine& line : g == 2 || g == 3 ? b.face_lines : std::vector<FaceLine>{}) {
+        const bool tangent = is_bend_tangent(b, line);
+        if ((g == 2 && !tangent && content.face_lines) || (g == 3 && tangent && tangents)) write(path_data(line.curve, f));
+      }
+      for (const BendLine& bend : (g == 4 || g == 5) && centres ? b.bend_lines : std::vector<BendLine>{}) {
+        if (bend.up == (g == 4)) segment(bend.start, bend.end);
+      }
+      for (const Contour& hole : g == 6 && content.center_marks ? b.holes : std::vector<Contour>{}) {
+        if (!hole.is_circle) continue;
+        const double arm = 0.5 * hole.radius;
+        segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0));
+        segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm));
+      }
     }
-    out << "</g>\n";
+    if (paths.empty() && g >= 2) continue;
+    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1\"{}>\n", groups[g].id,
+                       groups[g].stroke, groups[g].extra)
+        << paths << "</g>\n";
+  }
+  if (content.bend_labels) {
+    std::string labels;
+    for (const Blank& b : blanks) {
+      for (const BendLine& bend : b.bend_lines) {
+        const auto place = place_bend_label(b, bend);
+        if (!place) continue;
+        const Vector2d at = f.map(place->at);
+        // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
+        labels += fmt::format("<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} {1})\">{5}</text>\n",
+                              num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
+                              num(-place->angle_deg), escape(bend.label));
+      }
+    }
+    if (!labels.empty()) {
+      out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n" << labels << "</g>\n";
+    }
   }
   out << "</svg>\n";
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "export/bend_lines.hpp"
 #include "export/contours.hpp"
 #include "flatten/metrics.hpp"
 #include "mesh/trimesh.hpp"
@@ -16,12 +17,15 @@ namespace blankflat {
 struct SvgOptions {
   double margin = 1.0;  ///< mm of empty sheet around the blanks' bounding box
   std::string title;    ///< written as the SVG <title> when not empty
+  DrawingContent content;  ///< bend lines and labels, face lines, centre marks
 };
 
 /// Writes the blanks with width and height in mm and a viewBox of the same numbers, so one
 /// user unit is one millimetre and the picture prints and opens at true size. One <path> per
-/// contour (arcs as SVG arcs, circles as two half arcs); outer contours, holes and feature
-/// lines each in their own group and colour; strokes are hairlines (non-scaling, 1 px).
+/// contour (arcs as SVG arcs, circles as two half arcs); outer contours, holes, bend lines
+/// (dash-dotted centre lines, green up and blue down; dashed tangent lines), bend labels, face
+/// lines and centre marks each in their own group and colour; strokes are hairlines
+/// (non-scaling, 1 px).
 void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options = {});
 /// The same, to `path` through write_file_atomically. Throws Error when it cannot be written.
 void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks,

@@ -1,5 +1,5 @@
-# libFuzzer targets (clang only). Configure a build folder of its own with
-#   CXX=clang++ cmake -S . -B build-fuzz -DBLANKFLAT_BUILD_FUZZERS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# libFuzzer targets (clang only), configured by
+#   scripts/configure-sanitize (build-asan/, with the sanitizer test suite)
 # and run them with scripts/fuzz. The libraries they call are instrumented for coverage and
 # built with AddressSanitizer and UndefinedBehaviorSanitizer; OpenCASCADE itself is not.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

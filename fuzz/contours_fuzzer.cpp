@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.tolerance = tolerances[in.below(4)];
   options.fit_arcs = in.bit();
   options.fit_circles = in.bit();
-  options.features = in.bit();
+  options.face_lines = in.bit();
   const TriMesh mesh = fuzz::grid_sheet(in, in.bit());
   const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols(2);
 
@@ -76,9 +76,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dxf.notes = in.bit();
   dxf.part_name = "part";
   dxf.thickness = 1.5;
+  dxf.content.face_lines = in.bit();
+  dxf.content.center_marks = in.bit();
   std::ostringstream dxf_text, svg_text;
   write_dxf(dxf_text, blanks, dxf);
-  write_svg(svg_text, blanks, {1.0, "part"});
+  write_svg(svg_text, blanks, {1.0, "part", dxf.content});
   check_finite_text(dxf_text.str());
   check_finite_text(svg_text.str());
   return 0;

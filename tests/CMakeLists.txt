@@ -8,12 +8,12 @@ if(NOT BLANKFLAT_PYTHON)
 endif()
 
 add_library(test_support STATIC catch_main.cpp support.cpp)
-if(BLANKFLAT_SANITIZE)
+if(BLANKFLAT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # Catch2's main compiles std::regex; at -O1 with the sanitizers GCC 12 reports
   # std::function members of libstdc++'s regex automaton as maybe uninitialized.
   set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-target_link_libraries(test_support PUBLIC Catch2::Catch2 blankflat::mesh)
+target_link_libraries(test_support PUBLIC Catch2::Catch2 blankflat::mesh nlohmann_json::nlohmann_json)
 target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_support PRIVATE
   BLANKFLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

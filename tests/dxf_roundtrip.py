@@ -4,7 +4,9 @@
 Usage: dxf_roundtrip.py FILE.dxf
 
 Prints {"version", "audit_errors", "audit_fixes", "recover_errors", "insunits", "measurement",
-"layers", "entities": [{"type", "layer", "closed", "area", "length", "radius"}]}. Areas and
+"layers", "layer_linetypes", "layer_colours", "linetypes" (name: dash and gap lengths), "entities": [{"type", "layer",
+"linetype", "closed", "area", "length", "radius", "centre"; LINEs "start", "end"; TEXTs "text",
+"at", "height", "rotation"}]}. Areas and
 lengths come from points sampled 0.0005 mm apart along the arcs that ezdxf's bulge_to_arc makes
 of the bulges (and along the circles), so they test how ezdxf reads the file, not how the writer
 computed its figures.
@@ -59,7 +61,14 @@ def main():
     entities = []
     for e in doc.modelspace():
         kind = e.dxftype()
-        item = {"type": kind, "layer": e.dxf.layer}
+        item = {"type": kind, "layer": e.dxf.layer, "linetype": e.dxf.get("linetype", "BYLAYER")}
+        if kind == "LINE":
+            item["start"] = [e.dxf.start.x, e.dxf.start.y]
+            item["end"] = [e.dxf.end.x, e.dxf.end.y]
+        if kind == "TEXT":
+            # the alignment point when the text is centred, else the insertion point
+            at = e.dxf.align_point if e.dxf.get("halign", 0) else e.dxf.insert
+            item.update(text=e.dxf.text, at=[at.x, at.y], height=e.dxf.height, rotation=e.dxf.get("rotation", 0.0))
         if kind in ("LWPOLYLINE", "POLYLINE", "CIRCLE"):
             closed = kind == "CIRCLE" or (e.is_closed if kind == "POLYLINE" else e.closed)
             if kind == "CIRCLE":
@@ -88,6 +97,9 @@ def main():
         "extmin": list(doc.header.get("$EXTMIN", (0, 0, 0)))[:2],
         "extmax": list(doc.header.get("$EXTMAX", (0, 0, 0)))[:2],
         "layers": sorted(layer.dxf.name for layer in doc.layers),
+        "layer_linetypes": {layer.dxf.name: layer.dxf.linetype for layer in doc.layers},
+        "layer_colours": {layer.dxf.name: layer.dxf.color for layer in doc.layers},
+        "linetypes": {lt.dxf.name: lt.simplified_line_pattern() for lt in doc.linetypes},
         "entities": entities,
     }))
 

@@ -41,6 +41,16 @@ fs::path scratch_dir(const std::string& name) {
 
 std::string python() { return BLANKFLAT_PYTHON; }
 
+nlohmann::json read_dxf(const fs::path& dxf) {
+  std::string out;
+  const int rc = run(python() + " " + quoted(samples_dir().parent_path() / "tests" / "dxf_roundtrip.py") + " " +
+                         quoted(dxf) + " 2>/dev/null",
+                     &out);
+  INFO(out);
+  REQUIRE(rc == 0);
+  return nlohmann::json::parse(out);
+}
+
 fs::path blankflat_exe() {
   const char* exe = std::getenv("BLANKFLAT_EXE");
   REQUIRE(exe != nullptr);

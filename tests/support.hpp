@@ -2,6 +2,7 @@
 // What the tests share: where the real parts and samples are, and how to run the tools.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -30,6 +31,10 @@ std::filesystem::path blankflat_exe();
 
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output` when given.
 int run(const std::string& command, std::string* output = nullptr);
+
+/// What ezdxf (an independent reader) finds in a DXF file: tests/dxf_roundtrip.py's JSON.
+/// Fails the test when the script fails.
+nlohmann::json read_dxf(const std::filesystem::path& dxf);
 
 /// `path` in single quotes, for a shell command.
 std::string quoted(const std::filesystem::path& path);

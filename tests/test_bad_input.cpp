@@ -155,7 +155,7 @@ std::pair<ContourOptions, TriMesh> contour_case(const fs::path& file) {
   options.tolerance = tolerances[in.below(4)];
   options.fit_arcs = in.bit();
   options.fit_circles = in.bit();
-  options.features = in.bit();
+  options.face_lines = in.bit();
   const bool lift = in.bit();
   return {options, fuzz::grid_sheet(in, lift)};
 }

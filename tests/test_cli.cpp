@@ -93,12 +93,7 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
       INFO(version);
       const fs::path dxf_dir = out / version;
       REQUIRE(run(exe() + " flatten " + quoted(part) + " -o " + quoted(dxf_dir) + " --dxf-version " + version) == 0);
-      std::string text;
-      REQUIRE(run(blankflat::test::python() + " " + quoted(blankflat::test::samples_dir().parent_path() / "tests" /
-                                                          "dxf_roundtrip.py") + " " + quoted(dxf_dir / (stem + ".dxf")) +
-                      " 2>/dev/null",
-                  &text) == 0);
-      const json dxf = json::parse(text);
+      const json dxf = blankflat::test::read_dxf(dxf_dir / (stem + ".dxf"));
       CHECK(dxf["audit_errors"] == 0);
       CHECK(dxf["insunits"] == 4);
       int outlines = 0;

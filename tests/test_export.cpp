@@ -20,15 +20,6 @@ using Eigen::Vector2d;
 
 namespace {
 
-nlohmann::json read_back(const std::filesystem::path& dxf) {
-  const auto script = samples_dir().parent_path() / "tests" / "dxf_roundtrip.py";
-  std::string out;
-  const int rc = run(python() + " '" + script.string() + "' '" + dxf.string() + "'", &out);
-  INFO(out);
-  REQUIRE(rc == 0);
-  return nlohmann::json::parse(out);
-}
-
 double blank_area(const Blank& b) {
   double a = signed_area(b.outer);
   for (const Contour& h : b.holes) a += signed_area(h);
@@ -60,7 +51,7 @@ TEST_CASE("plate contours are exact lines, arcs and a circle", "[export][contour
   const Blank& b = blanks[0];
   REQUIRE(b.holes.size() == 2);
   CHECK(b.warnings.empty());
-  CHECK(b.features.empty());  // one CAD face: no face boundaries inside
+  CHECK(b.face_lines.empty());  // one CAD face: no face boundaries inside
   // 4 corner arcs and 4 straight sides, each one segment.
   CHECK(b.outer.segment_count() == 8);
   CHECK(arcs_in(b.outer) == 4);
@@ -313,7 +304,7 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   const bool r2000 = version == DxfVersion::r2000;
   const Plate plate;
   FlatPart two = plate.make();
-  // A second blank, made of one face each side of a bend line, for FEATURES.
+  // A second blank, made of two faces, for a face line.
   Loop l;
   for (const Vector2d& p : {Vector2d(200, 0), Vector2d(260, 0), Vector2d(260, 30), Vector2d(200, 30)}) l.corner(p, -1);
   add_flat_part(two, l, {}, {}, 5);
@@ -323,16 +314,19 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   }
   const std::vector<Blank> blanks = extract_blanks(two.mesh, two.uv);
   REQUIRE(blanks.size() == 2);
-  REQUIRE(blanks[1].features.size() == 1);
+  REQUIRE(blanks[1].face_lines.size() == 1);
+  CHECK(blanks[1].face_lines[0].face_a == 5);
+  CHECK(blanks[1].face_lines[0].face_b == 6);
 
   DxfOptions options;
   options.version = version;
   options.notes = true;
   options.part_name = "Halter f\xc3\xbcr Test";
   options.thickness = 1.5;
+  options.content.face_lines = true;
   const auto dir = scratch_dir(r2000 ? "export-dxf-r2000" : "export-dxf-r12");
   write_dxf(dir / "part.dxf", blanks, options);
-  const nlohmann::json dxf = read_back(dir / "part.dxf");
+  const nlohmann::json dxf = read_dxf(dir / "part.dxf");
   INFO(dxf.dump(1));
   CHECK(dxf["version"] == (r2000 ? "AC1015" : "AC1009"));
   CHECK(dxf["recover_errors"] == 0);
@@ -340,10 +334,10 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   CHECK(dxf["audit_fixes"] == 0);
   CHECK(dxf["insunits"] == 4);
   CHECK(dxf["measurement"] == 1);
-  for (const char* layer : {"OUTLINE", "HOLES", "FEATURES", "NOTES"}) {
+  for (const char* layer : {"OUTLINE", "HOLES", "FACE_LINES", "NOTES"}) {
     CHECK(std::count(dxf["layers"].begin(), dxf["layers"].end(), layer) == 1);
   }
-  int outlines = 0, holes = 0, circles = 0, features = 0, texts = 0;
+  int outlines = 0, holes = 0, circles = 0, face_lines = 0, texts = 0;
   double outline_area = 0.0, hole_area = 0.0, outline_length = 0.0, hole_length = 0.0;
   for (const auto& e : dxf["entities"]) {
     CHECK(e["layer"] != "0");
@@ -372,8 +366,8 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
         ++circles;
         CHECK(e["radius"].get<double>() == Approx(plate.rh).epsilon(1e-9));
       }
-    } else if (e["layer"] == "FEATURES") {
-      ++features;
+    } else if (e["layer"] == "FACE_LINES") {
+      ++face_lines;
       CHECK(e["closed"] == false);
       CHECK(len == Approx(std::hypot(60.0, 30.0)).epsilon(1e-9));
     }
@@ -381,7 +375,7 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   CHECK(outlines == 2);
   CHECK(holes == 2);
   CHECK(circles == 1);
-  CHECK(features == 1);
+  CHECK(face_lines == 1);
   CHECK(texts == 6);
   // ezdxf flattens arcs to 0.5 um chords, so its areas and lengths sit a little inside.
   const double tol = 0.01;

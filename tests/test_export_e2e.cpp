@@ -84,11 +84,8 @@ TEST_CASE("a cylinder patch goes from 3D to a DXF rectangle of its exact develop
     options.version = version;
     const auto file = dir / (version == DxfVersion::r2000 ? "patch.dxf" : "patch-r12.dxf");
     write_dxf(file, blanks, options);
-    const auto script = samples_dir().parent_path() / "tests" / "dxf_roundtrip.py";
-    std::string out;
-    REQUIRE(run(python() + " '" + script.string() + "' '" + file.string() + "'", &out) == 0);
-    const nlohmann::json dxf = nlohmann::json::parse(out);
-    INFO(out);
+    const nlohmann::json dxf = read_dxf(file);
+    INFO(dxf.dump(1));
     CHECK(dxf["audit_errors"] == 0);
     REQUIRE(dxf["entities"].size() == 1);
     CHECK(dxf["entities"][0]["layer"] == "OUTLINE");

@@ -6,7 +6,6 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include "bench/reference.hpp"
@@ -19,8 +18,6 @@ using reference::grid_surface;
 using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
 namespace {
-
-constexpr double pi = std::numbers::pi;
 
 /// Division by zero, invalid operations and overflow trap while a flattening test runs.
 struct TrapFloatingPoint {

@@ -3,6 +3,7 @@
 // of the real brackets (../shared/data/cad/mightyzap_ir-mb03_drawing.dxf) and from the sample
 // generator's analytic developments (samples/expected.json), never from blankflat.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -269,13 +270,13 @@ TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the re
   const double din = 0.5 * (0.65 + 0.5 * std::log10(1.5));
   report = flatten_part(z, "--k-factor din6935");
   CHECK(report["sheet"]["thickness_mm"] == t);
-  REQUIRE(report["sheet"]["bends"].size() == 2);
-  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
+  REQUIRE(report["bends"].size() == 2);
+  for (const auto& bend : report["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
   CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + din * t)).margin(kLength));
 
   std::ofstream(out / "shop.csv") << "r_over_t,k\n0.5,0.3\n1,0.36\n2,0.44\n";
   report = flatten_part(z, "--k-factor-table " + test::quoted(out / "shop.csv"));
-  for (const auto& bend : report["sheet"]["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
+  for (const auto& bend : report["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
   CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + 0.40 * t)).margin(kLength));
 
   std::string output;
@@ -338,4 +339,278 @@ TEST_CASE("sample: a freeform panel with a flange develops through one release",
   const Developed d = develop(test::samples_dir() / "panel_flange_faces.step");
   check_exact(d, flat.at("width"), flat.at("height"));
   CHECK(d.part.mesh.charts.size() == 1);
+}
+
+namespace {
+
+// The bent strips of samples/generate_samples.cpp as built there: flat lengths between the
+// bends, each bend's angle and turn (+1 left, -1 right along the strip), one inner radius.
+struct BentStrip {
+  const char* file;
+  double t, r, width;
+  std::vector<double> flats;
+  std::vector<double> angles_deg;
+  std::vector<int> turns;
+};
+const BentStrip kStrips[] = {
+    {"strip_z.step", 1.5, 2.0, 30.0, {40, 30, 50}, {90, 90}, {1, -1}},
+    {"strip_hat.step", 1.0, 1.5, 30.0, {20, 25, 40, 25, 20}, {90, 90, 90, 90}, {1, -1, -1, 1}},
+    {"strip_odd_angles.step", 2.0, 3.0, 30.0, {50, 40, 60}, {45, 120}, {1, -1}},
+};
+constexpr double kK = 0.42;
+constexpr double kLine = 0.01;  // mm: a centre line on its bend's mid-line
+
+double allowance(double angle_deg, double r, double t) { return angle_deg * M_PI / 180.0 * (r + kK * t); }
+
+nlohmann::json flatten_report(const fs::path& part, const fs::path& out, const std::string& options) {
+  std::string output;
+  const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
+                                 test::quoted(out) + " " + options,
+                             &output);
+  INFO(output);
+  REQUIRE(code == 0);
+  std::ifstream in(out / (part.stem().string() + ".json"));
+  return nlohmann::json::parse(in);
+}
+
+Eigen::Vector2d point(const nlohmann::json& p) { return {p[0].get<double>(), p[1].get<double>()}; }
+
+}  // namespace
+
+TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each bend's mid-line", "[sheet-metal][bends]") {
+  const fs::path out = test::scratch_dir("sheet-metal-bends");
+  for (const BentStrip& strip : kStrips) {
+    INFO(strip.file);
+    const nlohmann::json report =
+        flatten_report(test::samples_dir() / strip.file, out, "--k-factor " + std::to_string(kK));
+    const nlohmann::json& bends = report["bends"];
+    const size_t n = strip.angles_deg.size();
+    REQUIRE(bends.size() == n);
+    CHECK(report["blank"]["bend_count"] == n);
+    CHECK(report["cut_list"]["bends"] == n);
+    // Where each centre line lies along the strip, from its start: the flats and bends before
+    // it, and half its own developed width.
+    std::vector<double> centre(n);
+    double run = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      run += strip.flats[i];
+      const double a = allowance(strip.angles_deg[i], strip.r, strip.t);
+      centre[i] = run + 0.5 * a;
+      run += a;
+    }
+    const double total = run + strip.flats.back();
+    CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(total).margin(kLength));
+    // The blank may run either way along X; the report lists the lines left to right.
+    const bool reversed = std::abs(point(bends[0]["line"][0]).x() - centre[0]) > 1.0;
+    for (size_t i = 0; i < n; ++i) {
+      const size_t k = reversed ? n - 1 - i : i;  // the strip's bend this line is
+      INFO("bend " << k);
+      const nlohmann::json& bend = bends[i];
+      const double x = reversed ? total - centre[k] : centre[k];
+      CHECK(bend["angle_deg"].get<double>() == Approx(strip.angles_deg[k]).margin(1e-6));
+      CHECK(bend["inner_radius_mm"].get<double>() == Approx(strip.r).margin(1e-6));
+      CHECK(bend["k_factor"].get<double>() == Approx(kK).margin(1e-12));
+      CHECK(bend["shape"] == "cylinder");
+      const double a = allowance(strip.angles_deg[k], strip.r, strip.t);
+      CHECK(bend["allowance_mm"].get<double>() == Approx(a).margin(1e-9));
+      const double setback = (strip.r + strip.t) * std::tan(0.5 * strip.angles_deg[k] * M_PI / 180.0);
+      CHECK(bend["deduction_mm"].get<double>() == Approx(2.0 * setback - a).margin(1e-9));
+      CHECK(bend["length_mm"].get<double>() == Approx(strip.width).margin(kLine));
+      for (const auto& end : bend["line"]) CHECK(point(end).x() == Approx(x).margin(kLine));
+      const double y0 = point(bend["line"][0]).y(), y1 = point(bend["line"][1]).y();
+      CHECK(std::min(y0, y1) == Approx(0.0).margin(kLine));
+      CHECK(std::max(y0, y1) == Approx(strip.width).margin(kLine));
+      // Bends that turn the same way bend the same way on the drawing.
+      const size_t first = reversed ? n - 1 : 0;
+      CHECK((bend["direction"] == bends[0]["direction"]) == (strip.turns[k] == strip.turns[first]));
+      CHECK((bend["direction"] == "up" || bend["direction"] == "down"));
+    }
+    // Consecutive lines are the flange between them plus half of each bend's allowance apart.
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const size_t k = reversed ? n - 2 - i : i;
+      const double spacing = strip.flats[k + 1] + 0.5 * allowance(strip.angles_deg[k], strip.r, strip.t) +
+                             0.5 * allowance(strip.angles_deg[k + 1], strip.r, strip.t);
+      CHECK(point(bends[i + 1]["line"][0]).x() - point(bends[i]["line"][0]).x() == Approx(spacing).margin(2 * kLine));
+    }
+  }
+
+  // The tray, seen from its inside: four flanges bent up, lines 20 mm plus half a bend in from
+  // each edge of the 120 x 80 base's development.
+  const nlohmann::json tray = flatten_report(test::samples_dir() / "tray.step", out, "--k-factor " + std::to_string(kK));
+  const double a = allowance(90.0, 2.0, 1.5), inset = 20.0 + 0.5 * a;
+  const double w = 120.0 + 2.0 * (20.0 + a), h = 80.0 + 2.0 * (20.0 + a);
+  REQUIRE(tray["bends"].size() == 4);
+  int along_x = 0;
+  for (const auto& bend : tray["bends"]) {
+    CHECK(bend["direction"] == "up");
+    CHECK(bend["angle_deg"].get<double>() == Approx(90.0).margin(1e-6));
+    CHECK(bend["inner_radius_mm"].get<double>() == Approx(2.0).margin(1e-6));
+    const Eigen::Vector2d p = point(bend["line"][0]), q = point(bend["line"][1]);
+    const bool horizontal = std::abs(p.y() - q.y()) < kLine;
+    along_x += horizontal;
+    CHECK(bend["length_mm"].get<double>() == Approx(horizontal ? 120.0 : 80.0).margin(kLine));
+    const double at = horizontal ? p.y() : p.x(), size = horizontal ? h : w;
+    CHECK(std::min(std::abs(at - inset), std::abs(at - (size - inset))) < kLine);
+  }
+  CHECK(along_x == 2);
+  CHECK(tray["cut_list"]["holes"] == 2);
+  CHECK(tray["cut_list"]["cutouts"] == 0);
+
+  // A hole across a bend cuts its face in two; it is still one bend with one line.
+  const nlohmann::json cut = flatten_report(test::samples_dir() / "strip_hole_across_bend.step", out, "");
+  REQUIRE(cut["bends"].size() == 1);
+  CHECK(cut["bends"][0]["faces"].size() == 2);
+  CHECK(cut["bends"][0]["length_mm"].get<double>() == Approx(40.0).margin(kLine));
+}
+
+namespace {
+
+int count_on(const nlohmann::json& dxf, const std::string& type, const std::string& layer) {
+  return static_cast<int>(std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const nlohmann::json& e) {
+    return e["type"] == type && e["layer"] == layer;
+  }));
+}
+
+}  // namespace
+
+TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, labels, layer presets", "[sheet-metal][bends][dxf]") {
+  const fs::path out = test::scratch_dir("sheet-metal-bend-dxf");
+  const fs::path hat = test::samples_dir() / "strip_hat.step";
+  const auto hat_dxf = [&](const std::string& options) {
+    const nlohmann::json report = flatten_report(hat, out, options);
+    const nlohmann::json dxf = test::read_dxf(out / "strip_hat.dxf");
+    INFO(options << "\n" << dxf.dump(1));
+    CHECK(dxf["recover_errors"] == 0);
+    CHECK(dxf["audit_errors"] == 0);
+    CHECK(dxf["audit_fixes"] == 0);
+    return std::pair(report, dxf);
+  };
+  for (const char* version : {"R2000", "R12"}) {
+    for (const char* style : {"center", "tangent", "both", "none"}) {
+      const std::string options = std::string("--dxf-version ") + version + " --bend-lines " + style;
+      INFO(options);
+      const auto [report, dxf] = hat_dxf(options);
+      const bool centres = style == std::string("center") || style == std::string("both");
+      const bool tangents = style == std::string("tangent") || style == std::string("both");
+      int up = 0, down = 0;
+      for (const auto& bend : report["bends"]) ++(bend["direction"] == "up" ? up : down);
+      CHECK(count_on(dxf, "LINE", "BEND_UP") == (centres ? up : 0));
+      CHECK(count_on(dxf, "LINE", "BEND_DOWN") == (centres ? down : 0));
+      CHECK(count_on(dxf, std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE", "BEND_TANGENT") == (tangents ? 8 : 0));
+      CHECK(count_on(dxf, "TEXT", "BEND_NOTES") == 0);  // labels come with --notes
+      CHECK(dxf["layer_linetypes"]["BEND_UP"] == "CENTER");
+      CHECK(dxf["layer_linetypes"]["BEND_TANGENT"] == "DASHED");
+      CHECK(dxf["linetypes"]["CENTER"].size() >= 4);  // a dash-dot pattern, not a solid line
+      for (const auto& e : dxf["entities"]) {
+        if (e["type"] == "LINE") CHECK(e["linetype"] == "CENTER");
+        CHECK(e["layer"] != "FACE_LINES");
+      }
+      // Each centre line is the report's line.
+      for (const auto& bend : report["bends"]) {
+        const std::string layer = bend["direction"] == "up" ? "BEND_UP" : "BEND_DOWN";
+        const int matching = static_cast<int>(std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const auto& e) {
+          return e["type"] == "LINE" && e["layer"] == layer && (point(e["start"]) - point(bend["line"][0])).norm() < 1e-6 &&
+                 (point(e["end"]) - point(bend["line"][1])).norm() < 1e-6;
+        }));
+        CHECK(matching == (centres ? 1 : 0));
+      }
+    }
+  }
+
+  // Labels: one per bend, naming its direction, angle and radius, beside its line and inside the blank.
+  {
+    const auto [report, dxf] = hat_dxf("--notes");
+    const double length = report["blank"]["bbox_mm"][0], width = report["blank"]["bbox_mm"][1];
+    REQUIRE(count_on(dxf, "TEXT", "BEND_NOTES") == 4);
+    size_t i = 0;
+    for (const auto& e : dxf["entities"]) {
+      if (e["type"] != "TEXT" || e["layer"] != "BEND_NOTES") continue;
+      const nlohmann::json& bend = report["bends"][i++];
+      CHECK(e["text"] == std::string(bend["direction"] == "up" ? "UP" : "DOWN") + " 90\u00b0 R1.5");
+      const Eigen::Vector2d at = point(e["at"]);
+      const double h = e["height"];
+      // The lines run along Y (to within the solver's microradians).
+      const double off = std::abs(at.x() - 0.5 * (point(bend["line"][0]).x() + point(bend["line"][1]).x()));
+      CHECK(std::abs(std::abs(e["rotation"].get<double>()) - 90.0) < 1e-3);
+      CHECK(off >= 0.4 * h - 1e-5);
+      CHECK(off <= 1.4 * h + 1e-5);
+      CHECK(at.y() - 0.65 * 11 * h / 2 >= 0.0);  // 11 characters along the line, inside the blank
+      CHECK(at.y() + 0.65 * 11 * h / 2 <= width);
+      CHECK(at.x() - h >= 0.0);
+      CHECK(at.x() + h <= length);
+    }
+  }
+
+  // Inventor's layer names, and a shop's own map with a colour.
+  for (const char* version : {"R2000", "R12"}) {
+    const auto [report, dxf] = hat_dxf(std::string("--bend-lines both --notes --dxf-version ") + version + " --layers inventor");
+    const std::string polyline = std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE";
+    CHECK(count_on(dxf, polyline, "IV_OUTER_PROFILE") == 1);
+    CHECK(count_on(dxf, "LINE", "IV_BEND") + count_on(dxf, "LINE", "IV_BEND_DOWN") == 4);
+    CHECK(count_on(dxf, "LINE", "IV_BEND") == 2);
+    CHECK(count_on(dxf, polyline, "IV_TANGENT") == 8);
+    for (const char* blankflat_name : {"OUTLINE", "BEND_UP", "BEND_DOWN", "BEND_TANGENT"}) {
+      CHECK(std::count(dxf["layers"].begin(), dxf["layers"].end(), blankflat_name) == 0);
+    }
+  }
+  std::ofstream(out / "shop.json") << R"({"outline": "CUT", "bend_up": {"name": "BEND+", "color": 2}, "bend_down": "BEND-"})";
+  {
+    const auto [report, dxf] = hat_dxf("--layers " + test::quoted(out / "shop.json"));
+    CHECK(count_on(dxf, "LWPOLYLINE", "CUT") == 1);
+    CHECK(count_on(dxf, "LINE", "BEND+") == 2);
+    CHECK(count_on(dxf, "LINE", "BEND-") == 2);
+    CHECK(dxf["layer_colours"]["BEND+"] == 2);
+    CHECK(dxf["layer_linetypes"]["BEND+"] == "CENTER");
+  }
+  std::string output;
+  for (const auto& [map, words] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"outlines": "CUT"})", "unknown role 'outlines'"},
+           {R"({"outline": "A/B"})", "cannot be a DXF layer"},
+           {R"({"outline": {"name": "CUT", "color": 300}})", "from 1 to 255"},
+           {"[1, 2]", "must be a JSON object"},
+           {"{", "not valid JSON"}}) {
+    std::ofstream(out / "bad.json") << map;
+    CHECK(test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(hat) + " -o " +
+                        test::quoted(out / "bad") + " --layers " + test::quoted(out / "bad.json"),
+                    &output) == 2);
+    CHECK_THAT(output, Contains(words));
+    CHECK(!fs::exists(out / "bad"));
+  }
+}
+
+TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator need", "[sheet-metal][bends]") {
+  const fs::path out = test::scratch_dir("sheet-metal-cut-list");
+  // The tray: 1.5 mm steel, two round 12 mm holes.
+  const nlohmann::json tray = flatten_report(test::samples_dir() / "tray.step", out, "--density 7850 --center-marks");
+  const nlohmann::json& cut = tray["cut_list"];
+  const double area = tray["blank"]["area_mm2"];
+  CHECK(cut["holes"] == 2);
+  CHECK(cut["inner_cut_mm"].get<double>() == Approx(2 * M_PI * 12.0).epsilon(1e-6));
+  CHECK(cut["outer_cut_mm"] == tray["blank"]["perimeter_mm"]);
+  CHECK(cut["mass_kg"].get<double>() == Approx(area * 1.5 * 1e-9 * 7850).epsilon(1e-9));
+  CHECK(tray["settings"]["thickness_source"] == "measured");
+  CHECK(tray["settings"]["k_factor_source"] == "default");
+  CHECK(tray["settings"]["side"] == "neutral");
+  const nlohmann::json dxf = test::read_dxf(out / "tray.dxf");
+  CHECK(count_on(dxf, "LINE", "CENTER_MARKS") == 4);
+  for (const auto& circle : dxf["entities"]) {
+    if (circle["type"] != "CIRCLE") continue;
+    int through = 0;  // marks whose middle is the circle's centre
+    for (const auto& e : dxf["entities"]) {
+      if (e["layer"] == "CENTER_MARKS" && ((point(e["start"]) + point(e["end"])) / 2 - point(circle["centre"])).norm() < 1e-9) ++through;
+    }
+    CHECK(through == 2);
+  }
+  // Without a density there is no mass, and a surface has no thickness to weigh.
+  CHECK(flatten_report(test::samples_dir() / "tray.step", out, "")["cut_list"]["mass_kg"].is_null());
+
+  // A channel of surfaces: its face boundaries are no bends, so they are drawn only when asked.
+  const fs::path channel = test::samples_dir() / "u_channel_faces.step";
+  nlohmann::json report = flatten_report(channel, out, "--density 7850");
+  CHECK(report["bends"].empty());
+  CHECK(report["cut_list"]["mass_kg"].is_null());
+  CHECK(report["settings"]["thickness_source"] == "none");
+  CHECK(count_on(test::read_dxf(out / "u_channel_faces.dxf"), "LWPOLYLINE", "FACE_LINES") == 0);
+  report = flatten_report(channel, out, "--face-lines");
+  CHECK(count_on(test::read_dxf(out / "u_channel_faces.dxf"), "LWPOLYLINE", "FACE_LINES") > 0);
 }
