@@ -155,8 +155,10 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
   for (int attempt = 0; attempt < 4; ++attempt, height *= 0.5) {
     const double half_width = 0.5 * kWidthPerCharacter * characters * height;
     for (const double side : {1.0, -1.0}) {
-      // The baseline clears the line by 0.4 of the height on one side; on the other, the top does.
-      const Vector2d at = middle + across * (side > 0.0 ? 0.4 * height : -1.4 * height);
+      // Beyond the bend's tangent lines: the baseline clears them by 0.4 of the height on one
+      // side; on the other, the top does.
+      const double clear = 0.5 * line.width + 0.4 * height;
+      const Vector2d at = middle + across * (side > 0.0 ? clear : -clear - height);
       bool fits = true;
       for (int i = 0; i <= 4 && fits; ++i) {
         for (int j = 0; j <= 2 && fits; ++j) {
@@ -251,6 +253,13 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     for (int b : groups[g]) line.faces.push_back(bends[b].face);
     line.start = mean + first * direction;
     line.end = mean + last * direction;
+    const Vector2d normal(-direction.y(), direction.x());
+    double near = INFINITY, far = -INFINITY;
+    for (int v : vertices) {
+      near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
+      far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
+    }
+    line.width = far - near;
     line.up = bends_up(mesh, *chart, triangles, across, middle);
     line.label = label_of(bend, line.up);
     const Vector2d midpoint = 0.5 * (line.start + line.end);

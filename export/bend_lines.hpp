@@ -39,7 +39,8 @@ struct LabelPlace {
   double angle_deg = 0.0;
   double height = 0.0;
 };
-/// A place beside the centre line where its label fits inside the blank (outside its holes),
+/// A place beside the centre line, beyond the bend's width, where its label fits inside the
+/// blank (outside its holes),
 /// tried on either side at smaller and smaller sizes; none when even a small one does not fit.
 std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& line);
 

@@ -36,6 +36,7 @@ struct BendLine {
   std::vector<int> bends;
   std::vector<int> faces;  ///< their face tags
   Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();  ///< mm
+  double width = 0.0;  ///< the bend's developed width across the line, mm
   bool up = true;     ///< the flanges rise towards whoever looks at the drawing
   std::string label;  ///< e.g. "UP 90° R2.5" (UTF-8)
 };

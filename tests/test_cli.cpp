@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "support.hpp"
@@ -158,7 +160,7 @@ TEST_CASE("errors are one line on stderr with documented exit codes", "[cli]") {
   CHECK(count_lines(output) == 1);
   CHECK(!fs::exists(out / "o"));
 
-  CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) == 1);
+  CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) == 2);  // a wrong option value, before any reading
   CHECK(output.find("--thickness") != std::string::npos);
 }
 
@@ -246,6 +248,35 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   }
   for (const fs::path& file : files_under(out / "run")) {
     CHECK(file.filename().string().find(".tmp.") == std::string::npos);
+  }
+  // summary.csv: a row per part with the cut list; an ok part has every cut-list figure but the mass.
+  {
+    std::ifstream csv(out / "run" / "summary.csv");
+    std::string line;
+    REQUIRE(std::getline(csv, line));
+    std::vector<std::string> header;
+    std::stringstream names(line);
+    for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+    for (const char* column : {"bend_count", "holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm",
+                               "min_rect_h_mm", "area_mm2", "mass_kg", "warnings"}) {
+      CHECK(std::count(header.begin(), header.end(), column) == 1);
+    }
+    const auto column = [&](const char* name) { return std::find(header.begin(), header.end(), name) - header.begin(); };
+    size_t rows = 0;
+    while (std::getline(csv, line)) {
+      ++rows;
+      if (line.find(",ok,") == std::string::npos) continue;
+      std::vector<std::string> cells;
+      std::stringstream in(line);
+      for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+      INFO(line);
+      REQUIRE(cells.size() >= header.size() - 1);  // the error, last, is empty
+      for (const char* name : {"bend_count", "holes", "cutouts", "outer_cut_mm", "min_rect_w_mm", "warnings"}) {
+        CHECK(!cells.at(column(name)).empty());
+      }
+      CHECK(cells.at(column("mass_kg")).empty());  // no --density
+    }
+    CHECK(rows == parts.size());
   }
 
   // A second run redoes nothing that is complete.

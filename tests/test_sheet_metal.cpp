@@ -103,6 +103,18 @@ constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5}, {"mig
 double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
 constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
 
+// Runs the program on `part` into `out` and returns its report; fails the test when it fails.
+nlohmann::json flatten_report(const fs::path& part, const fs::path& out, const std::string& options) {
+  std::string output;
+  const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
+                                 test::quoted(out) + " " + options,
+                             &output);
+  INFO(output);
+  REQUIRE(code == 0);
+  std::ifstream in(out / (part.stem().string() + ".json"));
+  return nlohmann::json::parse(in);
+}
+
 }  // namespace
 
 TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 0.5", "[sheet-metal][real]") {
@@ -239,14 +251,7 @@ TEST_CASE("K-factor tables are read from CSV, and wrong ones refused with the li
 TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the report and notes", "[sheet-metal][cli]") {
   const fs::path out = test::scratch_dir("sheet-metal-cli");
   const auto flatten_part = [&](const fs::path& part, const std::string& options) {
-    std::string output;
-    const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
-                                   test::quoted(out) + " " + options,
-                               &output);
-    INFO(output);
-    REQUIRE(code == 0);
-    std::ifstream in(out / (part.stem().string() + ".json"));
-    return nlohmann::json::parse(in);
+    return flatten_report(part, out, options);
   };
   const auto dxf_text = [&](const fs::path& part) {
     std::ifstream in(out / (part.stem().string() + ".dxf"));
@@ -361,17 +366,6 @@ constexpr double kK = 0.42;
 constexpr double kLine = 0.01;  // mm: a centre line on its bend's mid-line
 
 double allowance(double angle_deg, double r, double t) { return angle_deg * M_PI / 180.0 * (r + kK * t); }
-
-nlohmann::json flatten_report(const fs::path& part, const fs::path& out, const std::string& options) {
-  std::string output;
-  const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
-                                 test::quoted(out) + " " + options,
-                             &output);
-  INFO(output);
-  REQUIRE(code == 0);
-  std::ifstream in(out / (part.stem().string() + ".json"));
-  return nlohmann::json::parse(in);
-}
 
 Eigen::Vector2d point(const nlohmann::json& p) { return {p[0].get<double>(), p[1].get<double>()}; }
 
@@ -532,8 +526,9 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
       // The lines run along Y (to within the solver's microradians).
       const double off = std::abs(at.x() - 0.5 * (point(bend["line"][0]).x() + point(bend["line"][1]).x()));
       CHECK(std::abs(std::abs(e["rotation"].get<double>()) - 90.0) < 1e-3);
-      CHECK(off >= 0.4 * h - 1e-5);
-      CHECK(off <= 1.4 * h + 1e-5);
+      const double half_bend = 0.5 * bend["allowance_mm"].get<double>();  // beyond the tangent lines
+      CHECK(off >= half_bend + 0.4 * h - 1e-5);
+      CHECK(off <= half_bend + 1.4 * h + 1e-5);
       CHECK(at.y() - 0.65 * 11 * h / 2 >= 0.0);  // 11 characters along the line, inside the blank
       CHECK(at.y() + 0.65 * 11 * h / 2 <= width);
       CHECK(at.x() - h >= 0.0);
