@@ -86,6 +86,8 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
   add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles");
+  add("--max-strain", o.max_strain_percent, "refuse parts whose flat pattern strains the sheet by more than this rms, "
+      "percent (0: no limit)")->check(CLI::NonNegativeNumber);
   add("--read-timeout", o.reading.timeout_seconds, "seconds a STEP/IGES file may take to read and tessellate (0: none)")
       ->check(CLI::NonNegativeNumber);
   // Sheet preparation

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fmt/format.h>
 
 #include "export/bend_lines.hpp"
 #include "export/flat_mesh.hpp"
@@ -146,6 +147,13 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
+  const Distortion& strain = flat.result.distortion;
+  if (options.max_strain_percent > 0 && !(strain.strain_rms_percent <= options.max_strain_percent)) {
+    throw Error(fmt::format("the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond --max-strain "
+                            "{:g} %: this surface does not lie flat, so no blank of it is right; develop a smaller "
+                            "region with --faces, or raise --max-strain if the material can take it",
+                            strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent));
+  }
   ReportInfo info{input.string(), loaded.warnings, options.contours.tolerance, loaded.bends, loaded.thickness,
                   options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);

@@ -33,6 +33,9 @@ struct PartOptions {
   /// Parts whose mesh has more triangles than this are refused before the solve, so one huge
   /// part cannot take the machine down; raise it or coarsen with --deflection.
   int max_triangles = 3'000'000;
+  /// A part whose flat pattern strains the sheet by more than this rms, in percent, is refused:
+  /// no sheet stretches that far, so no blank of it is right. 0 turns the check off.
+  double max_strain_percent = 25.0;
   std::string options_fingerprint;  ///< stored in the report so batch can tell stale outputs
 };
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -18,6 +19,7 @@
 namespace fs = std::filesystem;
 using blankflat::test::quoted;
 using blankflat::test::run;
+using Catch::Matchers::Contains;
 using nlohmann::json;
 
 namespace {
@@ -242,6 +244,13 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   // Parts that must be refused or crash OpenCASCADE, and parts that must go through.
   CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
   CHECK(parts.at("cad/occt_corrupted_solids.stp")["status"] == "failed");
+  // Flat patterns of a thousand percent strain and more: refused, not written as blanks.
+  for (const char* nonsense : {"cad/occt_rhino_vz387_panel.igs", "cad/occt_t4_panel_unsewn.stp",
+                               "cad/occt_turbine_open_shell.stp"}) {
+    INFO(nonsense);
+    CHECK(parts.at(nonsense)["status"] == "failed");
+    CHECK_THAT(parts.at(nonsense)["error"].get<std::string>(), Contains("beyond --max-strain 25 %"));
+  }
   for (const char* good : {"cad/occt_cylinder_patch_cax.stp", "cad/occt_cone_band_face.stp",
                            "cad/occt_extrusion_strip_w8.igs", "cad/mightyzap_ir-mb03-a_bracket.step"}) {
     CHECK(parts.at(good)["status"] == "ok");
@@ -347,4 +356,55 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
     CHECK(fs::exists(out / key / (stem + ".dxf")));
   }
   CHECK(skipped >= 1);
+}
+
+namespace {
+
+// A spherical cap of radius 100 mm reaching `degrees` from its pole, as an OBJ: rings of
+// latitude around the pole.
+fs::path write_cap(const fs::path& dir, double degrees) {
+  const fs::path path = dir / ("cap" + std::to_string(static_cast<int>(degrees)) + ".obj");
+  std::ofstream out(path);
+  const int rings = 24, segments = 96;
+  const double r = 100.0, reach = degrees * M_PI / 180.0;
+  out << "v 0 0 " << r << "\n";
+  for (int i = 1; i <= rings; ++i) {
+    const double polar = reach * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double around = 2.0 * M_PI * j / segments;
+      out << "v " << r * std::sin(polar) * std::cos(around) << " " << r * std::sin(polar) * std::sin(around) << " "
+          << r * std::cos(polar) << "\n";
+    }
+  }
+  const auto at = [&](int ring, int j) { return 2 + (ring - 1) * segments + (j % segments); };  // OBJ counts from 1
+  for (int j = 0; j < segments; ++j) out << "f 1 " << at(1, j) << " " << at(1, j + 1) << "\n";
+  for (int i = 1; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      out << "f " << at(i, j) << " " << at(i + 1, j) << " " << at(i + 1, j + 1) << "\n";
+      out << "f " << at(i, j) << " " << at(i + 1, j + 1) << " " << at(i, j + 1) << "\n";
+    }
+  }
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("a flat pattern no sheet can take is refused, one that forming can make passes", "[cli]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-max-strain");
+  // A 50 degree cap needs some 8 % of stretch: a deep-drawn part, but a real one.
+  const fs::path cap = write_cap(out, 50.0);
+  std::string output;
+  REQUIRE(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "ok"), &output) == 0);
+  const json report = read_json(out / "ok" / "cap50.json");
+  const double rms = report["distortion"]["strain_rms_percent"];
+  CHECK(rms > 4.0);
+  CHECK(rms < 12.0);
+  // The same cap against a tighter limit: one line naming the figures and what to do, nothing written.
+  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "tight") + " --max-strain 2", &output) == 1);
+  CHECK(count_lines(output) == 1);
+  CHECK_THAT(output, Contains("% rms") && Contains("beyond --max-strain 2 %") && Contains("--faces"));
+  CHECK(!fs::exists(out / "tight" / "cap50.dxf"));
+  CHECK(!fs::exists(out / "tight" / "cap50.json"));
+  // 0 turns the check off.
+  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "off") + " --max-strain 0 -q", &output) == 0);
 }
