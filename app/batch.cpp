@@ -121,14 +121,15 @@ struct Record {
   std::string output;
   std::string status;  // ok, failed, skipped
   std::string error;
+  bool refused = false;  // failed with an Error of the part's own: the same again on a rerun
   double seconds = 0.0;
   json figures = json::object();
 };
 
 json to_json(const Record& record) {
-  return {{"input", record.input},    {"output", record.output},
-          {"status", record.status},  {"error", record.error},
-          {"seconds", record.seconds}, {"figures", record.figures}};
+  return {{"input", record.input},     {"output", record.output},   {"status", record.status},
+          {"error", record.error},     {"refused", record.refused}, {"seconds", record.seconds},
+          {"figures", record.figures}};
 }
 
 Record record_from_json(const json& part) {
@@ -137,6 +138,7 @@ Record record_from_json(const json& part) {
   record.output = part.value("output", "");
   record.status = part.value("status", "");
   record.error = part.value("error", "");
+  record.refused = part.value("refused", false);
   record.seconds = part.value("seconds", 0.0);
   record.figures = part.value("figures", json::object());
   return record;
@@ -257,6 +259,8 @@ double default_memory_limit_mb(int jobs) {
     message = {{"ok", false},
                {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
                              " MB per worker): raise --max-memory or coarsen with --deflection"}};
+  } catch (const Error& e) {
+    message = {{"ok", false}, {"refused", e.of_the_input()}, {"error", e.what()}};
   } catch (const std::exception& e) {
     message = {{"ok", false}, {"error", e.what()}};
   }
@@ -297,6 +301,7 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
     record.error = message.is_object() ? message.value("error", "unknown error")
                                        : "the worker ended without a result (exit code " +
                                              std::to_string(WEXITSTATUS(status)) + ")";
+    record.refused = message.is_object() && message.value("refused", false);
   }
   if (record.status == "failed") remove_temporaries(folder, pid);
 }
@@ -340,6 +345,35 @@ std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, i
   return slice;
 }
 
+namespace {
+
+// The parts earlier summaries in outdir show refused with these options, by output key, with
+// the time of the summary that says so.
+std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(const BatchOptions& options) {
+  std::map<std::string, std::pair<Record, fs::file_time_type>> refused;
+  for (const std::string& name : {options.summary_name, std::string("summary")}) {
+    const fs::path path = options.outdir / (name + ".json");
+    std::error_code ec;
+    const fs::file_time_type written = fs::last_write_time(path, ec);
+    if (ec) continue;
+    json summary;
+    try {
+      std::ifstream in(path);
+      summary = json::parse(in);
+    } catch (const json::exception&) {
+      continue;  // a damaged summary only means the parts are redone
+    }
+    if (summary.value("options_fingerprint", "") != options.options_fingerprint) continue;
+    for (const json& part : summary.value("parts", json::array())) {
+      const Record record = record_from_json(part);
+      if (record.status == "failed" && record.refused) refused.emplace(record.output, std::pair(record, written));
+    }
+  }
+  return refused;
+}
+
+}  // namespace
+
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job) {
   const int jobs = options.jobs > 0 ? options.jobs
                                     : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -347,15 +381,24 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
   std::vector<Record> records(parts.size());
   Progress progress(parts.size(), options.quiet);
   std::vector<size_t> pending;
+  const auto refused = options.force || options.retry_failed ? decltype(earlier_refusals(options)){}
+                                                              : earlier_refusals(options);
   for (size_t i = 0; i < parts.size(); ++i) {
     records[i].input = parts[i].input.string();
     records[i].output = parts[i].key.string();
     const fs::path folder = options.outdir / parts[i].key;
     json report;
+    std::error_code ec;
+    const auto earlier = refused.find(records[i].output);
     if (!options.force && up_to_date(parts[i].input, folder, options.options_fingerprint, &report)) {
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
       progress.part_done(records[i].output, records[i].status, "", 0.0);
+    } else if (earlier != refused.end() && earlier->second.first.input == records[i].input &&
+               fs::last_write_time(parts[i].input, ec) <= earlier->second.second && !ec) {
+      records[i] = earlier->second.first;  // the same file and options: the same refusal
+      records[i].seconds = 0.0;
+      progress.part_done(records[i].output, records[i].status, records[i].error, 0.0);
     } else {
       pending.push_back(i);
     }

@@ -34,7 +34,10 @@ struct BatchOptions {
   int jobs = 0;                  ///< worker processes; 0 = number of cores
   double timeout_seconds = 0.0;  ///< per part; 0 = no limit
   double max_memory_mb = 0.0;    ///< address-space limit per worker; 0 = physical memory / jobs
-  bool force = false;            ///< redo parts whose outputs are up to date
+  bool force = false;            ///< redo parts whose outputs are up to date, and refused parts
+  /// Redo parts an earlier run refused for a reason of their own (not a crash, timeout or
+  /// out-of-memory, which are always redone).
+  bool retry_failed = false;
   bool quiet = false;
   bool verbose = false;
   std::string options_fingerprint;  ///< identifies the flatten options; a change redoes parts
@@ -43,7 +46,10 @@ struct BatchOptions {
 
 /// Runs `job` for every part in worker processes and writes the summary files into outdir.
 /// A part that fails, crashes, hangs past the timeout or runs out of memory is recorded as
-/// failed and the batch goes on. Returns 0 when no part failed, 1 otherwise.
+/// failed and the batch goes on. A rerun skips parts whose outputs are up to date, and repeats
+/// the record of parts an earlier summary in outdir (this run's, or summary.json) shows refused
+/// by `job` (an Error) with the same options, unless the part changed since. Returns 0 when no
+/// part failed, 1 otherwise.
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job);
 
 /// Merges the summary files (summary*.json) found in `folders` into one summary.json,

@@ -261,7 +261,9 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--shard", shard, "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
   batch_cmd->add_option("--timeout", batch.timeout_seconds, "seconds per part before it is stopped (0: none)");
   batch_cmd->add_option("--max-memory", batch.max_memory_mb, "MB of address space per worker (0: memory / jobs)");
-  batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date");
+  batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date, and refused parts");
+  batch_cmd->add_flag("--retry-failed", batch.retry_failed, "redo parts an earlier run refused (crashes, timeouts "
+                      "and out-of-memory failures are always redone)");
   add_part_options(batch_cmd, part, raw);
 
   CLI::App* summary_cmd = cli.add_subcommand("summary", "merge the summaries of batch shards");

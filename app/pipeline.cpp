@@ -208,7 +208,7 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
     // Stages after reading do not know the file; the user needs to know which part failed.
     const std::string message = e.what();
     if (message.find(input.filename().string()) != std::string::npos) throw;
-    throw Error(input.string() + ": " + message);
+    throw Error(input.string() + ": " + message, e.of_the_input());
   }
 }
 

@@ -208,22 +208,22 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
       if (outcome.signal == SIGKILL) {
         throw Error(name + ": the process reading this " + format + " file was killed (" +
                     signal_text(outcome.signal) + "), most often because the machine ran out of memory; "
-                    "coarsen the tessellation with --deflection or --max-edge");
+                    "coarsen the tessellation with --deflection or --max-edge", false);
       }
       throw Error(name + ": OpenCASCADE crashed with " + signal_text(outcome.signal) + " while reading this " +
-                  format + " file; the file is probably damaged: repair it or export it again");
+                  format + " file; the file is probably damaged: repair it or export it again", false);
     case ChildOutcome::End::timed_out:
       throw Error(name + ": reading this " + format + " file took longer than " +
                   seconds_text(isolation.timeout_seconds) + " s and was stopped; a small file that takes so long is damaged, a large one needs "
-                  "--read-timeout raised or a coarser --deflection");
+                  "--read-timeout raised or a coarser --deflection", false);
     case ChildOutcome::End::failed:
       if (outcome.out_of_memory) {
         throw Error(name + ": reading this " + format + " file ran out of memory; coarsen the "
-                    "tessellation with --deflection or --max-edge, or give it more memory");
+                    "tessellation with --deflection or --max-edge, or give it more memory", false);
       }
       throw Error(name + ": the process reading this " + format + " file stopped without a result (exit code " +
                   std::to_string(outcome.exit_code) +
-                  "); the file is probably damaged: repair it or export it again");
+                  "); the file is probably damaged: repair it or export it again", false);
   }
   throw Error(name + ": the process reading this " + format + " file sent back no result it could read; "
               "the file is probably damaged: repair it or export it again");

@@ -408,3 +408,40 @@ TEST_CASE("a flat pattern no sheet can take is refused, one that forming can mak
   // 0 turns the check off.
   CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "off") + " --max-strain 0 -q", &output) == 0);
 }
+
+TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes and retried parts", "[cli][batch]") {
+  const auto crashes = blankflat::test::crash_data_dir();
+  if (!crashes) return;
+  const fs::path out = blankflat::test::scratch_dir("cli-batch-rerun");
+  const fs::path parts = out / "parts";
+  fs::create_directories(parts);
+  fs::copy_file(blankflat::test::samples_dir() / "block.step", parts / "block.step");  // a solid, not a sheet
+  fs::copy_file(blankflat::test::samples_dir() / "strip_z.step", parts / "strip_z.step");
+  fs::copy_file(*crashes / "iges_solid_loop_reads_null.igs", parts / "crash.igs");  // OpenCASCADE crashes on it
+  const auto batch = [&](const std::string& options) {
+    std::string output;
+    CHECK(run(exe() + " batch " + quoted(parts) + " -o " + quoted(out / "run") + " -j 2 " + options, &output) == 1);
+    return parts_by_output(read_json(out / "run" / "summary.json"));
+  };
+  auto first = batch("");
+  CHECK(first.at("parts/block.step")["refused"] == true);
+  CHECK(first.at("parts/crash.igs")["refused"] == false);
+  CHECK(first.at("parts/strip_z.step")["status"] == "ok");
+
+  auto again = batch("");
+  CHECK(again.at("parts/strip_z.step")["status"] == "skipped");
+  CHECK(again.at("parts/block.step")["status"] == "failed");
+  CHECK(again.at("parts/block.step")["error"] == first.at("parts/block.step")["error"]);
+  CHECK(again.at("parts/block.step")["seconds"] == 0.0);  // repeated, not redone
+  CHECK(again.at("parts/crash.igs")["status"] == "failed");
+  CHECK(again.at("parts/crash.igs")["seconds"].get<double>() > 0.0);  // a crash is always tried again
+
+  again = batch("--retry-failed");
+  CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
+  CHECK(again.at("parts/block.step")["refused"] == true);
+
+  // A part changed since the refusal is tried again.
+  fs::last_write_time(parts / "block.step", fs::file_time_type::clock::now() + std::chrono::seconds(5));
+  again = batch("");
+  CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
+}
