@@ -51,6 +51,27 @@ std::vector<int> parse_index_list(const std::string& text, const char* option) {
   return indices;
 }
 
+// A number check whose message names the range as the help does, and never prints the
+// largest double: "> 0", ">= 0", "in [0, 0.499]".
+CLI::Validator number(double lowest, bool lowest_allowed, double highest, const std::string& range) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0.0;
+        size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::logic_error&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size()) return "'" + text + "' is not a number";
+        const bool low_ok = lowest_allowed ? value >= lowest : value > lowest;
+        return low_ok && value <= highest ? std::string() : "'" + text + "' is out of range: give a number " + range;
+      },
+      range);
+}
+const CLI::Validator kPositive = number(0.0, false, INFINITY, "> 0");
+const CLI::Validator kNonNegative = number(0.0, true, INFINITY, ">= 0");
+
 // Raw text of the options whose parsing needs more than CLI11's converters.
 struct RawPartOptions {
   std::string thickness = "auto";
@@ -74,10 +95,12 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   };
   // Reading and tessellation
   add("--faces", raw.faces, "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
-  add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm");
-  add("--angular-deflection", o.cad.angular_deflection, "angular deflection of the tessellation, radians");
+  add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")->check(kPositive);
+  add("--angular-deflection", o.cad.angular_deflection, "angular deflection of the tessellation, radians")
+      ->check(kPositive);
   add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/50 of the part's size, <0: off)");
-  add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm");
+  add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm")
+      ->check(kPositive);
   add("--thickness", raw.thickness, "sheet thickness in mm, or auto (detected on solids)");
   add("--k-factor", raw.k_factor,
       "K-factor: the neutral layer lies K*t from the inside of each bend (default 0.5), or din6935 "
@@ -85,35 +108,35 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--k-factor-table", raw.k_factor_table, "CSV file of rows r_over_t,K: each bend's K, linear between rows");
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
-  add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles");
+  add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles")->check(kPositive);
   add("--max-strain", o.max_strain_percent, "refuse parts whose flat pattern strains the sheet by more than this rms, "
-      "percent (0: no limit)")->check(CLI::NonNegativeNumber);
+      "percent (0: no limit)")->check(kNonNegative);
   add("--read-timeout", o.reading.timeout_seconds, "seconds a STEP/IGES file may take to read and tessellate (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   // Sheet preparation
   add("--holes", raw.holes, "fill holes for the solve (pierced after forming) or keep them open")
       ->check(CLI::IsMember({"fill", "keep"}));
-  add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm");
+  add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm")->check(kNonNegative);
   add("--cut-edges", raw.cut_edges, "CAD edges to cut a closed sheet open along (e.g. 4,9)");
   // Flattening
   add("--method", raw.method, "flattening method: blankflat's default or the paper's own choices")
       ->check(CLI::IsMember({"default", "paper"}));
-  add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2");
-  add("--poisson", o.flatten.poisson, "Poisson ratio")->check(CLI::Range(0.0, 0.499));
+  add("--poisson", o.flatten.poisson, "Poisson ratio")->check(number(0.0, true, 0.499, "in [0, 0.499]"));
+  add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2")->check(kPositive);
   add("--relaxation", o.flatten.relaxation, "relaxation factor omega of the Newton-Raphson update (<0: method's)");
   add("--displacement-tolerance", o.flatten.displacement_tolerance, "convergence: displacement norm, mm (<0: method's)");
   add("--force-tolerance", o.flatten.force_tolerance, "convergence: internal force norm, N (<0: method's)");
-  add("--max-iterations", o.flatten.max_iterations, "Newton-Raphson iteration cap")->check(CLI::PositiveNumber);
+  add("--max-iterations", o.flatten.max_iterations, "Newton-Raphson iteration cap")->check(kPositive);
   // Output
   add("--tolerance", o.contours.tolerance, "chordal tolerance of the written contours, mm")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   add("--dxf-version", raw.dxf_version, "DXF flavour: R2000 (LWPOLYLINE) or R12 (POLYLINE)")
       ->check(CLI::IsMember({"R2000", "R12"}, CLI::ignore_case));
   add("--orient", raw.orient, "blank rotation: min-rect (long side on X), keep, or direction")
       ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
   add("--rolling-direction", raw.rolling_direction, "3D direction X Y Z laid along X (implies --orient direction)")
       ->expected(3);
-  add("--gap", o.orient.gap, "space between blanks of one part, mm");
+  add("--gap", o.orient.gap, "space between blanks of one part, mm")->check(kNonNegative);
   add("--bend-lines", raw.bend_lines, "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
       "two tangent lines (BEND_TANGENT), both, or none")
       ->check(CLI::IsMember({"center", "tangent", "both", "none"}));
@@ -121,7 +144,7 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "file mapping roles (outline, holes, bend_up, bend_down, bend_tangent, bend_notes, face_lines, center_marks, "
       "notes) to names or {\"name\", \"color\"}");
   add("--density", o.density, "material density in kg/m^3 for the cut list's mass (e.g. 7850 for steel; 0: no mass)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   command->add_flag("--notes", o.dxf.notes, "add part name, thickness and area on DXF layer NOTES, and a label "
                     "per bend (e.g. UP 90° R2.5) on BEND_NOTES")->group(kPartGroup);
   command->add_flag("--face-lines", o.dxf.content.face_lines, "also draw CAD face boundaries that are not bends, "
@@ -249,7 +272,7 @@ int main(int argc, char** argv) {
   info_cmd->add_option("INPUT", input, "STEP or IGES file")->required();
   info_cmd->add_flag("--json", info_json, "print JSON instead of text");
   info_cmd->add_option("--read-timeout", part.reading.timeout_seconds, "seconds the file may take to read (0: none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(kNonNegative);
 
   CLI::App* batch_cmd = cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
   std::vector<std::string> inputs;
@@ -257,10 +280,12 @@ int main(int argc, char** argv) {
   std::string shard;
   batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")->required();
   batch_cmd->add_option("-o,--output", batch.outdir, "output folder")->required();
-  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)");
+  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")->check(kNonNegative);
   batch_cmd->add_option("--shard", shard, "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
-  batch_cmd->add_option("--timeout", batch.timeout_seconds, "seconds per part before it is stopped (0: none)");
-  batch_cmd->add_option("--max-memory", batch.max_memory_mb, "MB of address space per worker (0: memory / jobs)");
+  batch_cmd->add_option("--timeout", batch.timeout_seconds, "seconds per part before it is stopped (0: none)")
+      ->check(kNonNegative);
+  batch_cmd->add_option("--max-memory", batch.max_memory_mb, "MB of address space per worker (0: memory / jobs)")
+      ->check(kNonNegative);
   batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date, and refused parts");
   batch_cmd->add_flag("--retry-failed", batch.retry_failed, "redo parts an earlier run refused (crashes, timeouts "
                       "and out-of-memory failures are always redone)");
@@ -275,8 +300,9 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cli.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
+    if (e.get_exit_code() == 0) return cli.exit(e);  // --help, --version
+    fmt::print(stderr, "blankflat: {} (see --help)\n", one_line(e.what()));
+    return kExitUsage;
   }
 
   try {

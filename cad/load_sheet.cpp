@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "cad/occt_read.hpp"
 #include "cad/occt_shapes.hpp"
@@ -106,14 +107,16 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
       for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next()) loose.push_back(TopoDS::Face(ex.Current()));
     }
-    if (!options.faces.empty()) {
-      for (const int i : options.faces) {
-        if (i < 0 || i >= all_faces.Extent()) {
-          throw Error(name + ": there is no face " + std::to_string(i) + "; the file has faces 0 to " +
-                      std::to_string(all_faces.Extent() - 1) + " (see blankflat info)");
-        }
-        picked.push_back(TopoDS::Face(all_faces.FindKey(i + 1)));
+    for (const int i : options.faces) {
+      if (i < 0 || i >= all_faces.Extent()) {
+        throw Error(name + ": there is no face " + std::to_string(i) + "; the file has faces 0 to " +
+                    std::to_string(all_faces.Extent() - 1) + " (see blankflat info)");
       }
+    }
+    // Every face named is no choice at all: the part develops as without --faces.
+    const std::set<int> named(options.faces.begin(), options.faces.end());
+    if (!named.empty() && static_cast<int>(named.size()) < all_faces.Extent()) {
+      for (const int i : named) picked.push_back(TopoDS::Face(all_faces.FindKey(i + 1)));
       loose = picked;
     }
 

@@ -445,3 +445,43 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   again = batch("");
   CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
 }
+
+TEST_CASE("every bad option value exits 2 with one line naming the range the help names", "[cli]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-bad-options");
+  const std::string part = quoted(blankflat::test::samples_dir() / "strip_z.step");
+  std::string help;
+  REQUIRE(run(exe() + " flatten --help", &help) == 0);
+  for (const auto& [option, words] : std::vector<std::pair<std::string, std::string>>{
+           {"--faces 3-a", "not a list of indices"},
+           {"--thickness abc", "not a thickness"},
+           {"--deflection 0", "> 0"},
+           {"--deflection x", "not a number"},
+           {"--k-factor 0", "(0, 1]"},
+           {"--poisson 0.6", "in [0, 0.499]"},
+           {"--tolerance -1", "> 0"},
+           {"--max-strain -3", ">= 0"},
+           {"--bend-lines dotted", "dotted"},
+           {"--layers no-such-file.json", "layer map"}}) {
+    INFO(option);
+    std::string output;
+    CHECK(run(exe() + " flatten " + part + " -o " + quoted(out / "o") + " " + option, &output) == 2);
+    CHECK(count_lines(output) == 1);
+    CHECK(output.rfind("blankflat: ", 0) == 0);
+    CHECK_THAT(output, Contains(words));
+    CHECK(output.find("1797693") == std::string::npos);  // never the largest double as a limit
+    CHECK(!fs::exists(out / "o"));
+  }
+  CHECK_THAT(help, Contains("in [0, 0.499]"));
+
+  // Naming every face is the same as naming none.
+  std::string text;
+  REQUIRE(run(exe() + " info " + part + " --json", &text) == 0);
+  const int faces = json::parse(text)["faces"].size();
+  std::string all = "0-" + std::to_string(faces - 1);
+  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "all") + " --faces " + all) == 0);
+  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "none")) == 0);
+  const json a = read_json(out / "all" / "strip_z.json"), b = read_json(out / "none" / "strip_z.json");
+  CHECK(a["blank"]["bbox_mm"] == b["blank"]["bbox_mm"]);
+  CHECK(a["bends"].size() == 2);
+  CHECK(a["sheet"]["thickness_mm"] == b["sheet"]["thickness_mm"]);
+}
