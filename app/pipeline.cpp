@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <fmt/format.h>
 
 #include "export/bend_lines.hpp"
@@ -19,6 +20,7 @@ using nlohmann::json;
 namespace {
 
 struct LoadedPart {
+  double read_seconds = 0.0, tessellate_seconds = 0.0;
   TriMesh mesh;
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
@@ -29,6 +31,7 @@ struct LoadedPart {
 LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   LoadedPart part;
   if (is_mesh_file(input)) {
+    const auto started = std::chrono::steady_clock::now();
     CleanResult cleaned = clean_mesh(read_mesh(input), options.clean);
     part.mesh = std::move(cleaned.mesh);
     part.thickness = options.cad.thickness;
@@ -37,6 +40,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
                               " vertices welded, " + std::to_string(cleaned.report.removed_triangles()) +
                               " degenerate or duplicate triangles removed");
     }
+    part.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return part;
   }
   CadSheet sheet = load_sheet_isolated(input, options.cad, options.reading);
@@ -44,6 +48,8 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
   part.solids = sheet.solids;
+  part.read_seconds = sheet.read_seconds;
+  part.tessellate_seconds = sheet.tessellate_seconds;
   part.warnings = std::move(sheet.warnings);
   return part;
 }
@@ -123,9 +129,16 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
                 ": coarsen with --deflection / --max-edge or raise --max-triangles");
   }
 
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
   tell("preparing sheets");
+  auto started = Clock::now();
   SheetReport sheet_report;
   const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, options.sheet, &sheet_report);
+  const double prepare_seconds = seconds_since(started);
+  started = Clock::now();
 
   FlatPart flat;
   flat.result.converged = true;
@@ -141,6 +154,8 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     flat.result.fem_seconds += result.fem_seconds;
   }
 
+  const double flatten_seconds = seconds_since(started);
+  started = Clock::now();
   tell("writing the blank");
   flat.mesh.charts = loaded.mesh.charts;  // face tags are the part's, in every sheet
   flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
@@ -190,6 +205,11 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
       write_flat_ply(out(".flat.ply"), flat.mesh, flat.result.uv);
     }
     // The report goes last: its presence tells a batch rerun that the part is complete.
+    report["timings"] = {{"read_seconds", loaded.read_seconds},
+                         {"tessellate_seconds", loaded.tessellate_seconds},
+                         {"prepare_seconds", prepare_seconds},
+                         {"flatten_seconds", flatten_seconds},
+                         {"export_seconds", seconds_since(started)}};
     write_report(out(".json"), report);
   } catch (...) {
     for (const fs::path& path : written) fs::remove(path, ec);  // no partial set of outputs

@@ -124,6 +124,8 @@ std::string encode(const CadSheet& sheet) {
   out.put(sheet.solids);
   out.put(sheet.chordal_deflection);
   out.put(sheet.max_edge_length);
+  out.put(sheet.read_seconds);
+  out.put(sheet.tessellate_seconds);
   out.put(sheet.warnings.size());
   for (const std::string& warning : sheet.warnings) out.put(warning);
   return out.take();
@@ -172,6 +174,8 @@ CadSheet decode(std::string_view bytes) {
   sheet.solids = in.get<int>();
   sheet.chordal_deflection = in.get<double>();
   sheet.max_edge_length = in.get<double>();
+  sheet.read_seconds = in.get<double>();
+  sheet.tessellate_seconds = in.get<double>();
   sheet.warnings.resize(in.get<size_t>());
   for (std::string& warning : sheet.warnings) warning = in.get_string();
   if (!in.done()) throw std::length_error("trailing bytes");

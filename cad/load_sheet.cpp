@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <chrono>
 #include <map>
 #include <set>
 
@@ -87,9 +88,12 @@ void report(const Development& development, std::vector<std::string>& warnings) 
 CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   check_options(options);
   OcctSession session(options.verbose);
+  const auto started = std::chrono::steady_clock::now();
   ReadShape read = read_shape(path);
+  const auto was_read = std::chrono::steady_clock::now();
   const std::string name = path.string();
   CadSheet sheet;
+  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
   sheet.warnings = read.warnings;
   sheet.thickness = options.thickness;
 
@@ -238,6 +242,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   orient_consistently(sheet.mesh, &orientable);
   if (!orientable) sheet.warnings.push_back("the sheet is not orientable (a Moebius-like band); triangle orientation is not consistent");
   remove_unused_vertices(sheet.mesh);
+  sheet.tessellate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - was_read).count();
   return sheet;
 }
 

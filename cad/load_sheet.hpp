@@ -74,6 +74,8 @@ struct CadSheet {
   int solids = 0;       ///< sheet-metal solids developed through one of their sides
   double chordal_deflection = 0.0;  ///< the deflection in effect (mm)
   double max_edge_length = 0.0;     ///< the edge length limit in effect (mm, 0 = none)
+  double read_seconds = 0.0;        ///< reading and translating the file
+  double tessellate_seconds = 0.0;  ///< choosing, sewing and meshing the faces
   std::vector<std::string> warnings;  ///< things the user should know; the mesh is still usable
 };
 

@@ -330,6 +330,8 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
     CHECK(there.solids == here.solids);
     CHECK(there.chordal_deflection == here.chordal_deflection);
     CHECK(there.max_edge_length == here.max_edge_length);
+    CHECK(there.read_seconds > 0.0);  // timed in the reader process, sent back with the mesh
+    CHECK(there.tessellate_seconds > 0.0);
     CHECK(there.warnings == here.warnings);
     CHECK(nlohmann::json(describe_isolated(file)) == nlohmann::json(describe(file)));
   }

@@ -399,6 +399,10 @@ TEST_CASE("a flat pattern no sheet can take is refused, one that forming can mak
   const double rms = report["distortion"]["strain_rms_percent"];
   CHECK(rms > 4.0);
   CHECK(rms < 12.0);
+  for (const char* stage : {"read_seconds", "tessellate_seconds", "prepare_seconds", "flatten_seconds", "export_seconds"}) {
+    CHECK(report["timings"][stage].get<double>() >= 0.0);
+  }
+  CHECK(report["timings"]["flatten_seconds"].get<double>() > 0.0);
   // The same cap against a tighter limit: one line naming the figures and what to do, nothing written.
   CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "tight") + " --max-strain 2", &output) == 1);
   CHECK(count_lines(output) == 1);
