@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "mesh/trimesh.hpp"
 
@@ -30,16 +29,22 @@ double ccw_angle(const Vector2d& u, const Vector2d& v) {
   return a < 0.0 ? a + kTwoPi : a;
 }
 
+// How a stretch of points is held within the tolerance: by a line or an arc of `bulge`, by
+// nothing, or only by an arc too flat to write (a longer stretch may bend enough).
+struct Fit {
+  enum Kind { none, flat, curve } kind = none;
+  double bulge = 0.0;
+};
+
 class RunFitter {
  public:
   RunFitter(const std::vector<Vector2d>& p, const FitOptions& o) : p_(p), o_(o) {}
 
-  // The bulge of a line or arc from p[i] to p[j] that holds every point between within the
-  // tolerance, or nothing.
-  std::optional<double> fit(int i, int j) const {
-    if (fits_line(i, j)) return 0.0;
+  // A line or arc from p[i] to p[j] that holds every point between within the tolerance.
+  Fit fit(int i, int j) const {
+    if (fits_line(i, j)) return {Fit::curve, 0.0};
     if (o_.arcs && j - i >= 2) return fit_arc(i, j);
-    return std::nullopt;
+    return {};
   }
 
  private:
@@ -51,23 +56,23 @@ class RunFitter {
     return true;
   }
 
-  std::optional<double> fit_arc(int i, int j) const {
+  Fit fit_arc(int i, int j) const {
     const Vector2d& a = p_[i];
     const Vector2d& b = p_[j];
     const Vector2d mid = 0.5 * (a + b);
     const double half = 0.5 * (b - a).norm();
-    if (half <= 0.0) return std::nullopt;
+    if (half <= 0.0) return {};
     const Vector2d normal = Vector2d(a.y() - b.y(), b.x() - a.x()) / (2.0 * half);
 
     // Start from the circle through a, the middle point and b; its centre lies on the chord's
     // bisector at signed offset t.
     const Vector2d& m = p_[(i + j) / 2];
     const double side = cross(b - a, m - a);
-    if (std::abs(side) <= 1e-15 * (b - a).squaredNorm()) return std::nullopt;
+    if (std::abs(side) <= 1e-15 * (b - a).squaredNorm()) return {};
     // Circumcentre on the bisector: |c - a| = |c - m| gives t linearly.
     const Vector2d am = m - a;
     const double denom = 2.0 * normal.dot(am);
-    if (denom == 0.0) return std::nullopt;
+    if (denom == 0.0) return {};
     double t = (am.squaredNorm() - 2.0 * (mid - a).dot(am)) / denom;
 
     // Distance of q from the circle, |q - c| - r, computed as (|q - c|^2 - r^2) / (|q - c| + r)
@@ -106,7 +111,7 @@ class RunFitter {
     const Vector2d u = a - c;
     double sweep = ccw_angle(u, b - c);
     if (!ccw) sweep = kTwoPi - sweep;
-    if (sweep > o_.max_sweep + 1e-9 || sweep <= 0.0) return std::nullopt;
+    if (sweep > o_.max_sweep + 1e-9 || sweep <= 0.0) return {};
 
     // Every point must be on the circle within tolerance and in order along the arc.
     const double slack = o_.tolerance / r;
@@ -117,18 +122,21 @@ class RunFitter {
     };
     double previous = 0.0;
     for (int k = i + 1; k < j; ++k) {
-      if (!(std::abs(off_circle(p_[k], t).distance) <= o_.tolerance)) return std::nullopt;
+      if (!(std::abs(off_circle(p_[k], t).distance) <= o_.tolerance)) return {};
       const double s = along(p_[k]);
-      if (s < previous - slack || s > sweep + slack) return std::nullopt;
+      if (s < previous - slack || s > sweep + slack) return {};
       previous = std::max(previous, s);
     }
     if (o_.check_midpoints) {
       for (int k = i; k < j; ++k) {
-        if (!(std::abs(off_circle(0.5 * (p_[k] + p_[k + 1]), t).distance) <= o_.tolerance)) return std::nullopt;
+        if (!(std::abs(off_circle(0.5 * (p_[k] + p_[k + 1]), t).distance) <= o_.tolerance)) return {};
       }
     }
+    // An arc whose sagitta is within the tolerance is its chord to within the tolerance, and
+    // CAM controllers may refuse such flat arcs (metres of radius over a few mm): lines instead.
     const double bulge = std::tan(sweep / 4.0);
-    return ccw ? bulge : -bulge;
+    if (half * bulge <= o_.tolerance) return {Fit::flat, 0.0};
+    return {Fit::curve, ccw ? bulge : -bulge};
   }
 
   const std::vector<Vector2d>& p_;
@@ -146,28 +154,40 @@ FittedRun fit_lines_and_arcs(const std::vector<Vector2d>& points, const FitOptio
   int i = 0;
   while (i < last) {
     // Exponential then binary search for the farthest end that still fits: O(n log n) fits
-    // for one long arc instead of O(n^2).
-    int good = i + 1;
-    double good_bulge = fitter.fit(i, good).value_or(0.0);
+    // for one long arc instead of O(n^2). A stretch held only by a too-flat arc does not end
+    // the search, or a fillet whose short stretches are that flat (with a little noise, too
+    // wobbly for a line) would come out as short lines.
+    int good = i + 1;  // one input segment is its own line
+    double good_bulge = 0.0;
+    int reach = good;  // farthest end held within the tolerance at all
     int bad = last + 1;
-    for (int step = 1;; step *= 2) {
-      const int probe = std::min(good + step, last);
-      if (probe == good) break;
-      if (const auto b = fitter.fit(i, probe)) {
-        good = probe;
-        good_bulge = *b;
-      } else {
+    const auto probe_at = [&](int probe) {
+      const Fit f = fitter.fit(i, probe);
+      if (f.kind == Fit::none) {
         bad = probe;
-        break;
+        return false;
       }
-    }
-    while (bad - good > 1) {
-      const int probe = (good + bad) / 2;
-      if (const auto b = fitter.fit(i, probe)) {
+      reach = probe;
+      if (f.kind == Fit::curve) {
         good = probe;
-        good_bulge = *b;
+        good_bulge = f.bulge;
+      }
+      return true;
+    };
+    for (int step = 1;; step *= 2) {
+      const int probe = std::min(reach + step, last);
+      if (probe == reach || !probe_at(probe)) break;
+    }
+    while (bad - reach > 1) probe_at((reach + bad) / 2);
+    // Where the farthest stretch held is a too-flat arc, the farthest written curve before it.
+    for (int far = reach; far - good > 1;) {
+      const int probe = (good + far) / 2;
+      const Fit f = fitter.fit(i, probe);
+      if (f.kind == Fit::curve) {
+        good = probe;
+        good_bulge = f.bulge;
       } else {
-        bad = probe;
+        far = probe;
       }
     }
     run.breaks.push_back(good);

@@ -27,7 +27,9 @@ struct FittedRun {
 
 /// Greedily replaces `points` (at least two, first and last kept exactly) by the longest lines
 /// and arcs that stay within the tolerance; a line is preferred where both fit. Arcs pass
-/// through their two end points and are least-squares fitted to the points between.
+/// through their two end points and are least-squares fitted to the points between. No arc
+/// has a sagitta (its distance from its chord) within the tolerance: such an arc is its chord
+/// to within the tolerance, CAM controllers may refuse it, and shorter lines are used instead.
 FittedRun fit_lines_and_arcs(const std::vector<Eigen::Vector2d>& points,
                              const FitOptions& options = {});
 

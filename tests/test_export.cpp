@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "export/contours.hpp"
@@ -39,6 +40,34 @@ FlatPart pie(double r, double angle, int segments) {
   FlatPart part;
   add_flat_part(part, loop, {}, {}, kNoFaceTag);
   return part;
+}
+
+// The open contour of a fitted run over `points`.
+Contour fitted_contour(const std::vector<Vector2d>& points, const FittedRun& run) {
+  Contour c;
+  c.closed = false;
+  for (size_t s = 0; s + 1 < run.breaks.size(); ++s) {
+    c.points.push_back(points[run.breaks[s]]);
+    c.bulges.push_back(run.bulges[s]);
+  }
+  c.points.push_back(points.back());
+  return c;
+}
+
+// Largest distance of an input point from the fitted curve, through a fine tessellation.
+double worst_distance(const std::vector<Vector2d>& points, const FittedRun& run, double tolerance) {
+  const std::vector<Vector2d> fine = tessellate(fitted_contour(points, run), tolerance / 100.0);
+  double worst = 0.0;
+  for (const Vector2d& p : points) {
+    double d = INFINITY;
+    for (size_t i = 0; i + 1 < fine.size(); ++i) {
+      const Vector2d ab = fine[i + 1] - fine[i];
+      const double t = std::clamp((p - fine[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (p - fine[i] - t * ab).norm());
+    }
+    worst = std::max(worst, d);
+  }
+  return worst;
 }
 
 }  // namespace
@@ -102,27 +131,86 @@ TEST_CASE("arc fitting keeps every point within the tolerance", "[export][fit]")
     REQUIRE(run.breaks.back() == 400);
     CHECK(run.bulges.size() > 1);
     CHECK(run.bulges.size() < 100);
-    Contour c;
-    c.closed = false;
-    for (size_t s = 0; s + 1 < run.breaks.size(); ++s) {
-      c.points.push_back(points[run.breaks[s]]);
-      c.bulges.push_back(run.bulges[s]);
-    }
-    c.points.push_back(points.back());
-    // Distance of each input point to the fitted curve, through a fine tessellation.
-    const std::vector<Vector2d> fine = tessellate(c, tol / 100.0);
-    double worst = 0.0;
-    for (const Vector2d& p : points) {
-      double d = INFINITY;
-      for (size_t i = 0; i + 1 < fine.size(); ++i) {
-        const Vector2d ab = fine[i + 1] - fine[i];
-        const double t = std::clamp((p - fine[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        d = std::min(d, (p - fine[i] - t * ab).norm());
-      }
-      worst = std::max(worst, d);
-    }
-    CHECK(worst <= tol * 1.02);
+    CHECK(worst_distance(points, run, tol) <= tol * 1.02);
   }
+}
+
+TEST_CASE("an arc that hardly leaves its chord is written as lines; true arcs stay arcs", "[export][fit]") {
+  const double tol = 0.01;
+  auto on_arc = [](double r, double from, double to, int n, const std::function<double(double)>& off) {
+    std::vector<Vector2d> p;
+    for (int k = 0; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      const double a = from + (to - from) * s;
+      p.push_back((r + off(s)) * Vector2d(std::cos(a), std::sin(a)));
+    }
+    return p;
+  };
+  const auto exact = [](double) { return 0.0; };
+  // Sagitta of each arc of a fitted run.
+  auto sagittas = [](const std::vector<Vector2d>& points, const FittedRun& run) {
+    std::vector<double> out;
+    for (size_t s = 0; s < run.bulges.size(); ++s) {
+      const double chord = (points[run.breaks[s + 1]] - points[run.breaks[s]]).norm();
+      if (run.bulges[s] != 0.0) out.push_back(0.5 * chord * std::abs(run.bulges[s]));
+    }
+    return out;
+  };
+  const bool midpoints = GENERATE(false, true);
+  FitOptions options;
+  options.tolerance = tol;
+  options.check_midpoints = midpoints;
+
+  // 17 mm of a 5 m radius (sagitta 7 um) in three chords, the middle points 4 um off it either
+  // way, as a tessellated freeform edge has them: no line holds all four points within 10 um
+  // (10.4 um), an arc of the 5 m radius does, but CAM controllers may refuse it. Two lines hold
+  // them too (9.2 um).
+  const double big = 5000.0, half = std::asin(8.5 / big);
+  const std::vector<Vector2d> coarse = on_arc(big, -half, half, 3, [](double s) { return 0.0046 * std::sin(2.0 * kPi * s); });
+  REQUIRE(deviation_from_chord(coarse) > tol);
+  const FittedRun lines = fit_lines_and_arcs(coarse, options);
+  INFO("breaks " << Catch::Detail::stringify(lines.breaks) << ", bulges " << Catch::Detail::stringify(lines.bulges));
+  CHECK(lines.bulges == std::vector<double>{0.0, 0.0});
+  CHECK(worst_distance(coarse, lines, tol) <= tol * 1.02);
+
+  // The same, finely sampled with an S-shaped wobble of 6 um: arcs only where they bulge by
+  // more than the tolerance (the fit used to write one arc of 5 m radius for all 17 mm).
+  const std::vector<Vector2d> fine = on_arc(big, -half, half, 68, [](double s) { return 0.006 * std::sin(2.0 * kPi * s); });
+  const FittedRun wobbly = fit_lines_and_arcs(fine, options);
+  for (const double s : sagittas(fine, wobbly)) CHECK(s > tol);
+  CHECK(wobbly.bulges.size() <= 4);
+  CHECK(worst_distance(fine, wobbly, tol) <= tol * 1.02);
+
+  // The 5 m radius over 300 mm bulges by 2.25 mm: that is an arc, and one.
+  const double wide = std::asin(150.0 / big);
+  const std::vector<Vector2d> long_arc = on_arc(big, -wide, wide, 300, exact);
+  const FittedRun one = fit_lines_and_arcs(long_arc, options);
+  REQUIRE(one.bulges.size() == 1);
+  CHECK(one.bulges[0] == Approx(std::tan(wide / 2.0)).epsilon(1e-6));
+  CHECK(worst_distance(long_arc, one, tol) <= tol * 1.02);
+
+  // An R5 fillet, a quarter circle in 24 chords, and one of 10 degrees (sagitta 19 um).
+  for (const double sweep : {kPi / 2.0, 10.0 * kPi / 180.0}) {
+    const std::vector<Vector2d> fillet = on_arc(5.0, 0.0, sweep, 24, exact);
+    const FittedRun arc = fit_lines_and_arcs(fillet, options);
+    REQUIRE(arc.bulges.size() == 1);
+    CHECK(arc.bulges[0] == Approx(std::tan(sweep / 4.0)).epsilon(1e-9));
+    CHECK(worst_distance(fillet, arc, tol) <= tol * 1.02);
+  }
+
+  // An R50 fillet in 0.47 mm chords with a ripple of 4 um every four chords (0, +4, 0, -4 um):
+  // a stretch of four chords bulges by 9 um, too flat for an arc and, with the ripple, too
+  // wobbly for a line (10.7 um). Longer stretches are arcs again: the fillet is still one arc,
+  // not a row of short lines.
+  const int n = 166;
+  const std::vector<Vector2d> rippled = on_arc(50.0, 0.0, kPi / 2.0, n, [&](double s) {
+    return 0.004 * std::array{0.0, 1.0, 0.0, -1.0}[static_cast<size_t>(std::lround(n * s)) % 4];
+  });
+  const FittedRun r50 = fit_lines_and_arcs(rippled, options);
+  INFO("R50: breaks " << Catch::Detail::stringify(r50.breaks));
+  CHECK(r50.bulges.size() <= 2);
+  CHECK(std::all_of(r50.bulges.begin(), r50.bulges.end(), [](double b) { return b != 0.0; }));
+  CHECK(worst_distance(rippled, r50, tol) <= tol * 1.02);
 }
 
 TEST_CASE("a nearly straight arc is no excuse to skip a corner", "[export][fit]") {
