@@ -88,6 +88,13 @@ Eigen::Vector3d rgb(int hexcode) {
   return Eigen::Vector3d((hexcode >> 16) & 0xff, (hexcode >> 8) & 0xff, hexcode & 0xff) / 255.0;
 }
 
+// Stroke width in mm for a drawing whose larger side is `size` mm. A thousandth of it shows as
+// about a pixel when the picture is fitted to a screen; at least 0.2 mm (0.75 px at 96 dpi at
+// true size) and at most 1 mm, so small holes stay open, but never more than a hundredth of
+// the drawing. A width in mm, not a non-scaling one: Chromium reads a non-scaling stroke's
+// width in screen pixels, librsvg in user units (mm).
+double line_width(double size) { return std::min(std::clamp(size / 1000.0, 0.2, 1.0), size / 100.0); }
+
 }  // namespace
 
 void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options) {
@@ -116,9 +123,10 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
                           {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
                           {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
                           {"center-marks", "#b000b0", ""}};
+  const double width = line_width((f.hi - f.lo).maxCoeff());
   for (int g = 0; g < 7; ++g) {
     std::string paths;
-    auto write = [&](const std::string& d) { paths += "<path vector-effect=\"non-scaling-stroke\" d=\"" + d + "\"/>\n"; };
+    auto write = [&](const std::string& d) { paths += "<path d=\"" + d + "\"/>\n"; };
     auto segment = [&](const Vector2d& a, const Vector2d& b) {
       const Vector2d p = f.map(a), q = f.map(b);
       write(fmt::format("M {} {} L {} {}", num(p.x()), num(p.y()), num(q.x()), num(q.y())));
@@ -143,8 +151,8 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       }
     }
     if (paths.empty() && g >= 2) continue;
-    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1\"{}>\n", groups[g].id,
-                       groups[g].stroke, groups[g].extra)
+    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}>\n", groups[g].id,
+                       groups[g].stroke, num(width), groups[g].extra)
         << paths << "</g>\n";
   }
   if (content.bend_labels) {
@@ -221,7 +229,8 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   const double height = std::max(f.height(), 10.0 * font);  // room for the legend on flat strips
   open_svg(out, f.width() + legend, height, options.title);
 
-  out << "<g id=\"strain\" stroke-width=\"0.5\" stroke-linejoin=\"round\">\n";
+  const double stroke = line_width(size);
+  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n", num(stroke));
   for (size_t i = 0; i < tris.size(); ++i) {
     const std::string c = hex(colour(value[i]));
     std::string points;
@@ -230,8 +239,7 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
       points += fmt::format("{}{},{}", k ? " " : "", num(p.x()), num(p.y()));
     }
     // A same-colour hairline closes the anti-aliasing seams between neighbours.
-    out << fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\" vector-effect=\"non-scaling-stroke\"/>\n",
-                       points, c, c);
+    out << fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points, c, c);
   }
   out << "</g>\n";
 
@@ -248,8 +256,8 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   out << "</linearGradient></defs>\n";
   out << fmt::format("<g id=\"legend\" font-family=\"sans-serif\" font-size=\"{}\">\n", num(font));
   out << fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"url(#scale)\" stroke=\"#000\" "
-                     "stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>\n",
-                     num(x0), num(y_top), num(bar), num(y_bottom - y_top));
+                     "stroke-width=\"{}\"/>\n",
+                     num(x0), num(y_top), num(bar), num(y_bottom - y_top), num(stroke));
   for (int k = 0; k <= 4; ++k) {
     const double v = lo + (top - lo) * k / 4.0;
     const double y = y_bottom - (y_bottom - y_top) * k / 4.0;

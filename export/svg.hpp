@@ -24,8 +24,9 @@ struct SvgOptions {
 /// user unit is one millimetre and the picture prints and opens at true size. One <path> per
 /// contour (arcs as SVG arcs, circles as two half arcs); outer contours, holes, bend lines
 /// (dash-dotted centre lines, green up and blue down; dashed tangent lines), bend labels, face
-/// lines and centre marks each in their own group and colour; strokes are hairlines
-/// (non-scaling, 1 px).
+/// lines and centre marks each in their own group and colour. Lines are thin in millimetres,
+/// so every renderer draws them alike: a thousandth of the drawing's larger side, but 0.2 to
+/// 1 mm (and at most a hundredth of that side).
 void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options = {});
 /// The same, to `path` through write_file_atomically. Throws Error when it cannot be written.
 void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks,

@@ -40,7 +40,10 @@ blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh)
 blankflat_test(test_child_process SOURCES test_child_process.cpp LIBS blankflat::mesh)
 blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh)
 blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::flatten CGAL::CGAL)
-blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)
+# test_export decodes rsvg-convert's PNGs with zlib to look at their pixels.
+find_package(ZLIB REQUIRED)
+blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL
+  ZLIB::ZLIB)
 blankflat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli blankflat)
 blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::export

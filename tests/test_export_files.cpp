@@ -1,6 +1,8 @@
 // SVG, strain map, flat mesh and report files, checked by reading them back (and rendering the
 // SVGs with rsvg-convert, an independent renderer).
 
+#include <zlib.h>
+
 #include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -45,14 +47,83 @@ std::pair<int, int> png_size(const std::filesystem::path& p) {
   return {be(16), be(20)};
 }
 
-// Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
-std::pair<int, int> render(const std::filesystem::path& svg) {
+// Renders `svg` with rsvg-convert at `dpi` into a PNG beside it; returns the PNG's path.
+std::filesystem::path render_png(const std::filesystem::path& svg, double dpi = 254.0) {
   const auto png = svg.parent_path() / (svg.stem().string() + ".png");
   std::string out;
-  const int rc = run("rsvg-convert --dpi-x 254 --dpi-y 254 -o '" + png.string() + "' '" + svg.string() + "'", &out);
+  std::ostringstream command;
+  command << "rsvg-convert --dpi-x " << dpi << " --dpi-y " << dpi << " -o " << quoted(png) << " " << quoted(svg);
+  const int rc = run(command.str(), &out);
   INFO(out);
   REQUIRE(rc == 0);
-  return png_size(png);
+  return png;
+}
+
+// Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
+std::pair<int, int> render(const std::filesystem::path& svg) { return png_size(render_png(svg)); }
+
+// The pixels of a PNG as rsvg-convert writes them: 8-bit RGBA (or RGB), not interlaced.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::array<int, 4>> rgba;  ///< rows from the top; alpha 0 is background
+  const std::array<int, 4>& at(int x, int y) const { return rgba[static_cast<size_t>(y) * width + x]; }
+};
+
+Image read_png(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+  auto be32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    for (size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  Image image;
+  int depth = 0, type = 0, interlace = 0;
+  std::string idat;
+  for (size_t at = 8; at + 12 <= bytes.size();) {
+    const std::uint32_t len = be32(at);
+    const std::string kind = bytes.substr(at + 4, 4);
+    if (kind == "IHDR") {
+      image.width = static_cast<int>(be32(at + 8));
+      image.height = static_cast<int>(be32(at + 12));
+      depth = static_cast<unsigned char>(bytes[at + 16]);
+      type = static_cast<unsigned char>(bytes[at + 17]);
+      interlace = static_cast<unsigned char>(bytes[at + 20]);
+    } else if (kind == "IDAT") {
+      idat += bytes.substr(at + 8, len);
+    }
+    at += 12 + len;
+  }
+  REQUIRE(depth == 8);
+  REQUIRE((type == 6 || type == 2));
+  REQUIRE(interlace == 0);
+  const size_t channels = type == 6 ? 4 : 3;
+  const size_t stride = channels * static_cast<size_t>(image.width);
+  std::vector<unsigned char> raw(static_cast<size_t>(image.height) * (stride + 1));
+  uLongf size = raw.size();
+  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
+  REQUIRE(size == raw.size());
+  // Each row starts with its filter: none, sub, up, average or Paeth (PNG specification, 9).
+  std::vector<int> previous(stride, 0), row(stride);
+  for (int y = 0; y < image.height; ++y) {
+    const unsigned char* line = raw.data() + static_cast<size_t>(y) * (stride + 1);
+    for (size_t i = 0; i < stride; ++i) {
+      const int a = i >= channels ? row[i - channels] : 0;
+      const int b = previous[i];
+      const int c = i >= channels ? previous[i - channels] : 0;
+      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+      const int paeth = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      const int predictor = std::array{0, a, b, (a + b) / 2, paeth}.at(line[0]);
+      row[i] = (line[1 + i] + predictor) & 0xff;
+    }
+    for (int x = 0; x < image.width; ++x) {
+      const size_t at = channels * static_cast<size_t>(x);
+      image.rgba.push_back({row[at], row[at + 1], row[at + 2], channels == 4 ? row[at + 3] : 255});
+    }
+    previous = row;
+  }
+  return image;
 }
 
 std::array<double, 3> svg_size(const std::string& svg) {
@@ -96,12 +167,56 @@ TEST_CASE("blank SVG is true size: mm width and height match the blank and its v
   CHECK(size[1] == Approx(fig.bbox_mm.y() + 4.0).epsilon(1e-9));
   CHECK(size[0] == Approx(plate.w + 4.0));
   CHECK(count_of(svg, "<path ") == 3);  // one per contour
-  CHECK(count_of(svg, "non-scaling-stroke") == 3);
+  CHECK(count_of(svg, "<g id=\"outline\"") == 1);
+  CHECK(count_of(svg, "<g id=\"holes\"") == 1);
   CHECK_THAT(svg, Contains("plate &lt;test&gt;"));
   // An independent renderer agrees on the size: 10 px per mm at 254 dpi.
   const auto [w, h] = render(dir / "part.svg");
   CHECK(std::abs(w - 10.0 * (plate.w + 4.0)) <= 1.0);  // renderers round the pixel size either way
   CHECK(std::abs(h - 10.0 * (plate.h + 4.0)) <= 1.0);
+}
+
+TEST_CASE("blank SVG lines are thin in librsvg too: a 2.6 mm hole stays open", "[export][svg]") {
+  // A 16 x 10 mm bracket with a hole of diameter 2.6 mm.
+  Blank bracket;
+  bracket.outer.points = {{0.0, 0.0}, {16.0, 0.0}, {16.0, 10.0}, {0.0, 10.0}};
+  bracket.outer.bulges = {0.0, 0.0, 0.0, 0.0};
+  const Vector2d centre(5.0, 5.0);
+  bracket.holes.push_back(circle_contour(centre, 1.3, false));
+  const auto dir = scratch_dir("export-svg-thin");
+  write_svg(dir / "bracket.svg", {bracket});
+  // Chromium draws a non-scaling stroke's width in screen pixels and librsvg in user units
+  // (mm): without one, both draw the same millimetres.
+  CHECK(count_of(slurp(dir / "bracket.svg"), "vector-effect") == 0);
+
+  const Image png = read_png(render_png(dir / "bracket.svg", 254.0));  // 10 px per mm
+  REQUIRE(png.width == 180);
+  REQUIRE(png.height == 120);
+  // Every pixel centre 0.25 mm or more inside the hole's edge is background.
+  const Vector2d middle(10.0 * (centre.x() + 1.0), 10.0 * (10.0 - centre.y() + 1.0));
+  int inside = 0, inked = 0;
+  for (int y = 0; y < png.height; ++y) {
+    for (int x = 0; x < png.width; ++x) {
+      if ((Vector2d(x + 0.5, y + 0.5) - middle).norm() > 10.5) continue;
+      ++inside;
+      inked += png.at(x, y)[3] > 0;
+    }
+  }
+  CHECK(inside > 300);
+  CHECK(inked == 0);
+  // The hole is drawn all round: ink on the circle every 15 degrees.
+  for (int k = 0; k < 24; ++k) {
+    const Vector2d q = middle + 13.0 * Vector2d(std::cos(k * kPi / 12.0), std::sin(k * kPi / 12.0));
+    CHECK(png.at(static_cast<int>(q.x()), static_cast<int>(q.y()))[3] >= 128);
+  }
+  // Line width in pixels: the coverage summed across the top and the bottom side, along the
+  // pixel column at x = 12 mm (anti-aliasing spreads a line but keeps its total coverage).
+  double top = 0.0, bottom = 0.0;
+  for (int y = 0; y < png.height; ++y) (y < 60 ? top : bottom) += png.at(130, y)[3] / 255.0;
+  INFO("line widths " << top << " and " << bottom << " px");
+  CHECK(top >= 1.0);  // 0.1 mm or more: visible at 96 dpi too
+  CHECK(top <= 3.0);  // 0.3 mm or less
+  CHECK(bottom == Approx(top).margin(0.1));
 }
 
 TEST_CASE("strain map colours every real triangle and has a legend in percent", "[export][svg]") {
