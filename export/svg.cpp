@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <ostream>
 
 #include "mesh/atomic_file.hpp"
@@ -94,6 +97,28 @@ Eigen::Vector3d rgb(int hexcode) {
 // the drawing. A width in mm, not a non-scaling one: Chromium reads a non-scaling stroke's
 // width in screen pixels, librsvg in user units (mm).
 double line_width(double size) { return std::min(std::clamp(size / 1000.0, 0.2, 1.0), size / 100.0); }
+
+// Micrometres as mm in the shortest SVG form: "12.5", ".25", "-.005", "3".
+std::string microns(std::int64_t um) {
+  std::string out = um < 0 ? "-" : "";
+  const std::int64_t a = um < 0 ? -um : um;
+  if (a >= 1000) out += std::to_string(a / 1000);
+  if (a % 1000 != 0) {
+    std::string fraction = fmt::format("{:03d}", a % 1000);
+    fraction.erase(fraction.find_last_not_of('0') + 1);
+    out += "." + fraction;
+  } else if (a < 1000) {
+    out += "0";
+  }
+  return out;
+}
+
+// Appends a number to path data, with a space only where the grammar needs one.
+void append_number(std::string& d, std::int64_t um) {
+  const std::string n = microns(um);
+  if (!d.empty() && n[0] != '-' && (std::isdigit(static_cast<unsigned char>(d.back())) || d.back() == '.')) d += ' ';
+  d += n;
+}
 
 }  // namespace
 
@@ -188,6 +213,7 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
     throw Error("the strain map needs the principal strains of every triangle; measure the distortion of this mesh first");
   }
   const bool thinning = options.quantity == StrainQuantity::thinning;
+  const auto corner = [&](int t, int k) -> Vector2d { return uv.row(mesh.F(t, k)).transpose(); };
   std::vector<int> tris;
   std::vector<double> value;
   double top = 0.0;
@@ -207,19 +233,27 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
   for (int t : tris) {
     for (int k = 0; k < 3; ++k) {
-      f.lo = f.lo.cwiseMin(uv.row(mesh.F(t, k)).transpose());
-      f.hi = f.hi.cwiseMax(uv.row(mesh.F(t, k)).transpose());
+      f.lo = f.lo.cwiseMin(corner(t, k));
+      f.hi = f.hi.cwiseMax(corner(t, k));
     }
   }
   if (tris.empty()) f.lo = f.hi = Vector2d::Zero();
 
   // Sequential ramp for strain magnitude (viridis anchors), diverging blue-white-red for
-  // thinning: thickening blue, thinning red.
+  // thinning: thickening blue, thinning red. Each band takes one colour, the bottom band the
+  // ramp's first and the top band its last.
   const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c), rgb(0x5ec962),
                                                      rgb(0xfde725)};
   const std::array<Eigen::Vector3d, 3> diverging = {rgb(0x2166ac), rgb(0xf7f7f7), rgb(0xb2182b)};
-  auto colour = [&](double v) {
-    return thinning ? ramp(diverging, 0.5 + 0.5 * v / top) : ramp(sequential, v / top);
+  const auto band_colour = [&](int b) {
+    const double t = b / (kStrainColourBands - 1.0);
+    return hex(thinning ? ramp(diverging, t) : ramp(sequential, t));
+  };
+  // Values beyond the scale (and infinite ones) take the end bands; written so NaN cannot
+  // reach the integer conversion.
+  const auto band_of = [&](double v) {
+    const double t = thinning ? 0.5 + 0.5 * v / top : v / top;
+    return t >= 1.0 ? kStrainColourBands - 1 : t > 0.0 ? static_cast<int>(t * kStrainColourBands) : 0;
   };
 
   const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
@@ -229,29 +263,81 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   const double height = std::max(f.height(), 10.0 * font);  // room for the legend on flat strips
   open_svg(out, f.width() + legend, height, options.title);
 
-  const double stroke = line_width(size);
-  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n", num(stroke));
+  // One path per band: the outlines of the band's triangles as one region, every edge two of its
+  // triangles share cancelled. Each triangle is taken counter-clockwise, so the region's winding
+  // is the number of its triangles over a point and the nonzero fill paints exactly them, even
+  // where a flipped triangle overlaps. Corners on a micrometre grid: shared corners stay shared.
+  std::vector<std::map<std::pair<int, int>, int>> edges(kStrainColourBands);
   for (size_t i = 0; i < tris.size(); ++i) {
-    const std::string c = hex(colour(value[i]));
-    std::string points;
+    const int t = tris[i];
+    std::array<int, 3> v = {mesh.F(t, 0), mesh.F(t, 1), mesh.F(t, 2)};
+    const Vector2d ab = corner(t, 1) - corner(t, 0), ac = corner(t, 2) - corner(t, 0);
+    if (ab.x() * ac.y() - ab.y() * ac.x() < 0.0) std::swap(v[1], v[2]);
+    auto& band = edges[band_of(value[i])];
     for (int k = 0; k < 3; ++k) {
-      const Vector2d p = f.map(uv.row(mesh.F(tris[i], k)).transpose());
-      points += fmt::format("{}{},{}", k ? " " : "", num(p.x()), num(p.y()));
+      const std::pair<int, int> e(v[k], v[(k + 1) % 3]);
+      const auto twin = band.find({e.second, e.first});
+      if (twin == band.end()) {
+        ++band[e];
+      } else if (--twin->second == 0) {
+        band.erase(twin);
+      }
     }
-    // A same-colour hairline closes the anti-aliasing seams between neighbours.
-    out << fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", points, c, c);
+  }
+  const auto grid = [&](int vertex) -> std::array<std::int64_t, 2> {
+    const Vector2d p = f.map(uv.row(vertex).transpose());
+    return {std::llround(1000.0 * p.x()), std::llround(1000.0 * p.y())};
+  };
+  const double stroke = line_width(size);
+  // A same-colour stroke on each band's outline covers the anti-aliasing seams between bands.
+  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n", num(stroke));
+  for (int b = 0; b < kStrainColourBands; ++b) {
+    if (edges[b].empty()) continue;
+    std::map<int, std::vector<int>> next;
+    for (const auto& [e, count] : edges[b]) next[e.first].insert(next[e.first].end(), count, e.second);
+    // Every corner has as many edges in as out, so a walk from any corner comes back to it.
+    // Relative moves and lines throughout (after "z" the pen is back at the loop's start).
+    std::string d;
+    std::array<std::int64_t, 2> pen = {0, 0};
+    for (auto& [start, outgoing] : next) {
+      while (!outgoing.empty()) {
+        std::array<std::int64_t, 2> at = grid(start);
+        const bool first = d.empty();
+        d += first ? 'M' : 'm';
+        append_number(d, at[0] - pen[0]);
+        append_number(d, at[1] - pen[1]);
+        pen = at;
+        if (first) d += 'l';  // pairs after M are absolute lines, after m relative ones
+        for (int v = start;;) {
+          auto& from = next[v];
+          v = from.back();
+          from.pop_back();
+          if (v == start) break;
+          const std::array<std::int64_t, 2> q = grid(v);
+          append_number(d, q[0] - at[0]);
+          append_number(d, q[1] - at[1]);
+          at = q;
+        }
+        d += 'z';
+      }
+    }
+    const std::string c = band_colour(b);
+    out << fmt::format("<path fill=\"{0}\" stroke=\"{0}\" d=\"{1}\"/>\n", c, d);
   }
   out << "</g>\n";
 
-  // Legend: its name, then a vertical bar from the bottom of the scale up to its top, five labels.
+  // Legend: its name, then a vertical bar from the bottom of the scale up to its top in the
+  // map's bands, five labels.
   const double x0 = f.width() + font;
   const double y_top = options.margin + 2.2 * font;
   const double y_bottom = height - options.margin - 0.5 * font;
   const double lo = thinning ? -top : 0.0;
   out << "<defs><linearGradient id=\"scale\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
-  for (int k = 0; k <= 10; ++k) {
-    const double v = lo + (top - lo) * k / 10.0;
-    out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n", num(k / 10.0), hex(colour(v)));
+  for (int b = 0; b < kStrainColourBands; ++b) {
+    for (const int edge : {b, b + 1}) {
+      out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n", num(static_cast<double>(edge) / kStrainColourBands),
+                         band_colour(b));
+    }
   }
   out << "</linearGradient></defs>\n";
   out << fmt::format("<g id=\"legend\" font-family=\"sans-serif\" font-size=\"{}\">\n", num(font));

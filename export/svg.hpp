@@ -42,6 +42,10 @@ enum class StrainQuantity {
 /// no strain instead of as bands.
 inline constexpr double kSmallestStrainScalePercent = 0.01;
 
+/// The strain map's colours: the scale in this many equal bands of one colour each, odd so the
+/// thinning scale's middle band (white) is centred on zero.
+inline constexpr int kStrainColourBands = 31;
+
 struct StrainMapOptions {
   StrainQuantity quantity = StrainQuantity::strain;
   double margin = 1.0;        ///< mm around the flat mesh
@@ -52,7 +56,12 @@ struct StrainMapOptions {
 };
 
 /// Writes the flat mesh (real triangles at `uv`, mm) filled by `distortion`'s per-triangle
-/// strain in true size, with a colour legend in percent to its right.
+/// strain in true size, with a colour legend in percent to its right. A triangle takes the
+/// colour of its band: value / top of scale in kStrainColourBands equal steps (for thinning,
+/// from -top to top), values beyond the scale the end bands. Where the flat pattern folds over
+/// itself the higher band shows. Each band is one path of its triangles' joint outline with
+/// corners on a 1 um grid, so big meshes stay small files (0.2 to 1.6 MB for 60k triangles,
+/// smooth to noisy strain; 9 MB when every triangle was its own polygon).
 /// Throws Error when uv or the strains do not match the mesh, or the file cannot be written.
 void write_strain_svg(std::ostream& out, const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
                       const Distortion& distortion, const StrainMapOptions& options = {});

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -126,6 +127,13 @@ Image read_png(const std::filesystem::path& p) {
   return image;
 }
 
+// How far (0-255 per channel, the largest) a pixel's colour is from #rrggbb.
+int colour_distance(const std::array<int, 4>& px, int hexcode) {
+  int far = 0;
+  for (int c = 0; c < 3; ++c) far = std::max(far, std::abs(px[c] - ((hexcode >> (16 - 8 * c)) & 0xff)));
+  return far;
+}
+
 std::array<double, 3> svg_size(const std::string& svg) {
   std::smatch m;
   const std::regex head(R"re(width="([0-9.]+)mm" height="([0-9.]+)mm" viewBox="0 0 ([0-9.]+) ([0-9.]+)")re");
@@ -147,6 +155,72 @@ Distortion strain_field(const FlatPart& part) {
     d.eps2(t) = -0.3 * d.eps1(t);
   }
   return d;
+}
+
+// A w x h rectangle from (0, 0) as an nx x ny grid of squares, each cut into two triangles.
+FlatPart grid_part(double w, double h, int nx, int ny) {
+  FlatPart part;
+  const int nv = (nx + 1) * (ny + 1);
+  part.mesh.V.resize(nv, 3);
+  part.uv.resize(nv, 2);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      part.uv.row(j * (nx + 1) + i) << w * i / nx, h * j / ny;
+      part.mesh.V.row(j * (nx + 1) + i) << w * i / nx, h * j / ny, 0.0;
+    }
+  }
+  part.mesh.F.resize(2 * nx * ny, 3);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 2, d = a + nx + 1;
+      part.mesh.F.row(2 * (j * nx + i)) << a, b, c;
+      part.mesh.F.row(2 * (j * nx + i) + 1) << a, c, d;
+    }
+  }
+  part.mesh.face_tags = Eigen::VectorXi::Zero(part.mesh.F.rows());
+  return part;
+}
+
+Vector2d centroid(const FlatPart& part, int t) {
+  Vector2d c = Vector2d::Zero();
+  for (int k = 0; k < 3; ++k) c += part.uv.row(part.mesh.F(t, k)).transpose() / 3.0;
+  return c;
+}
+
+// Centre and radius of a triangle's incircle in the flat.
+std::pair<Vector2d, double> incircle(const FlatPart& part, int t) {
+  std::array<Vector2d, 3> p;
+  for (int k = 0; k < 3; ++k) p[k] = part.uv.row(part.mesh.F(t, k)).transpose();
+  Vector2d centre = Vector2d::Zero();
+  double perimeter = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double opposite = (p[(k + 1) % 3] - p[(k + 2) % 3]).norm();
+    centre += opposite * p[k];
+    perimeter += opposite;
+  }
+  const Vector2d ab = p[1] - p[0], ac = p[2] - p[0];
+  return {centre / perimeter, std::abs(ab.x() * ac.y() - ab.y() * ac.x()) / perimeter};
+}
+
+// The fill colours of the strain map's paths, in order.
+std::vector<std::string> fills(const std::string& svg) {
+  std::vector<std::string> out;
+  const size_t begin = svg.find("<g id=\"strain\"");
+  const size_t end = svg.find("</g>", begin);
+  const std::regex fill(R"re(<path [^>]*fill="(#[0-9a-f]{6})")re");
+  for (auto it = std::sregex_iterator(svg.begin() + static_cast<std::ptrdiff_t>(begin),
+                                      svg.begin() + static_cast<std::ptrdiff_t>(end), fill);
+       it != std::sregex_iterator(); ++it) {
+    out.push_back((*it)[1]);
+  }
+  return out;
+}
+
+// Pixel of the flat point p (mm) in a picture of a box from (0, 0) to (*, top) drawn with
+// `margin` at `px_per_mm`.
+std::pair<int, int> pixel_of(const Vector2d& p, double top, double margin, double px_per_mm) {
+  return {static_cast<int>(std::floor(px_per_mm * (p.x() + margin))),
+          static_cast<int>(std::floor(px_per_mm * (top - p.y() + margin)))};
 }
 
 }  // namespace
@@ -223,20 +297,52 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   const Plate plate;
   FlatPart part = plate.make();
   Distortion d = strain_field(part);
-  part.mesh.face_tags(0) = kFillerTag;  // a filler triangle has no strain and is not drawn
-  d.eps1(0) = d.eps2(0) = std::numeric_limits<double>::quiet_NaN();
+  // A filler triangle has no strain and is not drawn: the plate's roundest, to be seen.
+  int filler = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if (incircle(part, t).second > incircle(part, filler).second) filler = t;
+  }
+  part.mesh.face_tags(filler) = kFillerTag;
+  d.eps1(filler) = d.eps2(filler) = std::numeric_limits<double>::quiet_NaN();
   const auto dir = scratch_dir("export-strain");
   StrainMapOptions options;
   options.scale_percent = 2.0;
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d, options);
   const std::string svg = slurp(dir / "strain.svg");
-  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count() - 1);
   for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"}) CHECK_THAT(svg, Contains(label));
   const auto size = svg_size(svg);
   CHECK(size[0] > plate.w + 2.0);  // the legend sits to the right of the mesh
   CHECK(size[1] == Approx(plate.h + 2.0));
-  const auto [w, h] = render(dir / "strain.svg");
-  CHECK(std::abs(w - 10.0 * size[0]) <= 1.0);  // renderers round the pixel size either way
+  const Image png = read_png(render_png(dir / "strain.svg"));
+  CHECK(std::abs(png.width - 10.0 * size[0]) <= 1.0);  // renderers round the pixel size either way
+  // Every real triangle is painted (at its incircle's centre, where it is more than a pixel
+  // wide) in the legend's colour for its band, a 31st of the scale; the filler triangle and
+  // the hole are not painted.
+  std::vector<int> legend;
+  const std::regex stop(R"re(<stop offset="[^"]*" stop-color="#([0-9a-f]{6})"/>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), stop); it != std::sregex_iterator(); ++it) {
+    legend.push_back(std::stoi((*it)[1], nullptr, 16));
+  }
+  REQUIRE(legend.size() == 62);  // each band's colour from its bottom to its top
+  int seen = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const auto [centre, radius] = incircle(part, t);
+    if (radius < 0.2) continue;
+    ++seen;
+    const auto [x, y] = pixel_of(centre, plate.h, 1.0, 10.0);
+    INFO("triangle " << t);
+    if (t == filler) {
+      CHECK(png.at(x, y)[3] == 0);
+      continue;
+    }
+    CHECK(png.at(x, y)[3] == 255);
+    const double band = 100.0 * d.eps1(t) / 2.0 * 31.0;
+    const int near = colour_distance(png.at(x, y), legend[2 * std::min(static_cast<int>(band), 30)]);
+    CHECK((near <= 2 || std::abs(band - std::round(band)) < 1e-6));  // a band's edge may go either way
+  }
+  CHECK(seen > part.mesh.triangle_count() / 2);
+  const auto [hx, hy] = pixel_of(plate.hole, plate.h, 1.0, 10.0);
+  CHECK(png.at(hx, hy)[3] == 0);
 
   options.quantity = StrainQuantity::thinning;
   write_strain_svg(dir / "thinning.svg", part.mesh, part.uv, d, options);
@@ -260,27 +366,81 @@ TEST_CASE("strain map of an exact development is one colour, its scale at least 
   const auto dir = scratch_dir("export-strain-exact");
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d);
   const std::string svg = slurp(dir / "strain.svg");
-  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count());
-  // Every triangle within a shade of the bottom of the ramp (#440154), the speck too.
-  int bottom = 0;
-  for (size_t at = svg.find("<polygon "); at != std::string::npos; at = svg.find("<polygon ", at + 1)) {
-    const size_t fill = svg.find("fill=\"#", at) + 7;
-    int far = 0;
-    for (int c = 0; c < 3; ++c) {
-      const int channel = std::stoi(svg.substr(fill + 2 * c, 2), nullptr, 16);
-      far = std::max(far, std::abs(channel - std::array{0x44, 0x01, 0x54}[c]));
-    }
-    if (far <= 1) ++bottom;
-  }
-  CHECK(bottom == part.mesh.triangle_count());
+  // Every triangle, the speck too, in the bottom colour of the ramp (viridis, #440154).
+  CHECK(fills(svg) == std::vector<std::string>{"#440154"});
   CHECK_THAT(svg, Contains(">0.01 %<") && Contains(">0.005 %<"));
 
-  // A real strain above the floor still takes the whole scale.
-  d.eps1(3) = 0.02;
+  // A real strain above the floor, over a sixth of the plate, still takes the whole scale.
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if (centroid(part, t).x() > 100.0) d.eps1(t) = 0.02;
+  }
   write_strain_svg(dir / "strained.svg", part.mesh, part.uv, d);
   const std::string strained = slurp(dir / "strained.svg");
   CHECK_THAT(strained, Contains(">2 %<"));
-  CHECK(count_of(strained, "fill=\"#fde725\"") == 1);  // the top of the ramp, the strained triangle alone
+  CHECK(fills(strained) == std::vector<std::string>{"#440154", "#fde725"});  // the bottom and top of the ramp
+}
+
+TEST_CASE("strain map shows the larger strain where the flat pattern folds over itself", "[export][svg]") {
+  // A 40 x 40 mm grid whose middle vertex is dragged from (20, 20) to (31, 20), across the next
+  // column: two triangles flip and lie over their neighbours. The flipped triangles and the
+  // column right of x = 30 strain by 1 %, the rest by 0.1 %. At (30.3, 22) a flipped triangle,
+  // the column's triangle below it and a stretched one of 0.1 % overlap: 1 % shows.
+  FlatPart part = grid_part(40.0, 40.0, 4, 4);
+  part.uv.row(12) << 31.0, 20.0;
+  Distortion d;
+  d.eps1 = Eigen::VectorXd::Constant(part.mesh.triangle_count(), 0.001);
+  d.eps2 = Eigen::VectorXd::Zero(part.mesh.triangle_count());
+  int flipped = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const Vector2d a = part.uv.row(part.mesh.F(t, 0)).transpose();
+    const Vector2d ab = part.uv.row(part.mesh.F(t, 1)).transpose() - a;
+    const Vector2d ac = part.uv.row(part.mesh.F(t, 2)).transpose() - a;
+    const bool folded = ab.x() * ac.y() - ab.y() * ac.x() < 0.0;
+    flipped += folded;
+    if (folded || centroid(part, t).x() > 30.0) d.eps1(t) = 0.01;
+  }
+  REQUIRE(flipped == 2);
+  const auto dir = scratch_dir("export-strain-folded");
+  write_strain_svg(dir / "folded.svg", part.mesh, part.uv, d);
+  const Image png = read_png(render_png(dir / "folded.svg"));
+  const auto [x, y] = pixel_of(Vector2d(30.3, 22.0), 40.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(x, y), 0xfde725) <= 2);  // the top of the scale, 1 %
+  // Every point of the square is under some triangle, so all of it is painted.
+  int open = 0;
+  for (int py = 15; py < 405; ++py) {
+    for (int px = 15; px < 405; ++px) open += png.at(px, py)[3] < 245;
+  }
+  CHECK(open == 0);
+}
+
+TEST_CASE("strain map of a 60k-triangle mesh stays small and has no seams", "[export][svg]") {
+  // A 1000 x 600 mm panel in 59840 triangles: a smooth strain bowl up to 1.5 % and solver noise
+  // of 0.02 % on every triangle.
+  FlatPart part = grid_part(1000.0, 600.0, 220, 136);
+  Distortion d;
+  d.eps1.resize(part.mesh.triangle_count());
+  d.eps2.resize(part.mesh.triangle_count());
+  std::mt19937 noise(7);
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const Vector2d c = centroid(part, t);
+    const double bowl = 0.0075 * (std::pow((c.x() - 500.0) / 500.0, 2) + std::pow((c.y() - 300.0) / 300.0, 2));
+    d.eps1(t) = bowl + 2e-4 * (static_cast<double>(noise()) / std::mt19937::max() - 0.5);
+    d.eps2(t) = -0.3 * d.eps1(t);
+  }
+  const auto dir = scratch_dir("export-strain-big");
+  write_strain_svg(dir / "panel.svg", part.mesh, part.uv, d);
+  const auto bytes = std::filesystem::file_size(dir / "panel.svg");
+  INFO(bytes << " bytes");
+  CHECK(bytes < 2'500'000);
+  // Drawn at 1 px per mm, no pixel of the panel (but its outermost) lets more than 4 % of the
+  // background through: the colour bands meet without anti-aliasing seams (without their
+  // strokes some 30 % shows through, with strokes half as wide 6 %).
+  const Image png = read_png(render_png(dir / "panel.svg", 25.4));
+  int seams = 0;
+  for (int y = 2; y < 600; ++y) {
+    for (int x = 2; x < 1000; ++x) seams += png.at(x, y)[3] < 245;
+  }
+  CHECK(seams == 0);
 }
 
 TEST_CASE("flat mesh OBJ and PLY carry 3D and flat positions", "[export][mesh]") {
