@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <numeric>
 #include <ostream>
 
 #include "mesh/atomic_file.hpp"
@@ -120,6 +121,29 @@ void append_number(std::string& d, std::int64_t um) {
   d += n;
 }
 
+// Area-weighted 99th percentile of `magnitude`: the smallest value that 99 % of the area is
+// not above. Infinite values take part as the largest.
+double percentile99(const std::vector<double>& magnitude, const std::vector<double>& area) {
+  std::vector<size_t> order(magnitude.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return magnitude[a] < magnitude[b]; });
+  const double total = std::accumulate(area.begin(), area.end(), 0.0);
+  double below = 0.0;
+  for (size_t i : order) {
+    below += area[i];
+    if (below >= 0.99 * total) return magnitude[i];
+  }
+  return 0.0;
+}
+
+// Scale labels: three significant digits, but whole numbers from 1000 to a million
+// ("512340", not "5.12e+05").
+std::string percent(double v) {
+  if (v == 0.0) return "0";
+  if (std::abs(v) >= 1000.0 && std::abs(v) < 1e6) return fmt::format("{:.0f}", v);
+  return fmt::format("{:.3g}", v);
+}
+
 }  // namespace
 
 void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options) {
@@ -215,8 +239,8 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   const bool thinning = options.quantity == StrainQuantity::thinning;
   const auto corner = [&](int t, int k) -> Vector2d { return uv.row(mesh.F(t, k)).transpose(); };
   std::vector<int> tris;
-  std::vector<double> value;
-  double top = 0.0;
+  std::vector<double> value, magnitude, area;
+  double largest = -INFINITY, smallest = INFINITY;
   for (int t = 0; t < mesh.triangle_count(); ++t) {
     const double e1 = distortion.eps1(t);
     const double e2 = distortion.eps2(t);
@@ -224,11 +248,20 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
     const double v = 100.0 * (thinning ? e1 + e2 : std::max(std::abs(e1), std::abs(e2)));
     tris.push_back(t);
     value.push_back(v);
-    top = std::max(top, std::abs(v));
+    magnitude.push_back(std::abs(v));
+    const Vector2d a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+    area.push_back(0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()));
+    largest = std::max(largest, v);
+    smallest = std::min(smallest, v);
   }
-  // An exact development (strains of solver noise) shows as no strain at all, not as noise
-  // stretched over the whole colour scale.
-  top = options.scale_percent > 0.0 ? options.scale_percent : std::max(top, kSmallestStrainScalePercent);
+  // An automatic scale tops where 99 % of the area is below, so a few wild slivers do not turn
+  // the rest into one colour; and at least at the floor, so an exact development (strains of
+  // solver noise) shows as no strain at all, not as noise stretched over the whole scale.
+  const double top = options.scale_percent > 0.0
+                         ? options.scale_percent
+                         : std::max(percentile99(magnitude, area), kSmallestStrainScalePercent);
+  const bool above = largest > top;
+  const bool below = thinning && smallest < -top;
 
   Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
   for (int t : tris) {
@@ -259,8 +292,11 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
   const double font = size / 30.0;
   const double bar = size / 25.0;
-  const double legend = bar + 9.0 * font;  // bar, then tick labels like "-0.0075 %"
-  const double height = std::max(f.height(), 10.0 * font);  // room for the legend on flat strips
+  const int notes = thinning ? 2 : 1;       // "max" (and "min") lines under the bar
+  const double legend = bar + 10.0 * font;  // bar, then tick labels like "≤ -0.0075 %"
+  const double below_bar = (0.6 + 1.3 * notes) * font;
+  // Room for the legend (title, a bar of 6 font sizes, the notes) on flat strips.
+  const double height = std::max(f.height(), 2.0 * options.margin + 8.2 * font + below_bar);
   open_svg(out, f.width() + legend, height, options.title);
 
   // One path per band: the outlines of the band's triangles as one region, every edge two of its
@@ -327,10 +363,10 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   out << "</g>\n";
 
   // Legend: its name, then a vertical bar from the bottom of the scale up to its top in the
-  // map's bands, five labels.
+  // map's bands, five labels, and the extreme values under it.
   const double x0 = f.width() + font;
   const double y_top = options.margin + 2.2 * font;
-  const double y_bottom = height - options.margin - 0.5 * font;
+  const double y_bottom = height - options.margin - below_bar;
   const double lo = thinning ? -top : 0.0;
   out << "<defs><linearGradient id=\"scale\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
   for (int b = 0; b < kStrainColourBands; ++b) {
@@ -344,14 +380,22 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   out << fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"url(#scale)\" stroke=\"#000\" "
                      "stroke-width=\"{}\"/>\n",
                      num(x0), num(y_top), num(bar), num(y_bottom - y_top), num(stroke));
+  // Labels centred on their heights by a baseline half a cap height lower: librsvg ignores
+  // dominant-baseline, Chromium honours it.
+  const auto text = [&](double x, double y, const std::string& what) {
+    out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", num(x), num(y), what);
+  };
   for (int k = 0; k <= 4; ++k) {
     const double v = lo + (top - lo) * k / 4.0;
     const double y = y_bottom - (y_bottom - y_top) * k / 4.0;
-    out << fmt::format("<text x=\"{}\" y=\"{}\" dominant-baseline=\"middle\">{:.3g} %</text>\n",
-                       num(x0 + bar + 0.5 * font), num(y), v == 0.0 ? 0.0 : v);
+    const char* clip = k == 4 && above ? "\u2265 " : k == 0 && below ? "\u2264 " : "";
+    text(x0 + bar + 0.5 * font, y + 0.36 * font, fmt::format("{}{} %", clip, percent(v)));
   }
-  out << fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", num(x0), num(options.margin + font),
-                     thinning ? "thinning" : "strain");
+  text(x0, options.margin + font, thinning ? "thinning" : "strain");
+  if (!tris.empty()) {
+    text(x0, y_bottom + 1.6 * font, fmt::format("max {} %", percent(largest)));
+    if (thinning) text(x0, y_bottom + 2.9 * font, fmt::format("min {} %", percent(smallest)));
+  }
   out << "</g>\n</svg>\n";
 }
 

@@ -49,8 +49,9 @@ inline constexpr int kStrainColourBands = 31;
 struct StrainMapOptions {
   StrainQuantity quantity = StrainQuantity::strain;
   double margin = 1.0;        ///< mm around the flat mesh
-  /// Top of the colour scale in percent; 0 = the largest value, but at least
-  /// kSmallestStrainScalePercent.
+  /// Top of the colour scale in percent; 0 = automatic: the area-weighted 99th percentile of
+  /// the triangles' |value| (99 % of the flat area is not above it, so a few wild slivers
+  /// cannot turn the rest into one colour), but at least kSmallestStrainScalePercent.
   double scale_percent = 0.0;
   std::string title;
 };
@@ -58,10 +59,11 @@ struct StrainMapOptions {
 /// Writes the flat mesh (real triangles at `uv`, mm) filled by `distortion`'s per-triangle
 /// strain in true size, with a colour legend in percent to its right. A triangle takes the
 /// colour of its band: value / top of scale in kStrainColourBands equal steps (for thinning,
-/// from -top to top), values beyond the scale the end bands. Where the flat pattern folds over
-/// itself the higher band shows. Each band is one path of its triangles' joint outline with
-/// corners on a 1 um grid, so big meshes stay small files (0.2 to 1.6 MB for 60k triangles,
-/// smooth to noisy strain; 9 MB when every triangle was its own polygon).
+/// from -top to top), values beyond the scale the end bands; the legend marks such a clipped
+/// end ("≥ 1.2 %") and names the largest (and for thinning the smallest) value. Where the flat
+/// pattern folds over itself the higher band shows. Each band is one path of its triangles'
+/// joint outline with corners on a 1 um grid, so big meshes stay small files (0.2 to 1.6 MB
+/// for 60k triangles, smooth to noisy strain; 9 MB when every triangle was its own polygon).
 /// Throws Error when uv or the strains do not match the mesh, or the file cannot be written.
 void write_strain_svg(std::ostream& out, const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
                       const Distortion& distortion, const StrainMapOptions& options = {});

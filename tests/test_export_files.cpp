@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "export/contours.hpp"
@@ -310,6 +311,7 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d, options);
   const std::string svg = slurp(dir / "strain.svg");
   for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"}) CHECK_THAT(svg, Contains(label));
+  CHECK_THAT(svg, !Contains("\u2265"));  // nothing above the scale
   const auto size = svg_size(svg);
   CHECK(size[0] > plate.w + 2.0);  // the legend sits to the right of the mesh
   CHECK(size[1] == Approx(plate.h + 2.0));
@@ -376,7 +378,7 @@ TEST_CASE("strain map of an exact development is one colour, its scale at least 
   }
   write_strain_svg(dir / "strained.svg", part.mesh, part.uv, d);
   const std::string strained = slurp(dir / "strained.svg");
-  CHECK_THAT(strained, Contains(">2 %<"));
+  CHECK_THAT(strained, Contains(">2 %<") && Contains(">max 2 %<"));
   CHECK(fills(strained) == std::vector<std::string>{"#440154", "#fde725"});  // the bottom and top of the ramp
 }
 
@@ -413,9 +415,97 @@ TEST_CASE("strain map shows the larger strain where the flat pattern folds over 
   CHECK(open == 0);
 }
 
+TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it", "[export][svg]") {
+  // 120 x 80 mm in 4800 triangles, strain growing with x up to 2 %, one triangle at 500000 %.
+  FlatPart part = grid_part(120.0, 80.0, 60, 40);
+  Distortion d = strain_field(part);
+  int outlier = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if ((centroid(part, t) - Vector2d(30.5, 40.5)).norm() < (centroid(part, outlier) - Vector2d(30.5, 40.5)).norm()) {
+      outlier = t;
+    }
+  }
+  d.eps1(outlier) = 5000.0;
+  const auto dir = scratch_dir("export-strain-outlier");
+  write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d);
+  const std::string svg = slurp(dir / "strain.svg");
+  INFO(svg.substr(svg.find("<g id=\"legend\"")));
+  CHECK_THAT(svg, Contains(">max 500000 %<"));
+  // The top of the scale is where 99 % of the area is below: x near 119 mm, so near 1.98 %,
+  // and labelled as the clip.
+  std::smatch m;
+  REQUIRE(std::regex_search(svg, m, std::regex("\u2265 ([0-9.]+) %<")));
+  CHECK(std::stod(m[1]) > 1.9);
+  CHECK(std::stod(m[1]) <= 2.0);
+  const std::vector<std::string> colours = fills(svg);
+  CHECK(std::set<std::string>(colours.begin(), colours.end()).size() >= 25);  // the rest is not one colour
+
+  const Image png = read_png(render_png(dir / "strain.svg"));
+  const auto [ox, oy] = pixel_of(centroid(part, outlier), 80.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(ox, oy), 0xfde725) <= 2);  // above the scale: its top colour
+  const auto [mx, my] = pixel_of(Vector2d(60.3, 19.4), 80.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(mx, my), 0x21918c) <= 2);  // 1 %, half the scale: viridis' middle
+}
+
+TEST_CASE("strain map legend stays inside the picture for tall, wide and tiny blanks", "[export][svg]") {
+  struct Shape {
+    double w, h;
+  };
+  const StrainQuantity quantity = GENERATE(StrainQuantity::strain, StrainQuantity::thinning);
+  for (const Shape shape : {Shape{120.0, 80.0}, Shape{10.0, 400.0}, Shape{600.0, 8.0}, Shape{0.6, 0.4}}) {
+    std::ostringstream name;
+    name << "export-strain-legend-" << shape.w << "x" << shape.h << (quantity == StrainQuantity::strain ? "-strain" : "-thinning");
+    INFO(shape.w << " x " << shape.h << (quantity == StrainQuantity::strain ? " strain" : " thinning"));
+    // Small strains with long labels ("-0.00617 %"), and outliers both ways for the longest
+    // legend: clip marks and "max" / "min" lines.
+    FlatPart part = grid_part(shape.w, shape.h, 16, 16);
+    Distortion d;
+    d.eps1.resize(part.mesh.triangle_count());
+    d.eps2.resize(part.mesh.triangle_count());
+    for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+      d.eps1(t) = 1.234e-4 * (2.0 * centroid(part, t).x() / shape.w - 1.0);
+      d.eps2(t) = 0.0;
+    }
+    d.eps1(7) = 5123.4;
+    d.eps1(300) = -5123.4;
+    const auto dir = scratch_dir(name.str());
+    StrainMapOptions options;
+    options.quantity = quantity;
+    options.title = "legend";
+    write_strain_svg(dir / "map.svg", part.mesh, part.uv, d, options);
+    const std::string svg = slurp(dir / "map.svg");
+    CHECK_THAT(svg, Contains(">max 512340 %<"));
+    if (quantity == StrainQuantity::thinning) CHECK_THAT(svg, Contains(">min -512340 %<"));
+    // Draw the picture with a wide empty border (the viewBox grown by half each way) and look
+    // for ink outside the picture's own box: text that would be cut off.
+    const auto size = svg_size(svg);
+    const double w = size[0], h = size[1];
+    std::ostringstream header;
+    header << "width=\"" << 2.0 * w << "mm\" height=\"" << 2.0 * h << "mm\" viewBox=\"" << -0.5 * w << " "
+           << -0.5 * h << " " << 2.0 * w << " " << 2.0 * h << "\"";
+    std::ofstream(dir / "wide.svg")
+        << std::regex_replace(svg, std::regex(R"re(width="[0-9.]+mm" height="[0-9.]+mm" viewBox="[^"]*")re"), header.str(),
+                              std::regex_constants::format_first_only);
+    const double px_per_mm = 1600.0 / (2.0 * std::max(w, h));
+    const Image png = read_png(render_png(dir / "wide.svg", 25.4 * px_per_mm));
+    int outside = 0, legend = 0;
+    for (int y = 0; y < png.height; ++y) {
+      for (int x = 0; x < png.width; ++x) {
+        if (png.at(x, y)[3] == 0) continue;
+        const double sx = x / px_per_mm - 0.5 * w, sy = y / px_per_mm - 0.5 * h;  // the pixel's corner
+        const double pixel = 1.0 / px_per_mm;
+        if (sx + pixel < 0.0 || sx > w || sy + pixel < 0.0 || sy > h) ++outside;
+        if (sx > shape.w + 2.0) ++legend;  // right of the map and its margin
+      }
+    }
+    CHECK(legend > 100);
+    CHECK(outside == 0);
+  }
+}
+
 TEST_CASE("strain map of a 60k-triangle mesh stays small and has no seams", "[export][svg]") {
-  // A 1000 x 600 mm panel in 59840 triangles: a smooth strain bowl up to 1.5 % and solver noise
-  // of 0.02 % on every triangle.
+  // A 1000 x 600 mm panel in 59840 triangles: a smooth strain bowl up to 1.5 %, solver noise of
+  // 0.02 % on every triangle and a few outliers.
   FlatPart part = grid_part(1000.0, 600.0, 220, 136);
   Distortion d;
   d.eps1.resize(part.mesh.triangle_count());
@@ -427,6 +517,7 @@ TEST_CASE("strain map of a 60k-triangle mesh stays small and has no seams", "[ex
     d.eps1(t) = bowl + 2e-4 * (static_cast<double>(noise()) / std::mt19937::max() - 0.5);
     d.eps2(t) = -0.3 * d.eps1(t);
   }
+  for (int t : {100, 20000, 45000}) d.eps1(t) = 5000.0;
   const auto dir = scratch_dir("export-strain-big");
   write_strain_svg(dir / "panel.svg", part.mesh, part.uv, d);
   const auto bytes = std::filesystem::file_size(dir / "panel.svg");
