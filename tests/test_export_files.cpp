@@ -1,11 +1,15 @@
 // SVG, strain map, flat mesh and report files, checked by reading them back (and rendering the
 // SVGs with rsvg-convert, an independent renderer).
 
+#include <zlib.h>
+
 #include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "export/contours.hpp"
@@ -45,14 +49,90 @@ std::pair<int, int> png_size(const std::filesystem::path& p) {
   return {be(16), be(20)};
 }
 
-// Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
-std::pair<int, int> render(const std::filesystem::path& svg) {
+// Renders `svg` with rsvg-convert at `dpi` into a PNG beside it; returns the PNG's path.
+std::filesystem::path render_png(const std::filesystem::path& svg, double dpi = 254.0) {
   const auto png = svg.parent_path() / (svg.stem().string() + ".png");
   std::string out;
-  const int rc = run("rsvg-convert --dpi-x 254 --dpi-y 254 -o '" + png.string() + "' '" + svg.string() + "'", &out);
+  std::ostringstream command;
+  command << "rsvg-convert --dpi-x " << dpi << " --dpi-y " << dpi << " -o " << quoted(png) << " " << quoted(svg);
+  const int rc = run(command.str(), &out);
   INFO(out);
   REQUIRE(rc == 0);
-  return png_size(png);
+  return png;
+}
+
+// Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
+std::pair<int, int> render(const std::filesystem::path& svg) { return png_size(render_png(svg)); }
+
+// The pixels of a PNG as rsvg-convert writes them: 8-bit RGBA (or RGB), not interlaced.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::array<int, 4>> rgba;  ///< rows from the top; alpha 0 is background
+  const std::array<int, 4>& at(int x, int y) const { return rgba[static_cast<size_t>(y) * width + x]; }
+};
+
+Image read_png(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+  auto be32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    for (size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  Image image;
+  int depth = 0, type = 0, interlace = 0;
+  std::string idat;
+  for (size_t at = 8; at + 12 <= bytes.size();) {
+    const std::uint32_t len = be32(at);
+    const std::string kind = bytes.substr(at + 4, 4);
+    if (kind == "IHDR") {
+      image.width = static_cast<int>(be32(at + 8));
+      image.height = static_cast<int>(be32(at + 12));
+      depth = static_cast<unsigned char>(bytes[at + 16]);
+      type = static_cast<unsigned char>(bytes[at + 17]);
+      interlace = static_cast<unsigned char>(bytes[at + 20]);
+    } else if (kind == "IDAT") {
+      idat += bytes.substr(at + 8, len);
+    }
+    at += 12 + len;
+  }
+  REQUIRE(depth == 8);
+  REQUIRE((type == 6 || type == 2));
+  REQUIRE(interlace == 0);
+  const size_t channels = type == 6 ? 4 : 3;
+  const size_t stride = channels * static_cast<size_t>(image.width);
+  std::vector<unsigned char> raw(static_cast<size_t>(image.height) * (stride + 1));
+  uLongf size = raw.size();
+  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
+  REQUIRE(size == raw.size());
+  // Each row starts with its filter: none, sub, up, average or Paeth (PNG specification, 9).
+  std::vector<int> previous(stride, 0), row(stride);
+  for (int y = 0; y < image.height; ++y) {
+    const unsigned char* line = raw.data() + static_cast<size_t>(y) * (stride + 1);
+    for (size_t i = 0; i < stride; ++i) {
+      const int a = i >= channels ? row[i - channels] : 0;
+      const int b = previous[i];
+      const int c = i >= channels ? previous[i - channels] : 0;
+      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+      const int paeth = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      const int predictor = std::array{0, a, b, (a + b) / 2, paeth}.at(line[0]);
+      row[i] = (line[1 + i] + predictor) & 0xff;
+    }
+    for (int x = 0; x < image.width; ++x) {
+      const size_t at = channels * static_cast<size_t>(x);
+      image.rgba.push_back({row[at], row[at + 1], row[at + 2], channels == 4 ? row[at + 3] : 255});
+    }
+    previous = row;
+  }
+  return image;
+}
+
+// How far (0-255 per channel, the largest) a pixel's colour is from #rrggbb.
+int colour_distance(const std::array<int, 4>& px, int hexcode) {
+  int far = 0;
+  for (int c = 0; c < 3; ++c) far = std::max(far, std::abs(px[c] - ((hexcode >> (16 - 8 * c)) & 0xff)));
+  return far;
 }
 
 std::array<double, 3> svg_size(const std::string& svg) {
@@ -78,6 +158,72 @@ Distortion strain_field(const FlatPart& part) {
   return d;
 }
 
+// A w x h rectangle from (0, 0) as an nx x ny grid of squares, each cut into two triangles.
+FlatPart grid_part(double w, double h, int nx, int ny) {
+  FlatPart part;
+  const int nv = (nx + 1) * (ny + 1);
+  part.mesh.V.resize(nv, 3);
+  part.uv.resize(nv, 2);
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      part.uv.row(j * (nx + 1) + i) << w * i / nx, h * j / ny;
+      part.mesh.V.row(j * (nx + 1) + i) << w * i / nx, h * j / ny, 0.0;
+    }
+  }
+  part.mesh.F.resize(2 * nx * ny, 3);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 2, d = a + nx + 1;
+      part.mesh.F.row(2 * (j * nx + i)) << a, b, c;
+      part.mesh.F.row(2 * (j * nx + i) + 1) << a, c, d;
+    }
+  }
+  part.mesh.face_tags = Eigen::VectorXi::Zero(part.mesh.F.rows());
+  return part;
+}
+
+Vector2d centroid(const FlatPart& part, int t) {
+  Vector2d c = Vector2d::Zero();
+  for (int k = 0; k < 3; ++k) c += part.uv.row(part.mesh.F(t, k)).transpose() / 3.0;
+  return c;
+}
+
+// Centre and radius of a triangle's incircle in the flat.
+std::pair<Vector2d, double> incircle(const FlatPart& part, int t) {
+  std::array<Vector2d, 3> p;
+  for (int k = 0; k < 3; ++k) p[k] = part.uv.row(part.mesh.F(t, k)).transpose();
+  Vector2d centre = Vector2d::Zero();
+  double perimeter = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double opposite = (p[(k + 1) % 3] - p[(k + 2) % 3]).norm();
+    centre += opposite * p[k];
+    perimeter += opposite;
+  }
+  const Vector2d ab = p[1] - p[0], ac = p[2] - p[0];
+  return {centre / perimeter, std::abs(ab.x() * ac.y() - ab.y() * ac.x()) / perimeter};
+}
+
+// The fill colours of the strain map's paths, in order.
+std::vector<std::string> fills(const std::string& svg) {
+  std::vector<std::string> out;
+  const size_t begin = svg.find("<g id=\"strain\"");
+  const size_t end = svg.find("</g>", begin);
+  const std::regex fill(R"re(<path [^>]*fill="(#[0-9a-f]{6})")re");
+  for (auto it = std::sregex_iterator(svg.begin() + static_cast<std::ptrdiff_t>(begin),
+                                      svg.begin() + static_cast<std::ptrdiff_t>(end), fill);
+       it != std::sregex_iterator(); ++it) {
+    out.push_back((*it)[1]);
+  }
+  return out;
+}
+
+// Pixel of the flat point p (mm) in a picture of a box from (0, 0) to (*, top) drawn with
+// `margin` at `px_per_mm`.
+std::pair<int, int> pixel_of(const Vector2d& p, double top, double margin, double px_per_mm) {
+  return {static_cast<int>(std::floor(px_per_mm * (p.x() + margin))),
+          static_cast<int>(std::floor(px_per_mm * (top - p.y() + margin)))};
+}
+
 }  // namespace
 
 TEST_CASE("blank SVG is true size: mm width and height match the blank and its viewBox", "[export][svg]") {
@@ -96,7 +242,8 @@ TEST_CASE("blank SVG is true size: mm width and height match the blank and its v
   CHECK(size[1] == Approx(fig.bbox_mm.y() + 4.0).epsilon(1e-9));
   CHECK(size[0] == Approx(plate.w + 4.0));
   CHECK(count_of(svg, "<path ") == 3);  // one per contour
-  CHECK(count_of(svg, "non-scaling-stroke") == 3);
+  CHECK(count_of(svg, "<g id=\"outline\"") == 1);
+  CHECK(count_of(svg, "<g id=\"holes\"") == 1);
   CHECK_THAT(svg, Contains("plate &lt;test&gt;"));
   // An independent renderer agrees on the size: 10 px per mm at 254 dpi.
   const auto [w, h] = render(dir / "part.svg");
@@ -104,24 +251,100 @@ TEST_CASE("blank SVG is true size: mm width and height match the blank and its v
   CHECK(std::abs(h - 10.0 * (plate.h + 4.0)) <= 1.0);
 }
 
+TEST_CASE("blank SVG lines are thin in librsvg too: a 2.6 mm hole stays open", "[export][svg]") {
+  // A 16 x 10 mm bracket with a hole of diameter 2.6 mm.
+  Blank bracket;
+  bracket.outer.points = {{0.0, 0.0}, {16.0, 0.0}, {16.0, 10.0}, {0.0, 10.0}};
+  bracket.outer.bulges = {0.0, 0.0, 0.0, 0.0};
+  const Vector2d centre(5.0, 5.0);
+  bracket.holes.push_back(circle_contour(centre, 1.3, false));
+  const auto dir = scratch_dir("export-svg-thin");
+  write_svg(dir / "bracket.svg", {bracket});
+  // Chromium draws a non-scaling stroke's width in screen pixels and librsvg in user units
+  // (mm): without one, both draw the same millimetres.
+  CHECK(count_of(slurp(dir / "bracket.svg"), "vector-effect") == 0);
+
+  const Image png = read_png(render_png(dir / "bracket.svg", 254.0));  // 10 px per mm
+  REQUIRE(png.width == 180);
+  REQUIRE(png.height == 120);
+  // Every pixel centre 0.25 mm or more inside the hole's edge is background.
+  const Vector2d middle(10.0 * (centre.x() + 1.0), 10.0 * (10.0 - centre.y() + 1.0));
+  int inside = 0, inked = 0;
+  for (int y = 0; y < png.height; ++y) {
+    for (int x = 0; x < png.width; ++x) {
+      if ((Vector2d(x + 0.5, y + 0.5) - middle).norm() > 10.5) continue;
+      ++inside;
+      inked += png.at(x, y)[3] > 0;
+    }
+  }
+  CHECK(inside > 300);
+  CHECK(inked == 0);
+  // The hole is drawn all round: ink on the circle every 15 degrees.
+  for (int k = 0; k < 24; ++k) {
+    const Vector2d q = middle + 13.0 * Vector2d(std::cos(k * kPi / 12.0), std::sin(k * kPi / 12.0));
+    CHECK(png.at(static_cast<int>(q.x()), static_cast<int>(q.y()))[3] >= 128);
+  }
+  // Line width in pixels: the coverage summed across the top and the bottom side, along the
+  // pixel column at x = 12 mm (anti-aliasing spreads a line but keeps its total coverage).
+  double top = 0.0, bottom = 0.0;
+  for (int y = 0; y < png.height; ++y) (y < 60 ? top : bottom) += png.at(130, y)[3] / 255.0;
+  INFO("line widths " << top << " and " << bottom << " px");
+  CHECK(top >= 1.0);  // 0.1 mm or more: visible at 96 dpi too
+  CHECK(top <= 3.0);  // 0.3 mm or less
+  CHECK(bottom == Approx(top).margin(0.1));
+}
+
 TEST_CASE("strain map colours every real triangle and has a legend in percent", "[export][svg]") {
   const Plate plate;
   FlatPart part = plate.make();
   Distortion d = strain_field(part);
-  part.mesh.face_tags(0) = kFillerTag;  // a filler triangle has no strain and is not drawn
-  d.eps1(0) = d.eps2(0) = std::numeric_limits<double>::quiet_NaN();
+  // A filler triangle has no strain and is not drawn: the plate's roundest, to be seen.
+  int filler = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if (incircle(part, t).second > incircle(part, filler).second) filler = t;
+  }
+  part.mesh.face_tags(filler) = kFillerTag;
+  d.eps1(filler) = d.eps2(filler) = std::numeric_limits<double>::quiet_NaN();
   const auto dir = scratch_dir("export-strain");
   StrainMapOptions options;
   options.scale_percent = 2.0;
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d, options);
   const std::string svg = slurp(dir / "strain.svg");
-  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count() - 1);
   for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"}) CHECK_THAT(svg, Contains(label));
+  CHECK_THAT(svg, !Contains("\u2265"));  // nothing above the scale
   const auto size = svg_size(svg);
   CHECK(size[0] > plate.w + 2.0);  // the legend sits to the right of the mesh
   CHECK(size[1] == Approx(plate.h + 2.0));
-  const auto [w, h] = render(dir / "strain.svg");
-  CHECK(std::abs(w - 10.0 * size[0]) <= 1.0);  // renderers round the pixel size either way
+  const Image png = read_png(render_png(dir / "strain.svg"));
+  CHECK(std::abs(png.width - 10.0 * size[0]) <= 1.0);  // renderers round the pixel size either way
+  // Every real triangle is painted (at its incircle's centre, where it is more than a pixel
+  // wide) in the legend's colour for its band, a 31st of the scale; the filler triangle and
+  // the hole are not painted.
+  std::vector<int> legend;
+  const std::regex stop(R"re(<stop offset="[^"]*" stop-color="#([0-9a-f]{6})"/>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), stop); it != std::sregex_iterator(); ++it) {
+    legend.push_back(std::stoi((*it)[1], nullptr, 16));
+  }
+  REQUIRE(legend.size() == 62);  // each band's colour from its bottom to its top
+  int seen = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const auto [centre, radius] = incircle(part, t);
+    if (radius < 0.2) continue;
+    ++seen;
+    const auto [x, y] = pixel_of(centre, plate.h, 1.0, 10.0);
+    INFO("triangle " << t);
+    if (t == filler) {
+      CHECK(png.at(x, y)[3] == 0);
+      continue;
+    }
+    CHECK(png.at(x, y)[3] == 255);
+    const double band = 100.0 * d.eps1(t) / 2.0 * 31.0;
+    const int near = colour_distance(png.at(x, y), legend[2 * std::min(static_cast<int>(band), 30)]);
+    CHECK((near <= 2 || std::abs(band - std::round(band)) < 1e-6));  // a band's edge may go either way
+  }
+  CHECK(seen > part.mesh.triangle_count() / 2);
+  const auto [hx, hy] = pixel_of(plate.hole, plate.h, 1.0, 10.0);
+  CHECK(png.at(hx, hy)[3] == 0);
 
   options.quantity = StrainQuantity::thinning;
   write_strain_svg(dir / "thinning.svg", part.mesh, part.uv, d, options);
@@ -145,27 +368,170 @@ TEST_CASE("strain map of an exact development is one colour, its scale at least 
   const auto dir = scratch_dir("export-strain-exact");
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d);
   const std::string svg = slurp(dir / "strain.svg");
-  CHECK(count_of(svg, "<polygon ") == part.mesh.triangle_count());
-  // Every triangle within a shade of the bottom of the ramp (#440154), the speck too.
-  int bottom = 0;
-  for (size_t at = svg.find("<polygon "); at != std::string::npos; at = svg.find("<polygon ", at + 1)) {
-    const size_t fill = svg.find("fill=\"#", at) + 7;
-    int far = 0;
-    for (int c = 0; c < 3; ++c) {
-      const int channel = std::stoi(svg.substr(fill + 2 * c, 2), nullptr, 16);
-      far = std::max(far, std::abs(channel - std::array{0x44, 0x01, 0x54}[c]));
-    }
-    if (far <= 1) ++bottom;
-  }
-  CHECK(bottom == part.mesh.triangle_count());
+  // Every triangle, the speck too, in the bottom colour of the ramp (viridis, #440154).
+  CHECK(fills(svg) == std::vector<std::string>{"#440154"});
   CHECK_THAT(svg, Contains(">0.01 %<") && Contains(">0.005 %<"));
 
-  // A real strain above the floor still takes the whole scale.
-  d.eps1(3) = 0.02;
+  // A real strain above the floor, over a sixth of the plate, still takes the whole scale.
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if (centroid(part, t).x() > 100.0) d.eps1(t) = 0.02;
+  }
   write_strain_svg(dir / "strained.svg", part.mesh, part.uv, d);
   const std::string strained = slurp(dir / "strained.svg");
-  CHECK_THAT(strained, Contains(">2 %<"));
-  CHECK(count_of(strained, "fill=\"#fde725\"") == 1);  // the top of the ramp, the strained triangle alone
+  CHECK_THAT(strained, Contains(">2 %<") && Contains(">max 2 %<"));
+  CHECK(fills(strained) == std::vector<std::string>{"#440154", "#fde725"});  // the bottom and top of the ramp
+}
+
+TEST_CASE("strain map shows the larger strain where the flat pattern folds over itself", "[export][svg]") {
+  // A 40 x 40 mm grid whose middle vertex is dragged from (20, 20) to (31, 20), across the next
+  // column: two triangles flip and lie over their neighbours. The flipped triangles and the
+  // column right of x = 30 strain by 1 %, the rest by 0.1 %. At (30.3, 22) a flipped triangle,
+  // the column's triangle below it and a stretched one of 0.1 % overlap: 1 % shows.
+  FlatPart part = grid_part(40.0, 40.0, 4, 4);
+  part.uv.row(12) << 31.0, 20.0;
+  Distortion d;
+  d.eps1 = Eigen::VectorXd::Constant(part.mesh.triangle_count(), 0.001);
+  d.eps2 = Eigen::VectorXd::Zero(part.mesh.triangle_count());
+  int flipped = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const Vector2d a = part.uv.row(part.mesh.F(t, 0)).transpose();
+    const Vector2d ab = part.uv.row(part.mesh.F(t, 1)).transpose() - a;
+    const Vector2d ac = part.uv.row(part.mesh.F(t, 2)).transpose() - a;
+    const bool folded = ab.x() * ac.y() - ab.y() * ac.x() < 0.0;
+    flipped += folded;
+    if (folded || centroid(part, t).x() > 30.0) d.eps1(t) = 0.01;
+  }
+  REQUIRE(flipped == 2);
+  const auto dir = scratch_dir("export-strain-folded");
+  write_strain_svg(dir / "folded.svg", part.mesh, part.uv, d);
+  const Image png = read_png(render_png(dir / "folded.svg"));
+  const auto [x, y] = pixel_of(Vector2d(30.3, 22.0), 40.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(x, y), 0xfde725) <= 2);  // the top of the scale, 1 %
+  // Every point of the square is under some triangle, so all of it is painted.
+  int open = 0;
+  for (int py = 15; py < 405; ++py) {
+    for (int px = 15; px < 405; ++px) open += png.at(px, py)[3] < 245;
+  }
+  CHECK(open == 0);
+}
+
+TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it", "[export][svg]") {
+  // 120 x 80 mm in 4800 triangles, strain growing with x up to 2 %, one triangle at 500000 %.
+  FlatPart part = grid_part(120.0, 80.0, 60, 40);
+  Distortion d = strain_field(part);
+  int outlier = 0;
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    if ((centroid(part, t) - Vector2d(30.5, 40.5)).norm() < (centroid(part, outlier) - Vector2d(30.5, 40.5)).norm()) {
+      outlier = t;
+    }
+  }
+  d.eps1(outlier) = 5000.0;
+  const auto dir = scratch_dir("export-strain-outlier");
+  write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d);
+  const std::string svg = slurp(dir / "strain.svg");
+  INFO(svg.substr(svg.find("<g id=\"legend\"")));
+  CHECK_THAT(svg, Contains(">max 500000 %<"));
+  // The top of the scale is where 99 % of the area is below: x near 119 mm, so near 1.98 %,
+  // and labelled as the clip.
+  std::smatch m;
+  REQUIRE(std::regex_search(svg, m, std::regex("\u2265 ([0-9.]+) %<")));
+  CHECK(std::stod(m[1]) > 1.9);
+  CHECK(std::stod(m[1]) <= 2.0);
+  const std::vector<std::string> colours = fills(svg);
+  CHECK(std::set<std::string>(colours.begin(), colours.end()).size() >= 25);  // the rest is not one colour
+
+  const Image png = read_png(render_png(dir / "strain.svg"));
+  const auto [ox, oy] = pixel_of(centroid(part, outlier), 80.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(ox, oy), 0xfde725) <= 2);  // above the scale: its top colour
+  const auto [mx, my] = pixel_of(Vector2d(60.3, 19.4), 80.0, 1.0, 10.0);
+  CHECK(colour_distance(png.at(mx, my), 0x21918c) <= 2);  // 1 %, half the scale: viridis' middle
+}
+
+TEST_CASE("strain map legend stays inside the picture for tall, wide and tiny blanks", "[export][svg]") {
+  struct Shape {
+    double w, h;
+  };
+  const StrainQuantity quantity = GENERATE(StrainQuantity::strain, StrainQuantity::thinning);
+  for (const Shape shape : {Shape{120.0, 80.0}, Shape{10.0, 400.0}, Shape{600.0, 8.0}, Shape{0.6, 0.4}}) {
+    std::ostringstream name;
+    name << "export-strain-legend-" << shape.w << "x" << shape.h << (quantity == StrainQuantity::strain ? "-strain" : "-thinning");
+    INFO(shape.w << " x " << shape.h << (quantity == StrainQuantity::strain ? " strain" : " thinning"));
+    // Small strains with long labels ("-0.00617 %"), and outliers both ways for the longest
+    // legend: clip marks and "max" / "min" lines.
+    FlatPart part = grid_part(shape.w, shape.h, 16, 16);
+    Distortion d;
+    d.eps1.resize(part.mesh.triangle_count());
+    d.eps2.resize(part.mesh.triangle_count());
+    for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+      d.eps1(t) = 1.234e-4 * (2.0 * centroid(part, t).x() / shape.w - 1.0);
+      d.eps2(t) = 0.0;
+    }
+    d.eps1(7) = 5123.4;
+    d.eps1(300) = -5123.4;
+    const auto dir = scratch_dir(name.str());
+    StrainMapOptions options;
+    options.quantity = quantity;
+    options.title = "legend";
+    write_strain_svg(dir / "map.svg", part.mesh, part.uv, d, options);
+    const std::string svg = slurp(dir / "map.svg");
+    CHECK_THAT(svg, Contains(">max 512340 %<"));
+    if (quantity == StrainQuantity::thinning) CHECK_THAT(svg, Contains(">min -512340 %<"));
+    // Draw the picture with a wide empty border (the viewBox grown by half each way) and look
+    // for ink outside the picture's own box: text that would be cut off.
+    const auto size = svg_size(svg);
+    const double w = size[0], h = size[1];
+    std::ostringstream header;
+    header << "width=\"" << 2.0 * w << "mm\" height=\"" << 2.0 * h << "mm\" viewBox=\"" << -0.5 * w << " "
+           << -0.5 * h << " " << 2.0 * w << " " << 2.0 * h << "\"";
+    std::ofstream(dir / "wide.svg")
+        << std::regex_replace(svg, std::regex(R"re(width="[0-9.]+mm" height="[0-9.]+mm" viewBox="[^"]*")re"), header.str(),
+                              std::regex_constants::format_first_only);
+    const double px_per_mm = 1600.0 / (2.0 * std::max(w, h));
+    const Image png = read_png(render_png(dir / "wide.svg", 25.4 * px_per_mm));
+    int outside = 0, legend = 0;
+    for (int y = 0; y < png.height; ++y) {
+      for (int x = 0; x < png.width; ++x) {
+        if (png.at(x, y)[3] == 0) continue;
+        const double sx = x / px_per_mm - 0.5 * w, sy = y / px_per_mm - 0.5 * h;  // the pixel's corner
+        const double pixel = 1.0 / px_per_mm;
+        if (sx + pixel < 0.0 || sx > w || sy + pixel < 0.0 || sy > h) ++outside;
+        if (sx > shape.w + 2.0) ++legend;  // right of the map and its margin
+      }
+    }
+    CHECK(legend > 100);
+    CHECK(outside == 0);
+  }
+}
+
+TEST_CASE("strain map of a 60k-triangle mesh stays small and has no seams", "[export][svg]") {
+  // A 1000 x 600 mm panel in 59840 triangles: a smooth strain bowl up to 1.5 %, solver noise of
+  // 0.02 % on every triangle and a few outliers.
+  FlatPart part = grid_part(1000.0, 600.0, 220, 136);
+  Distortion d;
+  d.eps1.resize(part.mesh.triangle_count());
+  d.eps2.resize(part.mesh.triangle_count());
+  std::mt19937 noise(7);
+  for (int t = 0; t < part.mesh.triangle_count(); ++t) {
+    const Vector2d c = centroid(part, t);
+    const double bowl = 0.0075 * (std::pow((c.x() - 500.0) / 500.0, 2) + std::pow((c.y() - 300.0) / 300.0, 2));
+    d.eps1(t) = bowl + 2e-4 * (static_cast<double>(noise()) / std::mt19937::max() - 0.5);
+    d.eps2(t) = -0.3 * d.eps1(t);
+  }
+  for (int t : {100, 20000, 45000}) d.eps1(t) = 5000.0;
+  const auto dir = scratch_dir("export-strain-big");
+  write_strain_svg(dir / "panel.svg", part.mesh, part.uv, d);
+  const auto bytes = std::filesystem::file_size(dir / "panel.svg");
+  INFO(bytes << " bytes");
+  CHECK(bytes < 2'500'000);
+  // Drawn at 1 px per mm, no pixel of the panel (but its outermost) lets more than 4 % of the
+  // background through: the colour bands meet without anti-aliasing seams (without their
+  // strokes some 30 % shows through, with strokes half as wide 6 %).
+  const Image png = read_png(render_png(dir / "panel.svg", 25.4));
+  int seams = 0;
+  for (int y = 2; y < 600; ++y) {
+    for (int x = 2; x < 1000; ++x) seams += png.at(x, y)[3] < 245;
+  }
+  CHECK(seams == 0);
 }
 
 TEST_CASE("flat mesh OBJ and PLY carry 3D and flat positions", "[export][mesh]") {
