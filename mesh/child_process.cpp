@@ -21,19 +21,6 @@ namespace blankflat {
 
 namespace {
 
-// AddressSanitizer reserves terabytes of address space for its shadow memory.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-
 // The first byte the child writes says what follows.
 constexpr char kResult = 'R';
 constexpr char kOutOfMemory = 'M';
@@ -86,7 +73,7 @@ void become_worker(bool keep_output, double max_memory_mb) {
 }
 
 void limit_address_space(double megabytes) {
-  if (megabytes <= 0 || kAddressSanitizer) return;
+  if (megabytes <= 0 || !kAddressSpaceCanBeLimited) return;
   rlimit current{};
   getrlimit(RLIMIT_AS, &current);
   rlim_t bytes = static_cast<rlim_t>(megabytes * 1024.0 * 1024.0);

@@ -47,6 +47,20 @@ ChildOutcome run_in_child(const std::function<std::string()>& work, const ChildL
 /// address space is limited to `max_memory_mb` (see limit_address_space).
 void become_worker(bool keep_output, double max_memory_mb);
 
+/// False under AddressSanitizer (GCC's and clang's), which reserves terabytes of address space
+/// for its shadow memory, so that any limit would fail every allocation.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSpaceCanBeLimited = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSpaceCanBeLimited = false;
+#else
+inline constexpr bool kAddressSpaceCanBeLimited = true;
+#endif
+#else
+inline constexpr bool kAddressSpaceCanBeLimited = true;
+#endif
+
 /// Limits the calling process's address space to `megabytes` (never above its hard limit).
 /// Does nothing for megabytes <= 0, and under AddressSanitizer, which reserves terabytes of
 /// address space for its shadow memory so that any limit would fail every allocation.
