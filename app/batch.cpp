@@ -144,6 +144,20 @@ Record record_from_json(const json& part) {
   return record;
 }
 
+// "5 parts: 2 ok, 2 up to date, 1 failed".
+std::string counts_line(const std::vector<Record>& records) {
+  int ok = 0, up_to_date = 0, failed = 0;
+  for (const Record& record : records) ++(record.status == "ok" ? ok : record.status == "skipped" ? up_to_date : failed);
+  return std::to_string(records.size()) + " parts: " + std::to_string(ok) + " ok, " + std::to_string(up_to_date) +
+         " up to date, " + std::to_string(failed) + " failed";
+}
+
+// The error without the part's path in front, for lines that name the part already.
+std::string error_of_part(const Record& record) {
+  const std::string prefix = record.input + ": ";
+  return record.error.rfind(prefix, 0) == 0 ? record.error.substr(prefix.size()) : record.error;
+}
+
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";
@@ -398,7 +412,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
                fs::last_write_time(parts[i].input, ec) <= earlier->second.second && !ec) {
       records[i] = earlier->second.first;  // the same file and options: the same refusal
       records[i].seconds = 0.0;
-      progress.part_done(records[i].output, records[i].status, records[i].error, 0.0);
+      progress.part_done(records[i].output, records[i].status, error_of_part(records[i]), 0.0);
     } else {
       pending.push_back(i);
     }
@@ -453,7 +467,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
       close(worker.fd);
       Record& record = records[worker.index];
       finish_worker(worker, status, parts, options, pid, record);
-      progress.part_done(record.output, record.status, record.error, record.seconds);
+      progress.part_done(record.output, record.status, error_of_part(record), record.seconds);
       it = workers.erase(it);
     }
     progress.tick();
@@ -471,13 +485,19 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
   }
   progress.finish();
   write_summary(options.outdir, options.summary_name, records, options.options_fingerprint);
+  if (!options.quiet) {
+    std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),
+                 (options.outdir / (options.summary_name + ".csv")).string().c_str());
+  }
   return std::any_of(records.begin(), records.end(), [](const Record& r) { return r.status == "failed"; })
              ? 1
              : 0;
 }
 
-int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir) {
+int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir,
+                    std::vector<fs::path>* merged_files, std::string* counts) {
   std::map<std::string, Record> merged;
+  std::vector<fs::path> read;
   std::string fingerprint;
   std::set<std::string> fingerprints;
   for (const fs::path& folder : folders) {
@@ -491,6 +511,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
     }
     if (files.empty() && fs::exists(folder / "summary.json")) files.push_back(folder / "summary.json");
     std::sort(files.begin(), files.end());
+    read.insert(read.end(), files.begin(), files.end());
     for (const fs::path& file : files) {
       json summary;
       try {
@@ -513,23 +534,22 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   for (auto& [key, record] : merged) records.push_back(record);
   write_summary(outdir, "summary", records, fingerprint);
 
-  int counts[3] = {0, 0, 0};
-  for (const Record& record : records) counts[record.status == "ok" ? 0 : record.status == "skipped" ? 1 : 2]++;
   write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
-    out << records.size() << " parts: " << counts[0] << " ok, " << counts[1] << " skipped (up to date), "
-        << counts[2] << " failed\n\n";
+    out << counts_line(records) << "\n\n";
     for (const Record& record : records) {
-      out << (record.status == "failed" ? "FAILED " : record.status == "ok" ? "ok     " : "skipped")
+      out << (record.status == "failed" ? "FAILED    " : record.status == "ok" ? "ok        " : "up to date")
           << "  " << record.output;
       if (record.figures.contains("area_mm2")) out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";
       if (record.figures.contains("strain_rms_percent")) {
         out << "  strain rms " << figure_text(record.figures, "strain_rms_percent") << " %";
       }
-      if (!record.error.empty()) out << "\n         " << record.error;
+      if (!record.error.empty()) out << "\n            " << record.error;
       out << '\n';
     }
   });
-  return counts[2] > 0 ? 1 : 0;
+  merged_files->insert(merged_files->end(), read.begin(), read.end());
+  *counts = counts_line(records);
+  return std::any_of(records.begin(), records.end(), [](const Record& r) { return r.status == "failed"; }) ? 1 : 0;
 }
 
 }  // namespace blankflat::app

@@ -53,9 +53,10 @@ struct BatchOptions {
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job);
 
 /// Merges the summary files (summary*.json) found in `folders` into one summary.json,
-/// summary.csv and summary.txt in `outdir`. Returns 0 when no part failed, 1 otherwise.
-int merge_summaries(const std::vector<std::filesystem::path>& folders,
-                    const std::filesystem::path& outdir);
+/// summary.csv and summary.txt in `outdir`, and tells which files it read and the parts'
+/// counts ("5 parts: 2 ok, 2 up to date, 1 failed"). Returns 0 when no part failed, 1 otherwise.
+int merge_summaries(const std::vector<std::filesystem::path>& folders, const std::filesystem::path& outdir,
+                    std::vector<std::filesystem::path>* merged_files, std::string* counts);
 
 /// Where the report of a part lives, relative to its output folder: `<stem>.json`.
 std::filesystem::path report_name(const std::filesystem::path& input);

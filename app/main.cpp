@@ -317,7 +317,16 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (*summary_cmd) {
-      return app::merge_summaries(folders, summary_out.empty() ? folders.front() : summary_out);
+      const fs::path where = summary_out.empty() ? folders.front() : summary_out;
+      std::vector<fs::path> merged;
+      std::string counts;
+      const int code = app::merge_summaries(folders, where, &merged, &counts);
+      if (!quiet) {
+        std::string names;
+        for (const fs::path& file : merged) names += (names.empty() ? "" : ", ") + file.string();
+        fmt::print("merged {}: {} -> {}\n", names, counts, (where / "summary.json").string());
+      }
+      return code;
     }
 
     try {

@@ -29,8 +29,10 @@ void Progress::part_done(const std::string& part, const std::string& status, con
   if (terminal_ && !quiet_) std::fputs("\r\033[K", stderr);
   if (status == "failed") {
     fmt::print(stderr, "FAILED  {}: {}\n", part, error);
-  } else if (!terminal_ || status == "ok") {
-    fmt::print(stderr, "{:<7} {} ({:.1f} s)\n", status, part, seconds);
+  } else if (status == "ok") {
+    fmt::print(stderr, "ok      {} ({:.1f} s)\n", part, seconds);
+  } else if (!terminal_) {
+    fmt::print(stderr, "up to date {}\n", part);  // a skipped part
   }
   draw();
 }

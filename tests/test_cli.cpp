@@ -489,3 +489,22 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
   CHECK(a["bends"].size() == 2);
   CHECK(a["sheet"]["thickness_mm"] == b["sheet"]["thickness_mm"]);
 }
+
+TEST_CASE("what a batch and a merge tell: counts in words, each failed part's path once", "[cli][batch]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-batch-words");
+  const std::string inputs = quoted(blankflat::test::samples_dir() / "strip_z.step") + " " +
+                             quoted(blankflat::test::samples_dir() / "block.step");
+  std::string output;
+  CHECK(run(exe() + " batch " + inputs + " -o " + quoted(out), &output) == 1);
+  CHECK_THAT(output, Contains("2 parts: 1 ok, 0 up to date, 1 failed"));
+  CHECK(run(exe() + " batch " + inputs + " -o " + quoted(out), &output) == 1);
+  INFO(output);
+  CHECK_THAT(output, Contains("2 parts: 0 ok, 1 up to date, 1 failed"));
+  CHECK_THAT(output, Contains("up to date strip_z.step"));
+  const size_t failed = output.find("FAILED  block.step: ");
+  REQUIRE(failed != std::string::npos);
+  const std::string line = output.substr(failed, output.find('\n', failed) - failed);
+  CHECK(line.find("block.step", 20) == std::string::npos);  // the path once
+  CHECK(run(exe() + " summary " + quoted(out), &output) == 1);
+  CHECK_THAT(output, Contains("merged ") && Contains("summary.json: 2 parts: 0 ok, 1 up to date, 1 failed"));
+}
