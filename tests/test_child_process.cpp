@@ -66,7 +66,7 @@ TEST_CASE("child process: running out of memory is told apart", "[child]") {
   CHECK(thrown.end == ChildOutcome::End::failed);
   CHECK(thrown.out_of_memory);
 
-  if (!kAddressSpaceCanBeLimited) return;
+  if (!blankflat::kAddressSpaceCanBeLimited) return;
   // The address-space limit itself: 256 MB cannot hold a 2 GB vector.
   ChildLimits limits;
   limits.max_memory_mb = 256;
