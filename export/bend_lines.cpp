@@ -88,18 +88,6 @@ bool bends_up(const TriMesh& mesh, const FaceChart& chart, const std::vector<int
   return normal_before.dot(after / after_count - strip) > 0.0;
 }
 
-bool inside(const std::vector<Vector2d>& polygon, const Vector2d& p) {
-  bool in = false;
-  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Vector2d& a = polygon[i];
-    const Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
 bool same_bend(const FaceChart& a, const FaceChart& b, const SheetBend& p, const SheetBend& q) {
   const double size = 1.0 + a.origin.norm() + p.inner_radius;
   const auto near = [&](double x, double y) { return std::abs(x - y) <= 1e-6 * (1.0 + std::abs(x)); };
@@ -118,9 +106,9 @@ std::string label_of(const SheetBend& bend, bool up) {
 
 // Inside the outer contour and outside every hole.
 bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const Vector2d& p) {
-  if (!inside(outer_then_holes[0], p)) return false;
+  if (!inside(p, outer_then_holes[0])) return false;
   for (size_t h = 1; h < outer_then_holes.size(); ++h) {
-    if (inside(outer_then_holes[h], p)) return false;
+    if (inside(p, outer_then_holes[h])) return false;
   }
   return true;
 }
@@ -264,7 +252,7 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     line.label = label_of(bend, line.up);
     const Vector2d midpoint = 0.5 * (line.start + line.end);
     for (size_t k = 0; k < blanks.size(); ++k) {
-      if (inside(outlines[k], midpoint)) {
+      if (inside(midpoint, outlines[k])) {
         blanks[k].bend_lines.push_back(line);
         break;
       }

@@ -121,4 +121,18 @@ std::vector<Vector2d> tessellate(const Contour& contour, double chord_tolerance)
   return out;
 }
 
+bool inside(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polygon) {
+  bool in = false;
+  const size_t n = polygon.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
 }  // namespace blankflat

@@ -47,6 +47,9 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> bounding_box(const Contour& contour)
 /// (mm) from its arc. Closed contours do not repeat the first point.
 std::vector<Eigen::Vector2d> tessellate(const Contour& contour, double chord_tolerance);
 
+/// True when `p` lies inside the closed polygon `polygon` (even-odd rule; either orientation).
+bool inside(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polygon);
+
 /// Centre, radius and signed sweep angle (radians) of the arc from a to b with `bulge` != 0.
 struct Arc {
   Eigen::Vector2d centre;

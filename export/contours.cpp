@@ -390,20 +390,6 @@ struct Piece {
   int count;  // segments in its contour
 };
 
-bool inside(const Vector2d& p, const std::vector<Vector2d>& polygon) {
-  bool in = false;
-  const size_t n = polygon.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vector2d& a = polygon[i];
-    const Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
 std::string contour_name(int contour) {
   return contour == 0 ? "the outer contour" : fmt::format("hole {}", contour);
 }
