@@ -21,6 +21,13 @@ enum class BendLineStyle {
   none,
 };
 
+inline bool draws_centre_lines(BendLineStyle style) {
+  return style == BendLineStyle::center || style == BendLineStyle::both;
+}
+inline bool draws_tangent_lines(BendLineStyle style) {
+  return style == BendLineStyle::tangent || style == BendLineStyle::both;
+}
+
 /// What a drawing shows besides the cut contours; the DXF and SVG writers share it.
 struct DrawingContent {
   BendLineStyle bend_lines = BendLineStyle::center;

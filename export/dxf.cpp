@@ -108,8 +108,8 @@ class DxfWriter {
     blocks();
     section("ENTITIES");
     const DrawingContent& content = options.content;
-    const bool centres = content.bend_lines == BendLineStyle::center || content.bend_lines == BendLineStyle::both;
-    const bool tangents = content.bend_lines == BendLineStyle::tangent || content.bend_lines == BendLineStyle::both;
+    const bool centres = draws_centre_lines(content.bend_lines);
+    const bool tangents = draws_tangent_lines(content.bend_lines);
     for (size_t b = 0; b < blanks.size(); ++b) {
       const Blank& blank = blanks[b];
       contour(blank.outer, layer(LayerRole::outline));

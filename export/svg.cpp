@@ -156,8 +156,8 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
   if (blanks.empty()) f.lo = f.hi = Vector2d::Zero();
   open_svg(out, f.width(), f.height(), options.title);
   const DrawingContent& content = options.content;
-  const bool centres = content.bend_lines == BendLineStyle::center || content.bend_lines == BendLineStyle::both;
-  const bool tangents = content.bend_lines == BendLineStyle::tangent || content.bend_lines == BendLineStyle::both;
+  const bool centres = draws_centre_lines(content.bend_lines);
+  const bool tangents = draws_tangent_lines(content.bend_lines);
   const double size = std::max((f.hi - f.lo).maxCoeff(), 1.0);
   const std::string dash = num(size / 60.0), gap = num(size / 200.0);
   struct Group {
