@@ -256,6 +256,13 @@ std::optional<Curved> curved_face(const TopoDS_Face& face) {
   return c;
 }
 
+// The bend's inner radius is the concave side's curvature radius (a cone's across its
+// generator); the convex side lies a thickness further out.
+double inner_radius_of(const Curved& c, double thickness) {
+  const double curvature_radius = c.cylinder ? c.radius : c.radius / std::cos(c.semi_angle);
+  return std::max(c.inner ? curvature_radius : curvature_radius - thickness, 0.0);
+}
+
 Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
 
 // The chart of a curved face whose neutral layer lies `offset` from it (mm, positive away
@@ -302,6 +309,12 @@ const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<Topo
 
 }  // namespace
 
+std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness) {
+  const std::optional<Curved> c = curved_face(face);
+  if (!c) return std::nullopt;
+  return inner_radius_of(*c, thickness);
+}
+
 std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side) {
   if (side == SolidSide::outer) return solid.side_a;
   if (side == SolidSide::inner) return solid.side_b;
@@ -322,9 +335,7 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
       if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) ++out.freeform;
       continue;
     }
-    // The inner radius is the concave side's curvature radius (a cone's across its generator).
-    const double curvature_radius = c->cylinder ? c->radius : c->radius / std::cos(c->semi_angle);
-    const double inner_radius = std::max(c->inner ? curvature_radius : curvature_radius - t, 0.0);
+    const double inner_radius = inner_radius_of(*c, t);
     const char* shape = c->cylinder ? "cylinder" : "cone";
     if (!neutral) {
       // The face develops at its own radius: the inner one (K 0) or the inner one plus t (K 1).

@@ -7,6 +7,7 @@
 #include <TopoDS_Shape.hxx>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,12 @@ struct SheetSolid {
 /// that nearly every sampled point of each lies that far from the other. The solid must be
 /// tessellated already (samples are taken at triangle centres on the surface).
 SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
+
+/// The inner radius of the bend that `face` (a cylinder or cone of one side of a sheet
+/// `thickness` thick, as oriented in its solid) belongs to: its own curvature radius if it is
+/// the concave face, that minus the thickness if it is the convex one. Nothing for other
+/// surfaces.
+std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness);
 
 /// The faces to mesh for `side`: side_a (outer), side_b (inner), or for neutral the side with
 /// fewer sharp edges, which then need the fewest strips.
