@@ -1,8 +1,10 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepBuilderAPI_Sewing.hxx>
+#include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 
 #include <algorithm>
@@ -101,6 +103,12 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
     const TopTools_IndexedMapOfShape all_faces = face_map(read.shape);
     sheet.cad_faces = all_faces.Extent();
     const TagOf tag_of = [&all_faces](const TopoDS_Face& face) { return all_faces.FindIndex(face) - 1; };
+    TopTools_IndexedMapOfShape all_edges;  // numbers the edges as describe() lists them
+    TopExp::MapShapes(read.shape, TopAbs_EDGE, all_edges);
+    const EdgeNumber file_number = [&all_edges](const TopoDS_Edge& edge) {
+      const int index = all_edges.FindIndex(edge);
+      return index > 0 ? index : -1;
+    };
 
     std::vector<TopoDS_Face> loose, picked;
     std::vector<TopoDS_Shape> solids;
@@ -169,7 +177,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       std::vector<int> tags;
       for (const TopoDS_Face& face : faces) tags.push_back(tag_of(face));
       int skipped = 0;
-      TriMesh part = weld_faces(faces, tags, refinement, &skipped, sheet.warnings);
+      TriMesh part = weld_faces(faces, tags, file_number, refinement, &skipped, sheet.warnings);
       open_creases(part, development.strips, t);
       // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
       // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
@@ -202,10 +210,22 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       for (const TopoDS_Face& face : loose) sewing.Add(face);
       sewing.Perform();
       const TopoDS_Shape sewn = sewing.SewedShape();
-      TopTools_DataMapOfShapeInteger tag_of_sewn;
+      TopTools_DataMapOfShapeInteger tag_of_sewn, number_of_sewn;
       for (const TopoDS_Face& face : loose) {
         tag_of_sewn.Bind(sewing.IsModified(face) ? sewing.Modified(face) : face, tag_of(face));
+        for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+          const TopoDS_Shape sewn_edge =
+              sewing.IsModifiedSubShape(ex.Current()) ? sewing.ModifiedSubShape(ex.Current()) : ex.Current();
+          // Two file edges sewn into one: the lower number stands for both.
+          const int number = all_edges.FindIndex(ex.Current());
+          if (!number_of_sewn.IsBound(sewn_edge) || number < number_of_sewn.Find(sewn_edge)) {
+            number_of_sewn.Bind(sewn_edge, number);
+          }
+        }
       }
+      const EdgeNumber sewn_number = [&number_of_sewn](const TopoDS_Edge& edge) {
+        return number_of_sewn.IsBound(edge) ? number_of_sewn.Find(edge) : -1;
+      };
       std::vector<TopoDS_Face> faces;
       std::vector<int> tags;
       TopTools_IndexedMapOfShape seen;
@@ -217,7 +237,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
       mesh_shape(sewn, deflection, options.angular_deflection);
       int skipped = 0;
-      TriMesh part = weld_faces(faces, tags, refinement, &skipped, sheet.warnings);
+      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, &skipped, sheet.warnings);
       open_creases(part, loose_development.strips, sheet.thickness);
       part.charts.insert(part.charts.end(), loose_development.charts.begin(), loose_development.charts.end());
       skipped_total += skipped;

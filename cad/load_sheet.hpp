@@ -60,10 +60,12 @@ struct CadSheet {
   /// Welded triangles in mm, consistently oriented: counter-clockwise seen from the inner side
   /// of a sheet-metal solid (the side of smaller area, the inside of a tray), seen from the
   /// CAD faces' normal side on surfaces; face_tags are CAD face indices (as in
-  /// describe()); boundary edges on CAD edges carry edge_tags into curves (cad_edge numbers
-  /// the edges of the sewn sheet, 1-based). Cylinders and cones carry charts of their exact
-  /// development (on a solid's neutral layer, their neutral radius), and a sharp bend of a
-  /// solid is opened into a strip of triangles with a chart of its developed width.
+  /// describe()); mesh edges on CAD edges (boundary and inner ones) carry edge_tags into
+  /// curves, whose cad_edge is the edge's 1-based index in the file's edge map, as
+  /// describe() lists them (of two file edges sewn into one, the lower). Cylinders and cones
+  /// carry charts of their exact development (on a solid's neutral layer, their neutral
+  /// radius), and a sharp bend of a solid is opened into a strip of triangles with a chart of
+  /// its developed width.
   TriMesh mesh;
   /// Sheet thickness in mm: measured (or given and confirmed) on solids, the option's value on
   /// surfaces, 0 when a surface was given none.

@@ -60,8 +60,8 @@ struct Node {
 
 }  // namespace
 
-TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const Refinement& refinement,
-                   int* skipped, std::vector<std::string>& warnings) {
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const EdgeNumber& number_of,
+                   const Refinement& refinement, int* skipped, std::vector<std::string>& warnings) {
   TopTools_IndexedMapOfShape edge_map, vertex_map;
   for (const TopoDS_Face& face : faces) {
     TopExp::MapShapes(face, TopAbs_EDGE, edge_map);
@@ -341,10 +341,12 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   }
   std::unordered_map<int, int> curve_of_edge;
   for (const auto& [segment, edge_index] : segment_edge) {
-    const auto it = use.find(segment);
-    if (it == use.end() || it->second != 1) continue;
+    if (use.find(segment) == use.end()) continue;  // a segment of a collapsed triangle only
     auto [slot, added] = curve_of_edge.try_emplace(edge_index, static_cast<int>(mesh.curves.size()));
-    if (added) mesh.curves.push_back(curve_of(TopoDS::Edge(edge_map.FindKey(edge_index)), edge_index));
+    if (added) {
+      const TopoDS_Edge& edge = TopoDS::Edge(edge_map.FindKey(edge_index));
+      mesh.curves.push_back(curve_of(edge, number_of(edge)));
+    }
     mesh.edge_tags.push_back({segment.first, segment.second, slot->second});
   }
   return mesh;

@@ -162,7 +162,9 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     }
     for (EdgeTag& edge : mesh.edge_tags) {
       if (copy[edge.a] < 0 && copy[edge.b] < 0) continue;
-      auto t = runs.find({edge.a, edge.b});  // a boundary edge: one triangle runs it, one way
+      // A boundary edge is run by one triangle; an inner one (the crease's own CAD edge) by
+      // two, and its tag goes with the triangle found first.
+      auto t = runs.find({edge.a, edge.b});
       if (t == runs.end()) t = runs.find({edge.b, edge.a});
       if (t == runs.end() || !on_b[t->second]) continue;
       if (copy[edge.a] >= 0) edge.a = copy[edge.a];

@@ -18,9 +18,11 @@ inline constexpr int kFillerTag = -2;
 /// true circles or arcs.
 enum class CurveKind { unknown, line, circle, other };
 
-/// A CAD edge that some boundary edges of the mesh lie on.
+/// A CAD edge that some edges of the mesh lie on.
 struct CadCurve {
-  int cad_edge = -1;  ///< index of the edge in the CAD file's edge map (1-based, as in OpenCASCADE)
+  /// Index of the edge in the CAD file's edge map (1-based, as in OpenCASCADE's
+  /// TopExp::MapShapes), -1 when unknown.
+  int cad_edge = -1;
   CurveKind kind = CurveKind::unknown;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< circle centre (mm), circles only
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< circle axis (unit), circles only
@@ -70,7 +72,9 @@ struct TriMesh {
   Eigen::Matrix<int, Eigen::Dynamic, 3> F;     ///< #F x 3 vertex indices
   Eigen::VectorXi face_tags;  ///< #F: CAD face index (>= 0), kNoFaceTag or kFillerTag
   std::vector<CadCurve> curves;      ///< CAD edges referred to by edge_tags
-  std::vector<EdgeTag> edge_tags;    ///< boundary edges that lie on a known CAD edge
+  /// Edges that lie on a known CAD edge: boundary edges, and from CAD files also inner ones
+  /// (between faces, a periodic face's seam), which the sheet can be cut open along.
+  std::vector<EdgeTag> edge_tags;
   std::vector<FaceChart> charts;     ///< developed metrics of face tags, at most one per tag
 
   int vertex_count() const { return static_cast<int>(V.rows()); }
