@@ -1,16 +1,22 @@
 #include "cad/describe.hpp"
 
+#include <BRepAdaptor_Curve.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <Bnd_Box.hxx>
+#include <GCPnts_AbscissaPoint.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Wire.hxx>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cad/occt_read.hpp"
 #include "cad/occt_shapes.hpp"
@@ -20,6 +26,74 @@ namespace blankflat {
 
 namespace fs = std::filesystem;
 using namespace cad_detail;
+
+namespace {
+
+const char* curve_name(const BRepAdaptor_Curve& curve) {
+  switch (curve.GetType()) {
+    case GeomAbs_Line: return "line";
+    case GeomAbs_Circle: return "circle";
+    default: return "other";
+  }
+}
+
+std::vector<CadEdgeInfo> edge_list(const TopTools_IndexedMapOfShape& edges, const TopTools_IndexedMapOfShape& faces,
+                                   const TopoDS_Shape& shape) {
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndUniqueAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  std::vector<CadEdgeInfo> out;
+  for (int i = 1; i <= edges.Extent(); ++i) {
+    const TopoDS_Edge& edge = TopoDS::Edge(edges(i));
+    CadEdgeInfo& e = out.emplace_back();
+    e.index = i;
+    e.degenerate = BRep_Tool::Degenerated(edge);
+    e.curve = "other";
+    if (!e.degenerate) {
+      const BRepAdaptor_Curve curve(edge);
+      e.curve = curve_name(curve);
+      e.length = GCPnts_AbscissaPoint::Length(curve);
+    }
+    const int at = edge_faces.FindIndex(edge);  // 0 for an edge of no face (a loose wire)
+    if (at > 0) {
+      for (const TopoDS_Shape& face : edge_faces.FindFromIndex(at)) e.faces.push_back(faces.FindIndex(face) - 1);
+    }
+    e.seam = e.faces.size() == 1 && BRep_Tool::IsClosed(edge, TopoDS::Face(edge_faces.FindFromIndex(at).First()));
+    e.free = e.faces.size() == 1 && !e.seam && !e.degenerate;
+  }
+  return out;
+}
+
+// Roles of the faces of sheet-metal solid `sheet`, whose own faces are `own`.
+void set_roles(const SheetSolid& sheet, const TopTools_IndexedMapOfShape& own, const TopTools_IndexedMapOfShape& faces,
+               std::vector<CadFaceInfo>& info) {
+  TopTools_IndexedMapOfShape hole_edges;  // edges of the side faces' inner wires
+  for (const std::vector<TopoDS_Face>* side : {&sheet.side_a, &sheet.side_b}) {
+    for (const TopoDS_Face& face : *side) {
+      const TopoDS_Wire outer = BRepTools::OuterWire(face);
+      for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
+        if (!ex.Current().IsSame(outer)) TopExp::MapShapes(ex.Current(), TopAbs_EDGE, hole_edges);
+      }
+    }
+  }
+  for (int i = 1; i <= own.Extent(); ++i) {
+    CadFaceInfo& f = info[static_cast<size_t>(faces.FindIndex(own(i)) - 1)];
+    f.role = "edge face";
+    for (TopExp_Explorer ex(own(i), TopAbs_EDGE); ex.More(); ex.Next()) {
+      if (hole_edges.Contains(ex.Current())) f.role = "hole wall";
+    }
+  }
+  for (const bool b : {false, true}) {
+    for (const TopoDS_Face& face : b ? sheet.side_b : sheet.side_a) {
+      CadFaceInfo& f = info[static_cast<size_t>(faces.FindIndex(face) - 1)];
+      f.side = b ? "B" : "A";
+      const std::optional<double> radius = bend_inner_radius(face, sheet.thickness);
+      f.role = radius ? "bend" : std::string("side ") + f.side;
+      f.radius_mm = radius.value_or(0.0);
+    }
+  }
+}
+
+}  // namespace
 
 CadInfo describe(const fs::path& path, bool verbose) {
   OcctSession session(verbose);
@@ -40,6 +114,7 @@ CadInfo describe(const fs::path& path, bool verbose) {
     TopExp::MapShapes(shape, TopAbs_EDGE, edges);
     info.edges = edges.Extent();
     info.free_edges = free_edge_count(shape);
+    info.edge_list = edge_list(edges, faces, shape);
     Bnd_Box box;
     BRepBndLib::AddOptimal(shape, box, false, false);
     // Degenerate edges of some exports carry curves that run off to 1e100; the box of the
@@ -73,6 +148,7 @@ CadInfo describe(const fs::path& path, bool verbose) {
       for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) ++wires;
       f.holes = std::max(wires - 1, 0);
       f.valid = BRepCheck_Analyzer(face).IsValid();
+      f.role = "surface";  // unless a solid below claims it
     }
     const std::vector<Body> bodies = bodies_of(shape);
     for (size_t b = 0; b < bodies.size(); ++b) {
@@ -96,6 +172,13 @@ CadInfo describe(const fs::path& path, bool verbose) {
         body.sheet = sheet.sheet;
         body.thickness = sheet.sheet ? sheet.thickness : 0.0;
         body.note = sheet.sheet ? "sheet-metal solid" : "not a sheet: " + sheet.note;
+        if (sheet.sheet) {
+          set_roles(sheet, own, faces, info.faces);
+        } else {
+          for (int i = 1; i <= own.Extent(); ++i) {
+            info.faces[static_cast<size_t>(faces.FindIndex(own(i)) - 1)].role = "not a sheet";
+          }
+        }
       } else if (body.closed) {
         body.note = "closed skin: it has no boundary, so it cannot be developed without a cut";
       }
@@ -112,7 +195,7 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
                         {"edges", info.edges},          {"free_edges", info.free_edges},
                         {"bbox_min", info.bbox_min},    {"bbox_max", info.bbox_max},
                         {"warnings", info.warnings},    {"bodies", nlohmann::json::array()},
-                        {"faces", nlohmann::json::array()}};
+                        {"faces", nlohmann::json::array()}, {"edge_list", nlohmann::json::array()}};
   for (const CadBodyInfo& b : info.bodies) {
     json["bodies"].push_back({{"index", b.index}, {"kind", b.kind}, {"shells", b.shells}, {"faces", b.faces},
                               {"free_edges", b.free_edges}, {"closed", b.closed}, {"area", b.area},
@@ -120,7 +203,12 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
   }
   for (const CadFaceInfo& f : info.faces) {
     json["faces"].push_back({{"index", f.index}, {"body", f.body}, {"surface", f.surface}, {"area", f.area},
-                             {"holes", f.holes}, {"valid", f.valid}});
+                             {"holes", f.holes}, {"valid", f.valid}, {"role", f.role}, {"radius_mm", f.radius_mm},
+                             {"side", f.side}});
+  }
+  for (const CadEdgeInfo& e : info.edge_list) {
+    json["edge_list"].push_back({{"index", e.index}, {"curve", e.curve}, {"length", e.length}, {"faces", e.faces},
+                                 {"free", e.free}, {"seam", e.seam}, {"degenerate", e.degenerate}});
   }
 }
 
@@ -158,6 +246,19 @@ void from_json(const nlohmann::json& json, CadInfo& info) {
     f.at("area").get_to(face.area);
     f.at("holes").get_to(face.holes);
     f.at("valid").get_to(face.valid);
+    f.at("role").get_to(face.role);
+    f.at("radius_mm").get_to(face.radius_mm);
+    f.at("side").get_to(face.side);
+  }
+  for (const nlohmann::json& e : json.at("edge_list")) {
+    CadEdgeInfo& edge = info.edge_list.emplace_back();
+    e.at("index").get_to(edge.index);
+    e.at("curve").get_to(edge.curve);
+    e.at("length").get_to(edge.length);
+    e.at("faces").get_to(edge.faces);
+    e.at("free").get_to(edge.free);
+    e.at("seam").get_to(edge.seam);
+    e.at("degenerate").get_to(edge.degenerate);
   }
 }
 

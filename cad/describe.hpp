@@ -19,6 +19,27 @@ struct CadFaceInfo {
   double area = 0.0;     ///< mm^2
   int holes = 0;         ///< inner wires
   bool valid = true;     ///< passes OpenCASCADE's BRepCheck
+  /// What the face is in its body. In a sheet-metal solid: "side A" or "side B" (a face of
+  /// one of the two sides, A the larger; flat or freeform), "bend" (a cylinder or cone of a
+  /// side), "hole wall" (a face across the thickness on an inner wire of a side face: a hole's
+  /// side) or "edge face" (any other face across the thickness). "not a sheet" in a solid that
+  /// is not a sheet, "surface" in a shell or a loose face.
+  std::string role;
+  double radius_mm = 0.0;  ///< bend: the bend's inner radius (the same for its inner and outer face)
+  std::string side;        ///< side A, side B and bend: "A" or "B"; else empty
+};
+
+/// One edge of the file, in the order of the file's edge map.
+struct CadEdgeInfo {
+  /// 1-based, as in OpenCASCADE's TopExp::MapShapes(shape, TopAbs_EDGE): the number
+  /// CadCurve::cad_edge carries and SheetOptions::cut_edges (--cut-edges) takes.
+  int index = 0;
+  std::string curve;       ///< line, circle or other
+  double length = 0.0;     ///< mm; 0 for a degenerate edge
+  std::vector<int> faces;  ///< the faces using it (CadFaceInfo::index)
+  bool free = false;       ///< used by one face only, not a seam, not degenerate: on the sheet's boundary
+  bool seam = false;       ///< closes a periodic face on itself (a cylinder's generatrix)
+  bool degenerate = false; ///< collapsed to a point (a cone's apex, a sphere's pole)
 };
 
 /// A body: a solid, or a shell or face that belongs to no solid.
@@ -47,6 +68,7 @@ struct CadInfo {
   std::vector<CadFaceInfo> faces;
   int edges = 0;
   int free_edges = 0;
+  std::vector<CadEdgeInfo> edge_list;  ///< every edge, edge_list[i].index == i + 1
   std::array<double, 3> bbox_min{};  ///< mm
   std::array<double, 3> bbox_max{};  ///< mm
   std::vector<std::string> warnings;

@@ -13,6 +13,7 @@
 #include "cad/isolated_read.hpp"
 #include "cad/load_sheet.hpp"
 #include "mesh/error.hpp"
+#include "mesh/sheet.hpp"
 #include "mesh/topology.hpp"
 #include "support.hpp"
 
@@ -160,6 +161,131 @@ TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   CHECK(info.bodies[0].closed);
   CHECK(info.bodies[0].thickness == Approx(2.0).epsilon(1e-6));
   CHECK(info.faces.size() == 16);
+}
+
+TEST_CASE("info tells each face's role (side A or B; bend with its inner radius; edge face; hole wall)", "[cad]") {
+  // strip_z (samples/generate_samples.cpp): a Z section t 1.5 with flats 40/30/50 and two
+  // 90 degree bends of inner radius 2, extruded 30 mm. Each side has every flat once and one
+  // face of each bend (the inner face of one, the outer of the other).
+  const double t = 1.5, r = 2.0, w = 30.0;
+  const CadInfo z = describe(test::samples_dir() / "strip_z.step");
+  REQUIRE(z.faces.size() == 14);
+  std::map<std::string, int> roles;
+  std::vector<double> edge_face_areas;
+  int bends_a = 0;
+  for (const CadFaceInfo& f : z.faces) {
+    INFO(f.index << " " << f.surface << " " << f.role);
+    ++roles[f.role];
+    if (f.role == "bend") {
+      CHECK(f.surface == "cylinder");
+      CHECK(f.radius_mm == Approx(r).epsilon(1e-6));  // the inner face (R 2) and the outer (R 3.5) alike
+      bends_a += f.side == "A";
+    } else if (f.role == "side A" || f.role == "side B") {
+      CHECK(f.surface == "plane");
+      CHECK(f.side == f.role.substr(5));
+      CHECK(f.radius_mm == 0.0);
+    } else {
+      CHECK(f.role == "edge face");
+      CHECK(f.side.empty());
+      edge_face_areas.push_back(f.area);
+    }
+  }
+  CHECK(roles == std::map<std::string, int>{{"bend", 4}, {"edge face", 4}, {"side A", 3}, {"side B", 3}});
+  CHECK(bends_a == 2);
+  // The edge faces: the two ends (t x w) and the two walls that have the section's shape.
+  const double section = t * (40 + 30 + 50) + 2 * (M_PI / 4) * ((r + t) * (r + t) - r * r);
+  std::sort(edge_face_areas.begin(), edge_face_areas.end());
+  REQUIRE(edge_face_areas.size() == 4);
+  CHECK(edge_face_areas[0] == Approx(t * w));
+  CHECK(edge_face_areas[1] == Approx(t * w));
+  CHECK(edge_face_areas[2] == Approx(section));
+  CHECK(edge_face_areas[3] == Approx(section));
+
+  // The tray's two holes of diameter 12 through its 1.5 mm base: their walls are hole walls.
+  const CadInfo tray = describe(test::samples_dir() / "tray.step");
+  double hole_wall_area = 0.0;
+  int bends = 0;
+  for (const CadFaceInfo& f : tray.faces) {
+    if (f.role == "hole wall") {
+      CHECK(f.surface == "cylinder");
+      hole_wall_area += f.area;
+    }
+    if (f.role == "bend") {
+      ++bends;
+      CHECK(f.radius_mm == Approx(2.0).epsilon(1e-6));
+    }
+  }
+  CHECK(hole_wall_area == Approx(2 * M_PI * 12.0 * 1.5));
+  CHECK(bends == 8);  // four flanges, each bend an inner and an outer face
+
+  for (const CadFaceInfo& f : describe(test::samples_dir() / "cylinder_patch.step").faces) CHECK(f.role == "surface");
+  for (const CadFaceInfo& f : describe(test::samples_dir() / "block.step").faces) CHECK(f.role == "not a sheet");
+}
+
+TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and length and faces", "[cad]") {
+  // cylinder_patch: R 50, 90 degrees, 100 mm long: two arcs of 25 pi and two lines of 100,
+  // all on the boundary of its one face.
+  const CadInfo patch = describe(test::samples_dir() / "cylinder_patch.step");
+  REQUIRE(patch.edge_list.size() == 4);
+  CHECK(patch.edges == 4);
+  std::map<std::string, std::vector<double>> lengths;
+  for (size_t i = 0; i < patch.edge_list.size(); ++i) {
+    const CadEdgeInfo& e = patch.edge_list[i];
+    CHECK(e.index == static_cast<int>(i) + 1);
+    CHECK(e.free);
+    CHECK_FALSE(e.seam);
+    CHECK(e.faces == std::vector<int>{0});
+    lengths[e.curve].push_back(e.length);
+  }
+  REQUIRE(lengths["line"].size() == 2);
+  REQUIRE(lengths["circle"].size() == 2);
+  for (const double l : lengths["line"]) CHECK(l == Approx(100.0));
+  for (const double l : lengths["circle"]) CHECK(l == Approx(25.0 * M_PI));
+  // The mesh's curves carry the same numbers.
+  const CadSheet sheet = load_sheet(test::samples_dir() / "cylinder_patch.step");
+  REQUIRE(sheet.mesh.curves.size() == 4);
+  for (const CadCurve& c : sheet.mesh.curves) {
+    REQUIRE(c.cad_edge >= 1);
+    REQUIRE(c.cad_edge <= 4);
+    CHECK(patch.edge_list[c.cad_edge - 1].curve == (c.kind == CurveKind::line ? "line" : "circle"));
+  }
+
+  // strip_z: a closed solid, every edge shared by two faces; the free edges are none.
+  const CadInfo z = describe(test::samples_dir() / "strip_z.step");
+  CHECK(static_cast<int>(z.edge_list.size()) == z.edges);
+  for (const CadEdgeInfo& e : z.edge_list) CHECK(e.faces.size() == 2);
+}
+
+TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edges takes it", "[cad]") {
+  // closed_tube: R 30, 80 long, no caps: its seam is a line of 80 along the cylinder.
+  const fs::path path = test::samples_dir() / "closed_tube.step";
+  const CadInfo info = describe(path);
+  int seam = 0;
+  for (const CadEdgeInfo& e : info.edge_list) {
+    if (e.seam) {
+      CHECK(e.curve == "line");
+      CHECK(e.length == Approx(80.0));
+      seam = e.index;
+    } else if (!e.degenerate) {
+      CHECK(e.curve == "circle");
+      CHECK(e.length == Approx(60.0 * M_PI));
+      CHECK(e.free);
+    }
+  }
+  REQUIRE(seam > 0);
+  const CadSheet sheet = load_sheet(path);
+  SheetOptions cut;
+  cut.cut_edges = {seam};
+  SheetReport report;
+  const std::vector<Sheet> sheets = prepare_sheets(sheet.mesh, cut, &report);
+  REQUIRE(sheets.size() == 1);
+  CHECK(report.cut_edges > 0);
+  CHECK(report.seams == 0);  // the cut opened it: no seam of its own was needed
+  CHECK(sheets[0].holes.empty());
+  // An index past the file's last edge is refused.
+  SheetOptions wrong;
+  wrong.cut_edges = {info.edges + 1};
+  CHECK_THROWS_AS(prepare_sheets(sheet.mesh, wrong), Error);
 }
 
 TEST_CASE("a block is refused, named faces are used as surfaces", "[cad]") {
