@@ -1,8 +1,17 @@
 #include "app/info_text.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 namespace blankflat::app {
+
+namespace {
+
+constexpr size_t kAllEdgesUpTo = 200;
+
+}  // namespace
 
 std::string info_text(const CadInfo& info) {
   std::string text = fmt::format("{}: {} {}, written in {}; all figures in mm\n", info.file.string(), info.format,
@@ -24,9 +33,30 @@ std::string info_text(const CadInfo& info) {
   }
   text += fmt::format("faces ({}):\n", info.faces.size());
   for (const CadFaceInfo& face : info.faces) {
-    text += fmt::format("  #{:<4} body {:<3} {:<10} area {:>14.3f} mm2  holes {}{}\n", face.index, face.body,
-                        face.surface, face.area, face.holes, face.valid ? "" : "  INVALID");
+    text += fmt::format("  #{:<4} body {:<3} {:<10} area {:>14.3f} mm2  holes {}  {}", face.index, face.body,
+                        face.surface, face.area, face.holes, face.role);
+    if (face.role == "bend") text += fmt::format(" (side {}, inner radius {:.4g} mm)", face.side, face.radius_mm);
+    text += face.valid ? "\n" : "  INVALID\n";
   }
+  // A large part's edges would drown the rest; the free ones are those a blank's outline and
+  // --cut-edges are most often about.
+  const bool all = info.edge_list.size() <= kAllEdgesUpTo;
+  const auto free_count =
+      std::count_if(info.edge_list.begin(), info.edge_list.end(), [](const CadEdgeInfo& e) { return e.free; });
+  text += all ? fmt::format("edges ({}; the numbers --cut-edges takes):\n", info.edge_list.size())
+              : fmt::format("free edges ({} of {}; the numbers --cut-edges takes):\n", free_count,
+                            info.edge_list.size());
+  int left_out = 0;
+  for (const CadEdgeInfo& edge : info.edge_list) {
+    if (!all && !edge.free) {
+      ++left_out;
+      continue;
+    }
+    const char* use = edge.free ? "free" : edge.seam ? "seam" : edge.degenerate ? "degenerate" : "shared";
+    text += fmt::format("  {:<5} {:<6} length {:>12.3f} mm  {:<10} faces {}\n", edge.index, edge.curve, edge.length,
+                        use, fmt::join(edge.faces, ","));
+  }
+  if (left_out > 0) text += fmt::format("  ({} edges that are not free left out; --json lists all)\n", left_out);
   for (const std::string& warning : info.warnings) text += "warning: " + warning + '\n';
   return text;
 }

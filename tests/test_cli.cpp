@@ -138,6 +138,41 @@ TEST_CASE("info describes every sample, as text and as JSON", "[cli]") {
   }
 }
 
+TEST_CASE("info lists the edges by the numbers --cut-edges takes: a closed tube opens along its seam", "[cli]") {
+  // closed_tube (samples/generate_samples.cpp): a cylinder R 30, 80 long, no caps. Its
+  // seam, a line along the cylinder, is where it opens into a 60 pi x 80 rectangle.
+  const fs::path tube = blankflat::test::samples_dir() / "closed_tube.step";
+  std::string text;
+  REQUIRE(run(exe() + " info --json " + quoted(tube) + " 2>/dev/null", &text) == 0);
+  const json info = json::parse(text);
+  int seam = 0;
+  for (const json& edge : info["edge_list"]) {
+    if (edge["seam"].get<bool>()) seam = edge["index"].get<int>();
+  }
+  REQUIRE(seam > 0);
+  REQUIRE(run(exe() + " info " + quoted(tube), &text) == 0);
+  CHECK_THAT(text, Contains("edges (3; the numbers --cut-edges takes):"));
+  CHECK_THAT(text, Contains("  " + std::to_string(seam) + "     line   length       80.000 mm  seam       faces 0\n"));
+  CHECK_THAT(text, Contains("  #0    body 0   cylinder   area"));
+  CHECK_THAT(text, Contains("holes 0  surface\n"));
+
+  const fs::path out = blankflat::test::scratch_dir("cli-cut-edges");
+  REQUIRE(run(exe() + " -q flatten " + quoted(tube) + " -o " + quoted(out) + " --cut-edges " +
+              std::to_string(seam)) == 0);
+  const json report = read_json(out / "closed_tube.json");
+  CHECK(report["sheet"]["seams"] == 0);  // the cut opened it: no seam of its own was needed
+  std::vector<double> size = report["blank"]["bbox_mm"].get<std::vector<double>>();
+  std::sort(size.begin(), size.end());
+  CHECK(size[0] == Approx(80.0).epsilon(1e-3));
+  CHECK(size[1] == Approx(60.0 * M_PI).epsilon(1e-3));
+
+  // The bends of a sheet-metal solid are told with their inner radius.
+  REQUIRE(run(exe() + " info " + quoted(blankflat::test::samples_dir() / "strip_z.step"), &text) == 0);
+  CHECK_THAT(text, Contains("bend (side A, inner radius 2 mm)"));
+  CHECK_THAT(text, Contains("bend (side B, inner radius 2 mm)"));
+  CHECK_THAT(text, Contains("edge face"));
+}
+
 TEST_CASE("errors are one line on stderr with documented exit codes", "[cli]") {
   const fs::path out = blankflat::test::scratch_dir("cli-errors");
   std::string output;
