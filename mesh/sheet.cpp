@@ -48,7 +48,7 @@ detail::EdgeSet user_cut(const SheetWork& w, const std::vector<int>& cad_edges) 
       }
     if (!found)
       throw Error(fmt::format("cut edge {} is not an edge of the meshed faces: give the index of a CAD edge "
-                              "between the selected faces (as listed by the part's info)",
+                              "of the selected faces, as 'blankflat info' lists the edges",
                               cad_edge));
   }
   return cut;
@@ -79,7 +79,8 @@ LoopClasses classify(const SheetWork& w, const std::vector<std::vector<int>>& lo
 std::string closed_message(int index, int triangles) {
   return fmt::format(
       "sheet {} ({} triangles) is a closed surface with no boundary, so it has no flat blank: select only "
-      "the faces to develop (one side of the sheet), or give CAD edges to cut it open along",
+      "the faces to develop (one side of the sheet), or give CAD edges to cut it open along with --cut-edges "
+      "('blankflat info' lists the edges by index)",
       index + 1, triangles);
 }
 
@@ -120,7 +121,8 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
   const long long holes = static_cast<long long>(c.holes.size());
   if (euler != 1 - holes)
     throw Error(fmt::format("sheet {} ({} triangles) has {} handle(s) (like a torus or a pipe junction), so "
-                            "it does not open into one flat piece: give CAD edges to cut it along",
+                            "it does not open into one flat piece: give CAD edges to cut it along with "
+                            "--cut-edges ('blankflat info' lists the edges by index)",
                             index + 1, s.face_count(), (1 - holes - euler) / 2));
 
   sheet.outer = loops[c.outer];
