@@ -98,6 +98,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
     std::vector<int> global(nodes.size(), -1);
     std::vector<std::array<int, 2>> boundary;      // face-local node pairs along its edges
     std::map<Key, std::vector<int>> inserted;      // original triangulation edge -> nodes added on it, from .first
+    std::map<int, std::array<Eigen::Vector2d, 2>> poles;  // node on a degenerated edge -> its parameter segment
 
     for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
@@ -108,6 +109,10 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       TopoDS_Vertex first, last;  // in the edge's own parameter sense
       TopExp::Vertices(edge, first, last);
       const bool degenerated = BRep_Tool::Degenerated(edge);
+      if (degenerated && has_uv) {
+        const gp_Pnt2d a = nodes[polygon->Node(1) - 1].uv, b = nodes[polygon->Node(n) - 1].uv;
+        for (int i = 1; i <= n; ++i) poles[polygon->Node(i) - 1] = {Eigen::Vector2d(a.X(), a.Y()), Eigen::Vector2d(b.X(), b.Y())};
+      }
       // Polygon order is normally the edge's parameter order; trust the geometry.
       bool backwards = false;
       if (!first.IsNull() && !last.IsNull() && !first.IsSame(last)) {
@@ -265,19 +270,39 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         // the parameter plane folded somewhere (a bad pcurve): keep BRepMesh's triangles.
         const double original = area_3d(local), now = area_3d(refined.triangles);
         accepted = std::abs(now - original) <= 1e-3 * original;
+        // Nodes merged at one place must not be welded to two different vertices.
+        for (const auto& [node, kept] : refined.merged) {
+          if (global[node] >= 0 && global[kept] >= 0 && global[node] != global[kept]) accepted = false;
+        }
         if (accepted) {
           global.resize(nodes.size(), -1);
+          for (const auto& [node, kept] : refined.merged) {
+            if (global[kept] < 0) global[kept] = global[node];  // the triangles' node takes the weld
+          }
           local = refined.triangles;
         } else {
           nodes.resize(before);
         }
       }
       if (!accepted) {
-        ++unrefined;
-        // Keep BRepMesh's triangles, fanning those whose edges got nodes around a centre.
-        std::vector<std::array<int, 3>> fanned;
+        // BRepMesh's triangles are fair on the surface: take in the nodes added on their
+        // edges, then split their long edges on the surface.
+        const auto surface_at = [&surface](const Eigen::Vector2d& uv) {
+          const gp_Pnt p = surface.Value(uv.x(), uv.y());
+          return Eigen::Vector3d(p.X(), p.Y(), p.Z());
+        };
+        SurfaceTriangles split;
+        split.poles = poles;
+        for (const auto& [a, b] : boundary) split.on_edges.insert(a < b ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
+        split.period = {surface.IsUPeriodic() ? surface.UPeriod() : 0.0, surface.IsVPeriodic() ? surface.VPeriod() : 0.0};
+        for (const Node& node : nodes) {
+          split.uv.emplace_back(node.uv.X(), node.uv.Y());
+          split.points.emplace_back(node.p.X(), node.p.Y(), node.p.Z());
+        }
+        std::vector<std::vector<int>> rings;  // each triangle with the nodes added on its edges
+        bool clipped = true;
         for (const auto& t : local) {
-          std::vector<int> ring;
+          std::vector<int>& ring = rings.emplace_back();
           for (int j = 0; j < 3; ++j) {
             const int a = t[j], b = t[(j + 1) % 3];
             ring.push_back(a);
@@ -288,16 +313,42 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
             }
           }
           if (ring.size() == 3) {
-            fanned.push_back(t);
-            continue;
+            split.triangles.push_back(t);
+          } else {
+            clipped = triangulate_polygon(ring, split, split.triangles) && clipped;
           }
-          const gp_XY uv = (nodes[t[0]].uv.XY() + nodes[t[1]].uv.XY() + nodes[t[2]].uv.XY()) / 3.0;
-          nodes.push_back({surface.Value(uv.X(), uv.Y()), gp_Pnt2d(uv)});
-          global.push_back(-1);
-          const int centre_node = static_cast<int>(nodes.size()) - 1;
-          for (size_t j = 0; j < ring.size(); ++j) fanned.push_back({ring[j], ring[(j + 1) % ring.size()], centre_node});
         }
-        local = fanned;
+        // A sliver (a node on the opposite edge) would only multiply, and so would one that
+        // splitting makes: then fan each ring around its middle and leave it at that.
+        bool fair = clipped && !has_sliver(split);
+        if (fair) {
+          SurfaceTriangles attempt = split;
+          fair = split_long_edges(attempt, size, plane.max_added, surface_at) && !has_sliver(attempt);
+          if (fair) split = std::move(attempt);
+        }
+        if (!fair) {
+          ++unrefined;
+          split.triangles.clear();
+          for (size_t r = 0; r < rings.size(); ++r) {
+            const std::vector<int>& ring = rings[r];
+            const std::array<int, 3>& t = local[r];
+            if (ring.size() == 3) {
+              split.triangles.push_back(t);
+              continue;
+            }
+            const Eigen::Vector2d uv = (split.uv[t[0]] + split.uv[t[1]] + split.uv[t[2]]) / 3.0;
+            const int centre = static_cast<int>(split.points.size());
+            split.uv.push_back(uv);
+            split.points.push_back(surface_at(uv));
+            for (size_t j = 0; j < ring.size(); ++j) split.triangles.push_back({ring[j], ring[(j + 1) % ring.size()], centre});
+          }
+        }
+        for (size_t i = nodes.size(); i < split.points.size(); ++i) {
+          const Eigen::Vector3d& p = split.points[i];
+          nodes.push_back({gp_Pnt(p.x(), p.y(), p.z()), gp_Pnt2d(split.uv[i].x(), split.uv[i].y())});
+        }
+        global.resize(nodes.size(), -1);
+        local = std::move(split.triangles);
       }
     }
     for (size_t i = 0; i < nodes.size(); ++i) {
@@ -321,7 +372,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   }
   if (unrefined > 0) {
     warnings.push_back(std::to_string(unrefined) +
-                       " faces could not be refined in their parameter plane and kept coarser triangles");
+                       " faces could not be refined on their surface and kept coarser triangles");
   }
 
   TriMesh mesh;

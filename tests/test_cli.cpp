@@ -280,8 +280,7 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
   CHECK(parts.at("cad/occt_corrupted_solids.stp")["status"] == "failed");
   // Flat patterns of a thousand percent strain and more: refused, not written as blanks.
-  for (const char* nonsense : {"cad/occt_rhino_vz387_panel.igs", "cad/occt_t4_panel_unsewn.stp",
-                               "cad/occt_turbine_open_shell.stp"}) {
+  for (const char* nonsense : {"cad/occt_rhino_vz387_panel.igs", "cad/occt_t4_panel_unsewn.stp"}) {
     INFO(nonsense);
     CHECK(parts.at(nonsense)["status"] == "failed");
     CHECK_THAT(parts.at(nonsense)["error"].get<std::string>(), Contains("beyond --max-strain 25 %"));
