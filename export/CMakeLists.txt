@@ -9,6 +9,7 @@ add_library(export
   svg.cpp
   flat_mesh.cpp
   report.cpp
+  html.cpp
 )
 add_library(blankflat::export ALIAS export)
 set_target_properties(export PROPERTIES OUTPUT_NAME blankflat_export)

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <ostream>
 
+#include "export/html.hpp"
 #include "mesh/atomic_file.hpp"
 #include "mesh/error.hpp"
 
@@ -20,20 +21,6 @@ using Eigen::Vector2d;
 using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // Flat millimetres (y up) to SVG user units (y down), the box's top-left corner at the margin.
 struct Frame {
@@ -52,7 +39,7 @@ void open_svg(std::ostream& out, double width, double height, const std::string&
       "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{0}mm\" height=\"{1}mm\" "
       "viewBox=\"0 0 {0} {1}\">\n",
       num(width), num(height));
-  if (!title.empty()) out << "<title>" << escape(title) << "</title>\n";
+  if (!title.empty()) out << "<title>" << escape_markup(title) << "</title>\n";
 }
 
 std::string path_data(const Contour& c, const Frame& f) {
@@ -214,7 +201,7 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
         // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
         labels += fmt::format("<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} {1})\">{5}</text>\n",
                               num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
-                              num(-place->angle_deg), escape(bend.label));
+                              num(-place->angle_deg), escape_markup(bend.label));
       }
     }
     if (!labels.empty()) {

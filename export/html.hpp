@@ -1,0 +1,137 @@
+#pragma once
+// HTML pages for people looking over blanks: one page per part (drawing, strain map, bends, cut
+// list, warnings, links to the files) and one index over a batch (a row and a thumbnail per
+// part). Every page is a single self-contained file: no network, no external scripts, fonts or
+// styles, so it works opened from disk or mailed. All text from parts and messages is
+// HTML-escaped.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "export/contours.hpp"
+
+namespace blankflat {
+
+/// A blank's drawing reduced to polylines for pictures people look at, in blank coordinates
+/// (mm, y up). Not for cutting: the DXF and SVG carry the exact contours.
+struct Sketch {
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();  ///< exact box of the outer contours
+  std::vector<std::vector<Eigen::Vector2d>> outer;  ///< closed, first point not repeated
+  std::vector<std::vector<Eigen::Vector2d>> holes;  ///< closed, first point not repeated
+  struct Bend {
+    Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();
+    bool up = true;
+  };
+  std::vector<Bend> bends;  ///< centre lines
+  bool empty() const { return outer.empty(); }
+};
+
+struct SketchOptions {
+  /// Largest distance of the polylines from the contours, mm; at least `relative_tolerance`
+  /// of the blank's larger side, so a big panel does not keep detail no picture shows.
+  double tolerance = 0.02;
+  double relative_tolerance = 1.0 / 4000.0;
+  /// Most points per contour: the tolerance is raised until a contour fits.
+  int max_points = 200;
+};
+
+/// The blanks' contours (arcs tessellated) simplified with Douglas-Peucker within the
+/// tolerance, then coarser where a contour has more than max_points; the bends' centre lines.
+Sketch sketch_blanks(const std::vector<Blank>& blanks, const SketchOptions& options = {});
+
+/// The sketch as the report's `sketch` key: {"box_mm": [x0, y0, x1, y1], "outer": [...],
+/// "holes": [...]}, each contour one string of "x,y" pairs rounded to 0.01 mm (one line each
+/// in an indented report). The bend lines are left out: the report's `bends` hold them.
+nlohmann::json sketch_json(const Sketch& sketch);
+
+/// The sketch of a report: its `sketch` key and the lines and directions of its `bends`. An
+/// empty sketch when the report has none (reports written before it existed). Throws Error
+/// when the key is malformed.
+Sketch sketch_of_report(const nlohmann::json& report);
+
+/// The files a part page links to, as names relative to the page; empty when not written.
+struct PartFiles {
+  std::string dxf, svg, strain_svg, flat_obj, flat_ply, json;
+};
+
+struct PartPageOptions {
+  /// A strain map of up to this many bytes is put into the page; a larger one is linked, so
+  /// the page of a big noisy part stays quick to open.
+  std::size_t inline_strain_bytes = 2'000'000;
+  double drawing_margin_mm = 2.0;  ///< around the blank in the drawing
+};
+
+/// Writes the page of one part from its report (make_report's keys, with `sketch`, `sheet`
+/// and `timings` when present): the part's name and key figures; the blank drawing from the
+/// sketch, an inline SVG with a viewBox in mm (the sketch's box plus the margin, then a strip
+/// below for the scale bar) and a scale bar of a round length in mm; the strain map
+/// (`strain_svg`, the text of the strain SVG file, inlined when given and not larger than
+/// `inline_strain_bytes`, else linked when files.strain_svg names it); the bend table; the
+/// cut list; every warning in full; links to the files that exist.
+void write_part_page(std::ostream& out, const nlohmann::json& report, const PartFiles& files,
+                     const std::string& strain_svg = {}, const PartPageOptions& options = {});
+/// The same to `path` through write_file_atomically; the strain map is read from
+/// files.strain_svg beside `path`. Throws Error when the page cannot be written or the
+/// report's sketch is malformed.
+void write_part_page(const std::filesystem::path& path, const nlohmann::json& report, const PartFiles& files,
+                     const PartPageOptions& options = {});
+
+/// One part of a batch as the index shows it; unknown figures are empty.
+struct IndexRow {
+  std::string name;    ///< the part's output key (folder/path), shown and searched
+  std::string status;  ///< "ok", "skipped" (up to date) or "failed"
+  std::string error;   ///< why a failed part failed
+  std::string code;    ///< the error's code when the record has one
+  /// The part page's path relative to the index, '/'-separated and not yet URL-encoded (the
+  /// writer encodes it); empty when the part has no page.
+  std::string link;
+  double seconds = 0.0;
+  std::optional<double> width_mm, height_mm, area_mm2, cut_length_mm;
+  std::optional<double> strain_rms_percent, strain_max_percent, thinning_max_percent;
+  std::optional<int> bends, warnings;
+  Sketch sketch;  ///< drawn as the thumbnail when not empty
+};
+
+/// The batch as a whole, for the index's head.
+struct BatchFacts {
+  std::string title = "blankflat batch";
+  double elapsed_seconds = 0.0;  ///< wall-clock time of the run (merged runs: their times added)
+  int runs = 1;                  ///< summaries merged into this index
+  std::string options;           ///< the options the parts were made with, as given
+};
+
+struct IndexOptions {
+  int thumbnail_px = 120;  ///< the thumbnail's larger side on screen, CSS pixels
+  /// Thumbnail coordinates are whole units of 1/thumbnail_units of the part's larger side.
+  int thumbnail_units = 200;
+  int thumbnail_contour_points = 80;  ///< most points per contour in a thumbnail
+  /// Most points per thumbnail: holes beyond it are left out, smallest first, so one part
+  /// with thousands of holes cannot swell the index.
+  int thumbnail_points = 400;
+};
+
+/// Writes the batch index: at the top the counts by status, the elapsed time, parts per minute
+/// (parts not up to date per minute of elapsed time) and the options; then a table with one
+/// row per part: thumbnail (outline, holes, bend lines; an inline SVG), name linking to its
+/// page, status (a failed part's reason and code beneath), blank size, area, cut length,
+/// bends, strain rms and max, thinning, warnings, seconds. Numeric cells carry their value in
+/// data-v; a few lines of plain JavaScript sort by any column (a click on its head) and filter
+/// by status or text, and apply a sort given in the URL (index.html#sort=area, #sort=-area
+/// descending; the keys are the columns' data-key). Without JavaScript it is a static table.
+/// A 1,000-part batch of realistic parts stays under 5 MB (tests/test_html.cpp).
+void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows, const BatchFacts& facts,
+                       const IndexOptions& options = {});
+/// The same to `path` through write_file_atomically. Throws Error when it cannot be written.
+void write_batch_index(const std::filesystem::path& path, const std::vector<IndexRow>& rows,
+                       const BatchFacts& facts, const IndexOptions& options = {});
+
+/// `text` with & < > " ' as character references, for text and attribute values of HTML and
+/// of SVG (XML).
+std::string escape_markup(const std::string& text);
+
+}  // namespace blankflat
