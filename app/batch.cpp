@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "app/progress.hpp"
+#include "export/html.hpp"
 #include "mesh/atomic_file.hpp"
 #include "mesh/child_process.hpp"
 #include "mesh/error.hpp"
@@ -183,15 +184,25 @@ constexpr const char* kCsvFigures[] = {
     "thinning_max_percent", "flipped_triangles", "iterations", "converged", "bend_count", "holes", "cutouts",
     "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm", "min_rect_h_mm", "mass_kg", "warnings"};
 
+// How the whole run went, for the summary's head and the index.
+struct RunFacts {
+  std::string fingerprint;
+  std::string options;
+  double elapsed_seconds = 0.0;
+  int runs = 1;
+};
+
 void write_summary(const fs::path& outdir, const std::string& stem, const std::vector<Record>& records,
-                   const std::string& fingerprint) {
+                   const RunFacts& run) {
   json parts = json::array();
   int counts[3] = {0, 0, 0};
   for (const Record& record : records) {
     parts.push_back(to_json(record));
     counts[record.status == "ok" ? 0 : record.status == "skipped" ? 1 : 2]++;
   }
-  const json summary = {{"options_fingerprint", fingerprint},
+  const json summary = {{"options_fingerprint", run.fingerprint},
+                        {"options", run.options},
+                        {"elapsed_seconds", run.elapsed_seconds},
                         {"counts", {{"ok", counts[0]}, {"skipped", counts[1]}, {"failed", counts[2]}}},
                         {"parts", parts}};
   fs::create_directories(outdir);
@@ -220,13 +231,13 @@ void remove_temporaries(const fs::path& folder, pid_t pid) {
   }
 }
 
-bool up_to_date(const fs::path& input, const fs::path& folder, const std::string& fingerprint,
-                json* report) {
+bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOptions& options, json* report) {
   const fs::path report_path = folder / report_name(input);
   std::error_code ec;
   if (!fs::exists(report_path, ec)) return false;
   const fs::path stem = input.stem();
-  for (const char* ext : {".dxf", ".svg"}) {
+  for (const char* ext : {".dxf", ".svg", ".html"}) {
+    if (ext == std::string(".html") && !options.html) continue;
     if (!fs::exists(folder / (stem.string() + ext), ec)) return false;
   }
   if (fs::last_write_time(report_path, ec) < fs::last_write_time(input, ec)) return false;
@@ -236,7 +247,61 @@ bool up_to_date(const fs::path& input, const fs::path& folder, const std::string
   } catch (const json::exception&) {
     return false;
   }
-  return report->value("options_fingerprint", "") == fingerprint;
+  return report->value("options_fingerprint", "") == options.options_fingerprint;
+}
+
+// The index row of a part from its summary record: the record's JSON, so keys a record may
+// carry beyond Record's (an error code) show too. The thumbnail comes from the part's report
+// and the link from its page, both in `base`/<output>; a report that cannot be read leaves
+// the row without a thumbnail rather than the batch without an index.
+IndexRow index_row(const json& part, const fs::path& base, const fs::path& index_folder) {
+  const Record record = record_from_json(part);
+  IndexRow row;
+  row.name = record.output;
+  row.status = record.status;
+  row.error = error_of_part(record);
+  row.code = part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
+  row.seconds = record.seconds;
+  const json& f = record.figures;
+  const auto number = [&](const char* key) {
+    return f.contains(key) && f[key].is_number() ? std::optional<double>(f[key].get<double>()) : std::nullopt;
+  };
+  if (f.contains("bbox_mm") && f["bbox_mm"].is_array() && f["bbox_mm"].size() == 2) {
+    row.width_mm = f["bbox_mm"][0].get<double>();
+    row.height_mm = f["bbox_mm"][1].get<double>();
+  }
+  row.area_mm2 = number("area_mm2");
+  if (number("outer_cut_mm") && number("inner_cut_mm")) row.cut_length_mm = *number("outer_cut_mm") + *number("inner_cut_mm");
+  row.strain_rms_percent = number("strain_rms_percent");
+  row.strain_max_percent = number("strain_max_percent");
+  row.thinning_max_percent = number("thinning_max_percent");
+  if (number("bend_count")) row.bends = static_cast<int>(*number("bend_count"));
+  if (number("warnings")) row.warnings = static_cast<int>(*number("warnings"));
+  if (record.status == "failed") return row;
+  const fs::path folder = base / record.output;
+  const std::string stem = fs::path(record.input).stem().string();
+  try {
+    std::ifstream in(folder / report_name(record.input));
+    if (in) row.sketch = sketch_of_report(json::parse(in));
+  } catch (const json::exception&) {
+  } catch (const Error&) {
+  }
+  std::error_code ec;
+  const fs::path page = folder / (stem + ".html");
+  if (fs::exists(page, ec)) row.link = fs::relative(page, index_folder, ec).generic_string();
+  return row;
+}
+
+// index.html beside summary.json; index.shard-K-of-N.html beside a shard's summary.
+void write_index(const fs::path& outdir, const std::string& summary_name, const std::vector<IndexRow>& rows,
+                 const RunFacts& run) {
+  const std::string name = "index" + summary_name.substr(std::string("summary").size()) + ".html";
+  BatchFacts facts;
+  facts.title = "blankflat batch: " + fs::weakly_canonical(outdir).filename().string();
+  facts.elapsed_seconds = run.elapsed_seconds;
+  facts.runs = run.runs;
+  facts.options = run.options;
+  write_batch_index(outdir / name, rows, facts);
 }
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -389,6 +454,7 @@ std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(co
 }  // namespace
 
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job) {
+  const auto started = Clock::now();
   const int jobs = options.jobs > 0 ? options.jobs
                                     : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const double memory_mb = options.max_memory_mb > 0 ? options.max_memory_mb : default_memory_limit_mb(jobs);
@@ -404,7 +470,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
     json report;
     std::error_code ec;
     const auto earlier = refused.find(records[i].output);
-    if (!options.force && up_to_date(parts[i].input, folder, options.options_fingerprint, &report)) {
+    if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
       progress.part_done(records[i].output, records[i].status, "", 0.0);
@@ -484,7 +550,13 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
     throw Error("interrupted: finished parts are complete; run the same command again to resume");
   }
   progress.finish();
-  write_summary(options.outdir, options.summary_name, records, options.options_fingerprint);
+  const RunFacts run{options.options_fingerprint, options.options_text, seconds_since(started)};
+  write_summary(options.outdir, options.summary_name, records, run);
+  if (options.html) {
+    std::vector<IndexRow> rows;
+    for (const Record& record : records) rows.push_back(index_row(to_json(record), options.outdir, options.outdir));
+    write_index(options.outdir, options.summary_name, rows, run);
+  }
   if (!options.quiet) {
     std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),
                  (options.outdir / (options.summary_name + ".csv")).string().c_str());
@@ -495,11 +567,12 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
 }
 
 int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir,
-                    std::vector<fs::path>* merged_files, std::string* counts) {
-  std::map<std::string, Record> merged;
+                    std::vector<fs::path>* merged_files, std::string* counts, bool html) {
+  std::map<std::string, std::pair<json, fs::path>> merged;  // each part's record and the folder it lies in
   std::vector<fs::path> read;
   std::string fingerprint;
-  std::set<std::string> fingerprints;
+  std::set<std::string> fingerprints, options;
+  double elapsed = 0.0;
   for (const fs::path& folder : folders) {
     if (!fs::is_directory(folder)) throw Error("summary folder '" + folder.string() + "' does not exist");
     std::vector<fs::path> files;
@@ -522,17 +595,27 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
       }
       fingerprints.insert(summary.value("options_fingerprint", ""));
       fingerprint = summary.value("options_fingerprint", "");
+      options.insert(summary.value("options", ""));
+      elapsed += summary.value("elapsed_seconds", 0.0);
       for (const json& part : summary.value("parts", json::array())) {
-        Record record = record_from_json(part);
-        merged[record.output] = record;
+        merged[part.value("output", "")] = {part, folder};
       }
     }
   }
   if (merged.empty()) throw Error("no summary files found: run 'blankflat batch' into those folders first");
   if (fingerprints.size() > 1) fingerprint = "mixed";
+  std::string options_text;
+  for (const std::string& text : options) options_text += (options_text.empty() ? "" : " | ") + text;
+  if (options.size() > 1) options_text = "mixed: " + options_text;
+  const RunFacts run{fingerprint, options_text, elapsed, static_cast<int>(read.size())};
   std::vector<Record> records;
-  for (auto& [key, record] : merged) records.push_back(record);
-  write_summary(outdir, "summary", records, fingerprint);
+  std::vector<IndexRow> rows;
+  for (const auto& [key, part] : merged) {
+    records.push_back(record_from_json(part.first));
+    if (html) rows.push_back(index_row(part.first, part.second, outdir));
+  }
+  write_summary(outdir, "summary", records, run);
+  if (html) write_index(outdir, "summary", rows, run);
 
   write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
     out << counts_line(records) << "\n\n";

@@ -41,22 +41,29 @@ struct BatchOptions {
   bool quiet = false;
   bool verbose = false;
   std::string options_fingerprint;  ///< identifies the flatten options; a change redoes parts
+  std::string options_text;         ///< the options as given, kept in the summary and shown in the index
   std::string summary_name = "summary";  ///< file name stem of summary.json / summary.csv
+  /// Write the index page (index.html; a shard's index.shard-K-of-N.html) over the parts' pages,
+  /// and count a part without its <stem>.html as not up to date (the job writes the pages).
+  bool html = true;
 };
 
 /// Runs `job` for every part in worker processes and writes the summary files into outdir.
 /// A part that fails, crashes, hangs past the timeout or runs out of memory is recorded as
 /// failed and the batch goes on. A rerun skips parts whose outputs are up to date, and repeats
 /// the record of parts an earlier summary in outdir (this run's, or summary.json) shows refused
-/// by `job` (an Error) with the same options, unless the part changed since. Returns 0 when no
-/// part failed, 1 otherwise.
+/// by `job` (an Error) with the same options, unless the part changed since. The summary keeps
+/// the run's elapsed seconds and options; with `html` the index page is written beside it.
+/// Returns 0 when no part failed, 1 otherwise.
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job);
 
 /// Merges the summary files (summary*.json) found in `folders` into one summary.json,
-/// summary.csv and summary.txt in `outdir`, and tells which files it read and the parts'
-/// counts ("5 parts: 2 ok, 2 up to date, 1 failed"). Returns 0 when no part failed, 1 otherwise.
+/// summary.csv and summary.txt in `outdir` (with `html` also index.html, linking each part's
+/// page where it lies), and tells which files it read and the parts' counts ("5 parts: 2 ok,
+/// 2 up to date, 1 failed"). The merged elapsed time is the summaries' times added. Returns 0
+/// when no part failed, 1 otherwise.
 int merge_summaries(const std::vector<std::filesystem::path>& folders, const std::filesystem::path& outdir,
-                    std::vector<std::filesystem::path>* merged_files, std::string* counts);
+                    std::vector<std::filesystem::path>* merged_files, std::string* counts, bool html = true);
 
 /// Where the report of a part lives, relative to its output folder: `<stem>.json`.
 std::filesystem::path report_name(const std::filesystem::path& input);

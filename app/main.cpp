@@ -222,6 +222,21 @@ std::string options_fingerprint(CLI::App* command) {
   return fmt::format("{:016x}", hash);
 }
 
+// The options given to `command`, as typed, for people reading a batch's index: "-j 2
+// --k-factor 0.33". The inputs and the output folder are left out.
+std::string given_options(CLI::App* command) {
+  std::string text;
+  for (const CLI::Option* option : command->get_options()) {
+    if (option->count() == 0 || option->get_positional() || option->get_name() == "--output") continue;
+    const std::string name = option->get_name(false, true);
+    text += (text.empty() ? "" : " ") + name.substr(0, name.find(','));
+    if (option->get_type_size() != 0) {
+      for (const std::string& result : option->results()) text += " " + result;
+    }
+  }
+  return text;
+}
+
 std::string one_line(std::string text) {
   for (char& c : text) {
     if (c == '\n' || c == '\r') c = ' ';
@@ -265,6 +280,8 @@ int main(int argc, char** argv) {
   fs::path outdir = "out";
   flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
   flatten_cmd->add_option("-o,--output", outdir, "output folder")->capture_default_str();
+  flatten_cmd->add_flag("--html", part.html_page, "also write <stem>.html, a page with the drawing, strains, bends, "
+                        "cut list, warnings and links to the files");
   add_part_options(flatten_cmd, part, raw);
 
   CLI::App* info_cmd = cli.add_subcommand("info", "describe what a STEP or IGES file holds");
@@ -289,13 +306,17 @@ int main(int argc, char** argv) {
   batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date, and refused parts");
   batch_cmd->add_flag("--retry-failed", batch.retry_failed, "redo parts an earlier run refused (crashes, timeouts "
                       "and out-of-memory failures are always redone)");
+  bool no_html = false;
+  batch_cmd->add_flag("--no-html", no_html, "write no index.html and no part pages (<stem>.html)");
   add_part_options(batch_cmd, part, raw);
 
   CLI::App* summary_cmd = cli.add_subcommand("summary", "merge the summaries of batch shards");
   std::vector<fs::path> folders;
   fs::path summary_out;
   summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")->required();
-  summary_cmd->add_option("-o,--output", summary_out, "where summary.json/.csv/.txt go (default: first FOLDER)");
+  summary_cmd->add_option("-o,--output", summary_out, "where summary.json/.csv/.txt and index.html go (default: "
+                          "first FOLDER)");
+  summary_cmd->add_flag("--no-html", no_html, "write no index.html");
 
   try {
     cli.parse(argc, argv);
@@ -320,7 +341,7 @@ int main(int argc, char** argv) {
       const fs::path where = summary_out.empty() ? folders.front() : summary_out;
       std::vector<fs::path> merged;
       std::string counts;
-      const int code = app::merge_summaries(folders, where, &merged, &counts);
+      const int code = app::merge_summaries(folders, where, &merged, &counts, !no_html);
       if (!quiet) {
         std::string names;
         for (const fs::path& file : merged) names += (names.empty() ? "" : ", ") + file.string();
@@ -363,6 +384,9 @@ int main(int argc, char** argv) {
     batch.quiet = quiet;
     batch.verbose = verbose;
     batch.options_fingerprint = part.options_fingerprint;
+    batch.options_text = given_options(batch_cmd);
+    batch.html = !no_html;
+    part.html_page = !no_html;
     const app::PartOptions& options = part;
     return app::run_batch(parts, batch, [&options](const fs::path& part_input, const fs::path& part_outdir) {
       return app::flatten_part(part_input, part_outdir, options);

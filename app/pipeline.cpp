@@ -7,6 +7,7 @@
 
 #include "export/bend_lines.hpp"
 #include "export/flat_mesh.hpp"
+#include "export/html.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
 #include "mesh/error.hpp"
@@ -181,12 +182,14 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
                      {"stitched_vertices", sheet_report.stitched_vertices},
                      {"degenerate_triangles", sheet_report.degenerate_triangles}};
   report["settings"] = settings_json(options, loaded);
+  report["sketch"] = sketch_json(sketch_blanks(blanks));
 
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec) throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message());
   const std::string stem = input.stem().string();
   std::vector<fs::path> written;
+  PartFiles files;  // what the part page links to
   try {
     DxfOptions dxf = options.dxf;
     dxf.part_name = stem;
@@ -194,15 +197,20 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     SvgOptions svg{1.0, stem, options.dxf.content};
     svg.content.bend_labels = true;  // a picture is read by people: always say what each bend is
     const auto out = [&](const char* suffix) { return written.emplace_back(outdir / (stem + suffix)); };
-    write_dxf(out(".dxf"), blanks, dxf);
-    write_svg(out(".svg"), blanks, svg);
+    // Each output under its name, which the part page links to.
+    const auto as = [&](std::string& link, const char* suffix) {
+      link = stem + suffix;
+      return out(suffix);
+    };
+    write_dxf(as(files.dxf, ".dxf"), blanks, dxf);
+    write_svg(as(files.svg, ".svg"), blanks, svg);
     if (options.strain_map) {
-      write_strain_svg(out(".strain.svg"), flat.mesh, flat.result.uv, flat.result.distortion,
+      write_strain_svg(as(files.strain_svg, ".strain.svg"), flat.mesh, flat.result.uv, flat.result.distortion,
                        {StrainQuantity::strain, 1.0, 0.0, stem + " strain"});
     }
     if (options.flat_mesh) {
-      write_flat_obj(out(".flat.obj"), flat.mesh, flat.result.uv);
-      write_flat_ply(out(".flat.ply"), flat.mesh, flat.result.uv);
+      write_flat_obj(as(files.flat_obj, ".flat.obj"), flat.mesh, flat.result.uv);
+      write_flat_ply(as(files.flat_ply, ".flat.ply"), flat.mesh, flat.result.uv);
     }
     // The report goes last: its presence tells a batch rerun that the part is complete.
     report["timings"] = {{"read_seconds", loaded.read_seconds},
@@ -210,6 +218,8 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
                          {"prepare_seconds", prepare_seconds},
                          {"flatten_seconds", flatten_seconds},
                          {"export_seconds", seconds_since(started)}};
+    files.json = stem + ".json";
+    if (options.html_page) write_part_page(out(".html"), report, files);
     write_report(out(".json"), report);
   } catch (...) {
     for (const fs::path& path : written) fs::remove(path, ec);  // no partial set of outputs

@@ -29,6 +29,7 @@ struct PartOptions {
   DxfOptions dxf;
   bool flat_mesh = false;   ///< also write <stem>.flat.obj and <stem>.flat.ply
   bool strain_map = false;  ///< also write <stem>.strain.svg
+  bool html_page = false;   ///< also write <stem>.html, the part's page (export/html.hpp)
   double density = 0.0;     ///< kg/m^3 for the cut list's mass; 0 gives none
   /// Parts whose mesh has more triangles than this are refused before the solve, so one huge
   /// part cannot take the machine down; raise it or coarsen with --deflection.
@@ -44,7 +45,8 @@ struct PartOptions {
 bool is_mesh_file(const std::filesystem::path& path);
 
 /// Flattens `input` and writes <stem>.dxf, <stem>.svg and, last, <stem>.json into `outdir`
-/// (created when missing), plus the optional outputs. Nothing is written when a stage fails.
+/// (created when missing), plus the optional outputs. The report carries the blank's `sketch`
+/// (export/html.hpp), from which the part page and a batch's index draw it. Nothing is written when a stage fails.
 /// Returns the report. Throws Error from any stage; `status` is told what runs now.
 nlohmann::json flatten_part(const std::filesystem::path& input, const std::filesystem::path& outdir,
                             const PartOptions& options,
