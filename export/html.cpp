@@ -10,7 +10,6 @@
 #include <initializer_list>
 #include <iterator>
 #include <ostream>
-#include <sstream>
 
 #include "mesh/atomic_file.hpp"
 #include "mesh/error.hpp"
@@ -214,7 +213,7 @@ h1{font-size:1.5em;margin:0 0 .3em}h2{font-size:1.15em;margin:1.6em 0 .5em}
 table{border-collapse:collapse;font-size:.9em}th,td{padding:.25em .6em;border-bottom:1px solid #ddd;text-align:left;vertical-align:middle}
 td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}td.n{white-space:nowrap}th{background:#f3f4f6}
 .st{font-weight:600}.st.ok{color:#1a7f37}.st.skipped{color:#57606a}.st.failed{color:#c62828}
-.reason{color:#c62828;font-size:.85em;min-width:18em;max-width:36em}code{background:#f3f4f6;padding:0 .2em}
+.reason{color:#c62828;font-size:.85em;min-width:14em;max-width:36em}code{background:#f3f4f6;padding:0 .2em}
 .muted{color:#57606a}
 )";
 
@@ -574,7 +573,7 @@ std::string thumbnail_svg(const Sketch& sketch, const IndexOptions& options) {
     append_int(d, std::lround((sketch.hi.y() - bend.end.y()) * scale));
   }
   const long w = std::lround(size.x() * scale), h = std::lround(size.y() * scale);
-  const double px = static_cast<double>(options.thumbnail_px) / options.thumbnail_units;
+  const double px = std::min(options.thumbnail_width_px / (w + 6.0), options.thumbnail_height_px / (h + 6.0));
   std::string svg = fmt::format("<svg viewBox=\"-3 -3 {} {}\" width=\"{}\" height=\"{}\">", w + 6, h + 6,
                                 std::lround((w + 6) * px), std::lround((h + 6) * px));
   svg += "<path class=\"o\" d=\"" + outer + holes + "\"/>";

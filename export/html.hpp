@@ -106,7 +106,9 @@ struct BatchFacts {
 };
 
 struct IndexOptions {
-  int thumbnail_px = 120;  ///< the thumbnail's larger side on screen, CSS pixels
+  /// The box a thumbnail is fitted into on screen, CSS pixels.
+  int thumbnail_width_px = 110;
+  int thumbnail_height_px = 66;
   /// Thumbnail coordinates are whole units of 1/thumbnail_units of the part's larger side.
   int thumbnail_units = 200;
   int thumbnail_contour_points = 80;  ///< most points per contour in a thumbnail
