@@ -13,7 +13,10 @@ if(BLANKFLAT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # std::function members of libstdc++'s regex automaton as maybe uninitialized.
   set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-target_link_libraries(test_support PUBLIC Catch2::Catch2 blankflat::mesh nlohmann_json::nlohmann_json)
+# The tests decode rsvg-convert's and chromium's PNGs with zlib to look at their pixels.
+find_package(ZLIB REQUIRED)
+target_link_libraries(test_support PUBLIC Catch2::Catch2 blankflat::mesh nlohmann_json::nlohmann_json
+                      PRIVATE ZLIB::ZLIB)
 target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_support PRIVATE
   BLANKFLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -40,10 +43,7 @@ blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh)
 blankflat_test(test_child_process SOURCES test_child_process.cpp LIBS blankflat::mesh)
 blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh)
 blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::flatten CGAL::CGAL)
-# test_export decodes rsvg-convert's PNGs with zlib to look at their pixels.
-find_package(ZLIB REQUIRED)
-blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL
-  ZLIB::ZLIB)
+blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)
 blankflat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli blankflat)
 blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::export
@@ -53,3 +53,5 @@ blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad nlohmann_json::
 blankflat_test(test_sheet_metal SOURCES test_sheet_metal.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)
 add_dependencies(test_sheet_metal blankflat)
 blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)
+blankflat_test(test_html SOURCES test_html.cpp LIBS blankflat::export nlohmann_json::nlohmann_json)
+add_dependencies(test_html blankflat)

@@ -1,11 +1,13 @@
 #include "support.hpp"
 
 #include <sys/wait.h>
+#include <zlib.h>
 
 #include <array>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 namespace blankflat::test {
 
@@ -13,18 +15,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A folder beside the checkout that CI must have and a fresh clone may lack.
+// Something CI must have and a fresh machine may lack: fails the test under CI=true, else
+// tells that the test is skipped.
+void missing(const std::string& what, const std::string& ci_hint, const std::string& skip_hint) {
+  const char* ci = std::getenv("CI");
+  if (ci != nullptr && std::string(ci) == "true") FAIL(what << " is missing; CI must have it " << ci_hint);
+  WARN("skipped: " << what << " is missing (" << skip_hint << ")");
+}
+
+// A folder beside the checkout.
 std::optional<fs::path> shared_folder(const fs::path& dir, const char* what) {
   if (fs::is_directory(dir)) return dir;
-  const char* ci = std::getenv("CI");
-  if (ci != nullptr && std::string(ci) == "true") {
-    FAIL("the " << what << " folder " << dir << " is missing; CI must have it beside the checkout");
-  }
-  WARN("skipped: the " << what << " folder " << dir << " is missing (it lives beside the checkout)");
+  missing(std::string("the ") + what + " folder " + dir.string(), "beside the checkout", "it lives beside the checkout");
   return std::nullopt;
 }
 
 }  // namespace
+
+std::optional<fs::path> chromium() {
+  std::string found;
+  if (run("command -v chromium", &found) == 0 && !found.empty()) {
+    found.erase(found.find_last_not_of("\n") + 1);
+    return fs::path(found);
+  }
+  missing("chromium", "(scripts/install-deps installs it)", "scripts/install-deps installs it");
+  return std::nullopt;
+}
 
 std::optional<fs::path> cad_data_dir() { return shared_folder(BLANKFLAT_CAD_DATA_DIR, "real parts"); }
 
@@ -67,6 +83,63 @@ int run(const std::string& command, std::string* output) {
   const int status = pclose(pipe);
   if (output != nullptr) *output = text;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+Image read_png(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+  auto be32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    for (size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  Image image;
+  int depth = 0, type = 0, interlace = 0;
+  std::string idat;
+  for (size_t at = 8; at + 12 <= bytes.size();) {
+    const std::uint32_t len = be32(at);
+    const std::string kind = bytes.substr(at + 4, 4);
+    if (kind == "IHDR") {
+      image.width = static_cast<int>(be32(at + 8));
+      image.height = static_cast<int>(be32(at + 12));
+      depth = static_cast<unsigned char>(bytes[at + 16]);
+      type = static_cast<unsigned char>(bytes[at + 17]);
+      interlace = static_cast<unsigned char>(bytes[at + 20]);
+    } else if (kind == "IDAT") {
+      idat += bytes.substr(at + 8, len);
+    }
+    at += 12 + len;
+  }
+  REQUIRE(depth == 8);
+  REQUIRE((type == 6 || type == 2));
+  REQUIRE(interlace == 0);
+  const size_t channels = type == 6 ? 4 : 3;
+  const size_t stride = channels * static_cast<size_t>(image.width);
+  std::vector<unsigned char> raw(static_cast<size_t>(image.height) * (stride + 1));
+  uLongf size = raw.size();
+  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
+  REQUIRE(size == raw.size());
+  // Each row starts with its filter: none, sub, up, average or Paeth (PNG specification, 9).
+  std::vector<int> previous(stride, 0), row(stride);
+  for (int y = 0; y < image.height; ++y) {
+    const unsigned char* line = raw.data() + static_cast<size_t>(y) * (stride + 1);
+    for (size_t i = 0; i < stride; ++i) {
+      const int a = i >= channels ? row[i - channels] : 0;
+      const int b = previous[i];
+      const int c = i >= channels ? previous[i - channels] : 0;
+      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+      const int paeth = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      const int predictor = std::array{0, a, b, (a + b) / 2, paeth}.at(line[0]);
+      row[i] = (line[1 + i] + predictor) & 0xff;
+    }
+    for (int x = 0; x < image.width; ++x) {
+      const size_t at = channels * static_cast<size_t>(x);
+      image.rgba.push_back({row[at], row[at + 1], row[at + 2], channels == 4 ? row[at + 3] : 255});
+    }
+    previous = row;
+  }
+  return image;
 }
 
 std::string quoted(const std::filesystem::path& path) {

@@ -1,10 +1,12 @@
 #pragma once
 // What the tests share: where the real parts and samples are, and how to run the tools.
 
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace blankflat::test {
 
@@ -16,6 +18,10 @@ std::optional<std::filesystem::path> cad_data_dir();
 /// The folder of files that crash OpenCASCADE's readers (../shared/data/crashes), with the
 /// same rule when it is missing.
 std::optional<std::filesystem::path> crash_data_dir();
+
+/// The headless browser (Debian's chromium) for the HTML tests, with the same rule when it is
+/// missing: a failure under CI, else a skip with a message and nullopt.
+std::optional<std::filesystem::path> chromium();
 
 /// The project's samples/ folder.
 std::filesystem::path samples_dir();
@@ -35,6 +41,15 @@ int run(const std::string& command, std::string* output = nullptr);
 /// What ezdxf (an independent reader) finds in a DXF file: tests/dxf_roundtrip.py's JSON.
 /// Fails the test when the script fails.
 nlohmann::json read_dxf(const std::filesystem::path& dxf);
+
+/// The pixels of a PNG as rsvg-convert and chromium write them: 8-bit RGBA or RGB, not
+/// interlaced (read with zlib); anything else fails the test.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::array<int, 4>> rgba;  ///< rows from the top; alpha 0 is background
+  const std::array<int, 4>& at(int x, int y) const { return rgba[static_cast<size_t>(y) * width + x]; }
+};
+Image read_png(const std::filesystem::path& p);
 
 /// `path` in single quotes, for a shell command.
 std::string quoted(const std::filesystem::path& path);

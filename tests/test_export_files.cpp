@@ -1,8 +1,6 @@
 // SVG, strain map, flat mesh and report files, checked by reading them back (and rendering the
 // SVGs with rsvg-convert, an independent renderer).
 
-#include <zlib.h>
-
 #include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -64,69 +62,6 @@ std::filesystem::path render_png(const std::filesystem::path& svg, double dpi = 
 // Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
 std::pair<int, int> render(const std::filesystem::path& svg) { return png_size(render_png(svg)); }
 
-// The pixels of a PNG as rsvg-convert writes them: 8-bit RGBA (or RGB), not interlaced.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::array<int, 4>> rgba;  ///< rows from the top; alpha 0 is background
-  const std::array<int, 4>& at(int x, int y) const { return rgba[static_cast<size_t>(y) * width + x]; }
-};
-
-Image read_png(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  REQUIRE(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
-  auto be32 = [&](size_t at) {
-    std::uint32_t v = 0;
-    for (size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
-    return v;
-  };
-  Image image;
-  int depth = 0, type = 0, interlace = 0;
-  std::string idat;
-  for (size_t at = 8; at + 12 <= bytes.size();) {
-    const std::uint32_t len = be32(at);
-    const std::string kind = bytes.substr(at + 4, 4);
-    if (kind == "IHDR") {
-      image.width = static_cast<int>(be32(at + 8));
-      image.height = static_cast<int>(be32(at + 12));
-      depth = static_cast<unsigned char>(bytes[at + 16]);
-      type = static_cast<unsigned char>(bytes[at + 17]);
-      interlace = static_cast<unsigned char>(bytes[at + 20]);
-    } else if (kind == "IDAT") {
-      idat += bytes.substr(at + 8, len);
-    }
-    at += 12 + len;
-  }
-  REQUIRE(depth == 8);
-  REQUIRE((type == 6 || type == 2));
-  REQUIRE(interlace == 0);
-  const size_t channels = type == 6 ? 4 : 3;
-  const size_t stride = channels * static_cast<size_t>(image.width);
-  std::vector<unsigned char> raw(static_cast<size_t>(image.height) * (stride + 1));
-  uLongf size = raw.size();
-  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
-  REQUIRE(size == raw.size());
-  // Each row starts with its filter: none, sub, up, average or Paeth (PNG specification, 9).
-  std::vector<int> previous(stride, 0), row(stride);
-  for (int y = 0; y < image.height; ++y) {
-    const unsigned char* line = raw.data() + static_cast<size_t>(y) * (stride + 1);
-    for (size_t i = 0; i < stride; ++i) {
-      const int a = i >= channels ? row[i - channels] : 0;
-      const int b = previous[i];
-      const int c = i >= channels ? previous[i - channels] : 0;
-      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-      const int paeth = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-      const int predictor = std::array{0, a, b, (a + b) / 2, paeth}.at(line[0]);
-      row[i] = (line[1 + i] + predictor) & 0xff;
-    }
-    for (int x = 0; x < image.width; ++x) {
-      const size_t at = channels * static_cast<size_t>(x);
-      image.rgba.push_back({row[at], row[at + 1], row[at + 2], channels == 4 ? row[at + 3] : 255});
-    }
-    previous = row;
-  }
-  return image;
-}
 
 // How far (0-255 per channel, the largest) a pixel's colour is from #rrggbb.
 int colour_distance(const std::array<int, 4>& px, int hexcode) {
