@@ -230,7 +230,7 @@ std::string given_options(CLI::App* command) {
     if (option->count() == 0 || option->get_positional() || option->get_name() == "--output") continue;
     const std::string name = option->get_name(false, true);
     text += (text.empty() ? "" : " ") + name.substr(0, name.find(','));
-    if (option->get_type_size() != 0) {
+    if (option->get_expected_max() != 0) {  // a flag tells by its name alone
       for (const std::string& result : option->results()) text += " " + result;
     }
   }

@@ -210,10 +210,10 @@ double round_length(double most) {
 // Styles shared by both pages: system fonts only, nothing fetched.
 constexpr const char* kStyle = R"(body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:1.5em;color:#1d1d1f;background:#fff}
 h1{font-size:1.5em;margin:0 0 .3em}h2{font-size:1.15em;margin:1.6em 0 .5em}
-table{border-collapse:collapse;font-size:.9em}th,td{padding:.25em .6em;border-bottom:1px solid #ddd;text-align:left;vertical-align:middle}
+table{border-collapse:collapse;font-size:.88em}th,td{padding:.25em .45em;border-bottom:1px solid #ddd;text-align:left;vertical-align:middle}
 td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}td.n{white-space:nowrap}th{background:#f3f4f6}
 .st{font-weight:600}.st.ok{color:#1a7f37}.st.skipped{color:#57606a}.st.failed{color:#c62828}
-.reason{color:#c62828;font-size:.85em;min-width:14em;max-width:36em}code{background:#f3f4f6;padding:0 .2em}
+.reason{color:#c62828;font-size:.85em;min-width:12em;max-width:36em}code{background:#f3f4f6;padding:0 .2em}
 .muted{color:#57606a}
 )";
 
@@ -670,7 +670,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows, con
       << "#parts th[data-key]{cursor:pointer;user-select:none}#parts th[aria-sort=ascending]::after{content:\" \\25B2\"}"
          "#parts th[aria-sort=descending]::after{content:\" \\25BC\"}\n"
          "#parts tr[data-href]{cursor:pointer}#parts tbody tr:hover{background:#f6f8fa}\n"
-         "td.thumb{padding:2px 6px}td.thumb svg{display:block}\n"
+         "td.thumb{padding:2px 6px}td.thumb svg{display:block}td.name{min-width:13em;max-width:20em;overflow-wrap:anywhere}\n"
          ".o{fill:#e3ebf5;stroke:#222;stroke-width:1.5;fill-rule:evenodd}.h{fill:none;stroke:#d01c1c;stroke-width:1.2}"
          ".u,.d{fill:none;stroke-width:1.2;stroke-dasharray:6 3}.u{stroke:#1a9850}.d{stroke:#2166ac}\n"
          ".counts span{margin-right:1em}#controls{margin:1em 0}#controls input{width:18em}\n"
@@ -684,7 +684,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows, con
       << (facts.runs > 1 ? fmt::format(" ({} runs, their times added)", facts.runs) : std::string()) << "</dd>\n";
   out << "<dt>parts per minute</dt><dd id=\"rate\">"
       << (facts.elapsed_seconds > 0.0 && ran > 0 ? fmt::format("{:.1f}", ran * 60.0 / facts.elapsed_seconds) : "\u2014")
-      << (ran > 0 ? fmt::format(" ({} parts made, {} of work)", ran, duration(work)) : std::string()) << "</dd>\n";
+      << (ran > 0 ? fmt::format(" ({} parts run, {} of work)", ran, duration(work)) : std::string()) << "</dd>\n";
   out << "<dt>options</dt><dd id=\"options\"><code>" << escape_markup(facts.options.empty() ? "defaults" : facts.options)
       << "</code></dd>\n</dl>\n";
   out << "<div id=\"controls\" hidden><label>status <select id=\"status\"><option value=\"\">all</option>"
@@ -710,7 +710,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows, con
     const std::string href = row.link.empty() ? std::string() : escape_markup(url_path(row.link));
     out << "<tr class=\"part\" data-status=\"" << status << "\"";
     if (!href.empty()) out << " data-href=\"" << href << "\"";
-    out << "><td class=\"thumb\">" << thumbnail_svg(row.sketch, options) << "</td><td>";
+    out << "><td class=\"thumb\">" << thumbnail_svg(row.sketch, options) << "</td><td class=\"name\">";
     if (href.empty()) {
       out << escape_markup(row.name);
     } else {
