@@ -303,11 +303,14 @@ std::string drawing_svg(const Sketch& sketch, double margin) {
     }
     return d;
   };
+  // On screen it fits a box of 960 x 560 px (narrower windows shrink it, keeping its shape).
+  const double px = std::min(960.0 / width, 560.0 / height);
   std::string svg = fmt::format(
-      "<svg id=\"drawing\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {0} {1}\" data-width-mm=\"{2}\" "
-      "data-height-mm=\"{3}\" data-margin-mm=\"{4}\" role=\"img\" aria-label=\"the blank, sizes in mm\">\n",
+      "<svg id=\"drawing\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {0} {1}\" width=\"{5}\" "
+      "height=\"{6}\" data-width-mm=\"{2}\" data-height-mm=\"{3}\" data-margin-mm=\"{4}\" role=\"img\" "
+      "aria-label=\"the blank, sizes in mm\">\n",
       short_number(width, 3), short_number(height, 3), short_number(size.x(), 3), short_number(size.y(), 3),
-      short_number(margin, 3));
+      short_number(margin, 3), std::lround(width * px), std::lround(height * px));
   svg += fmt::format("<path class=\"outline\" fill-rule=\"evenodd\" d=\"{}{}\"/>\n", d_of(sketch.outer), d_of(sketch.holes));
   if (!sketch.holes.empty()) svg += fmt::format("<path class=\"holes\" d=\"{}\"/>\n", d_of(sketch.holes));
   const std::string dash = short_number(larger / 60.0, 3), gap = short_number(larger / 200.0, 3);
@@ -357,12 +360,12 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
       << "<title>" << escape_markup(name) << " \u2014 blankflat</title>\n<style>\n"
       << kStyle
-      << "#drawing{display:block;width:100%;max-width:1000px;max-height:75vh;border:1px solid #ddd;background:#fafafa}\n"
+      << "#drawing{display:block;max-width:100%;height:auto;border:1px solid #ddd;background:#fafafa}\n"
          "#drawing .outline{fill:#e3ebf5;stroke:#000}#drawing .holes{fill:none;stroke:#d01c1c}\n"
          "#drawing path,#drawing line{stroke-width:1.5px;vector-effect:non-scaling-stroke}\n"
          "#drawing .bend.up{stroke:#1a9850}#drawing .bend.down{stroke:#2166ac}#drawing .bend-no{fill:#333}\n"
          "#drawing #drawing-scale line{stroke:#000}#drawing text{font-family:system-ui,sans-serif}\n"
-         ".strain svg{display:block;width:100%;max-width:1000px;height:auto}\n"
+         ".strain svg{display:block;width:760px;max-width:100%;height:auto}\n"
          "ul.warnings li{margin:.3em 0}\n</style>\n</head>\n<body>\n";
   out << "<h1>" << escape_markup(name) << "</h1>\n";
   if (!input.empty()) out << "<p class=\"muted\">" << escape_markup(input) << "</p>\n";
