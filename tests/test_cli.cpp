@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -279,16 +280,41 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   // Parts that must be refused or crash OpenCASCADE, and parts that must go through.
   CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
   CHECK(parts.at("cad/occt_corrupted_solids.stp")["status"] == "failed");
-  // Flat patterns of a thousand percent strain and more: refused, not written as blanks.
-  for (const char* nonsense : {"cad/occt_rhino_vz387_panel.igs", "cad/occt_t4_panel_unsewn.stp"}) {
-    INFO(nonsense);
-    CHECK(parts.at(nonsense)["status"] == "failed");
-    CHECK_THAT(parts.at(nonsense)["error"].get<std::string>(), Contains("beyond --max-strain 25 %"));
+  // docs/real_parts.md: a row per real part with what it gives, checked here.
+  std::ifstream table(blankflat::test::samples_dir().parent_path() / "docs" / "real_parts.md");
+  REQUIRE(table);
+  size_t rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    std::vector<std::string> cells;
+    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos; start = bar + 2) {
+      std::string cell = line.substr(start, bar - start);
+      cell.erase(0, cell.find_first_not_of(' '));
+      cells.push_back(cell);
+    }
+    if (line.rfind("| ", 0) != 0 || cells.size() != 6 || (cells[1] != "ok" && cells[1] != "refused")) continue;
+    ++rows;
+    INFO(line);
+    const json& part = parts.at("cad/" + cells[0]);
+    INFO(part.dump());
+    if (cells[1] == "ok") {
+      REQUIRE(part["status"] == "ok");
+      double width = 0.0, height = 0.0, area = 0.0, rms = 0.0;
+      REQUIRE(std::sscanf(cells[2].c_str(), "%lf x %lf", &width, &height) == 2);
+      REQUIRE(std::sscanf(cells[3].c_str(), "%lf", &area) == 1);
+      REQUIRE(std::sscanf(cells[4].c_str(), "%lf", &rms) == 1);
+      const json& figures = part["figures"];
+      CHECK(figures["bbox_mm"][0].get<double>() == Approx(width).epsilon(0.005));
+      CHECK(figures["bbox_mm"][1].get<double>() == Approx(height).epsilon(0.005));
+      CHECK(figures["area_mm2"].get<double>() == Approx(area).epsilon(0.005));
+      CHECK(figures["strain_rms_percent"].get<double>() <= rms + 0.01);
+    } else {
+      const size_t open = cells[5].find('`'), close = cells[5].find('`', open + 1);
+      REQUIRE(close != std::string::npos);
+      CHECK(part["status"] == "failed");
+      CHECK_THAT(part["error"].get<std::string>(), Contains(cells[5].substr(open + 1, close - open - 1)));
+    }
   }
-  for (const char* good : {"cad/occt_cylinder_patch_cax.stp", "cad/occt_cone_band_face.stp",
-                           "cad/occt_extrusion_strip_w8.igs", "cad/mightyzap_ir-mb03-a_bracket.step"}) {
-    CHECK(parts.at(good)["status"] == "ok");
-  }
+  CHECK(rows == real_parts);
   for (const fs::path& file : files_under(out / "run")) {
     CHECK(file.filename().string().find(".tmp.") == std::string::npos);
   }
