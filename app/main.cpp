@@ -132,7 +132,7 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       ->check(kPositive);
   add("--dxf-version", raw.dxf_version, "DXF flavour: R2000 (LWPOLYLINE) or R12 (POLYLINE)")
       ->check(CLI::IsMember({"R2000", "R12"}, CLI::ignore_case));
-  add("--orient", raw.orient, "blank rotation: min-rect (long side on X), keep, or direction")
+  add("--orient", raw.orient, "blank rotation: min-rect (long side on X), keep (as the flattening laid it, unrotated), or direction")
       ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
   add("--rolling-direction", raw.rolling_direction, "3D direction X Y Z laid along X (implies --orient direction)")
       ->expected(3);

@@ -388,7 +388,7 @@ CadFormat check_cad_file(const fs::path& path) {
   const CadFormat format = detect_cad_format(path);
   if (format == CadFormat::unknown) {
     throw Error(name + ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
-                "export the part as STEP (AP203/AP214/AP242) or IGES");
+                "export the part as STEP (AP203/AP214/AP242) or IGES, or give a mesh as .obj, .off, .stl or .ply");
   }
   const bool step = format == CadFormat::step;
   const std::string broken = step ? find_step_broken_reference(path) : find_iges_broken_structure(path);

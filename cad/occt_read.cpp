@@ -60,6 +60,25 @@ std::string step_unit(STEPControl_Reader& reader) {
   return units;
 }
 
+// The IGES version a global section's version flag names (IGES 5.3, global parameter 23).
+std::string iges_version(int flag) {
+  static const char* const names[] = {"1.0", "ANSI Y14.26M-1981", "2.0", "3.0", "ASME/ANSI Y14.26M-1987", "4.0",
+                                      "ASME Y14.26M-1989", "5.0", "5.1", "5.2", "5.3"};
+  const std::string number = "version flag " + std::to_string(flag);
+  return flag >= 1 && flag <= 11 ? std::string(names[flag - 1]) + " (" + number + ")" : number;
+}
+
+// The length unit of an IGES file: its unit name, else the one its unit flag stands for
+// (global parameters 15 and 14), said to be assumed when the file names none.
+std::string iges_unit(const IGESData_GlobalSection& global) {
+  if (!global.UnitName().IsNull() && global.UnitName()->Length() > 0) return global.UnitName()->ToCString();
+  static const char* const names[] = {"IN", "MM", "", "FT", "MI", "M", "KM", "MIL", "UM", "CM", "UIN"};
+  const int flag = global.UnitFlag();
+  const std::string unit = flag >= 1 && flag <= 11 ? names[flag - 1] : "";
+  return (unit.empty() ? "an unknown unit" : unit) + " (assumed: the file names no unit, its unit flag is " +
+         std::to_string(flag) + ")";
+}
+
 // Counts the roots and transfers them; returns the translated shape: the one shape, or a
 // compound of them all. Built here rather than by OneShape(), which adds the null shapes of
 // roots that translated to nothing to its compound and crashes there.
@@ -150,8 +169,8 @@ ReadShape read_shape(const fs::path& path) {
         throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
       }
       const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
-      out.schema = "IGES 5.x flag " + std::to_string(global.IGESVersion());
-      if (!global.UnitName().IsNull()) out.file_unit = global.UnitName()->ToCString();
+      out.schema = iges_version(global.IGESVersion());
+      out.file_unit = iges_unit(global);
       shape = transfer(reader, out);
     });
   }

@@ -200,6 +200,30 @@ TEST_CASE("errors are one line on stderr with documented exit codes", "[cli]") {
 
   CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) == 2);  // a wrong option value, before any reading
   CHECK(output.find("--thickness") != std::string::npos);
+
+  // A file of no format blankflat reads is told every format it does read.
+  const fs::path notes = out / "notes.txt";
+  std::ofstream(notes) << "a list of parts\n";
+  CHECK(run(exe() + " flatten " + quoted(notes) + " -o " + quoted(out / "o"), &output) == 1);
+  for (const char* format : {"STEP", "IGES", ".obj", ".off", ".stl", ".ply"}) CHECK_THAT(output, Contains(format));
+}
+
+TEST_CASE("info names an IGES file's version, and the unit it assumed when the file names none", "[cli]") {
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  std::string output;
+  REQUIRE(run(exe() + " info " + quoted(*cad / "occt_ansa_body_faces.igs"), &output) == 0);
+  CHECK_THAT(output, Contains(": IGES 5.1 (version flag 9), written in MM;"));
+  // Its global section gives neither a unit name nor a valid flag; OpenCASCADE takes inches.
+  REQUIRE(run(exe() + " info " + quoted(*cad / "occt_bad_header.igs"), &output) == 0);
+  CHECK_THAT(output, Contains(": IGES 5.2 (version flag 10), written in IN (assumed: the file names no unit"));
+  CHECK_THAT(output, !Contains("IGES IGES"));
+}
+
+TEST_CASE("the help says what --orient keep keeps", "[cli]") {
+  std::string output;
+  REQUIRE(run(exe() + " flatten --help", &output) == 0);
+  CHECK_THAT(output, Contains("keep (as the flattening laid it, unrotated)"));
 }
 
 TEST_CASE("the same part moved gives the same blank figures", "[cli]") {
