@@ -25,8 +25,15 @@ target_compile_definitions(test_support PRIVATE
   BLANKFLAT_PYTHON="${BLANKFLAT_PYTHON}")
 
 # blankflat_test(NAME SOURCES ... LIBS ...): one Catch2 program, each case its own CTest test.
+# A ';' in a test's name splits it into CTest tests that run nothing and pass: refuse it.
 function(blankflat_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  foreach(source IN LISTS T_SOURCES)
+    file(STRINGS ${source} split_names REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(split_names)
+      message(FATAL_ERROR "${source}: a test name holds ';', which CTest splits: ${split_names}")
+    endif()
+  endforeach()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE test_support ${T_LIBS})
   catch_discover_tests(${name} PROPERTIES ENVIRONMENT "BLANKFLAT_EXE=${PROJECT_BINARY_DIR}/app/blankflat")

@@ -163,7 +163,7 @@ TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   CHECK(info.faces.size() == 16);
 }
 
-TEST_CASE("info tells each face's role (side A or B; bend with its inner radius; edge face; hole wall)", "[cad]") {
+TEST_CASE("info tells each face's role (side A or B, bend with its inner radius, edge face, hole wall)", "[cad]") {
   // strip_z (samples/generate_samples.cpp): a Z section t 1.5 with flats 40/30/50 and two
   // 90 degree bends of inner radius 2, extruded 30 mm. Each side has every flat once and one
   // face of each bend (the inner face of one, the outer of the other).
@@ -458,6 +458,7 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
     CHECK(there.max_edge_length == here.max_edge_length);
     CHECK(there.read_seconds > 0.0);  // timed in the reader process, sent back with the mesh
     CHECK(there.tessellate_seconds > 0.0);
+    CHECK(there.folded_points == here.folded_points);
     CHECK(there.warnings == here.warnings);
     CHECK(nlohmann::json(describe_isolated(file)) == nlohmann::json(describe(file)));
   }

@@ -135,7 +135,7 @@ TEST_CASE("arc fitting keeps every point within the tolerance", "[export][fit]")
   }
 }
 
-TEST_CASE("an arc that hardly leaves its chord is written as lines; true arcs stay arcs", "[export][fit]") {
+TEST_CASE("an arc that hardly leaves its chord is written as lines, and true arcs stay arcs", "[export][fit]") {
   const double tol = 0.01;
   auto on_arc = [](double r, double from, double to, int n, const std::function<double(double)>& off) {
     std::vector<Vector2d> p;
@@ -355,7 +355,7 @@ TEST_CASE("a 3D direction is aligned with X through the flat map", "[export][ori
   CHECK_THROWS_AS(orient_blanks(part.mesh, xy, options), Error);
 }
 
-TEST_CASE("keep leaves one blank as solved; a mirrored one is turned face up", "[export][orient]") {
+TEST_CASE("keep leaves one blank as solved, and a mirrored one is turned face up", "[export][orient]") {
   const Plate plate;
   const FlatPart part = plate.make();
   OrientOptions keep;

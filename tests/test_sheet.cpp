@@ -192,7 +192,7 @@ TEST_CASE("two separate sheets become two Sheets with their own vertices", "[she
   }
 }
 
-TEST_CASE("a sliver gap between two faces is stitched; a degenerate triangle is dropped", "[sheet]") {
+TEST_CASE("a sliver gap between two faces is stitched, and a degenerate triangle is dropped", "[sheet]") {
   // Two strips meshed with different spacing, 0.002 mm apart: a crack with T-junctions.
   const TriMesh lower = flat_grid({0, 0, 0}, 5, 2, 2.0, 2.5);
   const TriMesh upper = flat_grid({0, 5.002, 0}, 7, 2, 10.0 / 7, 2.5);
@@ -412,7 +412,7 @@ TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the la
 // BRepMesh folds the cone band's tessellation over itself at a few points (their angles miss
 // 360 degrees by up to 0.8 rad, which no chart can make flat): the blank is distorted there,
 // and the warning says so.
-TEST_CASE("real part: the periodic cone band is cut along a generator; its folds are warned about", "[sheet][flatten][cad]") {
+TEST_CASE("real part: the periodic cone band is cut along a generator, and its folds are warned about", "[sheet][flatten][cad]") {
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_sheet(*dir / "occt_cone_band_face.stp");
