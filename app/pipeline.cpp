@@ -26,6 +26,7 @@ struct LoadedPart {
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
   int solids = 0;  ///< sheet-metal solids developed (their thickness is measured or confirmed)
+  int folded_points = 0;  ///< where the tessellation folded over itself (CadSheet::folded_points)
   std::vector<std::string> warnings;
 };
 
@@ -51,6 +52,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.solids = sheet.solids;
   part.read_seconds = sheet.read_seconds;
   part.tessellate_seconds = sheet.tessellate_seconds;
+  part.folded_points = sheet.folded_points;
   part.warnings = std::move(sheet.warnings);
   return part;
 }
@@ -165,10 +167,18 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   const Distortion& strain = flat.result.distortion;
   if (options.max_strain_percent > 0 && !(strain.strain_rms_percent <= options.max_strain_percent)) {
-    throw Error(fmt::format("the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond --max-strain "
-                            "{:g} %: this surface does not lie flat, so no blank of it is right; develop a smaller "
-                            "region with --faces, or raise --max-strain if the material can take it",
-                            strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent));
+    const std::string figures = fmt::format("the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond "
+                                            "--max-strain {:g} %: ",
+                                            strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent);
+    // A folded tessellation, not the surface, may be what cannot lie flat.
+    if (loaded.folded_points > 0) {
+      throw Error(figures + fmt::format("the surface's tessellation folds over itself at {} points, so no blank of it is "
+                                        "right; try another --deflection or --max-edge, or repair the surface in the CAD "
+                                        "system (its parameter lines may cross)",
+                                        loaded.folded_points));
+    }
+    throw Error(figures + "this surface does not lie flat, so no blank of it is right; develop a smaller region with "
+                          "--faces, or raise --max-strain if the material can take it");
   }
   ReportInfo info{input.string(), loaded.warnings, options.contours.tolerance, loaded.bends, loaded.thickness,
                   options.density};

@@ -244,30 +244,33 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
   const auto length = [&face](const EdgeKey& e) { return (face.points[e.first] - face.points[e.second]).squaredNorm(); };
   // Plenty for any face: each pass halves the long edges.
   for (int pass = 0; pass < 64; ++pass) {
-    std::map<EdgeKey, int> uses;
-    for (const auto& t : face.triangles) {
-      for (int j = 0; j < 3; ++j) ++uses[edge_key(t[j], t[(j + 1) % 3])];
+    std::map<EdgeKey, std::vector<int>> on_edge;  // the triangles on each edge
+    for (size_t t = 0; t < face.triangles.size(); ++t) {
+      for (int j = 0; j < 3; ++j) on_edge[edge_key(face.triangles[t][j], face.triangles[t][(j + 1) % 3])].push_back(static_cast<int>(t));
     }
     const auto splittable = [&](const EdgeKey& e) {
-      return uses.at(e) > 1 && face.on_edges.count({e.first, e.second}) == 0;
+      return on_edge.at(e).size() > 1 && face.on_edges.count({e.first, e.second}) == 0;
     };
     std::map<EdgeKey, int> midpoint;
-    for (const auto& [e, n] : uses) {
-      if (splittable(e) && length(e) > limit) midpoint.emplace(e, -1);
+    std::vector<int> waiting;  // triangles on an edge to split, whose longest edge must be split too
+    for (const auto& [e, triangles] : on_edge) {
+      if (splittable(e) && length(e) > limit) {
+        midpoint.emplace(e, -1);
+        waiting.insert(waiting.end(), triangles.begin(), triangles.end());
+      }
     }
     if (midpoint.empty()) return true;
-    // Closure: a triangle with a split edge has its longest splittable edge split too.
-    for (bool grew = true; grew;) {
-      grew = false;
-      for (const auto& t : face.triangles) {
-        EdgeKey longest{-1, -1};
-        bool has_split = false;
-        for (int j = 0; j < 3; ++j) {
-          const EdgeKey e = edge_key(t[j], t[(j + 1) % 3]);
-          has_split = has_split || midpoint.count(e) > 0;
-          if (splittable(e) && (longest.first < 0 || length(e) > length(longest))) longest = e;
-        }
-        if (has_split && longest.first >= 0 && midpoint.emplace(longest, -1).second) grew = true;
+    while (!waiting.empty()) {
+      const auto& t = face.triangles[waiting.back()];
+      waiting.pop_back();
+      EdgeKey longest{-1, -1};
+      for (int j = 0; j < 3; ++j) {
+        const EdgeKey e = edge_key(t[j], t[(j + 1) % 3]);
+        if (splittable(e) && (longest.first < 0 || length(e) > length(longest))) longest = e;
+      }
+      if (longest.first >= 0 && midpoint.emplace(longest, -1).second) {
+        const std::vector<int>& next = on_edge.at(longest);
+        waiting.insert(waiting.end(), next.begin(), next.end());
       }
     }
     if (face.points.size() - first_added + midpoint.size() > max_added) return false;
@@ -275,9 +278,14 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
       const Eigen::Vector2d& b = face.uv[e.second];
       const Eigen::Vector2d a = end_towards(face, e.first, b);
       const Eigen::Vector2d uv = 0.5 * (a + end_towards(face, e.second, a));
+      const Eigen::Vector3d point = surface_at(uv);
+      // The middle in parameters should be near the middle on the surface; where it is not,
+      // the parameters are too uneven for splitting to converge.
+      const double half = 0.8 * std::sqrt(length(e));
+      if (!((point - face.points[e.first]).norm() < half && (point - face.points[e.second]).norm() < half)) return false;
       node = static_cast<int>(face.points.size());
       face.uv.push_back(uv);
-      face.points.push_back(surface_at(uv));
+      face.points.push_back(point);
     }
     std::vector<std::array<int, 3>> cut;
     cut.reserve(face.triangles.size() * 2);

@@ -79,7 +79,9 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge);
 /// only (the face's boundary) and those `on_edges` are never split.
 /// Unlike refine_in_parameters this needs no roughly isometric plane, so it serves faces
 /// whose parameters are far from lengths (poles, apexes, squeezed B-splines), starting from
-/// a triangulation that is fair on the surface. Returns false when it stopped at max_added.
+/// a triangulation that is fair on the surface. Returns false, with the face possibly half
+/// refined, when it would pass max_added nodes or a parameter midpoint lies far from the
+/// middle on the surface (parameters too uneven for splitting to converge).
 bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
                       const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& surface_at);
 

@@ -126,6 +126,7 @@ std::string encode(const CadSheet& sheet) {
   out.put(sheet.max_edge_length);
   out.put(sheet.read_seconds);
   out.put(sheet.tessellate_seconds);
+  out.put(sheet.folded_points);
   out.put(sheet.warnings.size());
   for (const std::string& warning : sheet.warnings) out.put(warning);
   return out.take();
@@ -176,6 +177,7 @@ CadSheet decode(std::string_view bytes) {
   sheet.max_edge_length = in.get<double>();
   sheet.read_seconds = in.get<double>();
   sheet.tessellate_seconds = in.get<double>();
+  sheet.folded_points = in.get<int>();
   sheet.warnings.resize(in.get<size_t>());
   for (std::string& warning : sheet.warnings) warning = in.get_string();
   if (!in.done()) throw std::length_error("trailing bytes");

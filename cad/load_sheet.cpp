@@ -253,7 +253,8 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
     throw Error(name + ": none of its faces could be tessellated (invalid or degenerate surfaces); "
                 "repair the part in the CAD system and export it again");
   }
-  if (const int curved = strongly_curved_vertices(sheet.mesh); curved > 0) {
+  sheet.folded_points = strongly_curved_vertices(sheet.mesh);
+  if (const int curved = sheet.folded_points; curved > 0) {
     sheet.warnings.push_back(plural(curved, "point") + " inside the mesh have triangles whose angles add up to far from "
                              "360 degrees (a tessellation folded over itself, or a cone's apex): the blank is distorted "
                              "around them; try another --deflection or --max-edge");

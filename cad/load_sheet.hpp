@@ -78,6 +78,9 @@ struct CadSheet {
   double max_edge_length = 0.0;     ///< the edge length limit in effect (mm, 0 = none)
   double read_seconds = 0.0;        ///< reading and translating the file
   double tessellate_seconds = 0.0;  ///< choosing, sewing and meshing the faces
+  /// Points inside the mesh whose triangles' angles add up to far from 360 degrees: where the
+  /// tessellation folded over itself (or a cone's apex). Also told in `warnings`.
+  int folded_points = 0;
   std::vector<std::string> warnings;  ///< things the user should know; the mesh is still usable
 };
 
