@@ -48,6 +48,14 @@ fs::path folder_name(const fs::path& folder) {
   return name.empty() ? fs::path("root") : name;
 }
 
+// A part's output folder: its file name with the extension joined by '_' (part_step/), so
+// the folder is not taken for a file and part.step beside part.igs keeps its own.
+fs::path part_folder(const fs::path& relative) {
+  std::string ext = relative.extension().string();
+  if (!ext.empty()) ext[0] = '_';
+  return relative.parent_path() / (relative.stem().string() + ext);
+}
+
 void add_input(const fs::path& input, const fs::path& base, std::vector<BatchPart>& parts);
 
 void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
@@ -74,12 +82,12 @@ void add_input(const fs::path& given, const fs::path& base, std::vector<BatchPar
     const fs::path name = folder_name(input);
     for (const auto& entry : fs::recursive_directory_iterator(input)) {
       if (entry.is_regular_file() && is_cad_file(entry.path())) {
-        parts.push_back({entry.path(), name / fs::relative(entry.path(), input)});
+        parts.push_back({entry.path(), name / part_folder(fs::relative(entry.path(), input))});
       }
     }
     return;
   }
-  parts.push_back({input, input.filename()});
+  parts.push_back({input, part_folder(input.filename())});
 }
 
 double seconds_since(Clock::time_point start) {
@@ -125,6 +133,8 @@ struct Record {
   bool refused = false;  // failed with an Error of the part's own: the same again on a rerun
   double seconds = 0.0;
   json figures = json::object();
+  /// The part as a user names it: its output folder's parent and its file name (cad/a.step).
+  std::string name() const { return (fs::path(output).parent_path() / fs::path(input).filename()).string(); }
 };
 
 json to_json(const Record& record) {
@@ -257,7 +267,7 @@ bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOption
 IndexRow index_row(const json& part, const fs::path& base, const fs::path& index_folder) {
   const Record record = record_from_json(part);
   IndexRow row;
-  row.name = record.output;
+  row.name = record.name();
   row.status = record.status;
   row.error = error_of_part(record);
   row.code = part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
@@ -473,12 +483,12 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
     if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
-      progress.part_done(records[i].output, records[i].status, "", 0.0);
+      progress.part_done(records[i].name(), records[i].status, "", 0.0);
     } else if (earlier != refused.end() && earlier->second.first.input == records[i].input &&
                fs::last_write_time(parts[i].input, ec) <= earlier->second.second && !ec) {
       records[i] = earlier->second.first;  // the same file and options: the same refusal
       records[i].seconds = 0.0;
-      progress.part_done(records[i].output, records[i].status, error_of_part(records[i]), 0.0);
+      progress.part_done(records[i].name(), records[i].status, error_of_part(records[i]), 0.0);
     } else {
       pending.push_back(i);
     }
@@ -533,7 +543,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
       close(worker.fd);
       Record& record = records[worker.index];
       finish_worker(worker, status, parts, options, pid, record);
-      progress.part_done(record.output, record.status, error_of_part(record), record.seconds);
+      progress.part_done(record.name(), record.status, error_of_part(record), record.seconds);
       it = workers.erase(it);
     }
     progress.tick();
@@ -621,7 +631,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
     out << counts_line(records) << "\n\n";
     for (const Record& record : records) {
       out << (record.status == "failed" ? "FAILED    " : record.status == "ok" ? "ok        " : "up to date")
-          << "  " << record.output;
+          << "  " << record.name();
       if (record.figures.contains("area_mm2")) out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";
       if (record.figures.contains("strain_rms_percent")) {
         out << "  strain rms " << figure_text(record.figures, "strain_rms_percent") << " %";

@@ -12,7 +12,9 @@ namespace blankflat::app {
 /// One part of a batch: where it is read from and where its outputs go under OUTDIR.
 struct BatchPart {
   std::filesystem::path input;
-  std::filesystem::path key;  ///< relative output folder: <folder name>/<path inside folder>
+  /// Relative output folder: <folder name>/<path inside the folder, the extension joined by '_'>
+  /// (cad/brackets/part_step for cad/brackets/part.step).
+  std::filesystem::path key;
 };
 
 /// Expands files, folders (searched recursively for STEP/IGES) and @list files (one path per

@@ -63,9 +63,14 @@ std::vector<fs::path> files_under(const fs::path& folder) {
   return files;
 }
 
-std::map<std::string, json> parts_by_output(const json& summary) {
+// A summary's parts by name: their output folder's parent and file name (samples/a.step).
+std::map<std::string, json> parts_by_name(const json& summary) {
   std::map<std::string, json> parts;
-  for (const json& part : summary["parts"]) parts[part["output"].get<std::string>()] = part;
+  for (const json& part : summary["parts"]) {
+    const fs::path name = fs::path(part["output"].get<std::string>()).parent_path() /
+                          fs::path(part["input"].get<std::string>()).filename();
+    parts[name.string()] = part;
+  }
   return parts;
 }
 
@@ -277,7 +282,7 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   INFO(output);
   CHECK(code == 1);  // some real parts are unreadable
   const json summary = read_json(out / "run" / "summary.json");
-  const auto parts = parts_by_output(summary);
+  const auto parts = parts_by_name(summary);
   size_t real_parts = 0;
   for (const auto& entry : fs::directory_iterator(*cad)) {
     const std::string ext = entry.path().extension().string();
@@ -286,7 +291,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   CHECK(parts.size() == real_parts + sample_parts().size());
   for (const auto& [key, part] : parts) {
     INFO(key << ": " << part.dump());
-    const fs::path folder = out / "run" / key;
+    const fs::path folder = out / "run" / part["output"].get<std::string>();
+    CHECK(folder.filename() == fs::path(key).stem().string() + "_" + fs::path(key).extension().string().substr(1));
     const std::string stem = fs::path(key).stem().string();
     if (part["status"] == "ok") {
       CHECK(fs::exists(folder / (stem + ".dxf")));
@@ -374,7 +380,7 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
 
   // A second run redoes nothing that is complete.
   REQUIRE(run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output) == 1);
-  const auto again = parts_by_output(read_json(out / "run" / "summary.json"));
+  const auto again = parts_by_name(read_json(out / "run" / "summary.json"));
   for (const auto& [key, part] : parts) {
     INFO(key);
     CHECK(again.at(key)["status"] == (part["status"] == "ok" ? "skipped" : "failed"));
@@ -389,9 +395,9 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     for (const json& part : shard["parts"]) seen.insert(part["output"].get<std::string>());
   }
   CHECK(seen.size() == parts.size());
-  for (const auto& [key, part] : parts) CHECK(seen.count(key) == 1);
+  for (const auto& [key, part] : parts) CHECK(seen.count(part["output"].get<std::string>()) == 1);
   REQUIRE(run(exe() + " summary " + quoted(out / "run"), &output) == 1);
-  const auto merged = parts_by_output(read_json(out / "run" / "summary.json"));
+  const auto merged = parts_by_name(read_json(out / "run" / "summary.json"));
   CHECK(merged.size() == parts.size());
   CHECK(fs::exists(out / "run" / "summary.txt"));
 }
@@ -427,7 +433,7 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
   }
   std::string output;
   REQUIRE(run(command, &output) == 1);  // the block sample is refused every time
-  const auto parts = parts_by_output(read_json(out / "summary.json"));
+  const auto parts = parts_by_name(read_json(out / "summary.json"));
   CHECK(parts.size() == sample_parts().size());
   int skipped = 0;
   for (const auto& [key, part] : parts) {
@@ -436,8 +442,8 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
     CHECK(part["status"] != "failed");
     skipped += part["status"] == "skipped" ? 1 : 0;
     const std::string stem = fs::path(key).stem().string();
-    CHECK(fs::exists(out / key / (stem + ".json")));
-    CHECK(fs::exists(out / key / (stem + ".dxf")));
+    CHECK(fs::exists(out / part["output"].get<std::string>() / (stem + ".json")));
+    CHECK(fs::exists(out / part["output"].get<std::string>() / (stem + ".dxf")));
   }
   CHECK(skipped >= 1);
 }
@@ -509,7 +515,7 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   const auto batch = [&](const std::string& options) {
     std::string output;
     CHECK(run(exe() + " batch " + quoted(parts) + " -o " + quoted(out / "run") + " -j 2 " + options, &output) == 1);
-    return parts_by_output(read_json(out / "run" / "summary.json"));
+    return parts_by_name(read_json(out / "run" / "summary.json"));
   };
   auto first = batch("");
   CHECK(first.at("parts/block.step")["refused"] == true);

@@ -276,11 +276,11 @@ TEST_CASE("html: part names and messages with < & and quotes are escaped", "[htm
   CHECK(index.find("<i>") == std::string::npos);
   CHECK(index.find("a&b") == std::string::npos);
   CHECK_THAT(index, Contains(">parts/&lt;script&gt;.step</a>"));
-  CHECK_THAT(index, Contains("href=\"parts/%3Cscript%3E.step/%3Cscript%3E.html\""));
+  CHECK_THAT(index, Contains("href=\"parts/%3Cscript%3E_step/%3Cscript%3E.html\""));
   CHECK_THAT(index, Contains(">parts/a&amp;b &quot;c&quot; &#39;d&#39; &lt;i&gt;.step</td>"));
   CHECK_THAT(index, Contains("so export the sheet&#39;s surface"));  // its reason, a quote in it
 
-  const std::string page = slurp(out / "run" / "parts" / sheet / "<script>.html");
+  const std::string page = slurp(out / "run" / "parts" / "<script>_step" / "<script>.html");
   CHECK(page.find("<script") == std::string::npos);
   CHECK_THAT(page, Contains("<h1>&lt;script&gt;.step</h1>"));
   CHECK_THAT(page, Contains("<a href=\"%3Cscript%3E.dxf\">&lt;script&gt;.dxf</a>"));
@@ -315,11 +315,11 @@ TEST_CASE("html: shards' indexes merge into one index.html, and --no-html writes
   CHECK(run(exe() + " -q batch" + inputs + " -o " + quoted(out / "plain") + " --no-html", &output) == 1);
   CHECK(fs::exists(out / "plain" / "summary.json"));
   CHECK(!fs::exists(out / "plain" / "index.html"));
-  CHECK(!fs::exists(out / "plain" / "strip_z.step" / "strip_z.html"));
-  CHECK(fs::exists(out / "plain" / "strip_z.step" / "strip_z.json"));
+  CHECK(!fs::exists(out / "plain" / "strip_z_step" / "strip_z.html"));
+  CHECK(fs::exists(out / "plain" / "strip_z_step" / "strip_z.json"));
   // Turning the pages on again redoes the parts that lack theirs.
   CHECK(run(exe() + " -q batch" + inputs + " -o " + quoted(out / "plain"), &output) == 1);
-  CHECK(fs::exists(out / "plain" / "strip_z.step" / "strip_z.html"));
+  CHECK(fs::exists(out / "plain" / "strip_z_step" / "strip_z.html"));
   CHECK(index_rows(slurp(out / "plain" / "index.html")).size() == 3);
 }
 
