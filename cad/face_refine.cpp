@@ -210,6 +210,7 @@ bool triangulate_polygon(const std::vector<int>& ring, const SurfaceTriangles& f
     cut.push_back({left[(best + n - 1) % n], left[best], left[(best + 1) % n]});
     left.erase(left.begin() + static_cast<std::ptrdiff_t>(best));
   }
+  if (sign * cross(place.at(left[0]), place.at(left[1]), place.at(left[2])) <= 0.0) return false;  // it crossed itself
   cut.push_back({left[0], left[1], left[2]});
   out.insert(out.end(), cut.begin(), cut.end());
   return true;
@@ -242,19 +243,39 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
   const size_t first_added = face.points.size();
   const double limit = max_edge * max_edge;
   const auto length = [&face](const EdgeKey& e) { return (face.points[e.first] - face.points[e.second]).squaredNorm(); };
+  // The boundary (edges on one triangle) as it is given: splitting never makes more of it.
+  std::set<EdgeKey> fixed;
+  {
+    std::map<EdgeKey, int> uses;
+    for (const auto& t : face.triangles) {
+      for (int j = 0; j < 3; ++j) ++uses[edge_key(t[j], t[(j + 1) % 3])];
+    }
+    for (const auto& [e, n] : uses) {
+      if (n == 1 || face.on_edges.count({e.first, e.second}) > 0) fixed.insert(e);
+    }
+  }
   // Plenty for any face: each pass halves the long edges.
   for (int pass = 0; pass < 64; ++pass) {
     std::map<EdgeKey, std::vector<int>> on_edge;  // the triangles on each edge
     for (size_t t = 0; t < face.triangles.size(); ++t) {
       for (int j = 0; j < 3; ++j) on_edge[edge_key(face.triangles[t][j], face.triangles[t][(j + 1) % 3])].push_back(static_cast<int>(t));
     }
-    const auto splittable = [&](const EdgeKey& e) {
-      return on_edge.at(e).size() > 1 && face.on_edges.count({e.first, e.second}) == 0;
-    };
+    const auto splittable = [&fixed](const EdgeKey& e) { return fixed.count(e) == 0; };
+    // A triangle on a boundary edge longer than the limit cannot have its other edges much
+    // shorter: it allows them, and so their other triangles, as long.
+    std::vector<double> allowed(face.triangles.size(), limit);
+    for (size_t t = 0; t < face.triangles.size(); ++t) {
+      for (int j = 0; j < 3; ++j) {
+        const EdgeKey e = edge_key(face.triangles[t][j], face.triangles[t][(j + 1) % 3]);
+        if (!splittable(e)) allowed[t] = std::max(allowed[t], length(e));
+      }
+    }
     std::map<EdgeKey, int> midpoint;
     std::vector<int> waiting;  // triangles on an edge to split, whose longest edge must be split too
     for (const auto& [e, triangles] : on_edge) {
-      if (splittable(e) && length(e) > limit) {
+      double allowance = limit;
+      for (const int t : triangles) allowance = std::max(allowance, allowed[t]);
+      if (splittable(e) && length(e) > allowance) {
         midpoint.emplace(e, -1);
         waiting.insert(waiting.end(), triangles.begin(), triangles.end());
       }

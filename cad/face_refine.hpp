@@ -71,7 +71,8 @@ bool has_sliver(const SurfaceTriangles& face);
 /// face on both sides or on neither, and leaves `refined` false.
 RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge);
 
-/// Splits the edges longer than max_edge, measured between their points on the surface, at
+/// Splits the edges longer than max_edge (or than the longest unsplittable edge of a triangle
+/// they are on), measured between their points on the surface, at
 /// their midpoints in the parameter plane (the new node is `surface_at` there), pass after
 /// pass until none is longer or max_added nodes were added. A triangle with a split edge has
 /// its longest edge split too, and is cut at its longest split edge first, so shapes stay

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "cad/describe.hpp"
+#include "cad/face_refine.hpp"
 #include "cad/file_check.hpp"
 #include "cad/isolated_read.hpp"
 #include "cad/load_sheet.hpp"
@@ -492,4 +493,107 @@ TEST_CASE("a reader that runs past its time is stopped with a message that says 
   CHECK_THROWS_WITH(load_sheet_isolated(test::samples_dir() / "bracket_z.step", {}, isolation),
                     Catch::Contains("bracket_z.step: reading this STEP file took longer than") &&
                         Catch::Contains("--read-timeout"));
+}
+
+namespace {
+// Sum of the triangles' areas, and whether all of them face one way along z.
+std::pair<double, bool> area_facing_one_way(const blankflat::cad_detail::SurfaceTriangles& face) {
+  double area = 0.0;
+  int up = 0, down = 0;
+  for (const auto& t : face.triangles) {
+    const Eigen::Vector3d n = (face.points[t[1]] - face.points[t[0]]).cross(face.points[t[2]] - face.points[t[0]]);
+    if (n.norm() == 0.0) continue;  // collapsed at the pole
+    area += 0.5 * n.norm();
+    (n.z() > 0.0 ? up : down) += 1;
+  }
+  return {area, up == 0 || down == 0};
+}
+}  // namespace
+
+TEST_CASE("refinement on the surface: a quarter disk parametrised by angle and radius, pole included", "[cad][refine]") {
+  using blankflat::cad_detail::SurfaceTriangles;
+  // (u, v) = (angle, radius / R): the whole v = 0 side is one point, the pole.
+  const double R = 100.0, quarter = std::acos(0.0);
+  const auto surface_at = [&](const Eigen::Vector2d& uv) {
+    return Eigen::Vector3d(R * uv.y() * std::cos(uv.x()), R * uv.y() * std::sin(uv.x()), 0.0);
+  };
+  // Rings of n cells at radii 0.3, 0.4 ... 1.0 R, whose boundary edges on the arc are already
+  // within the limit, as the weld splits the CAD edges, and whose inner diagonals are not. The
+  // pole has two nodes, u = 0 and u = pi/2, as BRepMesh gives an apex, each fanned to half
+  // the first ring: an edge from a pole node to a node at another angle must be split along
+  // that node's own radius, not across the sector.
+  const double limit = R / 10.0;
+  SurfaceTriangles face;
+  const int n = 16, m = 8;
+  const auto add = [&](double u, double v) {
+    face.uv.emplace_back(u, v);
+    face.points.push_back(surface_at(face.uv.back()));
+    return static_cast<int>(face.points.size()) - 1;
+  };
+  const int pole_a = add(0.0, 0.0), pole_b = add(quarter, 0.0);
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i <= n; ++i) add(quarter * i / n, 0.3 + 0.1 * j);
+  }
+  const auto node = [&](int i, int j) { return 2 + j * (n + 1) + i; };
+  for (int j = 0; j + 1 < m; ++j) {
+    for (int i = 0; i < n; ++i) {
+      face.triangles.push_back({node(i, j), node(i + 1, j), node(i + 1, j + 1)});
+      face.triangles.push_back({node(i, j), node(i + 1, j + 1), node(i, j + 1)});
+    }
+  }
+  for (int i = 0; i < n; ++i) face.triangles.push_back({i < n / 2 ? pole_a : pole_b, node(i + 1, 0), node(i, 0)});
+  face.triangles.push_back({pole_a, pole_b, node(n / 2, 0)});
+  for (const int pole : {pole_a, pole_b}) face.poles[pole] = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(quarter, 0.0)};
+  // The sector's polygon: its n chords on the arc, its two radii.
+  const double polygon = n * 0.5 * R * R * std::sin(quarter / n);
+  REQUIRE(area_facing_one_way(face).first == Approx(polygon).epsilon(1e-12));
+  const size_t given = face.points.size();
+
+  REQUIRE(blankflat::cad_detail::split_long_edges(face, limit, 100000, surface_at));
+  CHECK(face.points.size() > given);
+  const auto [area, one_way] = area_facing_one_way(face);
+  CHECK(area == Approx(polygon).epsilon(1e-12));  // nothing folds or overlaps in the plane
+  CHECK(one_way);
+  CHECK(!blankflat::cad_detail::has_sliver(face));
+  // Inner edges are within the limit, or within the boundary edge of a triangle they are on
+  // (the radii at the pole are 30 mm, and boundary edges are never split).
+  std::map<std::pair<int, int>, std::vector<size_t>> on_edge;
+  for (size_t t = 0; t < face.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) on_edge[std::minmax(face.triangles[t][k], face.triangles[t][(k + 1) % 3])].push_back(t);
+  }
+  const auto length = [&](const std::pair<int, int>& e) { return (face.points[e.first] - face.points[e.second]).norm(); };
+  std::vector<double> allowed(face.triangles.size(), limit);
+  for (const auto& [e, triangles] : on_edge) {
+    REQUIRE(triangles.size() <= 2);
+    if (triangles.size() == 1) allowed[triangles[0]] = std::max(allowed[triangles[0]], length(e));
+  }
+  for (const auto& [e, triangles] : on_edge) {
+    if (triangles.size() == 2) {
+      CHECK(length(e) <= std::max(allowed[triangles[0]], allowed[triangles[1]]) * (1 + 1e-12));
+    }
+  }
+}
+
+TEST_CASE("refinement on the surface: nodes in line along an edge are taken in without slivers", "[cad][refine]") {
+  using blankflat::cad_detail::SurfaceTriangles;
+  SurfaceTriangles face;
+  const auto add = [&](double x, double y) {
+    face.uv.emplace_back(x, y);
+    face.points.emplace_back(x, y, 0.0);
+    return static_cast<int>(face.points.size()) - 1;
+  };
+  // A long thin triangle with nine nodes on its long edge, as a CAD edge's split puts them.
+  std::vector<int> ring{add(0.0, 0.0)};
+  for (int i = 1; i < 10; ++i) ring.push_back(add(10.0 * i, 0.0));
+  ring.push_back(add(100.0, 0.0));
+  ring.push_back(add(50.0, 5.0));
+  REQUIRE(blankflat::cad_detail::triangulate_polygon(ring, face, face.triangles));
+  CHECK(face.triangles.size() == ring.size() - 2);
+  CHECK(area_facing_one_way(face).first == Approx(0.5 * 100.0 * 5.0).epsilon(1e-12));
+  CHECK(!blankflat::cad_detail::has_sliver(face));
+  // A ring that crosses itself (a bow tie) is no polygon, though it has an ear.
+  const std::vector<int> bow_tie{add(0.0, 0.0), add(10.0, 10.0), add(10.0, 0.0), add(0.0, 20.0)};
+  std::vector<std::array<int, 3>> none;
+  CHECK(!blankflat::cad_detail::triangulate_polygon(bow_tie, face, none));
+  CHECK(none.empty());
 }
