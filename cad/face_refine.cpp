@@ -238,6 +238,24 @@ Eigen::Vector2d end_towards(const SurfaceTriangles& face, int a, const Eigen::Ve
 }
 }  // namespace
 
+bool turns_over(const SurfaceTriangles& face, const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at) {
+  size_t along = 0, against = 0;
+  for (const auto& t : face.triangles) {
+    const Eigen::Vector3d &a = face.points[t[0]], &b = face.points[t[1]], &c = face.points[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (!(n.norm() > 0.0)) continue;
+    const auto reference = std::find_if(t.begin(), t.end(), [&](int k) { return !face.poles.count(k); });
+    if (reference == t.end()) continue;
+    const Eigen::Vector2d near = face.uv[*reference];
+    const Eigen::Vector2d middle =
+        (end_towards(face, t[0], near) + end_towards(face, t[1], near) + end_towards(face, t[2], near)) / 3.0;
+    const double side = n.dot(normal_at(middle));
+    if (side > 0.0) ++along;
+    if (side < 0.0) ++against;
+  }
+  return along > 0 && against > 0;
+}
+
 bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
                       const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& surface_at) {
   const size_t first_added = face.points.size();

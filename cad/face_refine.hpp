@@ -67,6 +67,12 @@ bool triangulate_polygon(const std::vector<int>& ring, const SurfaceTriangles& f
 /// makes more. Triangles collapsed at a pole (two equal points) are not slivers.
 bool has_sliver(const SurfaceTriangles& face);
 
+/// True when the triangles do not all face one way: for some, the 3D normal and the surface
+/// normal (`normal_at`, any length, either sense) at their middle in parameters lie on one
+/// side, for others on opposite sides, as where a triangulation folds over itself. Triangles
+/// collapsed at a pole, and points where the surface has no normal, do not count.
+bool turns_over(const SurfaceTriangles& face, const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at);
+
 /// An open boundary (gaps between pcurves) is detected exactly, by a boundary segment with the
 /// face on both sides or on neither, and leaves `refined` false.
 RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge);

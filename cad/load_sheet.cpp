@@ -1,6 +1,8 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepBuilderAPI_Sewing.hxx>
+#include <BRep_Tool.hxx>
+#include <Poly_Triangulation.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
@@ -223,26 +225,50 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
           }
         }
       }
-      const EdgeNumber sewn_number = [&number_of_sewn](const TopoDS_Edge& edge) {
-        return number_of_sewn.IsBound(edge) ? number_of_sewn.Find(edge) : -1;
+      // Meshed in smooth pieces: each piece keeps its face's tag and its edges' numbers.
+      const SmoothPieces smooth = split_at_creases(sewn);
+      TopTools_DataMapOfShapeInteger number_of_piece, owner_of_piece;
+      for (TopTools_DataMapOfShapeInteger::Iterator it(number_of_sewn); it.More(); it.Next()) {
+        for (const TopoDS_Shape& piece : pieces_of(smooth, it.Key(), TopAbs_EDGE)) {
+          if (!number_of_piece.IsBound(piece) || it.Value() < number_of_piece.Find(piece)) number_of_piece.Bind(piece, it.Value());
+        }
+      }
+      const EdgeNumber sewn_number = [&number_of_piece](const TopoDS_Edge& edge) {
+        return number_of_piece.IsBound(edge) ? number_of_piece.Find(edge) : -1;
       };
+      const TopTools_IndexedMapOfShape sewn_faces = face_map(sewn);
+      std::vector<int> tag_of_owner;  // by sewn face
+      for (int i = 1; i <= sewn_faces.Extent(); ++i) {
+        tag_of_owner.push_back(tag_of_sewn.IsBound(sewn_faces(i)) ? tag_of_sewn.Find(sewn_faces(i)) : kNoFaceTag);
+        for (const TopoDS_Shape& piece : pieces_of(smooth, sewn_faces(i), TopAbs_FACE)) {
+          if (!owner_of_piece.IsBound(piece)) owner_of_piece.Bind(piece, i - 1);
+        }
+      }
       std::vector<TopoDS_Face> faces;
-      std::vector<int> tags;
+      std::vector<int> tags, owner;  // owner: the sewn face a piece is of
       TopTools_IndexedMapOfShape seen;
-      for (TopExp_Explorer ex(sewn, TopAbs_FACE); ex.More(); ex.Next()) {
+      for (TopExp_Explorer ex(smooth.shape, TopAbs_FACE); ex.More(); ex.Next()) {
         if (seen.Contains(ex.Current())) continue;
         seen.Add(ex.Current());
         faces.push_back(TopoDS::Face(ex.Current()));
-        tags.push_back(tag_of_sewn.IsBound(ex.Current()) ? tag_of_sewn.Find(ex.Current()) : kNoFaceTag);
+        owner.push_back(owner_of_piece.IsBound(ex.Current()) ? owner_of_piece.Find(ex.Current()) : -1);
+        tags.push_back(owner.back() >= 0 ? tag_of_owner[owner.back()] : kNoFaceTag);
       }
-      mesh_shape(sewn, deflection, options.angular_deflection);
-      int skipped = 0;
-      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, &skipped, sheet.warnings);
+      mesh_shape(smooth.shape, deflection, options.angular_deflection);
+      // Counted by sewn faces: one is left out when none of its pieces has triangles.
+      std::set<int> meshed;
+      for (size_t i = 0; i < faces.size(); ++i) {
+        TopLoc_Location location;
+        const Handle(Poly_Triangulation)& triangles = BRep_Tool::Triangulation(faces[i], location);
+        if (!triangles.IsNull() && triangles->NbTriangles() > 0) meshed.insert(owner[i]);
+      }
+      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, nullptr, sheet.warnings);
       open_creases(part, loose_development.strips, sheet.thickness);
       part.charts.insert(part.charts.end(), loose_development.charts.begin(), loose_development.charts.end());
-      skipped_total += skipped;
+      meshed.erase(-1);
+      skipped_total += static_cast<int>(tag_of_owner.size() - meshed.size());
       append(sheet.mesh, part);
-      sheet.faces_used += static_cast<int>(faces.size()) - skipped;
+      sheet.faces_used += static_cast<int>(meshed.size());
     }
     if (skipped_total > 0) {
       sheet.warnings.push_back(plural(skipped_total, "face") + " could not be tessellated (invalid geometry) and were left out");

@@ -7,11 +7,14 @@
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <IMeshTools_Parameters.hxx>
+#include <ShapeUpgrade_ShapeDivideContinuity.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
+
+#include <functional>
 
 namespace blankflat::cad_detail {
 
@@ -50,9 +53,15 @@ std::string surface_name(const TopoDS_Face& face) {
 }
 
 double face_area(const TopoDS_Face& face) {
-  GProp_GProps props;
-  BRepGProp::SurfaceProperties(face, props);
-  return std::abs(props.Mass());
+  // Integrated piece by piece: one Gauss rule over a parameter speed that jumps at a crease
+  // misses (0.3 % on the vz387 panel).
+  double area = 0.0;
+  for (TopExp_Explorer ex(split_at_creases(face).shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(ex.Current(), props);
+    area += std::abs(props.Mass());
+  }
+  return area;
 }
 
 int free_edge_count(const TopoDS_Shape& shape) {
@@ -67,6 +76,30 @@ int free_edge_count(const TopoDS_Shape& shape) {
     ++count;
   }
   return count;
+}
+
+SmoothPieces split_at_creases(const TopoDS_Shape& shape) {
+  ShapeUpgrade_ShapeDivideContinuity divide(shape);
+  divide.SetBoundaryCriterion(GeomAbs_C1);
+  divide.SetPCurveCriterion(GeomAbs_C1);
+  divide.SetSurfaceCriterion(GeomAbs_C1);
+  divide.Perform();
+  return {divide.Result(), divide.GetContext()};
+}
+
+std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original, TopAbs_ShapeEnum kind) {
+  std::vector<TopoDS_Shape> pieces;
+  const std::function<void(const TopoDS_Shape&, int)> follow = [&](const TopoDS_Shape& shape, int depth) {
+    const TopoDS_Shape now = smooth.history->Value(shape);
+    if (now.IsNull()) return;  // removed
+    if (now.IsSame(shape) || depth > 32) {
+      pieces.push_back(now);
+      return;
+    }
+    for (TopExp_Explorer ex(now, kind); ex.More(); ex.Next()) follow(ex.Current(), depth + 1);
+  };
+  follow(original, 0);
+  return pieces;
 }
 
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {

@@ -2,6 +2,7 @@
 // Internal to cad/: topology queries on OpenCASCADE shapes shared by describe() and
 // load_sheet().
 
+#include <ShapeBuild_ReShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
@@ -22,10 +23,27 @@ std::vector<Body> bodies_of(const TopoDS_Shape& shape);
 TopTools_IndexedMapOfShape face_map(const TopoDS_Shape& shape);
 
 std::string surface_name(const TopoDS_Face& face);
+/// mm^2, integrated over the face's smooth pieces (split_at_creases).
 double face_area(const TopoDS_Face& face);
 
 /// Edges used by exactly one face of `shape` (seams and degenerate edges do not count).
 int free_edge_count(const TopoDS_Shape& shape);
+
+/// `shape` with each face split where its surface is not tangent-continuous (a B-spline whose
+/// knot of full multiplicity is a crease or a jump in parameter speed), and each edge where its
+/// curve is; `history` records what replaced what. BRepMesh meshes a face in one parameter
+/// plane, and where the speed jumps (a hundred-fold on an extruded Rhino profile) its triangles
+/// fold over; the smooth pieces mesh each in their own plane.
+struct SmoothPieces {
+  TopoDS_Shape shape;
+  Handle(ShapeBuild_ReShape) history;
+};
+SmoothPieces split_at_creases(const TopoDS_Shape& shape);
+
+/// The faces or edges (`kind`) of smooth.shape that a face or edge of the shape given to
+/// split_at_creases became: itself when untouched. A face is replaced in steps (its edges, then
+/// its pieces), so the history is followed to the end.
+std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original, TopAbs_ShapeEnum kind);
 
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);

@@ -237,6 +237,24 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         }
         return area;
       };
+      const auto on_surface = [&](std::vector<std::array<int, 3>> triangles) {
+        SurfaceTriangles face_nodes;
+        face_nodes.poles = poles;
+        face_nodes.period = {surface.IsUPeriodic() ? surface.UPeriod() : 0.0, surface.IsVPeriodic() ? surface.VPeriod() : 0.0};
+        for (const Node& node : nodes) {
+          face_nodes.uv.emplace_back(node.uv.X(), node.uv.Y());
+          face_nodes.points.emplace_back(node.p.X(), node.p.Y(), node.p.Z());
+        }
+        face_nodes.triangles = std::move(triangles);
+        return face_nodes;
+      };
+      const auto normal_at = [&surface](const Eigen::Vector2d& uv) {
+        gp_Pnt p;
+        gp_Vec du, dv;
+        surface.D1(uv.x(), uv.y(), p, du, dv);
+        const gp_Vec n = du.Crossed(dv);
+        return Eigen::Vector3d(n.X(), n.Y(), n.Z());
+      };
       FaceInParameters plane;
       for (const Node& node : nodes) plane.nodes.push_back(to_plane(node.uv));
       plane.boundary = boundary;
@@ -269,7 +287,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         // Refinement can only move the area by about the deflection; anything more means
         // the parameter plane folded somewhere (a bad pcurve): keep BRepMesh's triangles.
         const double original = area_3d(local), now = area_3d(refined.triangles);
-        accepted = std::abs(now - original) <= 1e-3 * original;
+        accepted = std::abs(now - original) <= 1e-3 * original && !turns_over(on_surface(refined.triangles), normal_at);
         // Nodes merged at one place must not be welded to two different vertices.
         for (const auto& [node, kept] : refined.merged) {
           if (global[node] >= 0 && global[kept] >= 0 && global[node] != global[kept]) accepted = false;
@@ -291,14 +309,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
           const gp_Pnt p = surface.Value(uv.x(), uv.y());
           return Eigen::Vector3d(p.X(), p.Y(), p.Z());
         };
-        SurfaceTriangles split;
-        split.poles = poles;
+        SurfaceTriangles split = on_surface({});
         for (const auto& [a, b] : boundary) split.on_edges.insert(a < b ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
-        split.period = {surface.IsUPeriodic() ? surface.UPeriod() : 0.0, surface.IsVPeriodic() ? surface.VPeriod() : 0.0};
-        for (const Node& node : nodes) {
-          split.uv.emplace_back(node.uv.X(), node.uv.Y());
-          split.points.emplace_back(node.p.X(), node.p.Y(), node.p.Z());
-        }
         std::vector<std::vector<int>> rings;  // each triangle with the nodes added on its edges
         bool clipped = true;
         for (const auto& t : local) {
@@ -319,14 +331,17 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
           }
         }
         // A sliver (a node on the opposite edge) would only multiply, and so would one that
-        // splitting makes: then fan each ring around its middle and leave it at that.
-        bool fair = clipped && !has_sliver(split);
-        if (fair) {
-          SurfaceTriangles attempt = split;
-          fair = split_long_edges(attempt, size, plane.max_added, surface_at) && !has_sliver(attempt);
-          if (fair) split = std::move(attempt);
-        }
-        if (!fair) {
+        // splitting makes: then fan each ring around its middle and leave it at that. Where
+        // splitting turns triangles over (next to an edge that lies off its surface by more
+        // than their height), the rings stay as they were cut.
+        SurfaceTriangles attempt = split;
+        const bool fair = clipped && !has_sliver(split) && split_long_edges(attempt, size, plane.max_added, surface_at) &&
+                          !has_sliver(attempt);
+        if (fair && (turns_over(split, normal_at) || !turns_over(attempt, normal_at))) {
+          split = std::move(attempt);
+        } else if (fair) {
+          ++unrefined;
+        } else {
           ++unrefined;
           split.triangles.clear();
           for (size_t r = 0; r < rings.size(); ++r) {

@@ -398,7 +398,9 @@ std::string contour_name(int contour) {
 
 void check_blank(const Blank& blank, double tolerance, const std::string& name) {
   if (!(signed_area(blank.outer) > 0.0)) {
-    throw Error(name + ": the outer contour does not run counter-clockwise; the flat pattern is broken");
+    throw Error(name + ": the flat pattern's outline runs clockwise, so the flattening turned it over or folded it "
+                "onto itself and no blank of it is right; develop fewer faces at a time with --faces, or repair the "
+                "surface in the CAD system");
   }
   std::vector<std::vector<Vector2d>> polygons;
   polygons.push_back(tessellate(blank.outer, tolerance / 4.0));

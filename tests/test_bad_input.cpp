@@ -479,6 +479,31 @@ TEST_CASE("bad input: faces that fail BRepCheck or OpenCASCADE's translation sti
   CHECK(report["blank"]["area_mm2"].get<double>() == Approx(t1.faces[0].area).epsilon(0.02));
 }
 
+// One B-spline face: a profile extruded along y, whose parameter speed jumps about 500-fold at
+// two knots of full multiplicity. Meshed in one parameter plane its triangles folded over (and
+// meshing took 20 s); split at the creases it is what it is, a developable surface.
+TEST_CASE("bad input: a surface whose parameter speed jumps at creases develops exactly", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path file = *data / "occt_rhino_vz387_panel.igs";
+  const CadInfo info = describe(file);
+  REQUIRE(info.faces.size() == 1);
+  double boundary = 0.0;
+  for (const CadEdgeInfo& edge : info.edge_list) {
+    CHECK(edge.free);
+    boundary += edge.length;
+  }
+  CHECK(boundary == Approx(3704.39).margin(0.01));
+  const nlohmann::json report = expect_cli_blank(file, test::scratch_dir("bad-speed-jump"));
+  CHECK(report["warnings"].empty());
+  CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 0.01);
+  CHECK(report["blank"]["inner_contours"] == 0);
+  // Developed without stretch, the outline is as long as the face's edges and the blank as
+  // large as the face.
+  CHECK(report["blank"]["perimeter_mm"].get<double>() == Approx(boundary).epsilon(1e-4));
+  CHECK(report["blank"]["area_mm2"].get<double>() == Approx(info.faces[0].area).epsilon(1e-4));
+}
+
 TEST_CASE("bad input: an IGES file with a malformed global section is read", "[bad_input][cad]") {
   const auto data = test::cad_data_dir();
   if (!data) return;

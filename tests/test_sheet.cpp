@@ -409,15 +409,18 @@ TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the la
   }
 }
 
-// BRepMesh folds the cone band's tessellation over itself at a few points (their angles miss
-// 360 degrees by up to 0.8 rad, which no chart can make flat): the blank is distorted there,
-// and the warning says so.
+// BRepMesh folds the cone band's tessellation over itself at a few points next to its notch,
+// whose edges lie up to 0.04 mm off the 1 mm band (their angles miss 360 degrees by more than
+// 0.5 rad, which no chart can make flat): the blank is distorted there, and the warning says so.
 TEST_CASE("real part: the periodic cone band is cut along a generator, and its folds are warned about", "[sheet][flatten][cad]") {
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_sheet(*dir / "occt_cone_band_face.stp");
-  REQUIRE(part.warnings.size() == 1);
-  CHECK_THAT(part.warnings[0], Contains("4 points inside the mesh") && Contains("far from 360 degrees"));
+  CHECK(part.folded_points >= 1);
+  CHECK(part.folded_points <= 4);
+  CHECK(std::any_of(part.warnings.begin(), part.warnings.end(), [](const std::string& w) {
+    return w.find("inside the mesh have triangles") != std::string::npos && w.find("far from 360 degrees") != std::string::npos;
+  }));
   const auto sheets = prepare_sheets(part.mesh);
   REQUIRE(sheets.size() == 1);
   REQUIRE(sheets[0].seams.size() == 1);
