@@ -36,6 +36,9 @@ std::string info_text(const CadInfo& info) {
     text += fmt::format("  #{:<4} body {:<3} {:<10} area {:>14.3f} mm2  holes {}  {}", face.index, face.body,
                         face.surface, face.area, face.holes, face.role);
     if (face.role == "bend") text += fmt::format(" (side {}, inner radius {:.4g} mm)", face.side, face.radius_mm);
+    for (size_t h = 0; h < face.hole_edges.size(); ++h) {
+      text += fmt::format("{}{}", h == 0 ? "  hole edges " : " | ", fmt::join(face.hole_edges[h], ","));
+    }
     text += face.valid ? "\n" : "  INVALID\n";
   }
   // A large part's edges would drown the rest; the free ones are those a blank's outline and

@@ -3,6 +3,7 @@
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
+#include <BRepTools_WireExplorer.hxx>
 #include <BRep_Tool.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <Bnd_Box.hxx>
@@ -144,9 +145,22 @@ CadInfo describe(const fs::path& path, bool verbose) {
       f.index = i - 1;
       f.surface = surface_name(face);
       f.area = face_area(face);
-      int wires = 0;
-      for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) ++wires;
-      f.holes = std::max(wires - 1, 0);
+      const TopoDS_Wire outer = BRepTools::OuterWire(face);
+      for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
+        if (ex.Current().IsSame(outer)) continue;
+        std::vector<int>& hole = f.hole_edges.emplace_back();
+        for (BRepTools_WireExplorer edge(TopoDS::Wire(ex.Current()), face); edge.More(); edge.Next()) {
+          hole.push_back(edges.FindIndex(edge.Current()));
+        }
+        // A wire whose edges do not connect (an invalid face) is listed as stored.
+        TopTools_IndexedMapOfShape stored;
+        TopExp::MapShapes(ex.Current(), TopAbs_EDGE, stored);
+        if (static_cast<int>(hole.size()) < stored.Extent()) {
+          hole.clear();
+          for (int k = 1; k <= stored.Extent(); ++k) hole.push_back(edges.FindIndex(stored(k)));
+        }
+      }
+      f.holes = static_cast<int>(f.hole_edges.size());
       f.valid = BRepCheck_Analyzer(face).IsValid();
       f.role = "surface";  // unless a solid below claims it
     }
@@ -203,7 +217,7 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
   }
   for (const CadFaceInfo& f : info.faces) {
     json["faces"].push_back({{"index", f.index}, {"body", f.body}, {"surface", f.surface}, {"area", f.area},
-                             {"holes", f.holes}, {"valid", f.valid}, {"role", f.role}, {"radius_mm", f.radius_mm},
+                             {"holes", f.holes}, {"hole_edges", f.hole_edges}, {"valid", f.valid}, {"role", f.role}, {"radius_mm", f.radius_mm},
                              {"side", f.side}});
   }
   for (const CadEdgeInfo& e : info.edge_list) {
@@ -245,6 +259,7 @@ void from_json(const nlohmann::json& json, CadInfo& info) {
     f.at("surface").get_to(face.surface);
     f.at("area").get_to(face.area);
     f.at("holes").get_to(face.holes);
+    f.at("hole_edges").get_to(face.hole_edges);
     f.at("valid").get_to(face.valid);
     f.at("role").get_to(face.role);
     f.at("radius_mm").get_to(face.radius_mm);

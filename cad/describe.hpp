@@ -18,6 +18,9 @@ struct CadFaceInfo {
                          ///< revolution, extrusion, offset, other
   double area = 0.0;     ///< mm^2
   int holes = 0;         ///< inner wires
+  /// Each inner wire's edges (CadEdgeInfo::index), in the wire's order: a hole's outline in the
+  /// CAD, to hold the blank's cut-out against.
+  std::vector<std::vector<int>> hole_edges;
   bool valid = true;     ///< passes OpenCASCADE's BRepCheck
   /// What the face is in its body. In a sheet-metal solid: "side A" or "side B" (a face of
   /// one of the two sides, A the larger; flat or freeform), "bend" (a cylinder or cone of a

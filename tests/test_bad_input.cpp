@@ -504,6 +504,45 @@ TEST_CASE("bad input: a surface whose parameter speed jumps at creases develops 
   CHECK(report["blank"]["area_mm2"].get<double>() == Approx(info.faces[0].area).epsilon(1e-4));
 }
 
+// The sewn T4 panel: one doubly curved face carries three cut-outs, two of them rounded
+// triangles. Each comes out in the blank as the same loop of CAD edges, drawn smaller by the
+// strain that flattening a doubly curved face needs (6 % rms here).
+TEST_CASE("bad input: the T4 panel's cut-outs match their CAD loops, within its strain", "[bad_input][cad]") {
+  const auto data = test::cad_data_dir();
+  if (!data) return;
+  const fs::path file = *data / "occt_t4_panel_sewn.stp";
+  const CadInfo info = describe(file);
+  std::vector<double> cad_loops;
+  for (const CadFaceInfo& face : info.faces) {
+    for (const std::vector<int>& hole : face.hole_edges) {
+      double length = 0.0;
+      for (const int edge : hole) length += info.edge_list.at(static_cast<size_t>(edge - 1)).length;
+      cad_loops.push_back(length);
+    }
+  }
+  REQUIRE(cad_loops.size() == 3);
+  const fs::path out = test::scratch_dir("bad-t4-holes");
+  const nlohmann::json report = expect_cli_blank(file, out);
+  const double rms = report["distortion"]["strain_rms_percent"].get<double>() / 100.0;
+  CHECK(rms < 0.07);
+  std::vector<double> blank_loops;
+  const nlohmann::json dxf = test::read_dxf(out / "occt_t4_panel_sewn.dxf");
+  for (const nlohmann::json& entity : dxf["entities"]) {
+    if (entity["layer"] == "HOLES") {
+      CHECK(entity["closed"] == true);
+      blank_loops.push_back(entity["length"].get<double>());
+    }
+  }
+  REQUIRE(blank_loops.size() == 3);
+  std::sort(cad_loops.begin(), cad_loops.end());
+  std::sort(blank_loops.begin(), blank_loops.end());
+  for (size_t h = 0; h < 3; ++h) {
+    INFO("cut-out " << h << ": CAD loop " << cad_loops[h] << " mm, blank " << blank_loops[h] << " mm");
+    CHECK(blank_loops[h] < cad_loops[h]);  // 3-7 % shorter, as measured
+    CHECK(blank_loops[h] > (1.0 - 1.5 * rms) * cad_loops[h]);
+  }
+}
+
 TEST_CASE("bad input: an IGES file with a malformed global section is read", "[bad_input][cad]") {
   const auto data = test::cad_data_dir();
   if (!data) return;
