@@ -206,6 +206,18 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
           surfaces.push_back(face);
         }
       }
+      std::string folded;  // the faces whose surface folds back over itself
+      int folds = 0;
+      for (const TopoDS_Face& face : surfaces) {
+        if (!surface_folds(face)) continue;
+        folded += (folds++ == 0 ? "" : ", ") + std::to_string(tag_of(face));
+      }
+      if (folds > 0) {
+        throw Error(name + ": the surface of face" + (folds > 1 ? "s " : " ") + folded +
+                    " folds back over itself (its normal turns right round between neighbouring points), so no "
+                    "blank of it is right; leave it out with --faces ('blankflat info' lists the faces), or repair "
+                    "it in the CAD system");
+      }
       const Development own = develop_surfaces(surfaces, tag_of);
       loose_development.charts.insert(loose_development.charts.end(), own.charts.begin(), own.charts.end());
       BRepBuilderAPI_Sewing sewing(options.sewing_tolerance);

@@ -4,6 +4,7 @@
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <IMeshTools_Parameters.hxx>
@@ -15,6 +16,7 @@
 #include <TopoDS.hxx>
 
 #include <functional>
+#include <optional>
 
 namespace blankflat::cad_detail {
 
@@ -100,6 +102,34 @@ std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Sha
   };
   follow(original, 0);
   return pieces;
+}
+
+bool surface_folds(const TopoDS_Face& face) {
+  constexpr int n = 40;
+  const BRepAdaptor_Surface surface(face);
+  BRepTopAdaptor_FClass2d inside(face, 1e-9);
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  std::vector<std::optional<gp_Dir>> normals((n + 1) * (n + 1));
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double u = u0 + (u1 - u0) * i / n, v = v0 + (v1 - v0) * j / n;
+      if (inside.Perform(gp_Pnt2d(u, v)) != TopAbs_IN) continue;
+      gp_Pnt p;
+      gp_Vec du, dv;
+      surface.D1(u, v, p, du, dv);
+      const gp_Vec normal = du.Crossed(dv);
+      if (normal.Magnitude() > 1e-12 * std::max(du.SquareMagnitude(), dv.SquareMagnitude())) normals[i * (n + 1) + j] = gp_Dir(normal);
+    }
+  }
+  const auto opposite = [&](int a, int b) { return normals[a] && normals[b] && normals[a]->Dot(*normals[b]) < 0.0; };
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const int a = i * (n + 1) + j;
+      if ((i < n && opposite(a, a + n + 1)) || (j < n && opposite(a, a + 1))) return true;
+    }
+  }
+  return false;
 }
 
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {

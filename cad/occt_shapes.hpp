@@ -45,6 +45,12 @@ SmoothPieces split_at_creases(const TopoDS_Shape& shape);
 /// its pieces), so the history is followed to the end.
 std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original, TopAbs_ShapeEnum kind);
 
+/// True when the face's surface folds back over itself inside the face: on a grid of samples
+/// in its parameter range (those inside its trim), the normals of two neighbouring samples point
+/// to opposite sides. A smooth sheet turns far less between samples a 40th of the face apart;
+/// a surface whose parameter lines cross (a cusp) turns right round there.
+bool surface_folds(const TopoDS_Face& face);
+
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);
 
