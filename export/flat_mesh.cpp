@@ -61,7 +61,7 @@ void write_flat_ply(const std::filesystem::path& path, const TriMesh& mesh, cons
     out << "element vertex " << mesh.vertex_count() << "\n";
     out << "property double x\nproperty double y\nproperty double z\nproperty double u\nproperty double v\n";
     out << "element face " << tris.size() << "\n";
-    out << "property list uchar int vertex_indices\nproperty int face\nend_header\n";
+    out << "property list uchar int vertex_indices\nproperty int tag\nend_header\n";
     for (int v = 0; v < mesh.vertex_count(); ++v) {
       const Eigen::Vector3d p = position(mesh, uv, v, options);
       out << fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} {:.9g}\n", p.x(), p.y(), p.z(), uv(v, 0), uv(v, 1));

@@ -26,7 +26,7 @@ void write_flat_obj(const std::filesystem::path& path, const TriMesh& mesh,
                     const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const FlatMeshOptions& options = {});
 
 /// ASCII PLY: per vertex x y z (3D or flat) and the flat position as properties `u` and `v`
-/// (mm); per face its vertex list and its CAD face tag `face`.
+/// (mm); per face its vertex list and its CAD face tag `tag` (the property read_mesh reads).
 /// Throws Error when uv does not match the mesh or the file cannot be written.
 void write_flat_ply(const std::filesystem::path& path, const TriMesh& mesh,
                     const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const FlatMeshOptions& options = {});

@@ -12,6 +12,7 @@
 
 #include "export/contours.hpp"
 #include "export/flat_mesh.hpp"
+#include "mesh/io.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
 #include "mesh/error.hpp"
@@ -532,6 +533,14 @@ TEST_CASE("flat mesh OBJ and PLY carry 3D and flat positions", "[export][mesh]")
   CHECK(z == 0.0);
   CHECK(u == Approx(part.uv(0, 0)));
   CHECK(w == Approx(part.uv(0, 1)));
+
+  // Read back by blankflat's own reader, the flat mesh keeps every triangle's tag.
+  REQUIRE(part.mesh.face_tags.size() == part.mesh.F.rows());
+  REQUIRE((part.mesh.face_tags.array() != kNoFaceTag).any());
+  const TriMesh back = read_mesh(dir / "flat.ply");
+  REQUIRE(back.triangle_count() == part.mesh.triangle_count());
+  REQUIRE(back.face_tags.size() == part.mesh.face_tags.size());
+  CHECK(back.face_tags == part.mesh.face_tags);
 }
 
 TEST_CASE("report has the fixed keys and the blank's exact figures", "[export][report]") {
