@@ -7,3 +7,5 @@ add_executable(blankflat
 )
 target_link_libraries(blankflat PRIVATE blankflat::cad blankflat::mesh blankflat::flatten
   blankflat::export CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# The version is the project's, written once in the top-level CMakeLists.txt.
+target_compile_definitions(blankflat PRIVATE BLANKFLAT_VERSION="${PROJECT_VERSION}")

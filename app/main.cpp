@@ -22,7 +22,7 @@ using namespace blankflat;
 using nlohmann::json;
 
 constexpr const char* kPartGroup = "Part options";
-constexpr const char* kVersion = "0.1.0";
+constexpr const char* kVersion = BLANKFLAT_VERSION;
 
 // Exit codes (documented in --help and the README).
 constexpr int kExitOk = 0;
@@ -98,7 +98,7 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")->check(kPositive);
   add("--angular-deflection", o.cad.angular_deflection, "angular deflection of the tessellation, radians")
       ->check(kPositive);
-  add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/50 of the part's size, <0: off)");
+  add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/40 of the part's size, <0: off)");
   add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm")
       ->check(kPositive);
   add("--thickness", raw.thickness, "sheet thickness in mm, or auto (detected on solids)");
@@ -123,10 +123,10 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       ->check(CLI::IsMember({"default", "paper"}));
   add("--poisson", o.flatten.poisson, "Poisson ratio")->check(number(0.0, true, 0.499, "in [0, 0.499]"));
   add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2")->check(kPositive);
-  add("--relaxation", o.flatten.relaxation, "relaxation factor omega of the Newton-Raphson update (<0: method's)");
+  add("--relaxation", o.flatten.relaxation, "relaxation factor omega of each release step (<0: the method's: 1, or 0.7 with --method paper)");
   add("--displacement-tolerance", o.flatten.displacement_tolerance, "convergence: displacement norm, mm (<0: method's)");
   add("--force-tolerance", o.flatten.force_tolerance, "convergence: internal force norm, N (<0: method's)");
-  add("--max-iterations", o.flatten.max_iterations, "Newton-Raphson iteration cap")->check(kPositive);
+  add("--max-iterations", o.flatten.max_iterations, "cap on the release's iterations")->check(kPositive);
   // Output
   add("--tolerance", o.contours.tolerance, "chordal tolerance of the written contours, mm")
       ->check(kPositive);

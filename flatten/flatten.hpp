@@ -1,8 +1,9 @@
 #pragma once
 // Flattening of a 3D triangle sheet by the linear-elastic finite-element method of
 // Chen, Wei and Bao (2011): an initial planar graph that keeps the angles and length ratios of
-// adjacent edges (paper eq. 1-8), then Newton-Raphson release of the internal forces of
-// co-rotated constant-strain triangles (eq. 9-18).
+// adjacent edges (paper eq. 1-8), then release of the internal forces of co-rotated
+// constant-strain triangles (eq. 9-18): by L-BFGS on their energy (the default) or by the
+// paper's Newton-Raphson.
 
 #include <Eigen/Core>
 #include <functional>
@@ -35,7 +36,8 @@ enum class InitialConstraint {
               ///< 3 to 100), unfolded triangle by triangle with its exact 3D shape, and held
 };
 
-/// One Newton-Raphson step, as reported to FlattenOptions::progress and in the history.
+/// One step of the release (L-BFGS or Newton-Raphson), as reported to FlattenOptions::progress
+/// and in the history.
 struct IterationInfo {
   int iteration = 0;
   double displacement_norm = 0.0;  ///< paper eq. 17, mm
