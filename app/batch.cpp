@@ -60,7 +60,7 @@ void add_input(const fs::path& input, const fs::path& base, std::vector<BatchPar
 
 void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
   std::ifstream in(list);
-  if (!in) throw Error("cannot read the list file '" + list.string() + "': check the path after '@'");
+  if (!in) throw Error("cannot read the list file '" + list.string() + "': check the path after '@'", ErrorCode::unreadable);
   std::string line;
   bool any = false;
   while (std::getline(in, line)) {
@@ -70,13 +70,13 @@ void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
     add_input(line, list.parent_path(), parts);
     any = true;
   }
-  if (!any) throw Error("the list file '" + list.string() + "' names no parts: put one path per line");
+  if (!any) throw Error("the list file '" + list.string() + "' names no parts: put one path per line", ErrorCode::unreadable);
 }
 
 void add_input(const fs::path& given, const fs::path& base, std::vector<BatchPart>& parts) {
   const fs::path input = given.is_absolute() || base.empty() ? given : base / given;
   if (!fs::exists(input)) {
-    throw Error("batch input '" + input.string() + "' does not exist: check the path");
+    throw Error("batch input '" + input.string() + "' does not exist: check the path", ErrorCode::unreadable);
   }
   if (fs::is_directory(input)) {
     const fs::path name = folder_name(input);
@@ -130,6 +130,7 @@ struct Record {
   std::string output;
   std::string status;  // ok, failed, skipped
   std::string error;
+  std::string code;      // a failed part's ErrorCode, by code_name()
   bool refused = false;  // failed with an Error of the part's own: the same again on a rerun
   double seconds = 0.0;
   json figures = json::object();
@@ -139,8 +140,8 @@ struct Record {
 
 json to_json(const Record& record) {
   return {{"input", record.input},     {"output", record.output},   {"status", record.status},
-          {"error", record.error},     {"refused", record.refused}, {"seconds", record.seconds},
-          {"figures", record.figures}};
+          {"error", record.error},     {"code", record.code},       {"refused", record.refused},
+          {"seconds", record.seconds}, {"figures", record.figures}};
 }
 
 Record record_from_json(const json& part) {
@@ -149,6 +150,7 @@ Record record_from_json(const json& part) {
   record.output = part.value("output", "");
   record.status = part.value("status", "");
   record.error = part.value("error", "");
+  record.code = part.value("code", "");
   record.refused = part.value("refused", false);
   record.seconds = part.value("seconds", 0.0);
   record.figures = part.value("figures", json::object());
@@ -220,12 +222,12 @@ void write_summary(const fs::path& outdir, const std::string& stem, const std::v
   write_file_atomically(outdir / (stem + ".csv"), [&](std::ostream& out) {
     out << "input,output,status,seconds";
     for (const char* key : kCsvFigures) out << ',' << key;
-    out << ",error\n";
+    out << ",code,error\n";
     for (const Record& record : records) {
       out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << record.status << ','
           << record.seconds;
       for (const char* key : kCsvFigures) out << ',' << csv_field(figure_text(record.figures, key));
-      out << ',' << csv_field(record.error) << '\n';
+      out << ',' << csv_field(record.code) << ',' << csv_field(record.error) << '\n';
     }
   });
 }
@@ -346,12 +348,13 @@ double default_memory_limit_mb(int jobs) {
     message = {{"ok", true}, {"report", job(part.input, folder)}};
   } catch (const std::bad_alloc&) {
     message = {{"ok", false},
+               {"code", code_name(ErrorCode::out_of_memory)},
                {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
                              " MB per worker): raise --max-memory or coarsen with --deflection"}};
   } catch (const Error& e) {
-    message = {{"ok", false}, {"refused", e.of_the_input()}, {"error", e.what()}};
+    message = {{"ok", false}, {"refused", e.of_the_input()}, {"code", code_name(e.code())}, {"error", e.what()}};
   } catch (const std::exception& e) {
-    message = {{"ok", false}, {"error", e.what()}};
+    message = {{"ok", false}, {"code", code_name(ErrorCode::crashed)}, {"error", e.what()}};
   }
   const std::string text = message.dump();
   size_t written = 0;
@@ -378,10 +381,12 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
     record.status = "failed";
     record.error = "stopped after " + std::to_string(static_cast<long>(options.timeout_seconds)) +
                    " s (--timeout): the part is too big or its reader hangs; raise --timeout";
+    record.code = code_name(ErrorCode::timeout);
   } else if (WIFSIGNALED(status)) {
     record.status = "failed";
     record.error = "the worker crashed with " + signal_text(WTERMSIG(status)) +
                    " while processing the part: the file is probably malformed; re-export it";
+    record.code = code_name(ErrorCode::crashed);
   } else if (message.is_object() && message.value("ok", false)) {
     record.status = "ok";
     record.figures = key_figures(message["report"]);
@@ -391,6 +396,8 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
                                        : "the worker ended without a result (exit code " +
                                              std::to_string(WEXITSTATUS(status)) + ")";
     record.refused = message.is_object() && message.value("refused", false);
+    record.code = message.is_object() ? message.value("code", std::string(code_name(ErrorCode::crashed)))
+                                      : std::string(code_name(ErrorCode::crashed));
   }
   if (record.status == "failed") remove_temporaries(folder, pid);
 }
@@ -414,18 +421,18 @@ std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs) {
     if (!unique.empty() && unique.back().key == part.key) {
       if (fs::equivalent(unique.back().input, part.input)) continue;
       throw Error("batch inputs '" + unique.back().input.string() + "' and '" + part.input.string() +
-                  "' would both write to '" + part.key.string() + "': rename one or run them apart");
+                  "' would both write to '" + part.key.string() + "': rename one or run them apart", ErrorCode::bad_option);
     }
     unique.push_back(part);
   }
-  if (unique.empty()) throw Error("no STEP or IGES parts found in the batch inputs");
+  if (unique.empty()) throw Error("no STEP or IGES parts found in the batch inputs", ErrorCode::unreadable);
   return unique;
 }
 
 std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, int n) {
   if (n < 1 || k < 1 || k > n) {
     throw Error("--shard " + std::to_string(k) + "/" + std::to_string(n) +
-                " is out of range: use K/N with 1 <= K <= N");
+                " is out of range: use K/N with 1 <= K <= N", ErrorCode::bad_option);
   }
   std::vector<BatchPart> slice;
   for (size_t i = static_cast<size_t>(k - 1); i < parts.size(); i += static_cast<size_t>(n)) {
@@ -584,7 +591,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   std::set<std::string> fingerprints, options;
   double elapsed = 0.0;
   for (const fs::path& folder : folders) {
-    if (!fs::is_directory(folder)) throw Error("summary folder '" + folder.string() + "' does not exist");
+    if (!fs::is_directory(folder)) throw Error("summary folder '" + folder.string() + "' does not exist", ErrorCode::unreadable);
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(folder)) {
       const std::string name = entry.path().filename().string();
@@ -601,7 +608,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
         std::ifstream in(file);
         summary = json::parse(in);
       } catch (const json::exception&) {
-        throw Error("summary file '" + file.string() + "' is not valid JSON: rerun that shard");
+        throw Error("summary file '" + file.string() + "' is not valid JSON: rerun that shard", ErrorCode::damaged_file);
       }
       fingerprints.insert(summary.value("options_fingerprint", ""));
       fingerprint = summary.value("options_fingerprint", "");
@@ -612,7 +619,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
       }
     }
   }
-  if (merged.empty()) throw Error("no summary files found: run 'blankflat batch' into those folders first");
+  if (merged.empty()) throw Error("no summary files found: run 'blankflat batch' into those folders first", ErrorCode::unreadable);
   if (fingerprints.size() > 1) fingerprint = "mixed";
   std::string options_text;
   for (const std::string& text : options) options_text += (options_text.empty() ? "" : " | ") + text;

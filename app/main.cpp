@@ -45,7 +45,7 @@ std::vector<int> parse_index_list(const std::string& text, const char* option) {
         for (int i = first; i <= last; ++i) indices.push_back(i);
       }
     } catch (const std::logic_error&) {
-      throw Error(fmt::format("{} '{}' is not a list of indices: write e.g. 0,2,5-7", option, text));
+      throw Error(fmt::format("{} '{}' is not a list of indices: write e.g. 0,2,5-7", option, text), ErrorCode::bad_option);
     }
   }
   return indices;
@@ -163,12 +163,12 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
       o.cad.thickness = -1.0;
     }
     if (!(o.cad.thickness > 0)) {
-      throw Error("--thickness '" + raw.thickness + "' is not a thickness: give millimetres (> 0) or auto");
+      throw Error("--thickness '" + raw.thickness + "' is not a thickness: give millimetres (> 0) or auto", ErrorCode::bad_option);
     }
   }
   if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
   if (!raw.k_factor.empty() && !raw.k_factor_table.empty()) {
-    throw Error("give --k-factor or --k-factor-table, not both");
+    throw Error("give --k-factor or --k-factor-table, not both", ErrorCode::bad_option);
   }
   if (raw.k_factor == "din6935") {
     o.cad.k_factor.source = KFactorRule::Source::din6935;
@@ -180,7 +180,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
       o.cad.k_factor.value = -1.0;
     }
     if (!(o.cad.k_factor.value > 0 && o.cad.k_factor.value <= 1)) {
-      throw Error("--k-factor '" + raw.k_factor + "' is not a K-factor: give a number in (0, 1] or din6935");
+      throw Error("--k-factor '" + raw.k_factor + "' is not a K-factor: give a number in (0, 1] or din6935", ErrorCode::bad_option);
     }
   }
   if (!raw.k_factor_table.empty()) {
@@ -202,7 +202,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
   o.orient.orientation = raw.orient == "keep" ? Orientation::keep : Orientation::min_rectangle;
   if (raw.orient == "direction" || !raw.rolling_direction.empty()) {
     if (raw.rolling_direction.size() != 3) {
-      throw Error("--orient direction needs --rolling-direction X Y Z");
+      throw Error("--orient direction needs --rolling-direction X Y Z", ErrorCode::bad_option);
     }
     o.orient.orientation = Orientation::direction;
     o.orient.direction = {raw.rolling_direction[0], raw.rolling_direction[1], raw.rolling_direction[2]};
@@ -376,7 +376,7 @@ int main(int argc, char** argv) {
       char slash = 0;
       std::stringstream in(shard);
       if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
-        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4");
+        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4", ErrorCode::bad_option);
       }
       parts = app::shard_parts(parts, k, n);
       batch.summary_name = fmt::format("summary.shard-{}-of-{}", k, n);

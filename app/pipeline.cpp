@@ -129,7 +129,7 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   if (loaded.mesh.triangle_count() > options.max_triangles) {
     throw Error("'" + input.string() + "' tessellates into " + std::to_string(loaded.mesh.triangle_count()) +
                 " triangles, more than --max-triangles " + std::to_string(options.max_triangles) +
-                ": coarsen with --deflection / --max-edge or raise --max-triangles");
+                ": coarsen with --deflection / --max-edge or raise --max-triangles", ErrorCode::too_large);
   }
 
   using Clock = std::chrono::steady_clock;
@@ -175,10 +175,10 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
       throw Error(figures + fmt::format("the surface's tessellation folds over itself at {} points, so no blank of it is "
                                         "right; try another --deflection or --max-edge, or repair the surface in the CAD "
                                         "system (its parameter lines may cross)",
-                                        loaded.folded_points));
+                                        loaded.folded_points), ErrorCode::not_credible);
     }
     throw Error(figures + "this surface does not lie flat, so no blank of it is right; develop a smaller region with "
-                          "--faces, or raise --max-strain if the material can take it");
+                          "--faces, or raise --max-strain if the material can take it", ErrorCode::not_credible);
   }
   ReportInfo info{input.string(), loaded.warnings, options.contours.tolerance, loaded.bends, loaded.thickness,
                   options.density};
@@ -196,7 +196,7 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
 
   std::error_code ec;
   fs::create_directories(outdir, ec);
-  if (ec) throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message());
+  if (ec) throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message(), ErrorCode::write_failed);
   const std::string stem = input.stem().string();
   std::vector<fs::path> written;
   PartFiles files;  // what the part page links to
@@ -248,7 +248,7 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
     // Stages after reading do not know the file; the user needs to know which part failed.
     const std::string message = e.what();
     if (message.find(input.filename().string()) != std::string::npos) throw;
-    throw Error(input.string() + ": " + message, e.of_the_input());
+    throw Error(input.string() + ": " + message, e.code());
   }
 }
 

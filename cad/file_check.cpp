@@ -22,7 +22,7 @@ namespace {
 
 std::string read_all(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the file; check that it exists and is readable");
+  if (!in) throw Error(path.string() + ": cannot open the file; check that it exists and is readable", ErrorCode::unreadable);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -368,15 +368,15 @@ std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& refe
 
 CadFormat detect_cad_format(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file; check the path");
-  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a STEP or IGES file");
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file; check the path", ErrorCode::unreadable);
+  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a STEP or IGES file", ErrorCode::unreadable);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the file; check its permissions");
+  if (!in) throw Error(path.string() + ": cannot open the file; check its permissions", ErrorCode::unreadable);
   std::string head(8192, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
   if (head.find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw Error(path.string() + ": the file is empty; export the part again as STEP or IGES");
+    throw Error(path.string() + ": the file is empty; export the part again as STEP or IGES", ErrorCode::unreadable);
   }
   if (looks_like_step(head)) return CadFormat::step;
   if (looks_like_iges(head)) return CadFormat::iges;
@@ -388,13 +388,13 @@ CadFormat check_cad_file(const fs::path& path) {
   const CadFormat format = detect_cad_format(path);
   if (format == CadFormat::unknown) {
     throw Error(name + ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
-                "export the part as STEP (AP203/AP214/AP242) or IGES, or give a mesh as .obj, .off, .stl or .ply");
+                "export the part as STEP (AP203/AP214/AP242) or IGES, or give a mesh as .obj, .off, .stl or .ply", ErrorCode::unreadable);
   }
   const bool step = format == CadFormat::step;
   const std::string broken = step ? find_step_broken_reference(path) : find_iges_broken_structure(path);
   if (!broken.empty()) {
     throw Error(name + ": damaged " + (step ? "STEP" : "IGES") + " file: " + broken +
-                "; export it again from the CAD system");
+                "; export it again from the CAD system", ErrorCode::damaged_file);
   }
   return format;
 }

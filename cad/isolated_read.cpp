@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The child sends 'E' and a message for an Error, or 'S' and the result.
+// The child sends 'E', the ErrorCode as one byte and the message for an Error, or 'S' and the
+// result.
 constexpr char kErrorReply = 'E';
 constexpr char kResultReply = 'S';
 
@@ -200,39 +201,43 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
         try {
           return kResultReply + read();
         } catch (const Error& e) {
-          return kErrorReply + std::string(e.what());
+          return kErrorReply + std::string(1, static_cast<char>(e.code())) + e.what();
         }
       },
       {isolation.timeout_seconds, isolation.max_memory_mb, verbose});
   const std::string name = path.string();
   switch (outcome.end) {
     case ChildOutcome::End::finished:
-      if (!outcome.output.empty() && outcome.output[0] == kErrorReply) throw Error(outcome.output.substr(1));
+      if (outcome.output.size() >= 2 && outcome.output[0] == kErrorReply) {
+        const auto code = static_cast<unsigned char>(outcome.output[1]);
+        throw Error(outcome.output.substr(2),
+                    code <= static_cast<unsigned char>(ErrorCode::crashed) ? static_cast<ErrorCode>(code) : ErrorCode::other);
+      }
       if (!outcome.output.empty() && outcome.output[0] == kResultReply) return outcome.output.substr(1);
       break;
     case ChildOutcome::End::crashed:
       if (outcome.signal == SIGKILL) {
         throw Error(name + ": the process reading this " + format + " file was killed (" +
                     signal_text(outcome.signal) + "), most often because the machine ran out of memory; "
-                    "coarsen the tessellation with --deflection or --max-edge", false);
+                    "coarsen the tessellation with --deflection or --max-edge", ErrorCode::out_of_memory);
       }
       throw Error(name + ": OpenCASCADE crashed with " + signal_text(outcome.signal) + " while reading this " +
-                  format + " file; the file is probably damaged: repair it or export it again", false);
+                  format + " file; the file is probably damaged: repair it or export it again", ErrorCode::crashed);
     case ChildOutcome::End::timed_out:
       throw Error(name + ": reading this " + format + " file took longer than " +
                   seconds_text(isolation.timeout_seconds) + " s and was stopped; a small file that takes so long is damaged, a large one needs "
-                  "--read-timeout raised or a coarser --deflection", false);
+                  "--read-timeout raised or a coarser --deflection", ErrorCode::timeout);
     case ChildOutcome::End::failed:
       if (outcome.out_of_memory) {
         throw Error(name + ": reading this " + format + " file ran out of memory; coarsen the "
-                    "tessellation with --deflection or --max-edge, or give it more memory", false);
+                    "tessellation with --deflection or --max-edge, or give it more memory", ErrorCode::out_of_memory);
       }
       throw Error(name + ": the process reading this " + format + " file stopped without a result (exit code " +
                   std::to_string(outcome.exit_code) +
-                  "); the file is probably damaged: repair it or export it again", false);
+                  "); the file is probably damaged: repair it or export it again", ErrorCode::crashed);
   }
   throw Error(name + ": the process reading this " + format + " file sent back no result it could read; "
-              "the file is probably damaged: repair it or export it again");
+              "the file is probably damaged: repair it or export it again", ErrorCode::crashed);
 }
 
 }  // namespace
@@ -243,7 +248,7 @@ CadSheet load_sheet_isolated(const fs::path& path, const CadOptions& options, co
     return decode(bytes);
   } catch (const std::length_error&) {
     throw Error(path.string() + ": the process reading this file sent back a damaged mesh; please report it "
-                "with the input file");
+                "with the input file", ErrorCode::crashed);
   }
 }
 
@@ -255,7 +260,7 @@ CadInfo describe_isolated(const fs::path& path, bool verbose, const IsolationOpt
     return nlohmann::json::parse(text).get<CadInfo>();
   } catch (const nlohmann::json::exception&) {
     throw Error(path.string() + ": the process reading this file sent back a damaged description; please "
-                "report it with the input file");
+                "report it with the input file", ErrorCode::crashed);
   }
 }
 

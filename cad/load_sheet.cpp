@@ -30,7 +30,7 @@ using namespace cad_detail;
 namespace {
 
 void check_options(const CadOptions& o) {
-  const auto fail = [](const std::string& what) { throw Error("invalid CAD option: " + what); };
+  const auto fail = [](const std::string& what) { throw Error("invalid CAD option: " + what, ErrorCode::bad_option); };
   if (!(o.sewing_tolerance > 0.0)) fail("the sewing tolerance must be > 0 mm");
   if (!(o.chordal_deflection > 0.0)) fail("the chordal deflection must be > 0 mm");
   if (!(o.relative_deflection >= 0.0)) fail("the relative deflection must be >= 0");
@@ -52,7 +52,7 @@ double checked_thickness(const std::string& name, int index, double measured, do
   if (given == 0.0) return measured;
   if (std::abs(given - measured) > std::max(0.02 * measured, 1e-3)) {
     throw Error(name + ": solid " + std::to_string(index) + " is " + mm(measured) + " thick (measured between its sides), "
-                "but the thickness given is " + mm(given) + "; leave the thickness out or give the measured one");
+                "but the thickness given is " + mm(given) + "; leave the thickness out or give the measured one", ErrorCode::not_a_sheet);
   }
   return given;
 }
@@ -124,7 +124,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
     for (const int i : options.faces) {
       if (i < 0 || i >= all_faces.Extent()) {
         throw Error(name + ": there is no face " + std::to_string(i) + "; the file has faces 0 to " +
-                    std::to_string(all_faces.Extent() - 1) + " (see blankflat info)");
+                    std::to_string(all_faces.Extent() - 1) + " (see blankflat info)", ErrorCode::bad_option);
       }
     }
     // Every face named is no choice at all: the part develops as without --faces.
@@ -160,7 +160,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
         if (!picked.empty()) continue;  // its faces are plain surfaces
         throw Error(name + ": solid " + std::to_string(s + 1) + " is not a sheet of constant thickness (" +
                     analysis.note + "); blankflat develops surfaces and sheet-metal solids, so export "
-                    "the sheet's surface or pick its faces");
+                    "the sheet's surface or pick its faces", ErrorCode::not_a_sheet);
       }
       const double t = checked_thickness(name, static_cast<int>(s) + 1, analysis.thickness, options.thickness);
       ++thicknesses[std::round(t * 1e6) / 1e6];
@@ -216,7 +216,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
         throw Error(name + ": the surface of face" + (folds > 1 ? "s " : " ") + folded +
                     " folds back over itself (its normal turns right round between neighbouring points), so no "
                     "blank of it is right; leave it out with --faces ('blankflat info' lists the faces), or repair "
-                    "it in the CAD system");
+                    "it in the CAD system", ErrorCode::folded);
       }
       const Development own = develop_surfaces(surfaces, tag_of);
       loose_development.charts.insert(loose_development.charts.end(), own.charts.begin(), own.charts.end());
@@ -289,7 +289,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
 
   if (sheet.mesh.triangle_count() == 0) {
     throw Error(name + ": none of its faces could be tessellated (invalid or degenerate surfaces); "
-                "repair the part in the CAD system and export it again");
+                "repair the part in the CAD system and export it again", ErrorCode::damaged_file);
   }
   sheet.folded_points = strongly_curved_vertices(sheet.mesh);
   if (const int curved = sheet.folded_points; curved > 0) {

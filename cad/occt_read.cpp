@@ -140,11 +140,11 @@ ReadShape read_shape(const fs::path& path) {
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
       if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
         throw Error(name + ": the STEP file could not be parsed (syntax errors); export it again "
-                    "or check it with a STEP validator");
+                    "or check it with a STEP validator", ErrorCode::damaged_file);
       }
       const std::string broken = find_unread_step_reference(reader.StepModel());
       if (!broken.empty()) {
-        throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system");
+        throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system", ErrorCode::damaged_file);
       }
       out.schema = step_schema(reader);
       out.file_unit = step_unit(reader);
@@ -162,11 +162,11 @@ ReadShape read_shape(const fs::path& path) {
       } release{reader};
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
       if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
-        throw Error(name + ": the IGES file could not be parsed; export it again");
+        throw Error(name + ": the IGES file could not be parsed; export it again", ErrorCode::damaged_file);
       }
       const std::string broken = find_broken_iges_topology(reader.IGESModel());
       if (!broken.empty()) {
-        throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system");
+        throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system", ErrorCode::damaged_file);
       }
       const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
       out.schema = iges_version(global.IGESVersion());
@@ -182,13 +182,13 @@ ReadShape read_shape(const fs::path& path) {
   bool has_face = false;
   if (!shape.IsNull()) has_face = TopExp_Explorer(shape, TopAbs_FACE).More();
   if (!has_face) {
-    if (out.roots == 0) throw Error(name + ": the file holds no geometry to translate; export the part's surfaces or solids");
+    if (out.roots == 0) throw Error(name + ": the file holds no geometry to translate; export the part's surfaces or solids", ErrorCode::unreadable);
     if (out.failed_roots > 0) {
       throw Error(name + ": OpenCASCADE could not translate the geometry (" + failed_text() +
-                  "); try another export format or version from the CAD system");
+                  "); try another export format or version from the CAD system", ErrorCode::damaged_file);
     }
     throw Error(name + ": the file holds no surface geometry (only curves or points); "
-                "export the part's surfaces or solids");
+                "export the part's surfaces or solids", ErrorCode::unreadable);
   }
   if (out.failed_roots > 0) out.warnings.push_back("partly translated: " + failed_text());
   out.shape = shape;

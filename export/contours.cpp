@@ -265,14 +265,14 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
                             "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
   }
   if (!all_finite(uv)) {
-    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to write");
+    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to write", ErrorCode::folded);
   }
   if (!(options.tolerance > 0.0)) {
-    throw Error(fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance));
+    throw Error(fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance), ErrorCode::bad_option);
   }
   const TriMesh real = real_triangles(mesh);
   if (real.triangle_count() == 0) {
-    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write");
+    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write", ErrorCode::bad_mesh);
   }
   int components = 0;
   const Eigen::VectorXi comp = triangle_components(real, &components);
@@ -282,7 +282,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
   for (int c = 0; c < components; ++c) {
     if (!(area[c] > 0.0)) {
       throw Error(fmt::format("blank {} lies mirrored in the flat pattern (its triangles run clockwise); "
-                              "orient the blanks first so the sheet's front faces up", c + 1));
+                              "orient the blanks first so the sheet's front faces up", c + 1), ErrorCode::folded);
     }
   }
 
@@ -325,7 +325,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
     }
     if (r.points.size() < 3) {
       throw Error(fmt::format("blank {} has a boundary loop that collapsed to {} point(s) in the flat "
-                              "pattern; the flattening is degenerate there", c + 1, r.points.size()));
+                              "pattern; the flattening is degenerate there", c + 1, r.points.size()), ErrorCode::folded);
     }
     r.area = polygon_area(r.points);
     raw[c].push_back(std::move(r));
@@ -339,14 +339,14 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
                                         [](const Raw& a, const Raw& b) { return a.area < b.area; });
     if (outer == loops.end() || !(outer->area > 0.0)) {
       throw Error(name + " has no outer boundary in the flat pattern (is the sheet closed?); "
-                         "cut it open along a seam first");
+                         "cut it open along a seam first", ErrorCode::closed_surface);
     }
     for (auto it = loops.begin(); it != loops.end(); ++it) {
       if (it == outer) continue;
       if (it->area >= 0.0) {
         throw Error(fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
                                 "pattern overlaps itself; it cannot be cut from one sheet", name,
-                                it->points[0].x(), it->points[0].y()));
+                                it->points[0].x(), it->points[0].y()), ErrorCode::folded);
       }
     }
     blank.outer = simplifier.simplify_closed(outer->points, outer->tags, true, blank.warnings);
@@ -400,13 +400,13 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
   if (!(signed_area(blank.outer) > 0.0)) {
     throw Error(name + ": the flat pattern's outline runs clockwise, so the flattening turned it over or folded it "
                 "onto itself and no blank of it is right; develop fewer faces at a time with --faces, or repair the "
-                "surface in the CAD system");
+                "surface in the CAD system", ErrorCode::folded);
   }
   std::vector<std::vector<Vector2d>> polygons;
   polygons.push_back(tessellate(blank.outer, tolerance / 4.0));
   for (size_t h = 0; h < blank.holes.size(); ++h) {
     if (!(signed_area(blank.holes[h]) < 0.0)) {
-      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken", name, h + 1));
+      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken", name, h + 1), ErrorCode::folded);
     }
     polygons.push_back(tessellate(blank.holes[h], tolerance / 4.0));
   }
@@ -458,16 +458,16 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
                                       : contour_name(cb) + " touches or crosses " + contour_name(ca);
     throw Error(fmt::format("{}: {} near ({:.3f}, {:.3f}) mm, so the flat pattern overlaps itself and "
                             "cannot be cut from one sheet; cut the part into pieces or check the flattening",
-                            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())));
+                            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())), ErrorCode::folded);
   }
   // Without crossings, one point decides whether a hole is inside the outline and not nested.
   for (size_t h = 1; h < polygons.size(); ++h) {
     if (!inside(polygons[h][0], polygons[0])) {
-      throw Error(fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken", name, h));
+      throw Error(fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken", name, h), ErrorCode::folded);
     }
     for (size_t g = 1; g < polygons.size(); ++g) {
       if (g != h && inside(polygons[h][0], polygons[g])) {
-        throw Error(fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g));
+        throw Error(fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g), ErrorCode::folded);
       }
     }
   }

@@ -23,7 +23,7 @@ LayerSet make(const std::array<const char*, kLayerRoles>& names) {
 void check_name(const std::string& name, const std::string& where) {
   if (name.empty() || name.size() > 255 || name.find_first_of("<>/\\\":;?*|=`") != std::string::npos) {
     throw Error(where + ": the layer name '" + name + "' cannot be a DXF layer (empty, over 255 characters, or one "
-                "of <>/\\\":;?*|=`); choose another");
+                "of <>/\\\":;?*|=`); choose another", ErrorCode::bad_option);
   }
 }
 
@@ -47,15 +47,15 @@ LayerSet layer_set(const std::string& preset_or_file) {
   const std::string where = "layer map '" + preset_or_file + "'";
   std::ifstream in(preset_or_file);
   if (!in) {
-    throw Error(where + " cannot be read: give 'blankflat', 'inventor' or a JSON file mapping roles to layer names");
+    throw Error(where + " cannot be read: give 'blankflat', 'inventor' or a JSON file mapping roles to layer names", ErrorCode::bad_option);
   }
   nlohmann::json map;
   try {
     map = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw Error(where + " is not valid JSON (" + e.what() + ")");
+    throw Error(where + " is not valid JSON (" + e.what() + ")", ErrorCode::bad_option);
   }
-  if (!map.is_object()) throw Error(where + " must be a JSON object mapping role names to layer names");
+  if (!map.is_object()) throw Error(where + " must be a JSON object mapping role names to layer names", ErrorCode::bad_option);
   LayerSet set = blankflat_layers();
   for (const auto& [key, value] : map.items()) {
     int role = -1;
@@ -65,7 +65,7 @@ LayerSet layer_set(const std::string& preset_or_file) {
     if (role < 0) {
       std::string known;
       for (const char* name : kRoleNames) known += std::string(known.empty() ? "" : ", ") + name;
-      throw Error(where + ": unknown role '" + key + "'; the roles are " + known);
+      throw Error(where + ": unknown role '" + key + "'; the roles are " + known, ErrorCode::bad_option);
     }
     Layer& layer = set.layers[role];
     if (value.is_string()) {
@@ -75,12 +75,12 @@ LayerSet layer_set(const std::string& preset_or_file) {
       if (value.contains("color")) {
         const nlohmann::json& colour = value["color"];
         if (!colour.is_number_integer() || colour.get<int>() < 1 || colour.get<int>() > 255) {
-          throw Error(where + ": the color of '" + key + "' must be an AutoCAD colour index from 1 to 255");
+          throw Error(where + ": the color of '" + key + "' must be an AutoCAD colour index from 1 to 255", ErrorCode::bad_option);
         }
         layer.colour = colour.get<int>();
       }
     } else {
-      throw Error(where + ": '" + key + "' must map to a layer name or to {\"name\": ..., \"color\": 1..255}");
+      throw Error(where + ": '" + key + "' must map to a layer name or to {\"name\": ..., \"color\": 1..255}", ErrorCode::bad_option);
     }
     check_name(layer.name, where);
   }

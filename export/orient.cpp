@@ -106,13 +106,13 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
                             "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
   }
   if (!all_finite(uv)) {
-    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to place");
+    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to place", ErrorCode::folded);
   }
   if (!(options.gap >= 0.0)) {
-    throw Error(fmt::format("the gap between blanks must be zero or more (got {} mm)", options.gap));
+    throw Error(fmt::format("the gap between blanks must be zero or more (got {} mm)", options.gap), ErrorCode::bad_option);
   }
   if (options.orientation == Orientation::direction && !(options.direction.norm() > 0.0)) {
-    throw Error("the direction to align with X is zero; give a 3D direction such as 1,0,0");
+    throw Error("the direction to align with X is zero; give a 3D direction such as 1,0,0", ErrorCode::bad_option);
   }
   int count = 0;
   const Eigen::VectorXi comp = triangle_components(mesh, &count);
@@ -165,7 +165,7 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
       if (!(sum.norm() > 1e-3 * total)) {
         throw Error(fmt::format("the direction ({}, {}, {}) is normal to blank {} (or cancels out over "
                                 "it), so it cannot be aligned with X; give a direction along the sheet",
-                                d.x(), d.y(), d.z(), c + 1));
+                                d.x(), d.y(), d.z(), c + 1), ErrorCode::bad_option);
       }
       axis = sum.normalized();
     }

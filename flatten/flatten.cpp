@@ -157,7 +157,7 @@ std::string number(double x) {
 }
 
 void check_options(const FlattenOptions& o) {
-  auto fail = [](const std::string& what) { throw Error("flatten: " + what); };
+  auto fail = [](const std::string& what) { throw Error("flatten: " + what, ErrorCode::bad_option); };
   if (!(o.youngs_modulus > 0) || !std::isfinite(o.youngs_modulus))
     fail("Young's modulus must be positive (got " + number(o.youngs_modulus) + " N/mm^2)");
   if (!(o.poisson >= 0 && o.poisson < 0.5)) fail("Poisson ratio must be in [0, 0.5) (got " + number(o.poisson) + ")");
@@ -174,18 +174,18 @@ void check_options(const FlattenOptions& o) {
 
 Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   const int nv = mesh.vertex_count(), nf = mesh.triangle_count();
-  if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle");
+  if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle", ErrorCode::bad_mesh);
   if (!all_finite(mesh.V))
-    throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it");
+    throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it", ErrorCode::bad_mesh);
   // Squared lengths of edges must stay finite: 1e9 mm (1000 km) is far beyond any sheet.
   constexpr double kMaxCoordinate = 1e9;
   if (mesh.V.cwiseAbs().maxCoeff() > kMaxCoordinate)
     throw Error("flatten: vertex coordinates reach beyond 1e9 mm; the part's units or geometry are broken, "
-                "re-export it in millimetres");
+                "re-export it in millimetres", ErrorCode::bad_mesh);
   if (mesh.face_tags.size() != 0 && mesh.face_tags.size() != nf)
     throw std::invalid_argument("flatten: face_tags must be empty or have one entry per triangle");
   if (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)
-    throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt");
+    throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt", ErrorCode::bad_mesh);
 
   Sheet s;
   std::vector<int> index(nv, -1);
@@ -211,20 +211,20 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     const detail::LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
-                  " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first");
+                  " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first", ErrorCode::bad_mesh);
     edge_sum += r.a + std::hypot(r.b, r.c) + std::hypot(r.a - r.b, r.c);
   }
   s.mean_edge = edge_sum / (3.0 * nf);
   // The blank's area and every figure are measured over real triangles: filler alone has none.
   if (std::find(s.real.begin(), s.real.end(), 1) == s.real.end())
     throw Error("flatten: every triangle is hole filler, so the sheet has no material to flatten; "
-                "give the part's own triangles");
+                "give the part's own triangles", ErrorCode::bad_mesh);
 
   const Edges edges = edges_of(s.n(), s.F);
   if (const int pieces = piece_count(nf, edges); pieces > 1)
-    throw Error("flatten: the mesh has " + std::to_string(pieces) + " separate pieces; flatten each piece on its own");
+    throw Error("flatten: the mesh has " + std::to_string(pieces) + " separate pieces; flatten each piece on its own", ErrorCode::bad_mesh);
   if (std::find(edges.uses.begin(), edges.uses.end(), 1) == edges.uses.end())
-    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening");
+    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening", ErrorCode::closed_surface);
 
   const std::vector<int> order = elimination_order(s.n(), edges);
   std::vector<int> position(s.n());
@@ -613,12 +613,12 @@ Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<
     rhs(v) = theta * Complex(p.x(), p.y());
   }
   if (!solver.factorize(pattern.matrix))
-    throw Error("flatten: the initial planar graph could not be solved; the mesh may have near-degenerate triangles");
+    throw Error("flatten: the initial planar graph could not be solved; the mesh may have near-degenerate triangles", ErrorCode::bad_mesh);
   const Eigen::VectorXcd z = solver.solve(rhs);
   Layout X(s.n(), 2);
   X.col(0) = z.real();
   X.col(1) = z.imag();
-  if (!all_finite(X)) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers");
+  if (!all_finite(X)) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers", ErrorCode::bad_mesh);
   scale_to_area(s, X);
   return X;
 }
@@ -1112,7 +1112,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   if (result.distortion.flipped_triangles > 0)
     throw Error("flatten: every flat layout tried folds " + std::to_string(result.distortion.flipped_triangles) +
                 " triangles over, so the sheet is not a plain disk (a hole or notch may touch its edge at one "
-                "vertex); cut it into simpler pieces");
+                "vertex); cut it into simpler pieces", ErrorCode::folded);
   return result;
 }
 

@@ -90,14 +90,14 @@ std::string signal_text(int signal) {
 ChildOutcome run_in_child(const std::function<std::string()>& work, const ChildLimits& limits) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) {
-    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)));
+    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)), ErrorCode::crashed);
   }
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(fds[0]);
     close(fds[1]);
-    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)));
+    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)), ErrorCode::crashed);
   }
   if (pid == 0) {
     close(fds[0]);

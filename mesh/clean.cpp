@@ -77,7 +77,7 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
   const double tol2 = tol * tol;
   for (int v = 0; v < nv; ++v) {
     if (!all_finite(mesh.V.row(v))) {
-      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate");
+      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate", ErrorCode::bad_mesh);
     }
     Cell c, side{0, 0, 0};
     for (int d = 0; d < 3; ++d) {
@@ -89,7 +89,7 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
       const double q = std::floor(x / width);
       if (!(std::abs(q) < limit)) {
         throw Error("the weld tolerance " + std::to_string(tol) +
-                    " mm is too small for coordinates this large; raise it");
+                    " mm is too small for coordinates this large; raise it", ErrorCode::bad_option);
       }
       c[d] = static_cast<std::int64_t>(q);
       side[d] = x / width - q < 0.5 ? -1 : 1;
@@ -131,7 +131,7 @@ CleanResult clean_mesh(const TriMesh& mesh, const CleanOptions& options) {
   const int nf = mesh.triangle_count();
   if (!(options.weld_tolerance >= 0.0) || !std::isfinite(options.weld_tolerance)) {
     throw Error("the weld tolerance must be a finite number >= 0 mm, not " +
-                std::to_string(options.weld_tolerance));
+                std::to_string(options.weld_tolerance), ErrorCode::bad_option);
   }
   if (nf > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)) {
     throw std::out_of_range("clean_mesh: a triangle refers to a vertex outside V");

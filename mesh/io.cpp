@@ -37,7 +37,7 @@ std::string lower_extension(const fs::path& path) {
 }
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
-  throw Error(quoted(file) + ": " + what);
+  throw Error(quoted(file) + ": " + what, ErrorCode::damaged_file);
 }
 
 [[noreturn]] void truncated(const fs::path& file, const std::string& where) {
@@ -48,10 +48,10 @@ void check_readable(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) {
-    throw Error("cannot read " + quoted(path) + ": the file does not exist");
+    throw Error("cannot read " + quoted(path) + ": the file does not exist", ErrorCode::unreadable);
   }
   if (fs::is_directory(status)) {
-    throw Error("cannot read " + quoted(path) + ": it is a folder, not a mesh file");
+    throw Error("cannot read " + quoted(path) + ": it is a folder, not a mesh file", ErrorCode::unreadable);
   }
 }
 
@@ -59,16 +59,16 @@ void check_readable(const fs::path& path) {
 std::string read_bytes(const fs::path& path, std::uintmax_t limit, std::uintmax_t* size) {
   check_readable(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error("cannot open " + quoted(path) + ": check its permissions");
+  if (!in) throw Error("cannot open " + quoted(path) + ": check its permissions", ErrorCode::unreadable);
   const auto end = in.tellg();
-  if (end < 0) throw Error("cannot read " + quoted(path) + ": it is not a regular file");
+  if (end < 0) throw Error("cannot read " + quoted(path) + ": it is not a regular file", ErrorCode::unreadable);
   *size = static_cast<std::uintmax_t>(end);
-  if (*size == 0) throw Error("cannot read " + quoted(path) + ": the file is empty");
+  if (*size == 0) throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
   const std::uintmax_t n = limit == 0 ? *size : std::min(limit, *size);
   std::string data(static_cast<size_t>(n), '\0');
   in.seekg(0);
   in.read(data.data(), static_cast<std::streamsize>(n));
-  if (!in) throw Error("reading " + quoted(path) + " failed: " + "an input/output error");
+  if (!in) throw Error("reading " + quoted(path) + " failed: " + "an input/output error", ErrorCode::unreadable);
   return data;
 }
 
@@ -120,7 +120,7 @@ MeshFormat format_of(const fs::path& path, std::string_view head, std::uintmax_t
     if (has_nul) fail(path, "the file holds binary data, not " + ext.substr(1) + " text");
     return ext == ".obj" ? MeshFormat::obj : MeshFormat::off;
   }
-  fail(path, "unknown mesh format '" + ext + "'; use .obj, .off, .stl or .ply");
+  throw Error(quoted(path) + ": unknown mesh format '" + ext + "'; use .obj, .off, .stl or .ply", ErrorCode::unreadable);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -161,7 +161,7 @@ class Text {
   }
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(quoted(file_) + " line " + std::to_string(line_) + ": " + what);
+    throw Error(quoted(file_) + " line " + std::to_string(line_) + ": " + what, ErrorCode::damaged_file);
   }
 
   // A value missing at the very end of the file means the file was cut short.
@@ -806,7 +806,7 @@ TriMesh read_mesh(const fs::path& path) {
 }
 
 TriMesh read_mesh_bytes(std::string_view data, const fs::path& path) {
-  if (data.empty()) throw Error("cannot read " + quoted(path) + ": the file is empty");
+  if (data.empty()) throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
   switch (format_of(path, data, data.size())) {
     case MeshFormat::obj: return read_obj(path, data);
     case MeshFormat::off: return read_off(path, data);
@@ -835,7 +835,7 @@ void write_mesh(const fs::path& path, const TriMesh& mesh, const WriteMeshOption
     } else if (ext == ".ply") {
       format = options.binary ? MeshFormat::ply_binary : MeshFormat::ply_ascii;
     } else {
-      fail(path, "cannot write mesh format '" + ext + "'; use .obj, .off, .stl or .ply");
+      throw Error(quoted(path) + ": cannot write mesh format '" + ext + "'; use .obj, .off, .stl or .ply", ErrorCode::bad_option);
     }
   }
   const bool binary = format == MeshFormat::stl_binary || format == MeshFormat::ply_binary;

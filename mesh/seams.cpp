@@ -276,7 +276,7 @@ SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<
   if (path.size() < 2)
     throw Error(fmt::format("a sheet closed around an axis cannot be cut open: every path between its two "
                             "end loops crosses another boundary; give the CAD edges to cut along with "
-                            "--cut-edges ('blankflat info' lists the edges by index)"));
+                            "--cut-edges ('blankflat info' lists the edges by index)"), ErrorCode::closed_surface);
   EdgeSet cut;
   for (size_t i = 0; i + 1 < path.size(); ++i) cut.insert(edge_key(path[i], path[i + 1]));
   split_vertices(w, cut);

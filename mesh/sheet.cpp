@@ -20,21 +20,21 @@ using detail::SheetWork;
 
 void check_options(const SheetOptions& o) {
   if (!std::isfinite(o.gap_tolerance))
-    throw Error("sheet gap tolerance must be a finite number of mm (0 turns stitching off)");
+    throw Error("sheet gap tolerance must be a finite number of mm (0 turns stitching off)", ErrorCode::bad_option);
   if (!std::isfinite(o.min_loop_length))
-    throw Error("sheet minimum loop length must be a finite number of mm (0 keeps every loop)");
+    throw Error("sheet minimum loop length must be a finite number of mm (0 keeps every loop)", ErrorCode::bad_option);
   if (!(o.hole_curvature >= 0.0 && o.hole_curvature < 2.0 * std::numbers::pi))
-    throw Error("sheet hole curvature must be in [0, 2 pi) radians (default 0.4)");
+    throw Error("sheet hole curvature must be in [0, 2 pi) radians (default 0.4)", ErrorCode::bad_option);
 }
 
 void check_indices(const TriMesh& mesh) {
   if (mesh.triangle_count() == 0)
-    throw Error("the mesh has no triangles: give a surface mesh or a part with faces");
+    throw Error("the mesh has no triangles: give a surface mesh or a part with faces", ErrorCode::bad_mesh);
   const int nv = mesh.vertex_count();
   if (mesh.F.size() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv))
     throw Error(fmt::format("the mesh has triangles that refer to vertices outside 0..{}: the mesh is "
                             "malformed; re-export it",
-                            nv - 1));
+                            nv - 1), ErrorCode::bad_mesh);
 }
 
 detail::EdgeSet user_cut(const SheetWork& w, const std::vector<int>& cad_edges) {
@@ -49,7 +49,7 @@ detail::EdgeSet user_cut(const SheetWork& w, const std::vector<int>& cad_edges) 
     if (!found)
       throw Error(fmt::format("cut edge {} is not an edge of the meshed faces: give the index of a CAD edge "
                               "of the selected faces, as 'blankflat info' lists the edges",
-                              cad_edge));
+                              cad_edge), ErrorCode::bad_option);
   }
   return cut;
 }
@@ -86,7 +86,7 @@ std::string closed_message(int index, int triangles) {
 
 Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r) {
   auto loops = boundary_loops(s.to_mesh());
-  if (loops.empty()) throw Error(closed_message(index, s.face_count()));
+  if (loops.empty()) throw Error(closed_message(index, s.face_count()), ErrorCode::closed_surface);
   // The longest loop is never a gap, so a tiny part is not closed up.
   std::vector<std::vector<int>> short_loops = loops;
   if (!short_loops.empty()) {
@@ -98,7 +98,7 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
   if (const int closed = detail::close_short_loops(s, short_loops, o.min_loop_length); closed > 0) {
     r.gaps_closed += closed;
     loops = boundary_loops(s.to_mesh());
-    if (loops.empty()) throw Error(closed_message(index, s.face_count()));
+    if (loops.empty()) throw Error(closed_message(index, s.face_count()), ErrorCode::closed_surface);
   }
 
   Sheet sheet;
@@ -123,7 +123,7 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
     throw Error(fmt::format("sheet {} ({} triangles) has {} handle(s) (like a torus or a pipe junction), so "
                             "it does not open into one flat piece: give CAD edges to cut it along with "
                             "--cut-edges ('blankflat info' lists the edges by index)",
-                            index + 1, s.face_count(), (1 - holes - euler) / 2));
+                            index + 1, s.face_count(), (1 - holes - euler) / 2), ErrorCode::closed_surface);
 
   sheet.outer = loops[c.outer];
   for (int h : c.holes) sheet.holes.push_back(loops[h]);
@@ -150,7 +150,7 @@ std::vector<Sheet> prepare_sheets(const TriMesh& mesh, const SheetOptions& optio
   r.degenerate_triangles = detail::drop_degenerate(w);
   r.stitched_vertices = detail::stitch_gaps(w, options.gap_tolerance);
   if (w.F.empty())
-    throw Error("every triangle of the mesh is degenerate (zero area): check the mesh's units and export");
+    throw Error("every triangle of the mesh is degenerate (zero area): check the mesh's units and export", ErrorCode::bad_mesh);
   const detail::EdgeSet cut = user_cut(w, options.cut_edges);
   r.cut_edges = static_cast<int>(cut.size());
   r.split_vertices = detail::split_vertices(w, cut);

@@ -598,3 +598,81 @@ TEST_CASE("what a batch and a merge tell: counts in words, each failed part's pa
   CHECK(run(exe() + " summary " + quoted(out), &output) == 1);
   CHECK_THAT(output, Contains("merged ") && Contains("summary.json: 2 parts: 0 ok, 1 up to date, 1 failed"));
 }
+
+namespace {
+
+// The code summary.csv gives the part whose input path ends with `file` ("" when none).
+std::string csv_code(const fs::path& csv_path, const std::string& file) {
+  std::ifstream csv(csv_path);
+  std::string line;
+  REQUIRE(std::getline(csv, line));
+  REQUIRE_THAT(line, Contains(",code,error"));
+  while (std::getline(csv, line)) {
+    // input,output,status,seconds,figures...,code,error: the error is the only quoted field.
+    const size_t comma = line.find(',');
+    if (comma == std::string::npos || line.substr(0, comma).size() < file.size() ||
+        line.compare(comma - file.size(), file.size(), file) != 0) {
+      continue;
+    }
+    const size_t error = line[line.size() - 1] == '"' ? line.rfind(",\"") : line.rfind(',');
+    const size_t code = line.rfind(',', error - 1);
+    return line.substr(code + 1, error - code - 1);
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("batch: summary.json, summary.csv and index.html give each failed part the code of its cause", "[cli][batch]") {
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  const fs::path dir = blankflat::test::scratch_dir("cli-codes");
+  const fs::path in = dir / "in";
+  fs::create_directories(in);
+  std::ofstream(in / "empty.step").close();
+  std::ofstream(in / "text.igs") << "hello\n";
+  std::ofstream(in / "dangling.step") << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\n"
+                                         "FILE_NAME('a','',(''),(''),'','','');\nFILE_SCHEMA(('AUTOMOTIVE_DESIGN'));\n"
+                                         "ENDSEC;\nDATA;\n#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=VERTEX_POINT('',#9);\n"
+                                         "ENDSEC;\nEND-ISO-10303-21;\n";
+  fs::copy_file(blankflat::test::samples_dir() / "block.step", in / "block.step");
+  fs::copy_file(*cad / "occt_cylinder_catia.igs", in / "occt_cylinder_catia.igs");
+  fs::copy_file(*cad / "occt_ansa_body_faces.igs", in / "occt_ansa_body_faces.igs");
+  fs::copy_file(*cad / "../crashes/iges_solid_loop_reads_null.igs", in / "crash.igs");
+  std::string output;
+  REQUIRE(run(exe() + " batch " + quoted(in) + " -o " + quoted(dir / "out") + " -j 2 -q", &output) == 1);
+  const std::map<std::string, std::string> expected = {
+      {"empty.step", "unreadable"},           {"text.igs", "unreadable"},   {"dangling.step", "damaged-file"},
+      {"block.step", "not-a-sheet"},          {"crash.igs", "crashed"},     {"occt_ansa_body_faces.igs", "folded"},
+      {"occt_cylinder_catia.igs", "closed-surface"},
+  };
+  const json summary = read_json(dir / "out" / "summary.json");
+  for (const json& part : summary["parts"]) {
+    INFO(part.dump());
+    const std::string file = fs::path(part["input"].get<std::string>()).filename().string();
+    CHECK(part["code"] == expected.at(file));
+    CHECK(csv_code(dir / "out" / "summary.csv", file) == expected.at(file));
+  }
+  CHECK(summary["parts"].size() == expected.size());
+  std::ifstream html(dir / "out" / "index.html");
+  const std::string index((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  CHECK_THAT(index, Contains("<code>not-a-sheet</code>") && Contains("<code>closed-surface</code>"));
+
+  // Causes that come from the options, each on a sample that develops at the defaults.
+  const fs::path panel = blankflat::test::samples_dir() / "bspline_panel.step";
+  const std::pair<const char*, const char*> by_option[] = {
+      {"--max-triangles 10", "too-large"},
+      {"--max-strain 0.000001", "not-credible"},
+      {"--faces 99", "bad-option"},
+      {"--timeout 0.01", "timeout"},
+  };
+  for (const auto& [option, code] : by_option) {
+    INFO(option);
+    const fs::path out = dir / code;
+    REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(out) + " -q " + option, &output) == 1);
+    CHECK(read_json(out / "summary.json")["parts"][0]["code"] == code);
+    CHECK(csv_code(out / "summary.csv", "bspline_panel.step") == code);
+  }
+  REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(dir / "ok") + " -q", &output) == 0);
+  CHECK(read_json(dir / "ok" / "summary.json")["parts"][0]["code"] == "");
+}
