@@ -597,3 +597,37 @@ TEST_CASE("refinement on the surface: nodes in line along an edge are taken in w
   CHECK(!blankflat::cad_detail::triangulate_polygon(bow_tie, face, none));
   CHECK(none.empty());
 }
+
+// A cylinder of radius 10 about the y axis, parametrised (angle, y): a triangle whose points
+// lie on it faces against the rest when its parameters run the other way round.
+TEST_CASE("refinement on the surface: a triangle turned over against the surface is found", "[cad][refine]") {
+  using blankflat::cad_detail::SurfaceTriangles;
+  const auto on_cylinder = [](const Eigen::Vector2d& uv) {
+    return Eigen::Vector3d(10.0 * std::cos(uv.x()), uv.y(), 10.0 * std::sin(uv.x()));
+  };
+  const auto normal_at = [](const Eigen::Vector2d& uv) {  // d/du x d/dv
+    return Eigen::Vector3d(-10.0 * std::cos(uv.x()), 0.0, -10.0 * std::sin(uv.x()));
+  };
+  SurfaceTriangles face;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) {
+      face.uv.emplace_back(0.3 * i, 2.0 * j);
+      face.points.push_back(on_cylinder(face.uv.back()));
+    }
+  }
+  const auto node = [](int i, int j) { return 5 * i + j; };
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      face.triangles.push_back({node(i, j), node(i + 1, j), node(i + 1, j + 1)});
+      face.triangles.push_back({node(i, j), node(i + 1, j + 1), node(i, j + 1)});
+    }
+  }
+  CHECK(!blankflat::cad_detail::turns_over(face, normal_at));
+  // A triangle collapsed at a pole (two of its nodes one point) does not count either way.
+  face.poles[node(0, 0)] = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.0, 0.0)};
+  face.triangles.push_back({node(0, 0), node(0, 0), node(1, 0)});
+  CHECK(!blankflat::cad_detail::turns_over(face, normal_at));
+  // One triangle given the other way round, as where a triangulation folds over itself.
+  std::swap(face.triangles[5][1], face.triangles[5][2]);
+  CHECK(blankflat::cad_detail::turns_over(face, normal_at));
+}
