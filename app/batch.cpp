@@ -33,7 +33,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return text;
 }
 
@@ -60,7 +61,9 @@ void add_input(const fs::path& input, const fs::path& base, std::vector<BatchPar
 
 void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
   std::ifstream in(list);
-  if (!in) throw Error("cannot read the list file '" + list.string() + "': check the path after '@'", ErrorCode::unreadable);
+  if (!in)
+    throw Error("cannot read the list file '" + list.string() + "': check the path after '@'",
+                ErrorCode::unreadable);
   std::string line;
   bool any = false;
   while (std::getline(in, line)) {
@@ -70,13 +73,16 @@ void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
     add_input(line, list.parent_path(), parts);
     any = true;
   }
-  if (!any) throw Error("the list file '" + list.string() + "' names no parts: put one path per line", ErrorCode::unreadable);
+  if (!any)
+    throw Error("the list file '" + list.string() + "' names no parts: put one path per line",
+                ErrorCode::unreadable);
 }
 
 void add_input(const fs::path& given, const fs::path& base, std::vector<BatchPart>& parts) {
   const fs::path input = given.is_absolute() || base.empty() ? given : base / given;
   if (!fs::exists(input)) {
-    throw Error("batch input '" + input.string() + "' does not exist: check the path", ErrorCode::unreadable);
+    throw Error("batch input '" + input.string() + "' does not exist: check the path",
+                ErrorCode::unreadable);
   }
   if (fs::is_directory(input)) {
     const fs::path name = folder_name(input);
@@ -102,7 +108,8 @@ json key_figures(const json& report) {
       figures[key] = report[section][key];
     }
   };
-  for (const char* key : {"area_mm2", "perimeter_mm", "bbox_mm", "outer_contours", "inner_contours"}) {
+  for (const char* key :
+       {"area_mm2", "perimeter_mm", "bbox_mm", "outer_contours", "inner_contours"}) {
     copy("blank", key);
   }
   for (const char* key : {"angle", "area", "strain_rms_percent", "strain_max_percent",
@@ -114,7 +121,8 @@ json key_figures(const json& report) {
   if (report.contains("cut_list")) {
     const json& cut = report["cut_list"];
     figures["bend_count"] = cut.value("bends", 0);
-    for (const char* key : {"holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "mass_kg", "warnings"}) {
+    for (const char* key :
+         {"holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "mass_kg", "warnings"}) {
       if (cut.contains(key)) figures[key] = cut[key];
     }
     if (cut.contains("min_rect_mm") && cut["min_rect_mm"].size() == 2) {
@@ -135,12 +143,14 @@ struct Record {
   double seconds = 0.0;
   json figures = json::object();
   /// The part as a user names it: its output folder's parent and its file name (cad/a.step).
-  std::string name() const { return (fs::path(output).parent_path() / fs::path(input).filename()).string(); }
+  std::string name() const {
+    return (fs::path(output).parent_path() / fs::path(input).filename()).string();
+  }
 };
 
 json to_json(const Record& record) {
-  return {{"input", record.input},     {"output", record.output},   {"status", record.status},
-          {"error", record.error},     {"code", record.code},       {"refused", record.refused},
+  return {{"input", record.input},     {"output", record.output},  {"status", record.status},
+          {"error", record.error},     {"code", record.code},      {"refused", record.refused},
           {"seconds", record.seconds}, {"figures", record.figures}};
 }
 
@@ -160,9 +170,10 @@ Record record_from_json(const json& part) {
 // "5 parts: 2 ok, 2 up to date, 1 failed".
 std::string counts_line(const std::vector<Record>& records) {
   int ok = 0, up_to_date = 0, failed = 0;
-  for (const Record& record : records) ++(record.status == "ok" ? ok : record.status == "skipped" ? up_to_date : failed);
-  return std::to_string(records.size()) + " parts: " + std::to_string(ok) + " ok, " + std::to_string(up_to_date) +
-         " up to date, " + std::to_string(failed) + " failed";
+  for (const Record& record : records)
+    ++(record.status == "ok" ? ok : record.status == "skipped" ? up_to_date : failed);
+  return std::to_string(records.size()) + " parts: " + std::to_string(ok) + " ok, " +
+         std::to_string(up_to_date) + " up to date, " + std::to_string(failed) + " failed";
 }
 
 // The error without the part's path in front, for lines that name the part already.
@@ -191,10 +202,25 @@ std::string figure_text(const json& figures, const char* key) {
 }
 
 // The figures, then the cut list.
-constexpr const char* kCsvFigures[] = {
-    "area_mm2",   "perimeter_mm", "angle",         "area",          "strain_rms_percent", "strain_max_percent",
-    "thinning_max_percent", "flipped_triangles", "iterations", "converged", "bend_count", "holes", "cutouts",
-    "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm", "min_rect_h_mm", "mass_kg", "warnings"};
+constexpr const char* kCsvFigures[] = {"area_mm2",
+                                       "perimeter_mm",
+                                       "angle",
+                                       "area",
+                                       "strain_rms_percent",
+                                       "strain_max_percent",
+                                       "thinning_max_percent",
+                                       "flipped_triangles",
+                                       "iterations",
+                                       "converged",
+                                       "bend_count",
+                                       "holes",
+                                       "cutouts",
+                                       "outer_cut_mm",
+                                       "inner_cut_mm",
+                                       "min_rect_w_mm",
+                                       "min_rect_h_mm",
+                                       "mass_kg",
+                                       "warnings"};
 
 // How the whole run went, for the summary's head and the index.
 struct RunFacts {
@@ -204,28 +230,30 @@ struct RunFacts {
   int runs = 1;
 };
 
-void write_summary(const fs::path& outdir, const std::string& stem, const std::vector<Record>& records,
-                   const RunFacts& run) {
+void write_summary(const fs::path& outdir, const std::string& stem,
+                   const std::vector<Record>& records, const RunFacts& run) {
   json parts = json::array();
   int counts[3] = {0, 0, 0};
   for (const Record& record : records) {
     parts.push_back(to_json(record));
     counts[record.status == "ok" ? 0 : record.status == "skipped" ? 1 : 2]++;
   }
-  const json summary = {{"options_fingerprint", run.fingerprint},
-                        {"options", run.options},
-                        {"elapsed_seconds", run.elapsed_seconds},
-                        {"counts", {{"ok", counts[0]}, {"skipped", counts[1]}, {"failed", counts[2]}}},
-                        {"parts", parts}};
+  const json summary = {
+      {"options_fingerprint", run.fingerprint},
+      {"options", run.options},
+      {"elapsed_seconds", run.elapsed_seconds},
+      {"counts", {{"ok", counts[0]}, {"skipped", counts[1]}, {"failed", counts[2]}}},
+      {"parts", parts}};
   fs::create_directories(outdir);
-  write_file_atomically(outdir / (stem + ".json"), [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
+  write_file_atomically(outdir / (stem + ".json"),
+                        [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
   write_file_atomically(outdir / (stem + ".csv"), [&](std::ostream& out) {
     out << "input,output,status,seconds";
     for (const char* key : kCsvFigures) out << ',' << key;
     out << ",code,error\n";
     for (const Record& record : records) {
-      out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << record.status << ','
-          << record.seconds;
+      out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << record.status
+          << ',' << record.seconds;
       for (const char* key : kCsvFigures) out << ',' << csv_field(figure_text(record.figures, key));
       out << ',' << csv_field(record.code) << ',' << csv_field(record.error) << '\n';
     }
@@ -239,11 +267,13 @@ void remove_temporaries(const fs::path& folder, pid_t pid) {
   if (!fs::is_directory(folder, ec)) return;
   const std::string marker = pid > 0 ? ".tmp." + std::to_string(pid) + "." : ".tmp.";
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    if (entry.path().filename().string().find(marker) != std::string::npos) fs::remove(entry.path(), ec);
+    if (entry.path().filename().string().find(marker) != std::string::npos)
+      fs::remove(entry.path(), ec);
   }
 }
 
-bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOptions& options, json* report) {
+bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOptions& options,
+                json* report) {
   const fs::path report_path = folder / report_name(input);
   std::error_code ec;
   if (!fs::exists(report_path, ec)) return false;
@@ -272,18 +302,21 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
   row.name = record.name();
   row.status = record.status;
   row.error = error_of_part(record);
-  row.code = part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
+  row.code =
+      part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
   row.seconds = record.seconds;
   const json& f = record.figures;
   const auto number = [&](const char* key) {
-    return f.contains(key) && f[key].is_number() ? std::optional<double>(f[key].get<double>()) : std::nullopt;
+    return f.contains(key) && f[key].is_number() ? std::optional<double>(f[key].get<double>())
+                                                 : std::nullopt;
   };
   if (f.contains("bbox_mm") && f["bbox_mm"].is_array() && f["bbox_mm"].size() == 2) {
     row.width_mm = f["bbox_mm"][0].get<double>();
     row.height_mm = f["bbox_mm"][1].get<double>();
   }
   row.area_mm2 = number("area_mm2");
-  if (number("outer_cut_mm") && number("inner_cut_mm")) row.cut_length_mm = *number("outer_cut_mm") + *number("inner_cut_mm");
+  if (number("outer_cut_mm") && number("inner_cut_mm"))
+    row.cut_length_mm = *number("outer_cut_mm") + *number("inner_cut_mm");
   row.strain_rms_percent = number("strain_rms_percent");
   row.strain_max_percent = number("strain_max_percent");
   row.thinning_max_percent = number("thinning_max_percent");
@@ -305,8 +338,8 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
 }
 
 // index.html beside summary.json; index.shard-K-of-N.html beside a shard's summary.
-void write_index(const fs::path& outdir, const std::string& summary_name, const std::vector<IndexRow>& rows,
-                 const RunFacts& run) {
+void write_index(const fs::path& outdir, const std::string& summary_name,
+                 const std::vector<IndexRow>& rows, const RunFacts& run) {
   const std::string name = "index" + summary_name.substr(std::string("summary").size()) + ".html";
   BatchFacts facts;
   facts.title = "blankflat batch: " + fs::weakly_canonical(outdir).filename().string();
@@ -331,7 +364,8 @@ struct Worker {
 void drain(Worker& worker) {
   char buffer[65536];
   ssize_t n;
-  while ((n = read(worker.fd, buffer, sizeof buffer)) > 0) worker.output.append(buffer, static_cast<size_t>(n));
+  while ((n = read(worker.fd, buffer, sizeof buffer)) > 0)
+    worker.output.append(buffer, static_cast<size_t>(n));
 }
 
 double default_memory_limit_mb(int jobs) {
@@ -340,19 +374,24 @@ double default_memory_limit_mb(int jobs) {
   return pages * page_size / (1024.0 * 1024.0) / std::max(jobs, 1);
 }
 
-[[noreturn]] void run_worker(const BatchPart& part, const fs::path& folder, const BatchOptions& options,
-                             double memory_mb, int fd, const PartJob& job) {
+[[noreturn]] void run_worker(const BatchPart& part, const fs::path& folder,
+                             const BatchOptions& options, double memory_mb, int fd,
+                             const PartJob& job) {
   become_worker(options.verbose, memory_mb);
   json message;
   try {
     message = {{"ok", true}, {"report", job(part.input, folder)}};
   } catch (const std::bad_alloc&) {
-    message = {{"ok", false},
-               {"code", code_name(ErrorCode::out_of_memory)},
-               {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
-                             " MB per worker): raise --max-memory or coarsen with --deflection"}};
+    message = {
+        {"ok", false},
+        {"code", code_name(ErrorCode::out_of_memory)},
+        {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
+                      " MB per worker): raise --max-memory or coarsen with --deflection"}};
   } catch (const Error& e) {
-    message = {{"ok", false}, {"refused", e.of_the_input()}, {"code", code_name(e.code())}, {"error", e.what()}};
+    message = {{"ok", false},
+               {"refused", e.of_the_input()},
+               {"code", code_name(e.code())},
+               {"error", e.what()}};
   } catch (const std::exception& e) {
     message = {{"ok", false}, {"code", code_name(ErrorCode::crashed)}, {"error", e.what()}};
   }
@@ -396,8 +435,9 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
                                        : "the worker ended without a result (exit code " +
                                              std::to_string(WEXITSTATUS(status)) + ")";
     record.refused = message.is_object() && message.value("refused", false);
-    record.code = message.is_object() ? message.value("code", std::string(code_name(ErrorCode::crashed)))
-                                      : std::string(code_name(ErrorCode::crashed));
+    record.code = message.is_object()
+                      ? message.value("code", std::string(code_name(ErrorCode::crashed)))
+                      : std::string(code_name(ErrorCode::crashed));
   }
   if (record.status == "failed") remove_temporaries(folder, pid);
 }
@@ -415,24 +455,29 @@ std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs) {
       add_input(input, {}, parts);
     }
   }
-  std::sort(parts.begin(), parts.end(), [](const BatchPart& a, const BatchPart& b) { return a.key < b.key; });
+  std::sort(parts.begin(), parts.end(),
+            [](const BatchPart& a, const BatchPart& b) { return a.key < b.key; });
   std::vector<BatchPart> unique;
   for (const BatchPart& part : parts) {
     if (!unique.empty() && unique.back().key == part.key) {
       if (fs::equivalent(unique.back().input, part.input)) continue;
-      throw Error("batch inputs '" + unique.back().input.string() + "' and '" + part.input.string() +
-                  "' would both write to '" + part.key.string() + "': rename one or run them apart", ErrorCode::bad_option);
+      throw Error("batch inputs '" + unique.back().input.string() + "' and '" +
+                      part.input.string() + "' would both write to '" + part.key.string() +
+                      "': rename one or run them apart",
+                  ErrorCode::bad_option);
     }
     unique.push_back(part);
   }
-  if (unique.empty()) throw Error("no STEP or IGES parts found in the batch inputs", ErrorCode::unreadable);
+  if (unique.empty())
+    throw Error("no STEP or IGES parts found in the batch inputs", ErrorCode::unreadable);
   return unique;
 }
 
 std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, int n) {
   if (n < 1 || k < 1 || k > n) {
     throw Error("--shard " + std::to_string(k) + "/" + std::to_string(n) +
-                " is out of range: use K/N with 1 <= K <= N", ErrorCode::bad_option);
+                    " is out of range: use K/N with 1 <= K <= N",
+                ErrorCode::bad_option);
   }
   std::vector<BatchPart> slice;
   for (size_t i = static_cast<size_t>(k - 1); i < parts.size(); i += static_cast<size_t>(n)) {
@@ -445,7 +490,8 @@ namespace {
 
 // The parts earlier summaries in outdir show refused with these options, by output key, with
 // the time of the summary that says so.
-std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(const BatchOptions& options) {
+std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(
+    const BatchOptions& options) {
   std::map<std::string, std::pair<Record, fs::file_time_type>> refused;
   for (const std::string& name : {options.summary_name, std::string("summary")}) {
     const fs::path path = options.outdir / (name + ".json");
@@ -462,7 +508,8 @@ std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(co
     if (summary.value("options_fingerprint", "") != options.options_fingerprint) continue;
     for (const json& part : summary.value("parts", json::array())) {
       const Record record = record_from_json(part);
-      if (record.status == "failed" && record.refused) refused.emplace(record.output, std::pair(record, written));
+      if (record.status == "failed" && record.refused)
+        refused.emplace(record.output, std::pair(record, written));
     }
   }
   return refused;
@@ -470,16 +517,19 @@ std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(co
 
 }  // namespace
 
-int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job) {
+int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
+              const PartJob& job) {
   const auto started = Clock::now();
-  const int jobs = options.jobs > 0 ? options.jobs
-                                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const double memory_mb = options.max_memory_mb > 0 ? options.max_memory_mb : default_memory_limit_mb(jobs);
+  const int jobs = options.jobs > 0
+                       ? options.jobs
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const double memory_mb =
+      options.max_memory_mb > 0 ? options.max_memory_mb : default_memory_limit_mb(jobs);
   std::vector<Record> records(parts.size());
   Progress progress(parts.size(), options.quiet);
   std::vector<size_t> pending;
   const auto refused = options.force || options.retry_failed ? decltype(earlier_refusals(options)){}
-                                                              : earlier_refusals(options);
+                                                             : earlier_refusals(options);
   for (size_t i = 0; i < parts.size(); ++i) {
     records[i].input = parts[i].input.string();
     records[i].output = parts[i].key.string();
@@ -515,9 +565,11 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
       const fs::path folder = options.outdir / parts[index].key;
       remove_temporaries(folder, 0);
       int fds[2];
-      if (pipe(fds) != 0) throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
+      if (pipe(fds) != 0)
+        throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
       const pid_t pid = fork();
-      if (pid < 0) throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
+      if (pid < 0)
+        throw Error("cannot start a worker process: " + std::string(std::strerror(errno)));
       if (pid == 0) {
         close(fds[0]);
         run_worker(parts[index], folder, options, memory_mb, fds[1], job);
@@ -571,27 +623,31 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
   write_summary(options.outdir, options.summary_name, records, run);
   if (options.html) {
     std::vector<IndexRow> rows;
-    for (const Record& record : records) rows.push_back(index_row(to_json(record), options.outdir, options.outdir));
+    for (const Record& record : records)
+      rows.push_back(index_row(to_json(record), options.outdir, options.outdir));
     write_index(options.outdir, options.summary_name, rows, run);
   }
   if (!options.quiet) {
     std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),
                  (options.outdir / (options.summary_name + ".csv")).string().c_str());
   }
-  return std::any_of(records.begin(), records.end(), [](const Record& r) { return r.status == "failed"; })
+  return std::any_of(records.begin(), records.end(),
+                     [](const Record& r) { return r.status == "failed"; })
              ? 1
              : 0;
 }
 
 int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir,
                     std::vector<fs::path>* merged_files, std::string* counts, bool html) {
-  std::map<std::string, std::pair<json, fs::path>> merged;  // each part's record and the folder it lies in
+  std::map<std::string, std::pair<json, fs::path>>
+      merged;  // each part's record and the folder it lies in
   std::vector<fs::path> read;
   std::string fingerprint;
   std::set<std::string> fingerprints, options;
   double elapsed = 0.0;
   for (const fs::path& folder : folders) {
-    if (!fs::is_directory(folder)) throw Error("summary folder '" + folder.string() + "' does not exist", ErrorCode::unreadable);
+    if (!fs::is_directory(folder))
+      throw Error("summary folder '" + folder.string() + "' does not exist", ErrorCode::unreadable);
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(folder)) {
       const std::string name = entry.path().filename().string();
@@ -599,7 +655,8 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
         files.push_back(entry.path());
       }
     }
-    if (files.empty() && fs::exists(folder / "summary.json")) files.push_back(folder / "summary.json");
+    if (files.empty() && fs::exists(folder / "summary.json"))
+      files.push_back(folder / "summary.json");
     std::sort(files.begin(), files.end());
     read.insert(read.end(), files.begin(), files.end());
     for (const fs::path& file : files) {
@@ -608,7 +665,8 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
         std::ifstream in(file);
         summary = json::parse(in);
       } catch (const json::exception&) {
-        throw Error("summary file '" + file.string() + "' is not valid JSON: rerun that shard", ErrorCode::damaged_file);
+        throw Error("summary file '" + file.string() + "' is not valid JSON: rerun that shard",
+                    ErrorCode::damaged_file);
       }
       fingerprints.insert(summary.value("options_fingerprint", ""));
       fingerprint = summary.value("options_fingerprint", "");
@@ -619,10 +677,13 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
       }
     }
   }
-  if (merged.empty()) throw Error("no summary files found: run 'blankflat batch' into those folders first", ErrorCode::unreadable);
+  if (merged.empty())
+    throw Error("no summary files found: run 'blankflat batch' into those folders first",
+                ErrorCode::unreadable);
   if (fingerprints.size() > 1) fingerprint = "mixed";
   std::string options_text;
-  for (const std::string& text : options) options_text += (options_text.empty() ? "" : " | ") + text;
+  for (const std::string& text : options)
+    options_text += (options_text.empty() ? "" : " | ") + text;
   if (options.size() > 1) options_text = "mixed: " + options_text;
   const RunFacts run{fingerprint, options_text, elapsed, static_cast<int>(read.size())};
   std::vector<Record> records;
@@ -637,9 +698,12 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
     out << counts_line(records) << "\n\n";
     for (const Record& record : records) {
-      out << (record.status == "failed" ? "FAILED    " : record.status == "ok" ? "ok        " : "up to date")
+      out << (record.status == "failed" ? "FAILED    "
+              : record.status == "ok"   ? "ok        "
+                                        : "up to date")
           << "  " << record.name();
-      if (record.figures.contains("area_mm2")) out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";
+      if (record.figures.contains("area_mm2"))
+        out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";
       if (record.figures.contains("strain_rms_percent")) {
         out << "  strain rms " << figure_text(record.figures, "strain_rms_percent") << " %";
       }
@@ -649,7 +713,10 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   });
   merged_files->insert(merged_files->end(), read.begin(), read.end());
   *counts = counts_line(records);
-  return std::any_of(records.begin(), records.end(), [](const Record& r) { return r.status == "failed"; }) ? 1 : 0;
+  return std::any_of(records.begin(), records.end(),
+                     [](const Record& r) { return r.status == "failed"; })
+             ? 1
+             : 0;
 }
 
 }  // namespace blankflat::app

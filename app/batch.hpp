@@ -28,8 +28,8 @@ std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, i
 
 /// Does the work of one part in the worker process: writes the outputs into the folder it is
 /// given and returns the report's key figures. Throws Error (or anything) on failure.
-using PartJob =
-    std::function<nlohmann::json(const std::filesystem::path& input, const std::filesystem::path& outdir)>;
+using PartJob = std::function<nlohmann::json(const std::filesystem::path& input,
+                                             const std::filesystem::path& outdir)>;
 
 struct BatchOptions {
   std::filesystem::path outdir;
@@ -43,7 +43,7 @@ struct BatchOptions {
   bool quiet = false;
   bool verbose = false;
   std::string options_fingerprint;  ///< identifies the flatten options; a change redoes parts
-  std::string options_text;         ///< the options as given, kept in the summary and shown in the index
+  std::string options_text;  ///< the options as given, kept in the summary and shown in the index
   std::string summary_name = "summary";  ///< file name stem of summary.json / summary.csv
   /// Write the index page (index.html; a shard's index.shard-K-of-N.html) over the parts' pages,
   /// and count a part without its <stem>.html as not up to date (the job writes the pages).
@@ -64,8 +64,10 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
 /// page where it lies), and tells which files it read and the parts' counts ("5 parts: 2 ok,
 /// 2 up to date, 1 failed"). The merged elapsed time is the summaries' times added. Returns 0
 /// when no part failed, 1 otherwise.
-int merge_summaries(const std::vector<std::filesystem::path>& folders, const std::filesystem::path& outdir,
-                    std::vector<std::filesystem::path>* merged_files, std::string* counts, bool html = true);
+int merge_summaries(const std::vector<std::filesystem::path>& folders,
+                    const std::filesystem::path& outdir,
+                    std::vector<std::filesystem::path>* merged_files, std::string* counts,
+                    bool html = true);
 
 /// Where the report of a part lives, relative to its output folder: `<stem>.json`.
 std::filesystem::path report_name(const std::filesystem::path& input);

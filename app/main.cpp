@@ -1,9 +1,10 @@
 // blankflat: the command line. It parses options, calls the stages and reports; the work is
 // in the libraries (cad, mesh, flatten, export) and in pipeline.cpp / batch.cpp.
 
+#include <fmt/core.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <fmt/core.h>
 #include <iostream>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -45,7 +46,8 @@ std::vector<int> parse_index_list(const std::string& text, const char* option) {
         for (int i = first; i <= last; ++i) indices.push_back(i);
       }
     } catch (const std::logic_error&) {
-      throw Error(fmt::format("{} '{}' is not a list of indices: write e.g. 0,2,5-7", option, text), ErrorCode::bad_option);
+      throw Error(fmt::format("{} '{}' is not a list of indices: write e.g. 0,2,5-7", option, text),
+                  ErrorCode::bad_option);
     }
   }
   return indices;
@@ -53,7 +55,8 @@ std::vector<int> parse_index_list(const std::string& text, const char* option) {
 
 // A number check whose message names the range as the help does, and never prints the
 // largest double: "> 0", ">= 0", "in [0, 0.499]".
-CLI::Validator number(double lowest, bool lowest_allowed, double highest, const std::string& range) {
+CLI::Validator number(double lowest, bool lowest_allowed, double highest,
+                      const std::string& range) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         double value = 0.0;
@@ -65,7 +68,9 @@ CLI::Validator number(double lowest, bool lowest_allowed, double highest, const 
         }
         if (used == 0 || used != text.size()) return "'" + text + "' is not a number";
         const bool low_ok = lowest_allowed ? value >= lowest : value > lowest;
-        return low_ok && value <= highest ? std::string() : "'" + text + "' is out of range: give a number " + range;
+        return low_ok && value <= highest
+                   ? std::string()
+                   : "'" + text + "' is out of range: give a number " + range;
       },
       range);
 }
@@ -94,65 +99,100 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
     return command->add_option(name, value, help)->capture_default_str()->group(kPartGroup);
   };
   // Reading and tessellation
-  add("--faces", raw.faces, "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
-  add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")->check(kPositive);
-  add("--angular-deflection", o.cad.angular_deflection, "angular deflection of the tessellation, radians")
+  add("--faces", raw.faces,
+      "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
+  add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")
       ->check(kPositive);
-  add("--max-edge", o.cad.max_edge_length, "longest triangle edge, mm (0: 1/40 of the part's size, <0: off)");
-  add("--sewing-tolerance", o.cad.sewing_tolerance, "faces closer than this are sewn into one sheet, mm")
+  add("--angular-deflection", o.cad.angular_deflection,
+      "angular deflection of the tessellation, radians")
+      ->check(kPositive);
+  add("--max-edge", o.cad.max_edge_length,
+      "longest triangle edge, mm (0: 1/40 of the part's size, <0: off)");
+  add("--sewing-tolerance", o.cad.sewing_tolerance,
+      "faces closer than this are sewn into one sheet, mm")
       ->check(kPositive);
   add("--thickness", raw.thickness, "sheet thickness in mm, or auto (detected on solids)");
   add("--k-factor", raw.k_factor,
       "K-factor: the neutral layer lies K*t from the inside of each bend (default 0.5), or din6935 "
       "(DIN's k = 0.65 + 0.5 log10(R/t) below R/t 5, else 1, in units of t/2: K = k/2)");
-  add("--k-factor-table", raw.k_factor_table, "CSV file of rows r_over_t,K: each bend's K, linear between rows");
+  add("--k-factor-table", raw.k_factor_table,
+      "CSV file of rows r_over_t,K: each bend's K, linear between rows");
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
-  add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles")->check(kPositive);
-  add("--max-strain", o.max_strain_percent, "refuse parts whose flat pattern strains the sheet by more than this rms, "
-      "percent (0: no limit)")->check(kNonNegative);
-  add("--read-timeout", o.reading.timeout_seconds, "seconds a STEP/IGES file may take to read and tessellate (0: none)")
+  add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles")
+      ->check(kPositive);
+  add("--max-strain", o.max_strain_percent,
+      "refuse parts whose flat pattern strains the sheet by more than this rms, "
+      "percent (0: no limit)")
+      ->check(kNonNegative);
+  add("--read-timeout", o.reading.timeout_seconds,
+      "seconds a STEP/IGES file may take to read and tessellate (0: none)")
       ->check(kNonNegative);
   // Sheet preparation
   add("--holes", raw.holes, "fill holes for the solve (pierced after forming) or keep them open")
       ->check(CLI::IsMember({"fill", "keep"}));
-  add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm")->check(kNonNegative);
+  add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm")
+      ->check(kNonNegative);
   add("--cut-edges", raw.cut_edges, "CAD edges to cut a closed sheet open along (e.g. 4,9)");
   // Flattening
   add("--method", raw.method, "flattening method: blankflat's default or the paper's own choices")
       ->check(CLI::IsMember({"default", "paper"}));
-  add("--poisson", o.flatten.poisson, "Poisson ratio")->check(number(0.0, true, 0.499, "in [0, 0.499]"));
+  add("--poisson", o.flatten.poisson, "Poisson ratio")
+      ->check(number(0.0, true, 0.499, "in [0, 0.499]"));
   add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2")->check(kPositive);
-  add("--relaxation", o.flatten.relaxation, "relaxation factor omega of each release step (<0: the method's: 1, or 0.7 with --method paper)");
-  add("--displacement-tolerance", o.flatten.displacement_tolerance, "convergence: displacement norm, mm (<0: method's)");
-  add("--force-tolerance", o.flatten.force_tolerance, "convergence: internal force norm, N (<0: method's)");
-  add("--max-iterations", o.flatten.max_iterations, "cap on the release's iterations")->check(kPositive);
+  add("--relaxation", o.flatten.relaxation,
+      "relaxation factor omega of each release step (<0: the method's: 1, or 0.7 with --method "
+      "paper)");
+  add("--displacement-tolerance", o.flatten.displacement_tolerance,
+      "convergence: displacement norm, mm (<0: method's)");
+  add("--force-tolerance", o.flatten.force_tolerance,
+      "convergence: internal force norm, N (<0: method's)");
+  add("--max-iterations", o.flatten.max_iterations, "cap on the release's iterations")
+      ->check(kPositive);
   // Output
   add("--tolerance", o.contours.tolerance, "chordal tolerance of the written contours, mm")
       ->check(kPositive);
   add("--dxf-version", raw.dxf_version, "DXF flavour: R2000 (LWPOLYLINE) or R12 (POLYLINE)")
       ->check(CLI::IsMember({"R2000", "R12"}, CLI::ignore_case));
-  add("--orient", raw.orient, "blank rotation: min-rect (long side on X), keep (as the flattening laid it, unrotated), or direction")
+  add("--orient", raw.orient,
+      "blank rotation: min-rect (long side on X), keep (as the flattening laid it, unrotated), or "
+      "direction")
       ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
-  add("--rolling-direction", raw.rolling_direction, "3D direction X Y Z laid along X (implies --orient direction)")
+  add("--rolling-direction", raw.rolling_direction,
+      "3D direction X Y Z laid along X (implies --orient direction)")
       ->expected(3);
   add("--gap", o.orient.gap, "space between blanks of one part, mm")->check(kNonNegative);
-  add("--bend-lines", raw.bend_lines, "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
+  add("--bend-lines", raw.bend_lines,
+      "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
       "two tangent lines (BEND_TANGENT), both, or none")
       ->check(CLI::IsMember({"center", "tangent", "both", "none"}));
-  add("--layers", raw.layers, "DXF layer names: blankflat, inventor (IV_OUTER_PROFILE, IV_BEND, ...), or a JSON "
-      "file mapping roles (outline, holes, bend_up, bend_down, bend_tangent, bend_notes, face_lines, center_marks, "
+  add("--layers", raw.layers,
+      "DXF layer names: blankflat, inventor (IV_OUTER_PROFILE, IV_BEND, ...), or a JSON "
+      "file mapping roles (outline, holes, bend_up, bend_down, bend_tangent, bend_notes, "
+      "face_lines, center_marks, "
       "notes) to names or {\"name\", \"color\"}");
-  add("--density", o.density, "material density in kg/m^3 for the cut list's mass (e.g. 7850 for steel; 0: no mass)")
+  add("--density", o.density,
+      "material density in kg/m^3 for the cut list's mass (e.g. 7850 for steel; 0: no mass)")
       ->check(kNonNegative);
-  command->add_flag("--notes", o.dxf.notes, "add part name, thickness and area on DXF layer NOTES, and a label "
-                    "per bend (e.g. UP 90° R2.5) on BEND_NOTES")->group(kPartGroup);
-  command->add_flag("--face-lines", o.dxf.content.face_lines, "also draw CAD face boundaries that are not bends, "
-                    "on layer FACE_LINES")->group(kPartGroup);
-  command->add_flag("--center-marks", o.dxf.content.center_marks, "draw a cross at each round hole's centre, on "
-                    "layer CENTER_MARKS")->group(kPartGroup);
-  command->add_flag("--flat-mesh", o.flat_mesh, "also write <stem>.flat.obj and .flat.ply")->group(kPartGroup);
-  command->add_flag("--strain-map", o.strain_map, "also write <stem>.strain.svg")->group(kPartGroup);
+  command
+      ->add_flag("--notes", o.dxf.notes,
+                 "add part name, thickness and area on DXF layer NOTES, and a label "
+                 "per bend (e.g. UP 90° R2.5) on BEND_NOTES")
+      ->group(kPartGroup);
+  command
+      ->add_flag("--face-lines", o.dxf.content.face_lines,
+                 "also draw CAD face boundaries that are not bends, "
+                 "on layer FACE_LINES")
+      ->group(kPartGroup);
+  command
+      ->add_flag("--center-marks", o.dxf.content.center_marks,
+                 "draw a cross at each round hole's centre, on "
+                 "layer CENTER_MARKS")
+      ->group(kPartGroup);
+  command->add_flag("--flat-mesh", o.flat_mesh, "also write <stem>.flat.obj and .flat.ply")
+      ->group(kPartGroup);
+  command->add_flag("--strain-map", o.strain_map, "also write <stem>.strain.svg")
+      ->group(kPartGroup);
 }
 
 void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
@@ -163,7 +203,9 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
       o.cad.thickness = -1.0;
     }
     if (!(o.cad.thickness > 0)) {
-      throw Error("--thickness '" + raw.thickness + "' is not a thickness: give millimetres (> 0) or auto", ErrorCode::bad_option);
+      throw Error(
+          "--thickness '" + raw.thickness + "' is not a thickness: give millimetres (> 0) or auto",
+          ErrorCode::bad_option);
     }
   }
   if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
@@ -180,7 +222,9 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
       o.cad.k_factor.value = -1.0;
     }
     if (!(o.cad.k_factor.value > 0 && o.cad.k_factor.value <= 1)) {
-      throw Error("--k-factor '" + raw.k_factor + "' is not a K-factor: give a number in (0, 1] or din6935", ErrorCode::bad_option);
+      throw Error(
+          "--k-factor '" + raw.k_factor + "' is not a K-factor: give a number in (0, 1] or din6935",
+          ErrorCode::bad_option);
     }
   }
   if (!raw.k_factor_table.empty()) {
@@ -188,10 +232,13 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     o.cad.k_factor.table = read_k_factor_table(raw.k_factor_table);
   }
   if (!raw.cut_edges.empty()) o.sheet.cut_edges = parse_index_list(raw.cut_edges, "--cut-edges");
-  o.cad.side = raw.side == "inner" ? SolidSide::inner : raw.side == "outer" ? SolidSide::outer : SolidSide::neutral;
+  o.cad.side = raw.side == "inner"   ? SolidSide::inner
+               : raw.side == "outer" ? SolidSide::outer
+                                     : SolidSide::neutral;
   o.sheet.holes = raw.holes == "keep" ? HoleHandling::keep : HoleHandling::fill;
   o.flatten.method = raw.method == "paper" ? FlattenMethod::paper : FlattenMethod::standard;
-  o.dxf.version = (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;
+  o.dxf.version =
+      (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;
   const std::string& lines = raw.bend_lines;
   o.dxf.content.bend_lines = lines == "tangent" ? BendLineStyle::tangent
                              : lines == "both"  ? BendLineStyle::both
@@ -205,7 +252,8 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
       throw Error("--orient direction needs --rolling-direction X Y Z", ErrorCode::bad_option);
     }
     o.orient.orientation = Orientation::direction;
-    o.orient.direction = {raw.rolling_direction[0], raw.rolling_direction[1], raw.rolling_direction[2]};
+    o.orient.direction = {raw.rolling_direction[0], raw.rolling_direction[1],
+                          raw.rolling_direction[2]};
   }
 }
 
@@ -227,7 +275,8 @@ std::string options_fingerprint(CLI::App* command) {
 std::string given_options(CLI::App* command) {
   std::string text;
   for (const CLI::Option* option : command->get_options()) {
-    if (option->count() == 0 || option->get_positional() || option->get_name() == "--output") continue;
+    if (option->count() == 0 || option->get_positional() || option->get_name() == "--output")
+      continue;
     const std::string name = option->get_name(false, true);
     text += (text.empty() ? "" : " ") + name.substr(0, name.find(','));
     if (option->get_expected_max() != 0) {  // a flag tells by its name alone
@@ -247,11 +296,13 @@ std::string one_line(std::string text) {
 void print_part_line(const fs::path& input, const fs::path& outdir, const json& report) {
   const json& blank = report["blank"];
   const json& distortion = report["distortion"];
-  fmt::print("{}: {} blank(s), {} hole(s), area {:.2f} mm2, strain rms {:.4f} % max {:.4f} %, {} iteration(s) -> {}\n",
-             input.filename().string(), blank.value("outer_contours", 0), blank.value("inner_contours", 0),
-             blank.value("area_mm2", 0.0), distortion.value("strain_rms_percent", 0.0),
-             distortion.value("strain_max_percent", 0.0), report["flatten"].value("iterations", 0),
-             (outdir / (input.stem().string() + ".dxf")).string());
+  fmt::print(
+      "{}: {} blank(s), {} hole(s), area {:.2f} mm2, strain rms {:.4f} % max {:.4f} %, {} "
+      "iteration(s) -> {}\n",
+      input.filename().string(), blank.value("outer_contours", 0), blank.value("inner_contours", 0),
+      blank.value("area_mm2", 0.0), distortion.value("strain_rms_percent", 0.0),
+      distortion.value("strain_max_percent", 0.0), report["flatten"].value("iterations", 0),
+      (outdir / (input.stem().string() + ".dxf")).string());
   for (const auto& warning : report.value("warnings", json::array())) {
     fmt::print(stderr, "warning: {}: {}\n", input.filename().string(), warning.get<std::string>());
   }
@@ -262,8 +313,9 @@ void print_part_line(const fs::path& input, const fs::path& outdir, const json& 
 int main(int argc, char** argv) {
   blankflat::use_transparent_huge_pages(argv);
   blankflat::keep_freed_memory();
-  CLI::App cli{"blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
-               "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
+  CLI::App cli{
+      "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
+      "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
   cli.fallthrough();  // -q and -v work after the subcommand too
@@ -275,12 +327,14 @@ int main(int argc, char** argv) {
   app::PartOptions part;
   RawPartOptions raw;
 
-  CLI::App* flatten_cmd = cli.add_subcommand("flatten", "flatten one part into OUTDIR/<stem>.dxf, .svg, .json");
+  CLI::App* flatten_cmd =
+      cli.add_subcommand("flatten", "flatten one part into OUTDIR/<stem>.dxf, .svg, .json");
   std::string input;
   fs::path outdir = "out";
   flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
   flatten_cmd->add_option("-o,--output", outdir, "output folder")->capture_default_str();
-  flatten_cmd->add_flag("--html", part.html_page, "also write <stem>.html, a page with the drawing, strains, bends, "
+  flatten_cmd->add_flag("--html", part.html_page,
+                        "also write <stem>.html, a page with the drawing, strains, bends, "
                         "cut list, warnings and links to the files");
   add_part_options(flatten_cmd, part, raw);
 
@@ -288,23 +342,36 @@ int main(int argc, char** argv) {
   bool info_json = false;
   info_cmd->add_option("INPUT", input, "STEP or IGES file")->required();
   info_cmd->add_flag("--json", info_json, "print JSON instead of text");
-  info_cmd->add_option("--read-timeout", part.reading.timeout_seconds, "seconds the file may take to read (0: none)")
-      ->capture_default_str()->check(kNonNegative);
+  info_cmd
+      ->add_option("--read-timeout", part.reading.timeout_seconds,
+                   "seconds the file may take to read (0: none)")
+      ->capture_default_str()
+      ->check(kNonNegative);
 
-  CLI::App* batch_cmd = cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
+  CLI::App* batch_cmd =
+      cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
   std::vector<std::string> inputs;
   app::BatchOptions batch;
   std::string shard;
-  batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")->required();
+  batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")
+      ->required();
   batch_cmd->add_option("-o,--output", batch.outdir, "output folder")->required();
-  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")->check(kNonNegative);
-  batch_cmd->add_option("--shard", shard, "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
-  batch_cmd->add_option("--timeout", batch.timeout_seconds, "seconds per part before it is stopped (0: none)")
+  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")
       ->check(kNonNegative);
-  batch_cmd->add_option("--max-memory", batch.max_memory_mb, "MB of address space per worker (0: memory / jobs)")
+  batch_cmd->add_option("--shard", shard,
+                        "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
+  batch_cmd
+      ->add_option("--timeout", batch.timeout_seconds,
+                   "seconds per part before it is stopped (0: none)")
       ->check(kNonNegative);
-  batch_cmd->add_flag("--force", batch.force, "redo parts whose outputs are up to date, and refused parts");
-  batch_cmd->add_flag("--retry-failed", batch.retry_failed, "redo parts an earlier run refused (crashes, timeouts "
+  batch_cmd
+      ->add_option("--max-memory", batch.max_memory_mb,
+                   "MB of address space per worker (0: memory / jobs)")
+      ->check(kNonNegative);
+  batch_cmd->add_flag("--force", batch.force,
+                      "redo parts whose outputs are up to date, and refused parts");
+  batch_cmd->add_flag("--retry-failed", batch.retry_failed,
+                      "redo parts an earlier run refused (crashes, timeouts "
                       "and out-of-memory failures are always redone)");
   bool no_html = false;
   batch_cmd->add_flag("--no-html", no_html, "write no index.html and no part pages (<stem>.html)");
@@ -313,8 +380,10 @@ int main(int argc, char** argv) {
   CLI::App* summary_cmd = cli.add_subcommand("summary", "merge the summaries of batch shards");
   std::vector<fs::path> folders;
   fs::path summary_out;
-  summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")->required();
-  summary_cmd->add_option("-o,--output", summary_out, "where summary.json/.csv/.txt and index.html go (default: "
+  summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")
+      ->required();
+  summary_cmd->add_option("-o,--output", summary_out,
+                          "where summary.json/.csv/.txt and index.html go (default: "
                           "first FOLDER)");
   summary_cmd->add_flag("--no-html", no_html, "write no index.html");
 
@@ -376,7 +445,8 @@ int main(int argc, char** argv) {
       char slash = 0;
       std::stringstream in(shard);
       if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
-        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4", ErrorCode::bad_option);
+        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4",
+                    ErrorCode::bad_option);
       }
       parts = app::shard_parts(parts, k, n);
       batch.summary_name = fmt::format("summary.shard-{}-of-{}", k, n);
@@ -388,14 +458,16 @@ int main(int argc, char** argv) {
     batch.html = !no_html;
     part.html_page = !no_html;
     const app::PartOptions& options = part;
-    return app::run_batch(parts, batch, [&options](const fs::path& part_input, const fs::path& part_outdir) {
-      return app::flatten_part(part_input, part_outdir, options);
-    });
+    return app::run_batch(parts, batch,
+                          [&options](const fs::path& part_input, const fs::path& part_outdir) {
+                            return app::flatten_part(part_input, part_outdir, options);
+                          });
   } catch (const Error& e) {
     fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
     return kExitFailed;
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "blankflat: out of memory: coarsen the mesh with --deflection or --max-edge\n");
+    fmt::print(stderr,
+               "blankflat: out of memory: coarsen the mesh with --deflection or --max-edge\n");
     return kExitFailed;
   } catch (const std::exception& e) {
     fmt::print(stderr, "blankflat: unexpected failure ({}): please report it with the input file\n",

@@ -1,9 +1,10 @@
 #include "app/pipeline.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <fmt/format.h>
 
 #include "export/bend_lines.hpp"
 #include "export/flat_mesh.hpp"
@@ -39,10 +40,12 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
     part.thickness = options.cad.thickness;
     if (cleaned.report.welded_vertices > 0 || cleaned.report.removed_triangles() > 0) {
       part.warnings.push_back("mesh cleaned: " + std::to_string(cleaned.report.welded_vertices) +
-                              " vertices welded, " + std::to_string(cleaned.report.removed_triangles()) +
+                              " vertices welded, " +
+                              std::to_string(cleaned.report.removed_triangles()) +
                               " degenerate or duplicate triangles removed");
     }
-    part.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    part.read_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return part;
   }
   CadSheet sheet = load_sheet_isolated(input, options.cad, options.reading);
@@ -64,7 +67,8 @@ struct FlatPart {
   FlatResult result;
 };
 
-void append_sheet(FlatPart& part, const TriMesh& sheet, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
+void append_sheet(FlatPart& part, const TriMesh& sheet,
+                  const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
   const int vertex_offset = part.mesh.vertex_count();
   const int face_offset = part.mesh.triangle_count();
   const int curve_offset = static_cast<int>(part.mesh.curves.size());
@@ -78,7 +82,8 @@ void append_sheet(FlatPart& part, const TriMesh& sheet, const Eigen::Matrix<doub
   part.mesh.face_tags.tail(sheet.triangle_count()) = sheet.face_tags;
   part.mesh.curves.insert(part.mesh.curves.end(), sheet.curves.begin(), sheet.curves.end());
   for (const EdgeTag& tag : sheet.edge_tags) {
-    part.mesh.edge_tags.push_back({tag.a + vertex_offset, tag.b + vertex_offset, tag.curve + curve_offset});
+    part.mesh.edge_tags.push_back(
+        {tag.a + vertex_offset, tag.b + vertex_offset, tag.curve + curve_offset});
   }
 }
 
@@ -90,15 +95,18 @@ json settings_json(const PartOptions& options, const LoadedPart& part) {
                        : rule.source == KFactorRule::Source::table   ? "table"
                                                                      : "default";
   const SolidSide side = options.cad.side;
-  const char* thickness = part.solids > 0 ? (options.cad.thickness > 0 ? "given, confirmed on the solid" : "measured")
-                          : part.thickness > 0 ? "given"
-                                               : "none";
+  const char* thickness =
+      part.solids > 0 ? (options.cad.thickness > 0 ? "given, confirmed on the solid" : "measured")
+      : part.thickness > 0 ? "given"
+                           : "none";
   const BendLineStyle lines = options.dxf.content.bend_lines;
   return {{"k_factor_source", source},
-          {"k_factor", rule.source == KFactorRule::Source::value ? json(rule.value)
+          {"k_factor", rule.source == KFactorRule::Source::value  ? json(rule.value)
                        : rule.source == KFactorRule::Source::none ? json(0.5)
                                                                   : json(nullptr)},
-          {"side", side == SolidSide::inner ? "inner" : side == SolidSide::outer ? "outer" : "neutral"},
+          {"side", side == SolidSide::inner   ? "inner"
+                   : side == SolidSide::outer ? "outer"
+                                              : "neutral"},
           {"thickness_source", thickness},
           {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
           {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
@@ -113,7 +121,8 @@ json settings_json(const PartOptions& options, const LoadedPart& part) {
 
 bool is_mesh_file(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply";
 }
 
@@ -127,9 +136,12 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   tell("reading");
   LoadedPart loaded = load_part(input, options);
   if (loaded.mesh.triangle_count() > options.max_triangles) {
-    throw Error("'" + input.string() + "' tessellates into " + std::to_string(loaded.mesh.triangle_count()) +
-                " triangles, more than --max-triangles " + std::to_string(options.max_triangles) +
-                ": coarsen with --deflection / --max-edge or raise --max-triangles", ErrorCode::too_large);
+    throw Error("'" + input.string() + "' tessellates into " +
+                    std::to_string(loaded.mesh.triangle_count()) +
+                    " triangles, more than --max-triangles " +
+                    std::to_string(options.max_triangles) +
+                    ": coarsen with --deflection / --max-edge or raise --max-triangles",
+                ErrorCode::too_large);
   }
 
   using Clock = std::chrono::steady_clock;
@@ -146,7 +158,8 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   FlatPart flat;
   flat.result.converged = true;
   FlattenOptions flatten_options = options.flatten;
-  if (loaded.thickness > 0) flatten_options.thickness = loaded.thickness;  // uniform: it never changes the shape
+  if (loaded.thickness > 0)
+    flatten_options.thickness = loaded.thickness;  // uniform: it never changes the shape
   for (size_t i = 0; i < sheets.size(); ++i) {
     tell("flattening sheet " + std::to_string(i + 1) + " of " + std::to_string(sheets.size()));
     const FlatResult result = flatten(sheets[i].mesh, flatten_options);
@@ -166,37 +179,49 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   const Distortion& strain = flat.result.distortion;
-  if (options.max_strain_percent > 0 && !(strain.strain_rms_percent <= options.max_strain_percent)) {
-    const std::string figures = fmt::format("the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond "
-                                            "--max-strain {:g} %: ",
-                                            strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent);
+  if (options.max_strain_percent > 0 &&
+      !(strain.strain_rms_percent <= options.max_strain_percent)) {
+    const std::string figures = fmt::format(
+        "the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond "
+        "--max-strain {:g} %: ",
+        strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent);
     // A folded tessellation, not the surface, may be what cannot lie flat.
     if (loaded.folded_points > 0) {
-      throw Error(figures + fmt::format("the surface's tessellation folds over itself at {} points, so no blank of it is "
-                                        "right; try another --deflection or --max-edge, or repair the surface in the CAD "
-                                        "system (its parameter lines may cross)",
-                                        loaded.folded_points), ErrorCode::not_credible);
+      throw Error(
+          figures +
+              fmt::format(
+                  "the surface's tessellation folds over itself at {} points, so no blank of it is "
+                  "right; try another --deflection or --max-edge, or repair the surface in the CAD "
+                  "system (its parameter lines may cross)",
+                  loaded.folded_points),
+          ErrorCode::not_credible);
     }
-    throw Error(figures + "this surface does not lie flat, so no blank of it is right; develop a smaller region with "
-                          "--faces, or raise --max-strain if the material can take it", ErrorCode::not_credible);
+    throw Error(figures +
+                    "this surface does not lie flat, so no blank of it is right; develop a smaller "
+                    "region with "
+                    "--faces, or raise --max-strain if the material can take it",
+                ErrorCode::not_credible);
   }
-  ReportInfo info{input.string(), loaded.warnings, options.contours.tolerance, loaded.bends, loaded.thickness,
-                  options.density};
+  ReportInfo info{input.string(), loaded.warnings,  options.contours.tolerance,
+                  loaded.bends,   loaded.thickness, options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);
   report["options_fingerprint"] = options.options_fingerprint;
-  report["sheet"] = {{"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
-                     {"sheets", sheet_report.sheets},
-                     {"holes", sheet_report.holes},
-                     {"seams", sheet_report.seams},
-                     {"gaps_closed", sheet_report.gaps_closed},
-                     {"stitched_vertices", sheet_report.stitched_vertices},
-                     {"degenerate_triangles", sheet_report.degenerate_triangles}};
+  report["sheet"] = {
+      {"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
+      {"sheets", sheet_report.sheets},
+      {"holes", sheet_report.holes},
+      {"seams", sheet_report.seams},
+      {"gaps_closed", sheet_report.gaps_closed},
+      {"stitched_vertices", sheet_report.stitched_vertices},
+      {"degenerate_triangles", sheet_report.degenerate_triangles}};
   report["settings"] = settings_json(options, loaded);
   report["sketch"] = sketch_json(sketch_blanks(blanks));
 
   std::error_code ec;
   fs::create_directories(outdir, ec);
-  if (ec) throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message(), ErrorCode::write_failed);
+  if (ec)
+    throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message(),
+                ErrorCode::write_failed);
   const std::string stem = input.stem().string();
   std::vector<fs::path> written;
   PartFiles files;  // what the part page links to
@@ -206,7 +231,9 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     dxf.thickness = loaded.thickness;
     SvgOptions svg{1.0, stem, options.dxf.content};
     svg.content.bend_labels = true;  // a picture is read by people: always say what each bend is
-    const auto out = [&](const char* suffix) { return written.emplace_back(outdir / (stem + suffix)); };
+    const auto out = [&](const char* suffix) {
+      return written.emplace_back(outdir / (stem + suffix));
+    };
     // Each output under its name, which the part page links to.
     const auto as = [&](std::string& link, const char* suffix) {
       link = stem + suffix;
@@ -215,7 +242,8 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     write_dxf(as(files.dxf, ".dxf"), blanks, dxf);
     write_svg(as(files.svg, ".svg"), blanks, svg);
     if (options.strain_map) {
-      write_strain_svg(as(files.strain_svg, ".strain.svg"), flat.mesh, flat.result.uv, flat.result.distortion,
+      write_strain_svg(as(files.strain_svg, ".strain.svg"), flat.mesh, flat.result.uv,
+                       flat.result.distortion,
                        {StrainQuantity::strain, 1.0, 0.0, stem + " strain"});
     }
     if (options.flat_mesh) {

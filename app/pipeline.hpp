@@ -46,8 +46,8 @@ bool is_mesh_file(const std::filesystem::path& path);
 
 /// Flattens `input` and writes <stem>.dxf, <stem>.svg and, last, <stem>.json into `outdir`
 /// (created when missing), plus the optional outputs. The report carries the blank's `sketch`
-/// (export/html.hpp), from which the part page and a batch's index draw it. Nothing is written when a stage fails.
-/// Returns the report. Throws Error from any stage; `status` is told what runs now.
+/// (export/html.hpp), from which the part page and a batch's index draw it. Nothing is written when
+/// a stage fails. Returns the report. Throws Error from any stage; `status` is told what runs now.
 nlohmann::json flatten_part(const std::filesystem::path& input, const std::filesystem::path& outdir,
                             const PartOptions& options,
                             const std::function<void(const std::string&)>& status = {});

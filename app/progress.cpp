@@ -1,9 +1,9 @@
 #include "app/progress.hpp"
 
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <cstdio>
-#include <fmt/core.h>
 
 namespace blankflat::app {
 
@@ -18,11 +18,14 @@ std::string clock_text(double seconds) {
 }  // namespace
 
 Progress::Progress(std::size_t total, bool quiet)
-    : total_(total), quiet_(quiet), terminal_(isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : total_(total),
+      quiet_(quiet),
+      terminal_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
 
-void Progress::part_done(const std::string& part, const std::string& status, const std::string& error,
-                         double seconds) {
+void Progress::part_done(const std::string& part, const std::string& status,
+                         const std::string& error, double seconds) {
   ++done_;
   if (status == "failed") ++failed_;
   if (quiet_ && status != "failed") return;
@@ -50,8 +53,9 @@ void Progress::draw() {
   const int filled = total_ == 0 ? kWidth : static_cast<int>(kWidth * done_ / total_);
   std::string eta = "--:--";
   if (done_ > 0 && done_ < total_) eta = clock_text(elapsed / done_ * (total_ - done_));
-  fmt::print(stderr, "\r\033[K[{}{}] {}/{} parts, {} failed, {} elapsed, {} left", std::string(filled, '#'),
-             std::string(kWidth - filled, '.'), done_, total_, failed_, clock_text(elapsed), eta);
+  fmt::print(stderr, "\r\033[K[{}{}] {}/{} parts, {} failed, {} elapsed, {} left",
+             std::string(filled, '#'), std::string(kWidth - filled, '.'), done_, total_, failed_,
+             clock_text(elapsed), eta);
   std::fflush(stderr);
 }
 

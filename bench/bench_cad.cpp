@@ -31,7 +31,8 @@ fs::path largest(const fs::path& dir, bool cad_only) {
     const std::string ext = entry.path().extension().string();
     const bool cad = ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
     if (!entry.is_regular_file() || (cad_only && !cad)) continue;
-    if (entry.path().filename() == "occt_msb_on_open_shell.step") continue;  // crashes OpenCASCADE 7.6
+    if (entry.path().filename() == "occt_msb_on_open_shell.step")
+      continue;  // crashes OpenCASCADE 7.6
     if (entry.file_size() > size) size = entry.file_size(), best = entry.path();
   }
   return best;
@@ -56,7 +57,8 @@ Run run_once(const fs::path& file, bool isolated) {
     Run r;
     const auto start = std::chrono::steady_clock::now();
     try {
-      r.triangles = (isolated ? blankflat::load_sheet_isolated(file) : blankflat::load_sheet(file)).mesh.triangle_count();
+      r.triangles = (isolated ? blankflat::load_sheet_isolated(file) : blankflat::load_sheet(file))
+                        .mesh.triangle_count();
       r.ok = true;
     } catch (const blankflat::Error&) {
     }
@@ -84,12 +86,13 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) files.emplace_back(argv[i]);
   if (files.empty()) {
     const fs::path source = fs::path(__FILE__).parent_path().parent_path();
-    for (const fs::path& f : {largest(source / "samples", true), largest(source / ".." / "shared" / "data" / "cad", true)}) {
+    for (const fs::path& f : {largest(source / "samples", true),
+                              largest(source / ".." / "shared" / "data" / "cad", true)}) {
       if (!f.empty()) files.push_back(f);
     }
   }
-  std::printf("%-34s %6s %10s %12s %12s %7s %10s %10s\n", "file", "runs", "triangles", "in-process s", "isolated s",
-              "ratio", "peak MB", "isol. MB");
+  std::printf("%-34s %6s %10s %12s %12s %7s %10s %10s\n", "file", "runs", "triangles",
+              "in-process s", "isolated s", "ratio", "peak MB", "isol. MB");
   std::fflush(stdout);  // children must not inherit unflushed output
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -113,8 +116,9 @@ int main(int argc, char** argv) {
     }
     const double here = median(seconds[0]);
     const double there = median(seconds[1]);
-    std::printf("%-34s %6zu %10d %12.3f %12.3f %7.3f %10.1f %10.1f\n", file.filename().string().c_str(),
-                seconds[0].size(), triangles, here, there, there / here, median(memory[0]), median(memory[1]));
+    std::printf("%-34s %6zu %10d %12.3f %12.3f %7.3f %10.1f %10.1f\n",
+                file.filename().string().c_str(), seconds[0].size(), triangles, here, there,
+                there / here, median(memory[0]), median(memory[1]));
     std::fflush(stdout);
   }
   return 0;

@@ -4,13 +4,13 @@
 // The part is a flat elliptical ring (semi-axes 300 x 200 mm) with a round hole of radius 100 mm,
 // meshed as a polar grid of `rings` x `m` quads; nothing is tagged, so the fitter works blind.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
@@ -54,7 +54,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 int main() {
   const auto dir = std::filesystem::temp_directory_path() / "blankflat-bench-export";
   std::filesystem::create_directories(dir);
-  std::cout << "boundary_points triangles extract_s dxf_s svg_s outer_segments outer_arcs hole dxf_kB\n";
+  std::cout
+      << "boundary_points triangles extract_s dxf_s svg_s outer_segments outer_arcs hole dxf_kB\n";
   for (const int m : {1000, 10000, 100000, 400000}) {
     const TriMesh mesh = ring(m, 4);
     const Eigen::Matrix<double, Eigen::Dynamic, 2> uv = mesh.V.leftCols<2>();
@@ -68,10 +69,11 @@ int main() {
     write_svg(dir / "ring.svg", blanks);
     const double svg = seconds_since(t0);
     const BlankFigures fig = measure_blanks(blanks);
-    std::cout << fmt::format("{} {} {:.3f} {:.4f} {:.4f} {} {} {} {:.1f}\n", 2 * m, mesh.triangle_count(), extract,
-                             dxf, svg, blanks[0].outer.segment_count(), fig.arcs,
-                             blanks[0].holes[0].is_circle ? "circle" : "arcs",
-                             static_cast<double>(std::filesystem::file_size(dir / "ring.dxf")) / 1024.0);
+    std::cout << fmt::format(
+        "{} {} {:.3f} {:.4f} {:.4f} {} {} {} {:.1f}\n", 2 * m, mesh.triangle_count(), extract, dxf,
+        svg, blanks[0].outer.segment_count(), fig.arcs,
+        blanks[0].holes[0].is_circle ? "circle" : "arcs",
+        static_cast<double>(std::filesystem::file_size(dir / "ring.dxf")) / 1024.0);
   }
   std::filesystem::remove_all(dir);
   return 0;

@@ -1,7 +1,8 @@
 // bench_flatten: speed, memory and distortion of blankflat's flattening on generated panels of
 // the paper's sizes and larger, beside CGAL's ARAP and LSCM on the same meshes.
 //
-//   bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper] [--serial]
+//   bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper]
+//   [--serial]
 //
 // Each measurement runs in a child process so that its peak memory (getrusage) is its own.
 // Times are medians over the runs; peers are run as often as blankflat unless --peer-runs says
@@ -44,7 +45,8 @@ TriMesh three_bumps(int n) {
     const double x = 150 * u, y = 150 * v;
     const double c[3][2] = {{45, 45}, {105, 50}, {75, 105}};
     double z = 0;
-    for (const auto& p : c) z += 22 * std::exp(-((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1])) / (2 * 18 * 18));
+    for (const auto& p : c)
+      z += 22 * std::exp(-((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1])) / (2 * 18 * 18));
     return Eigen::Vector3d(x, y, z);
   });
 }
@@ -54,9 +56,10 @@ TriMesh three_bumps(int n) {
 TriMesh floor_panel(int nu, int nv) {
   return grid_surface(nu, nv, [](double u, double v) {
     const double x = 1200 * u, y = 800 * v - 400;
-    double z = 110 * std::exp(-(y * y) / (2 * 90.0 * 90.0));                            // tunnel
-    for (double bx : {350.0, 850.0}) z += 12 * std::exp(-((x - bx) * (x - bx)) / (2 * 25.0 * 25.0));  // beads
-    const double edge = std::abs(y) - 330;                                            // flanges
+    double z = 110 * std::exp(-(y * y) / (2 * 90.0 * 90.0));  // tunnel
+    for (double bx : {350.0, 850.0})
+      z += 12 * std::exp(-((x - bx) * (x - bx)) / (2 * 25.0 * 25.0));  // beads
+    const double edge = std::abs(y) - 330;                             // flanges
     if (edge > 0) z += 0.012 * edge * edge * 8;
     return Eigen::Vector3d(x, y, z);
   });
@@ -71,7 +74,8 @@ TriMesh fender(int nu, int nv) {
         const double x = 1100 * (u - 0.5);
         const double a = 1.3 * (v - 0.35);       // angle around the car's length axis
         const double r = 520 - 0.00018 * x * x;  // crowned: tighter towards the ends
-        return Eigen::Vector3d(x + 60 * std::sin(2.2 * v) * (u - 0.5), r * std::sin(a), r * std::cos(a) - 0.08 * x * v);
+        return Eigen::Vector3d(x + 60 * std::sin(2.2 * v) * (u - 0.5), r * std::sin(a),
+                               r * std::cos(a) - 0.08 * x * v);
       },
       [](double u, double v) {
         const double dx = (u - 0.45) * 1.0, dy = v * 0.6;
@@ -185,12 +189,14 @@ void print(const char* who, const Sample& s, const Sample* ours) {
     return;
   }
   std::printf("  %-9s total %8.3f s", who, s.total);
-  if (s.iterations || s.init > 0) std::printf(" (initial %.3f, FEM %.3f, %2d it%s)", s.init, s.fem, s.iterations, s.converged ? "" : ", NOT converged");
-  std::printf("  peak %6.0f MB  angle %.5f  area %.5f  strain rms %.3f%% max %.3f%%  flips %d", s.peak_kb / 1024.0, s.angle,
-              s.area, s.rms, s.max, s.flips);
+  if (s.iterations || s.init > 0)
+    std::printf(" (initial %.3f, FEM %.3f, %2d it%s)", s.init, s.fem, s.iterations,
+                s.converged ? "" : ", NOT converged");
+  std::printf("  peak %6.0f MB  angle %.5f  area %.5f  strain rms %.3f%% max %.3f%%  flips %d",
+              s.peak_kb / 1024.0, s.angle, s.area, s.rms, s.max, s.flips);
   if (ours && ours->ok)
-    std::printf("  | time x%.1f of ours, rms ours/theirs %.3f, area ours/theirs %.3f", s.total / ours->total,
-                ours->rms / s.rms, ours->area / s.area);
+    std::printf("  | time x%.1f of ours, rms ours/theirs %.3f, area ours/theirs %.3f",
+                s.total / ours->total, ours->rms / s.rms, ours->area / s.area);
   std::printf("\n");
 }
 
@@ -205,15 +211,22 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::atol(argv[++i]) : 0L; };
-    if (a == "--runs") runs = static_cast<int>(next());
-    else if (a == "--peer-runs") peer_runs = static_cast<int>(next());
-    else if (a == "--arap-max-triangles") arap_max = next();
-    else if (a == "--max-triangles") max_tris = next();
-    else if (a == "--paper") paper = true;
-    else if (a == "--serial") serial = true;
+    if (a == "--runs")
+      runs = static_cast<int>(next());
+    else if (a == "--peer-runs")
+      peer_runs = static_cast<int>(next());
+    else if (a == "--arap-max-triangles")
+      arap_max = next();
+    else if (a == "--max-triangles")
+      max_tris = next();
+    else if (a == "--paper")
+      paper = true;
+    else if (a == "--serial")
+      serial = true;
     else {
       std::fprintf(stderr,
-                   "usage: bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] [--max-triangles N] [--paper] [--serial]\n");
+                   "usage: bench_flatten [--runs N] [--peer-runs N] [--arap-max-triangles N] "
+                   "[--max-triangles N] [--paper] [--serial]\n");
       return 2;
     }
   }
@@ -227,12 +240,13 @@ int main(int argc, char** argv) {
       {"floor 250k triangles", [] { return floor_panel(432, 291); }},
       {"fender 1M triangles", [] { return fender(1080, 572); }},
   };
-  std::printf("bench_flatten: medians of %d runs (peers %d); blankflat default method%s%s\n", runs, peer_runs,
-              paper ? " and method=paper" : "", serial ? ", one thread" : "");
+  std::printf("bench_flatten: medians of %d runs (peers %d); blankflat default method%s%s\n", runs,
+              peer_runs, paper ? " and method=paper" : "", serial ? ", one thread" : "");
   for (const auto& c : cases) {
     const TriMesh m = c.make();
     if (m.triangle_count() > max_tris) continue;
-    std::printf("%s: %d nodes, %d triangles\n", c.name.c_str(), m.vertex_count(), m.triangle_count());
+    std::printf("%s: %d nodes, %d triangles\n", c.name.c_str(), m.vertex_count(),
+                m.triangle_count());
     std::fflush(stdout);
     const Sample ours = run_blankflat(m, FlattenMethod::standard, !serial, runs);
     print("blankflat", ours, nullptr);
@@ -242,7 +256,9 @@ int main(int argc, char** argv) {
     print("CGAL LSCM", run_peer(m, reference::Peer::lscm, peer_runs), &ours);
     std::fflush(stdout);
     if (m.triangle_count() <= arap_max)
-      print("CGAL ARAP", run_peer(m, reference::Peer::arap, std::min(peer_runs, m.triangle_count() > 100000 ? 1 : peer_runs)),
+      print("CGAL ARAP",
+            run_peer(m, reference::Peer::arap,
+                     std::min(peer_runs, m.triangle_count() > 100000 ? 1 : peer_runs)),
             &ours);
     else
       std::printf("  CGAL ARAP skipped (--arap-max-triangles %ld)\n", arap_max);

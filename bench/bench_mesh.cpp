@@ -70,20 +70,17 @@ int main(int argc, char** argv) {
     const char* file;
     WriteMeshOptions options;
   };
-  const Format formats[] = {{"sheet.obj", {}},
-                            {"sheet.off", {}},
-                            {"sheet.ply", {}},
-                            {"sheet_ascii.ply", {MeshFormat::ply_ascii, true}},
-                            {"sheet.stl", {}},
-                            {"sheet_ascii.stl", {MeshFormat::stl_ascii, true}}};
+  const Format formats[] = {{"sheet.obj", {}}, {"sheet.off", {}},
+                            {"sheet.ply", {}}, {"sheet_ascii.ply", {MeshFormat::ply_ascii, true}},
+                            {"sheet.stl", {}}, {"sheet_ascii.stl", {MeshFormat::stl_ascii, true}}};
   TriMesh soup;
   for (const Format& f : formats) {
     const fs::path p = folder / f.file;
     const double w = seconds([&] { write_mesh(p, m, f.options); });
     TriMesh r;
     const double rd = seconds([&] { r = read_mesh(p); });
-    std::printf("%-16s write %6.3f s  read %6.3f s  %7.1f MB  (%d triangles read)\n", f.file, w,
-                rd, static_cast<double>(fs::file_size(p)) / 1e6, r.triangle_count());
+    std::printf("%-16s write %6.3f s  read %6.3f s  %7.1f MB  (%d triangles read)\n", f.file, w, rd,
+                static_cast<double>(fs::file_size(p)) / 1e6, r.triangle_count());
     if (std::strcmp(f.file, "sheet.stl") == 0) soup = std::move(r);
     fs::remove(p);
   }

@@ -40,8 +40,8 @@ TriMesh fan_filled(const Sheet& s) {
   return m;
 }
 
-void measure(const char* patch, const char* method, const HolePatch& c, const Sheet& s, const TriMesh& m,
-             double stiffness) {
+void measure(const char* patch, const char* method, const HolePatch& c, const Sheet& s,
+             const TriMesh& m, double stiffness) {
   FlattenOptions o;
   o.filler_stiffness = stiffness;
   const FlatResult r = flatten(m, o);
@@ -50,16 +50,18 @@ void measure(const char* patch, const char* method, const HolePatch& c, const Sh
     if (s.source_vertex[v] >= 0) truth.row(v) = c.developed.row(s.source_vertex[v]);
   std::printf("%-14s %-13s %9.0e %11.5f %11.5f %12.5f %12.5f %11.5f\n", patch, method, stiffness,
               r.distortion.strain_rms_percent, r.distortion.strain_max_percent,
-              widest(r.uv, s.holes[0]) - widest(truth, s.holes[0]), widest(r.uv, s.holes[1]) - widest(truth, s.holes[1]),
+              widest(r.uv, s.holes[0]) - widest(truth, s.holes[0]),
+              widest(r.uv, s.holes[1]) - widest(truth, s.holes[1]),
               rigid_fit_error(s.source_vertex, r.uv, c.developed));
 }
 
 }  // namespace
 
 int main() {
-  std::printf("Hole filling on developable patches with a 10 mm hole and a 20 x 6 mm slot (edge 2.5 mm)\n");
-  std::printf("%-14s %-13s %9s %11s %11s %12s %12s %11s\n", "patch", "filler", "stiffness", "rms eps %",
-              "max eps %", "hole err mm", "slot err mm", "fit err mm");
+  std::printf(
+      "Hole filling on developable patches with a 10 mm hole and a 20 x 6 mm slot (edge 2.5 mm)\n");
+  std::printf("%-14s %-13s %9s %11s %11s %12s %12s %11s\n", "patch", "filler", "stiffness",
+              "rms eps %", "max eps %", "hole err mm", "slot err mm", "fit err mm");
   const struct {
     const char* name;
     HolePatch patch;
@@ -87,7 +89,7 @@ int main() {
     const auto t0 = std::chrono::steady_clock::now();
     const auto sheets = prepare_sheets(tube);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  %7d triangles: %.3f s, %zu sheet, %zu seam\n", tube.triangle_count(), s, sheets.size(),
-                sheets.at(0).seams.size());
+    std::printf("  %7d triangles: %.3f s, %zu sheet, %zu seam\n", tube.triangle_count(), s,
+                sheets.size(), sheets.at(0).seams.size());
   }
 }

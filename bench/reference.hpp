@@ -24,7 +24,8 @@ using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 /// into two triangles along alternating diagonals, counter-clockwise in (u, v) (so the front is
 /// the side of dP/du x dP/dv). Cells whose centre fails `keep` are left out, and so are the
 /// vertices no kept cell uses.
-inline TriMesh grid_surface(int nu, int nv, const std::function<Eigen::Vector3d(double, double)>& point,
+inline TriMesh grid_surface(int nu, int nv,
+                            const std::function<Eigen::Vector3d(double, double)>& point,
                             const std::function<bool(double, double)>& keep = {}) {
   std::vector<int> index(static_cast<std::size_t>(nu) * nv, -1);
   std::vector<Eigen::Vector3i> tris;
@@ -50,7 +51,8 @@ inline TriMesh grid_surface(int nu, int nv, const std::function<Eigen::Vector3d(
   m.V.resize(count, 3);
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i)
-      if (index[at(i, j)] >= 0) m.V.row(index[at(i, j)]) = point(double(i) / (nu - 1), double(j) / (nv - 1)).transpose();
+      if (index[at(i, j)] >= 0)
+        m.V.row(index[at(i, j)]) = point(double(i) / (nu - 1), double(j) / (nv - 1)).transpose();
   m.F.resize(static_cast<int>(tris.size()), 3);
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int k = 0; k < 3; ++k) m.F(static_cast<int>(t), k) = index[tris[t][k]];
@@ -83,15 +85,19 @@ inline Layout cgal_parameterize(const TriMesh& m, Peer peer) {
   SM sm;
   std::vector<VD> vs;
   vs.reserve(m.vertex_count());
-  for (int i = 0; i < m.vertex_count(); ++i) vs.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
+  for (int i = 0; i < m.vertex_count(); ++i)
+    vs.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
   for (int t = 0; t < m.triangle_count(); ++t)
     if (sm.add_face(vs[m.F(t, 0)], vs[m.F(t, 1)], vs[m.F(t, 2)]) == SM::null_face())
       throw std::runtime_error("CGAL could not take a triangle of the mesh");
   const auto border = CGAL::Polygon_mesh_processing::longest_border(sm).first;
   auto uvmap = sm.add_property_map<VD, K::Point_2>("v:uv").first;
-  const SMP::Error_code status = peer == Peer::arap ? SMP::parameterize(sm, SMP::ARAP_parameterizer_3<SM>(), border, uvmap)
-                                                    : SMP::parameterize(sm, SMP::LSCM_parameterizer_3<SM>(), border, uvmap);
-  if (status != SMP::OK) throw std::runtime_error(std::string("CGAL parameterization failed: ") + SMP::get_error_message(status));
+  const SMP::Error_code status =
+      peer == Peer::arap ? SMP::parameterize(sm, SMP::ARAP_parameterizer_3<SM>(), border, uvmap)
+                         : SMP::parameterize(sm, SMP::LSCM_parameterizer_3<SM>(), border, uvmap);
+  if (status != SMP::OK)
+    throw std::runtime_error(std::string("CGAL parameterization failed: ") +
+                             SMP::get_error_message(status));
   Layout uv(m.vertex_count(), 2);
   for (int i = 0; i < m.vertex_count(); ++i) uv.row(i) << uvmap[vs[i]].x(), uvmap[vs[i]].y();
   if (peer == Peer::lscm) {

@@ -2,10 +2,10 @@
 
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepCheck_Analyzer.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
 #include <BRep_Tool.hxx>
-#include <BRepCheck_Analyzer.hxx>
 #include <Bnd_Box.hxx>
 #include <GCPnts_AbscissaPoint.hxx>
 #include <TopExp.hxx>
@@ -14,7 +14,6 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Wire.hxx>
-
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -32,13 +31,17 @@ namespace {
 
 const char* curve_name(const BRepAdaptor_Curve& curve) {
   switch (curve.GetType()) {
-    case GeomAbs_Line: return "line";
-    case GeomAbs_Circle: return "circle";
-    default: return "other";
+    case GeomAbs_Line:
+      return "line";
+    case GeomAbs_Circle:
+      return "circle";
+    default:
+      return "other";
   }
 }
 
-std::vector<CadEdgeInfo> edge_list(const TopTools_IndexedMapOfShape& edges, const TopTools_IndexedMapOfShape& faces,
+std::vector<CadEdgeInfo> edge_list(const TopTools_IndexedMapOfShape& edges,
+                                   const TopTools_IndexedMapOfShape& faces,
                                    const TopoDS_Shape& shape) {
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndUniqueAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
@@ -56,17 +59,19 @@ std::vector<CadEdgeInfo> edge_list(const TopTools_IndexedMapOfShape& edges, cons
     }
     const int at = edge_faces.FindIndex(edge);  // 0 for an edge of no face (a loose wire)
     if (at > 0) {
-      for (const TopoDS_Shape& face : edge_faces.FindFromIndex(at)) e.faces.push_back(faces.FindIndex(face) - 1);
+      for (const TopoDS_Shape& face : edge_faces.FindFromIndex(at))
+        e.faces.push_back(faces.FindIndex(face) - 1);
     }
-    e.seam = e.faces.size() == 1 && BRep_Tool::IsClosed(edge, TopoDS::Face(edge_faces.FindFromIndex(at).First()));
+    e.seam = e.faces.size() == 1 &&
+             BRep_Tool::IsClosed(edge, TopoDS::Face(edge_faces.FindFromIndex(at).First()));
     e.free = e.faces.size() == 1 && !e.seam && !e.degenerate;
   }
   return out;
 }
 
 // Roles of the faces of sheet-metal solid `sheet`, whose own faces are `own`.
-void set_roles(const SheetSolid& sheet, const TopTools_IndexedMapOfShape& own, const TopTools_IndexedMapOfShape& faces,
-               std::vector<CadFaceInfo>& info) {
+void set_roles(const SheetSolid& sheet, const TopTools_IndexedMapOfShape& own,
+               const TopTools_IndexedMapOfShape& faces, std::vector<CadFaceInfo>& info) {
   TopTools_IndexedMapOfShape hole_edges;  // edges of the side faces' inner wires
   for (const std::vector<TopoDS_Face>* side : {&sheet.side_a, &sheet.side_b}) {
     for (const TopoDS_Face& face : *side) {
@@ -127,8 +132,9 @@ CadInfo describe(const fs::path& path, bool verbose) {
     if (!box.IsVoid() && !vertex_box.IsVoid() &&
         std::sqrt(box.SquareExtent()) > 1e3 * std::max(std::sqrt(vertex_box.SquareExtent()), 1.0)) {
       box = vertex_box;
-      info.warnings.push_back("the geometry's bounding box runs off to infinity (degenerate curves); the size "
-                              "shown is that of the part's vertices");
+      info.warnings.push_back(
+          "the geometry's bounding box runs off to infinity (degenerate curves); the size "
+          "shown is that of the part's vertices");
     }
     if (!box.IsVoid()) {
       double x0, y0, z0, x1, y1, z1;
@@ -149,7 +155,8 @@ CadInfo describe(const fs::path& path, bool verbose) {
       for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
         if (ex.Current().IsSame(outer)) continue;
         std::vector<int>& hole = f.hole_edges.emplace_back();
-        for (BRepTools_WireExplorer edge(TopoDS::Wire(ex.Current()), face); edge.More(); edge.Next()) {
+        for (BRepTools_WireExplorer edge(TopoDS::Wire(ex.Current()), face); edge.More();
+             edge.Next()) {
           hole.push_back(edges.FindIndex(edge.Current()));
         }
         // A wire whose edges do not connect (an invalid face) is listed as stored.
@@ -203,26 +210,52 @@ CadInfo describe(const fs::path& path, bool verbose) {
 }
 
 void to_json(nlohmann::json& json, const CadInfo& info) {
-  json = nlohmann::json{{"file", info.file.string()},   {"format", info.format},
-                        {"schema", info.schema},        {"file_unit", info.file_unit},
-                        {"roots", info.roots},          {"failed_roots", info.failed_roots},
-                        {"edges", info.edges},          {"free_edges", info.free_edges},
-                        {"bbox_min", info.bbox_min},    {"bbox_max", info.bbox_max},
-                        {"warnings", info.warnings},    {"bodies", nlohmann::json::array()},
-                        {"faces", nlohmann::json::array()}, {"edge_list", nlohmann::json::array()}};
+  json = nlohmann::json{{"file", info.file.string()},
+                        {"format", info.format},
+                        {"schema", info.schema},
+                        {"file_unit", info.file_unit},
+                        {"roots", info.roots},
+                        {"failed_roots", info.failed_roots},
+                        {"edges", info.edges},
+                        {"free_edges", info.free_edges},
+                        {"bbox_min", info.bbox_min},
+                        {"bbox_max", info.bbox_max},
+                        {"warnings", info.warnings},
+                        {"bodies", nlohmann::json::array()},
+                        {"faces", nlohmann::json::array()},
+                        {"edge_list", nlohmann::json::array()}};
   for (const CadBodyInfo& b : info.bodies) {
-    json["bodies"].push_back({{"index", b.index}, {"kind", b.kind}, {"shells", b.shells}, {"faces", b.faces},
-                              {"free_edges", b.free_edges}, {"closed", b.closed}, {"area", b.area},
-                              {"sheet", b.sheet}, {"thickness", b.thickness}, {"note", b.note}});
+    json["bodies"].push_back({{"index", b.index},
+                              {"kind", b.kind},
+                              {"shells", b.shells},
+                              {"faces", b.faces},
+                              {"free_edges", b.free_edges},
+                              {"closed", b.closed},
+                              {"area", b.area},
+                              {"sheet", b.sheet},
+                              {"thickness", b.thickness},
+                              {"note", b.note}});
   }
   for (const CadFaceInfo& f : info.faces) {
-    json["faces"].push_back({{"index", f.index}, {"body", f.body}, {"surface", f.surface}, {"area", f.area},
-                             {"holes", f.holes}, {"hole_edges", f.hole_edges}, {"valid", f.valid}, {"role", f.role}, {"radius_mm", f.radius_mm},
+    json["faces"].push_back({{"index", f.index},
+                             {"body", f.body},
+                             {"surface", f.surface},
+                             {"area", f.area},
+                             {"holes", f.holes},
+                             {"hole_edges", f.hole_edges},
+                             {"valid", f.valid},
+                             {"role", f.role},
+                             {"radius_mm", f.radius_mm},
                              {"side", f.side}});
   }
   for (const CadEdgeInfo& e : info.edge_list) {
-    json["edge_list"].push_back({{"index", e.index}, {"curve", e.curve}, {"length", e.length}, {"faces", e.faces},
-                                 {"free", e.free}, {"seam", e.seam}, {"degenerate", e.degenerate}});
+    json["edge_list"].push_back({{"index", e.index},
+                                 {"curve", e.curve},
+                                 {"length", e.length},
+                                 {"faces", e.faces},
+                                 {"free", e.free},
+                                 {"seam", e.seam},
+                                 {"degenerate", e.degenerate}});
   }
 }
 

@@ -13,23 +13,24 @@ namespace blankflat {
 /// takes).
 struct CadFaceInfo {
   int index = 0;
-  int body = 0;          ///< index into CadInfo::bodies
-  std::string surface;   ///< plane, cylinder, cone, sphere, torus, bezier, bspline,
-                         ///< revolution, extrusion, offset, other
-  double area = 0.0;     ///< mm^2
-  int holes = 0;         ///< inner wires
+  int body = 0;         ///< index into CadInfo::bodies
+  std::string surface;  ///< plane, cylinder, cone, sphere, torus, bezier, bspline,
+                        ///< revolution, extrusion, offset, other
+  double area = 0.0;    ///< mm^2
+  int holes = 0;        ///< inner wires
   /// Each inner wire's edges (CadEdgeInfo::index), in the wire's order: a hole's outline in the
   /// CAD, to hold the blank's cut-out against.
   std::vector<std::vector<int>> hole_edges;
-  bool valid = true;     ///< passes OpenCASCADE's BRepCheck
+  bool valid = true;  ///< passes OpenCASCADE's BRepCheck
   /// What the face is in its body. In a sheet-metal solid: "side A" or "side B" (a face of
   /// one of the two sides, A the larger; flat or freeform), "bend" (a cylinder or cone of a
   /// side), "hole wall" (a face across the thickness on an inner wire of a side face: a hole's
   /// side) or "edge face" (any other face across the thickness). "not a sheet" in a solid that
   /// is not a sheet, "surface" in a shell or a loose face.
   std::string role;
-  double radius_mm = 0.0;  ///< bend: the bend's inner radius (the same for its inner and outer face)
-  std::string side;        ///< side A, side B and bend: "A" or "B"; else empty
+  double radius_mm =
+      0.0;           ///< bend: the bend's inner radius (the same for its inner and outer face)
+  std::string side;  ///< side A, side B and bend: "A" or "B"; else empty
 };
 
 /// One edge of the file, in the order of the file's edge map.
@@ -40,40 +41,41 @@ struct CadEdgeInfo {
   std::string curve;       ///< line, circle or other
   double length = 0.0;     ///< mm; 0 for a degenerate edge
   std::vector<int> faces;  ///< the faces using it (CadFaceInfo::index)
-  bool free = false;       ///< used by one face only, not a seam, not degenerate: on the sheet's boundary
-  bool seam = false;       ///< closes a periodic face on itself (a cylinder's generatrix)
-  bool degenerate = false; ///< collapsed to a point (a cone's apex, a sphere's pole)
+  bool free =
+      false;  ///< used by one face only, not a seam, not degenerate: on the sheet's boundary
+  bool seam = false;        ///< closes a periodic face on itself (a cylinder's generatrix)
+  bool degenerate = false;  ///< collapsed to a point (a cone's apex, a sphere's pole)
 };
 
 /// A body: a solid, or a shell or face that belongs to no solid.
 struct CadBodyInfo {
   int index = 0;
-  std::string kind;      ///< solid, shell or face
+  std::string kind;  ///< solid, shell or face
   int shells = 0;
   int faces = 0;
-  int free_edges = 0;    ///< edges used by one face only (seams and degenerate edges excluded)
-  bool closed = false;   ///< no free edge: a closed skin, which has no blank boundary
-  double area = 0.0;     ///< mm^2
-  bool sheet = false;    ///< a solid of constant thickness (two opposite sides)
+  int free_edges = 0;      ///< edges used by one face only (seams and degenerate edges excluded)
+  bool closed = false;     ///< no free edge: a closed skin, which has no blank boundary
+  double area = 0.0;       ///< mm^2
+  bool sheet = false;      ///< a solid of constant thickness (two opposite sides)
   double thickness = 0.0;  ///< mm, when sheet
-  std::string note;      ///< why a solid is not a sheet, or other remarks
+  std::string note;        ///< why a solid is not a sheet, or other remarks
 };
 
 /// Everything `blankflat info` prints.
 struct CadInfo {
   std::filesystem::path file;
-  std::string format;      ///< STEP or IGES
-  std::string schema;      ///< STEP: the FILE_SCHEMA name (AP203/AP214/AP242); IGES: version
-  std::string file_unit;   ///< length unit written in the file; all figures here are in mm
-  int roots = 0;           ///< entities offered for translation
-  int failed_roots = 0;    ///< of which OpenCASCADE could not translate
+  std::string format;     ///< STEP or IGES
+  std::string schema;     ///< STEP: the FILE_SCHEMA name (AP203/AP214/AP242); IGES: version
+  std::string file_unit;  ///< length unit written in the file; all figures here are in mm
+  int roots = 0;          ///< entities offered for translation
+  int failed_roots = 0;   ///< of which OpenCASCADE could not translate
   std::vector<CadBodyInfo> bodies;
   std::vector<CadFaceInfo> faces;
   int edges = 0;
   int free_edges = 0;
   std::vector<CadEdgeInfo> edge_list;  ///< every edge, edge_list[i].index == i + 1
-  std::array<double, 3> bbox_min{};  ///< mm
-  std::array<double, 3> bbox_max{};  ///< mm
+  std::array<double, 3> bbox_min{};    ///< mm
+  std::array<double, 3> bbox_max{};    ///< mm
   std::vector<std::string> warnings;
 };
 

@@ -8,7 +8,6 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <list>
@@ -56,7 +55,8 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge) 
   RefinedFace out;
   double input_area = 0.0;
   for (const auto& t : face.triangles) {
-    const Eigen::Vector2d u = face.nodes[t[1]] - face.nodes[t[0]], v = face.nodes[t[2]] - face.nodes[t[0]];
+    const Eigen::Vector2d u = face.nodes[t[1]] - face.nodes[t[0]],
+                          v = face.nodes[t[2]] - face.nodes[t[0]];
     input_area += 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
   }
   CDT cdt;
@@ -78,8 +78,8 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge) 
   // boundary segment with the face on both sides or on neither: keep the input triangles.
   // Boundary segments that cross each other add vertices. The area may differ from the input
   // triangles' by the slivers between their chords and the nodes added on the edges, never
-  // by a whole region. Nodes repeated at one place (a seam's node added at the period's other end, where
-  // BRepMesh already had one) are one vertex.
+  // by a whole region. Nodes repeated at one place (a seam's node added at the period's other end,
+  // where BRepMesh already had one) are one vertex.
   std::set<std::pair<double, double>> places;
   for (const Eigen::Vector2d& p : face.nodes) places.emplace(p.x(), p.y());
   bool closed = cdt.number_of_vertices() == places.size();
@@ -99,11 +99,13 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge) 
 
   Mesher mesher(cdt, Criteria(0.125, max_edge));
   mesher.init(true);
-  for (size_t step = 0; step < face.max_added && !mesher.is_refinement_done(); ++step) mesher.step_by_step_refine_mesh();
+  for (size_t step = 0; step < face.max_added && !mesher.is_refinement_done(); ++step)
+    mesher.step_by_step_refine_mesh();
 
   const int n = static_cast<int>(face.nodes.size());
   for (size_t i = 0; i < face.nodes.size(); ++i) {
-    if (handle[i]->info() != static_cast<int>(i)) out.merged.push_back({static_cast<int>(i), handle[i]->info()});
+    if (handle[i]->info() != static_cast<int>(i))
+      out.merged.push_back({static_cast<int>(i), handle[i]->info()});
   }
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
     if (!original.count(v)) {
@@ -126,7 +128,8 @@ EdgeKey edge_key(int a, int b) { return a < b ? EdgeKey{a, b} : EdgeKey{b, a}; }
 // Cuts triangle t (counter-clockwise) at the longest of its edges that have a midpoint, then
 // each half at the rest, and appends the pieces.
 void cut_at_midpoints(const std::array<int, 3>& t, const std::map<EdgeKey, int>& midpoint,
-                      const std::vector<Eigen::Vector3d>& points, std::vector<std::array<int, 3>>& out) {
+                      const std::vector<Eigen::Vector3d>& points,
+                      std::vector<std::array<int, 3>>& out) {
   int cut = -1, middle = -1;
   double longest = -1.0;
   for (int j = 0; j < 3; ++j) {
@@ -152,7 +155,8 @@ namespace {
 Eigen::Vector2d unwrapped(const SurfaceTriangles& face, int a, const Eigen::Vector2d& near) {
   Eigen::Vector2d uv = face.uv[a];
   for (int i = 0; i < 2; ++i) {
-    if (face.period[i] > 0.0) uv[i] -= face.period[i] * std::round((uv[i] - near[i]) / face.period[i]);
+    if (face.period[i] > 0.0)
+      uv[i] -= face.period[i] * std::round((uv[i] - near[i]) / face.period[i]);
   }
   return uv;
 }
@@ -182,7 +186,8 @@ bool triangulate_polygon(const std::vector<int>& ring, const SurfaceTriangles& f
   std::vector<int> left = ring;
   double sense = 0.0;
   for (size_t i = 0; i < left.size(); ++i) {
-    sense += cross(Eigen::Vector2d::Zero(), place.at(left[i]), place.at(left[(i + 1) % left.size()]));
+    sense +=
+        cross(Eigen::Vector2d::Zero(), place.at(left[i]), place.at(left[(i + 1) % left.size()]));
   }
   if (left.size() < 3 || sense == 0.0) return false;
   const double sign = sense > 0.0 ? 1.0 : -1.0;
@@ -200,7 +205,8 @@ bool triangulate_polygon(const std::vector<int>& ring, const SurfaceTriangles& f
         const int q = left[k];
         if (q == a || q == b || q == c) continue;
         const Eigen::Vector2d& pq = place.at(q);
-        empty = !(sign * cross(pa, pb, pq) >= 0.0 && sign * cross(pb, pc, pq) >= 0.0 && sign * cross(pc, pa, pq) >= 0.0);
+        empty = !(sign * cross(pa, pb, pq) >= 0.0 && sign * cross(pb, pc, pq) >= 0.0 &&
+                  sign * cross(pc, pa, pq) >= 0.0);
       }
       if (!empty) continue;
       const double cosine = worst_cosine(face.points[a], face.points[b], face.points[c]);
@@ -210,7 +216,8 @@ bool triangulate_polygon(const std::vector<int>& ring, const SurfaceTriangles& f
     cut.push_back({left[(best + n - 1) % n], left[best], left[(best + 1) % n]});
     left.erase(left.begin() + static_cast<std::ptrdiff_t>(best));
   }
-  if (sign * cross(place.at(left[0]), place.at(left[1]), place.at(left[2])) <= 0.0) return false;  // it crossed itself
+  if (sign * cross(place.at(left[0]), place.at(left[1]), place.at(left[2])) <= 0.0)
+    return false;  // it crossed itself
   cut.push_back({left[0], left[1], left[2]});
   out.insert(out.end(), cut.begin(), cut.end());
   return true;
@@ -233,22 +240,26 @@ Eigen::Vector2d end_towards(const SurfaceTriangles& face, int a, const Eigen::Ve
   if (pole == face.poles.end()) return unwrapped(face, a, towards);
   const auto& [p, q] = pole->second;
   const Eigen::Vector2d d = q - p;
-  const double t = d.squaredNorm() > 0.0 ? std::clamp((towards - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double t =
+      d.squaredNorm() > 0.0 ? std::clamp((towards - p).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
   return p + t * d;
 }
 }  // namespace
 
-bool turns_over(const SurfaceTriangles& face, const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at) {
+bool turns_over(const SurfaceTriangles& face,
+                const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at) {
   size_t along = 0, against = 0;
   for (const auto& t : face.triangles) {
     const Eigen::Vector3d &a = face.points[t[0]], &b = face.points[t[1]], &c = face.points[t[2]];
     const Eigen::Vector3d n = (b - a).cross(c - a);
     if (!(n.norm() > 0.0)) continue;
-    const auto reference = std::find_if(t.begin(), t.end(), [&](int k) { return !face.poles.count(k); });
+    const auto reference =
+        std::find_if(t.begin(), t.end(), [&](int k) { return !face.poles.count(k); });
     if (reference == t.end()) continue;
     const Eigen::Vector2d near = face.uv[*reference];
-    const Eigen::Vector2d middle =
-        (end_towards(face, t[0], near) + end_towards(face, t[1], near) + end_towards(face, t[2], near)) / 3.0;
+    const Eigen::Vector2d middle = (end_towards(face, t[0], near) + end_towards(face, t[1], near) +
+                                    end_towards(face, t[2], near)) /
+                                   3.0;
     const double side = n.dot(normal_at(middle));
     if (side > 0.0) ++along;
     if (side < 0.0) ++against;
@@ -260,7 +271,9 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
                       const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& surface_at) {
   const size_t first_added = face.points.size();
   const double limit = max_edge * max_edge;
-  const auto length = [&face](const EdgeKey& e) { return (face.points[e.first] - face.points[e.second]).squaredNorm(); };
+  const auto length = [&face](const EdgeKey& e) {
+    return (face.points[e.first] - face.points[e.second]).squaredNorm();
+  };
   // The boundary (edges on one triangle) as it is given: splitting never makes more of it.
   std::set<EdgeKey> fixed;
   {
@@ -276,7 +289,9 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
   for (int pass = 0; pass < 64; ++pass) {
     std::map<EdgeKey, std::vector<int>> on_edge;  // the triangles on each edge
     for (size_t t = 0; t < face.triangles.size(); ++t) {
-      for (int j = 0; j < 3; ++j) on_edge[edge_key(face.triangles[t][j], face.triangles[t][(j + 1) % 3])].push_back(static_cast<int>(t));
+      for (int j = 0; j < 3; ++j)
+        on_edge[edge_key(face.triangles[t][j], face.triangles[t][(j + 1) % 3])].push_back(
+            static_cast<int>(t));
     }
     const auto splittable = [&fixed](const EdgeKey& e) { return fixed.count(e) == 0; };
     // A triangle on a boundary edge longer than the limit cannot have its other edges much
@@ -289,7 +304,8 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
       }
     }
     std::map<EdgeKey, int> midpoint;
-    std::vector<int> waiting;  // triangles on an edge to split, whose longest edge must be split too
+    std::vector<int>
+        waiting;  // triangles on an edge to split, whose longest edge must be split too
     for (const auto& [e, triangles] : on_edge) {
       double allowance = limit;
       for (const int t : triangles) allowance = std::max(allowance, allowed[t]);
@@ -321,7 +337,9 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
       // The middle in parameters should be near the middle on the surface; where it is not,
       // the parameters are too uneven for splitting to converge.
       const double half = 0.8 * std::sqrt(length(e));
-      if (!((point - face.points[e.first]).norm() < half && (point - face.points[e.second]).norm() < half)) return false;
+      if (!((point - face.points[e.first]).norm() < half &&
+            (point - face.points[e.second]).norm() < half))
+        return false;
       node = static_cast<int>(face.points.size());
       face.uv.push_back(uv);
       face.points.push_back(point);

@@ -24,8 +24,9 @@ struct FaceInParameters {
 };
 
 struct RefinedFace {
-  std::vector<Eigen::Vector2d> added;          ///< new interior nodes (same scaled plane)
-  std::vector<std::array<int, 3>> triangles;   ///< counter-clockwise; index >= nodes.size() is added[i - nodes.size()]
+  std::vector<Eigen::Vector2d> added;  ///< new interior nodes (same scaled plane)
+  std::vector<std::array<int, 3>>
+      triangles;  ///< counter-clockwise; index >= nodes.size() is added[i - nodes.size()]
   /// Nodes at the same place as an earlier node (node, earlier node): the triangles name only
   /// the earlier one.
   std::vector<std::array<int, 2>> merged;
@@ -71,7 +72,8 @@ bool has_sliver(const SurfaceTriangles& face);
 /// normal (`normal_at`, any length, either sense) at their middle in parameters lie on one
 /// side, for others on opposite sides, as where a triangulation folds over itself. Triangles
 /// collapsed at a pole, and points where the surface has no normal, do not count.
-bool turns_over(const SurfaceTriangles& face, const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at);
+bool turns_over(const SurfaceTriangles& face,
+                const std::function<Eigen::Vector3d(const Eigen::Vector2d&)>& normal_at);
 
 /// An open boundary (gaps between pcurves) is detected exactly, by a boundary segment with the
 /// face on both sides or on neither, and leaves `refined` false.

@@ -22,7 +22,9 @@ namespace {
 
 std::string read_all(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the file; check that it exists and is readable", ErrorCode::unreadable);
+  if (!in)
+    throw Error(path.string() + ": cannot open the file; check that it exists and is readable",
+                ErrorCode::unreadable);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -109,7 +111,8 @@ IgesSections iges_sections(const std::string& text) {
       out.odd_width = line.size();
     }
     if (line.size() < 80) continue;
-    if (std::string("SGDPT").find(line[72]) == std::string::npos && out.unlettered_line == 0) out.unlettered_line = number;
+    if (std::string("SGDPT").find(line[72]) == std::string::npos && out.unlettered_line == 0)
+      out.unlettered_line = number;
     if (line[72] == 'G') out.global += line.substr(0, 72);
     if (line[72] == 'D') out.directory.push_back(line);
     if (line[72] == 'P') out.parameter.push_back(line);
@@ -125,7 +128,8 @@ std::optional<long> field_number(const std::string& line, size_t first, size_t w
   if (begin == std::string::npos) return std::nullopt;
   field = field.substr(begin, last - begin + 1);
   const size_t digits = field[0] == '-' || field[0] == '+' ? 1 : 0;
-  if (field.size() == digits || field.size() > 10 || field.find_first_not_of("0123456789", digits) != std::string::npos)
+  if (field.size() == digits || field.size() > 10 ||
+      field.find_first_not_of("0123456789", digits) != std::string::npos)
     return std::nullopt;
   return std::stol(field);
 }
@@ -150,7 +154,8 @@ std::pair<char, char> iges_delimiters(const std::string& global) {
     separator = global[2];
     next = 3;
   }
-  if (global.size() > next + 3 && global.compare(next + 1, 2, "1H") == 0) terminator = global[next + 3];
+  if (global.size() > next + 3 && global.compare(next + 1, 2, "1H") == 0)
+    terminator = global[next + 3];
   return {separator, terminator};
 }
 
@@ -158,8 +163,8 @@ std::pair<char, char> iges_delimiters(const std::string& global) {
 // separator, up to the terminator. A Hollerith string (nH followed by n characters) is one
 // parameter, whatever it holds. Read like OpenCASCADE does, to the terminator: some writers
 // give wrong line counts in the directory.
-std::vector<std::string> entity_parameters(const std::vector<std::string>& lines, long first, char separator,
-                                           char terminator) {
+std::vector<std::string> entity_parameters(const std::vector<std::string>& lines, long first,
+                                           char separator, char terminator) {
   std::string text;
   for (size_t k = first - 1; k < lines.size(); ++k) {
     text += lines[k].substr(0, 64);
@@ -180,7 +185,8 @@ std::vector<std::string> entity_parameters(const std::vector<std::string>& lines
       if (c == terminator) return out;
       continue;
     }
-    if (c == 'H' && !token.empty() && token.size() < 6 && std::all_of(token.begin(), token.end(), ::isdigit)) {
+    if (c == 'H' && !token.empty() && token.size() < 6 &&
+        std::all_of(token.begin(), token.end(), ::isdigit)) {
       const size_t length = std::stoul(token);
       token += text.substr(i, length + 1);
       i += length;
@@ -221,11 +227,14 @@ std::string parameter_fault(const std::vector<std::string>& p) {
   for (size_t k = 0; k < p.size(); ++k) {
     const std::string& t = p[k];
     const size_t h = t.find('H');
-    const bool hollerith = h > 0 && h != std::string::npos && t.find_first_not_of("0123456789") == h;
+    const bool hollerith =
+        h > 0 && h != std::string::npos && t.find_first_not_of("0123456789") == h;
     if (t.empty() || hollerith || is_iges_number(t)) continue;
     std::string shown;
-    for (const char c : t.substr(0, 24)) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-    return ": its parameter " + std::to_string(k) + " (\"" + shown + "\") is neither a number nor a string";
+    for (const char c : t.substr(0, 24))
+      shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+    return ": its parameter " + std::to_string(k) + " (\"" + shown +
+           "\") is neither a number nor a string";
   }
   return {};
 }
@@ -242,7 +251,8 @@ std::string bspline_fault(long type, const std::vector<std::string>& p) {
   std::vector<long long> head;  // the upper indices, then the degrees
   for (size_t k = 1; k <= (type == 126 ? 2u : 4u); ++k) {
     const std::optional<long> n = parameter_number(p, k);
-    if (!n || *n < 0) return ": its upper indices and degrees are not all whole numbers of at least 0";
+    if (!n || *n < 0)
+      return ": its upper indices and degrees are not all whole numbers of at least 0";
     head.push_back(*n);
   }
   // Type, indices, degrees and flags; knots; weights and poles (x, y, z); parameter range.
@@ -262,11 +272,14 @@ std::string loop_fault(const IgesSections& file, const std::vector<std::string>&
   if (!edges || *edges < 1) return {};  // OpenCASCADE reports an empty loop itself
   size_t k = 2;
   for (long e = 1; e <= *edges; ++e) {
-    const std::optional<long> list = parameter_number(p, k + 1), curves = parameter_number(p, k + 4);
+    const std::optional<long> list = parameter_number(p, k + 1),
+                              curves = parameter_number(p, k + 4);
     const std::string edge = ": edge " + std::to_string(e) + " of " + std::to_string(*edges);
     if (!list || !curves) return edge + " is missing or not given in numbers";
-    const bool in_directory = *list > 0 && *list % 2 == 1 && static_cast<size_t>(*list) < file.directory.size();
-    const std::optional<long> type = in_directory ? field_number(file.directory[*list - 1], 0, 8) : std::nullopt;
+    const bool in_directory =
+        *list > 0 && *list % 2 == 1 && static_cast<size_t>(*list) < file.directory.size();
+    const std::optional<long> type =
+        in_directory ? field_number(file.directory[*list - 1], 0, 8) : std::nullopt;
     if (type != 502L && type != 504L)
       return edge + ": its list pointer " + std::to_string(*list) + " names no vertex or edge list";
     k += 5 + 2 * static_cast<size_t>(std::max(0L, std::min(*curves, 1000000L)));
@@ -287,7 +300,10 @@ std::string face_fault(const std::vector<std::string>& p) {
 // is made of, as directory line numbers: the references through which a damaged file can lead
 // back to where it started, a cycle that OpenCASCADE's reference-counted entities never free.
 std::vector<long> part_pointers(long type, const std::vector<std::string>& p) {
-  const auto count = [&p](size_t k) { return static_cast<size_t>(std::clamp(parameter_number(p, k).value_or(0), 0L, static_cast<long>(p.size()))); };
+  const auto count = [&p](size_t k) {
+    return static_cast<size_t>(
+        std::clamp(parameter_number(p, k).value_or(0), 0L, static_cast<long>(p.size())));
+  };
   std::vector<size_t> at;
   if (type == 102)
     for (size_t k = 0; k < count(1); ++k) at.push_back(2 + k);
@@ -307,7 +323,8 @@ std::vector<long> part_pointers(long type, const std::vector<std::string>& p) {
 // `parts` gains the entity's (directory line, part) pairs.
 std::string entity_fault(const IgesSections& file, size_t d, char separator, char terminator,
                          std::vector<std::pair<long, long>>& parts) {
-  const std::optional<long> type = field_number(file.directory[d], 0, 8), start = field_number(file.directory[d], 8, 8);
+  const std::optional<long> type = field_number(file.directory[d], 0, 8),
+                            start = field_number(file.directory[d], 8, 8);
   const std::string line = "directory line " + std::to_string(d + 1);
   if (!type || !start) return line + ": its entity type or parameter line is not a number";
   const long lines = static_cast<long>(file.parameter.size());
@@ -315,12 +332,14 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   if (*start < 1 || *start > lines)
     return entity + ": its parameters start on line " + std::to_string(*start) + " of the file's " +
            std::to_string(lines) + " parameter lines";
-  const std::vector<std::string> p = entity_parameters(file.parameter, *start, separator, terminator);
+  const std::vector<std::string> p =
+      entity_parameters(file.parameter, *start, separator, terminator);
   std::string fault = parameter_fault(p);
   if (fault.empty() && (*type == 126 || *type == 128)) fault = bspline_fault(*type, p);
   if (fault.empty() && *type == 508) fault = loop_fault(file, p);
   if (fault.empty() && *type == 510) fault = face_fault(p);
-  for (const long part : part_pointers(*type, p)) parts.emplace_back(static_cast<long>(d + 1), part);
+  for (const long part : part_pointers(*type, p))
+    parts.emplace_back(static_cast<long>(d + 1), part);
   return fault.empty() ? fault : entity + fault;
 }
 
@@ -337,7 +356,8 @@ std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& refe
   std::unordered_map<long, int> state;
   for (const auto& [root, unused] : refers_to) {
     if (state[root] != 0) continue;
-    std::vector<std::pair<long, size_t>> path = {{root, 0}};  // (instance, next reference to follow)
+    std::vector<std::pair<long, size_t>> path = {
+        {root, 0}};  // (instance, next reference to follow)
     state[root] = 1;
     while (!path.empty()) {
       auto& [id, next] = path.back();
@@ -368,15 +388,20 @@ std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& refe
 
 CadFormat detect_cad_format(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file; check the path", ErrorCode::unreadable);
-  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a STEP or IGES file", ErrorCode::unreadable);
+  if (!fs::exists(path, ec))
+    throw Error(path.string() + ": no such file; check the path", ErrorCode::unreadable);
+  if (fs::is_directory(path, ec))
+    throw Error(path.string() + ": is a folder, not a STEP or IGES file", ErrorCode::unreadable);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open the file; check its permissions", ErrorCode::unreadable);
+  if (!in)
+    throw Error(path.string() + ": cannot open the file; check its permissions",
+                ErrorCode::unreadable);
   std::string head(8192, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
   if (head.find_first_not_of(" \t\r\n") == std::string::npos) {
-    throw Error(path.string() + ": the file is empty; export the part again as STEP or IGES", ErrorCode::unreadable);
+    throw Error(path.string() + ": the file is empty; export the part again as STEP or IGES",
+                ErrorCode::unreadable);
   }
   if (looks_like_step(head)) return CadFormat::step;
   if (looks_like_iges(head)) return CadFormat::iges;
@@ -387,14 +412,19 @@ CadFormat check_cad_file(const fs::path& path) {
   const std::string name = path.string();
   const CadFormat format = detect_cad_format(path);
   if (format == CadFormat::unknown) {
-    throw Error(name + ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
-                "export the part as STEP (AP203/AP214/AP242) or IGES, or give a mesh as .obj, .off, .stl or .ply", ErrorCode::unreadable);
+    throw Error(name +
+                    ": not a STEP or IGES file (no ISO-10303-21 header, no IGES records); "
+                    "export the part as STEP (AP203/AP214/AP242) or IGES, or give a mesh as .obj, "
+                    ".off, .stl or .ply",
+                ErrorCode::unreadable);
   }
   const bool step = format == CadFormat::step;
-  const std::string broken = step ? find_step_broken_reference(path) : find_iges_broken_structure(path);
+  const std::string broken =
+      step ? find_step_broken_reference(path) : find_iges_broken_structure(path);
   if (!broken.empty()) {
     throw Error(name + ": damaged " + (step ? "STEP" : "IGES") + " file: " + broken +
-                "; export it again from the CAD system", ErrorCode::damaged_file);
+                    "; export it again from the CAD system",
+                ErrorCode::damaged_file);
   }
   return format;
 }
@@ -413,7 +443,8 @@ std::string find_step_broken_reference(const fs::path& path) {
   const auto read_number = [&s](size_t& at) {
     long n = 0;
     for (; at < s.size() && std::isdigit(static_cast<unsigned char>(s[at])); ++at) {
-      n = n > (std::numeric_limits<long>::max() - 9) / 10 ? std::numeric_limits<long>::max() : n * 10 + (s[at] - '0');
+      n = n > (std::numeric_limits<long>::max() - 9) / 10 ? std::numeric_limits<long>::max()
+                                                          : n * 10 + (s[at] - '0');
     }
     return n;
   };
@@ -458,7 +489,10 @@ std::string find_step_broken_reference(const fs::path& path) {
       if (s[i] == '\'') {
         for (++i; i < s.size(); ++i) {
           if (s[i] != '\'') continue;
-          if (i + 1 < s.size() && s[i + 1] == '\'') { ++i; continue; }
+          if (i + 1 < s.size() && s[i + 1] == '\'') {
+            ++i;
+            continue;
+          }
           break;
         }
         ++i;
@@ -471,7 +505,8 @@ std::string find_step_broken_reference(const fs::path& path) {
       }
     }
     if (depth != 0 && i < s.size() && syntax_fault.empty()) {
-      syntax_fault = (id >= 0 ? label(id) : std::string("a statement")) + " opens and closes different numbers of parentheses";
+      syntax_fault = (id >= 0 ? label(id) : std::string("a statement")) +
+                     " opens and closes different numbers of parentheses";
     }
     ++i;
   }
@@ -509,15 +544,18 @@ std::string find_iges_broken_structure(const fs::path& path) {
   if (std::string fault = sequence_fault(file.directory, "directory"); !fault.empty()) return fault;
   // Each entity takes two directory lines.
   if (file.directory.size() % 2 == 1)
-    return "the directory ends in the middle of an entity (line " + std::to_string(file.directory.size()) + ")";
+    return "the directory ends in the middle of an entity (line " +
+           std::to_string(file.directory.size()) + ")";
   if (std::string fault = sequence_fault(file.parameter, "parameter"); !fault.empty()) return fault;
   const auto [separator, terminator] = iges_delimiters(file.global);
   std::vector<std::pair<long, long>> parts;
   for (size_t d = 0; d < file.directory.size(); d += 2) {
-    if (std::string fault = entity_fault(file, d, separator, terminator, parts); !fault.empty()) return fault;
+    if (std::string fault = entity_fault(file, d, separator, terminator, parts); !fault.empty())
+      return fault;
   }
   if (const std::vector<long> cycle = reference_cycle(parts); !cycle.empty()) {
-    std::string message = "directory line " + std::to_string(cycle.front()) + " is a part of itself (";
+    std::string message =
+        "directory line " + std::to_string(cycle.front()) + " is a part of itself (";
     for (size_t k = 0; k < cycle.size() && k < 8; ++k) message += std::to_string(cycle[k]) + " -> ";
     message += cycle.size() > 8 ? "... -> " : "";
     return message + std::to_string(cycle.front()) + ")";
@@ -525,9 +563,11 @@ std::string find_iges_broken_structure(const fs::path& path) {
   // Last, so that a lost line is named as such. OpenCASCADE's line reader overruns on others.
   if (file.odd_line != 0)
     return "line " + std::to_string(file.odd_line) + " has " + std::to_string(file.odd_width) +
-           " columns, not the 80 of every IGES line (the file is cut short, or lines were joined or split)";
+           " columns, not the 80 of every IGES line (the file is cut short, or lines were joined "
+           "or split)";
   if (file.unlettered_line != 0)
-    return "line " + std::to_string(file.unlettered_line) + " has no section letter (S, G, D, P or T) in column 73";
+    return "line " + std::to_string(file.unlettered_line) +
+           " has no section letter (S, G, D, P or T) in column 73";
   return {};
 }
 

@@ -23,8 +23,8 @@ constexpr char kErrorReply = 'E';
 constexpr char kResultReply = 'S';
 
 // Flat binary form of a CadSheet, field by field (keep it in step with load_sheet.hpp and
-// trimesh.hpp; a test compares every field after the trip): the mesh of a large panel is megabytes, and the same machine
-// reads what it wrote, so neither text nor byte order matters.
+// trimesh.hpp; a test compares every field after the trip): the mesh of a large panel is megabytes,
+// and the same machine reads what it wrote, so neither text nor byte order matters.
 class Writer {
  public:
   template <class T>
@@ -40,7 +40,8 @@ class Writer {
   void put_matrix(const Matrix& m) {
     put(static_cast<long>(m.rows()));
     put(static_cast<long>(m.cols()));
-    bytes_.append(reinterpret_cast<const char*>(m.data()), sizeof(typename Matrix::Scalar) * m.size());
+    bytes_.append(reinterpret_cast<const char*>(m.data()),
+                  sizeof(typename Matrix::Scalar) * m.size());
   }
   std::string take() { return std::move(bytes_); }
 
@@ -68,7 +69,8 @@ class Reader {
     const auto cols = get<long>();
     if (rows < 0 || cols < 0) throw std::length_error("negative size");
     m.resize(rows, cols);
-    std::memcpy(m.data(), take(sizeof(typename Matrix::Scalar) * m.size()), sizeof(typename Matrix::Scalar) * m.size());
+    std::memcpy(m.data(), take(sizeof(typename Matrix::Scalar) * m.size()),
+                sizeof(typename Matrix::Scalar) * m.size());
   }
   bool done() const { return at_ == bytes_.size(); }
 
@@ -194,7 +196,8 @@ std::string seconds_text(double seconds) {
 // Runs `read` (which returns the encoded result) in a child and returns the encoded result, or
 // throws the Error the child threw or the one that says how the child ended.
 template <class Read>
-std::string read_in_child(const fs::path& path, bool verbose, const IsolationOptions& isolation, Read&& read) {
+std::string read_in_child(const fs::path& path, bool verbose, const IsolationOptions& isolation,
+                          Read&& read) {
   const std::string format = check_cad_file(path) == CadFormat::step ? "STEP" : "IGES";
   const ChildOutcome outcome = run_in_child(
       [&]() -> std::string {
@@ -210,57 +213,77 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
     case ChildOutcome::End::finished:
       if (outcome.output.size() >= 2 && outcome.output[0] == kErrorReply) {
         const auto code = static_cast<unsigned char>(outcome.output[1]);
-        throw Error(outcome.output.substr(2),
-                    code <= static_cast<unsigned char>(ErrorCode::crashed) ? static_cast<ErrorCode>(code) : ErrorCode::other);
+        throw Error(outcome.output.substr(2), code <= static_cast<unsigned char>(ErrorCode::crashed)
+                                                  ? static_cast<ErrorCode>(code)
+                                                  : ErrorCode::other);
       }
-      if (!outcome.output.empty() && outcome.output[0] == kResultReply) return outcome.output.substr(1);
+      if (!outcome.output.empty() && outcome.output[0] == kResultReply)
+        return outcome.output.substr(1);
       break;
     case ChildOutcome::End::crashed:
       if (outcome.signal == SIGKILL) {
         throw Error(name + ": the process reading this " + format + " file was killed (" +
-                    signal_text(outcome.signal) + "), most often because the machine ran out of memory; "
-                    "coarsen the tessellation with --deflection or --max-edge", ErrorCode::out_of_memory);
+                        signal_text(outcome.signal) +
+                        "), most often because the machine ran out of memory; "
+                        "coarsen the tessellation with --deflection or --max-edge",
+                    ErrorCode::out_of_memory);
       }
-      throw Error(name + ": OpenCASCADE crashed with " + signal_text(outcome.signal) + " while reading this " +
-                  format + " file; the file is probably damaged: repair it or export it again", ErrorCode::crashed);
+      throw Error(name + ": OpenCASCADE crashed with " + signal_text(outcome.signal) +
+                      " while reading this " + format +
+                      " file; the file is probably damaged: repair it or export it again",
+                  ErrorCode::crashed);
     case ChildOutcome::End::timed_out:
-      throw Error(name + ": reading this " + format + " file took longer than " +
-                  seconds_text(isolation.timeout_seconds) + " s and was stopped; a small file that takes so long is damaged, a large one needs "
-                  "--read-timeout raised or a coarser --deflection", ErrorCode::timeout);
+      throw Error(
+          name + ": reading this " + format + " file took longer than " +
+              seconds_text(isolation.timeout_seconds) +
+              " s and was stopped; a small file that takes so long is damaged, a large one needs "
+              "--read-timeout raised or a coarser --deflection",
+          ErrorCode::timeout);
     case ChildOutcome::End::failed:
       if (outcome.out_of_memory) {
-        throw Error(name + ": reading this " + format + " file ran out of memory; coarsen the "
-                    "tessellation with --deflection or --max-edge, or give it more memory", ErrorCode::out_of_memory);
+        throw Error(name + ": reading this " + format +
+                        " file ran out of memory; coarsen the "
+                        "tessellation with --deflection or --max-edge, or give it more memory",
+                    ErrorCode::out_of_memory);
       }
-      throw Error(name + ": the process reading this " + format + " file stopped without a result (exit code " +
-                  std::to_string(outcome.exit_code) +
-                  "); the file is probably damaged: repair it or export it again", ErrorCode::crashed);
+      throw Error(name + ": the process reading this " + format +
+                      " file stopped without a result (exit code " +
+                      std::to_string(outcome.exit_code) +
+                      "); the file is probably damaged: repair it or export it again",
+                  ErrorCode::crashed);
   }
-  throw Error(name + ": the process reading this " + format + " file sent back no result it could read; "
-              "the file is probably damaged: repair it or export it again", ErrorCode::crashed);
+  throw Error(name + ": the process reading this " + format +
+                  " file sent back no result it could read; "
+                  "the file is probably damaged: repair it or export it again",
+              ErrorCode::crashed);
 }
 
 }  // namespace
 
-CadSheet load_sheet_isolated(const fs::path& path, const CadOptions& options, const IsolationOptions& isolation) {
-  const std::string bytes = read_in_child(path, options.verbose, isolation, [&] { return encode(load_sheet(path, options)); });
+CadSheet load_sheet_isolated(const fs::path& path, const CadOptions& options,
+                             const IsolationOptions& isolation) {
+  const std::string bytes = read_in_child(path, options.verbose, isolation,
+                                          [&] { return encode(load_sheet(path, options)); });
   try {
     return decode(bytes);
   } catch (const std::length_error&) {
-    throw Error(path.string() + ": the process reading this file sent back a damaged mesh; please report it "
-                "with the input file", ErrorCode::crashed);
+    throw Error(path.string() +
+                    ": the process reading this file sent back a damaged mesh; please report it "
+                    "with the input file",
+                ErrorCode::crashed);
   }
 }
 
 CadInfo describe_isolated(const fs::path& path, bool verbose, const IsolationOptions& isolation) {
-  const std::string text = read_in_child(path, verbose, isolation, [&] {
-    return nlohmann::json(describe(path, verbose)).dump();
-  });
+  const std::string text = read_in_child(
+      path, verbose, isolation, [&] { return nlohmann::json(describe(path, verbose)).dump(); });
   try {
     return nlohmann::json::parse(text).get<CadInfo>();
   } catch (const nlohmann::json::exception&) {
-    throw Error(path.string() + ": the process reading this file sent back a damaged description; please "
-                "report it with the input file", ErrorCode::crashed);
+    throw Error(path.string() +
+                    ": the process reading this file sent back a damaged description; please "
+                    "report it with the input file",
+                ErrorCode::crashed);
   }
 }
 

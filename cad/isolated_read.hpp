@@ -23,10 +23,10 @@ struct IsolationOptions {
 
 /// load_sheet() in a child process: the same result, or the same Error. Also throws Error
 /// naming the file when the reader crashes ("OpenCASCADE crashed with signal 11 (Segmentation
-/// fault) while reading this IGES file ..."), runs past options.timeout_seconds or out of memory. The file's format
-/// and the checks of its text run first in the caller's process, so a missing, empty or
-/// damaged file is refused without a child. Forks: call it before the program starts threads
-/// of its own that may hold locks (the child has only the calling thread).
+/// fault) while reading this IGES file ..."), runs past options.timeout_seconds or out of memory.
+/// The file's format and the checks of its text run first in the caller's process, so a missing,
+/// empty or damaged file is refused without a child. Forks: call it before the program starts
+/// threads of its own that may hold locks (the child has only the calling thread).
 CadSheet load_sheet_isolated(const std::filesystem::path& path, const CadOptions& options = {},
                              const IsolationOptions& isolation = {});
 

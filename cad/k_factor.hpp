@@ -18,8 +18,8 @@ struct KFactorRule {
     table,    ///< `table`, linear in R / t between rows, held constant beyond the first and last
   };
   Source source = Source::none;
-  double value = 0.5;                         ///< Source::value, in (0, 1]
-  std::vector<std::array<double, 2>> table;   ///< Source::table: (R / t, K) rows, R / t ascending
+  double value = 0.5;                        ///< Source::value, in (0, 1]
+  std::vector<std::array<double, 2>> table;  ///< Source::table: (R / t, K) rows, R / t ascending
 };
 
 /// The K of a bend of inner radius `inner_radius` in a sheet of thickness `thickness` (mm).

@@ -70,10 +70,11 @@ struct CadSheet {
   /// Sheet thickness in mm: measured (or given and confirmed) on solids, the option's value on
   /// surfaces, 0 when a surface was given none.
   double thickness = 0.0;
-  std::vector<SheetBend> bends;  ///< every curved or sharp bend of the sheet-metal solids developed through a side
-  int cad_faces = 0;    ///< faces in the file
-  int faces_used = 0;   ///< faces tessellated into the mesh
-  int solids = 0;       ///< sheet-metal solids developed through one of their sides
+  std::vector<SheetBend>
+      bends;  ///< every curved or sharp bend of the sheet-metal solids developed through a side
+  int cad_faces = 0;                ///< faces in the file
+  int faces_used = 0;               ///< faces tessellated into the mesh
+  int solids = 0;                   ///< sheet-metal solids developed through one of their sides
   double chordal_deflection = 0.0;  ///< the deflection in effect (mm)
   double max_edge_length = 0.0;     ///< the edge length limit in effect (mm, 0 = none)
   double read_seconds = 0.0;        ///< reading and translating the file

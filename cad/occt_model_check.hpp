@@ -6,7 +6,6 @@
 
 #include <IGESData_IGESModel.hxx>
 #include <StepData_StepModel.hxx>
-
 #include <string>
 
 namespace blankflat::cad_detail {
@@ -15,18 +14,18 @@ namespace blankflat::cad_detail {
 /// parameter OpenCASCADE could not read as the entity or list it must be, described in one
 /// line ("#19 (EDGE_LOOP): parameter 1 (oriented_edge): Entity has illegal type"), or a
 /// pcurve whose definitional representation does not start with a curve; or an empty string.
-std::string find_unread_step_reference(const Handle(StepData_StepModel)& model);
+std::string find_unread_step_reference(const Handle(StepData_StepModel) & model);
 
 /// The first entity of an IGES file that OpenCASCADE could not read without a fault, or B-rep
 /// entity (types 186, 514, 510, 508 and 504) whose reference to the next one down is missing
 /// or of the wrong type, or whose index into a list lies outside it, described in one line;
 /// or an empty string.
-std::string find_broken_iges_topology(const Handle(IGESData_IGESModel)& model);
+std::string find_broken_iges_topology(const Handle(IGESData_IGESModel) & model);
 
 /// Drops the references every entity of `model` holds through its directory entry and its
 /// property list. A damaged file can make entities refer to each other (or to themselves)
 /// there; OpenCASCADE's reference-counted entities never free such a cycle, so the model is
 /// released this way once its shape has been translated.
-void release_iges_references(const Handle(IGESData_IGESModel)& model);
+void release_iges_references(const Handle(IGESData_IGESModel) & model);
 
 }  // namespace blankflat::cad_detail

@@ -1,9 +1,12 @@
 #include "cad/occt_read.hpp"
 
+#include <APIHeaderSection_MakeHeader.hxx>
+#include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
 #include <IGESData_GlobalSection.hxx>
 #include <IGESData_IGESModel.hxx>
+#include <Interface_HArray1OfHAsciiString.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -11,14 +14,10 @@
 #include <STEPControl_Reader.hxx>
 #include <StepData_StepModel.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
-#include <BRep_Builder.hxx>
-#include <APIHeaderSection_MakeHeader.hxx>
-#include <TCollection_HAsciiString.hxx>
-#include <Interface_HArray1OfHAsciiString.hxx>
-
 #include <mutex>
 
 #include "cad/occt_model_check.hpp"
@@ -35,10 +34,14 @@ std::string schema_label(std::string name) {
   std::string upper = name;
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   std::string ap;
-  if (upper.find("CONFIG_CONTROL_DESIGN") != std::string::npos) ap = "AP203";
-  else if (upper.find("AUTOMOTIVE_DESIGN") != std::string::npos) ap = "AP214";
-  else if (upper.find("AP242") != std::string::npos) ap = "AP242";
-  else if (upper.find("AP203") != std::string::npos || has("ccd_")) ap = "AP203";
+  if (upper.find("CONFIG_CONTROL_DESIGN") != std::string::npos)
+    ap = "AP203";
+  else if (upper.find("AUTOMOTIVE_DESIGN") != std::string::npos)
+    ap = "AP214";
+  else if (upper.find("AP242") != std::string::npos)
+    ap = "AP242";
+  else if (upper.find("AP203") != std::string::npos || has("ccd_"))
+    ap = "AP203";
   return ap.empty() ? name : ap + " (" + name + ")";
 }
 
@@ -62,8 +65,10 @@ std::string step_unit(STEPControl_Reader& reader) {
 
 // The IGES version a global section's version flag names (IGES 5.3, global parameter 23).
 std::string iges_version(int flag) {
-  static const char* const names[] = {"1.0", "ANSI Y14.26M-1981", "2.0", "3.0", "ASME/ANSI Y14.26M-1987", "4.0",
-                                      "ASME Y14.26M-1989", "5.0", "5.1", "5.2", "5.3"};
+  static const char* const names[] = {
+      "1.0", "ANSI Y14.26M-1981", "2.0", "3.0", "ASME/ANSI Y14.26M-1987",
+      "4.0", "ASME Y14.26M-1989", "5.0", "5.1", "5.2",
+      "5.3"};
   const std::string number = "version flag " + std::to_string(flag);
   return flag >= 1 && flag <= 11 ? std::string(names[flag - 1]) + " (" + number + ")" : number;
 }
@@ -71,12 +76,14 @@ std::string iges_version(int flag) {
 // The length unit of an IGES file: its unit name, else the one its unit flag stands for
 // (global parameters 15 and 14), said to be assumed when the file names none.
 std::string iges_unit(const IGESData_GlobalSection& global) {
-  if (!global.UnitName().IsNull() && global.UnitName()->Length() > 0) return global.UnitName()->ToCString();
-  static const char* const names[] = {"IN", "MM", "", "FT", "MI", "M", "KM", "MIL", "UM", "CM", "UIN"};
+  if (!global.UnitName().IsNull() && global.UnitName()->Length() > 0)
+    return global.UnitName()->ToCString();
+  static const char* const names[] = {"IN", "MM",  "",   "FT", "MI", "M",
+                                      "KM", "MIL", "UM", "CM", "UIN"};
   const int flag = global.UnitFlag();
   const std::string unit = flag >= 1 && flag <= 11 ? names[flag - 1] : "";
-  return (unit.empty() ? "an unknown unit" : unit) + " (assumed: the file names no unit, its unit flag is " +
-         std::to_string(flag) + ")";
+  return (unit.empty() ? "an unknown unit" : unit) +
+         " (assumed: the file names no unit, its unit flag is " + std::to_string(flag) + ")";
 }
 
 // Counts the roots and transfers them; returns the translated shape: the one shape, or a
@@ -120,7 +127,7 @@ OcctSession::OcctSession(bool verbose) : state_(new State) {
 
 OcctSession::~OcctSession() {
   if (!state_->removed.IsEmpty()) {
-    for (const Handle(Message_Printer)& printer : state_->removed) {
+    for (const Handle(Message_Printer) & printer : state_->removed) {
       Message::DefaultMessenger()->AddPrinter(printer);
     }
   }
@@ -139,12 +146,16 @@ ReadShape read_shape(const fs::path& path) {
       // Every length comes back in mm whatever unit the file uses.
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
       if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
-        throw Error(name + ": the STEP file could not be parsed (syntax errors); export it again "
-                    "or check it with a STEP validator", ErrorCode::damaged_file);
+        throw Error(name +
+                        ": the STEP file could not be parsed (syntax errors); export it again "
+                        "or check it with a STEP validator",
+                    ErrorCode::damaged_file);
       }
       const std::string broken = find_unread_step_reference(reader.StepModel());
       if (!broken.empty()) {
-        throw Error(name + ": damaged STEP file: " + broken + "; export it again from the CAD system", ErrorCode::damaged_file);
+        throw Error(
+            name + ": damaged STEP file: " + broken + "; export it again from the CAD system",
+            ErrorCode::damaged_file);
       }
       out.schema = step_schema(reader);
       out.file_unit = step_unit(reader);
@@ -162,11 +173,14 @@ ReadShape read_shape(const fs::path& path) {
       } release{reader};
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
       if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
-        throw Error(name + ": the IGES file could not be parsed; export it again", ErrorCode::damaged_file);
+        throw Error(name + ": the IGES file could not be parsed; export it again",
+                    ErrorCode::damaged_file);
       }
       const std::string broken = find_broken_iges_topology(reader.IGESModel());
       if (!broken.empty()) {
-        throw Error(name + ": damaged IGES file: " + broken + "; export it again from the CAD system", ErrorCode::damaged_file);
+        throw Error(
+            name + ": damaged IGES file: " + broken + "; export it again from the CAD system",
+            ErrorCode::damaged_file);
       }
       const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
       out.schema = iges_version(global.IGESVersion());
@@ -182,13 +196,19 @@ ReadShape read_shape(const fs::path& path) {
   bool has_face = false;
   if (!shape.IsNull()) has_face = TopExp_Explorer(shape, TopAbs_FACE).More();
   if (!has_face) {
-    if (out.roots == 0) throw Error(name + ": the file holds no geometry to translate; export the part's surfaces or solids", ErrorCode::unreadable);
+    if (out.roots == 0)
+      throw Error(
+          name + ": the file holds no geometry to translate; export the part's surfaces or solids",
+          ErrorCode::unreadable);
     if (out.failed_roots > 0) {
       throw Error(name + ": OpenCASCADE could not translate the geometry (" + failed_text() +
-                  "); try another export format or version from the CAD system", ErrorCode::damaged_file);
+                      "); try another export format or version from the CAD system",
+                  ErrorCode::damaged_file);
     }
-    throw Error(name + ": the file holds no surface geometry (only curves or points); "
-                "export the part's surfaces or solids", ErrorCode::unreadable);
+    throw Error(name +
+                    ": the file holds no surface geometry (only curves or points); "
+                    "export the part's surfaces or solids",
+                ErrorCode::unreadable);
   }
   if (out.failed_roots > 0) out.warnings.push_back("partly translated: " + failed_text());
   out.shape = shape;

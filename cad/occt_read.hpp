@@ -4,7 +4,6 @@
 
 #include <Standard_Failure.hxx>
 #include <TopoDS_Shape.hxx>
-
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,7 +28,7 @@ class OcctSession {
 };
 
 struct ReadShape {
-  TopoDS_Shape shape;          ///< in mm
+  TopoDS_Shape shape;  ///< in mm
   CadFormat format = CadFormat::unknown;
   std::string schema;
   std::string file_unit;
@@ -50,10 +49,11 @@ auto guarded(const std::filesystem::path& path, const char* what, Step&& step) -
     return step();
   } catch (const Standard_Failure& failure) {
     const char* message = failure.GetMessageString();
-    throw Error(path.string() + ": OpenCASCADE failed while " + what + " (" +
-                failure.DynamicType()->Name() +
-                (message != nullptr && *message != '\0' ? std::string(": ") + message : std::string()) +
-                "); the file may be damaged, try repairing or re-exporting it");
+    throw Error(
+        path.string() + ": OpenCASCADE failed while " + what + " (" +
+        failure.DynamicType()->Name() +
+        (message != nullptr && *message != '\0' ? std::string(": ") + message : std::string()) +
+        "); the file may be damaged, try repairing or re-exporting it");
   }
 }
 

@@ -14,7 +14,6 @@
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
-
 #include <functional>
 #include <optional>
 
@@ -27,8 +26,10 @@ std::vector<Body> bodies_of(const TopoDS_Shape& shape) {
     if (seen.Add(s) > static_cast<int>(bodies.size())) bodies.push_back({s, kind});
   };
   for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) add(ex.Current(), "solid");
-  for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next()) add(ex.Current(), "shell");
-  for (TopExp_Explorer ex(shape, TopAbs_FACE, TopAbs_SHELL); ex.More(); ex.Next()) add(ex.Current(), "face");
+  for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next())
+    add(ex.Current(), "shell");
+  for (TopExp_Explorer ex(shape, TopAbs_FACE, TopAbs_SHELL); ex.More(); ex.Next())
+    add(ex.Current(), "face");
   return bodies;
 }
 
@@ -40,17 +41,28 @@ TopTools_IndexedMapOfShape face_map(const TopoDS_Shape& shape) {
 
 std::string surface_name(const TopoDS_Face& face) {
   switch (BRepAdaptor_Surface(face, false).GetType()) {
-    case GeomAbs_Plane: return "plane";
-    case GeomAbs_Cylinder: return "cylinder";
-    case GeomAbs_Cone: return "cone";
-    case GeomAbs_Sphere: return "sphere";
-    case GeomAbs_Torus: return "torus";
-    case GeomAbs_BezierSurface: return "bezier";
-    case GeomAbs_BSplineSurface: return "bspline";
-    case GeomAbs_SurfaceOfRevolution: return "revolution";
-    case GeomAbs_SurfaceOfExtrusion: return "extrusion";
-    case GeomAbs_OffsetSurface: return "offset";
-    default: return "other";
+    case GeomAbs_Plane:
+      return "plane";
+    case GeomAbs_Cylinder:
+      return "cylinder";
+    case GeomAbs_Cone:
+      return "cone";
+    case GeomAbs_Sphere:
+      return "sphere";
+    case GeomAbs_Torus:
+      return "torus";
+    case GeomAbs_BezierSurface:
+      return "bezier";
+    case GeomAbs_BSplineSurface:
+      return "bspline";
+    case GeomAbs_SurfaceOfRevolution:
+      return "revolution";
+    case GeomAbs_SurfaceOfExtrusion:
+      return "extrusion";
+    case GeomAbs_OffsetSurface:
+      return "offset";
+    default:
+      return "other";
   }
 }
 
@@ -89,9 +101,11 @@ SmoothPieces split_at_creases(const TopoDS_Shape& shape) {
   return {divide.Result(), divide.GetContext()};
 }
 
-std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original, TopAbs_ShapeEnum kind) {
+std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original,
+                                    TopAbs_ShapeEnum kind) {
   std::vector<TopoDS_Shape> pieces;
-  const std::function<void(const TopoDS_Shape&, int)> follow = [&](const TopoDS_Shape& shape, int depth) {
+  const std::function<void(const TopoDS_Shape&, int)> follow = [&](const TopoDS_Shape& shape,
+                                                                   int depth) {
     const TopoDS_Shape now = smooth.history->Value(shape);
     if (now.IsNull()) return;  // removed
     if (now.IsSame(shape) || depth > 32) {
@@ -119,10 +133,13 @@ bool surface_folds(const TopoDS_Face& face) {
       gp_Vec du, dv;
       surface.D1(u, v, p, du, dv);
       const gp_Vec normal = du.Crossed(dv);
-      if (normal.Magnitude() > 1e-12 * std::max(du.SquareMagnitude(), dv.SquareMagnitude())) normals[i * (n + 1) + j] = gp_Dir(normal);
+      if (normal.Magnitude() > 1e-12 * std::max(du.SquareMagnitude(), dv.SquareMagnitude()))
+        normals[i * (n + 1) + j] = gp_Dir(normal);
     }
   }
-  const auto opposite = [&](int a, int b) { return normals[a] && normals[b] && normals[a]->Dot(*normals[b]) < 0.0; };
+  const auto opposite = [&](int a, int b) {
+    return normals[a] && normals[b] && normals[a]->Dot(*normals[b]) < 0.0;
+  };
   for (int i = 0; i <= n; ++i) {
     for (int j = 0; j <= n; ++j) {
       const int a = i * (n + 1) + j;

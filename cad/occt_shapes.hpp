@@ -6,7 +6,6 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
-
 #include <string>
 #include <vector>
 
@@ -43,7 +42,8 @@ SmoothPieces split_at_creases(const TopoDS_Shape& shape);
 /// The faces or edges (`kind`) of smooth.shape that a face or edge of the shape given to
 /// split_at_creases became: itself when untouched. A face is replaced in steps (its edges, then
 /// its pieces), so the history is followed to the end.
-std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original, TopAbs_ShapeEnum kind);
+std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Shape& original,
+                                    TopAbs_ShapeEnum kind);
 
 /// True when the face's surface folds back over itself inside the face: on a grid of samples
 /// in its parameter range (those inside its trim), the normals of two neighbouring samples point

@@ -7,6 +7,7 @@
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Eigen/Core>
 #include <Geom2d_Curve.hxx>
 #include <Poly_Triangulation.hxx>
 #include <TopExp.hxx>
@@ -16,13 +17,11 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Vertex.hxx>
+#include <algorithm>
+#include <cmath>
 #include <gp_Cone.hxx>
 #include <gp_Cylinder.hxx>
 #include <gp_Lin.hxx>
-
-#include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
 #include <numeric>
 #include <optional>
 
@@ -34,8 +33,8 @@ namespace blankflat::cad_detail {
 namespace {
 
 // Outward normal of `face` (as oriented in its solid) at surface parameters (u, v).
-bool oriented_normal(const BRepAdaptor_Surface& surface, const TopoDS_Face& face, double u, double v,
-                     gp_Pnt& point, gp_Vec& normal) {
+bool oriented_normal(const BRepAdaptor_Surface& surface, const TopoDS_Face& face, double u,
+                     double v, gp_Pnt& point, gp_Vec& normal) {
   gp_Vec du, dv;
   surface.D1(u, v, point, du, dv);
   normal = du.Crossed(dv);
@@ -124,7 +123,8 @@ int find_root(std::vector<int>& parent, int i) {
 }  // namespace
 
 int SheetSolid::creases_on(bool b) const {
-  return static_cast<int>(std::count_if(creases.begin(), creases.end(), [b](const Crease& c) { return c.on_b == b; }));
+  return static_cast<int>(
+      std::count_if(creases.begin(), creases.end(), [b](const Crease& c) { return c.on_b == b; }));
 }
 
 SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
@@ -162,7 +162,8 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
     const bool tangent = n1.Dot(n2) > smooth;
     if (!tangent) creases.push_back({edge, i1, i2});
-    if (tangent || concave_edge(edge, f1, f2)) parent[find_root(parent, i1)] = find_root(parent, i2);
+    if (tangent || concave_edge(edge, f1, f2))
+      parent[find_root(parent, i1)] = find_root(parent, i2);
   }
   std::vector<double> region_area(n, 0.0);
   for (int i = 0; i < n; ++i) region_area[find_root(parent, i)] += area[i];
@@ -170,7 +171,8 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   for (int i = 0; i < n; ++i) {
     if (find_root(parent, i) == i) regions.push_back(i);
   }
-  std::sort(regions.begin(), regions.end(), [&](int a, int b) { return region_area[a] > region_area[b]; });
+  std::sort(regions.begin(), regions.end(),
+            [&](int a, int b) { return region_area[a] > region_area[b]; });
   if (regions.size() < 2) {
     out.note = "a single smooth skin, no two opposite sides";
     return out;
@@ -199,16 +201,19 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double t = sorted[sorted.size() / 2];
   const double tolerance = std::max(0.02 * t, 1e-3);
-  const auto close = std::count_if(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= tolerance; });
+  const auto close =
+      std::count_if(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= tolerance; });
   out.thickness = t;
   char text[200];
   if (static_cast<double>(close) < 0.9 * static_cast<double>(d.size())) {
-    std::snprintf(text, sizeof text, "its two largest smooth sides are not a constant %.4g mm apart (%d of %d samples)",
-                  t, static_cast<int>(close), static_cast<int>(d.size()));
+    std::snprintf(
+        text, sizeof text,
+        "its two largest smooth sides are not a constant %.4g mm apart (%d of %d samples)", t,
+        static_cast<int>(close), static_cast<int>(d.size()));
     out.note = text;
   } else if (t > 0.2 * std::sqrt(std::min(out.area_a, out.area_b))) {
-    std::snprintf(text, sizeof text, "too thick for its size (%.4g mm apart on sides of %.4g mm^2)", t,
-                  std::min(out.area_a, out.area_b));
+    std::snprintf(text, sizeof text, "too thick for its size (%.4g mm apart on sides of %.4g mm^2)",
+                  t, std::min(out.area_a, out.area_b));
     out.note = text;
   } else if (out.area_a + out.area_b < 0.6 * out.area_total) {
     out.note = "its two largest sides cover too little of its surface";
@@ -278,7 +283,8 @@ FaceChart chart_of(const Curved& c, int tag, double offset) {
   } else {
     chart.kind = FaceChart::Kind::cone;
     chart.origin = vec(c.apex.XYZ());
-    if (chart.direction.dot(vec(c.middle.XYZ()) - chart.origin) < 0.0) chart.direction = -chart.direction;
+    if (chart.direction.dot(vec(c.middle.XYZ()) - chart.origin) < 0.0)
+      chart.direction = -chart.direction;
     chart.sin_half_angle = std::sin(c.semi_angle);
     chart.cos_half_angle = std::cos(c.semi_angle);
     // Offsetting a cone by d along its normal moves its apex d cot(half-angle) along the slant.
@@ -288,12 +294,14 @@ FaceChart chart_of(const Curved& c, int tag, double offset) {
 }
 
 bool contains(const std::vector<TopoDS_Face>& faces, const TopoDS_Shape& face) {
-  return std::any_of(faces.begin(), faces.end(), [&](const TopoDS_Face& f) { return f.IsSame(face); });
+  return std::any_of(faces.begin(), faces.end(),
+                     [&](const TopoDS_Face& f) { return f.IsSame(face); });
 }
 
 // The face of `side` that is the outer face of the bend whose inner corner is `edge`: a
 // cylinder whose axis is the edge.
-const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<TopoDS_Face>& side, double thickness) {
+const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<TopoDS_Face>& side,
+                                 double thickness) {
   TopoDS_Vertex first, last;
   TopExp::Vertices(edge, first, last);
   if (first.IsNull() || last.IsNull()) return nullptr;
@@ -302,7 +310,9 @@ const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<Topo
     const std::optional<Curved> c = curved_face(face);
     if (!c || !c->cylinder || c->inner) continue;
     const gp_Lin axis(c->axis);
-    if (axis.Distance(BRep_Tool::Pnt(first)) < tolerance && axis.Distance(BRep_Tool::Pnt(last)) < tolerance) return &face;
+    if (axis.Distance(BRep_Tool::Pnt(first)) < tolerance &&
+        axis.Distance(BRep_Tool::Pnt(last)) < tolerance)
+      return &face;
   }
   return nullptr;
 }
@@ -321,8 +331,8 @@ std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side) {
   return solid.creases_on(true) < solid.creases_on(false) ? solid.side_b : solid.side_a;
 }
 
-Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces, SolidSide side,
-                         const KFactorRule& rule, const TagOf& tag_of) {
+Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces,
+                         SolidSide side, const KFactorRule& rule, const TagOf& tag_of) {
   Development out;
   const bool neutral = side == SolidSide::neutral;
   for (const TopoDS_Face& face : faces) {
@@ -340,7 +350,8 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
     if (!neutral) {
       // The face develops at its own radius: the inner one (K 0) or the inner one plus t (K 1).
       out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
-      out.bends.push_back({tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, c->inner ? 0.0 : 1.0});
+      out.bends.push_back(
+          {tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, c->inner ? 0.0 : 1.0});
       continue;
     }
     const double k = k_factor_for(rule, inner_radius, t);
@@ -350,11 +361,13 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
   if (!neutral) return out;
   for (const Crease& crease : solid.creases) {
     if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
-    const TopoDS_Face* outer = concave_edge(crease.edge, crease.f1, crease.f2)
-                                   ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
-                                   : nullptr;
+    const TopoDS_Face* outer =
+        concave_edge(crease.edge, crease.f1, crease.f2)
+            ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
+            : nullptr;
     gp_Vec n1, n2;
-    if (outer == nullptr || !normal_on_edge(crease.edge, crease.f1, n1) || !normal_on_edge(crease.edge, crease.f2, n2)) {
+    if (outer == nullptr || !normal_on_edge(crease.edge, crease.f1, n1) ||
+        !normal_on_edge(crease.edge, crease.f2, n2)) {
       ++out.sharp;
       continue;
     }

@@ -5,7 +5,6 @@
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
-
 #include <functional>
 #include <optional>
 #include <string>
@@ -27,7 +26,8 @@ struct SheetSolid {
   bool sheet = false;
   double thickness = 0.0;  ///< measured: the median distance between the two sides
   std::string note;        ///< why it is not a sheet
-  std::vector<TopoDS_Face> side_a, side_b;  ///< as oriented in the solid; side_a has the larger area
+  std::vector<TopoDS_Face> side_a,
+      side_b;  ///< as oriented in the solid; side_a has the larger area
   double area_a = 0.0, area_b = 0.0, area_total = 0.0;
   std::vector<Crease> creases;
   int creases_on(bool b) const;
@@ -68,8 +68,9 @@ using TagOf = std::function<int(const TopoDS_Face&)>;
 /// K the rule gives for its R / t, and every sharp inner corner inside `faces` whose other
 /// side has the bend's outer face becomes a strip of width theta K t; for inner and outer,
 /// every face develops as it is. `thickness` is the sheet's (measured or given).
-Development develop_side(const SheetSolid& solid, double thickness, const std::vector<TopoDS_Face>& faces,
-                         SolidSide side, const KFactorRule& rule, const TagOf& tag_of);
+Development develop_side(const SheetSolid& solid, double thickness,
+                         const std::vector<TopoDS_Face>& faces, SolidSide side,
+                         const KFactorRule& rule, const TagOf& tag_of);
 
 /// Development of loose faces: every cylinder and cone at its own radius.
 Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf& tag_of);

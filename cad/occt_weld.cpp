@@ -5,6 +5,7 @@
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <Eigen/Dense>
 #include <Geom2d_Curve.hxx>
 #include <Poly_PolygonOnTriangulation.hxx>
 #include <Poly_Triangulation.hxx>
@@ -14,10 +15,8 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Vertex.hxx>
-#include <gp_Circ.hxx>
-
-#include <Eigen/Dense>
 #include <cmath>
+#include <gp_Circ.hxx>
 #include <map>
 #include <unordered_map>
 
@@ -36,7 +35,9 @@ CadCurve curve_of(const TopoDS_Edge& edge, int index) {
   curve.cad_edge = index;
   BRepAdaptor_Curve adaptor(edge);
   switch (adaptor.GetType()) {
-    case GeomAbs_Line: curve.kind = CurveKind::line; break;
+    case GeomAbs_Line:
+      curve.kind = CurveKind::line;
+      break;
     case GeomAbs_Circle: {
       const gp_Circ circle = adaptor.Circle();
       curve.kind = CurveKind::circle;
@@ -47,7 +48,9 @@ CadCurve curve_of(const TopoDS_Edge& edge, int index) {
       curve.radius = circle.Radius();
       break;
     }
-    default: curve.kind = CurveKind::other; break;
+    default:
+      curve.kind = CurveKind::other;
+      break;
   }
   return curve;
 }
@@ -60,14 +63,15 @@ struct Node {
 
 }  // namespace
 
-TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const EdgeNumber& number_of,
-                   const Refinement& refinement, int* skipped, std::vector<std::string>& warnings) {
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+                   const EdgeNumber& number_of, const Refinement& refinement, int* skipped,
+                   std::vector<std::string>& warnings) {
   TopTools_IndexedMapOfShape edge_map, vertex_map;
   for (const TopoDS_Face& face : faces) {
     TopExp::MapShapes(face, TopAbs_EDGE, edge_map);
     TopExp::MapShapes(face, TopAbs_VERTEX, vertex_map);
   }
-  std::vector<gp_Pnt> raw;                 // vertex positions on the CAD surfaces
+  std::vector<gp_Pnt> raw;  // vertex positions on the CAD surfaces
   std::vector<std::array<int, 3>> triangles;
   std::vector<int> triangle_tags;
   std::vector<int> vertex_global(vertex_map.Extent() + 1, -1);
@@ -96,13 +100,16 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
     }
     if (scale == 0.0 && nodes.size() > 1) scale = nodes.front().p.Distance(nodes.back().p);
     std::vector<int> global(nodes.size(), -1);
-    std::vector<std::array<int, 2>> boundary;      // face-local node pairs along its edges
-    std::map<Key, std::vector<int>> inserted;      // original triangulation edge -> nodes added on it, from .first
-    std::map<int, std::array<Eigen::Vector2d, 2>> poles;  // node on a degenerated edge -> its parameter segment
+    std::vector<std::array<int, 2>> boundary;  // face-local node pairs along its edges
+    std::map<Key, std::vector<int>>
+        inserted;  // original triangulation edge -> nodes added on it, from .first
+    std::map<int, std::array<Eigen::Vector2d, 2>>
+        poles;  // node on a degenerated edge -> its parameter segment
 
     for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
-      const Handle(Poly_PolygonOnTriangulation)& polygon = BRep_Tool::PolygonOnTriangulation(edge, tri, location);
+      const Handle(Poly_PolygonOnTriangulation)& polygon =
+          BRep_Tool::PolygonOnTriangulation(edge, tri, location);
       if (polygon.IsNull()) continue;
       const int edge_index = edge_map.FindIndex(edge);
       const int n = polygon->NbNodes();
@@ -111,7 +118,9 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       const bool degenerated = BRep_Tool::Degenerated(edge);
       if (degenerated && has_uv) {
         const gp_Pnt2d a = nodes[polygon->Node(1) - 1].uv, b = nodes[polygon->Node(n) - 1].uv;
-        for (int i = 1; i <= n; ++i) poles[polygon->Node(i) - 1] = {Eigen::Vector2d(a.X(), a.Y()), Eigen::Vector2d(b.X(), b.Y())};
+        for (int i = 1; i <= n; ++i)
+          poles[polygon->Node(i) - 1] = {Eigen::Vector2d(a.X(), a.Y()),
+                                         Eigen::Vector2d(b.X(), b.Y())};
       }
       // Polygon order is normally the edge's parameter order; trust the geometry.
       bool backwards = false;
@@ -138,7 +147,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         if (split && !pcurve.IsNull() && pos > 0) {
           const int i_prev = backwards ? i + 1 : i - 1;
           const double t0 = polygon->Parameter(i_prev), t1 = polygon->Parameter(i);
-          const int pieces = static_cast<int>(std::ceil(curve.Value(t0).Distance(curve.Value(t1)) / max_edge));
+          const int pieces =
+              static_cast<int>(std::ceil(curve.Value(t0).Distance(curve.Value(t1)) / max_edge));
           std::vector<int>& added = inserted[Key{polygon->Node(i_prev) - 1, node}];
           for (int j = 1; j < pieces; ++j) {
             const double t = t0 + (t1 - t0) * j / pieces;
@@ -150,7 +160,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         }
         // On a periodic face one node may close an edge at both ends of the period (u = 0
         // and u = 2 pi); the parameter plane needs the end it is at here.
-        if (split && !pcurve.IsNull() && nodes[node].uv.SquareDistance(pcurve->Value(polygon->Parameter(i))) > 1e-12) {
+        if (split && !pcurve.IsNull() &&
+            nodes[node].uv.SquareDistance(pcurve->Value(polygon->Parameter(i))) > 1e-12) {
           nodes.push_back({nodes[node].p, pcurve->Value(polygon->Parameter(i))});
           global.push_back(-1);
           sequence.push_back(static_cast<int>(nodes.size()) - 1);
@@ -167,9 +178,11 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
           const TopoDS_Vertex& v = (degenerated || pos == 0) ? first : last;
           if (!v.IsNull()) slot = &vertex_global[vertex_map.FindIndex(v)];
         }
-        if (slot == nullptr) slot = &edge_node_global.try_emplace({edge_index, pos}, -1).first->second;
+        if (slot == nullptr)
+          slot = &edge_node_global.try_emplace({edge_index, pos}, -1).first->second;
         // Reuse a vertex only if it is this node (guards against neighbours meshed apart).
-        if (*slot >= 0 && !degenerated && raw[*slot].Distance(nodes[node].p) > 1e-7 * std::max(scale, 1.0) + 1e-9) {
+        if (*slot >= 0 && !degenerated &&
+            raw[*slot].Distance(nodes[node].p) > 1e-7 * std::max(scale, 1.0) + 1e-9) {
           ++mismatches;
           *slot = -1;
         }
@@ -182,7 +195,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         }
         if (global[node] < 0) global[node] = *slot;
         if (pos > 0) boundary.push_back({sequence[pos - 1], node});
-        if (!degenerated && previous >= 0 && previous != *slot) segment_edge[undirected(previous, *slot)] = edge_index;
+        if (!degenerated && previous >= 0 && previous != *slot)
+          segment_edge[undirected(previous, *slot)] = edge_index;
         previous = *slot;
       }
     }
@@ -225,7 +239,9 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         r11 = std::max(du.Magnitude(), 1e-9);
         r22 = std::max(dv.Magnitude(), 1e-9);
       }
-      const auto to_plane = [&](const gp_Pnt2d& uv) { return Eigen::Vector2d(r11 * uv.X() + r12 * uv.Y(), r22 * uv.Y()); };
+      const auto to_plane = [&](const gp_Pnt2d& uv) {
+        return Eigen::Vector2d(r11 * uv.X() + r12 * uv.Y(), r22 * uv.Y());
+      };
       const auto to_uv = [&](const Eigen::Vector2d& q) {
         const double v = q.y() / r22;
         return gp_Pnt2d((q.x() - r12 * v) / r11, v);
@@ -233,14 +249,17 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       const auto area_3d = [&nodes](const std::vector<std::array<int, 3>>& tris) {
         double area = 0.0;
         for (const auto& t : tris) {
-          area += 0.5 * gp_Vec(nodes[t[0]].p, nodes[t[1]].p).Crossed(gp_Vec(nodes[t[0]].p, nodes[t[2]].p)).Magnitude();
+          area += 0.5 * gp_Vec(nodes[t[0]].p, nodes[t[1]].p)
+                            .Crossed(gp_Vec(nodes[t[0]].p, nodes[t[2]].p))
+                            .Magnitude();
         }
         return area;
       };
       const auto on_surface = [&](std::vector<std::array<int, 3>> triangles) {
         SurfaceTriangles face_nodes;
         face_nodes.poles = poles;
-        face_nodes.period = {surface.IsUPeriodic() ? surface.UPeriod() : 0.0, surface.IsVPeriodic() ? surface.VPeriod() : 0.0};
+        face_nodes.period = {surface.IsUPeriodic() ? surface.UPeriod() : 0.0,
+                             surface.IsVPeriodic() ? surface.VPeriod() : 0.0};
         for (const Node& node : nodes) {
           face_nodes.uv.emplace_back(node.uv.X(), node.uv.Y());
           face_nodes.points.emplace_back(node.p.X(), node.p.Y(), node.p.Z());
@@ -264,13 +283,16 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       const size_t stride = std::max<size_t>(1, nodes.size() / 25);
       for (size_t i = 0; i < nodes.size(); i += stride) {
         BRepLProp_SLProps props(surface, nodes[i].uv.X(), nodes[i].uv.Y(), 2, 1e-9);
-        if (props.IsCurvatureDefined()) curvature = std::max({curvature, std::abs(props.MaxCurvature()), std::abs(props.MinCurvature())});
+        if (props.IsCurvatureDefined())
+          curvature =
+              std::max({curvature, std::abs(props.MaxCurvature()), std::abs(props.MinCurvature())});
       }
       // Never below a quarter of the limit: sliver faces and near-singular points report
       // huge curvatures, and BRepMesh's own nodes already honour the deflection there.
       double size = max_edge;
       if (curvature > 0.0) {
-        size = std::min({size, std::sqrt(8.0 * refinement.deflection / curvature), refinement.angle / curvature});
+        size = std::min({size, std::sqrt(8.0 * refinement.deflection / curvature),
+                         refinement.angle / curvature});
       }
       size = std::max(size, 0.25 * max_edge);
       // About six times the points an isometric plane would need (an equilateral triangle
@@ -287,15 +309,18 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         // Refinement can only move the area by about the deflection; anything more means
         // the parameter plane folded somewhere (a bad pcurve): keep BRepMesh's triangles.
         const double original = area_3d(local), now = area_3d(refined.triangles);
-        accepted = std::abs(now - original) <= 1e-3 * original && !turns_over(on_surface(refined.triangles), normal_at);
+        accepted = std::abs(now - original) <= 1e-3 * original &&
+                   !turns_over(on_surface(refined.triangles), normal_at);
         // Nodes merged at one place must not be welded to two different vertices.
         for (const auto& [node, kept] : refined.merged) {
-          if (global[node] >= 0 && global[kept] >= 0 && global[node] != global[kept]) accepted = false;
+          if (global[node] >= 0 && global[kept] >= 0 && global[node] != global[kept])
+            accepted = false;
         }
         if (accepted) {
           global.resize(nodes.size(), -1);
           for (const auto& [node, kept] : refined.merged) {
-            if (global[kept] < 0) global[kept] = global[node];  // the triangles' node takes the weld
+            if (global[kept] < 0)
+              global[kept] = global[node];  // the triangles' node takes the weld
           }
           local = refined.triangles;
         } else {
@@ -310,7 +335,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
           return Eigen::Vector3d(p.X(), p.Y(), p.Z());
         };
         SurfaceTriangles split = on_surface({});
-        for (const auto& [a, b] : boundary) split.on_edges.insert(a < b ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
+        for (const auto& [a, b] : boundary)
+          split.on_edges.insert(a < b ? std::array<int, 2>{a, b} : std::array<int, 2>{b, a});
         std::vector<std::vector<int>> rings;  // each triangle with the nodes added on its edges
         bool clipped = true;
         for (const auto& t : local) {
@@ -335,7 +361,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
         // splitting turns triangles over (next to an edge that lies off its surface by more
         // than their height), the rings stay as they were cut.
         SurfaceTriangles attempt = split;
-        const bool fair = clipped && !has_sliver(split) && split_long_edges(attempt, size, plane.max_added, surface_at) &&
+        const bool fair = clipped && !has_sliver(split) &&
+                          split_long_edges(attempt, size, plane.max_added, surface_at) &&
                           !has_sliver(attempt);
         if (fair && (turns_over(split, normal_at) || !turns_over(attempt, normal_at))) {
           split = std::move(attempt);
@@ -355,12 +382,14 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
             const int centre = static_cast<int>(split.points.size());
             split.uv.push_back(uv);
             split.points.push_back(surface_at(uv));
-            for (size_t j = 0; j < ring.size(); ++j) split.triangles.push_back({ring[j], ring[(j + 1) % ring.size()], centre});
+            for (size_t j = 0; j < ring.size(); ++j)
+              split.triangles.push_back({ring[j], ring[(j + 1) % ring.size()], centre});
           }
         }
         for (size_t i = nodes.size(); i < split.points.size(); ++i) {
           const Eigen::Vector3d& p = split.points[i];
-          nodes.push_back({gp_Pnt(p.x(), p.y(), p.z()), gp_Pnt2d(split.uv[i].x(), split.uv[i].y())});
+          nodes.push_back(
+              {gp_Pnt(p.x(), p.y(), p.z()), gp_Pnt2d(split.uv[i].x(), split.uv[i].y())});
         }
         global.resize(nodes.size(), -1);
         local = std::move(split.triangles);
@@ -408,7 +437,8 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   std::unordered_map<int, int> curve_of_edge;
   for (const auto& [segment, edge_index] : segment_edge) {
     if (use.find(segment) == use.end()) continue;  // a segment of a collapsed triangle only
-    auto [slot, added] = curve_of_edge.try_emplace(edge_index, static_cast<int>(mesh.curves.size()));
+    auto [slot, added] =
+        curve_of_edge.try_emplace(edge_index, static_cast<int>(mesh.curves.size()));
     if (added) {
       const TopoDS_Edge& edge = TopoDS::Edge(edge_map.FindKey(edge_index));
       mesh.curves.push_back(curve_of(edge, number_of(edge)));

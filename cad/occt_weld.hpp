@@ -4,7 +4,6 @@
 
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
-
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,7 +29,8 @@ struct Refinement {
   double angle = 0.0;       ///< angular deflection, rad
 };
 using EdgeNumber = std::function<int(const TopoDS_Edge&)>;
-TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags, const EdgeNumber& number_of,
-                   const Refinement& refinement, int* skipped, std::vector<std::string>& warnings);
+TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+                   const EdgeNumber& number_of, const Refinement& refinement, int* skipped,
+                   std::vector<std::string>& warnings);
 
 }  // namespace blankflat::cad_detail

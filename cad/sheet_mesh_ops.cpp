@@ -23,7 +23,8 @@ int orient_consistently(TriMesh& mesh, bool* orientable) {
   const Eigen::Index nf = mesh.F.rows();
   std::map<Key, std::vector<Eigen::Index>> edge_triangles;
   for (Eigen::Index t = 0; t < nf; ++t) {
-    for (int j = 0; j < 3; ++j) edge_triangles[undirected(mesh.F(t, j), mesh.F(t, (j + 1) % 3))].push_back(t);
+    for (int j = 0; j < 3; ++j)
+      edge_triangles[undirected(mesh.F(t, j), mesh.F(t, (j + 1) % 3))].push_back(t);
   }
   // Does triangle t run from a to b?
   const auto runs = [&mesh](Eigen::Index t, int a, int b) {
@@ -110,7 +111,8 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     std::vector<Key> edges;  // as face_a's triangles run them
     for (const auto& [edge, t] : runs) {
       const auto other = runs.find({edge.second, edge.first});
-      if (tag(t) == crease.face_a && other != runs.end() && tag(other->second) == crease.face_b) edges.push_back(edge);
+      if (tag(t) == crease.face_a && other != runs.end() && tag(other->second) == crease.face_b)
+        edges.push_back(edge);
     }
     if (edges.empty()) continue;
     ++opened;
@@ -121,7 +123,9 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     const Eigen::Vector3d o = mesh.V.row(on_crease.front());
     int far = on_crease.front();
     for (const int v : on_crease) {
-      if ((mesh.V.row(v).transpose() - o).squaredNorm() > (mesh.V.row(far).transpose() - o).squaredNorm()) far = v;
+      if ((mesh.V.row(v).transpose() - o).squaredNorm() >
+          (mesh.V.row(far).transpose() - o).squaredNorm())
+        far = v;
     }
     const Eigen::Vector3d d = (mesh.V.row(far).transpose() - o).normalized();
     // Directions from the crease into each face, and the lowest triangle standing on it.
@@ -136,7 +140,8 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     Eigen::Vector3d u1 = Eigen::Vector3d::Zero(), u2 = Eigen::Vector3d::Zero();
     double lowest = std::numeric_limits<double>::infinity();
     for (const Key& edge : edges) {
-      const Eigen::Vector3d w1 = across(runs[edge], edge), w2 = across(runs[{edge.second, edge.first}], edge);
+      const Eigen::Vector3d w1 = across(runs[edge], edge),
+                            w2 = across(runs[{edge.second, edge.first}], edge);
       u1 += w1.normalized();
       u2 += w2.normalized();
       lowest = std::min({lowest, w1.norm(), w2.norm()});
@@ -158,7 +163,8 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
         centre += mesh.V.row(mesh.F(t, j)).transpose() / 3.0;
       }
       if (!touches) continue;
-      on_b[t] = tag(t) == crease.face_b || (tag(t) != crease.face_a && (centre - o).dot(u2 - u1) > 0.0);
+      on_b[t] =
+          tag(t) == crease.face_b || (tag(t) != crease.face_a && (centre - o).dot(u2 - u1) > 0.0);
     }
     for (EdgeTag& edge : mesh.edge_tags) {
       if (copy[edge.a] < 0 && copy[edge.b] < 0) continue;
@@ -222,7 +228,8 @@ int strongly_curved_vertices(const TriMesh& mesh) {
 }
 
 void append(TriMesh& mesh, const TriMesh& part) {
-  const int v0 = mesh.vertex_count(), f0 = mesh.triangle_count(), c0 = static_cast<int>(mesh.curves.size());
+  const int v0 = mesh.vertex_count(), f0 = mesh.triangle_count(),
+            c0 = static_cast<int>(mesh.curves.size());
   mesh.V.conservativeResize(v0 + part.V.rows(), 3);
   mesh.V.bottomRows(part.V.rows()) = part.V;
   mesh.F.conservativeResize(f0 + part.F.rows(), 3);
@@ -231,7 +238,8 @@ void append(TriMesh& mesh, const TriMesh& part) {
   mesh.face_tags.tail(part.F.rows()) = part.face_tags;
   mesh.curves.insert(mesh.curves.end(), part.curves.begin(), part.curves.end());
   mesh.charts.insert(mesh.charts.end(), part.charts.begin(), part.charts.end());
-  for (EdgeTag tag : part.edge_tags) mesh.edge_tags.push_back({tag.a + v0, tag.b + v0, tag.curve + c0});
+  for (EdgeTag tag : part.edge_tags)
+    mesh.edge_tags.push_back({tag.a + v0, tag.b + v0, tag.curve + c0});
 }
 
 }  // namespace blankflat::cad_detail

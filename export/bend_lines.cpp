@@ -1,8 +1,8 @@
 #include "export/bend_lines.hpp"
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -26,7 +26,9 @@ Vector3d area_normal(const TriMesh& mesh, int t) {
 }
 
 Vector3d centroid(const TriMesh& mesh, int t) {
-  return (position(mesh, mesh.F(t, 0)) + position(mesh, mesh.F(t, 1)) + position(mesh, mesh.F(t, 2))) / 3.0;
+  return (position(mesh, mesh.F(t, 0)) + position(mesh, mesh.F(t, 1)) +
+          position(mesh, mesh.F(t, 2))) /
+         3.0;
 }
 
 // The part of p's offset from the axis that is perpendicular to it.
@@ -62,7 +64,8 @@ bool bends_up(const TriMesh& mesh, const FaceChart& chart, const std::vector<int
               const std::unordered_map<int, double>& across, double middle) {
   if (chart.kind != FaceChart::Kind::stretch) {
     double outward = 0.0;
-    for (int t : triangles) outward += area_normal(mesh, t).dot(radial(chart, centroid(mesh, t)).normalized());
+    for (int t : triangles)
+      outward += area_normal(mesh, t).dot(radial(chart, centroid(mesh, t)).normalized());
     return outward < 0.0;
   }
   const Eigen::VectorXi& tags = mesh.face_tags;
@@ -90,9 +93,13 @@ bool bends_up(const TriMesh& mesh, const FaceChart& chart, const std::vector<int
 
 bool same_bend(const FaceChart& a, const FaceChart& b, const SheetBend& p, const SheetBend& q) {
   const double size = 1.0 + a.origin.norm() + p.inner_radius;
-  const auto near = [&](double x, double y) { return std::abs(x - y) <= 1e-6 * (1.0 + std::abs(x)); };
+  const auto near = [&](double x, double y) {
+    return std::abs(x - y) <= 1e-6 * (1.0 + std::abs(x));
+  };
   if (a.kind != b.kind || a.kind == FaceChart::Kind::stretch || p.shape != q.shape) return false;
-  if (!near(p.angle_deg, q.angle_deg) || !near(p.inner_radius, q.inner_radius) || !near(a.radius, b.radius)) return false;
+  if (!near(p.angle_deg, q.angle_deg) || !near(p.inner_radius, q.inner_radius) ||
+      !near(a.radius, b.radius))
+    return false;
   if (std::abs(a.direction.dot(b.direction)) < 1.0 - 1e-9) return false;
   if (a.kind == FaceChart::Kind::cone) {
     return (a.origin - b.origin).norm() <= 1e-6 * size && near(a.sin_half_angle, b.sin_half_angle);
@@ -101,7 +108,8 @@ bool same_bend(const FaceChart& a, const FaceChart& b, const SheetBend& p, const
 }
 
 std::string label_of(const SheetBend& bend, bool up) {
-  return fmt::format("{} {:.4g}\u00b0 R{:.4g}", up ? "UP" : "DOWN", bend.angle_deg, bend.inner_radius);
+  return fmt::format("{} {:.4g}\u00b0 R{:.4g}", up ? "UP" : "DOWN", bend.angle_deg,
+                     bend.inner_radius);
 }
 
 // Inside the outer contour and outside every hole.
@@ -117,15 +125,17 @@ bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const 
 
 bool is_bend_tangent(const Blank& blank, const FaceLine& line) {
   return std::any_of(blank.bend_lines.begin(), blank.bend_lines.end(), [&](const BendLine& bend) {
-    return std::any_of(bend.faces.begin(), bend.faces.end(), [&](int f) { return f == line.face_a || f == line.face_b; });
+    return std::any_of(bend.faces.begin(), bend.faces.end(),
+                       [&](int f) { return f == line.face_a || f == line.face_b; });
   });
 }
 
 std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& line) {
   // UTF-8 characters: every byte but continuation bytes starts one.
-  const auto characters = static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
-    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  }));
+  const auto characters =
+      static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
+        return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+      }));
   Vector2d along = line.end - line.start;
   const double length = along.norm();
   if (!(length > 0.0) || characters <= 0) return std::nullopt;
@@ -138,7 +148,8 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
   for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
   constexpr double kWidthPerCharacter = 0.65;  // of the height, a little wider than most sans fonts
   // At most half the line long, and no taller than a note of the part.
-  double height = std::min({0.5 * length / (kWidthPerCharacter * characters), 0.03 * (hi - lo).maxCoeff(), 20.0});
+  double height = std::min(
+      {0.5 * length / (kWidthPerCharacter * characters), 0.03 * (hi - lo).maxCoeff(), 20.0});
   const Vector2d middle = 0.5 * (line.start + line.end);
   for (int attempt = 0; attempt < 4; ++attempt, height *= 0.5) {
     const double half_width = 0.5 * kWidthPerCharacter * characters * height;
@@ -150,7 +161,8 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
       bool fits = true;
       for (int i = 0; i <= 4 && fits; ++i) {
         for (int j = 0; j <= 2 && fits; ++j) {
-          const Vector2d p = at + along * half_width * (i / 2.0 - 1.0) + across * height * (j / 2.0);
+          const Vector2d p =
+              at + along * half_width * (i / 2.0 - 1.0) + across * height * (j / 2.0);
           fits = on_sheet(sheet, p);
         }
       }
@@ -163,7 +175,8 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
 void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV& uv,
                        const std::vector<SheetBend>& bends) {
   if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices", uv.rows(), mesh.V.rows()));
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
+                            uv.rows(), mesh.V.rows()));
   }
   if (mesh.face_tags.size() != mesh.F.rows() || bends.empty()) return;
   std::unordered_map<int, std::vector<int>> triangles_of_face;
@@ -259,11 +272,12 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     }
   }
   for (Blank& blank : blanks) {
-    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(), [](const BendLine& p, const BendLine& q) {
-      const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
-      if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
-      return a.y() < b.y();
-    });
+    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
+              [](const BendLine& p, const BendLine& q) {
+                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
+                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
+                return a.y() < b.y();
+              });
   }
 }
 
@@ -272,7 +286,8 @@ BendFigures bend_figures(const SheetBend& bend, double thickness) {
   BendFigures figures;
   figures.allowance_mm = angle * (bend.inner_radius + bend.k_factor * thickness);
   if (bend.angle_deg < 180.0 - 1e-9) {
-    figures.deduction_mm = 2.0 * (bend.inner_radius + thickness) * std::tan(0.5 * angle) - figures.allowance_mm;
+    figures.deduction_mm =
+        2.0 * (bend.inner_radius + thickness) * std::tan(0.5 * angle) - figures.allowance_mm;
   }
   return figures;
 }

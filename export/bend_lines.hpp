@@ -61,7 +61,8 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
 /// then rise towards the viewer. Bends whose face has no triangles or no chart in `mesh` get
 /// no line. Throws Error when uv does not match the mesh.
 void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh,
-                       const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const std::vector<SheetBend>& bends);
+                       const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                       const std::vector<SheetBend>& bends);
 
 /// The press-brake figures of a bend in a sheet of thickness `thickness` (mm).
 struct BendFigures {

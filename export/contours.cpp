@@ -66,7 +66,8 @@ double polygon_area(const std::vector<Vector2d>& p) {
 // Turns one boundary loop into lines, arcs or a circle.
 class LoopSimplifier {
  public:
-  LoopSimplifier(const TriMesh& mesh, const ContourOptions& options) : mesh_(mesh), options_(options) {
+  LoopSimplifier(const TriMesh& mesh, const ContourOptions& options)
+      : mesh_(mesh), options_(options) {
     for (const EdgeTag& e : mesh.edge_tags) {
       if (e.curve >= 0 && e.curve < static_cast<int>(mesh.curves.size())) {
         curve_of_edge_[undirected_key(e.a, e.b)] = e.curve;
@@ -76,8 +77,8 @@ class LoopSimplifier {
 
   // `points` with `tags[i]` the CAD curve of the edge points[i] -> points[i + 1] (or -1);
   // closed loops repeat nothing and their last edge runs back to the start.
-  Contour simplify_closed(const std::vector<Vector2d>& points, const std::vector<int>& tags, bool ccw,
-                          std::vector<std::string>& warnings) const {
+  Contour simplify_closed(const std::vector<Vector2d>& points, const std::vector<int>& tags,
+                          bool ccw, std::vector<std::string>& warnings) const {
     const int n = static_cast<int>(points.size());
     if (options_.fit_circles) {
       if (auto circle = as_circle(points, tags, ccw)) return *circle;
@@ -92,7 +93,8 @@ class LoopSimplifier {
       const int start = sharpest_corner(points);
       int far = start;
       for (int k = 0; k < n; ++k) {
-        if ((points[k] - points[start]).squaredNorm() > (points[far] - points[start]).squaredNorm()) far = k;
+        if ((points[k] - points[start]).squaredNorm() > (points[far] - points[start]).squaredNorm())
+          far = k;
       }
       breaks = {std::min(start, far), std::max(start, far)};
     }
@@ -111,7 +113,8 @@ class LoopSimplifier {
   }
 
   // An open chain of CAD face boundary edges.
-  Contour simplify_open(const std::vector<Vector2d>& points, std::vector<std::string>& warnings) const {
+  Contour simplify_open(const std::vector<Vector2d>& points,
+                        std::vector<std::string>& warnings) const {
     Contour out;
     out.closed = false;
     append_run(points, -1, out, warnings, /*check_midpoints=*/false);
@@ -120,8 +123,8 @@ class LoopSimplifier {
   }
 
  private:
-  std::optional<Contour> as_circle(const std::vector<Vector2d>& points, const std::vector<int>& tags,
-                                   bool ccw) const {
+  std::optional<Contour> as_circle(const std::vector<Vector2d>& points,
+                                   const std::vector<int>& tags, bool ccw) const {
     const bool none_tagged = std::all_of(tags.begin(), tags.end(), [](int t) { return t < 0; });
     const bool all_circle = std::all_of(tags.begin(), tags.end(), [&](int t) {
       return t >= 0 && mesh_.curves[t].kind == CurveKind::circle;
@@ -152,7 +155,8 @@ class LoopSimplifier {
     return best;
   }
 
-  void append_run(const std::vector<Vector2d>& run, int curve, Contour& out, std::vector<std::string>& warnings,
+  void append_run(const std::vector<Vector2d>& run, int curve, Contour& out,
+                  std::vector<std::string>& warnings,
                   std::optional<bool> check_midpoints = std::nullopt) const {
     const CurveKind kind = curve >= 0 ? mesh_.curves[curve].kind : CurveKind::unknown;
     if (kind == CurveKind::line) {
@@ -171,7 +175,8 @@ class LoopSimplifier {
     fit.tolerance = options_.tolerance;
     fit.arcs = options_.fit_arcs;
     // Vertices on a CAD curve lie on the true curve, chords do not; a CAD line that bent in the
-    // flat pattern is no CAD curve any more, so its fit must follow the chords like an untagged run.
+    // flat pattern is no CAD curve any more, so its fit must follow the chords like an untagged
+    // run.
     fit.check_midpoints = check_midpoints.value_or(curve < 0 || kind == CurveKind::line);
     const FittedRun fitted = fit_lines_and_arcs(run, fit);
     for (size_t s = 0; s < fitted.bulges.size(); ++s) {
@@ -198,11 +203,13 @@ struct FaceChain {
   int face_a, face_b;
   std::vector<int> vertices;
 };
-std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real, const Eigen::VectorXi& comp,
+std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real,
+                                                         const Eigen::VectorXi& comp,
                                                          int components) {
   std::map<std::uint64_t, std::vector<int>> tris_of_edge;
   for (int t = 0; t < real.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) tris_of_edge[undirected_key(real.F(t, k), real.F(t, (k + 1) % 3))].push_back(t);
+    for (int k = 0; k < 3; ++k)
+      tris_of_edge[undirected_key(real.F(t, k), real.F(t, (k + 1) % 3))].push_back(t);
   }
   // Per face pair, the adjacency of its edges and the component of its vertices.
   struct PairEdges {
@@ -259,20 +266,29 @@ std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real, co
 
 }  // namespace
 
-std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const ContourOptions& options) {
+std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
+                                  const ContourOptions& options) {
   if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
-                            "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
+    throw Error(
+        fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
+                    "flat pattern of this mesh",
+                    uv.rows(), mesh.V.rows()));
   }
   if (!all_finite(uv)) {
-    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to write", ErrorCode::folded);
+    throw Error(
+        "the flat pattern has non-finite coordinates; the flattening failed, so there is no blank "
+        "to write",
+        ErrorCode::folded);
   }
   if (!(options.tolerance > 0.0)) {
-    throw Error(fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance), ErrorCode::bad_option);
+    throw Error(
+        fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance),
+        ErrorCode::bad_option);
   }
   const TriMesh real = real_triangles(mesh);
   if (real.triangle_count() == 0) {
-    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write", ErrorCode::bad_mesh);
+    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write",
+                ErrorCode::bad_mesh);
   }
   int components = 0;
   const Eigen::VectorXi comp = triangle_components(real, &components);
@@ -281,14 +297,18 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
   for (int t = 0; t < real.triangle_count(); ++t) area[comp(t)] += triangle_area(uv, real.F.row(t));
   for (int c = 0; c < components; ++c) {
     if (!(area[c] > 0.0)) {
-      throw Error(fmt::format("blank {} lies mirrored in the flat pattern (its triangles run clockwise); "
-                              "orient the blanks first so the sheet's front faces up", c + 1), ErrorCode::folded);
+      throw Error(
+          fmt::format("blank {} lies mirrored in the flat pattern (its triangles run clockwise); "
+                      "orient the blanks first so the sheet's front faces up",
+                      c + 1),
+          ErrorCode::folded);
     }
   }
 
   std::unordered_map<std::uint64_t, int> tri_of_halfedge;
   for (int t = 0; t < real.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) tri_of_halfedge[directed_key(real.F(t, k), real.F(t, (k + 1) % 3))] = t;
+    for (int k = 0; k < 3; ++k)
+      tri_of_halfedge[directed_key(real.F(t, k), real.F(t, (k + 1) % 3))] = t;
   }
 
   std::vector<Blank> blanks(static_cast<size_t>(components));
@@ -324,8 +344,11 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
       r.tags.pop_back();
     }
     if (r.points.size() < 3) {
-      throw Error(fmt::format("blank {} has a boundary loop that collapsed to {} point(s) in the flat "
-                              "pattern; the flattening is degenerate there", c + 1, r.points.size()), ErrorCode::folded);
+      throw Error(
+          fmt::format("blank {} has a boundary loop that collapsed to {} point(s) in the flat "
+                      "pattern; the flattening is degenerate there",
+                      c + 1, r.points.size()),
+          ErrorCode::folded);
     }
     r.area = polygon_area(r.points);
     raw[c].push_back(std::move(r));
@@ -338,20 +361,26 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
     const auto outer = std::max_element(loops.begin(), loops.end(),
                                         [](const Raw& a, const Raw& b) { return a.area < b.area; });
     if (outer == loops.end() || !(outer->area > 0.0)) {
-      throw Error(name + " has no outer boundary in the flat pattern (is the sheet closed?); "
-                         "cut it open along a seam first", ErrorCode::closed_surface);
+      throw Error(name +
+                      " has no outer boundary in the flat pattern (is the sheet closed?); "
+                      "cut it open along a seam first",
+                  ErrorCode::closed_surface);
     }
     for (auto it = loops.begin(); it != loops.end(); ++it) {
       if (it == outer) continue;
       if (it->area >= 0.0) {
-        throw Error(fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
-                                "pattern overlaps itself; it cannot be cut from one sheet", name,
-                                it->points[0].x(), it->points[0].y()), ErrorCode::folded);
+        throw Error(
+            fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
+                        "pattern overlaps itself; it cannot be cut from one sheet",
+                        name, it->points[0].x(), it->points[0].y()),
+            ErrorCode::folded);
       }
     }
     blank.outer = simplifier.simplify_closed(outer->points, outer->tags, true, blank.warnings);
     for (auto it = loops.begin(); it != loops.end(); ++it) {
-      if (it != outer) blank.holes.push_back(simplifier.simplify_closed(it->points, it->tags, false, blank.warnings));
+      if (it != outer)
+        blank.holes.push_back(
+            simplifier.simplify_closed(it->points, it->tags, false, blank.warnings));
     }
     check_blank(blank, options.tolerance, name);
   }
@@ -363,7 +392,8 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv, const Conto
         std::vector<Vector2d> points;
         for (int v : chain.vertices) points.push_back(uv.row(v).transpose());
         auto add = [&](std::vector<Vector2d> run) {
-          blanks[c].face_lines.push_back({simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
+          blanks[c].face_lines.push_back(
+              {simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
         };
         if ((points.back() - points.front()).norm() <= 1e-12 * scale && points.size() > 2) {
           // A closed loop: written as two open halves so every run has two ends.
@@ -398,15 +428,21 @@ std::string contour_name(int contour) {
 
 void check_blank(const Blank& blank, double tolerance, const std::string& name) {
   if (!(signed_area(blank.outer) > 0.0)) {
-    throw Error(name + ": the flat pattern's outline runs clockwise, so the flattening turned it over or folded it "
-                "onto itself and no blank of it is right; develop fewer faces at a time with --faces, or repair the "
-                "surface in the CAD system", ErrorCode::folded);
+    throw Error(name +
+                    ": the flat pattern's outline runs clockwise, so the flattening turned it over "
+                    "or folded it "
+                    "onto itself and no blank of it is right; develop fewer faces at a time with "
+                    "--faces, or repair the "
+                    "surface in the CAD system",
+                ErrorCode::folded);
   }
   std::vector<std::vector<Vector2d>> polygons;
   polygons.push_back(tessellate(blank.outer, tolerance / 4.0));
   for (size_t h = 0; h < blank.holes.size(); ++h) {
     if (!(signed_area(blank.holes[h]) < 0.0)) {
-      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken", name, h + 1), ErrorCode::folded);
+      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken",
+                              name, h + 1),
+                  ErrorCode::folded);
     }
     polygons.push_back(tessellate(blank.holes[h], tolerance / 4.0));
   }
@@ -433,9 +469,11 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
     const Piece* a = x.handle();
     const Piece* b = y.handle();
-    if (a->contour > b->contour || (a->contour == b->contour && a->index > b->index)) std::swap(a, b);
-    const bool neighbours = a->contour == b->contour &&
-                            (b->index == a->index + 1 || (a->index == 0 && b->index == a->count - 1));
+    if (a->contour > b->contour || (a->contour == b->contour && a->index > b->index))
+      std::swap(a, b);
+    const bool neighbours =
+        a->contour == b->contour &&
+        (b->index == a->index + 1 || (a->index == 0 && b->index == a->count - 1));
     bool bad;
     if (neighbours) {
       // Consecutive segments share one end; anything more is a fold-back overlap.
@@ -454,20 +492,29 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
   if (fault) {
     const int ca = std::get<0>(*fault);
     const int cb = std::get<2>(*fault);
-    const std::string what = ca == cb ? contour_name(ca) + " crosses itself"
-                                      : contour_name(cb) + " touches or crosses " + contour_name(ca);
-    throw Error(fmt::format("{}: {} near ({:.3f}, {:.3f}) mm, so the flat pattern overlaps itself and "
-                            "cannot be cut from one sheet; cut the part into pieces or check the flattening",
-                            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())), ErrorCode::folded);
+    const std::string what = ca == cb
+                                 ? contour_name(ca) + " crosses itself"
+                                 : contour_name(cb) + " touches or crosses " + contour_name(ca);
+    throw Error(
+        fmt::format(
+            "{}: {} near ({:.3f}, {:.3f}) mm, so the flat pattern overlaps itself and "
+            "cannot be cut from one sheet; cut the part into pieces or check the flattening",
+            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())),
+        ErrorCode::folded);
   }
   // Without crossings, one point decides whether a hole is inside the outline and not nested.
   for (size_t h = 1; h < polygons.size(); ++h) {
     if (!inside(polygons[h][0], polygons[0])) {
-      throw Error(fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken", name, h), ErrorCode::folded);
+      throw Error(
+          fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken",
+                      name, h),
+          ErrorCode::folded);
     }
     for (size_t g = 1; g < polygons.size(); ++g) {
       if (g != h && inside(polygons[h][0], polygons[g])) {
-        throw Error(fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g), ErrorCode::folded);
+        throw Error(
+            fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g),
+            ErrorCode::folded);
       }
     }
   }

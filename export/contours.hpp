@@ -24,7 +24,7 @@ struct ContourOptions {
 
 /// A line inside a blank where two CAD faces meet.
 struct FaceLine {
-  Contour curve;  ///< open
+  Contour curve;                 ///< open
   int face_a = -1, face_b = -1;  ///< the two faces' tags, face_a < face_b
 };
 
@@ -37,8 +37,8 @@ struct BendLine {
   std::vector<int> faces;  ///< their face tags
   Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();  ///< mm
   double width = 0.0;  ///< the bend's developed width across the line, mm
-  bool up = true;     ///< the flanges rise towards whoever looks at the drawing
-  std::string label;  ///< e.g. "UP 90° R2.5" (UTF-8)
+  bool up = true;      ///< the flanges rise towards whoever looks at the drawing
+  std::string label;   ///< e.g. "UP 90° R2.5" (UTF-8)
 };
 
 /// One blank: a connected sheet of the flat pattern.

@@ -56,30 +56,35 @@ struct Note {
 };
 
 // Name, thickness and area in lines below the blank, sized to it.
-std::vector<Note> notes_of(const Blank& blank, const std::string& suffix, const DxfOptions& options) {
+std::vector<Note> notes_of(const Blank& blank, const std::string& suffix,
+                           const DxfOptions& options) {
   const auto [lo, hi] = bounding_box(blank.outer);
   const double height = std::clamp(0.03 * std::max(hi.x() - lo.x(), hi.y() - lo.y()), 1.0, 20.0);
   double area = signed_area(blank.outer);
   for (const Contour& h : blank.holes) area += signed_area(h);
   std::vector<std::string> lines;
   lines.push_back(dxf_text(options.part_name.empty() ? "blank" : options.part_name) + suffix);
-  if (options.thickness > 0.0) lines.push_back(fmt::format("thickness {:.4g} mm", options.thickness));
+  if (options.thickness > 0.0)
+    lines.push_back(fmt::format("thickness {:.4g} mm", options.thickness));
   lines.push_back(fmt::format("area {:.1f} mm2", area));
   std::vector<Note> notes;
   for (size_t i = 0; i < lines.size(); ++i) {
-    notes.push_back({Vector2d(lo.x(), lo.y() - (1.6 * static_cast<double>(i) + 2.0) * height), height, lines[i]});
+    notes.push_back({Vector2d(lo.x(), lo.y() - (1.6 * static_cast<double>(i) + 2.0) * height),
+                     height, lines[i]});
   }
   return notes;
 }
 
 class DxfWriter {
  public:
-  explicit DxfWriter(const DxfOptions& options) : r2000_(options.version == DxfVersion::r2000), options_(options) {
+  explicit DxfWriter(const DxfOptions& options)
+      : r2000_(options.version == DxfVersion::r2000), options_(options) {
     // Layer 0 must exist in every drawing; the cut geometry never goes there. Roles may share a
     // layer; the first role's colour wins.
     layers_.push_back({"0", 7});
     for (const Layer& layer : options.layers.layers) {
-      if (std::none_of(layers_.begin(), layers_.end(), [&](const Layer& l) { return l.name == layer.name; })) {
+      if (std::none_of(layers_.begin(), layers_.end(),
+                       [&](const Layer& l) { return l.name == layer.name; })) {
         layers_.push_back(layer);
       }
     }
@@ -90,11 +95,13 @@ class DxfWriter {
     std::vector<std::vector<Note>> notes(blanks.size());
     if (options.notes) {
       for (size_t b = 0; b < blanks.size(); ++b) {
-        notes[b] = notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b + 1) : "", options);
+        notes[b] =
+            notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b + 1) : "", options);
       }
     }
     extents(blanks, notes);
-    // One period of the dashed linetypes: a few per bend line on a bracket, not hundreds on a panel.
+    // One period of the dashed linetypes: a few per bend line on a bracket, not hundreds on a
+    // panel.
     period_ = std::clamp((hi_ - lo_).maxCoeff() / 30.0, 2.0, 50.0);
     allocate_handles();
     // Everything after the header first, so $HANDSEED can name the first unused handle.
@@ -123,19 +130,23 @@ class DxfWriter {
       }
       for (const BendLine& bend : blank.bend_lines) {
         if (centres) {
-          segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down), kCenter.name);
+          segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
+                  kCenter.name);
         }
         if (!content.bend_labels) continue;
         if (const auto place = place_bend_label(blank, bend)) {
-          text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes), place->angle_deg, true);
+          text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes),
+               place->angle_deg, true);
         }
       }
       if (content.center_marks) {
         for (const Contour& hole : blank.holes) {
           if (!hole.is_circle) continue;
           const double arm = 0.5 * hole.radius;
-          segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0), layer(LayerRole::center_marks));
-          segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm), layer(LayerRole::center_marks));
+          segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0),
+                  layer(LayerRole::center_marks));
+          segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm),
+                  layer(LayerRole::center_marks));
         }
       }
       for (const Note& note : notes[b]) text(note, layer(LayerRole::notes));
@@ -150,7 +161,9 @@ class DxfWriter {
 
  private:
   // --- group codes -------------------------------------------------------------------------
-  void group(int code, const std::string& value) { *out_ << fmt::format("{:>3}\n{}\n", code, value); }
+  void group(int code, const std::string& value) {
+    *out_ << fmt::format("{:>3}\n{}\n", code, value);
+  }
   void group(int code, const char* value) { group(code, std::string(value)); }
   void group(int code, int value) { group(code, std::to_string(value)); }
   void group(int code, double value) {
@@ -185,7 +198,8 @@ class DxfWriter {
       for (const Note& n : list) {
         // Text width estimated at 0.7 of the height per character: good enough for a zoom.
         lo_ = lo_.cwiseMin(n.at);
-        hi_ = hi_.cwiseMax(n.at + Vector2d(0.7 * n.height * static_cast<double>(n.text.size()), n.height));
+        hi_ = hi_.cwiseMax(n.at +
+                           Vector2d(0.7 * n.height * static_cast<double>(n.text.size()), n.height));
       }
     }
     if (!all_finite(lo_)) lo_ = hi_ = Vector2d::Zero();
@@ -204,11 +218,14 @@ class DxfWriter {
     unsigned next = 1;
     auto take = [&next] { return next++; };
     Handles& h = h_;
-    for (unsigned* field : {&h.root, &h.groups, &h.layouts, &h.plot_styles, &h.normal_style, &h.model_layout,
-                            &h.paper_layout, &h.vport_table, &h.ltype_table, &h.layer_table, &h.style_table,
-                            &h.view_table, &h.ucs_table, &h.appid_table, &h.dimstyle_table,
-                            &h.block_record_table, &h.vport, &h.style, &h.appid, &h.dimstyle, &h.model_record,
-                            &h.paper_record, &h.model_block, &h.model_end, &h.paper_block, &h.paper_end}) {
+    for (unsigned* field :
+         {&h.root,         &h.groups,       &h.layouts,        &h.plot_styles,
+          &h.normal_style, &h.model_layout, &h.paper_layout,   &h.vport_table,
+          &h.ltype_table,  &h.layer_table,  &h.style_table,    &h.view_table,
+          &h.ucs_table,    &h.appid_table,  &h.dimstyle_table, &h.block_record_table,
+          &h.vport,        &h.style,        &h.appid,          &h.dimstyle,
+          &h.model_record, &h.paper_record, &h.model_block,    &h.model_end,
+          &h.paper_block,  &h.paper_end}) {
       *field = take();
     }
     for (unsigned& l : h.ltypes) l = take();
@@ -262,7 +279,8 @@ class DxfWriter {
     }
     group(70, count);
   }
-  void record(const char* type, unsigned h, unsigned table, const char* subclass_name, int handle_code = 5) {
+  void record(const char* type, unsigned h, unsigned table, const char* subclass_name,
+              int handle_code = 5) {
     group(0, type);
     if (r2000_) {
       handle(handle_code, h);
@@ -436,7 +454,8 @@ class DxfWriter {
       bool used = false;
       for (int r = 0; r < kLayerRoles; ++r) {
         if (set.layers[r].name != name) continue;
-        if (std::find(roles.begin(), roles.end(), static_cast<LayerRole>(r)) == roles.end()) return false;
+        if (std::find(roles.begin(), roles.end(), static_cast<LayerRole>(r)) == roles.end())
+          return false;
         used = true;
       }
       return used;
@@ -458,7 +477,8 @@ class DxfWriter {
     if (linetype != nullptr) group(6, linetype);
   }
 
-  void segment(const Vector2d& a, const Vector2d& b, const std::string& layer, const char* linetype = nullptr) {
+  void segment(const Vector2d& a, const Vector2d& b, const std::string& layer,
+               const char* linetype = nullptr) {
     entity("LINE", layer, linetype);
     subclass("AcDbLine");
     point(10, a);
@@ -501,7 +521,8 @@ class DxfWriter {
   }
 
   // A note, or with `centred` a label whose baseline is centred on note.at.
-  void text(const Note& note, const std::string& layer, double angle_deg = 0.0, bool centred = false) {
+  void text(const Note& note, const std::string& layer, double angle_deg = 0.0,
+            bool centred = false) {
     entity("TEXT", layer);
     subclass("AcDbText");
     point(10, note.at);
@@ -516,7 +537,8 @@ class DxfWriter {
   }
 
   // --- objects (R2000) -----------------------------------------------------------------------
-  void dictionary(unsigned h, unsigned owner, const std::vector<std::pair<const char*, unsigned>>& entries) {
+  void dictionary(unsigned h, unsigned owner,
+                  const std::vector<std::pair<const char*, unsigned>>& entries) {
     group(0, "DICTIONARY");
     handle(5, h);
     handle(330, owner);
@@ -574,8 +596,10 @@ class DxfWriter {
 
   void objects() {
     section("OBJECTS");
-    dictionary(h_.root, 0, {{"ACAD_GROUP", h_.groups}, {"ACAD_LAYOUT", h_.layouts},
-                            {"ACAD_PLOTSTYLENAME", h_.plot_styles}});
+    dictionary(h_.root, 0,
+               {{"ACAD_GROUP", h_.groups},
+                {"ACAD_LAYOUT", h_.layouts},
+                {"ACAD_PLOTSTYLENAME", h_.plot_styles}});
     dictionary(h_.groups, h_.root, {});
     dictionary(h_.layouts, h_.root, {{"Model", h_.model_layout}, {"Layout1", h_.paper_layout}});
     group(0, "ACDBDICTIONARYWDFLT");
@@ -612,7 +636,8 @@ void write_dxf(std::ostream& out, const std::vector<Blank>& blanks, const DxfOpt
   DxfWriter(options).write(out, blanks);
 }
 
-void write_dxf(const std::filesystem::path& path, const std::vector<Blank>& blanks, const DxfOptions& options) {
+void write_dxf(const std::filesystem::path& path, const std::vector<Blank>& blanks,
+               const DxfOptions& options) {
   write_file_atomically(path, [&](std::ostream& out) { write_dxf(out, blanks, options); });
 }
 

@@ -85,7 +85,8 @@ class RunFitter {
     const auto off_circle = [&](const Vector2d& q, double at) {
       const Vector2d e = q - mid;
       const double dist = (e - at * normal).norm(), r = std::hypot(half, at);
-      const double distance = (e.squaredNorm() - half * half - 2.0 * at * normal.dot(e)) / (dist + r);
+      const double distance =
+          (e.squaredNorm() - half * half - 2.0 * at * normal.dot(e)) / (dist + r);
       const double sum_by_t = (dist > 0.0 ? (at - normal.dot(e)) / dist : 0.0) + at / r;
       return OffCircle{distance, (-2.0 * normal.dot(e) - distance * sum_by_t) / (dist + r)};
     };
@@ -129,7 +130,8 @@ class RunFitter {
     }
     if (o_.check_midpoints) {
       for (int k = i; k < j; ++k) {
-        if (!(std::abs(off_circle(0.5 * (p_[k] + p_[k + 1]), t).distance) <= o_.tolerance)) return {};
+        if (!(std::abs(off_circle(0.5 * (p_[k] + p_[k + 1]), t).distance) <= o_.tolerance))
+          return {};
       }
     }
     // An arc whose sagitta is within the tolerance is its chord to within the tolerance, and

@@ -14,9 +14,11 @@ using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
 namespace {
 
-std::vector<int> written_triangles(const TriMesh& mesh, const UV& uv, const FlatMeshOptions& options) {
+std::vector<int> written_triangles(const TriMesh& mesh, const UV& uv,
+                                   const FlatMeshOptions& options) {
   if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices", uv.rows(), mesh.V.rows()));
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
+                            uv.rows(), mesh.V.rows()));
   }
   const bool tagged = mesh.face_tags.size() == mesh.F.rows();
   std::vector<int> tris;
@@ -44,7 +46,8 @@ void write_flat_obj(const std::filesystem::path& path, const TriMesh& mesh, cons
       const Eigen::Vector3d p = position(mesh, uv, v, options);
       out << fmt::format("v {:.9g} {:.9g} {:.9g}\n", p.x(), p.y(), p.z());
     }
-    for (int v = 0; v < mesh.vertex_count(); ++v) out << fmt::format("vt {:.9g} {:.9g}\n", uv(v, 0), uv(v, 1));
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+      out << fmt::format("vt {:.9g} {:.9g}\n", uv(v, 0), uv(v, 1));
     for (int t : tris) {
       const auto f = mesh.F.row(t);
       out << fmt::format("f {0}/{0} {1}/{1} {2}/{2}\n", f(0) + 1, f(1) + 1, f(2) + 1);
@@ -59,16 +62,19 @@ void write_flat_ply(const std::filesystem::path& path, const TriMesh& mesh, cons
   write_file_atomically(path, [&](std::ostream& out) {
     out << "ply\nformat ascii 1.0\ncomment blankflat flat mesh, mm; u v = flat position\n";
     out << "element vertex " << mesh.vertex_count() << "\n";
-    out << "property double x\nproperty double y\nproperty double z\nproperty double u\nproperty double v\n";
+    out << "property double x\nproperty double y\nproperty double z\nproperty double u\nproperty "
+           "double v\n";
     out << "element face " << tris.size() << "\n";
     out << "property list uchar int vertex_indices\nproperty int tag\nend_header\n";
     for (int v = 0; v < mesh.vertex_count(); ++v) {
       const Eigen::Vector3d p = position(mesh, uv, v, options);
-      out << fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} {:.9g}\n", p.x(), p.y(), p.z(), uv(v, 0), uv(v, 1));
+      out << fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} {:.9g}\n", p.x(), p.y(), p.z(), uv(v, 0),
+                         uv(v, 1));
     }
     for (int t : tris) {
       const auto f = mesh.F.row(t);
-      out << fmt::format("3 {} {} {} {}\n", f(0), f(1), f(2), tagged ? mesh.face_tags(t) : kNoFaceTag);
+      out << fmt::format("3 {} {} {} {}\n", f(0), f(1), f(2),
+                         tagged ? mesh.face_tags(t) : kNoFaceTag);
     }
   });
 }

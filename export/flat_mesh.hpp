@@ -10,7 +10,8 @@
 namespace blankflat {
 
 enum class MeshPositions {
-  surface,  ///< vertices at their 3D positions; the flat positions ride along as texture coordinates
+  surface,  ///< vertices at their 3D positions; the flat positions ride along as texture
+            ///< coordinates
   flat,     ///< vertices at (u, v, 0): the flat mesh itself
 };
 
@@ -23,12 +24,14 @@ struct FlatMeshOptions {
 /// `f v/vt` (1-based, the same index for both). All vertices are written, so indices match the
 /// input mesh. Throws Error when uv does not match the mesh or the file cannot be written.
 void write_flat_obj(const std::filesystem::path& path, const TriMesh& mesh,
-                    const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const FlatMeshOptions& options = {});
+                    const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                    const FlatMeshOptions& options = {});
 
 /// ASCII PLY: per vertex x y z (3D or flat) and the flat position as properties `u` and `v`
 /// (mm); per face its vertex list and its CAD face tag `tag` (the property read_mesh reads).
 /// Throws Error when uv does not match the mesh or the file cannot be written.
 void write_flat_ply(const std::filesystem::path& path, const TriMesh& mesh,
-                    const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const FlatMeshOptions& options = {});
+                    const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                    const FlatMeshOptions& options = {});
 
 }  // namespace blankflat

@@ -20,7 +20,8 @@ namespace blankflat {
 /// A blank's drawing reduced to polylines for pictures people look at, in blank coordinates
 /// (mm, y up). Not for cutting: the DXF and SVG carry the exact contours.
 struct Sketch {
-  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();  ///< exact box of the outer contours
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero(),
+                  hi = Eigen::Vector2d::Zero();     ///< exact box of the outer contours
   std::vector<std::vector<Eigen::Vector2d>> outer;  ///< closed, first point not repeated
   std::vector<std::vector<Eigen::Vector2d>> holes;  ///< closed, first point not repeated
   struct Bend {
@@ -78,8 +79,8 @@ void write_part_page(std::ostream& out, const nlohmann::json& report, const Part
 /// The same to `path` through write_file_atomically; the strain map is read from
 /// files.strain_svg beside `path`. Throws Error when the page cannot be written or the
 /// report's sketch is malformed.
-void write_part_page(const std::filesystem::path& path, const nlohmann::json& report, const PartFiles& files,
-                     const PartPageOptions& options = {});
+void write_part_page(const std::filesystem::path& path, const nlohmann::json& report,
+                     const PartFiles& files, const PartPageOptions& options = {});
 
 /// One part of a batch as the index shows it; unknown figures are empty.
 struct IndexRow {
@@ -126,8 +127,8 @@ struct IndexOptions {
 /// by status or text, and apply a sort given in the URL (index.html#sort=area, #sort=-area
 /// descending; the keys are the columns' data-key). Without JavaScript it is a static table.
 /// A 1,000-part batch of realistic parts stays under 5 MB (tests/test_html.cpp).
-void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows, const BatchFacts& facts,
-                       const IndexOptions& options = {});
+void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
+                       const BatchFacts& facts, const IndexOptions& options = {});
 /// The same to `path` through write_file_atomically. Throws Error when it cannot be written.
 void write_batch_index(const std::filesystem::path& path, const std::vector<IndexRow>& rows,
                        const BatchFacts& facts, const IndexOptions& options = {});

@@ -9,8 +9,9 @@ namespace blankflat {
 
 namespace {
 
-constexpr const char* kRoleNames[kLayerRoles] = {"outline",    "holes",        "bend_up", "bend_down", "bend_tangent",
-                                                 "bend_notes", "face_lines", "center_marks", "notes"};
+constexpr const char* kRoleNames[kLayerRoles] = {"outline",    "holes",        "bend_up",
+                                                 "bend_down",  "bend_tangent", "bend_notes",
+                                                 "face_lines", "center_marks", "notes"};
 
 LayerSet make(const std::array<const char*, kLayerRoles>& names) {
   // Colours by role: cut geometry white/red, up bends green, down bends blue, the rest grey.
@@ -21,9 +22,12 @@ LayerSet make(const std::array<const char*, kLayerRoles>& names) {
 }
 
 void check_name(const std::string& name, const std::string& where) {
-  if (name.empty() || name.size() > 255 || name.find_first_of("<>/\\\":;?*|=`") != std::string::npos) {
-    throw Error(where + ": the layer name '" + name + "' cannot be a DXF layer (empty, over 255 characters, or one "
-                "of <>/\\\":;?*|=`); choose another", ErrorCode::bad_option);
+  if (name.empty() || name.size() > 255 ||
+      name.find_first_of("<>/\\\":;?*|=`") != std::string::npos) {
+    throw Error(where + ": the layer name '" + name +
+                    "' cannot be a DXF layer (empty, over 255 characters, or one "
+                    "of <>/\\\":;?*|=`); choose another",
+                ErrorCode::bad_option);
   }
 }
 
@@ -32,13 +36,13 @@ void check_name(const std::string& name, const std::string& where) {
 const char* role_name(LayerRole role) { return kRoleNames[static_cast<size_t>(role)]; }
 
 LayerSet blankflat_layers() {
-  return make({"OUTLINE", "HOLES", "BEND_UP", "BEND_DOWN", "BEND_TANGENT", "BEND_NOTES", "FACE_LINES", "CENTER_MARKS",
-               "NOTES"});
+  return make({"OUTLINE", "HOLES", "BEND_UP", "BEND_DOWN", "BEND_TANGENT", "BEND_NOTES",
+               "FACE_LINES", "CENTER_MARKS", "NOTES"});
 }
 
 LayerSet inventor_layers() {
-  return make({"IV_OUTER_PROFILE", "IV_INTERIOR_PROFILES", "IV_BEND", "IV_BEND_DOWN", "IV_TANGENT", "BEND_NOTES",
-               "IV_FEATURE_PROFILES", "IV_ARC_CENTERS", "NOTES"});
+  return make({"IV_OUTER_PROFILE", "IV_INTERIOR_PROFILES", "IV_BEND", "IV_BEND_DOWN", "IV_TANGENT",
+               "BEND_NOTES", "IV_FEATURE_PROFILES", "IV_ARC_CENTERS", "NOTES"});
 }
 
 LayerSet layer_set(const std::string& preset_or_file) {
@@ -47,7 +51,10 @@ LayerSet layer_set(const std::string& preset_or_file) {
   const std::string where = "layer map '" + preset_or_file + "'";
   std::ifstream in(preset_or_file);
   if (!in) {
-    throw Error(where + " cannot be read: give 'blankflat', 'inventor' or a JSON file mapping roles to layer names", ErrorCode::bad_option);
+    throw Error(where +
+                    " cannot be read: give 'blankflat', 'inventor' or a JSON file mapping roles to "
+                    "layer names",
+                ErrorCode::bad_option);
   }
   nlohmann::json map;
   try {
@@ -55,7 +62,9 @@ LayerSet layer_set(const std::string& preset_or_file) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(where + " is not valid JSON (" + e.what() + ")", ErrorCode::bad_option);
   }
-  if (!map.is_object()) throw Error(where + " must be a JSON object mapping role names to layer names", ErrorCode::bad_option);
+  if (!map.is_object())
+    throw Error(where + " must be a JSON object mapping role names to layer names",
+                ErrorCode::bad_option);
   LayerSet set = blankflat_layers();
   for (const auto& [key, value] : map.items()) {
     int role = -1;
@@ -65,7 +74,8 @@ LayerSet layer_set(const std::string& preset_or_file) {
     if (role < 0) {
       std::string known;
       for (const char* name : kRoleNames) known += std::string(known.empty() ? "" : ", ") + name;
-      throw Error(where + ": unknown role '" + key + "'; the roles are " + known, ErrorCode::bad_option);
+      throw Error(where + ": unknown role '" + key + "'; the roles are " + known,
+                  ErrorCode::bad_option);
     }
     Layer& layer = set.layers[role];
     if (value.is_string()) {
@@ -75,12 +85,16 @@ LayerSet layer_set(const std::string& preset_or_file) {
       if (value.contains("color")) {
         const nlohmann::json& colour = value["color"];
         if (!colour.is_number_integer() || colour.get<int>() < 1 || colour.get<int>() > 255) {
-          throw Error(where + ": the color of '" + key + "' must be an AutoCAD colour index from 1 to 255", ErrorCode::bad_option);
+          throw Error(
+              where + ": the color of '" + key + "' must be an AutoCAD colour index from 1 to 255",
+              ErrorCode::bad_option);
         }
         layer.colour = colour.get<int>();
       }
     } else {
-      throw Error(where + ": '" + key + "' must map to a layer name or to {\"name\": ..., \"color\": 1..255}", ErrorCode::bad_option);
+      throw Error(where + ": '" + key +
+                      "' must map to a layer name or to {\"name\": ..., \"color\": 1..255}",
+                  ErrorCode::bad_option);
     }
     check_name(layer.name, where);
   }

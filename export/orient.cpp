@@ -102,17 +102,24 @@ MinRectangle min_area_rectangle(const std::vector<Vector2d>& points) {
 
 UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options) {
   if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
-                            "flat pattern of this mesh", uv.rows(), mesh.V.rows()));
+    throw Error(
+        fmt::format("the flat positions have {} rows but the mesh has {} vertices; pass the "
+                    "flat pattern of this mesh",
+                    uv.rows(), mesh.V.rows()));
   }
   if (!all_finite(uv)) {
-    throw Error("the flat pattern has non-finite coordinates; the flattening failed, so there is no blank to place", ErrorCode::folded);
+    throw Error(
+        "the flat pattern has non-finite coordinates; the flattening failed, so there is no blank "
+        "to place",
+        ErrorCode::folded);
   }
   if (!(options.gap >= 0.0)) {
-    throw Error(fmt::format("the gap between blanks must be zero or more (got {} mm)", options.gap), ErrorCode::bad_option);
+    throw Error(fmt::format("the gap between blanks must be zero or more (got {} mm)", options.gap),
+                ErrorCode::bad_option);
   }
   if (options.orientation == Orientation::direction && !(options.direction.norm() > 0.0)) {
-    throw Error("the direction to align with X is zero; give a 3D direction such as 1,0,0", ErrorCode::bad_option);
+    throw Error("the direction to align with X is zero; give a 3D direction such as 1,0,0",
+                ErrorCode::bad_option);
   }
   int count = 0;
   const Eigen::VectorXi comp = triangle_components(mesh, &count);
@@ -156,20 +163,23 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
       for (int t : triangles[c]) {
         if (is_filler(mesh, t)) continue;
         const auto f = mesh.F.row(t);
-        const double a = 0.5 * (mesh.V.row(f(1)) - mesh.V.row(f(0)))
-                                   .cross(mesh.V.row(f(2)) - mesh.V.row(f(0)))
-                                   .norm();
+        const double a =
+            0.5 *
+            (mesh.V.row(f(1)) - mesh.V.row(f(0))).cross(mesh.V.row(f(2)) - mesh.V.row(f(0))).norm();
         sum += a * map_direction(mesh, out, t, d);
         total += a;
       }
       if (!(sum.norm() > 1e-3 * total)) {
-        throw Error(fmt::format("the direction ({}, {}, {}) is normal to blank {} (or cancels out over "
-                                "it), so it cannot be aligned with X; give a direction along the sheet",
-                                d.x(), d.y(), d.z(), c + 1), ErrorCode::bad_option);
+        throw Error(
+            fmt::format("the direction ({}, {}, {}) is normal to blank {} (or cancels out over "
+                        "it), so it cannot be aligned with X; give a direction along the sheet",
+                        d.x(), d.y(), d.z(), c + 1),
+            ErrorCode::bad_option);
       }
       axis = sum.normalized();
     }
-    const Eigen::Matrix2d rotation = (Eigen::Matrix2d() << axis.x(), axis.y(), -axis.y(), axis.x()).finished();
+    const Eigen::Matrix2d rotation =
+        (Eigen::Matrix2d() << axis.x(), axis.y(), -axis.y(), axis.x()).finished();
     for (int v : vertices[c]) out.row(v) = (rotation * out.row(v).transpose()).transpose();
   }
 

@@ -27,17 +27,17 @@ struct OrientOptions {
 /// y = 0, the first starting at x = 0, `gap` apart. Vertices used by no triangle stay put.
 /// Throws Error when uv does not match the mesh or is not finite, when gap is negative, or
 /// when `direction` is zero or (nearly) normal to a whole sheet.
-Eigen::Matrix<double, Eigen::Dynamic, 2> orient_blanks(const TriMesh& mesh,
-                                                       const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
-                                                       const OrientOptions& options = {});
+Eigen::Matrix<double, Eigen::Dynamic, 2> orient_blanks(
+    const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+    const OrientOptions& options = {});
 
 /// Convex hull of `points`, counter-clockwise, without collinear points.
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
 
 /// The minimum-area rectangle enclosing `points` (rotating calipers over the hull's edges).
 struct MinRectangle {
-  double width = 0.0;   ///< extent along `axis`, mm; >= height
-  double height = 0.0;  ///< extent across it, mm
+  double width = 0.0;                               ///< extent along `axis`, mm; >= height
+  double height = 0.0;                              ///< extent across it, mm
   Eigen::Vector2d axis = Eigen::Vector2d::UnitX();  ///< unit direction of the long side
 };
 MinRectangle min_area_rectangle(const std::vector<Eigen::Vector2d>& points);

@@ -76,16 +76,19 @@ json bend_json(const SheetBend& bend, const BendLine* line, int blank, double th
           {"direction", line == nullptr ? json(nullptr) : json(line->up ? "up" : "down")},
           {"k_factor", bend.k_factor},
           {"allowance_mm", figures.allowance_mm},
-          {"deduction_mm", or_null(figures.deduction_mm.has_value(), figures.deduction_mm.value_or(0.0))},
-          {"length_mm", or_null(line != nullptr, line != nullptr ? (line->end - line->start).norm() : 0.0)},
-          {"line", line == nullptr ? json(nullptr)
-                                   : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}}};
+          {"deduction_mm",
+           or_null(figures.deduction_mm.has_value(), figures.deduction_mm.value_or(0.0))},
+          {"length_mm",
+           or_null(line != nullptr, line != nullptr ? (line->end - line->start).norm() : 0.0)},
+          {"line", line == nullptr
+                       ? json(nullptr)
+                       : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}}};
 }
 
 }  // namespace
 
-nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const std::vector<Blank>& blanks,
-                           const ReportInfo& info) {
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
+                           const std::vector<Blank>& blanks, const ReportInfo& info) {
   TriMesh filler;
   filler.V = mesh.V;
   std::vector<int> filler_rows;
@@ -94,18 +97,22 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const st
     if (tagged && mesh.face_tags(t) == kFillerTag) filler_rows.push_back(t);
   }
   filler.F.resize(static_cast<Eigen::Index>(filler_rows.size()), 3);
-  for (size_t i = 0; i < filler_rows.size(); ++i) filler.F.row(static_cast<Eigen::Index>(i)) = mesh.F.row(filler_rows[i]);
+  for (size_t i = 0; i < filler_rows.size(); ++i)
+    filler.F.row(static_cast<Eigen::Index>(i)) = mesh.F.row(filler_rows[i]);
   int filled_holes = 0;
   if (!filler_rows.empty()) triangle_components(filler, &filled_holes);
 
   std::vector<std::string> warnings = info.warnings;
   if (!flat.converged) {
-    warnings.push_back(fmt::format("the flattening did not reach equilibrium in {} iterations; the blank is "
-                                   "usable but its strain figures are not final", flat.iterations));
+    warnings.push_back(
+        fmt::format("the flattening did not reach equilibrium in {} iterations; the blank is "
+                    "usable but its strain figures are not final",
+                    flat.iterations));
   }
   if (flat.distortion.flipped_triangles > 0) {
-    warnings.push_back(fmt::format("{} flat triangles are flipped; the blank outline may be wrong near them",
-                                   flat.distortion.flipped_triangles));
+    warnings.push_back(
+        fmt::format("{} flat triangles are flipped; the blank outline may be wrong near them",
+                    flat.distortion.flipped_triangles));
   }
   nlohmann::json per_blank = nlohmann::json::array();
   for (size_t b = 0; b < blanks.size(); ++b) {
@@ -119,8 +126,8 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const st
   std::vector<char> drawn(info.bends.size(), 0);
   for (size_t b = 0; b < blanks.size(); ++b) {
     for (const BendLine& line : blanks[b].bend_lines) {
-      bends.push_back(bend_json(info.bends.at(static_cast<size_t>(line.bends.front())), &line, static_cast<int>(b),
-                                info.thickness));
+      bends.push_back(bend_json(info.bends.at(static_cast<size_t>(line.bends.front())), &line,
+                                static_cast<int>(b), info.thickness));
       bends.back()["faces"] = line.faces;
       for (int i : line.bends) drawn.at(static_cast<size_t>(i)) = 1;
     }

@@ -9,20 +9,20 @@
 #include <vector>
 
 #include "export/contours.hpp"
-#include "mesh/bend.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
+#include "mesh/bend.hpp"
 #include "mesh/trimesh.hpp"
 
 namespace blankflat {
 
 /// Figures of one or several blanks (several: summed, boxes around all of them).
 struct BlankFigures {
-  double area_mm2 = 0.0;       ///< material area: outer contours minus holes
-  double perimeter_mm = 0.0;   ///< length of the outer contours
-  double cut_length_mm = 0.0;  ///< length of all contours, holes included
+  double area_mm2 = 0.0;                              ///< material area: outer contours minus holes
+  double perimeter_mm = 0.0;                          ///< length of the outer contours
+  double cut_length_mm = 0.0;                         ///< length of all contours, holes included
   Eigen::Vector2d bbox_mm = Eigen::Vector2d::Zero();  ///< axis-aligned box [w, h]
-  MinRectangle min_rect;       ///< minimum-area rotated rectangle around the outer contours
+  MinRectangle min_rect;  ///< minimum-area rotated rectangle around the outer contours
   int outer_contours = 0;
   int inner_contours = 0;
   int lines = 0, arcs = 0, circles = 0;  ///< written entities' segments
@@ -53,8 +53,8 @@ struct ReportInfo {
 /// cutouts (other inner contours), outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2,
 /// thickness_mm, mass_kg, warnings} and `warnings` (info's, the blanks', and non-convergence or
 /// flipped triangles).
-nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat, const std::vector<Blank>& blanks,
-                           const ReportInfo& info);
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
+                           const std::vector<Blank>& blanks, const ReportInfo& info);
 
 /// Writes `report` (indented) through write_file_atomically. Throws Error when it cannot.
 void write_report(const std::filesystem::path& path, const nlohmann::json& report);

@@ -28,7 +28,9 @@ struct Frame {
   double margin;
   double width() const { return hi.x() - lo.x() + 2.0 * margin; }
   double height() const { return hi.y() - lo.y() + 2.0 * margin; }
-  Vector2d map(const Vector2d& p) const { return {p.x() - lo.x() + margin, hi.y() - p.y() + margin}; }
+  Vector2d map(const Vector2d& p) const {
+    return {p.x() - lo.x() + margin, hi.y() - p.y() + margin};
+  }
 };
 
 std::string num(double v) { return fmt::format("{:.6f}", v == 0.0 ? 0.0 : v); }
@@ -56,14 +58,17 @@ std::string path_data(const Contour& c, const Frame& f) {
     // Mirroring y turns counter-clockwise arcs into SVG's negative-angle direction: sweep 0.
     const int large = std::abs(c.bulges[i]) > 1.0 ? 1 : 0;
     const int sweep = c.bulges[i] > 0.0 ? 0 : 1;
-    d += fmt::format(" A {0} {0} 0 {1} {2} {3} {4}", num(arc.radius), large, sweep, num(q.x()), num(q.y()));
+    d += fmt::format(" A {0} {0} 0 {1} {2} {3} {4}", num(arc.radius), large, sweep, num(q.x()),
+                     num(q.y()));
   }
   if (c.closed) d += " Z";
   return d;
 }
 
 std::string hex(const Eigen::Vector3d& rgb) {
-  const auto c = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); };
+  const auto c = [](double v) {
+    return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+  };
   return fmt::format("#{:02x}{:02x}{:02x}", c(rgb.x()), c(rgb.y()), c(rgb.z()));
 }
 
@@ -84,7 +89,9 @@ Eigen::Vector3d rgb(int hexcode) {
 // true size) and at most 1 mm, so small holes stay open, but never more than a hundredth of
 // the drawing. A width in mm, not a non-scaling one: Chromium reads a non-scaling stroke's
 // width in screen pixels, librsvg in user units (mm).
-double line_width(double size) { return std::min(std::clamp(size / 1000.0, 0.2, 1.0), size / 100.0); }
+double line_width(double size) {
+  return std::min(std::clamp(size / 1000.0, 0.2, 1.0), size / 100.0);
+}
 
 // Micrometres as mm in the shortest SVG form: "12.5", ".25", "-.005", "3".
 std::string microns(std::int64_t um) {
@@ -104,7 +111,9 @@ std::string microns(std::int64_t um) {
 // Appends a number to path data, with a space only where the grammar needs one.
 void append_number(std::string& d, std::int64_t um) {
   const std::string n = microns(um);
-  if (!d.empty() && n[0] != '-' && (std::isdigit(static_cast<unsigned char>(d.back())) || d.back() == '.')) d += ' ';
+  if (!d.empty() && n[0] != '-' &&
+      (std::isdigit(static_cast<unsigned char>(d.back())) || d.back() == '.'))
+    d += ' ';
   d += n;
 }
 
@@ -113,7 +122,8 @@ void append_number(std::string& d, std::int64_t um) {
 double percentile99(const std::vector<double>& magnitude, const std::vector<double>& area) {
   std::vector<size_t> order(magnitude.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return magnitude[a] < magnitude[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return magnitude[a] < magnitude[b]; });
   const double total = std::accumulate(area.begin(), area.end(), 0.0);
   double below = 0.0;
   for (size_t i : order) {
@@ -152,13 +162,14 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
     const char* stroke;
     std::string extra;
   };
-  const Group groups[] = {{"outline", "#000000", ""},
-                          {"holes", "#d01c1c", ""},
-                          {"face-lines", "#969696", ""},
-                          {"bend-tangents", "#7a7a7a", fmt::format(" stroke-dasharray=\"{} {}\"", dash, gap)},
-                          {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
-                          {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
-                          {"center-marks", "#b000b0", ""}};
+  const Group groups[] = {
+      {"outline", "#000000", ""},
+      {"holes", "#d01c1c", ""},
+      {"face-lines", "#969696", ""},
+      {"bend-tangents", "#7a7a7a", fmt::format(" stroke-dasharray=\"{} {}\"", dash, gap)},
+      {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
+      {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
+      {"center-marks", "#b000b0", ""}};
   const double width = line_width((f.hi - f.lo).maxCoeff());
   for (int g = 0; g < 7; ++g) {
     std::string paths;
@@ -174,12 +185,15 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       }
       for (const FaceLine& line : g == 2 || g == 3 ? b.face_lines : std::vector<FaceLine>{}) {
         const bool tangent = is_bend_tangent(b, line);
-        if ((g == 2 && !tangent && content.face_lines) || (g == 3 && tangent && tangents)) write(path_data(line.curve, f));
+        if ((g == 2 && !tangent && content.face_lines) || (g == 3 && tangent && tangents))
+          write(path_data(line.curve, f));
       }
-      for (const BendLine& bend : (g == 4 || g == 5) && centres ? b.bend_lines : std::vector<BendLine>{}) {
+      for (const BendLine& bend :
+           (g == 4 || g == 5) && centres ? b.bend_lines : std::vector<BendLine>{}) {
         if (bend.up == (g == 4)) segment(bend.start, bend.end);
       }
-      for (const Contour& hole : g == 6 && content.center_marks ? b.holes : std::vector<Contour>{}) {
+      for (const Contour& hole :
+           g == 6 && content.center_marks ? b.holes : std::vector<Contour>{}) {
         if (!hole.is_circle) continue;
         const double arm = 0.5 * hole.radius;
         segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0));
@@ -187,8 +201,8 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       }
     }
     if (paths.empty() && g >= 2) continue;
-    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}>\n", groups[g].id,
-                       groups[g].stroke, num(width), groups[g].extra)
+    out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}>\n",
+                       groups[g].id, groups[g].stroke, num(width), groups[g].extra)
         << paths << "</g>\n";
   }
   if (content.bend_labels) {
@@ -199,29 +213,36 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
         if (!place) continue;
         const Vector2d at = f.map(place->at);
         // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
-        labels += fmt::format("<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} {1})\">{5}</text>\n",
-                              num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
-                              num(-place->angle_deg), escape_markup(bend.label));
+        labels += fmt::format(
+            "<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} "
+            "{1})\">{5}</text>\n",
+            num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
+            num(-place->angle_deg), escape_markup(bend.label));
       }
     }
     if (!labels.empty()) {
-      out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n" << labels << "</g>\n";
+      out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n"
+          << labels << "</g>\n";
     }
   }
   out << "</svg>\n";
 }
 
-void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks, const SvgOptions& options) {
+void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blanks,
+               const SvgOptions& options) {
   write_file_atomically(path, [&](std::ostream& out) { write_svg(out, blanks, options); });
 }
 
-void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, const Distortion& distortion,
-                      const StrainMapOptions& options) {
+void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv,
+                      const Distortion& distortion, const StrainMapOptions& options) {
   if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices", uv.rows(), mesh.V.rows()));
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
+                            uv.rows(), mesh.V.rows()));
   }
   if (distortion.eps1.size() != mesh.F.rows() || distortion.eps2.size() != mesh.F.rows()) {
-    throw Error("the strain map needs the principal strains of every triangle; measure the distortion of this mesh first");
+    throw Error(
+        "the strain map needs the principal strains of every triangle; measure the distortion of "
+        "this mesh first");
   }
   const bool thinning = options.quantity == StrainQuantity::thinning;
   const auto corner = [&](int t, int k) -> Vector2d { return uv.row(mesh.F(t, k)).transpose(); };
@@ -262,8 +283,8 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   // Sequential ramp for strain magnitude (viridis anchors), diverging blue-white-red for
   // thinning: thickening blue, thinning red. Each band takes one colour, the bottom band the
   // ramp's first and the top band its last.
-  const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c), rgb(0x5ec962),
-                                                     rgb(0xfde725)};
+  const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c),
+                                                     rgb(0x5ec962), rgb(0xfde725)};
   const std::array<Eigen::Vector3d, 3> diverging = {rgb(0x2166ac), rgb(0xf7f7f7), rgb(0xb2182b)};
   const auto band_colour = [&](int b) {
     const double t = b / (kStrainColourBands - 1.0);
@@ -273,7 +294,9 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   // reach the integer conversion.
   const auto band_of = [&](double v) {
     const double t = thinning ? 0.5 + 0.5 * v / top : v / top;
-    return t >= 1.0 ? kStrainColourBands - 1 : t > 0.0 ? static_cast<int>(t * kStrainColourBands) : 0;
+    return t >= 1.0  ? kStrainColourBands - 1
+           : t > 0.0 ? static_cast<int>(t * kStrainColourBands)
+                     : 0;
   };
 
   const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
@@ -313,11 +336,13 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   };
   const double stroke = line_width(size);
   // A same-colour stroke on each band's outline covers the anti-aliasing seams between bands.
-  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n", num(stroke));
+  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n",
+                     num(stroke));
   for (int b = 0; b < kStrainColourBands; ++b) {
     if (edges[b].empty()) continue;
     std::map<int, std::vector<int>> next;
-    for (const auto& [e, count] : edges[b]) next[e.first].insert(next[e.first].end(), count, e.second);
+    for (const auto& [e, count] : edges[b])
+      next[e.first].insert(next[e.first].end(), count, e.second);
     // Every corner has as many edges in as out, so a walk from any corner comes back to it.
     // Relative moves and lines throughout (after "z" the pen is back at the loop's start).
     std::string d;
@@ -358,15 +383,16 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
   out << "<defs><linearGradient id=\"scale\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
   for (int b = 0; b < kStrainColourBands; ++b) {
     for (const int edge : {b, b + 1}) {
-      out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n", num(static_cast<double>(edge) / kStrainColourBands),
-                         band_colour(b));
+      out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n",
+                         num(static_cast<double>(edge) / kStrainColourBands), band_colour(b));
     }
   }
   out << "</linearGradient></defs>\n";
   out << fmt::format("<g id=\"legend\" font-family=\"sans-serif\" font-size=\"{}\">\n", num(font));
-  out << fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"url(#scale)\" stroke=\"#000\" "
-                     "stroke-width=\"{}\"/>\n",
-                     num(x0), num(y_top), num(bar), num(y_bottom - y_top), num(stroke));
+  out << fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"url(#scale)\" stroke=\"#000\" "
+      "stroke-width=\"{}\"/>\n",
+      num(x0), num(y_top), num(bar), num(y_bottom - y_top), num(stroke));
   // Labels centred on their heights by a baseline half a cap height lower: librsvg ignores
   // dominant-baseline, Chromium honours it.
   const auto text = [&](double x, double y, const std::string& what) {
@@ -388,7 +414,8 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv, cons
 
 void write_strain_svg(const std::filesystem::path& path, const TriMesh& mesh, const UV& uv,
                       const Distortion& distortion, const StrainMapOptions& options) {
-  write_file_atomically(path, [&](std::ostream& out) { write_strain_svg(out, mesh, uv, distortion, options); });
+  write_file_atomically(
+      path, [&](std::ostream& out) { write_strain_svg(out, mesh, uv, distortion, options); });
 }
 
 }  // namespace blankflat

@@ -15,8 +15,8 @@
 namespace blankflat {
 
 struct SvgOptions {
-  double margin = 1.0;  ///< mm of empty sheet around the blanks' bounding box
-  std::string title;    ///< written as the SVG <title> when not empty
+  double margin = 1.0;     ///< mm of empty sheet around the blanks' bounding box
+  std::string title;       ///< written as the SVG <title> when not empty
   DrawingContent content;  ///< bend lines and labels, face lines, centre marks
 };
 
@@ -48,7 +48,7 @@ inline constexpr int kStrainColourBands = 31;
 
 struct StrainMapOptions {
   StrainQuantity quantity = StrainQuantity::strain;
-  double margin = 1.0;        ///< mm around the flat mesh
+  double margin = 1.0;  ///< mm around the flat mesh
   /// Top of the colour scale in percent; 0 = automatic: the area-weighted 99th percentile of
   /// the triangles' |value| (99 % of the flat area is not above it, so a few wild slivers
   /// cannot turn the rest into one colour), but at least kSmallestStrainScalePercent.
@@ -65,10 +65,11 @@ struct StrainMapOptions {
 /// joint outline with corners on a 1 um grid, so big meshes stay small files (0.2 to 1.6 MB
 /// for 60k triangles, smooth to noisy strain; 9 MB when every triangle was its own polygon).
 /// Throws Error when uv or the strains do not match the mesh, or the file cannot be written.
-void write_strain_svg(std::ostream& out, const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+void write_strain_svg(std::ostream& out, const TriMesh& mesh,
+                      const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
                       const Distortion& distortion, const StrainMapOptions& options = {});
 void write_strain_svg(const std::filesystem::path& path, const TriMesh& mesh,
-                      const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const Distortion& distortion,
-                      const StrainMapOptions& options = {});
+                      const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                      const Distortion& distortion, const StrainMapOptions& options = {});
 
 }  // namespace blankflat

@@ -12,7 +12,9 @@
 
 namespace blankflat::detail {
 
-inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
+inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
 
 /// A 3D triangle in its own plane: p1 = (0, 0), p2 = (a, 0), p3 = (b, c) with c >= 0
 /// (the paper's edge-aligned local frame, Fig. 1).
@@ -35,7 +37,8 @@ struct LocalTriangle {
   }
 };
 
-inline LocalTriangle local_triangle(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3) {
+inline LocalTriangle local_triangle(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                                    const Eigen::Vector3d& p3) {
   LocalTriangle t;
   const Eigen::Vector3d e1 = p2 - p1, e2 = p3 - p1;
   t.a = e1.norm();
@@ -51,8 +54,8 @@ inline LocalTriangle local_triangle(const Eigen::Vector3d& p1, const Eigen::Vect
 std::vector<LocalTriangle> rest_triangles(const TriMesh& mesh);
 
 /// Deformation gradient of the map from the triangle's local frame to flat positions x1..x3.
-inline Eigen::Matrix2d deformation_gradient(const LocalTriangle& t, const Eigen::Vector2d& x1, const Eigen::Vector2d& x2,
-                                            const Eigen::Vector2d& x3) {
+inline Eigen::Matrix2d deformation_gradient(const LocalTriangle& t, const Eigen::Vector2d& x1,
+                                            const Eigen::Vector2d& x2, const Eigen::Vector2d& x3) {
   const Eigen::Vector2d e1 = x2 - x1, e2 = x3 - x1;
   Eigen::Matrix2d F;
   // F * (a, 0) = e1 and F * (b, c) = e2.

@@ -5,10 +5,10 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <complex>
-#include <cmath>
 #include <cfenv>
+#include <chrono>
+#include <cmath>
+#include <complex>
 #include <cstdio>
 #include <future>
 #include <memory>
@@ -142,7 +142,7 @@ struct Sheet {
   std::vector<std::array<int, 3>> F;
   std::vector<double> weight;  // 1 for real triangles, filler_stiffness for filler ones
   std::vector<char> real;
-  std::vector<int> original;   // sheet vertex -> mesh vertex
+  std::vector<int> original;  // sheet vertex -> mesh vertex
   std::vector<detail::LocalTriangle> ref;
   Edges edges;
   double mean_edge = 0.0;
@@ -157,10 +157,13 @@ std::string number(double x) {
 }
 
 void check_options(const FlattenOptions& o) {
-  auto fail = [](const std::string& what) { throw Error("flatten: " + what, ErrorCode::bad_option); };
+  auto fail = [](const std::string& what) {
+    throw Error("flatten: " + what, ErrorCode::bad_option);
+  };
   if (!(o.youngs_modulus > 0) || !std::isfinite(o.youngs_modulus))
     fail("Young's modulus must be positive (got " + number(o.youngs_modulus) + " N/mm^2)");
-  if (!(o.poisson >= 0 && o.poisson < 0.5)) fail("Poisson ratio must be in [0, 0.5) (got " + number(o.poisson) + ")");
+  if (!(o.poisson >= 0 && o.poisson < 0.5))
+    fail("Poisson ratio must be in [0, 0.5) (got " + number(o.poisson) + ")");
   if (!(o.thickness > 0) || !std::isfinite(o.thickness))
     fail("thickness must be positive (got " + number(o.thickness) + " mm)");
   if (!(o.filler_stiffness > 0) || !std::isfinite(o.filler_stiffness))
@@ -174,18 +177,26 @@ void check_options(const FlattenOptions& o) {
 
 Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   const int nv = mesh.vertex_count(), nf = mesh.triangle_count();
-  if (nv == 0 || nf == 0) throw Error("flatten: the mesh is empty; give a sheet with at least one triangle", ErrorCode::bad_mesh);
+  if (nv == 0 || nf == 0)
+    throw Error("flatten: the mesh is empty; give a sheet with at least one triangle",
+                ErrorCode::bad_mesh);
   if (!all_finite(mesh.V))
-    throw Error("flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or re-export it", ErrorCode::bad_mesh);
+    throw Error(
+        "flatten: the mesh has non-finite vertex coordinates (NaN or infinity); repair or "
+        "re-export it",
+        ErrorCode::bad_mesh);
   // Squared lengths of edges must stay finite: 1e9 mm (1000 km) is far beyond any sheet.
   constexpr double kMaxCoordinate = 1e9;
   if (mesh.V.cwiseAbs().maxCoeff() > kMaxCoordinate)
-    throw Error("flatten: vertex coordinates reach beyond 1e9 mm; the part's units or geometry are broken, "
-                "re-export it in millimetres", ErrorCode::bad_mesh);
+    throw Error(
+        "flatten: vertex coordinates reach beyond 1e9 mm; the part's units or geometry are broken, "
+        "re-export it in millimetres",
+        ErrorCode::bad_mesh);
   if (mesh.face_tags.size() != 0 && mesh.face_tags.size() != nf)
     throw std::invalid_argument("flatten: face_tags must be empty or have one entry per triangle");
   if (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)
-    throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt", ErrorCode::bad_mesh);
+    throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt",
+                ErrorCode::bad_mesh);
 
   Sheet s;
   std::vector<int> index(nv, -1);
@@ -211,20 +222,28 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     const detail::LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
-                  " is degenerate (zero area, a repeated vertex or a needle); remove degenerate triangles first", ErrorCode::bad_mesh);
+                      " is degenerate (zero area, a repeated vertex or a needle); remove "
+                      "degenerate triangles first",
+                  ErrorCode::bad_mesh);
     edge_sum += r.a + std::hypot(r.b, r.c) + std::hypot(r.a - r.b, r.c);
   }
   s.mean_edge = edge_sum / (3.0 * nf);
   // The blank's area and every figure are measured over real triangles: filler alone has none.
   if (std::find(s.real.begin(), s.real.end(), 1) == s.real.end())
-    throw Error("flatten: every triangle is hole filler, so the sheet has no material to flatten; "
-                "give the part's own triangles", ErrorCode::bad_mesh);
+    throw Error(
+        "flatten: every triangle is hole filler, so the sheet has no material to flatten; "
+        "give the part's own triangles",
+        ErrorCode::bad_mesh);
 
   const Edges edges = edges_of(s.n(), s.F);
   if (const int pieces = piece_count(nf, edges); pieces > 1)
-    throw Error("flatten: the mesh has " + std::to_string(pieces) + " separate pieces; flatten each piece on its own", ErrorCode::bad_mesh);
+    throw Error("flatten: the mesh has " + std::to_string(pieces) +
+                    " separate pieces; flatten each piece on its own",
+                ErrorCode::bad_mesh);
   if (std::find(edges.uses.begin(), edges.uses.end(), 1) == edges.uses.end())
-    throw Error("flatten: the mesh is a closed surface with no boundary; cut a seam before flattening", ErrorCode::closed_surface);
+    throw Error(
+        "flatten: the mesh is a closed surface with no boundary; cut a seam before flattening",
+        ErrorCode::closed_surface);
 
   const std::vector<int> order = elimination_order(s.n(), edges);
   std::vector<int> position(s.n());
@@ -315,7 +334,6 @@ struct Pattern {
   }
 };
 
-
 /// Sparsity of the n x n systems, one unknown per vertex. The intrinsic equations (eq. 1) are
 /// complex-linear in the flat position x + i y, so their system is complex Hermitian, a quarter
 /// of the size of the real 2n x 2n one; the release's metric is real and the same for x and y.
@@ -323,7 +341,8 @@ struct Pattern {
 template <class Scalar>
 struct VertexPattern {
   Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> matrix;
-  std::vector<std::array<int, 3>> slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
+  std::vector<std::array<int, 3>>
+      slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
 
   explicit VertexPattern(const Sheet& s) : matrix(lower_pattern<Scalar>(s.n(), s.edges)) {
     const Edges& e = s.edges;
@@ -354,7 +373,8 @@ struct VertexPattern {
 
   double mean_diagonal() const {
     double sum = 0.0;
-    for (int c = 0; c < matrix.cols(); ++c) sum += std::real(matrix.valuePtr()[matrix.outerIndexPtr()[c]]);
+    for (int c = 0; c < matrix.cols(); ++c)
+      sum += std::real(matrix.valuePtr()[matrix.outerIndexPtr()[c]]);
     return sum / static_cast<double>(matrix.cols());
   }
 };
@@ -479,7 +499,8 @@ class SpdSolver {
 /// Interleaved degrees of freedom (x0 y0 x1 y1 ...) of the paper's 2n x 2n system, to and
 /// from a layout.
 Layout from_dofs(const Eigen::VectorXd& x) {
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(x.data(), x.size() / 2, 2);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
+      x.data(), x.size() / 2, 2);
 }
 Eigen::VectorXd to_dofs(const Layout& X) {
   Eigen::VectorXd x(2 * X.rows());
@@ -509,7 +530,8 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
   int seed = 0;
   (s.V.rowwise() - centre).rowwise().squaredNorm().minCoeff(&seed);
   int first = 0;
-  while (first < s.m() && std::find(s.F[first].begin(), s.F[first].end(), seed) == s.F[first].end()) ++first;
+  while (first < s.m() && std::find(s.F[first].begin(), s.F[first].end(), seed) == s.F[first].end())
+    ++first;
 
   const int target = std::clamp(s.n() / 100, 3, 100);
   std::vector<char> placed(s.n(), 0);
@@ -594,7 +616,8 @@ void scale_to_area(const Sheet& s, Layout& X) {
   X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
 }
 
-Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<CSpMat>& solver, InitialConstraint constraint) {
+Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<CSpMat>& solver,
+                     InitialConstraint constraint) {
   pattern.clear();
   for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
 
@@ -613,12 +636,17 @@ Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<
     rhs(v) = theta * Complex(p.x(), p.y());
   }
   if (!solver.factorize(pattern.matrix))
-    throw Error("flatten: the initial planar graph could not be solved; the mesh may have near-degenerate triangles", ErrorCode::bad_mesh);
+    throw Error(
+        "flatten: the initial planar graph could not be solved; the mesh may have near-degenerate "
+        "triangles",
+        ErrorCode::bad_mesh);
   const Eigen::VectorXcd z = solver.solve(rhs);
   Layout X(s.n(), 2);
   X.col(0) = z.real();
   X.col(1) = z.imag();
-  if (!all_finite(X)) throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers", ErrorCode::bad_mesh);
+  if (!all_finite(X))
+    throw Error("flatten: the initial planar graph is not finite; check the mesh for slivers",
+                ErrorCode::bad_mesh);
   scale_to_area(s, X);
   return X;
 }
@@ -631,18 +659,21 @@ Layout convex_layout(const TriMesh& mesh, const Sheet& s) {
   const auto loops = boundary_loops(mesh);
   auto length = [&](const std::vector<int>& loop) {
     double l = 0.0;
-    for (std::size_t i = 0; i < loop.size(); ++i) l += (mesh.V.row(loop[i]) - mesh.V.row(loop[(i + 1) % loop.size()])).norm();
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      l += (mesh.V.row(loop[i]) - mesh.V.row(loop[(i + 1) % loop.size()])).norm();
     return l;
   };
-  const auto outer = *std::max_element(loops.begin(), loops.end(),
-                                       [&](const auto& x, const auto& y) { return length(x) < length(y); });
+  const auto outer =
+      *std::max_element(loops.begin(), loops.end(),
+                        [&](const auto& x, const auto& y) { return length(x) < length(y); });
   const double total = length(outer), radius = total / (2.0 * std::numbers::pi);
   Layout X = Layout::Zero(s.n(), 2);
   std::vector<int> unknown(s.n(), 0);
   double run = 0.0;
   for (std::size_t i = 0; i < outer.size(); ++i) {
     const int v = index[outer[i]];
-    X.row(v) << radius * std::cos(2.0 * std::numbers::pi * run / total), radius * std::sin(2.0 * std::numbers::pi * run / total);
+    X.row(v) << radius * std::cos(2.0 * std::numbers::pi * run / total),
+        radius * std::sin(2.0 * std::numbers::pi * run / total);
     unknown[v] = -1;
     run += (mesh.V.row(outer[i]) - mesh.V.row(outer[(i + 1) % outer.size()])).norm();
   }
@@ -694,7 +725,8 @@ struct Elements {
 /// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
 /// Element stresses first, then a gather per vertex: no scattered writes, so either loop can
 /// be split across threads without changing the result.
-double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames, const Layout& X, Layout& f) {
+double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames,
+                       const Layout& X, Layout& f) {
   const int m = s.m(), n = s.n();
   const double* x = X.data();
   const double* y = X.data() + n;
@@ -718,10 +750,12 @@ double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool e
     const double exx = c * F00 + sn * F10 - 1.0, eyy = -sn * F01 + c * F11 - 1.0;
     const double gxy = c * F01 + sn * F11 - sn * F00 + c * F10;
     const double w = el.volume[t];
-    const double sxx = mat.d11 * exx + mat.d12 * eyy, syy = mat.d12 * exx + mat.d11 * eyy, txy = mat.d33 * gxy;
+    const double sxx = mat.d11 * exx + mat.d12 * eyy, syy = mat.d12 * exx + mat.d11 * eyy,
+                 txy = mat.d33 * gxy;
     el.energy[t] = 0.5 * w * (sxx * exx + syy * eyy + txy * gxy);
     // f_i = h A R sigma grad N_i (eq. 15).
-    el.stress[t] = {w * (c * sxx - sn * txy), w * (sn * sxx + c * txy), w * (c * txy - sn * syy), w * (sn * txy + c * syy)};
+    el.stress[t] = {w * (c * sxx - sn * txy), w * (sn * sxx + c * txy), w * (c * txy - sn * syy),
+                    w * (sn * txy + c * syy)};
   }
   f.resize(n, 2);
   for (int i = 0; i < n; ++i) {
@@ -755,7 +789,8 @@ void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat,
     const double w = el.volume[t];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        const double xx = g(0, i) * g(0, j), yy = g(1, i) * g(1, j), xy = g(0, i) * g(1, j), yx = g(1, i) * g(0, j);
+        const double xx = g(0, i) * g(0, j), yy = g(1, i) * g(1, j), xy = g(0, i) * g(1, j),
+                     yx = g(1, i) * g(0, j);
         k(2 * i, 2 * j) = w * (mat.d11 * xx + mat.d33 * yy);
         k(2 * i, 2 * j + 1) = w * (mat.d12 * xy + mat.d33 * yx);
         k(2 * i + 1, 2 * j) = w * (mat.d12 * yx + mat.d33 * xy);
@@ -840,7 +875,8 @@ Elements make_elements(const Sheet& s) {
 /// Bookkeeping shared by both releases: the eq. 17/18 norms, history, progress, criteria.
 class Monitor {
  public:
-  Monitor(const Sheet& s, const ReleaseSettings& set, FlatResult& result) : n_(s.n()), set_(set), result_(result) {}
+  Monitor(const Sheet& s, const ReleaseSettings& set, FlatResult& result)
+      : n_(s.n()), set_(set), result_(result) {}
   double norm(const Layout& v) const { return v.norm() / n_; }
   bool balanced(const Layout& f) const { return norm(f) < set_.force_tolerance; }
   /// Records one step; true when either criterion is met.
@@ -852,7 +888,8 @@ class Monitor {
     info.step = step;
     result_.history.push_back(info);
     if (set_.progress && *set_.progress) (*set_.progress)(info);
-    return info.force_norm < set_.force_tolerance || info.displacement_norm < set_.displacement_tolerance;
+    return info.force_norm < set_.force_tolerance ||
+           info.displacement_norm < set_.displacement_tolerance;
   }
 
  private:
@@ -864,8 +901,8 @@ class Monitor {
 /// The paper's release (eq. 16): Newton-Raphson with the co-rotated stiffness of the current
 /// edge-aligned frames, refactorized every step, relaxed by omega (shortened only where a full
 /// step would flip a triangle).
-Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat, const ReleaseSettings& set,
-                       Layout& X, FlatResult& result) {
+Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat,
+                       const ReleaseSettings& set, Layout& X, FlatResult& result) {
   Pattern pattern(s);
   SpdSolver<SpMat> solver(cholmod, Solves::one);
   Monitor monitor(s, set, result);
@@ -910,8 +947,8 @@ Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Materia
 /// of 32 iterations on the 30k-triangle fender, 19 instead of 25 on the 250k floor, at the same
 /// tolerance. It depends on the 3D sheet only, so it is factorized once, and can be while the
 /// initial graph is solved. Null when it is not positive definite.
-std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Elements& el, const Material& mat, int anchor,
-                                                   bool cholmod) {
+std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Elements& el,
+                                                   const Material& mat, int anchor, bool cholmod) {
   VertexPattern<double> pattern(s);
   const double half_modulus = 0.25 * (mat.d11 + mat.d33);
   for (int t = 0; t < s.m(); ++t) {
@@ -931,8 +968,9 @@ std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Element
 /// 2n x 2n stiffness every step). What the metric leaves out (the rotations, the direction
 /// dependence of the stiffness and the coupling of x and y), L-BFGS learns. Steps are cut back
 /// until the energy decreases (Armijo) and never flip a triangle.
-Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metric, const Material& mat,
-                      const ReleaseSettings& set, Layout& X, FlatResult& result) {
+Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metric,
+                      const Material& mat, const ReleaseSettings& set, Layout& X,
+                      FlatResult& result) {
   Monitor monitor(s, set, result);
   // The real Hessian of x^T M x is 2 M: the preconditioned direction is (2 M)^-1 g. Every
   // buffer below keeps its storage from one iteration to the next.
@@ -1090,12 +1128,15 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   if (std::find(s.real.begin(), s.real.end(), 0) != s.real.end() && flipped(s, X) == 0) {
     for (int t = 0; t < s.m(); ++t) {
       if (s.real[t]) continue;
-      const auto corner = [&](int k) { return Eigen::Vector3d(X(s.F[t][k], 0), X(s.F[t][k], 1), 0.0); };
+      const auto corner = [&](int k) {
+        return Eigen::Vector3d(X(s.F[t][k], 0), X(s.F[t][k], 1), 0.0);
+      };
       const detail::LocalTriangle flat = detail::local_triangle(corner(0), corner(1), corner(2));
       if (!flat.too_thin()) s.ref[t] = flat;
     }
     el = make_elements(s);
-    if (!paper) metric_solver = factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
+    if (!paper)
+      metric_solver = factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
     const int before = r.iterations;
     r = release(X);
     r.iterations += before;
@@ -1110,9 +1151,12 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   // Seen on sheets that only look like disks: a hole or notch touching the boundary at one
   // vertex, where Tutte's circle visits that vertex twice.
   if (result.distortion.flipped_triangles > 0)
-    throw Error("flatten: every flat layout tried folds " + std::to_string(result.distortion.flipped_triangles) +
-                " triangles over, so the sheet is not a plain disk (a hole or notch may touch its edge at one "
-                "vertex); cut it into simpler pieces", ErrorCode::folded);
+    throw Error("flatten: every flat layout tried folds " +
+                    std::to_string(result.distortion.flipped_triangles) +
+                    " triangles over, so the sheet is not a plain disk (a hole or notch may touch "
+                    "its edge at one "
+                    "vertex); cut it into simpler pieces",
+                ErrorCode::folded);
   return result;
 }
 

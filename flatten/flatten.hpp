@@ -48,18 +48,20 @@ struct IterationInfo {
 struct FlattenOptions {
   FlattenMethod method = FlattenMethod::standard;
   InitialConstraint constraint = InitialConstraint::two_nodes;
-  double youngs_modulus = 210000.0;  ///< E in N/mm^2 (MPa); steel. Uniform E does not change the shape.
-  double poisson = 0.3;              ///< Poisson ratio nu, in [0, 0.5)
-  double thickness = 1.0;            ///< sheet thickness h, mm. Uniform h does not change the shape.
+  double youngs_modulus =
+      210000.0;            ///< E in N/mm^2 (MPa); steel. Uniform E does not change the shape.
+  double poisson = 0.3;    ///< Poisson ratio nu, in [0, 0.5)
+  double thickness = 1.0;  ///< sheet thickness h, mm. Uniform h does not change the shape.
   /// Stiffness factor of filler triangles (kFillerTag): they hold the sheet together across a
   /// filled hole without pulling much on it. Must be > 0.
   double filler_stiffness = 1e-3;
   // A negative value means "the method's own default" (see FlattenMethod).
-  double relaxation = -1.0;              ///< omega of paper eq. 16, in (0, 1]: the largest step taken
-  double displacement_tolerance = -1.0;  ///< epsilon of paper eq. 17, mm (norm: sqrt(sum |dq_k|^2) / n)
-  double force_tolerance = -1.0;         ///< gamma of paper eq. 18, N (norm: sqrt(sum |F_k|^2) / n)
-  int max_iterations = 100;              ///< cap on release iterations; reaching it is reported, not thrown
-  bool use_cholmod = true;  ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
+  double relaxation = -1.0;  ///< omega of paper eq. 16, in (0, 1]: the largest step taken
+  double displacement_tolerance =
+      -1.0;                       ///< epsilon of paper eq. 17, mm (norm: sqrt(sum |dq_k|^2) / n)
+  double force_tolerance = -1.0;  ///< gamma of paper eq. 18, N (norm: sqrt(sum |F_k|^2) / n)
+  int max_iterations = 100;  ///< cap on release iterations; reaching it is reported, not thrown
+  bool use_cholmod = true;   ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
   /// Factorize the standard release's metric on a second thread while the initial planar graph
   /// is solved, on sheets of 5 000 vertices or more. The result does not depend on it.
   bool parallel = true;

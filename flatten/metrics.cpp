@@ -9,7 +9,8 @@
 
 namespace blankflat {
 
-Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
+Distortion measure_distortion(const TriMesh& mesh,
+                              const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
   if (uv.rows() != mesh.V.rows())
     throw std::invalid_argument("measure_distortion: uv must have one row per mesh vertex");
   const int nf = mesh.triangle_count();
@@ -25,7 +26,8 @@ Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, E
   int positive = 0, negative = 0;
   for (int t = 0; t < nf; ++t) {
     if (tagged && mesh.face_tags(t) == kFillerTag) continue;
-    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
+    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)),
+                          c = uv.row(mesh.F(t, 2));
     flat_area2[t] = detail::cross(b - a, c - a);
     if (flat_area2[t] > 0) ++positive;
     if (flat_area2[t] < 0) ++negative;
@@ -60,7 +62,8 @@ Distortion measure_distortion(const TriMesh& mesh, const Eigen::Matrix<double, E
     d.strain_max_percent = std::max(d.strain_max_percent, 100.0 * worst);
     d.thinning_max_percent = std::max(d.thinning_max_percent, 100.0 * (d.eps1(t) + d.eps2(t)));
 
-    const Eigen::Vector2d q3[3] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(ref.a, 0.0), Eigen::Vector2d(ref.b, ref.c)};
+    const Eigen::Vector2d q3[3] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(ref.a, 0.0),
+                                   Eigen::Vector2d(ref.b, ref.c)};
     for (int k = 0; k < 3; ++k) {
       const double beta = detail::corner_angle(q3[k], q3[(k + 1) % 3], q3[(k + 2) % 3]);
       const double alpha = detail::corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);

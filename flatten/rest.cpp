@@ -15,12 +15,16 @@ Eigen::Vector3d radial_part(const FaceChart& c, const Eigen::Vector3d& p) {
 // One corner in the chart's flat plane (z = 0), its angle about the axis measured from
 // `reference`, the radial part of another corner: a triangle across the seam of a closed face
 // then does not wrap.
-Eigen::Vector3d developed(const FaceChart& c, const Eigen::Vector3d& p, const Eigen::Vector3d& reference) {
-  if (c.kind == FaceChart::Kind::stretch) return p + (c.factor - 1.0) * p.dot(c.direction) * c.direction;
+Eigen::Vector3d developed(const FaceChart& c, const Eigen::Vector3d& p,
+                          const Eigen::Vector3d& reference) {
+  if (c.kind == FaceChart::Kind::stretch)
+    return p + (c.factor - 1.0) * p.dot(c.direction) * c.direction;
   const Eigen::Vector3d radial = radial_part(c, p);
   const double angle = std::atan2(c.direction.dot(reference.cross(radial)), reference.dot(radial));
-  if (c.kind == FaceChart::Kind::cylinder) return {c.radius * angle, (p - c.origin).dot(c.direction), 0.0};
-  const double slant = (p - c.origin).dot(c.direction) * c.cos_half_angle + radial.norm() * c.sin_half_angle + c.slant_offset;
+  if (c.kind == FaceChart::Kind::cylinder)
+    return {c.radius * angle, (p - c.origin).dot(c.direction), 0.0};
+  const double slant = (p - c.origin).dot(c.direction) * c.cos_half_angle +
+                       radial.norm() * c.sin_half_angle + c.slant_offset;
   const double polar = angle * c.sin_half_angle;
   return {slant * std::cos(polar), slant * std::sin(polar), 0.0};
 }

@@ -26,7 +26,8 @@
 namespace {
 
 const std::filesystem::path& input_path() {
-  static const std::filesystem::path path = std::filesystem::temp_directory_path() /
+  static const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
       ("blankflat-fuzz-" + std::to_string(getpid()) + BLANKFLAT_FUZZ_EXTENSION);
   return path;
 }
@@ -53,11 +54,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.max_edge_length = -1.0;
     const blankflat::CadSheet sheet = blankflat::load_sheet_isolated(path, options, isolation);
     const blankflat::TriMesh& m = sheet.mesh;
-    if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count())) std::abort();
+    if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count()))
+      std::abort();
     if (!blankflat::all_finite(m.V)) std::abort();
     for (const blankflat::Sheet& prepared : blankflat::prepare_sheets(m)) {
       const blankflat::TriMesh& p = prepared.mesh;
-      if (p.triangle_count() > 0 && (p.F.minCoeff() < 0 || p.F.maxCoeff() >= p.vertex_count())) std::abort();
+      if (p.triangle_count() > 0 && (p.F.minCoeff() < 0 || p.F.maxCoeff() >= p.vertex_count()))
+        std::abort();
     }
   } catch (const blankflat::Error&) {
   }

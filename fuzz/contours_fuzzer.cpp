@@ -63,11 +63,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       perimeter += length(hole);
     }
   }
-  const bool curve_tags = std::any_of(mesh.edge_tags.begin(), mesh.edge_tags.end(), [&](const EdgeTag& e) {
-    return e.curve >= 0 && mesh.curves[e.curve].kind != CurveKind::line;
-  });
+  const bool curve_tags =
+      std::any_of(mesh.edge_tags.begin(), mesh.edge_tags.end(), [&](const EdgeTag& e) {
+        return e.curve >= 0 && mesh.curves[e.curve].kind != CurveKind::line;
+      });
   const double expected = fuzz::real_flat_area(mesh, uv);
-  if (!curve_tags && !(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter + 1e-9 * expected)) {
+  if (!curve_tags &&
+      !(std::abs(area - expected) <= 2.0 * options.tolerance * perimeter + 1e-9 * expected)) {
     std::abort();
   }
 

@@ -93,18 +93,21 @@ inline TriMesh grid_sheet(Bytes& in, bool lift) {
   const int tagged = m.curves.empty() ? 0 : in.below(8);
   for (int e = 0; e < tagged && m.F.rows() > 0; ++e) {
     const int t = in.byte() % static_cast<int>(m.F.rows()), k = in.below(3);
-    m.edge_tags.push_back({m.F(t, k), m.F(t, (k + 1) % 3), in.below(static_cast<int>(m.curves.size()))});
+    m.edge_tags.push_back(
+        {m.F(t, k), m.F(t, (k + 1) % 3), in.below(static_cast<int>(m.curves.size()))});
   }
   return m;
 }
 
 /// Area of the real (not filler) triangles of `mesh` laid flat at `uv`: what the blank's
 /// contours must enclose.
-inline double real_flat_area(const TriMesh& mesh, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
+inline double real_flat_area(const TriMesh& mesh,
+                             const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
   double area = 0.0;
   for (int t = 0; t < mesh.triangle_count(); ++t) {
     if (mesh.face_tags[t] == kFillerTag) continue;
-    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)), c = uv.row(mesh.F(t, 2));
+    const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)),
+                          c = uv.row(mesh.F(t, 2));
     area += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
   }
   return area;

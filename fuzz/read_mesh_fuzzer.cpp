@@ -29,7 +29,8 @@ void check_topology(const blankflat::TriMesh& mesh) {
       if (a != b) ++uses[std::minmax(a, b)];
     }
   }
-  const auto boundary_edges = std::count_if(uses.begin(), uses.end(), [](const auto& e) { return e.second == 1; });
+  const auto boundary_edges =
+      std::count_if(uses.begin(), uses.end(), [](const auto& e) { return e.second == 1; });
   const blankflat::TopologyReport r = blankflat::analyze_topology(mesh);
   long long loop_edges = 0;
   for (size_t i = 0; i < r.boundary_loops.size(); ++i) {

@@ -11,9 +11,11 @@ struct SheetBend {
   /// The mesh's face tag of the bend: the meshed side's bend face; for a sharp bend, the strip
   /// that stands in for it (tagged with the other side's bend face).
   int face = -1;
-  std::string shape;          ///< "cylinder", "cone", or "sharp" (the meshed side has an inner corner without radius)
+  std::string shape;  ///< "cylinder", "cone", or "sharp" (the meshed side has an inner corner
+                      ///< without radius)
   double inner_radius = 0.0;  ///< mm (a cone's at the middle of its face)
-  double angle_deg = 0.0;     ///< bend angle (a cylinder's or cone's sweep about its axis), 90 for a right angle
+  double angle_deg =
+      0.0;  ///< bend angle (a cylinder's or cone's sweep about its axis), 90 for a right angle
   /// The K it develops at: arc length angle x (inner_radius + K t). On the inner side 0, on the
   /// outer side 1 (that side's own radius).
   double k_factor = 0.5;

@@ -35,8 +35,8 @@ void write_all(int fd, const char* data, size_t size) {
   }
 }
 
-[[noreturn]] void run_child(const std::function<std::string()>& work, const ChildLimits& limits, int fd,
-                            pid_t parent) {
+[[noreturn]] void run_child(const std::function<std::string()>& work, const ChildLimits& limits,
+                            int fd, pid_t parent) {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(1);  // the caller died before the line above took effect
   std::signal(SIGPIPE, SIG_DFL);
@@ -90,14 +90,16 @@ std::string signal_text(int signal) {
 ChildOutcome run_in_child(const std::function<std::string()>& work, const ChildLimits& limits) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) {
-    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)), ErrorCode::crashed);
+    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)),
+                ErrorCode::crashed);
   }
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(fds[0]);
     close(fds[1]);
-    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)), ErrorCode::crashed);
+    throw Error("cannot start a reader process: " + std::string(std::strerror(errno)),
+                ErrorCode::crashed);
   }
   if (pid == 0) {
     close(fds[0]);
@@ -147,7 +149,8 @@ ChildOutcome run_in_child(const std::function<std::string()>& work, const ChildL
   } else if (WIFSIGNALED(status)) {
     outcome.end = ChildOutcome::End::crashed;
     outcome.signal = WTERMSIG(status);
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !received.empty() && received[0] == kResult) {
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !received.empty() &&
+             received[0] == kResult) {
     outcome.end = ChildOutcome::End::finished;
     received.erase(0, 1);
     outcome.output = std::move(received);

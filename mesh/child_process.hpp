@@ -23,7 +23,8 @@ struct ChildLimits {
 struct ChildOutcome {
   enum class End {
     finished,   ///< the work returned; `output` holds what it returned
-    failed,     ///< the work threw std::bad_alloc (`out_of_memory`) or the child exited without a result
+    failed,     ///< the work threw std::bad_alloc (`out_of_memory`) or the child exited without a
+                ///< result
     crashed,    ///< killed by a signal (`signal`)
     timed_out,  ///< killed after ChildLimits::timeout_seconds
   };

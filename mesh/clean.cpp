@@ -77,7 +77,8 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
   const double tol2 = tol * tol;
   for (int v = 0; v < nv; ++v) {
     if (!all_finite(mesh.V.row(v))) {
-      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate", ErrorCode::bad_mesh);
+      throw Error("vertex " + std::to_string(v) + " has a non-finite coordinate",
+                  ErrorCode::bad_mesh);
     }
     Cell c, side{0, 0, 0};
     for (int d = 0; d < 3; ++d) {
@@ -89,7 +90,8 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
       const double q = std::floor(x / width);
       if (!(std::abs(q) < limit)) {
         throw Error("the weld tolerance " + std::to_string(tol) +
-                    " mm is too small for coordinates this large; raise it", ErrorCode::bad_option);
+                        " mm is too small for coordinates this large; raise it",
+                    ErrorCode::bad_option);
       }
       c[d] = static_cast<std::int64_t>(q);
       side[d] = x / width - q < 0.5 ? -1 : 1;
@@ -118,8 +120,8 @@ std::vector<int> weld(const TriMesh& mesh, double tol) {
 
 double min_height(const TriMesh& m, int a, int b, int c) {
   const Eigen::Vector3d pa = m.V.row(a), pb = m.V.row(b), pc = m.V.row(c);
-  const double longest = std::sqrt(std::max(
-      {(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()}));
+  const double longest = std::sqrt(
+      std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()}));
   if (longest == 0.0) return 0.0;
   return (pb - pa).cross(pc - pa).norm() / longest;
 }
@@ -131,7 +133,8 @@ CleanResult clean_mesh(const TriMesh& mesh, const CleanOptions& options) {
   const int nf = mesh.triangle_count();
   if (!(options.weld_tolerance >= 0.0) || !std::isfinite(options.weld_tolerance)) {
     throw Error("the weld tolerance must be a finite number >= 0 mm, not " +
-                std::to_string(options.weld_tolerance), ErrorCode::bad_option);
+                    std::to_string(options.weld_tolerance),
+                ErrorCode::bad_option);
   }
   if (nf > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)) {
     throw std::out_of_range("clean_mesh: a triangle refers to a vertex outside V");
@@ -151,7 +154,8 @@ CleanResult clean_mesh(const TriMesh& mesh, const CleanOptions& options) {
       ++report.repeated_index_triangles;
       continue;
     }
-    if (options.degenerate_height >= 0.0 && min_height(mesh, a, b, c) <= options.degenerate_height) {
+    if (options.degenerate_height >= 0.0 &&
+        min_height(mesh, a, b, c) <= options.degenerate_height) {
       ++report.zero_area_triangles;
       continue;
     }
@@ -163,9 +167,8 @@ CleanResult clean_mesh(const TriMesh& mesh, const CleanOptions& options) {
     for (auto& s : sorted) std::sort(s.begin(), s.end());
     std::vector<int> order(corners.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int i, int j) {
-      return sorted[i] != sorted[j] ? sorted[i] < sorted[j] : i < j;
-    });
+    std::sort(order.begin(), order.end(),
+              [&](int i, int j) { return sorted[i] != sorted[j] ? sorted[i] < sorted[j] : i < j; });
     std::vector<char> drop(corners.size(), 0);
     for (size_t i = 1; i < order.size(); ++i) {
       if (sorted[order[i]] == sorted[order[i - 1]]) drop[order[i]] = 1;

@@ -23,7 +23,7 @@ enum class ErrorCode {
   too_large,       ///< more triangles than --max-triangles allows
   timeout,         ///< the work took longer than its limit
   out_of_memory,   ///< the work ran out of memory
-  crashed,         ///< the process doing the work crashed or stopped without a result; the last code
+  crashed,  ///< the process doing the work crashed or stopped without a result; the last code
 };
 
 /// The code as the outputs write it: "not-a-sheet", "out-of-memory", ...
@@ -42,7 +42,8 @@ class Error : public std::runtime_error {
   /// True when the same input and options fail the same way every time: false for a timeout,
   /// running out of memory or a crash, where running it again may give another outcome.
   bool of_the_input() const {
-    return code_ != ErrorCode::timeout && code_ != ErrorCode::out_of_memory && code_ != ErrorCode::crashed;
+    return code_ != ErrorCode::timeout && code_ != ErrorCode::out_of_memory &&
+           code_ != ErrorCode::crashed;
   }
 
  private:
@@ -51,20 +52,34 @@ class Error : public std::runtime_error {
 
 inline std::string_view code_name(ErrorCode code) {
   switch (code) {
-    case ErrorCode::other: return "other";
-    case ErrorCode::bad_option: return "bad-option";
-    case ErrorCode::unreadable: return "unreadable";
-    case ErrorCode::damaged_file: return "damaged-file";
-    case ErrorCode::not_a_sheet: return "not-a-sheet";
-    case ErrorCode::closed_surface: return "closed-surface";
-    case ErrorCode::bad_mesh: return "bad-mesh";
-    case ErrorCode::folded: return "folded";
-    case ErrorCode::not_credible: return "not-credible";
-    case ErrorCode::write_failed: return "write-failed";
-    case ErrorCode::too_large: return "too-large";
-    case ErrorCode::timeout: return "timeout";
-    case ErrorCode::out_of_memory: return "out-of-memory";
-    case ErrorCode::crashed: return "crashed";
+    case ErrorCode::other:
+      return "other";
+    case ErrorCode::bad_option:
+      return "bad-option";
+    case ErrorCode::unreadable:
+      return "unreadable";
+    case ErrorCode::damaged_file:
+      return "damaged-file";
+    case ErrorCode::not_a_sheet:
+      return "not-a-sheet";
+    case ErrorCode::closed_surface:
+      return "closed-surface";
+    case ErrorCode::bad_mesh:
+      return "bad-mesh";
+    case ErrorCode::folded:
+      return "folded";
+    case ErrorCode::not_credible:
+      return "not-credible";
+    case ErrorCode::write_failed:
+      return "write-failed";
+    case ErrorCode::too_large:
+      return "too-large";
+    case ErrorCode::timeout:
+      return "timeout";
+    case ErrorCode::out_of_memory:
+      return "out-of-memory";
+    case ErrorCode::crashed:
+      return "crashed";
   }
   return "other";
 }

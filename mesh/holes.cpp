@@ -26,7 +26,8 @@ double enclosed_curvature(const std::vector<double>& angle_sum, const std::vecto
 
 double loop_length(const SheetWork& w, const std::vector<int>& loop) {
   double len = 0.0;
-  for (size_t i = 0; i < loop.size(); ++i) len += (w.V[loop[(i + 1) % loop.size()]] - w.V[loop[i]]).norm();
+  for (size_t i = 0; i < loop.size(); ++i)
+    len += (w.V[loop[(i + 1) % loop.size()]] - w.V[loop[i]]).norm();
   return len;
 }
 
@@ -55,7 +56,8 @@ int fill_holes(SheetWork& w, const std::vector<std::vector<int>>& loops) {
   Mesh sm;
   for (const auto& p : w.V) sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
   for (const auto& t : w.F) {
-    const auto f = sm.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
+    const auto f =
+        sm.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
     if (f == Mesh::null_face()) throw std::logic_error("fill_holes: the sheet is not manifold");
   }
   const auto vertices_before = sm.number_of_vertices();
@@ -67,7 +69,8 @@ int fill_holes(SheetWork& w, const std::vector<std::vector<int>>& loops) {
       throw std::logic_error("fill_holes: loop is not a boundary of the sheet");
     std::vector<Mesh::Face_index> faces;
     std::vector<Mesh::Vertex_index> added;
-    PMP::triangulate_refine_and_fair_hole(sm, h, std::back_inserter(faces), std::back_inserter(added),
+    PMP::triangulate_refine_and_fair_hole(sm, h, std::back_inserter(faces),
+                                          std::back_inserter(added),
                                           CGAL::parameters::fairing_continuity(1));
   }
   // Only patch elements are removed or added while filling, so w's own vertices and faces

@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -51,7 +51,8 @@ void check_readable(const fs::path& path) {
     throw Error("cannot read " + quoted(path) + ": the file does not exist", ErrorCode::unreadable);
   }
   if (fs::is_directory(status)) {
-    throw Error("cannot read " + quoted(path) + ": it is a folder, not a mesh file", ErrorCode::unreadable);
+    throw Error("cannot read " + quoted(path) + ": it is a folder, not a mesh file",
+                ErrorCode::unreadable);
   }
 }
 
@@ -59,16 +60,22 @@ void check_readable(const fs::path& path) {
 std::string read_bytes(const fs::path& path, std::uintmax_t limit, std::uintmax_t* size) {
   check_readable(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error("cannot open " + quoted(path) + ": check its permissions", ErrorCode::unreadable);
+  if (!in)
+    throw Error("cannot open " + quoted(path) + ": check its permissions", ErrorCode::unreadable);
   const auto end = in.tellg();
-  if (end < 0) throw Error("cannot read " + quoted(path) + ": it is not a regular file", ErrorCode::unreadable);
+  if (end < 0)
+    throw Error("cannot read " + quoted(path) + ": it is not a regular file",
+                ErrorCode::unreadable);
   *size = static_cast<std::uintmax_t>(end);
-  if (*size == 0) throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
+  if (*size == 0)
+    throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
   const std::uintmax_t n = limit == 0 ? *size : std::min(limit, *size);
   std::string data(static_cast<size_t>(n), '\0');
   in.seekg(0);
   in.read(data.data(), static_cast<std::streamsize>(n));
-  if (!in) throw Error("reading " + quoted(path) + " failed: " + "an input/output error", ErrorCode::unreadable);
+  if (!in)
+    throw Error("reading " + quoted(path) + " failed: " + "an input/output error",
+                ErrorCode::unreadable);
   return data;
 }
 
@@ -97,8 +104,9 @@ MeshFormat format_of(const fs::path& path, std::string_view head, std::uintmax_t
     // does not start with "solid" is another format under the wrong name (shorter than a
     // binary header, it is reported as a cut binary STL).
     if (!has_nul && size >= 84) {
-      fail(path, "not an STL file: it does not start with 'solid' (ASCII STL) and its size does not "
-                 "match a binary STL's triangle count; check the file's format and extension");
+      fail(path,
+           "not an STL file: it does not start with 'solid' (ASCII STL) and its size does not "
+           "match a binary STL's triangle count; check the file's format and extension");
     }
     return MeshFormat::stl_binary;
   }
@@ -120,7 +128,8 @@ MeshFormat format_of(const fs::path& path, std::string_view head, std::uintmax_t
     if (has_nul) fail(path, "the file holds binary data, not " + ext.substr(1) + " text");
     return ext == ".obj" ? MeshFormat::obj : MeshFormat::off;
   }
-  throw Error(quoted(path) + ": unknown mesh format '" + ext + "'; use .obj, .off, .stl or .ply", ErrorCode::unreadable);
+  throw Error(quoted(path) + ": unknown mesh format '" + ext + "'; use .obj, .off, .stl or .ply",
+              ErrorCode::unreadable);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -155,13 +164,15 @@ class Text {
 
   /// Skips what is left of the current line.
   void next_line() {
-    const char* nl = static_cast<const char*>(std::memchr(p_, '\n', static_cast<size_t>(end_ - p_)));
+    const char* nl =
+        static_cast<const char*>(std::memchr(p_, '\n', static_cast<size_t>(end_ - p_)));
     p_ = nl == nullptr ? end_ : nl + 1;
     if (nl != nullptr) ++line_;
   }
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(quoted(file_) + " line " + std::to_string(line_) + ": " + what, ErrorCode::damaged_file);
+    throw Error(quoted(file_) + " line " + std::to_string(line_) + ": " + what,
+                ErrorCode::damaged_file);
   }
 
   // A value missing at the very end of the file means the file was cut short.
@@ -239,7 +250,8 @@ struct Builder {
         xyz.data(), vertex_count(), 3);
     m.F = Eigen::Map<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(
         tri.data(), static_cast<Eigen::Index>(tri.size() / 3), 3);
-    m.face_tags = Eigen::Map<const Eigen::VectorXi>(tags.data(), static_cast<Eigen::Index>(tags.size()));
+    m.face_tags =
+        Eigen::Map<const Eigen::VectorXi>(tags.data(), static_cast<Eigen::Index>(tags.size()));
     return m;
   }
 };
@@ -248,7 +260,8 @@ struct Builder {
 // `bytes` could hold at `min_bytes` each, so a lying header cannot make a small file allocate
 // gigabytes before it is found to be truncated.
 size_t plausible_count(long long declared, size_t bytes, size_t min_bytes) {
-  return static_cast<size_t>(std::clamp<long long>(declared, 0, static_cast<long long>(bytes / min_bytes)));
+  return static_cast<size_t>(
+      std::clamp<long long>(declared, 0, static_cast<long long>(bytes / min_bytes)));
 }
 
 // "1 vertex", "3 vertices", "2 faces".
@@ -294,9 +307,9 @@ TriMesh read_off(const fs::path& file, std::string_view data) {
   Text t(file, data, true);
   const std::string_view header = t.token();
   // OFF with optional ST (texture), C (colour), N (normal) prefixes; 4OFF / nOFF are not 3D.
-  const bool known = header.size() >= 3 && header.ends_with("OFF") &&
-                     header.substr(0, header.size() - 3).find_first_not_of("STCN") ==
-                         std::string_view::npos;
+  const bool known =
+      header.size() >= 3 && header.ends_with("OFF") &&
+      header.substr(0, header.size() - 3).find_first_not_of("STCN") == std::string_view::npos;
   if (!known) t.fail("not an OFF file: it does not start with 'OFF'");
   const auto count = [&](const char* what) {
     const std::string_view w = t.token();
@@ -384,8 +397,8 @@ TriMesh read_stl_binary(const fs::path& file, std::string_view data) {
   const std::uintmax_t need = 84 + 50 * std::uintmax_t{n};
   if (data.size() < need) {
     truncated(file, "its header declares " + count_text(n, "triangle") + " (" +
-                        std::to_string(need) + " bytes) but it has " +
-                        std::to_string(data.size()) + " bytes");
+                        std::to_string(need) + " bytes) but it has " + std::to_string(data.size()) +
+                        " bytes");
   }
   Builder b;
   b.xyz.reserve(9 * size_t{n});
@@ -428,24 +441,28 @@ struct PlyElement {
 size_t ply_size(PlyType t) {
   switch (t) {
     case PlyType::int8:
-    case PlyType::uint8: return 1;
+    case PlyType::uint8:
+      return 1;
     case PlyType::int16:
-    case PlyType::uint16: return 2;
+    case PlyType::uint16:
+      return 2;
     case PlyType::int32:
     case PlyType::uint32:
-    case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 0;
 }
 
 bool ply_type(std::string_view s, PlyType* t) {
   static const std::pair<std::string_view, PlyType> names[] = {
-      {"char", PlyType::int8},     {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
-      {"uint8", PlyType::uint8},   {"short", PlyType::int16},     {"int16", PlyType::int16},
-      {"ushort", PlyType::uint16}, {"uint16", PlyType::uint16},   {"int", PlyType::int32},
-      {"int32", PlyType::int32},   {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
-      {"float", PlyType::float32}, {"float32", PlyType::float32}, {"double", PlyType::float64},
+      {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+      {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+      {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+      {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+      {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
       {"float64", PlyType::float64}};
   for (const auto& [name, type] : names) {
     if (s == name) {
@@ -465,21 +482,28 @@ double load(const char* p) {
 
 double ply_value(PlyType t, const char* p) {
   switch (t) {
-    case PlyType::int8: return load<std::int8_t>(p);
-    case PlyType::uint8: return load<std::uint8_t>(p);
-    case PlyType::int16: return load<std::int16_t>(p);
-    case PlyType::uint16: return load<std::uint16_t>(p);
-    case PlyType::int32: return load<std::int32_t>(p);
-    case PlyType::uint32: return load<std::uint32_t>(p);
-    case PlyType::float32: return load<float>(p);
-    case PlyType::float64: return load<double>(p);
+    case PlyType::int8:
+      return load<std::int8_t>(p);
+    case PlyType::uint8:
+      return load<std::uint8_t>(p);
+    case PlyType::int16:
+      return load<std::int16_t>(p);
+    case PlyType::uint16:
+      return load<std::uint16_t>(p);
+    case PlyType::int32:
+      return load<std::int32_t>(p);
+    case PlyType::uint32:
+      return load<std::uint32_t>(p);
+    case PlyType::float32:
+      return load<float>(p);
+    case PlyType::float64:
+      return load<double>(p);
   }
   return 0.0;
 }
 
 // Reads the header; `body` is set to the offset of the first byte after "end_header".
-std::vector<PlyElement> read_ply_header(const fs::path& file, std::string_view data,
-                                        size_t* body) {
+std::vector<PlyElement> read_ply_header(const fs::path& file, std::string_view data, size_t* body) {
   Text t(file, data, false);
   std::vector<PlyElement> elements;
   t.next_line();  // "ply", checked by format_of
@@ -542,11 +566,12 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
     }
     return -1;
   };
-  const int px = slot_of(*vertex, {"x"}), py = slot_of(*vertex, {"y"}), pz = slot_of(*vertex, {"z"});
+  const int px = slot_of(*vertex, {"x"}), py = slot_of(*vertex, {"y"}),
+            pz = slot_of(*vertex, {"z"});
   const int pindex = slot_of(*face, {"vertex_indices", "vertex_index"});
   const int ptag = slot_of(*face, {"tag"});
-  if (px < 0 || py < 0 || pz < 0 || vertex->properties[px].list ||
-      vertex->properties[py].list || vertex->properties[pz].list) {
+  if (px < 0 || py < 0 || pz < 0 || vertex->properties[px].list || vertex->properties[py].list ||
+      vertex->properties[pz].list) {
     fail(file, "the PLY vertices have no x, y, z properties");
   }
   if (pindex < 0 || !face->properties[pindex].list) {
@@ -580,7 +605,8 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
     const bool is_vertex = &e == vertex, is_face = &e == face;
     for (long long i = 0; i < e.count; ++i) {
       const auto where = [&] {
-        return "it ends inside " + e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
+        return "it ends inside " + e.name + " " + std::to_string(i) + " of " +
+               std::to_string(e.count);
       };
       // Reads one value; properties nobody uses are stepped over unparsed.
       enum Use { coordinate, integer, skip };
@@ -594,8 +620,11 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
             fail(file, e.name + " " + std::to_string(i) + " has a non-finite coordinate");
           }
           // A count, index or tag stored as float must be a whole number an int can hold.
-          if (use == integer && !(std::abs(x) <= std::numeric_limits<int>::max() && x == std::floor(x))) {
-            fail(file, e.name + " " + std::to_string(i) + " has a count, index or tag that is not a whole number within the range of an int");
+          if (use == integer &&
+              !(std::abs(x) <= std::numeric_limits<int>::max() && x == std::floor(x))) {
+            fail(file, e.name + " " + std::to_string(i) +
+                           " has a count, index or tag that is not a whole number within the range "
+                           "of an int");
           }
           return x;
         }
@@ -806,15 +835,23 @@ TriMesh read_mesh(const fs::path& path) {
 }
 
 TriMesh read_mesh_bytes(std::string_view data, const fs::path& path) {
-  if (data.empty()) throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
+  if (data.empty())
+    throw Error("cannot read " + quoted(path) + ": the file is empty", ErrorCode::unreadable);
   switch (format_of(path, data, data.size())) {
-    case MeshFormat::obj: return read_obj(path, data);
-    case MeshFormat::off: return read_off(path, data);
-    case MeshFormat::stl_ascii: return read_stl_ascii(path, data);
-    case MeshFormat::stl_binary: return read_stl_binary(path, data);
-    case MeshFormat::ply_ascii: return read_ply(path, data, false);
-    case MeshFormat::ply_binary: return read_ply(path, data, true);
-    case MeshFormat::automatic: break;
+    case MeshFormat::obj:
+      return read_obj(path, data);
+    case MeshFormat::off:
+      return read_off(path, data);
+    case MeshFormat::stl_ascii:
+      return read_stl_ascii(path, data);
+    case MeshFormat::stl_binary:
+      return read_stl_binary(path, data);
+    case MeshFormat::ply_ascii:
+      return read_ply(path, data, false);
+    case MeshFormat::ply_binary:
+      return read_ply(path, data, true);
+    case MeshFormat::automatic:
+      break;
   }
   throw std::logic_error("format_of returned no format");
 }
@@ -835,7 +872,9 @@ void write_mesh(const fs::path& path, const TriMesh& mesh, const WriteMeshOption
     } else if (ext == ".ply") {
       format = options.binary ? MeshFormat::ply_binary : MeshFormat::ply_ascii;
     } else {
-      throw Error(quoted(path) + ": cannot write mesh format '" + ext + "'; use .obj, .off, .stl or .ply", ErrorCode::bad_option);
+      throw Error(
+          quoted(path) + ": cannot write mesh format '" + ext + "'; use .obj, .off, .stl or .ply",
+          ErrorCode::bad_option);
     }
   }
   const bool binary = format == MeshFormat::stl_binary || format == MeshFormat::ply_binary;
@@ -844,13 +883,26 @@ void write_mesh(const fs::path& path, const TriMesh& mesh, const WriteMeshOption
       [&](std::ostream& stream) {
         Out o(stream);
         switch (format) {
-          case MeshFormat::obj: write_obj(o, mesh); break;
-          case MeshFormat::off: write_off(o, mesh); break;
-          case MeshFormat::stl_ascii: write_stl_ascii(o, mesh); break;
-          case MeshFormat::stl_binary: write_stl_binary(o, mesh); break;
-          case MeshFormat::ply_ascii: write_ply(o, mesh, false); break;
-          case MeshFormat::ply_binary: write_ply(o, mesh, true); break;
-          case MeshFormat::automatic: break;
+          case MeshFormat::obj:
+            write_obj(o, mesh);
+            break;
+          case MeshFormat::off:
+            write_off(o, mesh);
+            break;
+          case MeshFormat::stl_ascii:
+            write_stl_ascii(o, mesh);
+            break;
+          case MeshFormat::stl_binary:
+            write_stl_binary(o, mesh);
+            break;
+          case MeshFormat::ply_ascii:
+            write_ply(o, mesh, false);
+            break;
+          case MeshFormat::ply_binary:
+            write_ply(o, mesh, true);
+            break;
+          case MeshFormat::automatic:
+            break;
         }
         o.finish();
       },

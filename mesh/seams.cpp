@@ -17,7 +17,8 @@ namespace {
 
 enum Label : char { kInterior = 0, kFrom = 1, kTo = 2, kOther = 3 };
 
-std::vector<char> label_vertices(const SheetWork& w, const std::vector<int>& from, const std::vector<int>& to) {
+std::vector<char> label_vertices(const SheetWork& w, const std::vector<int>& from,
+                                 const std::vector<int>& to) {
   std::vector<char> lab = boundary_vertices(w);
   for (char& l : lab) l = l ? kOther : kInterior;
   for (int v : from) lab[v] = kFrom;
@@ -27,8 +28,8 @@ std::vector<char> label_vertices(const SheetWork& w, const std::vector<int>& fro
 
 // Shortest path over interior edges accepted by `usable`, from any source to the first vertex
 // labelled kTo, through interior vertices only. Empty when there is none.
-std::vector<int> shortest_path(const SheetWork& w, const EdgeFaces& ef, const std::vector<char>& lab,
-                               const std::vector<int>& sources,
+std::vector<int> shortest_path(const SheetWork& w, const EdgeFaces& ef,
+                               const std::vector<char>& lab, const std::vector<int>& sources,
                                const std::function<bool(EdgeKey, const EdgeUse&)>& usable) {
   const int nv = w.vertex_count();
   std::vector<std::vector<int>> adj(static_cast<size_t>(nv));
@@ -69,8 +70,8 @@ std::vector<int> shortest_path(const SheetWork& w, const EdgeFaces& ef, const st
   return {};
 }
 
-Eigen::Vector3d closest_on_loop(const SheetWork& w, const std::vector<int>& loop, const Eigen::Vector3d& p,
-                                double* distance) {
+Eigen::Vector3d closest_on_loop(const SheetWork& w, const std::vector<int>& loop,
+                                const Eigen::Vector3d& p, double* distance) {
   double best = std::numeric_limits<double>::infinity();
   Eigen::Vector3d at = w.V[loop.front()];
   for (size_t i = 0; i < loop.size(); ++i) {
@@ -90,10 +91,11 @@ Eigen::Vector3d closest_on_loop(const SheetWork& w, const std::vector<int>& loop
 }
 
 // Splits the sheet along its section by the plane through vertex `a` with normal `m`, in the
-// strip of triangles the section crosses from `a` (`scale`: the seam's length); returns the section as a vertex path from a
-// to the `to` loop, or empty. `w` and `lab` are modified even on failure (callers pass copies).
-std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a, const Eigen::Vector3d& m,
-                               double scale) {
+// strip of triangles the section crosses from `a` (`scale`: the seam's length); returns the section
+// as a vertex path from a to the `to` loop, or empty. `w` and `lab` are modified even on failure
+// (callers pass copies).
+std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a,
+                               const Eigen::Vector3d& m, double scale) {
   const int nv = w.vertex_count();
   std::vector<double> d(static_cast<size_t>(nv));
   for (int v = 0; v < nv; ++v) d[v] = m.dot(w.V[v] - w.V[a]);
@@ -103,7 +105,9 @@ std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a, cons
   d[a] = 0.0;
 
   EdgeFaces ef = edge_faces(w);
-  auto meets = [&](int u, int v) { return std::min(d[u], d[v]) <= 0.0 && std::max(d[u], d[v]) >= 0.0; };
+  auto meets = [&](int u, int v) {
+    return std::min(d[u], d[v]) <= 0.0 && std::max(d[u], d[v]) >= 0.0;
+  };
   // The strip: triangles reached from a's fan through edges that meet the plane.
   std::vector<char> in_strip(w.F.size(), 0);
   std::vector<int> stack;
@@ -139,8 +143,10 @@ std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a, cons
       const int v = w.F[f][(k + 1) % 3];
       if (!(d[u] * d[v] < 0.0)) continue;
       const double t = d[u] / (d[u] - d[v]);
-      if (t < kSnap) d[u] = 0.0;
-      else if (t > 1.0 - kSnap) d[v] = 0.0;
+      if (t < kSnap)
+        d[u] = 0.0;
+      else if (t > 1.0 - kSnap)
+        d[v] = 0.0;
     }
   std::unordered_map<EdgeKey, int> mid;
   for (int f : strip)
@@ -202,18 +208,21 @@ std::vector<int> plane_section(SheetWork& w, std::vector<char>& lab, int a, cons
     }
   }
   ef = edge_faces(w);
-  return shortest_path(w, ef, lab, {a},
-                       [&](EdgeKey k, const EdgeUse&) { return d[key_lo(k)] == 0.0 && d[key_hi(k)] == 0.0; });
+  return shortest_path(w, ef, lab, {a}, [&](EdgeKey k, const EdgeUse&) {
+    return d[key_lo(k)] == 0.0 && d[key_hi(k)] == 0.0;
+  });
 }
 
 Eigen::Vector3d vertex_normal(const SheetWork& w, int v) {
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   for (const auto& t : w.F)
-    if (t[0] == v || t[1] == v || t[2] == v) n += (w.V[t[1]] - w.V[t[0]]).cross(w.V[t[2]] - w.V[t[0]]);
+    if (t[0] == v || t[1] == v || t[2] == v)
+      n += (w.V[t[1]] - w.V[t[0]]).cross(w.V[t[2]] - w.V[t[0]]);
   return n;
 }
 
-std::vector<int> straight_seam(SheetWork& w, const std::vector<int>& from, const std::vector<int>& to) {
+std::vector<int> straight_seam(SheetWork& w, const std::vector<int>& from,
+                               const std::vector<int>& to) {
   // Start candidates: the vertices of `from` closest to `to` first, spread along the loop so
   // that a hole in the way of one start does not block the next ones too.
   std::vector<std::pair<double, int>> order;
@@ -252,7 +261,8 @@ std::vector<int> straight_seam(SheetWork& w, const std::vector<int>& from, const
 
 }  // namespace
 
-SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<int>& to, std::vector<int>* path_out) {
+SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<int>& to,
+                  std::vector<int>* path_out) {
   std::vector<int> path;
   SeamKind kind = SeamKind::cad_edges;
   {
@@ -274,9 +284,11 @@ SeamKind cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<
                          [](EdgeKey, const EdgeUse&) { return true; });
   }
   if (path.size() < 2)
-    throw Error(fmt::format("a sheet closed around an axis cannot be cut open: every path between its two "
-                            "end loops crosses another boundary; give the CAD edges to cut along with "
-                            "--cut-edges ('blankflat info' lists the edges by index)"), ErrorCode::closed_surface);
+    throw Error(
+        fmt::format("a sheet closed around an axis cannot be cut open: every path between its two "
+                    "end loops crosses another boundary; give the CAD edges to cut along with "
+                    "--cut-edges ('blankflat info' lists the edges by index)"),
+        ErrorCode::closed_surface);
   EdgeSet cut;
   for (size_t i = 0; i + 1 < path.size(); ++i) cut.insert(edge_key(path[i], path[i + 1]));
   split_vertices(w, cut);

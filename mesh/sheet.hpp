@@ -36,8 +36,8 @@ enum class HoleHandling {
 
 /// How a seam was chosen.
 enum class SeamSource {
-  cad_edges,       ///< along CAD edges (tagged interior edges, or between two CAD faces)
-  straight,        ///< along the sheet's section by a normal plane (a generator on a cylinder or cone)
+  cad_edges,  ///< along CAD edges (tagged interior edges, or between two CAD faces)
+  straight,   ///< along the sheet's section by a normal plane (a generator on a cylinder or cone)
   shortest_edges,  ///< the shortest path over mesh edges (last resort; may zig-zag)
 };
 
@@ -89,7 +89,7 @@ struct SheetReport {
   int holes_filled = 0;
   int filler_triangles = 0;
   int seams = 0;
-  int cut_edges = 0;             ///< mesh edges opened for SheetOptions::cut_edges
+  int cut_edges = 0;  ///< mesh edges opened for SheetOptions::cut_edges
 };
 
 /// Prepares every connected sheet of `mesh` for flattening (see the steps above), in order of

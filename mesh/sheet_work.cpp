@@ -203,7 +203,8 @@ int stitch_t_junctions(SheetWork& w, double tol) {
           w.F.push_back(t);
           w.face_tag.push_back(tag);
         }
-        if (curve != w.edge_curve.end()) w.edge_curve[edge_key(chain[j], chain[j + 1])] = curve->second;
+        if (curve != w.edge_curve.end())
+          w.edge_curve[edge_key(chain[j], chain[j + 1])] = curve->second;
       }
       if (curve != w.edge_curve.end()) w.edge_curve.erase(curve);
       stitched += static_cast<int>(list.size());
@@ -249,7 +250,8 @@ TriMesh SheetWork::to_mesh() const {
       const int b = F[f][(k + 1) % 3];
       const EdgeKey key = edge_key(a, b);
       const auto it = edge_curve.find(key);
-      if (it != edge_curve.end() && emitted.insert(key).second) m.edge_tags.push_back({a, b, it->second});
+      if (it != edge_curve.end() && emitted.insert(key).second)
+        m.edge_tags.push_back({a, b, it->second});
     }
     m.face_tags[f] = face_tag[f];
   }
@@ -316,7 +318,8 @@ std::vector<double> angle_sums(const SheetWork& w) {
 bool is_degenerate(const SheetWork& w, const std::array<int, 3>& t) {
   if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return true;
   const Eigen::Vector3d &a = w.V[t[0]], &b = w.V[t[1]], &c = w.V[t[2]];
-  const double lmax2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  const double lmax2 =
+      std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
   const double twice_area = (b - a).cross(c - a).norm();
   return !(twice_area > 1e-8 * lmax2);  // also true for NaN
 }

@@ -36,10 +36,10 @@ struct UnionFind {
 // Unique edges with their uses, built once by sorting the triangle sides by vertex pair.
 struct EdgeTable {
   const TriMesh& mesh;
-  std::vector<int> uses;         // corners grouped by edge, ascending within each edge
-  std::vector<int> first;        // edge e owns uses[first[e] .. first[e + 1])
-  std::vector<int> edge_of;      // per corner: its edge, or -1 for a side with equal ends
-  std::vector<int> lo, hi;       // per edge: its vertices, lo < hi
+  std::vector<int> uses;     // corners grouped by edge, ascending within each edge
+  std::vector<int> first;    // edge e owns uses[first[e] .. first[e + 1])
+  std::vector<int> edge_of;  // per corner: its edge, or -1 for a side with equal ends
+  std::vector<int> lo, hi;   // per edge: its vertices, lo < hi
 
   explicit EdgeTable(const TriMesh& m) : mesh(m) {
     const int nv = m.vertex_count();
@@ -318,11 +318,11 @@ DiskTest judge_disk(const TopologyReport& r) {
                        " separate pieces; flatten them one at a time");
   }
   if (!r.non_manifold_edges.empty() || !r.non_manifold_vertices.empty()) {
-    return verdict(DiskDefect::non_manifold,
-                   "the mesh is non-manifold (" + std::to_string(r.non_manifold_edges.size()) +
-                       " edges shared by 3+ triangles, " +
-                       std::to_string(r.non_manifold_vertices.size()) +
-                       " vertices joining separate fans)");
+    return verdict(DiskDefect::non_manifold, "the mesh is non-manifold (" +
+                                                 std::to_string(r.non_manifold_edges.size()) +
+                                                 " edges shared by 3+ triangles, " +
+                                                 std::to_string(r.non_manifold_vertices.size()) +
+                                                 " vertices joining separate fans)");
   }
   if (!r.orientation_conflicts.empty()) {
     return verdict(DiskDefect::inconsistent_orientation,
@@ -342,9 +342,9 @@ DiskTest judge_disk(const TopologyReport& r) {
                        " boundary loops (holes, or a tube); fill the holes or cut a seam");
   }
   if (r.euler_characteristic != 1) {
-    return verdict(DiskDefect::handles,
-                   "the surface has one boundary but Euler characteristic " +
-                       std::to_string(r.euler_characteristic) + " (it has handles); cut seams");
+    return verdict(DiskDefect::handles, "the surface has one boundary but Euler characteristic " +
+                                            std::to_string(r.euler_characteristic) +
+                                            " (it has handles); cut seams");
   }
   return {true, DiskDefect::none, "the mesh is a topological disk"};
 }

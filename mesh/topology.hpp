@@ -55,7 +55,7 @@ int euler_characteristic(const TriMesh& mesh);
 /// An edge shared by exactly two triangles that both run it the same way (a -> b), so one of
 /// them is flipped relative to the other.
 struct OrientationConflict {
-  int a = -1, b = -1;          ///< the edge as both triangles run it
+  int a = -1, b = -1;           ///< the edge as both triangles run it
   int first = -1, second = -1;  ///< the two triangles, first < second
 };
 

@@ -55,7 +55,8 @@ struct FaceChart {
   };
   int face = -1;  ///< the face tag this chart is for
   Kind kind = Kind::cylinder;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();     ///< a point of the axis (cylinder), the apex (cone)
+  Eigen::Vector3d origin =
+      Eigen::Vector3d::Zero();  ///< a point of the axis (cylinder), the apex (cone)
   /// Unit axis (cylinder; cone: from the apex towards the face) or stretch direction.
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
   double radius = 0.0;          ///< cylinder: developed radius, mm
@@ -70,12 +71,12 @@ struct FaceChart {
 struct TriMesh {
   Eigen::Matrix<double, Eigen::Dynamic, 3> V;  ///< #V x 3 vertex positions, mm
   Eigen::Matrix<int, Eigen::Dynamic, 3> F;     ///< #F x 3 vertex indices
-  Eigen::VectorXi face_tags;  ///< #F: CAD face index (>= 0), kNoFaceTag or kFillerTag
-  std::vector<CadCurve> curves;      ///< CAD edges referred to by edge_tags
+  Eigen::VectorXi face_tags;     ///< #F: CAD face index (>= 0), kNoFaceTag or kFillerTag
+  std::vector<CadCurve> curves;  ///< CAD edges referred to by edge_tags
   /// Edges that lie on a known CAD edge: boundary edges, and from CAD files also inner ones
   /// (between faces, a periodic face's seam), which the sheet can be cut open along.
   std::vector<EdgeTag> edge_tags;
-  std::vector<FaceChart> charts;     ///< developed metrics of face tags, at most one per tag
+  std::vector<FaceChart> charts;  ///< developed metrics of face tags, at most one per tag
 
   int vertex_count() const { return static_cast<int>(V.rows()); }
   int triangle_count() const { return static_cast<int>(F.rows()); }

@@ -6,11 +6,11 @@
 
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
-#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepGProp.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
@@ -38,13 +38,12 @@
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
-#include <gp_Ax2.hxx>
-#include <gp_Ax3.hxx>
-#include <gp_Circ.hxx>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gp_Ax2.hxx>
+#include <gp_Ax3.hxx>
+#include <gp_Circ.hxx>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -67,7 +66,8 @@ void write_step(const TopoDS_Shape& shape, const fs::path& path, const char* uni
   Interface_Static::SetCVal("write.step.schema", "AP214IS");
   Interface_Static::SetCVal("write.step.unit", unit);
   STEPControl_Writer writer;
-  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone || writer.Write(path.string().c_str()) != IFSelect_RetDone) {
+  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone ||
+      writer.Write(path.string().c_str()) != IFSelect_RetDone) {
     throw std::runtime_error("cannot write " + path.string());
   }
 }
@@ -77,18 +77,22 @@ void write_iges(const TopoDS_Shape& shape, const fs::path& path) {
   IGESControl_Writer writer("MM", 1);  // B-rep mode: faces keep their trimming loops
   writer.AddShape(shape);
   writer.ComputeModel();
-  if (!writer.Write(path.string().c_str())) throw std::runtime_error("cannot write " + path.string());
+  if (!writer.Write(path.string().c_str()))
+    throw std::runtime_error("cannot write " + path.string());
 }
 
-TopoDS_Face face_of(const Handle(Geom_Surface)& surface, double u0, double u1, double v0, double v1) {
+TopoDS_Face face_of(const Handle(Geom_Surface) & surface, double u0, double u1, double v0,
+                    double v1) {
   BRepBuilderAPI_MakeFace make(surface, u0, u1, v0, v1, 1e-7);
   if (!make.IsDone()) throw std::runtime_error("cannot make a face");
   return make.Face();
 }
 
-TopoDS_Shape cut_holes_z(TopoDS_Shape shape, const std::vector<std::array<double, 3>>& holes, double z0, double height) {
+TopoDS_Shape cut_holes_z(TopoDS_Shape shape, const std::vector<std::array<double, 3>>& holes,
+                         double z0, double height) {
   for (const auto& [x, y, r] : holes) {
-    const TopoDS_Shape tool = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, z0), gp::DZ()), r, height).Shape();
+    const TopoDS_Shape tool =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, z0), gp::DZ()), r, height).Shape();
     BRepAlgoAPI_Cut cut(shape, tool);
     if (!cut.IsDone()) throw std::runtime_error("cannot cut a hole");
     shape = cut.Shape();
@@ -104,8 +108,12 @@ TopoDS_Face z_section(double l1, double l2, double l3, double r, double t) {
   // arc about (l1+2rm, rm+l2) to (l1+2rm, 2rm+l2), then l3 along +x.
   const auto pnt = [](double x, double z) { return gp_Pnt(x, 0.0, z); };
   BRepBuilderAPI_MakeWire wire;
-  const auto line = [&](gp_Pnt a, gp_Pnt b) { wire.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(a, b).Value()).Edge()); };
-  const auto arc = [&](gp_Pnt a, gp_Pnt m, gp_Pnt b) { wire.Add(BRepBuilderAPI_MakeEdge(GC_MakeArcOfCircle(a, m, b).Value()).Edge()); };
+  const auto line = [&](gp_Pnt a, gp_Pnt b) {
+    wire.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(a, b).Value()).Edge());
+  };
+  const auto arc = [&](gp_Pnt a, gp_Pnt m, gp_Pnt b) {
+    wire.Add(BRepBuilderAPI_MakeEdge(GC_MakeArcOfCircle(a, m, b).Value()).Edge());
+  };
   const double h = 0.5 * t, s = std::sqrt(0.5);
   const double cx1 = l1, cz1 = rm, cx2 = l1 + 2 * rm, cz2 = rm + l2;
   // The side on the left of the path (towards +z at the start): inner at bend 1, outer at 2.
@@ -155,7 +163,8 @@ TopoDS_Face strip_section(const std::vector<Piece>& pieces, double t) {
     } else {
       // The middle line turns about a centre at the middle radius on the inside.
       const double rm = piece.radius + 0.5 * t, side = piece.angle > 0 ? 1.0 : -1.0;
-      const double cx = p.x - side * rm * std::sin(p.heading), cz = p.z + side * rm * std::cos(p.heading);
+      const double cx = p.x - side * rm * std::sin(p.heading),
+                   cz = p.z + side * rm * std::cos(p.heading);
       p.heading += piece.angle;
       p.x = cx + side * rm * std::sin(p.heading);
       p.z = cz - side * rm * std::cos(p.heading);
@@ -179,7 +188,8 @@ TopoDS_Face strip_section(const std::vector<Piece>& pieces, double t) {
       m.heading = 0.5 * (a.heading + b.heading);
       if (pieces[i].length == 0.0) {  // the middle of the arc, on the side
         const double rm = pieces[i].radius + 0.5 * t, side = pieces[i].angle > 0 ? 1.0 : -1.0;
-        const double cx = a.x - side * rm * std::sin(a.heading), cz = a.z + side * rm * std::cos(a.heading);
+        const double cx = a.x - side * rm * std::sin(a.heading),
+                     cz = a.z + side * rm * std::cos(a.heading);
         m.x = cx + side * rm * std::sin(m.heading);
         m.z = cz - side * rm * std::cos(m.heading);
       }
@@ -198,7 +208,8 @@ TopoDS_Face strip_section(const std::vector<Piece>& pieces, double t) {
 // K-factors of one bend of inner radius r in sheet t, by each rule the tests use: values,
 // DIN 6935 (k = 0.65 + 0.5 log10(r / t) below r / t 5, else 1, in units of t / 2) and the
 // table below, linear between its rows and held beyond its ends.
-const std::vector<std::array<double, 2>> kTable = {{0.0, 0.3}, {0.5, 0.33}, {1.0, 0.38}, {2.0, 0.42}, {4.0, 0.46}};
+const std::vector<std::array<double, 2>> kTable = {
+    {0.0, 0.3}, {0.5, 0.33}, {1.0, 0.38}, {2.0, 0.42}, {4.0, 0.46}};
 
 std::map<std::string, double> k_factors(double r, double t) {
   const double ratio = r / t;
@@ -206,7 +217,8 @@ std::map<std::string, double> k_factors(double r, double t) {
   if (ratio <= kTable.front()[0]) table = kTable.front()[1];
   for (size_t i = 1; i < kTable.size(); ++i) {
     if (ratio > kTable[i - 1][0] && ratio <= kTable[i][0]) {
-      table = kTable[i - 1][1] + (kTable[i][1] - kTable[i - 1][1]) * (ratio - kTable[i - 1][0]) / (kTable[i][0] - kTable[i - 1][0]);
+      table = kTable[i - 1][1] + (kTable[i][1] - kTable[i - 1][1]) * (ratio - kTable[i - 1][0]) /
+                                     (kTable[i][0] - kTable[i - 1][0]);
     }
   }
   std::map<std::string, double> k = {{"k0.33", 0.33}, {"k0.42", 0.42}, {"table", table}};
@@ -221,9 +233,12 @@ json strip_flat_length(const std::vector<Piece>& pieces, double t) {
   for (const Piece& piece : pieces) {
     const auto k = k_factors(piece.radius, t);
     for (auto& [rule, sum] : length) {
-      if (piece.length > 0.0) sum += piece.length;
-      else if (k.count(rule)) sum += std::abs(piece.angle) * (piece.radius + k.at(rule) * t);
-      else sum = std::nan("");  // DIN 6935 has no K at r = 0
+      if (piece.length > 0.0)
+        sum += piece.length;
+      else if (k.count(rule))
+        sum += std::abs(piece.angle) * (piece.radius + k.at(rule) * t);
+      else
+        sum = std::nan("");  // DIN 6935 has no K at r = 0
     }
   }
   json out = json::object();
@@ -249,24 +264,36 @@ int main(int argc, char** argv) {
   // 1. Cylinder patch: radius 50, 90 degrees, length 100. Flat: 25 pi x 100 rectangle.
   {
     const double r = 50, phi = M_PI / 2, l = 100;
-    const TopoDS_Face face = face_of(new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), r), 0, phi, 0, l);
+    const TopoDS_Face face =
+        face_of(new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), r), 0, phi, 0, l);
     write_step(face, out / "cylinder_patch.step");
     expected["cylinder_patch.step"] = {
-        {"what", "cylinder patch, R 50 mm, 90 degrees, 100 mm long"}, {"kind", "surface"},
-        {"area", r * phi * l}, {"boundary_loops", 1}, {"faces", 1},
+        {"what", "cylinder patch, R 50 mm, 90 degrees, 100 mm long"},
+        {"kind", "surface"},
+        {"area", r * phi * l},
+        {"boundary_loops", 1},
+        {"faces", 1},
         {"flat", {{"shape", "rectangle"}, {"width", r * phi}, {"height", l}}}};
   }
   // 2. Cone patch: half-angle 30 degrees, slant 50..100 from the apex, 120 degrees around.
   //    Flat: annular sector of radii 50 and 100 and angle 120 deg * sin 30 = 60 deg.
   {
     const double alpha = M_PI / 6, s1 = 50, s2 = 100, phi = 2 * M_PI / 3;
-    const Handle(Geom_ConicalSurface) cone = new Geom_ConicalSurface(gp_Ax3(gp::XOY()), alpha, s1 * std::sin(alpha));
+    const Handle(Geom_ConicalSurface) cone =
+        new Geom_ConicalSurface(gp_Ax3(gp::XOY()), alpha, s1 * std::sin(alpha));
     const TopoDS_Face face = face_of(cone, 0, phi, 0, s2 - s1);
     write_step(face, out / "cone_patch.step");
     expected["cone_patch.step"] = {
-        {"what", "cone patch, half-angle 30 deg, slant radii 50 and 100 mm, 120 deg around"}, {"kind", "surface"},
-        {"area", 0.5 * phi * std::sin(alpha) * (s2 * s2 - s1 * s1)}, {"boundary_loops", 1}, {"faces", 1},
-        {"flat", {{"shape", "annular sector"}, {"inner_radius", s1}, {"outer_radius", s2}, {"angle_deg", phi * std::sin(alpha) * 180 / M_PI}}}};
+        {"what", "cone patch, half-angle 30 deg, slant radii 50 and 100 mm, 120 deg around"},
+        {"kind", "surface"},
+        {"area", 0.5 * phi * std::sin(alpha) * (s2 * s2 - s1 * s1)},
+        {"boundary_loops", 1},
+        {"faces", 1},
+        {"flat",
+         {{"shape", "annular sector"},
+          {"inner_radius", s1},
+          {"outer_radius", s2},
+          {"angle_deg", phi * std::sin(alpha) * 180 / M_PI}}}};
   }
   // 3. Z-bent sheet-metal bracket solid: t 2, inner radius 3, flanges 30 / 25 / 35, width
   //    40, two 90 degree bends turning opposite ways, a hole of diameter 8 in each end flange.
@@ -287,12 +314,23 @@ int main(int argc, char** argv) {
       if (k == 0.5) area_k = w * length - 2 * M_PI * hole * hole;
     }
     expected["bracket_z.step"] = {
-        {"what", "Z-bent sheet-metal bracket solid, t 2, inner radius 3, flanges 30/25/35, width 40, two 8 mm holes"},
-        {"kind", "sheet solid"}, {"thickness", t}, {"inner_radius", r}, {"bend_angle_deg", 90}, {"bends", 2},
-        {"flanges", {l1, l2, l3}}, {"width", w}, {"hole_diameter", 2 * hole}, {"holes", 2},
-        {"flat_length", flat_length}, {"neutral_area_k0.5", area_k},
+        {"what",
+         "Z-bent sheet-metal bracket solid, t 2, inner radius 3, flanges 30/25/35, width 40, two 8 "
+         "mm holes"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"inner_radius", r},
+        {"bend_angle_deg", 90},
+        {"bends", 2},
+        {"flanges", {l1, l2, l3}},
+        {"width", w},
+        {"hole_diameter", 2 * hole},
+        {"holes", 2},
+        {"flat_length", flat_length},
+        {"neutral_area_k0.5", area_k},
         {"neutral_area_k0.3", w * flat_length["k0.3"].get<double>() - 2 * M_PI * hole * hole},
-        {"boundary_loops", 3}, {"solid_area", area_of(solid)}};
+        {"boundary_loops", 3},
+        {"solid_area", area_of(solid)}};
   }
   // 4. Doubly curved B-spline panel 200 x 150 with two round holes, as STEP and IGES. No
   //    closed-form area: the exact B-rep area (OpenCASCADE surface integration) is recorded.
@@ -304,14 +342,20 @@ int main(int argc, char** argv) {
         grid(i, j) = gp_Pnt(x, y, 40 - 0.0025 * x * x - 0.003 * y * y + 0.0008 * x * y);
       }
     }
-    const Handle(Geom_BSplineSurface) surface = GeomAPI_PointsToBSplineSurface(grid, 3, 3, GeomAbs_C2, 1e-6).Surface();
+    const Handle(Geom_BSplineSurface) surface =
+        GeomAPI_PointsToBSplineSurface(grid, 3, 3, GeomAbs_C2, 1e-6).Surface();
     double u0, u1, v0, v1;
     surface->Bounds(u0, u1, v0, v1);
-    const TopoDS_Shape panel = cut_holes_z(face_of(surface, u0, u1, v0, v1), {{-45, 10, 12}, {50, -20, 8}}, -50, 200);
+    const TopoDS_Shape panel =
+        cut_holes_z(face_of(surface, u0, u1, v0, v1), {{-45, 10, 12}, {50, -20, 8}}, -50, 200);
     write_step(panel, out / "bspline_panel.step");
     write_iges(panel, out / "bspline_panel.igs");
-    const json entry = {{"what", "doubly curved B-spline panel 200 x 150 mm with holes of diameter 24 and 16"},
-                        {"kind", "surface"}, {"area", area_of(panel)}, {"boundary_loops", 3}, {"faces", 1}};
+    const json entry = {
+        {"what", "doubly curved B-spline panel 200 x 150 mm with holes of diameter 24 and 16"},
+        {"kind", "surface"},
+        {"area", area_of(panel)},
+        {"boundary_loops", 3},
+        {"faces", 1}};
     expected["bspline_panel.step"] = entry;
     expected["bspline_panel.igs"] = entry;
   }
@@ -319,11 +363,16 @@ int main(int argc, char** argv) {
   //    without a seam cut. Flat (after a cut along a generatrix): 60 pi x 80 rectangle.
   {
     const double r = 30, l = 80;
-    const TopoDS_Face face = face_of(new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), r), 0, 2 * M_PI, 0, l);
+    const TopoDS_Face face =
+        face_of(new Geom_CylindricalSurface(gp_Ax3(gp::XOY()), r), 0, 2 * M_PI, 0, l);
     write_step(face, out / "closed_tube.step");
-    expected["closed_tube.step"] = {{"what", "closed tube, R 30 mm, 80 mm long, open ends"}, {"kind", "surface"},
-                                    {"area", 2 * M_PI * r * l}, {"boundary_loops", 2}, {"faces", 1},
-                                    {"flat", {{"shape", "rectangle"}, {"width", 2 * M_PI * r}, {"height", l}}}};
+    expected["closed_tube.step"] = {
+        {"what", "closed tube, R 30 mm, 80 mm long, open ends"},
+        {"kind", "surface"},
+        {"area", 2 * M_PI * r * l},
+        {"boundary_loops", 2},
+        {"faces", 1},
+        {"flat", {{"shape", "rectangle"}, {"width", 2 * M_PI * r}, {"height", l}}}};
   }
   // 6. Multi-face shell: a U-channel of two 40 mm walls and a half cylinder R 20, 60 long,
   //    written as three separate faces (not sewn). Flat: (80 + 20 pi) x 60 rectangle.
@@ -333,23 +382,35 @@ int main(int argc, char** argv) {
     TopoDS_Compound compound;
     builder.MakeCompound(compound);
     // The half cylinder (axis y) spans x in [-r, r] below z = 0; walls rise from its ends.
-    builder.Add(compound, face_of(new Geom_CylindricalSurface(gp_Ax3(gp::Origin(), gp::DY(), gp::DX()), r), 0, M_PI, 0, l));
-    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(r, 0, 0), gp::DX(), gp::DY())), 0, l, 0, wall));
-    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(-r, 0, 0), gp::DX(), gp::DY())), 0, l, 0, wall));
+    builder.Add(compound,
+                face_of(new Geom_CylindricalSurface(gp_Ax3(gp::Origin(), gp::DY(), gp::DX()), r), 0,
+                        M_PI, 0, l));
+    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(r, 0, 0), gp::DX(), gp::DY())), 0, l,
+                                  0, wall));
+    builder.Add(compound, face_of(new Geom_Plane(gp_Ax3(gp_Pnt(-r, 0, 0), gp::DX(), gp::DY())), 0,
+                                  l, 0, wall));
     write_step(compound, out / "u_channel_faces.step");
     expected["u_channel_faces.step"] = {
-        {"what", "U-channel: half cylinder R 20 plus two 40 mm walls, 60 long, three unsewn faces"}, {"kind", "surface"},
-        {"area", (2 * wall + M_PI * r) * l}, {"boundary_loops", 1}, {"faces", 3},
+        {"what", "U-channel: half cylinder R 20 plus two 40 mm walls, 60 long, three unsewn faces"},
+        {"kind", "surface"},
+        {"area", (2 * wall + M_PI * r) * l},
+        {"boundary_loops", 1},
+        {"faces", 3},
         {"flat", {{"shape", "rectangle"}, {"width", 2 * wall + M_PI * r}, {"height", l}}}};
   }
   // 7. A plate written in inches: 4 in x 2 in with a 1 in hole (101.6 x 50.8 mm, 25.4 mm).
   {
     const double a = 101.6, b = 50.8, r = 12.7;
-    const TopoDS_Shape plate = cut_holes_z(face_of(new Geom_Plane(gp_Ax3(gp::XOY())), 0, a, 0, b), {{a / 2, b / 2, r}}, -5, 10);
+    const TopoDS_Shape plate = cut_holes_z(face_of(new Geom_Plane(gp_Ax3(gp::XOY())), 0, a, 0, b),
+                                           {{a / 2, b / 2, r}}, -5, 10);
     write_step(plate, out / "plate_inch.step", "INCH");
-    expected["plate_inch.step"] = {{"what", "flat plate 4 x 2 in with a 1 in hole, file unit inch"}, {"kind", "surface"},
-                                   {"file_unit", "INCH"}, {"area", a * b - M_PI * r * r}, {"boundary_loops", 2},
-                                   {"faces", 1}, {"bbox_mm", {a, b, 0.0}}};
+    expected["plate_inch.step"] = {{"what", "flat plate 4 x 2 in with a 1 in hole, file unit inch"},
+                                   {"kind", "surface"},
+                                   {"file_unit", "INCH"},
+                                   {"area", a * b - M_PI * r * r},
+                                   {"boundary_loops", 2},
+                                   {"faces", 1},
+                                   {"bbox_mm", {a, b, 0.0}}};
   }
   // 8. A block: a solid that is not a sheet, to be refused.
   {
@@ -369,23 +430,38 @@ int main(int argc, char** argv) {
     };
     const double q = M_PI / 2;
     const std::vector<Strip> strips = {
-        {"strip_z.step", "Z profile, t 1.5, inner radius 2, flanges 40/30/50", 1.5,
+        {"strip_z.step",
+         "Z profile, t 1.5, inner radius 2, flanges 40/30/50",
+         1.5,
          {{40}, {0, q, 2}, {30}, {0, -q, 2}, {50}}},
-        {"strip_hat.step", "hat section, t 1, inner radius 1.5, flanges 20/25/40/25/20", 1.0,
+        {"strip_hat.step",
+         "hat section, t 1, inner radius 1.5, flanges 20/25/40/25/20",
+         1.0,
          {{20}, {0, q, 1.5}, {25}, {0, -q, 1.5}, {40}, {0, -q, 1.5}, {25}, {0, q, 1.5}, {20}}},
-        {"strip_odd_angles.step", "45 and 120 degree bends, t 2, inner radius 3, flanges 50/40/60", 2.0,
+        {"strip_odd_angles.step",
+         "45 and 120 degree bends, t 2, inner radius 3, flanges 50/40/60",
+         2.0,
          {{50}, {0, M_PI / 4, 3}, {40}, {0, -2 * M_PI / 3, 3}, {60}}},
-        {"strip_sharp.step", "two sharp bends (inner radius 0) both ways, t 2, flanges 30/40/30", 2.0,
+        {"strip_sharp.step",
+         "two sharp bends (inner radius 0) both ways, t 2, flanges 30/40/30",
+         2.0,
          {{30}, {0, q, 0}, {40}, {0, -q, 0}, {30}}},
-        {"strip_hem.step", "a hem: 180 degree bend, t 1, inner radius 1, flanges 60/25", 1.0,
+        {"strip_hem.step",
+         "a hem: 180 degree bend, t 1, inner radius 1, flanges 60/25",
+         1.0,
          {{60}, {0, M_PI, 1}, {25}}},
     };
     for (const Strip& strip : strips) {
       const double w = 30;
-      const TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(strip.pieces, strip.t), gp_Vec(0, w, 0)).Shape();
+      const TopoDS_Shape solid =
+          BRepPrimAPI_MakePrism(strip_section(strip.pieces, strip.t), gp_Vec(0, w, 0)).Shape();
       write_step(solid, out / strip.file);
-      expected[strip.file] = {{"what", strip.what}, {"kind", "sheet solid"}, {"thickness", strip.t}, {"width", w},
-                              {"flat_length", strip_flat_length(strip.pieces, strip.t)}, {"k_table", kTable}};
+      expected[strip.file] = {{"what", strip.what},
+                              {"kind", "sheet solid"},
+                              {"thickness", strip.t},
+                              {"width", w},
+                              {"flat_length", strip_flat_length(strip.pieces, strip.t)},
+                              {"k_table", kTable}};
     }
     // The flange with a hole of diameter 10 through its bend (inner radius 4, t 2, 90
     // degrees), centred on the bend's middle along its normal: the outline stays whole.
@@ -395,13 +471,20 @@ int main(int argc, char** argv) {
     const double rm = r + 0.5 * t, s = std::sqrt(0.5);
     const gp_Pnt middle(40 + rm * s, w / 2, rm - rm * s);
     const gp_Dir normal(-s, 0, s);
-    const TopoDS_Shape tool = BRepPrimAPI_MakeCylinder(gp_Ax2(middle.Translated(gp_Vec(normal) * -10), normal), 5, 20).Shape();
+    const TopoDS_Shape tool =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(middle.Translated(gp_Vec(normal) * -10), normal), 5, 20)
+            .Shape();
     solid = BRepAlgoAPI_Cut(solid, tool).Shape();
     write_step(solid, out / "strip_hole_across_bend.step");
     expected["strip_hole_across_bend.step"] = {
-        {"what", "90 degree flange, t 2, inner radius 4, flanges 40/35, a 10 mm hole through its bend"},
-        {"kind", "sheet solid"}, {"thickness", t}, {"width", w}, {"holes", 1},
-        {"flat_length", strip_flat_length(pieces, t)}, {"k_table", kTable}};
+        {"what",
+         "90 degree flange, t 2, inner radius 4, flanges 40/35, a 10 mm hole through its bend"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", w},
+        {"holes", 1},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable}};
   }
 
   // 10. A tray: a 120 x 80 base, t 1.5, with a 20 mm flange bent up 90 degrees (inner radius
@@ -418,9 +501,13 @@ int main(int argc, char** argv) {
       gp_Pnt start;
       double turn;  // about z: the direction the flange's base runs away from the base
       double along;
-    } sides[] = {{gp_Pnt(a, 0, 0), 0.0, b}, {gp_Pnt(a, b, 0), M_PI / 2, a}, {gp_Pnt(0, b, 0), M_PI, b}, {gp_Pnt(0, 0, 0), 3 * M_PI / 2, a}};
+    } sides[] = {{gp_Pnt(a, 0, 0), 0.0, b},
+                 {gp_Pnt(a, b, 0), M_PI / 2, a},
+                 {gp_Pnt(0, b, 0), M_PI, b},
+                 {gp_Pnt(0, 0, 0), 3 * M_PI / 2, a}};
     for (const auto& s : sides) {
-      TopoDS_Shape flange = BRepPrimAPI_MakePrism(strip_section(side, t), gp_Vec(0, s.along, 0)).Shape();
+      TopoDS_Shape flange =
+          BRepPrimAPI_MakePrism(strip_section(side, t), gp_Vec(0, s.along, 0)).Shape();
       gp_Trsf turn, move;
       turn.SetRotation(gp::OZ(), s.turn);
       move.SetTranslation(gp_Vec(s.start.XYZ()));
@@ -431,7 +518,8 @@ int main(int argc, char** argv) {
     fuse.Build();
     if (!fuse.IsDone()) throw std::runtime_error("cannot fuse the tray");
     TopoDS_Shape tray = fuse.Shape();
-    ShapeUpgrade_UnifySameDomain unify(tray, true, true, true);  // the base and its flanges' feet: one face each
+    ShapeUpgrade_UnifySameDomain unify(tray, true, true,
+                                       true);  // the base and its flanges' feet: one face each
     unify.Build();
     tray = cut_holes_z(unify.Shape(), {{35, 40, 6}, {85, 40, 6}}, -5, 10);
     write_step(tray, out / "tray.step");
@@ -441,9 +529,15 @@ int main(int argc, char** argv) {
       length[rule] = a + 2 * flange;
       width[rule] = b + 2 * flange;
     }
-    expected["tray.step"] = {{"what", "tray 120 x 80, t 1.5, four 20 mm flanges (inner radius 2), open corners, two 12 mm holes"},
-                             {"kind", "sheet solid"}, {"thickness", t}, {"holes", 2}, {"flat_length", length},
-                             {"flat_width", width}, {"k_table", kTable}};
+    expected["tray.step"] = {{"what",
+                              "tray 120 x 80, t 1.5, four 20 mm flanges (inner radius 2), open "
+                              "corners, two 12 mm holes"},
+                             {"kind", "sheet solid"},
+                             {"thickness", t},
+                             {"holes", 2},
+                             {"flat_length", length},
+                             {"flat_width", width},
+                             {"k_table", kTable}};
   }
 
   // 11. A conical bend: t 2, its inside a cone of half-angle 5 degrees about z (apex at the
@@ -453,11 +547,14 @@ int main(int argc, char** argv) {
   //     the bend's inner radius at its middle (slant 120: 120 tan(5 deg)).
   {
     const double alpha = 5 * M_PI / 180, s0 = 100, s1 = 140, t = 2, phi = M_PI / 2, l = 30;
-    const gp_Vec generator(std::sin(alpha), 0, std::cos(alpha)), normal(std::cos(alpha), 0, -std::sin(alpha));
-    const gp_Pnt a(gp::Origin().Translated(generator * s0)), b(gp::Origin().Translated(generator * s1));
+    const gp_Vec generator(std::sin(alpha), 0, std::cos(alpha)),
+        normal(std::cos(alpha), 0, -std::sin(alpha));
+    const gp_Pnt a(gp::Origin().Translated(generator * s0)),
+        b(gp::Origin().Translated(generator * s1));
     const gp_Pnt c = b.Translated(normal * t), d = a.Translated(normal * t);
     BRepBuilderAPI_MakeWire quad;
-    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, d}, std::pair{d, a}}) {
+    for (const auto& [p, q] :
+         {std::pair{a, b}, std::pair{b, c}, std::pair{c, d}, std::pair{d, a}}) {
       quad.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p, q).Value()).Edge());
     }
     const TopoDS_Face section = BRepBuilderAPI_MakeFace(quad.Wire(), true).Face();
@@ -466,7 +563,9 @@ int main(int argc, char** argv) {
     TopTools_ListOfShape arguments, tools;
     arguments.Append(BRepPrimAPI_MakeRevol(section, gp::OZ(), phi).Shape());
     tools.Append(BRepPrimAPI_MakePrism(section, gp_Vec(0, -l, 0)).Shape());
-    tools.Append(BRepPrimAPI_MakePrism(BRepBuilderAPI_Transform(section, turn).Shape(), gp_Vec(-l, 0, 0)).Shape());
+    tools.Append(
+        BRepPrimAPI_MakePrism(BRepBuilderAPI_Transform(section, turn).Shape(), gp_Vec(-l, 0, 0))
+            .Shape());
     BRepAlgoAPI_Fuse fuse;
     fuse.SetArguments(arguments);
     fuse.SetTools(tools);
@@ -478,10 +577,16 @@ int main(int argc, char** argv) {
     json area = json::object();
     for (const auto& [rule, k] : k_factors(0.5 * (s0 + s1) * std::tan(alpha), t)) {
       const double shift = k * t / std::tan(alpha);
-      area[rule] = 2 * l * (s1 - s0) + 0.5 * phi * std::sin(alpha) * (std::pow(s1 + shift, 2) - std::pow(s0 + shift, 2));
+      area[rule] = 2 * l * (s1 - s0) + 0.5 * phi * std::sin(alpha) *
+                                           (std::pow(s1 + shift, 2) - std::pow(s0 + shift, 2));
     }
-    expected["cone_bend.step"] = {{"what", "conical bend, t 2, half-angle 5 deg, slants 100 to 140, 90 deg about its axis, 30 mm flanges"},
-                                  {"kind", "sheet solid"}, {"thickness", t}, {"flat_area", area}, {"k_table", kTable}};
+    expected["cone_bend.step"] = {{"what",
+                                   "conical bend, t 2, half-angle 5 deg, slants 100 to 140, 90 deg "
+                                   "about its axis, 30 mm flanges"},
+                                  {"kind", "sheet solid"},
+                                  {"thickness", t},
+                                  {"flat_area", area},
+                                  {"k_table", kTable}};
   }
 
   // 12. A panel with a flange, as three surfaces: a B-spline panel z = y^2 / 500 over 100 x 60
@@ -497,7 +602,8 @@ int main(int argc, char** argv) {
         grid(i, j) = gp_Pnt(x, y, c * y * y);
       }
     }
-    const Handle(Geom_BSplineSurface) panel = GeomAPI_PointsToBSplineSurface(grid, 3, 3, GeomAbs_C2, 1e-9).Surface();
+    const Handle(Geom_BSplineSurface) panel =
+        GeomAPI_PointsToBSplineSurface(grid, 3, 3, GeomAbs_C2, 1e-9).Surface();
     double u0, u1, v0, v1;
     panel->Bounds(u0, u1, v0, v1);
     BRep_Builder builder;
@@ -505,15 +611,26 @@ int main(int argc, char** argv) {
     builder.MakeCompound(compound);
     builder.Add(compound, face_of(panel, u0, u1, v0, v1));
     // Axis along x at (y, z) = (0, -r); u = 0 is the panel's edge, u = pi/2 the flange's top.
-    builder.Add(compound, face_of(new Geom_CylindricalSurface(gp_Ax3(gp_Pnt(0, 0, -r), gp::DX(), gp::DZ()), r), 0, M_PI / 2, 0, a));
-    builder.Add(compound, BRepBuilderAPI_MakeFace(BRepBuilderAPI_MakePolygon(gp_Pnt(0, -r, -r), gp_Pnt(a, -r, -r), gp_Pnt(a, -r, -r - h),
-                                                                            gp_Pnt(0, -r, -r - h), true).Wire()).Face());
+    builder.Add(compound, face_of(new Geom_CylindricalSurface(
+                                      gp_Ax3(gp_Pnt(0, 0, -r), gp::DX(), gp::DZ()), r),
+                                  0, M_PI / 2, 0, a));
+    builder.Add(compound,
+                BRepBuilderAPI_MakeFace(
+                    BRepBuilderAPI_MakePolygon(gp_Pnt(0, -r, -r), gp_Pnt(a, -r, -r),
+                                               gp_Pnt(a, -r, -r - h), gp_Pnt(0, -r, -r - h), true)
+                        .Wire())
+                    .Face());
     write_step(compound, out / "panel_flange_faces.step");
-    const double k = 2 * c;  // the parabola's arc length: y/2 sqrt(1 + k^2 y^2) + asinh(k y) / (2 k)
+    const double k =
+        2 * c;  // the parabola's arc length: y/2 sqrt(1 + k^2 y^2) + asinh(k y) / (2 k)
     const double arc = 0.5 * b * std::sqrt(1 + k * k * b * b) + std::asinh(k * b) / (2 * k);
     expected["panel_flange_faces.step"] = {
-        {"what", "B-spline panel z = y^2/500 over 100 x 60, a cylinder bend R 10 and a 20 mm flange, three unsewn faces"},
-        {"kind", "surface"}, {"faces", 3}, {"flat", {{"shape", "rectangle"}, {"width", a}, {"height", arc + M_PI / 2 * r + h}}}};
+        {"what",
+         "B-spline panel z = y^2/500 over 100 x 60, a cylinder bend R 10 and a 20 mm flange, three "
+         "unsewn faces"},
+        {"kind", "surface"},
+        {"faces", 3},
+        {"flat", {{"shape", "rectangle"}, {"width", a}, {"height", arc + M_PI / 2 * r + h}}}};
   }
 
   std::ofstream(out / "expected.json") << expected.dump(2) << "\n";

@@ -19,14 +19,16 @@ namespace {
 // tells that the test is skipped.
 void missing(const std::string& what, const std::string& ci_hint, const std::string& skip_hint) {
   const char* ci = std::getenv("CI");
-  if (ci != nullptr && std::string(ci) == "true") FAIL(what << " is missing; CI must have it " << ci_hint);
+  if (ci != nullptr && std::string(ci) == "true")
+    FAIL(what << " is missing; CI must have it " << ci_hint);
   WARN("skipped: " << what << " is missing (" << skip_hint << ")");
 }
 
 // A folder beside the checkout.
 std::optional<fs::path> shared_folder(const fs::path& dir, const char* what) {
   if (fs::is_directory(dir)) return dir;
-  missing(std::string("the ") + what + " folder " + dir.string(), "beside the checkout", "it lives beside the checkout");
+  missing(std::string("the ") + what + " folder " + dir.string(), "beside the checkout",
+          "it lives beside the checkout");
   return std::nullopt;
 }
 
@@ -42,9 +44,13 @@ std::optional<fs::path> chromium() {
   return std::nullopt;
 }
 
-std::optional<fs::path> cad_data_dir() { return shared_folder(BLANKFLAT_CAD_DATA_DIR, "real parts"); }
+std::optional<fs::path> cad_data_dir() {
+  return shared_folder(BLANKFLAT_CAD_DATA_DIR, "real parts");
+}
 
-std::optional<fs::path> crash_data_dir() { return shared_folder(BLANKFLAT_CRASH_DATA_DIR, "OpenCASCADE crashers"); }
+std::optional<fs::path> crash_data_dir() {
+  return shared_folder(BLANKFLAT_CRASH_DATA_DIR, "OpenCASCADE crashers");
+}
 
 fs::path samples_dir() { return fs::path(BLANKFLAT_SOURCE_DIR) / "samples"; }
 
@@ -59,9 +65,10 @@ std::string python() { return BLANKFLAT_PYTHON; }
 
 nlohmann::json read_dxf(const fs::path& dxf) {
   std::string out;
-  const int rc = run(python() + " " + quoted(samples_dir().parent_path() / "tests" / "dxf_roundtrip.py") + " " +
-                         quoted(dxf) + " 2>/dev/null",
-                     &out);
+  const int rc =
+      run(python() + " " + quoted(samples_dir().parent_path() / "tests" / "dxf_roundtrip.py") +
+              " " + quoted(dxf) + " 2>/dev/null",
+          &out);
   INFO(out);
   REQUIRE(rc == 0);
   return nlohmann::json::parse(out);
@@ -118,7 +125,8 @@ Image read_png(const std::filesystem::path& p) {
   const size_t stride = channels * static_cast<size_t>(image.width);
   std::vector<unsigned char> raw(static_cast<size_t>(image.height) * (stride + 1));
   uLongf size = raw.size();
-  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) == Z_OK);
+  REQUIRE(uncompress(raw.data(), &size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) ==
+          Z_OK);
   REQUIRE(size == raw.size());
   // Each row starts with its filter: none, sub, up, average or Paeth (PNG specification, 9).
   std::vector<int> previous(stride, 0), row(stride);

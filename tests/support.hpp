@@ -47,7 +47,9 @@ nlohmann::json read_dxf(const std::filesystem::path& dxf);
 struct Image {
   int width = 0, height = 0;
   std::vector<std::array<int, 4>> rgba;  ///< rows from the top; alpha 0 is background
-  const std::array<int, 4>& at(int x, int y) const { return rgba[static_cast<size_t>(y) * width + x]; }
+  const std::array<int, 4>& at(int x, int y) const {
+    return rgba[static_cast<size_t>(y) * width + x];
+  }
 };
 Image read_png(const std::filesystem::path& p);
 

@@ -55,7 +55,8 @@ bool consistently_oriented(const TriMesh& m) {
 double longest_edge(const TriMesh& m) {
   double longest = 0.0;
   for (int t = 0; t < m.triangle_count(); ++t) {
-    for (int j = 0; j < 3; ++j) longest = std::max(longest, (m.V.row(m.F(t, j)) - m.V.row(m.F(t, (j + 1) % 3))).norm());
+    for (int j = 0; j < 3; ++j)
+      longest = std::max(longest, (m.V.row(m.F(t, j)) - m.V.row(m.F(t, (j + 1) % 3))).norm());
   }
   return longest;
 }
@@ -74,8 +75,9 @@ std::string refusal(const fs::path& path, const CadOptions& options = {}) {
 TEST_CASE("every sample reads into a consistently oriented mesh of its analytic area", "[cad]") {
   // Chordal error of a surface of radius R is about deflection/(3R) in length and area; the
   // smallest radius here is 20 mm, so 2e-4 is a safe bound at the default 0.005 mm.
-  for (const char* name : {"cylinder_patch.step", "cone_patch.step", "closed_tube.step", "u_channel_faces.step",
-                           "plate_inch.step", "bspline_panel.step", "bspline_panel.igs"}) {
+  for (const char* name :
+       {"cylinder_patch.step", "cone_patch.step", "closed_tube.step", "u_channel_faces.step",
+        "plate_inch.step", "bspline_panel.step", "bspline_panel.igs"}) {
     INFO(name);
     const nlohmann::json& e = expected().at(name);
     const CadSheet sheet = load_sheet(test::samples_dir() / name);
@@ -95,7 +97,8 @@ TEST_CASE("every sample reads into a consistently oriented mesh of its analytic 
   }
 }
 
-TEST_CASE("cylinder patch: tagged circle edges, edge length limit, flat width from the mesh", "[cad]") {
+TEST_CASE("cylinder patch: tagged circle edges, edge length limit, flat width from the mesh",
+          "[cad]") {
   const CadSheet sheet = load_sheet(test::samples_dir() / "cylinder_patch.step");
   const TriMesh& m = sheet.mesh;
   // The two boundary arcs are circles of radius 50 about the z axis; the straight sides lines.
@@ -131,7 +134,8 @@ TEST_CASE("cylinder patch: tagged circle edges, edge length limit, flat width fr
 
 TEST_CASE("a part written in inches reads in millimetres", "[cad]") {
   const CadSheet sheet = load_sheet(test::samples_dir() / "plate_inch.step");
-  const Eigen::Vector3d extent = sheet.mesh.V.colwise().maxCoeff() - sheet.mesh.V.colwise().minCoeff();
+  const Eigen::Vector3d extent =
+      sheet.mesh.V.colwise().maxCoeff() - sheet.mesh.V.colwise().minCoeff();
   CHECK(extent.x() == Approx(101.6).epsilon(1e-9));
   CHECK(extent.y() == Approx(50.8).epsilon(1e-9));
   const CadInfo info = describe(test::samples_dir() / "plate_inch.step");
@@ -139,7 +143,8 @@ TEST_CASE("a part written in inches reads in millimetres", "[cad]") {
   CHECK(info.bbox_max[0] - info.bbox_min[0] == Approx(101.6).epsilon(1e-6));
   // The hole is a true circle of radius 12.7 mm.
   bool hole = false;
-  for (const CadCurve& c : sheet.mesh.curves) hole |= c.kind == CurveKind::circle && std::abs(c.radius - 12.7) < 1e-9;
+  for (const CadCurve& c : sheet.mesh.curves)
+    hole |= c.kind == CurveKind::circle && std::abs(c.radius - 12.7) < 1e-9;
   CHECK(hole);
 }
 
@@ -151,8 +156,9 @@ TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   CHECK(sheet.thickness == Approx(2.0).epsilon(1e-6));
   CHECK(boundary_loops(sheet.mesh).size() == 3);  // outline and the two holes
   CHECK(consistently_oriented(sheet.mesh));
-  std::set<int> tags(sheet.mesh.face_tags.data(), sheet.mesh.face_tags.data() + sheet.mesh.face_tags.size());
-  CHECK(tags.size() == 5);  // one side: three flanges and two bends
+  std::set<int> tags(sheet.mesh.face_tags.data(),
+                     sheet.mesh.face_tags.data() + sheet.mesh.face_tags.size());
+  CHECK(tags.size() == 5);                 // one side: three flanges and two bends
   REQUIRE(sheet.mesh.charts.size() == 2);  // the bends develop on their neutral radius
 
   const CadInfo info = describe(path);
@@ -164,7 +170,9 @@ TEST_CASE("bracket solid: thickness, one side meshed, holes, faces", "[cad]") {
   CHECK(info.faces.size() == 16);
 }
 
-TEST_CASE("info tells each face's role (side A or B, bend with its inner radius, edge face, hole wall)", "[cad]") {
+TEST_CASE(
+    "info tells each face's role (side A or B, bend with its inner radius, edge face, hole wall)",
+    "[cad]") {
   // strip_z (samples/generate_samples.cpp): a Z section t 1.5 with flats 40/30/50 and two
   // 90 degree bends of inner radius 2, extruded 30 mm. Each side has every flat once and one
   // face of each bend (the inner face of one, the outer of the other).
@@ -179,7 +187,8 @@ TEST_CASE("info tells each face's role (side A or B, bend with its inner radius,
     ++roles[f.role];
     if (f.role == "bend") {
       CHECK(f.surface == "cylinder");
-      CHECK(f.radius_mm == Approx(r).epsilon(1e-6));  // the inner face (R 2) and the outer (R 3.5) alike
+      CHECK(f.radius_mm ==
+            Approx(r).epsilon(1e-6));  // the inner face (R 2) and the outer (R 3.5) alike
       bends_a += f.side == "A";
     } else if (f.role == "side A" || f.role == "side B") {
       CHECK(f.surface == "plane");
@@ -191,7 +200,8 @@ TEST_CASE("info tells each face's role (side A or B, bend with its inner radius,
       edge_face_areas.push_back(f.area);
     }
   }
-  CHECK(roles == std::map<std::string, int>{{"bend", 4}, {"edge face", 4}, {"side A", 3}, {"side B", 3}});
+  CHECK(roles ==
+        std::map<std::string, int>{{"bend", 4}, {"edge face", 4}, {"side A", 3}, {"side B", 3}});
   CHECK(bends_a == 2);
   // The edge faces: the two ends (t x w) and the two walls that have the section's shape.
   const double section = t * (40 + 30 + 50) + 2 * (M_PI / 4) * ((r + t) * (r + t) - r * r);
@@ -219,11 +229,14 @@ TEST_CASE("info tells each face's role (side A or B, bend with its inner radius,
   CHECK(hole_wall_area == Approx(2 * M_PI * 12.0 * 1.5));
   CHECK(bends == 8);  // four flanges, each bend an inner and an outer face
 
-  for (const CadFaceInfo& f : describe(test::samples_dir() / "cylinder_patch.step").faces) CHECK(f.role == "surface");
-  for (const CadFaceInfo& f : describe(test::samples_dir() / "block.step").faces) CHECK(f.role == "not a sheet");
+  for (const CadFaceInfo& f : describe(test::samples_dir() / "cylinder_patch.step").faces)
+    CHECK(f.role == "surface");
+  for (const CadFaceInfo& f : describe(test::samples_dir() / "block.step").faces)
+    CHECK(f.role == "not a sheet");
 }
 
-TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and length and faces", "[cad]") {
+TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and length and faces",
+          "[cad]") {
   // cylinder_patch: R 50, 90 degrees, 100 mm long: two arcs of 25 pi and two lines of 100,
   // all on the boundary of its one face.
   const CadInfo patch = describe(test::samples_dir() / "cylinder_patch.step");
@@ -257,7 +270,8 @@ TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and 
   for (const CadEdgeInfo& e : z.edge_list) CHECK(e.faces.size() == 2);
 }
 
-TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edges takes it", "[cad]") {
+TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edges takes it",
+          "[cad]") {
   // closed_tube: R 30, 80 long, no caps: its seam is a line of 80 along the cylinder.
   const fs::path path = test::samples_dir() / "closed_tube.step";
   const CadInfo info = describe(path);
@@ -303,7 +317,8 @@ TEST_CASE("a block is refused, named faces are used as surfaces", "[cad]") {
   CHECK(mesh_area(face.mesh) == Approx(info.faces[0].area).epsilon(1e-9));
   CHECK(boundary_loops(face.mesh).size() == 1);
   one_face.faces = {6};
-  CHECK(refusal(test::samples_dir() / "block.step", one_face).find("no face 6") != std::string::npos);
+  CHECK(refusal(test::samples_dir() / "block.step", one_face).find("no face 6") !=
+        std::string::npos);
 }
 
 TEST_CASE("files that are not STEP or IGES are refused before OpenCASCADE sees them", "[cad]") {
@@ -317,7 +332,8 @@ TEST_CASE("files that are not STEP or IGES are refused before OpenCASCADE sees t
   fs::copy_file(test::samples_dir() / "cylinder_patch.step", dir / "patch.igs");
   CHECK(detect_cad_format(dir / "patch.igs") == CadFormat::step);
   CHECK(detect_cad_format(test::samples_dir() / "bspline_panel.igs") == CadFormat::iges);
-  CHECK(mesh_area(load_sheet(dir / "patch.igs").mesh) == Approx(expected()["cylinder_patch.step"]["area"].get<double>()).epsilon(2e-4));
+  CHECK(mesh_area(load_sheet(dir / "patch.igs").mesh) ==
+        Approx(expected()["cylinder_patch.step"]["area"].get<double>()).epsilon(2e-4));
 }
 
 TEST_CASE("every real part is read into a mesh or refused with a clear message", "[cad][real]") {
@@ -382,7 +398,8 @@ TEST_CASE("every real part is read into a mesh or refused with a clear message",
   CHECK(find_step_broken_reference(*dir / "occt_box_openshell_closed.stp").empty());
 }
 
-TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn unsewn panel", "[cad][real]") {
+TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn unsewn panel",
+          "[cad][real]") {
   const auto dir = test::cad_data_dir();
   if (!dir) return;
   const CadInfo info = describe(*dir / "mightyzap_ir-mb03-a_bracket.step");
@@ -406,13 +423,15 @@ TEST_CASE("real sheet-metal brackets: thickness 1.5 mm, one side's faces, sewn u
   CHECK(components < 12);  // single-face shells are sewn together
 }
 
-TEST_CASE("reading in a child process gives what reading in this process gives", "[cad][isolated]") {
+TEST_CASE("reading in a child process gives what reading in this process gives",
+          "[cad][isolated]") {
   CadOptions bracket;
   bracket.k_factor = {KFactorRule::Source::value, 0.4, {}};
   // Cylinder, cone and stretch charts, bends, a B-spline surface and tagged circles.
-  for (const auto& [name, options] : {std::pair{"bracket_z.step", bracket}, std::pair{"cone_bend.step", bracket},
-                                      std::pair{"strip_sharp.step", bracket}, std::pair{"bspline_panel.igs", CadOptions{}},
-                                      std::pair{"cylinder_patch.step", CadOptions{}}}) {
+  for (const auto& [name, options] :
+       {std::pair{"bracket_z.step", bracket}, std::pair{"cone_bend.step", bracket},
+        std::pair{"strip_sharp.step", bracket}, std::pair{"bspline_panel.igs", CadOptions{}},
+        std::pair{"cylinder_patch.step", CadOptions{}}}) {
     INFO(name);
     const fs::path file = test::samples_dir() / name;
     const CadSheet here = load_sheet(file, options);
@@ -427,8 +446,8 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
     for (size_t i = 0; i < here.mesh.curves.size(); ++i) {
       const CadCurve& a = here.mesh.curves[i];
       const CadCurve& b = there.mesh.curves[i];
-      CHECK((b.cad_edge == a.cad_edge && b.kind == a.kind && b.centre == a.centre && b.axis == a.axis &&
-             b.radius == a.radius));
+      CHECK((b.cad_edge == a.cad_edge && b.kind == a.kind && b.centre == a.centre &&
+             b.axis == a.axis && b.radius == a.radius));
     }
     REQUIRE(there.mesh.edge_tags.size() == here.mesh.edge_tags.size());
     for (size_t i = 0; i < here.mesh.edge_tags.size(); ++i) {
@@ -440,8 +459,9 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
     for (size_t i = 0; i < here.mesh.charts.size(); ++i) {
       const FaceChart& a = here.mesh.charts[i];
       const FaceChart& b = there.mesh.charts[i];
-      CHECK((b.face == a.face && b.kind == a.kind && b.origin == a.origin && b.direction == a.direction &&
-             b.radius == a.radius && b.sin_half_angle == a.sin_half_angle && b.cos_half_angle == a.cos_half_angle &&
+      CHECK((b.face == a.face && b.kind == a.kind && b.origin == a.origin &&
+             b.direction == a.direction && b.radius == a.radius &&
+             b.sin_half_angle == a.sin_half_angle && b.cos_half_angle == a.cos_half_angle &&
              b.slant_offset == a.slant_offset && b.factor == a.factor));
     }
     REQUIRE(there.bends.size() == here.bends.size());
@@ -465,8 +485,9 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
   }
 }
 
-TEST_CASE("reading in a child process refuses what reading in this process refuses, with the same words",
-          "[cad][isolated]") {
+TEST_CASE(
+    "reading in a child process refuses what reading in this process refuses, with the same words",
+    "[cad][isolated]") {
   const fs::path dir = test::scratch_dir("cad-isolated-refusals");
   std::ofstream(dir / "empty.step").close();
   CadOptions no_face;
@@ -487,7 +508,8 @@ TEST_CASE("reading in a child process refuses what reading in this process refus
   }
 }
 
-TEST_CASE("a reader that runs past its time is stopped with a message that says so", "[cad][isolated]") {
+TEST_CASE("a reader that runs past its time is stopped with a message that says so",
+          "[cad][isolated]") {
   IsolationOptions isolation;
   isolation.timeout_seconds = 0.001;  // no part reads and tessellates in a millisecond
   CHECK_THROWS_WITH(load_sheet_isolated(test::samples_dir() / "bracket_z.step", {}, isolation),
@@ -501,7 +523,8 @@ std::pair<double, bool> area_facing_one_way(const blankflat::cad_detail::Surface
   double area = 0.0;
   int up = 0, down = 0;
   for (const auto& t : face.triangles) {
-    const Eigen::Vector3d n = (face.points[t[1]] - face.points[t[0]]).cross(face.points[t[2]] - face.points[t[0]]);
+    const Eigen::Vector3d n =
+        (face.points[t[1]] - face.points[t[0]]).cross(face.points[t[2]] - face.points[t[0]]);
     if (n.norm() == 0.0) continue;  // collapsed at the pole
     area += 0.5 * n.norm();
     (n.z() > 0.0 ? up : down) += 1;
@@ -510,7 +533,9 @@ std::pair<double, bool> area_facing_one_way(const blankflat::cad_detail::Surface
 }
 }  // namespace
 
-TEST_CASE("refinement on the surface: a quarter disk parametrised by angle and radius, pole included", "[cad][refine]") {
+TEST_CASE(
+    "refinement on the surface: a quarter disk parametrised by angle and radius, pole included",
+    "[cad][refine]") {
   using blankflat::cad_detail::SurfaceTriangles;
   // (u, v) = (angle, radius / R): the whole v = 0 side is one point, the pole.
   const double R = 100.0, quarter = std::acos(0.0);
@@ -541,9 +566,11 @@ TEST_CASE("refinement on the surface: a quarter disk parametrised by angle and r
       face.triangles.push_back({node(i, j), node(i + 1, j + 1), node(i, j + 1)});
     }
   }
-  for (int i = 0; i < n; ++i) face.triangles.push_back({i < n / 2 ? pole_a : pole_b, node(i + 1, 0), node(i, 0)});
+  for (int i = 0; i < n; ++i)
+    face.triangles.push_back({i < n / 2 ? pole_a : pole_b, node(i + 1, 0), node(i, 0)});
   face.triangles.push_back({pole_a, pole_b, node(n / 2, 0)});
-  for (const int pole : {pole_a, pole_b}) face.poles[pole] = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(quarter, 0.0)};
+  for (const int pole : {pole_a, pole_b})
+    face.poles[pole] = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(quarter, 0.0)};
   // The sector's polygon: its n chords on the arc, its two radii.
   const double polygon = n * 0.5 * R * R * std::sin(quarter / n);
   REQUIRE(area_facing_one_way(face).first == Approx(polygon).epsilon(1e-12));
@@ -559,9 +586,12 @@ TEST_CASE("refinement on the surface: a quarter disk parametrised by angle and r
   // (the radii at the pole are 30 mm, and boundary edges are never split).
   std::map<std::pair<int, int>, std::vector<size_t>> on_edge;
   for (size_t t = 0; t < face.triangles.size(); ++t) {
-    for (int k = 0; k < 3; ++k) on_edge[std::minmax(face.triangles[t][k], face.triangles[t][(k + 1) % 3])].push_back(t);
+    for (int k = 0; k < 3; ++k)
+      on_edge[std::minmax(face.triangles[t][k], face.triangles[t][(k + 1) % 3])].push_back(t);
   }
-  const auto length = [&](const std::pair<int, int>& e) { return (face.points[e.first] - face.points[e.second]).norm(); };
+  const auto length = [&](const std::pair<int, int>& e) {
+    return (face.points[e.first] - face.points[e.second]).norm();
+  };
   std::vector<double> allowed(face.triangles.size(), limit);
   for (const auto& [e, triangles] : on_edge) {
     REQUIRE(triangles.size() <= 2);
@@ -574,7 +604,8 @@ TEST_CASE("refinement on the surface: a quarter disk parametrised by angle and r
   }
 }
 
-TEST_CASE("refinement on the surface: nodes in line along an edge are taken in without slivers", "[cad][refine]") {
+TEST_CASE("refinement on the surface: nodes in line along an edge are taken in without slivers",
+          "[cad][refine]") {
   using blankflat::cad_detail::SurfaceTriangles;
   SurfaceTriangles face;
   const auto add = [&](double x, double y) {
@@ -600,7 +631,8 @@ TEST_CASE("refinement on the surface: nodes in line along an edge are taken in w
 
 // A cylinder of radius 10 about the y axis, parametrised (angle, y): a triangle whose points
 // lie on it faces against the rest when its parameters run the other way round.
-TEST_CASE("refinement on the surface: a triangle turned over against the surface is found", "[cad][refine]") {
+TEST_CASE("refinement on the surface: a triangle turned over against the surface is found",
+          "[cad][refine]") {
   using blankflat::cad_detail::SurfaceTriangles;
   const auto on_cylinder = [](const Eigen::Vector2d& uv) {
     return Eigen::Vector3d(10.0 * std::cos(uv.x()), uv.y(), 10.0 * std::sin(uv.x()));

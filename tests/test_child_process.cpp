@@ -48,14 +48,17 @@ TEST_CASE("child process: a hang is stopped at the timeout", "[child]") {
         for (;;) pause();
       },
       limits);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(outcome.end == ChildOutcome::End::timed_out);
   CHECK(seconds >= 0.3);
   CHECK(seconds < 10.0);
 }
 
-TEST_CASE("child process: an exception other than bad_alloc ends the child without a result", "[child]") {
-  const ChildOutcome outcome = run_in_child([]() -> std::string { throw std::runtime_error("lost"); });
+TEST_CASE("child process: an exception other than bad_alloc ends the child without a result",
+          "[child]") {
+  const ChildOutcome outcome =
+      run_in_child([]() -> std::string { throw std::runtime_error("lost"); });
   CHECK(outcome.end == ChildOutcome::End::failed);
   CHECK_FALSE(outcome.out_of_memory);
   CHECK(outcome.output.empty());

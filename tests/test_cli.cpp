@@ -27,12 +27,12 @@ namespace {
 
 std::string exe() { return blankflat::test::blankflat_exe().string(); }
 
-
 std::vector<fs::path> sample_parts() {
   std::vector<fs::path> parts;
   for (const auto& entry : fs::directory_iterator(blankflat::test::samples_dir())) {
     const std::string ext = entry.path().extension().string();
-    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges") parts.push_back(entry.path());
+    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges")
+      parts.push_back(entry.path());
   }
   std::sort(parts.begin(), parts.end());
   return parts;
@@ -83,7 +83,9 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     INFO(part);
     const fs::path out = blankflat::test::scratch_dir("cli-flatten-" + part.stem().string());
     std::string output;
-    const int code = run(exe() + " flatten " + quoted(part) + " -o " + quoted(out) + " --flat-mesh --strain-map", &output);
+    const int code =
+        run(exe() + " flatten " + quoted(part) + " -o " + quoted(out) + " --flat-mesh --strain-map",
+            &output);
     INFO(output);
     if (refused_sample(part)) {
       CHECK(code == 1);
@@ -102,7 +104,8 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     for (const char* version : {"R2000", "R12"}) {
       INFO(version);
       const fs::path dxf_dir = out / version;
-      REQUIRE(run(exe() + " flatten " + quoted(part) + " -o " + quoted(dxf_dir) + " --dxf-version " + version) == 0);
+      REQUIRE(run(exe() + " flatten " + quoted(part) + " -o " + quoted(dxf_dir) +
+                  " --dxf-version " + version) == 0);
       const json dxf = blankflat::test::read_dxf(dxf_dir / (stem + ".dxf"));
       CHECK(dxf["audit_errors"] == 0);
       CHECK(dxf["insunits"] == 4);
@@ -144,7 +147,9 @@ TEST_CASE("info describes every sample, as text and as JSON", "[cli]") {
   }
 }
 
-TEST_CASE("info lists the edges by the numbers --cut-edges takes: a closed tube opens along its seam", "[cli]") {
+TEST_CASE(
+    "info lists the edges by the numbers --cut-edges takes: a closed tube opens along its seam",
+    "[cli]") {
   // closed_tube (samples/generate_samples.cpp): a cylinder R 30, 80 long, no caps. Its
   // seam, a line along the cylinder, is where it opens into a 60 pi x 80 rectangle.
   const fs::path tube = blankflat::test::samples_dir() / "closed_tube.step";
@@ -158,7 +163,8 @@ TEST_CASE("info lists the edges by the numbers --cut-edges takes: a closed tube 
   REQUIRE(seam > 0);
   REQUIRE(run(exe() + " info " + quoted(tube), &text) == 0);
   CHECK_THAT(text, Contains("edges (3; the numbers --cut-edges takes):"));
-  CHECK_THAT(text, Contains("  " + std::to_string(seam) + "     line   length       80.000 mm  seam       faces 0\n"));
+  CHECK_THAT(text, Contains("  " + std::to_string(seam) +
+                            "     line   length       80.000 mm  seam       faces 0\n"));
   CHECK_THAT(text, Contains("  #0    body 0   cylinder   area"));
   CHECK_THAT(text, Contains("holes 0  surface\n"));
 
@@ -173,7 +179,8 @@ TEST_CASE("info lists the edges by the numbers --cut-edges takes: a closed tube 
   CHECK(size[1] == Approx(60.0 * M_PI).epsilon(1e-3));
 
   // The bends of a sheet-metal solid are told with their inner radius.
-  REQUIRE(run(exe() + " info " + quoted(blankflat::test::samples_dir() / "strip_z.step"), &text) == 0);
+  REQUIRE(run(exe() + " info " + quoted(blankflat::test::samples_dir() / "strip_z.step"), &text) ==
+          0);
   CHECK_THAT(text, Contains("bend (side A, inner radius 2 mm)"));
   CHECK_THAT(text, Contains("bend (side B, inner radius 2 mm)"));
   CHECK_THAT(text, Contains("edge face"));
@@ -203,17 +210,20 @@ TEST_CASE("errors are one line on stderr with documented exit codes", "[cli]") {
   CHECK(count_lines(output) == 1);
   CHECK(!fs::exists(out / "o"));
 
-  CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) == 2);  // a wrong option value, before any reading
+  CHECK(run(exe() + " flatten " + quoted(text) + " --thickness thin", &output) ==
+        2);  // a wrong option value, before any reading
   CHECK(output.find("--thickness") != std::string::npos);
 
   // A file of no format blankflat reads is told every format it does read.
   const fs::path notes = out / "notes.txt";
   std::ofstream(notes) << "a list of parts\n";
   CHECK(run(exe() + " flatten " + quoted(notes) + " -o " + quoted(out / "o"), &output) == 1);
-  for (const char* format : {"STEP", "IGES", ".obj", ".off", ".stl", ".ply"}) CHECK_THAT(output, Contains(format));
+  for (const char* format : {"STEP", "IGES", ".obj", ".off", ".stl", ".ply"})
+    CHECK_THAT(output, Contains(format));
 }
 
-TEST_CASE("info names an IGES file's version, and the unit it assumed when the file names none", "[cli]") {
+TEST_CASE("info names an IGES file's version, and the unit it assumed when the file names none",
+          "[cli]") {
   const auto cad = blankflat::test::cad_data_dir();
   if (!cad) return;
   std::string output;
@@ -221,7 +231,9 @@ TEST_CASE("info names an IGES file's version, and the unit it assumed when the f
   CHECK_THAT(output, Contains(": IGES 5.1 (version flag 9), written in MM;"));
   // Its global section gives neither a unit name nor a valid flag; OpenCASCADE takes inches.
   REQUIRE(run(exe() + " info " + quoted(*cad / "occt_bad_header.igs"), &output) == 0);
-  CHECK_THAT(output, Contains(": IGES 5.2 (version flag 10), written in IN (assumed: the file names no unit"));
+  CHECK_THAT(
+      output,
+      Contains(": IGES 5.2 (version flag 10), written in IN (assumed: the file names no unit"));
   CHECK_THAT(output, !Contains("IGES IGES"));
 }
 
@@ -251,7 +263,8 @@ TEST_CASE("the same part moved gives the same blank figures", "[cli]") {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < 2; ++j) {
         const int a = i * 3 + j + 1;
-        obj << "f " << a << ' ' << a + 3 << ' ' << a + 4 << "\nf " << a << ' ' << a + 4 << ' ' << a + 1 << '\n';
+        obj << "f " << a << ' ' << a + 3 << ' ' << a + 4 << "\nf " << a << ' ' << a + 4 << ' '
+            << a + 1 << '\n';
       }
     }
   };
@@ -267,18 +280,21 @@ TEST_CASE("the same part moved gives the same blank figures", "[cli]") {
   CHECK(area == Approx(chord_width * 60.0).epsilon(1e-6));
   // Equal up to the solver's equilibrium tolerance and the contour tolerance (0.01 mm).
   CHECK(b["blank"]["area_mm2"].get<double>() == Approx(area).epsilon(1e-6));
-  CHECK(b["blank"]["perimeter_mm"].get<double>() == Approx(a["blank"]["perimeter_mm"].get<double>()).margin(0.01));
+  CHECK(b["blank"]["perimeter_mm"].get<double>() ==
+        Approx(a["blank"]["perimeter_mm"].get<double>()).margin(0.01));
   CHECK(b["blank"]["min_rect_mm"][0].get<double>() == Approx(60.0).margin(0.01));
   CHECK(b["blank"]["min_rect_mm"][1].get<double>() == Approx(chord_width).margin(0.01));
 }
 
-TEST_CASE("batch over the samples and every real part survives the bad ones and resumes", "[cli][batch]") {
+TEST_CASE("batch over the samples and every real part survives the bad ones and resumes",
+          "[cli][batch]") {
   const auto cad = blankflat::test::cad_data_dir();
   if (!cad) return;
   const fs::path out = blankflat::test::scratch_dir("cli-batch");
   const std::string inputs = quoted(blankflat::test::samples_dir()) + " " + quoted(*cad);
   std::string output;
-  const int code = run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output);
+  const int code = run(
+      exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output);
   INFO(output);
   CHECK(code == 1);  // some real parts are unreadable
   const json summary = read_json(out / "run" / "summary.json");
@@ -292,7 +308,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   for (const auto& [key, part] : parts) {
     INFO(key << ": " << part.dump());
     const fs::path folder = out / "run" / part["output"].get<std::string>();
-    CHECK(folder.filename() == fs::path(key).stem().string() + "_" + fs::path(key).extension().string().substr(1));
+    CHECK(folder.filename() ==
+          fs::path(key).stem().string() + "_" + fs::path(key).extension().string().substr(1));
     const std::string stem = fs::path(key).stem().string();
     if (part["status"] == "ok") {
       CHECK(fs::exists(folder / (stem + ".dxf")));
@@ -305,7 +322,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     }
   }
   for (const fs::path& sample : sample_parts()) {
-    CHECK(parts.at("samples/" + sample.filename().string())["status"] == (refused_sample(sample) ? "failed" : "ok"));
+    CHECK(parts.at("samples/" + sample.filename().string())["status"] ==
+          (refused_sample(sample) ? "failed" : "ok"));
   }
   // Parts that must be refused or crash OpenCASCADE, and parts that must go through.
   CHECK(parts.at("cad/occt_msb_on_open_shell.step")["status"] == "failed");
@@ -316,12 +334,15 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   size_t rows = 0;
   for (std::string line; std::getline(table, line);) {
     std::vector<std::string> cells;
-    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos; start = bar + 2) {
+    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos;
+         start = bar + 2) {
       std::string cell = line.substr(start, bar - start);
       cell.erase(0, cell.find_first_not_of(' '));
       cells.push_back(cell);
     }
-    if (line.rfind("| ", 0) != 0 || cells.size() != 6 || (cells[1] != "ok" && cells[1] != "refused")) continue;
+    if (line.rfind("| ", 0) != 0 || cells.size() != 6 ||
+        (cells[1] != "ok" && cells[1] != "refused"))
+      continue;
     ++rows;
     INFO(line);
     const json& part = parts.at("cad/" + cells[0]);
@@ -341,14 +362,16 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
       const size_t open = cells[5].find('`'), close = cells[5].find('`', open + 1);
       REQUIRE(close != std::string::npos);
       CHECK(part["status"] == "failed");
-      CHECK_THAT(part["error"].get<std::string>(), Contains(cells[5].substr(open + 1, close - open - 1)));
+      CHECK_THAT(part["error"].get<std::string>(),
+                 Contains(cells[5].substr(open + 1, close - open - 1)));
     }
   }
   CHECK(rows == real_parts);
   for (const fs::path& file : files_under(out / "run")) {
     CHECK(file.filename().string().find(".tmp.") == std::string::npos);
   }
-  // summary.csv: a row per part with the cut list; an ok part has every cut-list figure but the mass.
+  // summary.csv: a row per part with the cut list; an ok part has every cut-list figure but the
+  // mass.
   {
     std::ifstream csv(out / "run" / "summary.csv");
     std::string line;
@@ -356,11 +379,14 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     std::vector<std::string> header;
     std::stringstream names(line);
     for (std::string name; std::getline(names, name, ',');) header.push_back(name);
-    for (const char* column : {"bend_count", "holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm",
-                               "min_rect_h_mm", "area_mm2", "mass_kg", "warnings"}) {
+    for (const char* column :
+         {"bend_count", "holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm",
+          "min_rect_h_mm", "area_mm2", "mass_kg", "warnings"}) {
       CHECK(std::count(header.begin(), header.end(), column) == 1);
     }
-    const auto column = [&](const char* name) { return std::find(header.begin(), header.end(), name) - header.begin(); };
+    const auto column = [&](const char* name) {
+      return std::find(header.begin(), header.end(), name) - header.begin();
+    };
     size_t rows = 0;
     while (std::getline(csv, line)) {
       ++rows;
@@ -370,7 +396,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
       for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
       INFO(line);
       REQUIRE(cells.size() >= header.size() - 1);  // the error, last, is empty
-      for (const char* name : {"bend_count", "holes", "cutouts", "outer_cut_mm", "min_rect_w_mm", "warnings"}) {
+      for (const char* name :
+           {"bend_count", "holes", "cutouts", "outer_cut_mm", "min_rect_w_mm", "warnings"}) {
         CHECK(!cells.at(column(name)).empty());
       }
       CHECK(cells.at(column("mass_kg")).empty());  // no --density
@@ -379,7 +406,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   }
 
   // A second run redoes nothing that is complete.
-  REQUIRE(run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300", &output) == 1);
+  REQUIRE(run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300",
+              &output) == 1);
   const auto again = parts_by_name(read_json(out / "run" / "summary.json"));
   for (const auto& [key, part] : parts) {
     INFO(key);
@@ -390,8 +418,10 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   std::multiset<std::string> seen;
   for (int k = 1; k <= 3; ++k) {
     run(exe() + " batch " + inputs + " -o " + quoted(out / "run") + " -j 2 --timeout 300 --shard " +
-        std::to_string(k) + "/3", &output);
-    const json shard = read_json(out / "run" / ("summary.shard-" + std::to_string(k) + "-of-3.json"));
+            std::to_string(k) + "/3",
+        &output);
+    const json shard =
+        read_json(out / "run" / ("summary.shard-" + std::to_string(k) + "-of-3.json"));
     for (const json& part : shard["parts"]) seen.insert(part["output"].get<std::string>());
   }
   CHECK(seen.size() == parts.size());
@@ -402,7 +432,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   CHECK(fs::exists(out / "run" / "summary.txt"));
 }
 
-TEST_CASE("a batch killed half-way leaves only complete files and the rerun completes it", "[cli][batch]") {
+TEST_CASE("a batch killed half-way leaves only complete files and the rerun completes it",
+          "[cli][batch]") {
   const fs::path out = blankflat::test::scratch_dir("cli-kill");
   const std::string command = exe() + " batch " + quoted(blankflat::test::samples_dir()) + " -o " +
                               quoted(out) + " -j 1 -q";
@@ -462,11 +493,13 @@ fs::path write_cap(const fs::path& dir, double degrees) {
     const double polar = reach * i / rings;
     for (int j = 0; j < segments; ++j) {
       const double around = 2.0 * M_PI * j / segments;
-      out << "v " << r * std::sin(polar) * std::cos(around) << " " << r * std::sin(polar) * std::sin(around) << " "
-          << r * std::cos(polar) << "\n";
+      out << "v " << r * std::sin(polar) * std::cos(around) << " "
+          << r * std::sin(polar) * std::sin(around) << " " << r * std::cos(polar) << "\n";
     }
   }
-  const auto at = [&](int ring, int j) { return 2 + (ring - 1) * segments + (j % segments); };  // OBJ counts from 1
+  const auto at = [&](int ring, int j) {
+    return 2 + (ring - 1) * segments + (j % segments);
+  };  // OBJ counts from 1
   for (int j = 0; j < segments; ++j) out << "f 1 " << at(1, j) << " " << at(1, j + 1) << "\n";
   for (int i = 1; i < rings; ++i) {
     for (int j = 0; j < segments; ++j) {
@@ -479,7 +512,8 @@ fs::path write_cap(const fs::path& dir, double degrees) {
 
 }  // namespace
 
-TEST_CASE("a flat pattern no sheet can take is refused, one that forming can make passes", "[cli]") {
+TEST_CASE("a flat pattern no sheet can take is refused, one that forming can make passes",
+          "[cli]") {
   const fs::path out = blankflat::test::scratch_dir("cli-max-strain");
   // A 50 degree cap needs some 8 % of stretch: a deep-drawn part, but a real one.
   const fs::path cap = write_cap(out, 50.0);
@@ -489,32 +523,41 @@ TEST_CASE("a flat pattern no sheet can take is refused, one that forming can mak
   const double rms = report["distortion"]["strain_rms_percent"];
   CHECK(rms > 4.0);
   CHECK(rms < 12.0);
-  for (const char* stage : {"read_seconds", "tessellate_seconds", "prepare_seconds", "flatten_seconds", "export_seconds"}) {
+  for (const char* stage : {"read_seconds", "tessellate_seconds", "prepare_seconds",
+                            "flatten_seconds", "export_seconds"}) {
     CHECK(report["timings"][stage].get<double>() >= 0.0);
   }
   CHECK(report["timings"]["flatten_seconds"].get<double>() > 0.0);
-  // The same cap against a tighter limit: one line naming the figures and what to do, nothing written.
-  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "tight") + " --max-strain 2", &output) == 1);
+  // The same cap against a tighter limit: one line naming the figures and what to do, nothing
+  // written.
+  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "tight") + " --max-strain 2",
+            &output) == 1);
   CHECK(count_lines(output) == 1);
-  CHECK_THAT(output, Contains("% rms") && Contains("beyond --max-strain 2 %") && Contains("--faces"));
+  CHECK_THAT(output,
+             Contains("% rms") && Contains("beyond --max-strain 2 %") && Contains("--faces"));
   CHECK(!fs::exists(out / "tight" / "cap50.dxf"));
   CHECK(!fs::exists(out / "tight" / "cap50.json"));
   // 0 turns the check off.
-  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "off") + " --max-strain 0 -q", &output) == 0);
+  CHECK(run(exe() + " flatten " + quoted(cap) + " -o " + quoted(out / "off") + " --max-strain 0 -q",
+            &output) == 0);
 }
 
-TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes and retried parts", "[cli][batch]") {
+TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes and retried parts",
+          "[cli][batch]") {
   const auto crashes = blankflat::test::crash_data_dir();
   if (!crashes) return;
   const fs::path out = blankflat::test::scratch_dir("cli-batch-rerun");
   const fs::path parts = out / "parts";
   fs::create_directories(parts);
-  fs::copy_file(blankflat::test::samples_dir() / "block.step", parts / "block.step");  // a solid, not a sheet
+  fs::copy_file(blankflat::test::samples_dir() / "block.step",
+                parts / "block.step");  // a solid, not a sheet
   fs::copy_file(blankflat::test::samples_dir() / "strip_z.step", parts / "strip_z.step");
-  fs::copy_file(*crashes / "iges_solid_loop_reads_null.igs", parts / "crash.igs");  // OpenCASCADE crashes on it
+  fs::copy_file(*crashes / "iges_solid_loop_reads_null.igs",
+                parts / "crash.igs");  // OpenCASCADE crashes on it
   const auto batch = [&](const std::string& options) {
     std::string output;
-    CHECK(run(exe() + " batch " + quoted(parts) + " -o " + quoted(out / "run") + " -j 2 " + options, &output) == 1);
+    CHECK(run(exe() + " batch " + quoted(parts) + " -o " + quoted(out / "run") + " -j 2 " + options,
+              &output) == 1);
     return parts_by_name(read_json(out / "run" / "summary.json"));
   };
   auto first = batch("");
@@ -528,14 +571,16 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   CHECK(again.at("parts/block.step")["error"] == first.at("parts/block.step")["error"]);
   CHECK(again.at("parts/block.step")["seconds"] == 0.0);  // repeated, not redone
   CHECK(again.at("parts/crash.igs")["status"] == "failed");
-  CHECK(again.at("parts/crash.igs")["seconds"].get<double>() > 0.0);  // a crash is always tried again
+  CHECK(again.at("parts/crash.igs")["seconds"].get<double>() >
+        0.0);  // a crash is always tried again
 
   again = batch("--retry-failed");
   CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
   CHECK(again.at("parts/block.step")["refused"] == true);
 
   // A part changed since the refusal is tried again.
-  fs::last_write_time(parts / "block.step", fs::file_time_type::clock::now() + std::chrono::seconds(5));
+  fs::last_write_time(parts / "block.step",
+                      fs::file_time_type::clock::now() + std::chrono::seconds(5));
   again = batch("");
   CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
 }
@@ -558,7 +603,8 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
            {"--layers no-such-file.json", "layer map"}}) {
     INFO(option);
     std::string output;
-    CHECK(run(exe() + " flatten " + part + " -o " + quoted(out / "o") + " " + option, &output) == 2);
+    CHECK(run(exe() + " flatten " + part + " -o " + quoted(out / "o") + " " + option, &output) ==
+          2);
     CHECK(count_lines(output) == 1);
     CHECK(output.rfind("blankflat: ", 0) == 0);
     CHECK_THAT(output, Contains(words));
@@ -572,15 +618,18 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
   REQUIRE(run(exe() + " info " + part + " --json", &text) == 0);
   const int faces = json::parse(text)["faces"].size();
   std::string all = "0-" + std::to_string(faces - 1);
-  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "all") + " --faces " + all) == 0);
+  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "all") + " --faces " + all) ==
+          0);
   REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "none")) == 0);
-  const json a = read_json(out / "all" / "strip_z.json"), b = read_json(out / "none" / "strip_z.json");
+  const json a = read_json(out / "all" / "strip_z.json"),
+             b = read_json(out / "none" / "strip_z.json");
   CHECK(a["blank"]["bbox_mm"] == b["blank"]["bbox_mm"]);
   CHECK(a["bends"].size() == 2);
   CHECK(a["sheet"]["thickness_mm"] == b["sheet"]["thickness_mm"]);
 }
 
-TEST_CASE("what a batch and a merge tell: counts in words, each failed part's path once", "[cli][batch]") {
+TEST_CASE("what a batch and a merge tell: counts in words, each failed part's path once",
+          "[cli][batch]") {
   const fs::path out = blankflat::test::scratch_dir("cli-batch-words");
   const std::string inputs = quoted(blankflat::test::samples_dir() / "strip_z.step") + " " +
                              quoted(blankflat::test::samples_dir() / "block.step");
@@ -596,7 +645,8 @@ TEST_CASE("what a batch and a merge tell: counts in words, each failed part's pa
   const std::string line = output.substr(failed, output.find('\n', failed) - failed);
   CHECK(line.find("block.step", 20) == std::string::npos);  // the path once
   CHECK(run(exe() + " summary " + quoted(out), &output) == 1);
-  CHECK_THAT(output, Contains("merged ") && Contains("summary.json: 2 parts: 0 ok, 1 up to date, 1 failed"));
+  CHECK_THAT(output, Contains("merged ") &&
+                         Contains("summary.json: 2 parts: 0 ok, 1 up to date, 1 failed"));
 }
 
 namespace {
@@ -623,7 +673,9 @@ std::string csv_code(const fs::path& csv_path, const std::string& file) {
 
 }  // namespace
 
-TEST_CASE("batch: summary.json, summary.csv and index.html give each failed part the code of its cause", "[cli][batch]") {
+TEST_CASE(
+    "batch: summary.json, summary.csv and index.html give each failed part the code of its cause",
+    "[cli][batch]") {
   const auto cad = blankflat::test::cad_data_dir();
   if (!cad) return;
   const fs::path dir = blankflat::test::scratch_dir("cli-codes");
@@ -631,19 +683,25 @@ TEST_CASE("batch: summary.json, summary.csv and index.html give each failed part
   fs::create_directories(in);
   std::ofstream(in / "empty.step").close();
   std::ofstream(in / "text.igs") << "hello\n";
-  std::ofstream(in / "dangling.step") << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\n"
-                                         "FILE_NAME('a','',(''),(''),'','','');\nFILE_SCHEMA(('AUTOMOTIVE_DESIGN'));\n"
-                                         "ENDSEC;\nDATA;\n#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=VERTEX_POINT('',#9);\n"
-                                         "ENDSEC;\nEND-ISO-10303-21;\n";
+  std::ofstream(in / "dangling.step")
+      << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\n"
+         "FILE_NAME('a','',(''),(''),'','','');\nFILE_SCHEMA(('AUTOMOTIVE_DESIGN'));\n"
+         "ENDSEC;\nDATA;\n#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=VERTEX_POINT('',#9);\n"
+         "ENDSEC;\nEND-ISO-10303-21;\n";
   fs::copy_file(blankflat::test::samples_dir() / "block.step", in / "block.step");
   fs::copy_file(*cad / "occt_cylinder_catia.igs", in / "occt_cylinder_catia.igs");
   fs::copy_file(*cad / "occt_ansa_body_faces.igs", in / "occt_ansa_body_faces.igs");
   fs::copy_file(*cad / "../crashes/iges_solid_loop_reads_null.igs", in / "crash.igs");
   std::string output;
-  REQUIRE(run(exe() + " batch " + quoted(in) + " -o " + quoted(dir / "out") + " -j 2 -q", &output) == 1);
+  REQUIRE(run(exe() + " batch " + quoted(in) + " -o " + quoted(dir / "out") + " -j 2 -q",
+              &output) == 1);
   const std::map<std::string, std::string> expected = {
-      {"empty.step", "unreadable"},           {"text.igs", "unreadable"},   {"dangling.step", "damaged-file"},
-      {"block.step", "not-a-sheet"},          {"crash.igs", "crashed"},     {"occt_ansa_body_faces.igs", "folded"},
+      {"empty.step", "unreadable"},
+      {"text.igs", "unreadable"},
+      {"dangling.step", "damaged-file"},
+      {"block.step", "not-a-sheet"},
+      {"crash.igs", "crashed"},
+      {"occt_ansa_body_faces.igs", "folded"},
       {"occt_cylinder_catia.igs", "closed-surface"},
   };
   const json summary = read_json(dir / "out" / "summary.json");
@@ -656,7 +714,8 @@ TEST_CASE("batch: summary.json, summary.csv and index.html give each failed part
   CHECK(summary["parts"].size() == expected.size());
   std::ifstream html(dir / "out" / "index.html");
   const std::string index((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
-  CHECK_THAT(index, Contains("<code>not-a-sheet</code>") && Contains("<code>closed-surface</code>"));
+  CHECK_THAT(index,
+             Contains("<code>not-a-sheet</code>") && Contains("<code>closed-surface</code>"));
 
   // Causes that come from the options, each on a sample that develops at the defaults.
   const fs::path panel = blankflat::test::samples_dir() / "bspline_panel.step";
@@ -669,10 +728,12 @@ TEST_CASE("batch: summary.json, summary.csv and index.html give each failed part
   for (const auto& [option, code] : by_option) {
     INFO(option);
     const fs::path out = dir / code;
-    REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(out) + " -q " + option, &output) == 1);
+    REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(out) + " -q " + option,
+                &output) == 1);
     CHECK(read_json(out / "summary.json")["parts"][0]["code"] == code);
     CHECK(csv_code(out / "summary.csv", "bspline_panel.step") == code);
   }
-  REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(dir / "ok") + " -q", &output) == 0);
+  REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(dir / "ok") + " -q", &output) ==
+          0);
   CHECK(read_json(dir / "ok" / "summary.json")["parts"][0]["code"] == "");
 }

@@ -28,7 +28,8 @@ double blank_area(const Blank& b) {
 }
 
 int arcs_in(const Contour& c) {
-  return static_cast<int>(std::count_if(c.bulges.begin(), c.bulges.end(), [](double b) { return b != 0.0; }));
+  return static_cast<int>(
+      std::count_if(c.bulges.begin(), c.bulges.end(), [](double b) { return b != 0.0; }));
 }
 
 // A pie slice of radius r and opening `angle`, its arc in `segments` untagged edges.
@@ -111,7 +112,8 @@ TEST_CASE("a 1000-segment arc is reduced to one arc", "[export][contours]") {
   const Contour& outer = blanks[0].outer;
   CHECK(outer.segment_count() == 3);
   REQUIRE(arcs_in(outer) == 1);
-  const double bulge = *std::find_if(outer.bulges.begin(), outer.bulges.end(), [](double x) { return x != 0.0; });
+  const double bulge =
+      *std::find_if(outer.bulges.begin(), outer.bulges.end(), [](double x) { return x != 0.0; });
   CHECK(bulge == Approx(std::tan(angle / 4.0)).epsilon(1e-6));
   CHECK(signed_area(outer) == Approx(0.5 * angle * 50.0 * 50.0).epsilon(1e-6));
 }
@@ -135,9 +137,11 @@ TEST_CASE("arc fitting keeps every point within the tolerance", "[export][fit]")
   }
 }
 
-TEST_CASE("an arc that hardly leaves its chord is written as lines, and true arcs stay arcs", "[export][fit]") {
+TEST_CASE("an arc that hardly leaves its chord is written as lines, and true arcs stay arcs",
+          "[export][fit]") {
   const double tol = 0.01;
-  auto on_arc = [](double r, double from, double to, int n, const std::function<double(double)>& off) {
+  auto on_arc = [](double r, double from, double to, int n,
+                   const std::function<double(double)>& off) {
     std::vector<Vector2d> p;
     for (int k = 0; k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
@@ -166,16 +170,19 @@ TEST_CASE("an arc that hardly leaves its chord is written as lines, and true arc
   // (10.4 um), an arc of the 5 m radius does, but CAM controllers may refuse it. Two lines hold
   // them too (9.2 um).
   const double big = 5000.0, half = std::asin(8.5 / big);
-  const std::vector<Vector2d> coarse = on_arc(big, -half, half, 3, [](double s) { return 0.0046 * std::sin(2.0 * kPi * s); });
+  const std::vector<Vector2d> coarse =
+      on_arc(big, -half, half, 3, [](double s) { return 0.0046 * std::sin(2.0 * kPi * s); });
   REQUIRE(deviation_from_chord(coarse) > tol);
   const FittedRun lines = fit_lines_and_arcs(coarse, options);
-  INFO("breaks " << Catch::Detail::stringify(lines.breaks) << ", bulges " << Catch::Detail::stringify(lines.bulges));
+  INFO("breaks " << Catch::Detail::stringify(lines.breaks) << ", bulges "
+                 << Catch::Detail::stringify(lines.bulges));
   CHECK(lines.bulges == std::vector<double>{0.0, 0.0});
   CHECK(worst_distance(coarse, lines, tol) <= tol * 1.02);
 
   // The same, finely sampled with an S-shaped wobble of 6 um: arcs only where they bulge by
   // more than the tolerance (the fit used to write one arc of 5 m radius for all 17 mm).
-  const std::vector<Vector2d> fine = on_arc(big, -half, half, 68, [](double s) { return 0.006 * std::sin(2.0 * kPi * s); });
+  const std::vector<Vector2d> fine =
+      on_arc(big, -half, half, 68, [](double s) { return 0.006 * std::sin(2.0 * kPi * s); });
   const FittedRun wobbly = fit_lines_and_arcs(fine, options);
   for (const double s : sagittas(fine, wobbly)) CHECK(s > tol);
   CHECK(wobbly.bulges.size() <= 4);
@@ -218,8 +225,9 @@ TEST_CASE("a nearly straight arc is no excuse to skip a corner", "[export][fit]"
   // straight stretch, a 10 mm step down and a rise to the end. Gauss-Newton drives the arc from
   // the first to the last point towards a straight one; measured as |q - c| - r, with c and r
   // some 1e17 mm, every point of the run was "on" that circle and the step's 100 mm^2 were cut off.
-  const std::vector<Vector2d> points = {{-4.248, 35.752}, {5.752, 35.752}, {15.752, 35.752}, {25.752, 35.752},
-                                        {35.752, 35.752}, {35.752, 25.752}, {45.752, 25.752}, {53.888, 44.212}};
+  const std::vector<Vector2d> points = {{-4.248, 35.752}, {5.752, 35.752},  {15.752, 35.752},
+                                        {25.752, 35.752}, {35.752, 35.752}, {35.752, 25.752},
+                                        {45.752, 25.752}, {53.888, 44.212}};
   FitOptions options;
   options.check_midpoints = true;
   const FittedRun run = fit_lines_and_arcs(points, options);
@@ -261,14 +269,16 @@ TEST_CASE("filler triangles are dropped, so a filled hole is a hole again", "[ex
   part.uv.row(centre) = plate.hole.transpose();
   std::vector<int> ring;
   for (Eigen::Index v = 0; v < centre; ++v) {
-    if (std::abs((part.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9) ring.push_back(static_cast<int>(v));
+    if (std::abs((part.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9)
+      ring.push_back(static_cast<int>(v));
   }
   std::sort(ring.begin(), ring.end());  // Loop::arc made them in counter-clockwise order
   const Eigen::Index f0 = part.mesh.F.rows();
   part.mesh.F.conservativeResize(f0 + static_cast<Eigen::Index>(ring.size()), 3);
   part.mesh.face_tags.conservativeResize(part.mesh.F.rows());
   for (size_t i = 0; i < ring.size(); ++i) {
-    part.mesh.F.row(f0 + static_cast<Eigen::Index>(i)) << static_cast<int>(centre), ring[i], ring[(i + 1) % ring.size()];
+    part.mesh.F.row(f0 + static_cast<Eigen::Index>(i)) << static_cast<int>(centre), ring[i],
+        ring[(i + 1) % ring.size()];
     part.mesh.face_tags(f0 + static_cast<Eigen::Index>(i)) = kFillerTag;
   }
   const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
@@ -309,7 +319,8 @@ TEST_CASE("a flat pattern that overlaps itself is refused", "[export][contours]"
   const Plate plate;
   FlatPart moved_hole = plate.make();
   for (Eigen::Index v = 0; v < moved_hole.uv.rows(); ++v) {
-    if (std::abs((moved_hole.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9) moved_hole.uv(v, 0) -= 25.0;
+    if (std::abs((moved_hole.uv.row(v).transpose() - plate.hole).norm() - plate.rh) < 1e-9)
+      moved_hole.uv(v, 0) -= 25.0;
   }
   CHECK_THROWS_AS(extract_blanks(moved_hole.mesh, moved_hole.uv), Error);
 }
@@ -325,7 +336,8 @@ TEST_CASE("blanks are turned to their minimum rectangle, long side on X", "[expo
     CHECK(hi.x() == Approx(plate.w).epsilon(1e-9));
     CHECK(hi.y() == Approx(plate.h).epsilon(1e-9));
     // A rigid motion: every distance stays.
-    CHECK((turned.row(5) - turned.row(40)).norm() == Approx((part.uv.row(5) - part.uv.row(40)).norm()));
+    CHECK((turned.row(5) - turned.row(40)).norm() ==
+          Approx((part.uv.row(5) - part.uv.row(40)).norm()));
   }
   const MinRectangle rect = min_area_rectangle({{0, 0}, {3, 4}, {-4, 3}, {-1, 7}, {1, 3}});
   CHECK(rect.width == Approx(5.0));
@@ -336,7 +348,8 @@ TEST_CASE("a 3D direction is aligned with X through the flat map", "[export][ori
   const Plate plate;
   FlatPart part = plate.make();
   // Put the plate in a tilted plane in 3D; its flat pattern is the xy layout turned by 0.4 rad.
-  const Eigen::Matrix3d frame = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+  const Eigen::Matrix3d frame =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
   const UV xy = part.uv;
   for (Eigen::Index v = 0; v < part.mesh.V.rows(); ++v) {
     part.mesh.V.row(v) = (frame * Eigen::Vector3d(xy(v, 0), xy(v, 1), 0.0)).transpose();
@@ -355,7 +368,8 @@ TEST_CASE("a 3D direction is aligned with X through the flat map", "[export][ori
   CHECK_THROWS_AS(orient_blanks(part.mesh, xy, options), Error);
 }
 
-TEST_CASE("keep leaves one blank as solved, and a mirrored one is turned face up", "[export][orient]") {
+TEST_CASE("keep leaves one blank as solved, and a mirrored one is turned face up",
+          "[export][orient]") {
   const Plate plate;
   const FlatPart part = plate.make();
   OrientOptions keep;
@@ -373,7 +387,8 @@ TEST_CASE("several blanks are laid out in a row without overlap", "[export][orie
   FlatPart two = plate.make();
   const FlatPart pie_part = pie(40.0, kPi / 2.0, 50);
   Loop l;
-  for (Eigen::Index v = 0; v < pie_part.uv.rows(); ++v) l.corner(pie_part.uv.row(v).transpose(), -1);
+  for (Eigen::Index v = 0; v < pie_part.uv.rows(); ++v)
+    l.corner(pie_part.uv.row(v).transpose(), -1);
   add_flat_part(two, l, {}, {}, 1);  // a second sheet on top of the first
   OrientOptions options;
   options.gap = 7.5;
@@ -394,7 +409,9 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   FlatPart two = plate.make();
   // A second blank, made of two faces, for a face line.
   Loop l;
-  for (const Vector2d& p : {Vector2d(200, 0), Vector2d(260, 0), Vector2d(260, 30), Vector2d(200, 30)}) l.corner(p, -1);
+  for (const Vector2d& p :
+       {Vector2d(200, 0), Vector2d(260, 0), Vector2d(260, 30), Vector2d(200, 30)})
+    l.corner(p, -1);
   add_flat_part(two, l, {}, {}, 5);
   {
     const Eigen::Index t = two.mesh.F.rows() - 1;  // one of its two triangles onto another face
@@ -467,7 +484,9 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   CHECK(texts == 6);
   // ezdxf flattens arcs to 0.5 um chords, so its areas and lengths sit a little inside.
   const double tol = 0.01;
-  CHECK(outline_area - hole_area == Approx(plate.area()).margin(tol * (plate.outer_length() + plate.hole_length() + plate.slot_length())));
+  CHECK(outline_area - hole_area ==
+        Approx(plate.area())
+            .margin(tol * (plate.outer_length() + plate.hole_length() + plate.slot_length())));
   CHECK(outline_length == Approx(plate.outer_length()).margin(tol));
   CHECK(hole_length == Approx(plate.hole_length() + plate.slot_length()).margin(tol));
   CHECK(dxf["extmin"][0].get<double>() == Approx(0.0).margin(1e-9));

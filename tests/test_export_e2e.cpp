@@ -57,7 +57,8 @@ TriMesh cylinder_patch(double r, double phi, double len, int n, int m) {
 
 }  // namespace
 
-TEST_CASE("a cylinder patch goes from 3D to a DXF rectangle of its exact development", "[export][e2e]") {
+TEST_CASE("a cylinder patch goes from 3D to a DXF rectangle of its exact development",
+          "[export][e2e]") {
   const double r = 50.0, phi = kPi / 2.0, len = 60.0;
   const int n = 24, m = 6;
   const TriMesh mesh = cylinder_patch(r, phi, len, n, m);

@@ -12,10 +12,10 @@
 
 #include "export/contours.hpp"
 #include "export/flat_mesh.hpp"
-#include "mesh/io.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
 #include "mesh/error.hpp"
+#include "mesh/io.hpp"
 #include "support.hpp"
 #include "test_export_parts.hpp"
 
@@ -44,7 +44,9 @@ std::pair<int, int> png_size(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   unsigned char h[24] = {};
   in.read(reinterpret_cast<char*>(h), 24);
-  auto be = [&](int at) { return (h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3]; };
+  auto be = [&](int at) {
+    return (h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3];
+  };
   return {be(16), be(20)};
 }
 
@@ -53,7 +55,8 @@ std::filesystem::path render_png(const std::filesystem::path& svg, double dpi = 
   const auto png = svg.parent_path() / (svg.stem().string() + ".png");
   std::string out;
   std::ostringstream command;
-  command << "rsvg-convert --dpi-x " << dpi << " --dpi-y " << dpi << " -o " << quoted(png) << " " << quoted(svg);
+  command << "rsvg-convert --dpi-x " << dpi << " --dpi-y " << dpi << " -o " << quoted(png) << " "
+          << quoted(svg);
   const int rc = run(command.str(), &out);
   INFO(out);
   REQUIRE(rc == 0);
@@ -63,17 +66,18 @@ std::filesystem::path render_png(const std::filesystem::path& svg, double dpi = 
 // Renders at 254 dpi (10 px per mm); returns the PNG's pixel size.
 std::pair<int, int> render(const std::filesystem::path& svg) { return png_size(render_png(svg)); }
 
-
 // How far (0-255 per channel, the largest) a pixel's colour is from #rrggbb.
 int colour_distance(const std::array<int, 4>& px, int hexcode) {
   int far = 0;
-  for (int c = 0; c < 3; ++c) far = std::max(far, std::abs(px[c] - ((hexcode >> (16 - 8 * c)) & 0xff)));
+  for (int c = 0; c < 3; ++c)
+    far = std::max(far, std::abs(px[c] - ((hexcode >> (16 - 8 * c)) & 0xff)));
   return far;
 }
 
 std::array<double, 3> svg_size(const std::string& svg) {
   std::smatch m;
-  const std::regex head(R"re(width="([0-9.]+)mm" height="([0-9.]+)mm" viewBox="0 0 ([0-9.]+) ([0-9.]+)")re");
+  const std::regex head(
+      R"re(width="([0-9.]+)mm" height="([0-9.]+)mm" viewBox="0 0 ([0-9.]+) ([0-9.]+)")re");
   REQUIRE(std::regex_search(svg, m, head));
   CHECK(std::stod(m[1]) == Approx(std::stod(m[3])));  // 1 user unit = 1 mm
   CHECK(std::stod(m[2]) == Approx(std::stod(m[4])));
@@ -162,7 +166,8 @@ std::pair<int, int> pixel_of(const Vector2d& p, double top, double margin, doubl
 
 }  // namespace
 
-TEST_CASE("blank SVG is true size: mm width and height match the blank and its viewBox", "[export][svg]") {
+TEST_CASE("blank SVG is true size: mm width and height match the blank and its viewBox",
+          "[export][svg]") {
   const Plate plate;
   const FlatPart part = plate.make();
   const std::vector<Blank> blanks = extract_blanks(part.mesh, part.uv);
@@ -246,7 +251,8 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   options.scale_percent = 2.0;
   write_strain_svg(dir / "strain.svg", part.mesh, part.uv, d, options);
   const std::string svg = slurp(dir / "strain.svg");
-  for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"}) CHECK_THAT(svg, Contains(label));
+  for (const char* label : {">0 %<", ">0.5 %<", ">1 %<", ">1.5 %<", ">2 %<", ">strain<"})
+    CHECK_THAT(svg, Contains(label));
   CHECK_THAT(svg, !Contains("\u2265"));  // nothing above the scale
   const auto size = svg_size(svg);
   CHECK(size[0] > plate.w + 2.0);  // the legend sits to the right of the mesh
@@ -258,7 +264,8 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   // the hole are not painted.
   std::vector<int> legend;
   const std::regex stop(R"re(<stop offset="[^"]*" stop-color="#([0-9a-f]{6})"/>)re");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), stop); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), stop); it != std::sregex_iterator();
+       ++it) {
     legend.push_back(std::stoi((*it)[1], nullptr, 16));
   }
   REQUIRE(legend.size() == 62);  // each band's colour from its bottom to its top
@@ -275,8 +282,10 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
     }
     CHECK(png.at(x, y)[3] == 255);
     const double band = 100.0 * d.eps1(t) / 2.0 * 31.0;
-    const int near = colour_distance(png.at(x, y), legend[2 * std::min(static_cast<int>(band), 30)]);
-    CHECK((near <= 2 || std::abs(band - std::round(band)) < 1e-6));  // a band's edge may go either way
+    const int near =
+        colour_distance(png.at(x, y), legend[2 * std::min(static_cast<int>(band), 30)]);
+    CHECK((near <= 2 ||
+           std::abs(band - std::round(band)) < 1e-6));  // a band's edge may go either way
   }
   CHECK(seen > part.mesh.triangle_count() / 2);
   const auto [hx, hy] = pixel_of(plate.hole, plate.h, 1.0, 10.0);
@@ -285,14 +294,16 @@ TEST_CASE("strain map colours every real triangle and has a legend in percent", 
   options.quantity = StrainQuantity::thinning;
   write_strain_svg(dir / "thinning.svg", part.mesh, part.uv, d, options);
   const std::string thin = slurp(dir / "thinning.svg");
-  for (const char* label : {">-2 %<", ">0 %<", ">2 %<", ">thinning<"}) CHECK_THAT(thin, Contains(label));
+  for (const char* label : {">-2 %<", ">0 %<", ">2 %<", ">thinning<"})
+    CHECK_THAT(thin, Contains(label));
 
   Distortion missing;
   CHECK_THROWS_AS(write_strain_svg(dir / "bad.svg", part.mesh, part.uv, missing), Error);
   CHECK_FALSE(std::filesystem::exists(dir / "bad.svg"));
 }
 
-TEST_CASE("strain map of an exact development is one colour, its scale at least 0.01 %", "[export][svg]") {
+TEST_CASE("strain map of an exact development is one colour, its scale at least 0.01 %",
+          "[export][svg]") {
   const Plate plate;
   FlatPart part = plate.make();
   Distortion d = strain_field(part);
@@ -315,10 +326,12 @@ TEST_CASE("strain map of an exact development is one colour, its scale at least 
   write_strain_svg(dir / "strained.svg", part.mesh, part.uv, d);
   const std::string strained = slurp(dir / "strained.svg");
   CHECK_THAT(strained, Contains(">2 %<") && Contains(">max 2 %<"));
-  CHECK(fills(strained) == std::vector<std::string>{"#440154", "#fde725"});  // the bottom and top of the ramp
+  CHECK(fills(strained) ==
+        std::vector<std::string>{"#440154", "#fde725"});  // the bottom and top of the ramp
 }
 
-TEST_CASE("strain map shows the larger strain where the flat pattern folds over itself", "[export][svg]") {
+TEST_CASE("strain map shows the larger strain where the flat pattern folds over itself",
+          "[export][svg]") {
   // A 40 x 40 mm grid whose middle vertex is dragged from (20, 20) to (31, 20), across the next
   // column: two triangles flip and lie over their neighbours. The flipped triangles and the
   // column right of x = 30 strain by 1 %, the rest by 0.1 %. At (30.3, 22) a flipped triangle,
@@ -351,13 +364,15 @@ TEST_CASE("strain map shows the larger strain where the flat pattern folds over 
   CHECK(open == 0);
 }
 
-TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it", "[export][svg]") {
+TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it",
+          "[export][svg]") {
   // 120 x 80 mm in 4800 triangles, strain growing with x up to 2 %, one triangle at 500000 %.
   FlatPart part = grid_part(120.0, 80.0, 60, 40);
   Distortion d = strain_field(part);
   int outlier = 0;
   for (int t = 0; t < part.mesh.triangle_count(); ++t) {
-    if ((centroid(part, t) - Vector2d(30.5, 40.5)).norm() < (centroid(part, outlier) - Vector2d(30.5, 40.5)).norm()) {
+    if ((centroid(part, t) - Vector2d(30.5, 40.5)).norm() <
+        (centroid(part, outlier) - Vector2d(30.5, 40.5)).norm()) {
       outlier = t;
     }
   }
@@ -374,7 +389,8 @@ TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it
   CHECK(std::stod(m[1]) > 1.9);
   CHECK(std::stod(m[1]) <= 2.0);
   const std::vector<std::string> colours = fills(svg);
-  CHECK(std::set<std::string>(colours.begin(), colours.end()).size() >= 25);  // the rest is not one colour
+  CHECK(std::set<std::string>(colours.begin(), colours.end()).size() >=
+        25);  // the rest is not one colour
 
   const Image png = read_png(render_png(dir / "strain.svg"));
   const auto [ox, oy] = pixel_of(centroid(part, outlier), 80.0, 1.0, 10.0);
@@ -383,15 +399,19 @@ TEST_CASE("strain map scale ignores an outlier triangle, and the legend names it
   CHECK(colour_distance(png.at(mx, my), 0x21918c) <= 2);  // 1 %, half the scale: viridis' middle
 }
 
-TEST_CASE("strain map legend stays inside the picture for tall, wide and tiny blanks", "[export][svg]") {
+TEST_CASE("strain map legend stays inside the picture for tall, wide and tiny blanks",
+          "[export][svg]") {
   struct Shape {
     double w, h;
   };
   const StrainQuantity quantity = GENERATE(StrainQuantity::strain, StrainQuantity::thinning);
-  for (const Shape shape : {Shape{120.0, 80.0}, Shape{10.0, 400.0}, Shape{600.0, 8.0}, Shape{0.6, 0.4}}) {
+  for (const Shape shape :
+       {Shape{120.0, 80.0}, Shape{10.0, 400.0}, Shape{600.0, 8.0}, Shape{0.6, 0.4}}) {
     std::ostringstream name;
-    name << "export-strain-legend-" << shape.w << "x" << shape.h << (quantity == StrainQuantity::strain ? "-strain" : "-thinning");
-    INFO(shape.w << " x " << shape.h << (quantity == StrainQuantity::strain ? " strain" : " thinning"));
+    name << "export-strain-legend-" << shape.w << "x" << shape.h
+         << (quantity == StrainQuantity::strain ? "-strain" : "-thinning");
+    INFO(shape.w << " x " << shape.h
+                 << (quantity == StrainQuantity::strain ? " strain" : " thinning"));
     // Small strains with long labels ("-0.00617 %"), and outliers both ways for the longest
     // legend: clip marks and "max" / "min" lines.
     FlatPart part = grid_part(shape.w, shape.h, 16, 16);
@@ -417,18 +437,19 @@ TEST_CASE("strain map legend stays inside the picture for tall, wide and tiny bl
     const auto size = svg_size(svg);
     const double w = size[0], h = size[1];
     std::ostringstream header;
-    header << "width=\"" << 2.0 * w << "mm\" height=\"" << 2.0 * h << "mm\" viewBox=\"" << -0.5 * w << " "
-           << -0.5 * h << " " << 2.0 * w << " " << 2.0 * h << "\"";
-    std::ofstream(dir / "wide.svg")
-        << std::regex_replace(svg, std::regex(R"re(width="[0-9.]+mm" height="[0-9.]+mm" viewBox="[^"]*")re"), header.str(),
-                              std::regex_constants::format_first_only);
+    header << "width=\"" << 2.0 * w << "mm\" height=\"" << 2.0 * h << "mm\" viewBox=\"" << -0.5 * w
+           << " " << -0.5 * h << " " << 2.0 * w << " " << 2.0 * h << "\"";
+    std::ofstream(dir / "wide.svg") << std::regex_replace(
+        svg, std::regex(R"re(width="[0-9.]+mm" height="[0-9.]+mm" viewBox="[^"]*")re"),
+        header.str(), std::regex_constants::format_first_only);
     const double px_per_mm = 1600.0 / (2.0 * std::max(w, h));
     const Image png = read_png(render_png(dir / "wide.svg", 25.4 * px_per_mm));
     int outside = 0, legend = 0;
     for (int y = 0; y < png.height; ++y) {
       for (int x = 0; x < png.width; ++x) {
         if (png.at(x, y)[3] == 0) continue;
-        const double sx = x / px_per_mm - 0.5 * w, sy = y / px_per_mm - 0.5 * h;  // the pixel's corner
+        const double sx = x / px_per_mm - 0.5 * w,
+                     sy = y / px_per_mm - 0.5 * h;  // the pixel's corner
         const double pixel = 1.0 / px_per_mm;
         if (sx + pixel < 0.0 || sx > w || sy + pixel < 0.0 || sy > h) ++outside;
         if (sx > shape.w + 2.0) ++legend;  // right of the map and its margin
@@ -449,7 +470,8 @@ TEST_CASE("strain map of a 60k-triangle mesh stays small and has no seams", "[ex
   std::mt19937 noise(7);
   for (int t = 0; t < part.mesh.triangle_count(); ++t) {
     const Vector2d c = centroid(part, t);
-    const double bowl = 0.0075 * (std::pow((c.x() - 500.0) / 500.0, 2) + std::pow((c.y() - 300.0) / 300.0, 2));
+    const double bowl =
+        0.0075 * (std::pow((c.x() - 500.0) / 500.0, 2) + std::pow((c.y() - 300.0) / 300.0, 2));
     d.eps1(t) = bowl + 2e-4 * (static_cast<double>(noise()) / std::mt19937::max() - 0.5);
     d.eps2(t) = -0.3 * d.eps1(t);
   }
@@ -565,9 +587,11 @@ TEST_CASE("report has the fixed keys and the blank's exact figures", "[export][r
   const std::map<std::string, std::vector<std::string>> keys = {
       {"mesh", {"vertices", "triangles", "filled_holes"}},
       {"flatten", {"iterations", "converged", "initial_seconds", "fem_seconds"}},
-      {"distortion", {"angle", "area", "strain_rms_percent", "strain_max_percent", "area_change_percent",
-                      "thinning_max_percent", "flipped_triangles"}},
-      {"blank", {"area_mm2", "perimeter_mm", "bbox_mm", "min_rect_mm", "outer_contours", "inner_contours"}}};
+      {"distortion",
+       {"angle", "area", "strain_rms_percent", "strain_max_percent", "area_change_percent",
+        "thinning_max_percent", "flipped_triangles"}},
+      {"blank",
+       {"area_mm2", "perimeter_mm", "bbox_mm", "min_rect_mm", "outer_contours", "inner_contours"}}};
   for (const auto& [group, names] : keys) {
     REQUIRE(r.contains(group));
     for (const std::string& name : names) CHECK(r[group].contains(name));

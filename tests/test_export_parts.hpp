@@ -26,7 +26,8 @@ struct Loop {
   std::vector<int> curve;
 
   /// Appends points along a circular arc (end point excluded), all edges on `curve_id`.
-  void arc(const Eigen::Vector2d& centre, double r, double from, double to, int segments, int curve_id) {
+  void arc(const Eigen::Vector2d& centre, double r, double from, double to, int segments,
+           int curve_id) {
     for (int k = 0; k < segments; ++k) {
       const double a = from + (to - from) * k / segments;
       points.push_back(centre + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
@@ -49,7 +50,8 @@ inline bool inside_polygon(const Eigen::Vector2d& p, const std::vector<Eigen::Ve
   bool in = false;
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) + poly[i].x()) {
+        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
+                    poly[i].x()) {
       in = !in;
     }
   }
@@ -62,7 +64,8 @@ inline void add_flat_part(FlatPart& part, const Loop& outer, const std::vector<L
                           const std::vector<CadCurve>& curves, int face_tag = 0) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-  using Tds = CGAL::Triangulation_data_structure_2<Vb, CGAL::Constrained_triangulation_face_base_2<K>>;
+  using Tds =
+      CGAL::Triangulation_data_structure_2<Vb, CGAL::Constrained_triangulation_face_base_2<K>>;
   using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
   CDT cdt;
   const int base = static_cast<int>(part.mesh.V.rows());
@@ -82,14 +85,16 @@ inline void add_flat_part(FlatPart& part, const Loop& outer, const std::vector<L
     for (size_t i = 0; i < n; ++i) {
       cdt.insert_constraint(handles[i], handles[(i + 1) % n]);
       if (loop->curve[i] >= 0) {
-        part.mesh.edge_tags.push_back({handles[i]->info(), handles[(i + 1) % n]->info(), curve_base + loop->curve[i]});
+        part.mesh.edge_tags.push_back(
+            {handles[i]->info(), handles[(i + 1) % n]->info(), curve_base + loop->curve[i]});
       }
     }
   }
   std::vector<Eigen::Vector3i> faces;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     const Eigen::Vector2d c = (all[f->vertex(0)->info() - base] + all[f->vertex(1)->info() - base] +
-                               all[f->vertex(2)->info() - base]) / 3.0;
+                               all[f->vertex(2)->info() - base]) /
+                              3.0;
     bool keep = inside_polygon(c, outer.points);
     for (const Loop& h : holes) keep = keep && !inside_polygon(c, h.points);
     if (keep) faces.emplace_back(f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info());
@@ -148,23 +153,28 @@ struct Plate {
       // Corner arc k then the straight side after it, counter-clockwise from the bottom right.
       const double a0 = -kPi / 2.0 + k * kPi / 2.0;
       curves.push_back(circle_curve(static_cast<int>(curves.size()) + 1, corners[k], rc));
-      outer.arc(corners[k], rc, a0, a0 + kPi / 2.0, segments_per_quarter, static_cast<int>(curves.size()) - 1);
+      outer.arc(corners[k], rc, a0, a0 + kPi / 2.0, segments_per_quarter,
+                static_cast<int>(curves.size()) - 1);
       curves.push_back(line_curve(static_cast<int>(curves.size()) + 1));
-      outer.corner(corners[k] + rc * Eigen::Vector2d(std::cos(a0 + kPi / 2.0), std::sin(a0 + kPi / 2.0)),
-                   static_cast<int>(curves.size()) - 1);
+      outer.corner(
+          corners[k] + rc * Eigen::Vector2d(std::cos(a0 + kPi / 2.0), std::sin(a0 + kPi / 2.0)),
+          static_cast<int>(curves.size()) - 1);
     }
     Loop round;
     curves.push_back(circle_curve(static_cast<int>(curves.size()) + 1, hole, rh));
-    round.arc(hole, rh, 0.0, 2.0 * kPi, 4 * segments_per_quarter, static_cast<int>(curves.size()) - 1);
+    round.arc(hole, rh, 0.0, 2.0 * kPi, 4 * segments_per_quarter,
+              static_cast<int>(curves.size()) - 1);
     Loop slot_loop;
     const Eigen::Vector2d right = slot + Eigen::Vector2d(ls / 2.0, 0.0);
     const Eigen::Vector2d left = slot - Eigen::Vector2d(ls / 2.0, 0.0);
     curves.push_back(circle_curve(static_cast<int>(curves.size()) + 1, right, rs));
-    slot_loop.arc(right, rs, -kPi / 2.0, kPi / 2.0, 2 * segments_per_quarter, static_cast<int>(curves.size()) - 1);
+    slot_loop.arc(right, rs, -kPi / 2.0, kPi / 2.0, 2 * segments_per_quarter,
+                  static_cast<int>(curves.size()) - 1);
     curves.push_back(line_curve(static_cast<int>(curves.size()) + 1));
     slot_loop.corner(right + Eigen::Vector2d(0.0, rs), static_cast<int>(curves.size()) - 1);
     curves.push_back(circle_curve(static_cast<int>(curves.size()) + 1, left, rs));
-    slot_loop.arc(left, rs, kPi / 2.0, 3.0 * kPi / 2.0, 2 * segments_per_quarter, static_cast<int>(curves.size()) - 1);
+    slot_loop.arc(left, rs, kPi / 2.0, 3.0 * kPi / 2.0, 2 * segments_per_quarter,
+                  static_cast<int>(curves.size()) - 1);
     curves.push_back(line_curve(static_cast<int>(curves.size()) + 1));
     slot_loop.corner(left - Eigen::Vector2d(0.0, rs), static_cast<int>(curves.size()) - 1);
     FlatPart part;
@@ -177,7 +187,8 @@ struct Plate {
 inline UV moved(const UV& uv, double angle, const Eigen::Vector2d& shift) {
   UV out(uv.rows(), 2);
   const Eigen::Rotation2Dd r(angle);
-  for (Eigen::Index i = 0; i < uv.rows(); ++i) out.row(i) = (r * uv.row(i).transpose() + shift).transpose();
+  for (Eigen::Index i = 0; i < uv.rows(); ++i)
+    out.row(i) = (r * uv.row(i).transpose() + shift).transpose();
   return out;
 }
 

@@ -3,8 +3,8 @@
 #include <fenv.h>
 
 #include <Eigen/Geometry>
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
@@ -55,10 +55,13 @@ double rigid_misfit(const Layout& a, const Layout& b, bool mirror = false) {
   return ((p * R.transpose()) - q).rowwise().norm().maxCoeff();
 }
 
-double extent(const Layout& uv) { return (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm(); }
+double extent(const Layout& uv) {
+  return (uv.colwise().maxCoeff() - uv.colwise().minCoeff()).norm();
+}
 
 TriMesh rigidly_moved(TriMesh m) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   m.V = ((m.V * R.transpose()).rowwise() + Eigen::RowVector3d(250.0, -40.0, 1000.0)).eval();
   return m;
 }
@@ -97,12 +100,14 @@ constexpr int cone_nu = 21, cone_nv = 7;
 TriMesh cone() {
   return grid_surface(cone_nu, cone_nv, [](double u, double v) {
     const double t = phi * u, s = s0 + (s1 - s0) * v;
-    return Eigen::Vector3d(s * std::sin(alpha) * std::cos(t), s * std::sin(alpha) * std::sin(t), s * std::cos(alpha));
+    return Eigen::Vector3d(s * std::sin(alpha) * std::cos(t), s * std::sin(alpha) * std::sin(t),
+                           s * std::cos(alpha));
   });
 }
 Layout cone_development() {
   const double dt = phi / (cone_nu - 1);
-  const double delta = std::acos(std::sin(alpha) * std::sin(alpha) * std::cos(dt) + std::cos(alpha) * std::cos(alpha));
+  const double delta = std::acos(std::sin(alpha) * std::sin(alpha) * std::cos(dt) +
+                                 std::cos(alpha) * std::cos(alpha));
   Layout uv(cone_nu * cone_nv, 2);
   for (int j = 0; j < cone_nv; ++j)
     for (int i = 0; i < cone_nu; ++i) {
@@ -189,7 +194,8 @@ TEST_CASE("flatten: a cone patch develops to its annular sector", "[flatten]") {
 
 // Charts: the faces' exact developments, on any radius (a bend's neutral one), replace the
 // chord triangles as rest shapes.
-TEST_CASE("flatten: a charted cylinder develops to its arc length on the chart's radius", "[flatten]") {
+TEST_CASE("flatten: a charted cylinder develops to its arc length on the chart's radius",
+          "[flatten]") {
   TrapFloatingPoint trap;
   TriMesh m = cylinder();
   m.face_tags = Eigen::VectorXi::Constant(m.triangle_count(), 3);
@@ -201,7 +207,8 @@ TEST_CASE("flatten: a charted cylinder develops to its arc length on the chart's
     m.charts = {chart};
     Layout exact(cyl_nu * cyl_nv, 2);
     for (int j = 0; j < cyl_nv; ++j)
-      for (int i = 0; i < cyl_nu; ++i) exact.row(j * cyl_nu + i) << radius * phi * i / (cyl_nu - 1), L * j / (cyl_nv - 1);
+      for (int i = 0; i < cyl_nu; ++i)
+        exact.row(j * cyl_nu + i) << radius * phi * i / (cyl_nu - 1), L * j / (cyl_nv - 1);
     check_unstrained_development(m, exact);
   }
 }
@@ -220,7 +227,8 @@ TEST_CASE("flatten: a charted cone develops to the sector of its offset slants",
   Layout exact(cone_nu * cone_nv, 2);
   for (int j = 0; j < cone_nv; ++j)
     for (int i = 0; i < cone_nu; ++i) {
-      const double s = 3.0 + s0 + (s1 - s0) * j / (cone_nv - 1), t = phi * std::sin(alpha) * i / (cone_nu - 1);
+      const double s = 3.0 + s0 + (s1 - s0) * j / (cone_nv - 1),
+                   t = phi * std::sin(alpha) * i / (cone_nu - 1);
       exact.row(j * cone_nu + i) << s * std::cos(t), -s * std::sin(t);
     }
   check_unstrained_development(m, exact);
@@ -261,7 +269,8 @@ TEST_CASE("flatten: the vertex numbering of the input does not change the blank"
   TrapFloatingPoint trap;
   const TriMesh m = grid_surface(19, 15, [](double u, double v) {
     const double x = 140 * u, y = 100 * v;
-    return Eigen::Vector3d(x, y, 18 * std::exp(-((x - 50) * (x - 50) + (y - 40) * (y - 40)) / 900.0));
+    return Eigen::Vector3d(x, y,
+                           18 * std::exp(-((x - 50) * (x - 50) + (y - 40) * (y - 40)) / 900.0));
   });
   std::vector<int> order(m.vertex_count());
   for (int i = 0; i < m.vertex_count(); ++i) order[i] = i;
@@ -307,7 +316,8 @@ TEST_CASE("flatten: reversing the triangles mirrors the blank", "[flatten]") {
   CHECK(rigid_misfit(a.uv, b.uv, false) > 1e-3 * extent(a.uv));  // a real mirror, not a rotation
 }
 
-TEST_CASE("flatten: refining the mesh changes the blank only by the discretisation error", "[flatten]") {
+TEST_CASE("flatten: refining the mesh changes the blank only by the discretisation error",
+          "[flatten]") {
   TrapFloatingPoint trap;
   // Grids of 9, 17 and 33 vertices a side: vertex (i, j) of one is (2i, 2j) of the next.
   std::vector<Layout> blanks;
@@ -344,13 +354,15 @@ TEST_CASE("flatten: the blank does not depend on a uniform E or thickness", "[fl
   CHECK((flatten(m, o).uv - steel.uv).cwiseAbs().maxCoeff() > 1e-6 * extent(steel.uv));
 }
 
-TEST_CASE("flatten: non-developable sheets converge without flips and match CGAL's ARAP", "[flatten]") {
+TEST_CASE("flatten: non-developable sheets converge without flips and match CGAL's ARAP",
+          "[flatten]") {
   TrapFloatingPoint trap;
   for (const TriMesh& m : {sphere_cap(25), saddle(25)}) {
     const FlatResult r = flatten(m);
     check_sound(r);
     const Distortion arap = measure_distortion(m, peer(m, reference::Peer::arap));
-    INFO("strain rms " << r.distortion.strain_rms_percent << " % vs ARAP " << arap.strain_rms_percent << " %");
+    INFO("strain rms " << r.distortion.strain_rms_percent << " % vs ARAP "
+                       << arap.strain_rms_percent << " %");
     CHECK(r.distortion.strain_rms_percent <= 1.1 * arap.strain_rms_percent);
     CHECK(r.distortion.area < arap.area);
     CHECK(r.distortion.strain_rms_percent > 0.1);  // really non-developable
@@ -417,7 +429,8 @@ TEST_CASE("flatten: filler triangles bend but are left out of the figures", "[fl
   REQUIRE(fillers > 0);
   const FlatResult r = flatten(m);
   check_sound(r);
-  for (int t = 0; t < m.triangle_count(); ++t) CHECK(std::isnan(r.distortion.eps1(t)) == (m.face_tags(t) == kFillerTag));
+  for (int t = 0; t < m.triangle_count(); ++t)
+    CHECK(std::isnan(r.distortion.eps1(t)) == (m.face_tags(t) == kFillerTag));
   // Soft fillers barely pull on the real sheet; the filler patch itself is strained a lot.
   CHECK(r.distortion.strain_max_percent < 0.5);
   TriMesh untagged = m;
@@ -427,7 +440,8 @@ TEST_CASE("flatten: filler triangles bend but are left out of the figures", "[fl
 
 TEST_CASE("measure_distortion: figures of known maps", "[flatten]") {
   TrapFloatingPoint trap;
-  const TriMesh m = grid_surface(5, 4, [](double u, double v) { return Eigen::Vector3d(40 * u, 30 * v, 0); });
+  const TriMesh m =
+      grid_surface(5, 4, [](double u, double v) { return Eigen::Vector3d(40 * u, 30 * v, 0); });
   Layout uv = m.V.leftCols<2>();
   // 10 % larger in x, 5 % smaller in y.
   uv.col(0) *= 1.1;
@@ -469,7 +483,8 @@ TEST_CASE("measure_distortion: figures of known maps", "[flatten]") {
 
 TEST_CASE("flatten: unusable sheets are refused with a blankflat::Error", "[flatten]") {
   TrapFloatingPoint trap;
-  const TriMesh good = grid_surface(4, 4, [](double u, double v) { return Eigen::Vector3d(u, v, 0); });
+  const TriMesh good =
+      grid_surface(4, 4, [](double u, double v) { return Eigen::Vector3d(u, v, 0); });
   CHECK_THROWS_AS(flatten(TriMesh{}), Error);
 
   TriMesh two = good;  // a second, separate copy of the sheet
@@ -488,7 +503,8 @@ TEST_CASE("flatten: unusable sheets are refused with a blankflat::Error", "[flat
   CHECK_THROWS_WITH(flatten(closed), Catch::Contains("no boundary"));
 
   TriMesh sliver = good;
-  sliver.V.row(sliver.F(0, 2)) = 0.5 * (sliver.V.row(sliver.F(0, 0)) + sliver.V.row(sliver.F(0, 1)));
+  sliver.V.row(sliver.F(0, 2)) =
+      0.5 * (sliver.V.row(sliver.F(0, 0)) + sliver.V.row(sliver.F(0, 1)));
   CHECK_THROWS_WITH(flatten(sliver), Catch::Contains("degenerate"));
 
   // A needle: its first edge 1e-137 mm long, so its height onto that edge looks healthy while

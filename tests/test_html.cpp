@@ -43,7 +43,8 @@ int count_of(const std::string& text, const std::string& what) {
 
 // The command chromium runs headless with; --no-sandbox because tests may run as root.
 std::string browser(const fs::path& chromium, const fs::path& profile) {
-  return quoted(chromium) + " --headless --no-sandbox --disable-gpu --user-data-dir=" + quoted(profile);
+  return quoted(chromium) +
+         " --headless --no-sandbox --disable-gpu --user-data-dir=" + quoted(profile);
 }
 
 std::string file_url(const fs::path& path, const std::string& hash = "") {
@@ -54,7 +55,8 @@ std::string file_url(const fs::path& path, const std::string& hash = "") {
 std::string dump_dom(const fs::path& chromium, const fs::path& page, const std::string& hash = "") {
   const fs::path profile = page.parent_path() / ".chromium-profile";
   std::string dom;
-  const int rc = run(browser(chromium, profile) + " --dump-dom " + file_url(page, hash) + " 2>/dev/null", &dom);
+  const int rc = run(
+      browser(chromium, profile) + " --dump-dom " + file_url(page, hash) + " 2>/dev/null", &dom);
   INFO(dom.substr(0, 2000));
   REQUIRE(rc == 0);
   REQUIRE_THAT(dom, Contains("</html>"));
@@ -62,7 +64,8 @@ std::string dump_dom(const fs::path& chromium, const fs::path& page, const std::
 }
 
 // The text of every element starting with `open` up to the next `close`.
-std::vector<std::string> elements(const std::string& html, const std::string& open, const std::string& close) {
+std::vector<std::string> elements(const std::string& html, const std::string& open,
+                                  const std::string& close) {
   std::vector<std::string> found;
   for (size_t at = html.find(open); at != std::string::npos; at = html.find(open, at + 1)) {
     const size_t end = html.find(close, at);
@@ -104,7 +107,8 @@ std::vector<fs::path> sample_parts() {
   std::vector<fs::path> parts;
   for (const auto& entry : fs::directory_iterator(blankflat::test::samples_dir())) {
     const std::string ext = entry.path().extension().string();
-    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges") parts.push_back(entry.path());
+    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges")
+      parts.push_back(entry.path());
   }
   return parts;
 }
@@ -112,7 +116,8 @@ std::vector<fs::path> sample_parts() {
 // A batch over the samples into `out`; block.step is refused (not a sheet), so it exits 1.
 void batch_samples(const fs::path& out) {
   std::string output;
-  const int code = run(exe() + " -q batch " + quoted(blankflat::test::samples_dir()) + " -o " + quoted(out) + " -j 2",
+  const int code = run(exe() + " -q batch " + quoted(blankflat::test::samples_dir()) + " -o " +
+                           quoted(out) + " -j 2",
                        &output);
   INFO(output);
   REQUIRE(code == 1);
@@ -121,14 +126,16 @@ void batch_samples(const fs::path& out) {
 
 }  // namespace
 
-TEST_CASE("html: chromium's screenshot of a batch's index.html shows the table and its thumbnails", "[html][browser]") {
+TEST_CASE("html: chromium's screenshot of a batch's index.html shows the table and its thumbnails",
+          "[html][browser]") {
   const auto chromium = blankflat::test::chromium();
   if (!chromium) return;
   const fs::path out = blankflat::test::scratch_dir("html-screenshot");
   batch_samples(out);
   const fs::path png = out / "index.png";
   std::string output;
-  const int rc = run(browser(*chromium, out / ".chromium-profile") + " --hide-scrollbars --screenshot=" + quoted(png) +
+  const int rc = run(browser(*chromium, out / ".chromium-profile") +
+                         " --hide-scrollbars --screenshot=" + quoted(png) +
                          " --window-size=1280,900 " + file_url(out / "index.html"),
                      &output);
   INFO(output);
@@ -141,15 +148,18 @@ TEST_CASE("html: chromium's screenshot of a batch's index.html shows the table a
   int dark = 0, thumbnail = 0;
   for (const auto& px : image.rgba) {
     dark += px[0] + px[1] + px[2] < 3 * 128;
-    thumbnail += std::abs(px[0] - 0xe3) <= 3 && std::abs(px[1] - 0xeb) <= 3 && std::abs(px[2] - 0xf5) <= 3;
+    thumbnail +=
+        std::abs(px[0] - 0xe3) <= 3 && std::abs(px[1] - 0xeb) <= 3 && std::abs(px[2] - 0xf5) <= 3;
   }
   INFO("dark " << dark << ", thumbnail " << thumbnail);
   CHECK(dark > 5000);
   CHECK(thumbnail > 5000);
 }
 
-TEST_CASE("html: the index has one row per part, the failed part's reason, and sorts by area from the URL",
-          "[html][browser]") {
+TEST_CASE(
+    "html: the index has one row per part, the failed part's reason, and sorts by area from the "
+    "URL",
+    "[html][browser]") {
   const auto chromium = blankflat::test::chromium();
   if (!chromium) return;
   const fs::path out = blankflat::test::scratch_dir("html-dom");
@@ -199,12 +209,14 @@ TEST_CASE("html: the index has one row per part, the failed part's reason, and s
   CHECK(shown == 1);
 }
 
-TEST_CASE("html: a part page's drawing has the blank's size in mm and a true scale bar", "[html][browser]") {
+TEST_CASE("html: a part page's drawing has the blank's size in mm and a true scale bar",
+          "[html][browser]") {
   const auto chromium = blankflat::test::chromium();
   if (!chromium) return;
   const fs::path out = blankflat::test::scratch_dir("html-part-page");
   const fs::path part = blankflat::test::samples_dir() / "bracket_z.step";
-  REQUIRE(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out) + " --html --strain-map") == 0);
+  REQUIRE(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out) +
+              " --html --strain-map") == 0);
   REQUIRE(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out / "plain")) == 0);
   CHECK(!fs::exists(out / "plain" / "bracket_z.html"));  // only on request
   const json report = read_json(out / "bracket_z.json");
@@ -230,11 +242,13 @@ TEST_CASE("html: a part page's drawing has the blank's size in mm and a true sca
   const std::vector<std::string> outline = elements(svg, "<path class=\"outline\"", ">");
   REQUIRE(outline.size() == 1);
   std::string d = attribute(outline[0], "d").value_or("");
-  std::replace_if(d.begin(), d.end(), [](char c) { return c == 'M' || c == 'L' || c == 'Z'; }, ' ');
+  std::replace_if(
+      d.begin(), d.end(), [](char c) { return c == 'M' || c == 'L' || c == 'Z'; }, ' ');
   std::istringstream numbers(d);
   double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
   for (double x, y; numbers >> x >> y;) {
-    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+    lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y),
+    hi_y = std::max(hi_y, y);
   }
   CHECK(lo_x == Approx(margin).margin(0.01));
   CHECK(hi_x - lo_x == Approx(w).margin(0.01));
@@ -255,7 +269,8 @@ TEST_CASE("html: a part page's drawing has the blank's size in mm and a true sca
   // Two bends in the table, the strain map inline with its legend, links to what was written.
   CHECK(count_of(dom.substr(dom.find("<table id=\"bends\"")), "<tr><td>") == 2);
   CHECK_THAT(dom, Contains("<g id=\"legend\""));
-  for (const char* file : {"bracket_z.dxf", "bracket_z.svg", "bracket_z.strain.svg", "bracket_z.json"}) {
+  for (const char* file :
+       {"bracket_z.dxf", "bracket_z.svg", "bracket_z.strain.svg", "bracket_z.json"}) {
     CHECK_THAT(dom, Contains(std::string("<a href=\"") + file + "\">"));
   }
   CHECK(dom.find("bracket_z.flat.obj") == std::string::npos);  // not written, not linked
@@ -267,7 +282,8 @@ TEST_CASE("html: part names and messages with < & and quotes are escaped", "[htm
   fs::create_directories(parts);
   const std::string sheet = "<script>.step", solid = "a&b \"c\" 'd' <i>.step";
   fs::copy_file(blankflat::test::samples_dir() / "strip_z.step", parts / sheet);
-  fs::copy_file(blankflat::test::samples_dir() / "block.step", parts / solid);  // refused: its message names it
+  fs::copy_file(blankflat::test::samples_dir() / "block.step",
+                parts / solid);  // refused: its message names it
   std::string output;
   CHECK(run(exe() + " -q batch " + quoted(parts) + " -o " + quoted(out / "run"), &output) == 1);
   INFO(output);
@@ -300,7 +316,8 @@ TEST_CASE("html: shards' indexes merge into one index.html, and --no-html writes
   CHECK(fs::exists(out / "run" / "index.shard-2-of-2.html"));
   CHECK(!fs::exists(out / "run" / "index.html"));
   CHECK(index_rows(slurp(out / "run" / "index.shard-1-of-2.html")).size() == 2);
-  CHECK(run(exe() + " summary " + quoted(out / "run") + " -o " + quoted(out / "merged"), &output) == 1);
+  CHECK(run(exe() + " summary " + quoted(out / "run") + " -o " + quoted(out / "merged"), &output) ==
+        1);
   const std::string merged = slurp(out / "merged" / "index.html");
   CHECK(index_rows(merged).size() == 3);
   CHECK_THAT(merged, Contains("2 runs, their times added"));
@@ -312,7 +329,8 @@ TEST_CASE("html: shards' indexes merge into one index.html, and --no-html writes
   }
   CHECK(links == 2);
 
-  CHECK(run(exe() + " -q batch" + inputs + " -o " + quoted(out / "plain") + " --no-html", &output) == 1);
+  CHECK(run(exe() + " -q batch" + inputs + " -o " + quoted(out / "plain") + " --no-html",
+            &output) == 1);
   CHECK(fs::exists(out / "plain" / "summary.json"));
   CHECK(!fs::exists(out / "plain" / "index.html"));
   CHECK(!fs::exists(out / "plain" / "strip_z_step" / "strip_z.html"));
@@ -349,11 +367,14 @@ Blank synthetic_blank(double width, double height, int holes, int freeform_point
   point(0, height - r, 0);
   point(0, r, quarter);
   for (int i = 0; i < holes; ++i) {
-    const double x = 10.0 + (width - 20.0) * (i % 10) / 9.0, y = 10.0 + (height - 20.0) * ((i / 10) % 10) / 9.0;
+    const double x = 10.0 + (width - 20.0) * (i % 10) / 9.0,
+                 y = 10.0 + (height - 20.0) * ((i / 10) % 10) / 9.0;
     blank.holes.push_back(circle_contour({x, y}, 1.0 + (i % 3), false));
   }
   Contour slot;
-  slot.points = {{width / 2 - 8, height / 2 - 2}, {width / 2 - 8, height / 2 + 2}, {width / 2 + 8, height / 2 + 2},
+  slot.points = {{width / 2 - 8, height / 2 - 2},
+                 {width / 2 - 8, height / 2 + 2},
+                 {width / 2 + 8, height / 2 + 2},
                  {width / 2 + 8, height / 2 - 2}};
   slot.bulges = {-1.0, 0.0, -1.0, 0.0};
   blank.holes.push_back(slot);
@@ -370,12 +391,16 @@ Blank synthetic_blank(double width, double height, int holes, int freeform_point
 // A row as a batch makes it: the sketch through the report's JSON, realistic figures.
 IndexRow synthetic_row(int i, const Blank& blank) {
   IndexRow row;
-  row.name = "cad/customer parts/line " + std::to_string(i % 7) + "/bracket_" + std::to_string(i) + "_rev_C.step";
+  row.name = "cad/customer parts/line " + std::to_string(i % 7) + "/bracket_" + std::to_string(i) +
+             "_rev_C.step";
   row.seconds = 1.0 + (i % 13) * 0.7;
   if (i % 20 == 7) {
     row.status = "failed";
-    row.error = "the flat pattern strains the sheet by 412.7 % rms (worst 9350.2 %), beyond --max-strain 25 %: this "
-                "surface does not lie flat, so no blank of it is right; develop a smaller region with --faces";
+    row.error =
+        "the flat pattern strains the sheet by 412.7 % rms (worst 9350.2 %), beyond --max-strain "
+        "25 %: this "
+        "surface does not lie flat, so no blank of it is right; develop a smaller region with "
+        "--faces";
     return row;
   }
   row.status = i % 3 == 0 ? "skipped" : "ok";
@@ -396,7 +421,9 @@ IndexRow synthetic_row(int i, const Blank& blank) {
 
 }  // namespace
 
-TEST_CASE("html: the index of 1,000 parts stays under 5 MB, and a huge part's thumbnail stays small", "[html]") {
+TEST_CASE(
+    "html: the index of 1,000 parts stays under 5 MB, and a huge part's thumbnail stays small",
+    "[html]") {
   // Realistic parts: a freeform edge of 300 short segments, 12 round holes and a slot.
   const Blank blank = synthetic_blank(180.0, 95.5, 12, 300);
   std::vector<IndexRow> rows;
@@ -407,7 +434,8 @@ TEST_CASE("html: the index of 1,000 parts stays under 5 MB, and a huge part's th
   INFO("1000 rows: " << bytes << " bytes");
   CHECK(bytes < 5'000'000);
   CHECK(count_of(index.str(), "<tr class=\"part\"") == 1000);
-  CHECK(count_of(index.str(), "<svg viewBox=") == 950);  // every part but the failed has its thumbnail
+  CHECK(count_of(index.str(), "<svg viewBox=") ==
+        950);  // every part but the failed has its thumbnail
 
   // One part of 20,000 outline points and 3,000 holes costs a few kB in the index, like any.
   const IndexRow huge = synthetic_row(1, synthetic_blank(2000.0, 1500.0, 3000, 20000));

@@ -65,7 +65,8 @@ TEST_CASE("clean: welding matches a brute-force greedy merge", "[clean]") {
   for (int c = 0; c < 60; ++c) {
     const Eigen::Vector3d centre(std::round(d(rng) * 50) * tol, std::round(d(rng) * 50) * tol,
                                  std::round(d(rng) * 50) * tol);
-    for (int i = 0; i < 8; ++i) p.push_back(centre + 0.9 * tol * Eigen::Vector3d(d(rng), d(rng), d(rng)));
+    for (int i = 0; i < 8; ++i)
+      p.push_back(centre + 0.9 * tol * Eigen::Vector3d(d(rng), d(rng), d(rng)));
   }
   std::shuffle(p.begin(), p.end(), rng);
   std::vector<Eigen::Vector3i> f;
@@ -92,13 +93,14 @@ TEST_CASE("clean: welding matches a brute-force greedy merge", "[clean]") {
   REQUIRE(r.mesh.vertex_count() == static_cast<int>(kept.size()));
   CHECK(r.report.welded_vertices == static_cast<int>(p.size() - kept.size()));
   int mismatches = 0;
-  for (size_t i = 0; i < p.size(); ++i) mismatches += r.vertex_map[static_cast<int>(i)] != expected[i];
+  for (size_t i = 0; i < p.size(); ++i)
+    mismatches += r.vertex_map[static_cast<int>(i)] != expected[i];
   CHECK(mismatches == 0);
 }
 
 TEST_CASE("clean: the tolerance decides what welds", "[clean]") {
-  const TriMesh m = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2e-4, 0, 0}, {1, 1, 0}},
-                              {{0, 1, 2}, {3, 4, 2}});
+  const TriMesh m =
+      make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2e-4, 0, 0}, {1, 1, 0}}, {{0, 1, 2}, {3, 4, 2}});
   CHECK(clean_mesh(m).report.welded_vertices == 0);  // 2e-4 apart, default 1e-4
   CleanOptions wide;
   wide.weld_tolerance = 1e-3;

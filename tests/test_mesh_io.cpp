@@ -106,7 +106,8 @@ TEST_CASE("mesh io: every writer round-trips through its reader", "[io]") {
         CHECK(w.report.welded_vertices == 3 * m.triangle_count() - m.vertex_count());
         CHECK(disk_test(w.mesh).is_disk);
       }
-      const bool tags_kept = c.format == MeshFormat::ply_ascii || c.format == MeshFormat::ply_binary;
+      const bool tags_kept =
+          c.format == MeshFormat::ply_ascii || c.format == MeshFormat::ply_binary;
       if (tags_kept) {
         CHECK(r.face_tags == m.face_tags);
       } else {
@@ -152,8 +153,7 @@ TEST_CASE("mesh io: polygons are split into triangles", "[io]") {
     CHECK(r.disk.is_disk);  // fans keep the orientation and share the edge
     double area = 0.0;
     for (int t = 0; t < m.triangle_count(); ++t) {
-      const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)),
-                            c = m.V.row(m.F(t, 2));
+      const Eigen::Vector3d a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), c = m.V.row(m.F(t, 2));
       area += 0.5 * (b - a).cross(c - a).z();
     }
     // Square 1 plus the pentagon (shoelace of its corners).
@@ -204,7 +204,8 @@ TEST_CASE("mesh io: malformed text gives the line", "[io][errors]") {
       {"coord.stl",
        "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 z\n",
        {"line 6", "found 'z'"}},
-      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n",
+      {"type.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\n",
        {"line 4", "unknown property type 'quad'"}},
       {"range.ply",
        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -247,9 +248,9 @@ TEST_CASE("mesh io: truncated files are reported as truncated", "[io][errors]") 
   const std::string off = read_text(dir / "t.off");
   const size_t last_lines = off.rfind('\n', off.rfind('\n', off.size() - 2) - 1) + 1;
   write_text(dir / "t.off", off.substr(0, last_lines));
-  CHECK_THAT(read_error(dir / "t.off"),
-             Contains("truncated") && Contains("declares 30 vertices and 40 faces") &&
-                 Contains("ends after 38 faces"));
+  CHECK_THAT(read_error(dir / "t.off"), Contains("truncated") &&
+                                            Contains("declares 30 vertices and 40 faces") &&
+                                            Contains("ends after 38 faces"));
   write_text(dir / "t.off", off.substr(0, off.size() - 3));
   CHECK_THAT(read_error(dir / "t.off"), Contains("truncated") && Contains("middle of line 72"));
   write_text(dir / "head.stl", std::string(50, 'x'));

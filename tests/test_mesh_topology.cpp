@@ -142,8 +142,8 @@ TEST_CASE("topology: three triangles on one edge are a non-manifold fan", "[topo
 }
 
 TEST_CASE("topology: two triangles touching at a vertex make a bowtie", "[topology]") {
-  const TriMesh m = make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
-                              {{0, 1, 2}, {0, 3, 4}});
+  const TriMesh m =
+      make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
   const TopologyReport r = analyze_topology(m);
   CHECK(r.non_manifold_edges.empty());
   CHECK(r.non_manifold_vertices == std::vector<int>{0});
@@ -250,8 +250,7 @@ TEST_CASE("topology: closed surfaces and handles are not disks", "[topology]") {
   for (int j = 0; j < nv; ++j) {
     for (int i = 0; i < nu; ++i) {
       const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      p.emplace_back((3 + std::cos(v)) * std::cos(u), (3 + std::cos(v)) * std::sin(u),
-                     std::sin(v));
+      p.emplace_back((3 + std::cos(v)) * std::cos(u), (3 + std::cos(v)) * std::sin(u), std::sin(v));
     }
   }
   std::vector<Eigen::Vector3i> f;

@@ -28,7 +28,8 @@ HolePatch cylinder_patch() { return hole_patch(0.0, kR * 2.0 * kPi / 3.0, 60.0, 
 
 }  // namespace
 
-TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by a faired patch", "[sheet]") {
+TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by a faired patch",
+          "[sheet]") {
   const HolePatch c = cylinder_patch();
   SheetReport report;
   const auto sheets = prepare_sheets(c.mesh, {}, &report);
@@ -62,7 +63,8 @@ TEST_CASE("cylinder patch: one outer contour, a round hole and a slot, filled by
   // The faired filler continues the cylinder: its vertices stay within 0.02 mm of it.
   double worst = 0.0;
   for (int v = 0; v < s.mesh.vertex_count(); ++v)
-    if (s.source_vertex[v] < 0) worst = std::max(worst, std::abs(s.mesh.V.row(v).head<2>().norm() - kR));
+    if (s.source_vertex[v] < 0)
+      worst = std::max(worst, std::abs(s.mesh.V.row(v).head<2>().norm() - kR));
   CHECK(worst < 0.02);
 }
 
@@ -79,10 +81,14 @@ TEST_CASE("cylinder patch with HoleHandling::keep stays perforated", "[sheet]") 
 }
 
 TEST_CASE("flat washer: the inner circle is a hole, not a tube end", "[sheet]") {
-  const Planar p = mesh_domain({circle({0, 0}, 40, 96), circle({0, 0}, 10, 48, true)}, {{0, 0}}, 4.0);
+  const Planar p =
+      mesh_domain({circle({0, 0}, 40, 96), circle({0, 0}, 10, 48, true)}, {{0, 0}}, 4.0);
   // Tilted plane: the rule must not depend on the sheet's placement.
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  const TriMesh washer = embed(p, [&](const Eigen::Vector2d& uv) { return Eigen::Vector3d(rot * Eigen::Vector3d(uv.x(), uv.y(), 5)); });
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const TriMesh washer = embed(p, [&](const Eigen::Vector2d& uv) {
+    return Eigen::Vector3d(rot * Eigen::Vector3d(uv.x(), uv.y(), 5));
+  });
   SheetReport report;
   const auto sheets = prepare_sheets(washer, {}, &report);
   REQUIRE(sheets.size() == 1);
@@ -126,7 +132,9 @@ TEST_CASE("closed tube: cut along one straight generator", "[sheet]") {
   auto area = [](const TriMesh& m) {
     double a = 0;
     for (int f = 0; f < m.triangle_count(); ++f)
-      a += 0.5 * (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0))).cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0))).norm();
+      a += 0.5 * (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0)))
+                     .cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)))
+                     .norm();
     return a;
   };
   CHECK(area(s.mesh) == Approx(area(tube)).epsilon(1e-12));
@@ -192,7 +200,8 @@ TEST_CASE("two separate sheets become two Sheets with their own vertices", "[she
   }
 }
 
-TEST_CASE("a sliver gap between two faces is stitched, and a degenerate triangle is dropped", "[sheet]") {
+TEST_CASE("a sliver gap between two faces is stitched, and a degenerate triangle is dropped",
+          "[sheet]") {
   // Two strips meshed with different spacing, 0.002 mm apart: a crack with T-junctions.
   const TriMesh lower = flat_grid({0, 0, 0}, 5, 2, 2.0, 2.5);
   const TriMesh upper = flat_grid({0, 5.002, 0}, 7, 2, 10.0 / 7, 2.5);
@@ -235,8 +244,9 @@ TEST_CASE("a tiny boundary loop is a gap and is closed with real triangles", "[s
 }
 
 TEST_CASE("a closed box is refused with what to do", "[sheet]") {
-  CHECK_THROWS_WITH(prepare_sheets(closed_box(20.0)),
-                    Contains("closed surface") && Contains("select only the faces") && Contains("cut"));
+  CHECK_THROWS_WITH(prepare_sheets(closed_box(20.0)), Contains("closed surface") &&
+                                                          Contains("select only the faces") &&
+                                                          Contains("cut"));
 }
 
 TEST_CASE("a closed box with cut edges opens into a cross", "[sheet]") {
@@ -288,14 +298,16 @@ void check_holes_flatten_true(const HolePatch& c, HoleHandling holes, double fil
   CHECK(r.distortion.flipped_triangles == 0);
   CHECK(r.distortion.strain_rms_percent < 0.01);
   const Flat truth = developed_of(s, c.developed);
-  for (const auto& hole : s.holes) CHECK(widest(r.uv, hole) == Approx(widest(truth, hole)).margin(0.01));
+  for (const auto& hole : s.holes)
+    CHECK(widest(r.uv, hole) == Approx(widest(truth, hole)).margin(0.01));
   CHECK(widest(truth, s.holes[0]) == Approx(c.hole_diameter).margin(1e-9));
   CHECK(rigid_fit_error(s.source_vertex, r.uv, c.developed) < 0.01);
 }
 
 }  // namespace
 
-TEST_CASE("filled holes do not distort a cylinder patch, even with full-stiffness filler", "[sheet][flatten]") {
+TEST_CASE("filled holes do not distort a cylinder patch, even with full-stiffness filler",
+          "[sheet][flatten]") {
   const HolePatch c = cylinder_patch();
   check_holes_flatten_true(c, HoleHandling::fill, FlattenOptions{}.filler_stiffness);
   // The faired patch continues the cylinder, so it is nearly developable itself: it passes at
@@ -350,7 +362,8 @@ TEST_CASE("a cone band flattens to an annular sector", "[sheet][flatten]") {
     const Eigen::Vector3d p = s.mesh.V.row(v);
     const double t = (p.head<2>().norm() - r0) / std::sin(alpha);
     const double rho = r0 / std::sin(alpha) + t;
-    CHECK((r.uv.row(v) - r.uv.row(w)).norm() == Approx(2 * rho * std::sin(kPi * std::sin(alpha))).epsilon(5e-4));
+    CHECK((r.uv.row(v) - r.uv.row(w)).norm() ==
+          Approx(2 * rho * std::sin(kPi * std::sin(alpha))).epsilon(5e-4));
   }
 }
 
@@ -380,7 +393,8 @@ CadSheet load_coarse(const std::filesystem::path& path) {
 
 }  // namespace
 
-TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the large one", "[sheet][cad]") {
+TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the large one",
+          "[sheet][cad]") {
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_coarse(*dir / "occt_t4_panel_sewn.stp");
@@ -393,7 +407,8 @@ TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the la
   // Every hole boundary edge keeps its CAD edge tag through preparation.
   for (const auto& hole : sheets[0].holes) {
     std::set<std::pair<int, int>> tagged;
-    for (const EdgeTag& e : sheets[0].mesh.edge_tags) tagged.insert({std::min(e.a, e.b), std::max(e.a, e.b)});
+    for (const EdgeTag& e : sheets[0].mesh.edge_tags)
+      tagged.insert({std::min(e.a, e.b), std::max(e.a, e.b)});
     for (size_t i = 0; i < hole.size(); ++i) {
       const int a = hole[i], b = hole[(i + 1) % hole.size()];
       CHECK(tagged.count({std::min(a, b), std::max(a, b)}) == 1);
@@ -412,14 +427,17 @@ TEST_CASE("real part: the t4 panel gives three sheets, its three holes in the la
 // BRepMesh folds the cone band's tessellation over itself at a few points next to its notch,
 // whose edges lie up to 0.04 mm off the 1 mm band (their angles miss 360 degrees by more than
 // 0.5 rad, which no chart can make flat): the blank is distorted there, and the warning says so.
-TEST_CASE("real part: the periodic cone band is cut along a generator, and its folds are warned about", "[sheet][flatten][cad]") {
+TEST_CASE(
+    "real part: the periodic cone band is cut along a generator, and its folds are warned about",
+    "[sheet][flatten][cad]") {
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_sheet(*dir / "occt_cone_band_face.stp");
   CHECK(part.folded_points >= 1);
   CHECK(part.folded_points <= 4);
   CHECK(std::any_of(part.warnings.begin(), part.warnings.end(), [](const std::string& w) {
-    return w.find("inside the mesh have triangles") != std::string::npos && w.find("far from 360 degrees") != std::string::npos;
+    return w.find("inside the mesh have triangles") != std::string::npos &&
+           w.find("far from 360 degrees") != std::string::npos;
   }));
   const auto sheets = prepare_sheets(part.mesh);
   REQUIRE(sheets.size() == 1);
@@ -430,7 +448,8 @@ TEST_CASE("real part: the periodic cone band is cut along a generator, and its f
   CHECK(r.distortion.flipped_triangles == 0);
 }
 
-TEST_CASE("real part: the two-face tube is cut along a face edge into a near-exact blank", "[sheet][flatten][cad]") {
+TEST_CASE("real part: the two-face tube is cut along a face edge into a near-exact blank",
+          "[sheet][flatten][cad]") {
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_coarse(*dir / "occt_tube_offset_surf.igs");
@@ -448,5 +467,6 @@ TEST_CASE("real part: the closed box of planar faces is refused with what to do"
   const auto dir = cad_data_dir();
   if (!dir) return;
   const CadSheet part = load_coarse(*dir / "occt_planar_faces_with_holes.igs");
-  CHECK_THROWS_WITH(prepare_sheets(part.mesh), Contains("closed surface") && Contains("select only the faces"));
+  CHECK_THROWS_WITH(prepare_sheets(part.mesh),
+                    Contains("closed surface") && Contains("select only the faces"));
 }

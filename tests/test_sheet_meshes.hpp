@@ -70,7 +70,8 @@ inline Poly rectangle(double w, double h, int nu, int nv) {
 
 // Constrained Delaunay mesh of a domain (first polygon the outside) with size bound h; the
 // polygons' vertices are all kept and the holes are empty.
-inline Planar mesh_domain(const std::vector<Poly>& polys, const std::vector<Eigen::Vector2d>& hole_seeds, double h) {
+inline Planar mesh_domain(const std::vector<Poly>& polys,
+                          const std::vector<Eigen::Vector2d>& hole_seeds, double h) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Tds = CGAL::Triangulation_data_structure_2<CGAL::Delaunay_mesh_vertex_base_2<K>,
                                                    CGAL::Delaunay_mesh_face_base_2<K>>;
@@ -93,13 +94,15 @@ inline Planar mesh_domain(const std::vector<Poly>& polys, const std::vector<Eige
     out.uv.push_back({v->point().x(), v->point().y()});
   }
   for (auto f : cdt.finite_face_handles())
-    if (f->is_in_domain()) out.F.push_back({index[f->vertex(0)], index[f->vertex(1)], index[f->vertex(2)]});
+    if (f->is_in_domain())
+      out.F.push_back({index[f->vertex(0)], index[f->vertex(1)], index[f->vertex(2)]});
   return out;
 }
 
 // The planar mesh mapped into 3D; `developed` receives each vertex's planar position.
 template <class Map>
-inline TriMesh embed(const Planar& p, Map map, Eigen::Matrix<double, Eigen::Dynamic, 2>* developed = nullptr) {
+inline TriMesh embed(const Planar& p, Map map,
+                     Eigen::Matrix<double, Eigen::Dynamic, 2>* developed = nullptr) {
   TriMesh m;
   // Drop vertices no triangle uses (inside the holes, if the mesher left any there).
   std::vector<int> used(p.uv.size(), -1);
@@ -225,7 +228,8 @@ inline TriMesh flat_grid(Eigen::Vector3d origin, int nx, int ny, double hx, doub
   TriMesh m;
   m.V.resize((nx + 1) * (ny + 1), 3);
   for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) m.V.row(j * (nx + 1) + i) = (origin + Eigen::Vector3d(i * hx, j * hy, 0)).transpose();
+    for (int i = 0; i <= nx; ++i)
+      m.V.row(j * (nx + 1) + i) = (origin + Eigen::Vector3d(i * hx, j * hy, 0)).transpose();
   m.F.resize(2 * nx * ny, 3);
   int f = 0;
   for (int j = 0; j < ny; ++j)
@@ -255,7 +259,8 @@ inline TriMesh closed_box(double a) {
   TriMesh m;
   m.V.resize(8, 3);
   for (int i = 0; i < 8; ++i) m.V.row(i) << a * (i & 1), a * ((i >> 1) & 1), a * ((i >> 2) & 1);
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   m.F.resize(12, 3);
   m.face_tags.resize(12);
   for (int q = 0; q < 6; ++q) {
@@ -263,7 +268,8 @@ inline TriMesh closed_box(double a) {
     m.F.row(2 * q + 1) << quads[q][0], quads[q][2], quads[q][3];
     m.face_tags[2 * q] = m.face_tags[2 * q + 1] = q;
   }
-  const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  const int edges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                            {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (int e = 0; e < 12; ++e) {
     CadCurve c;
     c.cad_edge = e + 1;
@@ -276,7 +282,8 @@ inline TriMesh closed_box(double a) {
 
 inline double loop_length(const TriMesh& m, const std::vector<int>& loop) {
   double len = 0;
-  for (size_t i = 0; i < loop.size(); ++i) len += (m.V.row(loop[(i + 1) % loop.size()]) - m.V.row(loop[i])).norm();
+  for (size_t i = 0; i < loop.size(); ++i)
+    len += (m.V.row(loop[(i + 1) % loop.size()]) - m.V.row(loop[i])).norm();
   return len;
 }
 
@@ -300,7 +307,8 @@ inline double widest(const Flat& uv, const std::vector<int>& loop) {
 // Largest distance between the flat positions `uv` of a prepared sheet's input vertices
 // (`source[v]` >= 0: input vertex of v) and their exact development, after the best rigid
 // motion (2D Procrustes, reflection excluded).
-inline double rigid_fit_error(const std::vector<int>& source, const Flat& uv, const Flat& developed) {
+inline double rigid_fit_error(const std::vector<int>& source, const Flat& uv,
+                              const Flat& developed) {
   std::vector<int> rows;
   for (int v = 0; v < static_cast<int>(source.size()); ++v)
     if (source[v] >= 0) rows.push_back(v);
@@ -312,7 +320,8 @@ inline double rigid_fit_error(const std::vector<int>& source, const Flat& uv, co
   const Eigen::RowVector2d ca = a.colwise().mean(), cb = b.colwise().mean();
   a.rowwise() -= ca;
   b.rowwise() -= cb;
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(a.transpose() * b, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(a.transpose() * b,
+                                        Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix2d v = svd.matrixV();
   if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(1) *= -1.0;
   const Eigen::Matrix2d rot = v * svd.matrixU().transpose();

@@ -24,8 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kLength = 1e-3;   // mm: the blank's length and width
-constexpr double kStrain = 1e-3;   // percent
+constexpr double kLength = 1e-3;  // mm: the blank's length and width
+constexpr double kStrain = 1e-3;  // percent
 
 const nlohmann::json& expected() {
   static const nlohmann::json json = [] {
@@ -41,7 +41,8 @@ struct Developed {
   double strain_max_percent = 0.0;
   bool converged = false;
   int holes = 0;
-  std::vector<Eigen::Vector2d> hole_centres;  // of round holes, from the outline's lower left corner
+  std::vector<Eigen::Vector2d>
+      hole_centres;  // of round holes, from the outline's lower left corner
   CadSheet part;
 };
 
@@ -98,16 +99,18 @@ struct Hat {
   double top, height;
 };
 constexpr double kBracketT = 1.5;
-constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5}, {"mightyzap_ir-mb03-c_bracket.step", 21.3, 26.6}};
+constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5},
+                         {"mightyzap_ir-mb03-c_bracket.step", 21.3, 26.6}};
 
 double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
 constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
 
 // Runs the program on `part` into `out` and returns its report; fails the test when it fails.
-nlohmann::json flatten_report(const fs::path& part, const fs::path& out, const std::string& options) {
+nlohmann::json flatten_report(const fs::path& part, const fs::path& out,
+                              const std::string& options) {
   std::string output;
-  const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " + test::quoted(part) + " -o " +
-                                 test::quoted(out) + " " + options,
+  const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " +
+                                 test::quoted(part) + " -o " + test::quoted(out) + " " + options,
                              &output);
   INFO(output);
   REQUIRE(code == 0);
@@ -117,7 +120,8 @@ nlohmann::json flatten_report(const fs::path& part, const fs::path& out, const s
 
 }  // namespace
 
-TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 0.5", "[sheet-metal][real]") {
+TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 0.5",
+          "[sheet-metal][real]") {
   const auto dir = test::cad_data_dir();
   if (!dir) return;
   for (const Hat& hat : kHats) {
@@ -169,7 +173,8 @@ TEST_CASE("Z bracket: both bends on their own neutral radius at every K", "[shee
   }
 }
 
-TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one is refused", "[sheet-metal]") {
+TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one is refused",
+          "[sheet-metal]") {
   const fs::path patch = test::samples_dir() / "cylinder_patch.step";
   const CadSheet surface = load_sheet(patch);
   CHECK(surface.thickness == 0.0);
@@ -183,14 +188,16 @@ TEST_CASE("thickness: a surface has none, a solid its measured one, a wrong one 
 
   const fs::path bracket = test::samples_dir() / "bracket_z.step";
   given.thickness = 2.5;
-  CHECK_THROWS_WITH(load_sheet(bracket, given), Contains("is 2 mm thick") && Contains("given is 2.5 mm"));
+  CHECK_THROWS_WITH(load_sheet(bracket, given),
+                    Contains("is 2 mm thick") && Contains("given is 2.5 mm"));
   given.thickness = 2.0;
   const CadSheet confirmed = load_sheet(bracket, given);
   CHECK(confirmed.thickness == 2.0);
   CHECK(confirmed.warnings.empty());
 }
 
-TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K", "[sheet-metal][real]") {
+TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K",
+          "[sheet-metal][real]") {
   const auto dir = test::cad_data_dir();
   if (!dir) return;
   // One 90 degree bend with a sharp inside corner; the outside dimensions are 26.5 (drawing)
@@ -210,45 +217,55 @@ TEST_CASE("real bracket A: faces picked from the solid keep its thickness and K"
   }
 }
 
-TEST_CASE("K-factor rules: one value, DIN 6935 in units of t/2, a table linear between rows", "[sheet-metal]") {
+TEST_CASE("K-factor rules: one value, DIN 6935 in units of t/2, a table linear between rows",
+          "[sheet-metal]") {
   const KFactorRule value{KFactorRule::Source::value, 0.42, {}};
   CHECK(k_factor_for(value, 7.0, 2.0) == 0.42);
   CHECK(k_factor_for(KFactorRule{}, 7.0, 2.0) == 0.5);
 
   // DIN 6935: k = 0.65 + 0.5 log10(R/t) below R/t 5, else 1; K = k / 2.
   const KFactorRule din{KFactorRule::Source::din6935, 0.0, {}};
-  CHECK(k_factor_for(din, 2.0, 2.0) == Approx(0.325).margin(1e-12));          // log10(1) = 0
-  CHECK(k_factor_for(din, 6.0, 2.0) == Approx(0.44428).margin(1e-5));        // 0.65 + 0.5 x 0.47712
-  CHECK(k_factor_for(din, 4.99, 1.0) == Approx(0.5 * (0.65 + 0.5 * std::log10(4.99))).margin(1e-12));
-  CHECK(k_factor_for(din, 5.0, 1.0) == 0.5);                                   // 1 from R/t 5 on
-  CHECK(k_factor_for(din, 1.0, 10.0) == Approx(0.5 * 0.15).margin(1e-12));     // log10(0.1) = -1
-  CHECK_THROWS_WITH(k_factor_for(din, 0.0, 1.5), Contains("DIN 6935 gives no K-factor") && Contains("--k-factor"));
+  CHECK(k_factor_for(din, 2.0, 2.0) == Approx(0.325).margin(1e-12));   // log10(1) = 0
+  CHECK(k_factor_for(din, 6.0, 2.0) == Approx(0.44428).margin(1e-5));  // 0.65 + 0.5 x 0.47712
+  CHECK(k_factor_for(din, 4.99, 1.0) ==
+        Approx(0.5 * (0.65 + 0.5 * std::log10(4.99))).margin(1e-12));
+  CHECK(k_factor_for(din, 5.0, 1.0) == 0.5);                                // 1 from R/t 5 on
+  CHECK(k_factor_for(din, 1.0, 10.0) == Approx(0.5 * 0.15).margin(1e-12));  // log10(0.1) = -1
+  CHECK_THROWS_WITH(k_factor_for(din, 0.0, 1.5),
+                    Contains("DIN 6935 gives no K-factor") && Contains("--k-factor"));
 
-  const KFactorRule table{KFactorRule::Source::table, 0.0, {{{0.5, 0.3}, {1.0, 0.4}, {3.0, 0.45}, {10.0, 0.5}}}};
-  CHECK(k_factor_for(table, 0.0, 1.0) == 0.3);                           // held below the first row
+  const KFactorRule table{
+      KFactorRule::Source::table, 0.0, {{{0.5, 0.3}, {1.0, 0.4}, {3.0, 0.45}, {10.0, 0.5}}}};
+  CHECK(k_factor_for(table, 0.0, 1.0) == 0.3);  // held below the first row
   CHECK(k_factor_for(table, 0.75, 1.0) == Approx(0.35).margin(1e-12));
-  CHECK(k_factor_for(table, 4.0, 2.0) == Approx(0.425).margin(1e-12));   // R/t 2, the second segment
-  CHECK(k_factor_for(table, 5.0, 1.0) == Approx(0.45 + 0.05 * 2.0 / 7.0).margin(1e-12));  // the third
-  CHECK(k_factor_for(table, 30.0, 1.0) == 0.5);                          // held beyond the last
+  CHECK(k_factor_for(table, 4.0, 2.0) == Approx(0.425).margin(1e-12));  // R/t 2, the second segment
+  CHECK(k_factor_for(table, 5.0, 1.0) ==
+        Approx(0.45 + 0.05 * 2.0 / 7.0).margin(1e-12));  // the third
+  CHECK(k_factor_for(table, 30.0, 1.0) == 0.5);          // held beyond the last
 }
 
-TEST_CASE("K-factor tables are read from CSV, and wrong ones refused with the line", "[sheet-metal]") {
+TEST_CASE("K-factor tables are read from CSV, and wrong ones refused with the line",
+          "[sheet-metal]") {
   const fs::path dir = test::scratch_dir("k-factor-tables");
-  std::ofstream(dir / "shop.csv") << "r_over_t,k\n# air bending, steel\n0.5,0.3\n1,0.4\n\n3, 0.45\n";
+  std::ofstream(dir / "shop.csv")
+      << "r_over_t,k\n# air bending, steel\n0.5,0.3\n1,0.4\n\n3, 0.45\n";
   const auto rows = read_k_factor_table(dir / "shop.csv");
   REQUIRE(rows.size() == 3);
   CHECK(rows[1][0] == 1.0);
   CHECK(rows[2][1] == 0.45);
   std::ofstream(dir / "unsorted.csv") << "1,0.4\n0.5,0.3\n";
-  CHECK_THROWS_WITH(read_k_factor_table(dir / "unsorted.csv"), Contains("row 2") && Contains("sort the rows"));
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "unsorted.csv"),
+                    Contains("row 2") && Contains("sort the rows"));
   std::ofstream(dir / "range.csv") << "1,1.4\n";
   CHECK_THROWS_WITH(read_k_factor_table(dir / "range.csv"), Contains("k in (0, 1]"));
   std::ofstream(dir / "text.csv") << "0.5,0.3\nnot,a row\n";
-  CHECK_THROWS_WITH(read_k_factor_table(dir / "text.csv"), Contains("line 2") && Contains("r_over_t,k"));
+  CHECK_THROWS_WITH(read_k_factor_table(dir / "text.csv"),
+                    Contains("line 2") && Contains("r_over_t,k"));
   CHECK_THROWS_WITH(read_k_factor_table(dir / "missing.csv"), Contains("cannot read"));
 }
 
-TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the report and notes", "[sheet-metal][cli]") {
+TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the report and notes",
+          "[sheet-metal][cli]") {
   const fs::path out = test::scratch_dir("sheet-metal-cli");
   const auto flatten_part = [&](const fs::path& part, const std::string& options) {
     return flatten_report(part, out, options);
@@ -276,17 +293,21 @@ TEST_CASE("the program: DIN 6935 and tables per bend, honest thickness in the re
   report = flatten_part(z, "--k-factor din6935");
   CHECK(report["sheet"]["thickness_mm"] == t);
   REQUIRE(report["bends"].size() == 2);
-  for (const auto& bend : report["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
-  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + din * t)).margin(kLength));
+  for (const auto& bend : report["bends"])
+    CHECK(bend["k_factor"].get<double>() == Approx(din).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() ==
+        Approx(flats + M_PI * (r + din * t)).margin(kLength));
 
   std::ofstream(out / "shop.csv") << "r_over_t,k\n0.5,0.3\n1,0.36\n2,0.44\n";
   report = flatten_part(z, "--k-factor-table " + test::quoted(out / "shop.csv"));
-  for (const auto& bend : report["bends"]) CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
-  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(flats + M_PI * (r + 0.40 * t)).margin(kLength));
+  for (const auto& bend : report["bends"])
+    CHECK(bend["k_factor"].get<double>() == Approx(0.40).margin(1e-12));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() ==
+        Approx(flats + M_PI * (r + 0.40 * t)).margin(kLength));
 
   std::string output;
-  CHECK(test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(z) + " -o " + test::quoted(out) +
-                      " --k-factor 1.5",
+  CHECK(test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(z) + " -o " +
+                      test::quoted(out) + " --k-factor 1.5",
                   &output) != 0);
   CHECK_THAT(output, Contains("not a K-factor"));
 }
@@ -300,7 +321,8 @@ CadOptions rule_named(const std::string& rule, const nlohmann::json& entry) {
     o.k_factor.source = KFactorRule::Source::din6935;
   } else if (rule == "table") {
     o.k_factor.source = KFactorRule::Source::table;
-    for (const auto& row : entry.at("k_table")) o.k_factor.table.push_back({row[0].get<double>(), row[1].get<double>()});
+    for (const auto& row : entry.at("k_table"))
+      o.k_factor.table.push_back({row[0].get<double>(), row[1].get<double>()});
   } else {
     o = with_k(std::stod(rule.substr(1)));  // "k0.33"
   }
@@ -309,20 +331,25 @@ CadOptions rule_named(const std::string& rule, const nlohmann::json& entry) {
 
 }  // namespace
 
-TEST_CASE("samples: bends both ways, odd angles, sharp corners, a hem, a tray, a hole across a bend", "[sheet-metal]") {
-  for (const char* name : {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step", "strip_hem.step",
-                           "strip_hole_across_bend.step", "tray.step"}) {
+TEST_CASE(
+    "samples: bends both ways, odd angles, sharp corners, a hem, a tray, a hole across a bend",
+    "[sheet-metal]") {
+  for (const char* name :
+       {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step",
+        "strip_hem.step", "strip_hole_across_bend.step", "tray.step"}) {
     const nlohmann::json& e = expected().at(name);
     for (const auto& [rule, length] : e.at("flat_length").items()) {
       INFO(name << " at " << rule);
       const Developed d = develop(test::samples_dir() / name, rule_named(rule, e));
-      const double width = e.contains("flat_width") ? e.at("flat_width").at(rule).get<double>() : e.at("width").get<double>();
+      const double width = e.contains("flat_width") ? e.at("flat_width").at(rule).get<double>()
+                                                    : e.at("width").get<double>();
       check_exact(d, length.get<double>(), width);
       CHECK(d.holes == e.value("holes", 0));
     }
     // DIN 6935 has no K for an inner radius of 0, and says so.
     if (!e.at("flat_length").contains("din6935")) {
-      CHECK_THROWS_WITH(load_sheet(test::samples_dir() / name, rule_named("din6935", e)), Contains("DIN 6935 gives no K-factor"));
+      CHECK_THROWS_WITH(load_sheet(test::samples_dir() / name, rule_named("din6935", e)),
+                        Contains("DIN 6935 gives no K-factor"));
     }
   }
 }
@@ -365,13 +392,16 @@ const BentStrip kStrips[] = {
 constexpr double kK = 0.42;
 constexpr double kLine = 0.01;  // mm: a centre line on its bend's mid-line
 
-double allowance(double angle_deg, double r, double t) { return angle_deg * M_PI / 180.0 * (r + kK * t); }
+double allowance(double angle_deg, double r, double t) {
+  return angle_deg * M_PI / 180.0 * (r + kK * t);
+}
 
 Eigen::Vector2d point(const nlohmann::json& p) { return {p[0].get<double>(), p[1].get<double>()}; }
 
 }  // namespace
 
-TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each bend's mid-line", "[sheet-metal][bends]") {
+TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each bend's mid-line",
+          "[sheet-metal][bends]") {
   const fs::path out = test::scratch_dir("sheet-metal-bends");
   for (const BentStrip& strip : kStrips) {
     INFO(strip.file);
@@ -407,7 +437,8 @@ TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each
       CHECK(bend["shape"] == "cylinder");
       const double a = allowance(strip.angles_deg[k], strip.r, strip.t);
       CHECK(bend["allowance_mm"].get<double>() == Approx(a).margin(1e-9));
-      const double setback = (strip.r + strip.t) * std::tan(0.5 * strip.angles_deg[k] * M_PI / 180.0);
+      const double setback =
+          (strip.r + strip.t) * std::tan(0.5 * strip.angles_deg[k] * M_PI / 180.0);
       CHECK(bend["deduction_mm"].get<double>() == Approx(2.0 * setback - a).margin(1e-9));
       CHECK(bend["length_mm"].get<double>() == Approx(strip.width).margin(kLine));
       for (const auto& end : bend["line"]) CHECK(point(end).x() == Approx(x).margin(kLine));
@@ -422,15 +453,18 @@ TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each
     // Consecutive lines are the flange between them plus half of each bend's allowance apart.
     for (size_t i = 0; i + 1 < n; ++i) {
       const size_t k = reversed ? n - 2 - i : i;
-      const double spacing = strip.flats[k + 1] + 0.5 * allowance(strip.angles_deg[k], strip.r, strip.t) +
+      const double spacing = strip.flats[k + 1] +
+                             0.5 * allowance(strip.angles_deg[k], strip.r, strip.t) +
                              0.5 * allowance(strip.angles_deg[k + 1], strip.r, strip.t);
-      CHECK(point(bends[i + 1]["line"][0]).x() - point(bends[i]["line"][0]).x() == Approx(spacing).margin(2 * kLine));
+      CHECK(point(bends[i + 1]["line"][0]).x() - point(bends[i]["line"][0]).x() ==
+            Approx(spacing).margin(2 * kLine));
     }
   }
 
   // The tray, seen from its inside: four flanges bent up, lines 20 mm plus half a bend in from
   // each edge of the 120 x 80 base's development.
-  const nlohmann::json tray = flatten_report(test::samples_dir() / "tray.step", out, "--k-factor " + std::to_string(kK));
+  const nlohmann::json tray =
+      flatten_report(test::samples_dir() / "tray.step", out, "--k-factor " + std::to_string(kK));
   const double a = allowance(90.0, 2.0, 1.5), inset = 20.0 + 0.5 * a;
   const double w = 120.0 + 2.0 * (20.0 + a), h = 80.0 + 2.0 * (20.0 + a);
   REQUIRE(tray["bends"].size() == 4);
@@ -451,7 +485,8 @@ TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each
   CHECK(tray["cut_list"]["cutouts"] == 0);
 
   // A hole across a bend cuts its face in two; it is still one bend with one line.
-  const nlohmann::json cut = flatten_report(test::samples_dir() / "strip_hole_across_bend.step", out, "");
+  const nlohmann::json cut =
+      flatten_report(test::samples_dir() / "strip_hole_across_bend.step", out, "");
   REQUIRE(cut["bends"].size() == 1);
   CHECK(cut["bends"][0]["faces"].size() == 2);
   CHECK(cut["bends"][0]["length_mm"].get<double>() == Approx(40.0).margin(kLine));
@@ -460,14 +495,16 @@ TEST_CASE("bend list: count, angles, radii, directions, and centre lines on each
 namespace {
 
 int count_on(const nlohmann::json& dxf, const std::string& type, const std::string& layer) {
-  return static_cast<int>(std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const nlohmann::json& e) {
-    return e["type"] == type && e["layer"] == layer;
-  }));
+  return static_cast<int>(std::count_if(
+      dxf["entities"].begin(), dxf["entities"].end(),
+      [&](const nlohmann::json& e) { return e["type"] == type && e["layer"] == layer; }));
 }
 
 }  // namespace
 
-TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, labels, layer presets", "[sheet-metal][bends][dxf]") {
+TEST_CASE(
+    "bend lines in every DXF variant: centre lines in CENTER, tangents, labels, layer presets",
+    "[sheet-metal][bends][dxf]") {
   const fs::path out = test::scratch_dir("sheet-metal-bend-dxf");
   const fs::path hat = test::samples_dir() / "strip_hat.step";
   const auto hat_dxf = [&](const std::string& options) {
@@ -481,7 +518,8 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
   };
   for (const char* version : {"R2000", "R12"}) {
     for (const char* style : {"center", "tangent", "both", "none"}) {
-      const std::string options = std::string("--dxf-version ") + version + " --bend-lines " + style;
+      const std::string options =
+          std::string("--dxf-version ") + version + " --bend-lines " + style;
       INFO(options);
       const auto [report, dxf] = hat_dxf(options);
       const bool centres = style == std::string("center") || style == std::string("both");
@@ -490,7 +528,8 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
       for (const auto& bend : report["bends"]) ++(bend["direction"] == "up" ? up : down);
       CHECK(count_on(dxf, "LINE", "BEND_UP") == (centres ? up : 0));
       CHECK(count_on(dxf, "LINE", "BEND_DOWN") == (centres ? down : 0));
-      CHECK(count_on(dxf, std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE", "BEND_TANGENT") == (tangents ? 8 : 0));
+      CHECK(count_on(dxf, std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE",
+                     "BEND_TANGENT") == (tangents ? 8 : 0));
       CHECK(count_on(dxf, "TEXT", "BEND_NOTES") == 0);  // labels come with --notes
       CHECK(dxf["layer_linetypes"]["BEND_UP"] == "CENTER");
       CHECK(dxf["layer_linetypes"]["BEND_TANGENT"] == "DASHED");
@@ -502,16 +541,19 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
       // Each centre line is the report's line.
       for (const auto& bend : report["bends"]) {
         const std::string layer = bend["direction"] == "up" ? "BEND_UP" : "BEND_DOWN";
-        const int matching = static_cast<int>(std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const auto& e) {
-          return e["type"] == "LINE" && e["layer"] == layer && (point(e["start"]) - point(bend["line"][0])).norm() < 1e-6 &&
-                 (point(e["end"]) - point(bend["line"][1])).norm() < 1e-6;
-        }));
+        const int matching = static_cast<int>(
+            std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const auto& e) {
+              return e["type"] == "LINE" && e["layer"] == layer &&
+                     (point(e["start"]) - point(bend["line"][0])).norm() < 1e-6 &&
+                     (point(e["end"]) - point(bend["line"][1])).norm() < 1e-6;
+            }));
         CHECK(matching == (centres ? 1 : 0));
       }
     }
   }
 
-  // Labels: one per bend, naming its direction, angle and radius, beside its line and inside the blank.
+  // Labels: one per bend, naming its direction, angle and radius, beside its line and inside the
+  // blank.
   {
     const auto [report, dxf] = hat_dxf("--notes");
     const double length = report["blank"]["bbox_mm"][0], width = report["blank"]["bbox_mm"][1];
@@ -524,9 +566,11 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
       const Eigen::Vector2d at = point(e["at"]);
       const double h = e["height"];
       // The lines run along Y (to within the solver's microradians).
-      const double off = std::abs(at.x() - 0.5 * (point(bend["line"][0]).x() + point(bend["line"][1]).x()));
+      const double off =
+          std::abs(at.x() - 0.5 * (point(bend["line"][0]).x() + point(bend["line"][1]).x()));
       CHECK(std::abs(std::abs(e["rotation"].get<double>()) - 90.0) < 1e-3);
-      const double half_bend = 0.5 * bend["allowance_mm"].get<double>();  // beyond the tangent lines
+      const double half_bend =
+          0.5 * bend["allowance_mm"].get<double>();  // beyond the tangent lines
       CHECK(off >= half_bend + 0.4 * h - 1e-5);
       CHECK(off <= half_bend + 1.4 * h + 1e-5);
       CHECK(at.y() - 0.65 * 11 * h / 2 >= 0.0);  // 11 characters along the line, inside the blank
@@ -538,7 +582,8 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
 
   // Inventor's layer names, and a shop's own map with a colour.
   for (const char* version : {"R2000", "R12"}) {
-    const auto [report, dxf] = hat_dxf(std::string("--bend-lines both --notes --dxf-version ") + version + " --layers inventor");
+    const auto [report, dxf] = hat_dxf(std::string("--bend-lines both --notes --dxf-version ") +
+                                       version + " --layers inventor");
     const std::string polyline = std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE";
     CHECK(count_on(dxf, polyline, "IV_OUTER_PROFILE") == 1);
     CHECK(count_on(dxf, "LINE", "IV_BEND") + count_on(dxf, "LINE", "IV_BEND_DOWN") == 4);
@@ -548,7 +593,8 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
       CHECK(std::count(dxf["layers"].begin(), dxf["layers"].end(), blankflat_name) == 0);
     }
   }
-  std::ofstream(out / "shop.json") << R"({"outline": "CUT", "bend_up": {"name": "BEND+", "color": 2}, "bend_down": "BEND-"})";
+  std::ofstream(out / "shop.json")
+      << R"({"outline": "CUT", "bend_up": {"name": "BEND+", "color": 2}, "bend_down": "BEND-"})";
   {
     const auto [report, dxf] = hat_dxf("--layers " + test::quoted(out / "shop.json"));
     CHECK(count_on(dxf, "LWPOLYLINE", "CUT") == 1);
@@ -573,10 +619,12 @@ TEST_CASE("bend lines in every DXF variant: centre lines in CENTER, tangents, la
   }
 }
 
-TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator need", "[sheet-metal][bends]") {
+TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator need",
+          "[sheet-metal][bends]") {
   const fs::path out = test::scratch_dir("sheet-metal-cut-list");
   // The tray: 1.5 mm steel, two round 12 mm holes.
-  const nlohmann::json tray = flatten_report(test::samples_dir() / "tray.step", out, "--density 7850 --center-marks");
+  const nlohmann::json tray =
+      flatten_report(test::samples_dir() / "tray.step", out, "--density 7850 --center-marks");
   const nlohmann::json& cut = tray["cut_list"];
   const double area = tray["blank"]["area_mm2"];
   CHECK(cut["holes"] == 2);
@@ -592,12 +640,15 @@ TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator
     if (circle["type"] != "CIRCLE") continue;
     int through = 0;  // marks whose middle is the circle's centre
     for (const auto& e : dxf["entities"]) {
-      if (e["layer"] == "CENTER_MARKS" && ((point(e["start"]) + point(e["end"])) / 2 - point(circle["centre"])).norm() < 1e-9) ++through;
+      if (e["layer"] == "CENTER_MARKS" &&
+          ((point(e["start"]) + point(e["end"])) / 2 - point(circle["centre"])).norm() < 1e-9)
+        ++through;
     }
     CHECK(through == 2);
   }
   // Without a density there is no mass, and a surface has no thickness to weigh.
-  CHECK(flatten_report(test::samples_dir() / "tray.step", out, "")["cut_list"]["mass_kg"].is_null());
+  CHECK(
+      flatten_report(test::samples_dir() / "tray.step", out, "")["cut_list"]["mass_kg"].is_null());
 
   // A channel of surfaces: its face boundaries are no bends, so they are drawn only when asked.
   const fs::path channel = test::samples_dir() / "u_channel_faces.step";
