@@ -639,8 +639,8 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
 
 int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir,
                     std::vector<fs::path>* merged_files, std::string* counts, bool html) {
-  std::map<std::string, std::pair<json, fs::path>>
-      merged;  // each part's record and the folder it lies in
+  // each part's record and the folder it lies in
+  std::map<std::string, std::pair<json, fs::path>> merged;
   std::vector<fs::path> read;
   std::string fingerprint;
   std::set<std::string> fingerprints, options;

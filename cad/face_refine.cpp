@@ -304,8 +304,8 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
       }
     }
     std::map<EdgeKey, int> midpoint;
-    std::vector<int>
-        waiting;  // triangles on an edge to split, whose longest edge must be split too
+    // triangles on an edge to split, whose longest edge must be split too
+    std::vector<int> waiting;
     for (const auto& [e, triangles] : on_edge) {
       double allowance = limit;
       for (const int t : triangles) allowance = std::max(allowance, allowed[t]);

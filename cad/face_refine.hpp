@@ -25,8 +25,8 @@ struct FaceInParameters {
 
 struct RefinedFace {
   std::vector<Eigen::Vector2d> added;  ///< new interior nodes (same scaled plane)
-  std::vector<std::array<int, 3>>
-      triangles;  ///< counter-clockwise; index >= nodes.size() is added[i - nodes.size()]
+  /// counter-clockwise; index >= nodes.size() is added[i - nodes.size()]
+  std::vector<std::array<int, 3>> triangles;
   /// Nodes at the same place as an earlier node (node, earlier node): the triangles name only
   /// the earlier one.
   std::vector<std::array<int, 2>> merged;

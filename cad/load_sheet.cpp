@@ -1,8 +1,6 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepBuilderAPI_Sewing.hxx>
-#include <BRep_Tool.hxx>
-#include <Poly_Triangulation.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
@@ -57,7 +55,7 @@ double checked_thickness(const std::string& name, int index, double measured, do
                     " thick (measured between its sides), "
                     "but the thickness given is " +
                     mm(given) + "; leave the thickness out or give the measured one",
-                ErrorCode::not_a_sheet);
+                ErrorCode::bad_option);
   }
   return given;
 }
@@ -205,7 +203,7 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       }
       std::vector<int> tags;
       for (const TopoDS_Face& face : faces) tags.push_back(tag_of(face));
-      int skipped = 0;
+      std::vector<int> skipped;
       TriMesh part = weld_faces(faces, tags, file_number, refinement, &skipped, sheet.warnings);
       open_creases(part, development.strips, t);
       // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
@@ -215,9 +213,9 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
         part.F.col(1).swap(part.F.col(2));
       }
       part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
-      skipped_total += skipped;
+      skipped_total += static_cast<int>(skipped.size());
       append(sheet.mesh, part);
-      sheet.faces_used += static_cast<int>(faces.size()) - skipped;
+      sheet.faces_used += static_cast<int>(faces.size() - skipped.size());
       ++sheet.solids;
     }
     if (thicknesses.size() > 1)
@@ -247,10 +245,9 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
       if (folds > 0) {
         throw Error(name + ": the surface of face" + (folds > 1 ? "s " : " ") + folded +
                         " folds back over itself (its normal turns right round between "
-                        "neighbouring points), so no "
-                        "blank of it is right; leave it out with --faces ('blankflat info' lists "
-                        "the faces), or repair "
-                        "it in the CAD system",
+                        "neighbouring points), so no blank of it is right; leave it out with "
+                        "--faces ('blankflat info' lists the faces), or repair it in the CAD "
+                        "system",
                     ErrorCode::folded);
       }
       const Development own = develop_surfaces(surfaces, tag_of);
@@ -307,14 +304,15 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
         tags.push_back(owner.back() >= 0 ? tag_of_owner[owner.back()] : kNoFaceTag);
       }
       mesh_shape(smooth.shape, deflection, options.angular_deflection);
+      std::vector<int> skipped;
+      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, &skipped, sheet.warnings);
       // Counted by sewn faces: one is left out when none of its pieces has triangles.
+      std::vector<char> piece_meshed(faces.size(), 1);
+      for (const int i : skipped) piece_meshed[static_cast<size_t>(i)] = 0;
       std::set<int> meshed;
       for (size_t i = 0; i < faces.size(); ++i) {
-        TopLoc_Location location;
-        const Handle(Poly_Triangulation)& triangles = BRep_Tool::Triangulation(faces[i], location);
-        if (!triangles.IsNull() && triangles->NbTriangles() > 0) meshed.insert(owner[i]);
+        if (piece_meshed[i]) meshed.insert(owner[i]);
       }
-      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, nullptr, sheet.warnings);
       open_creases(part, loose_development.strips, sheet.thickness);
       part.charts.insert(part.charts.end(), loose_development.charts.begin(),
                          loose_development.charts.end());

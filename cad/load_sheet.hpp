@@ -70,8 +70,8 @@ struct CadSheet {
   /// Sheet thickness in mm: measured (or given and confirmed) on solids, the option's value on
   /// surfaces, 0 when a surface was given none.
   double thickness = 0.0;
-  std::vector<SheetBend>
-      bends;  ///< every curved or sharp bend of the sheet-metal solids developed through a side
+  /// every curved or sharp bend of the sheet-metal solids developed through a side
+  std::vector<SheetBend> bends;
   int cad_faces = 0;                ///< faces in the file
   int faces_used = 0;               ///< faces tessellated into the mesh
   int solids = 0;                   ///< sheet-metal solids developed through one of their sides

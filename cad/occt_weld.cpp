@@ -64,8 +64,8 @@ struct Node {
 }  // namespace
 
 TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
-                   const EdgeNumber& number_of, const Refinement& refinement, int* skipped,
-                   std::vector<std::string>& warnings) {
+                   const EdgeNumber& number_of, const Refinement& refinement,
+                   std::vector<int>* skipped, std::vector<std::string>& warnings) {
   TopTools_IndexedMapOfShape edge_map, vertex_map;
   for (const TopoDS_Face& face : faces) {
     TopExp::MapShapes(face, TopAbs_EDGE, edge_map);
@@ -78,7 +78,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
   std::map<Key, int> edge_node_global;  // (CAD edge, position along its refined polygon) -> vertex
   std::map<Key, int> segment_edge;      // mesh edge on a CAD edge -> that edge's index
   int mismatches = 0, unrefined = 0;
-  if (skipped != nullptr) *skipped = 0;
+  if (skipped != nullptr) skipped->clear();
   double scale = 0.0;  // a length of the part, for the weld check below
   const double max_edge = refinement.max_edge;
 
@@ -87,7 +87,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
     TopLoc_Location location;
     const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
     if (tri.IsNull() || tri->NbTriangles() == 0) {
-      if (skipped != nullptr) ++*skipped;
+      if (skipped != nullptr) skipped->push_back(static_cast<int>(k));
       continue;
     }
     const gp_Trsf trsf = location.Transformation();
@@ -101,10 +101,10 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
     if (scale == 0.0 && nodes.size() > 1) scale = nodes.front().p.Distance(nodes.back().p);
     std::vector<int> global(nodes.size(), -1);
     std::vector<std::array<int, 2>> boundary;  // face-local node pairs along its edges
-    std::map<Key, std::vector<int>>
-        inserted;  // original triangulation edge -> nodes added on it, from .first
-    std::map<int, std::array<Eigen::Vector2d, 2>>
-        poles;  // node on a degenerated edge -> its parameter segment
+    // original triangulation edge -> nodes added on it, from .first
+    std::map<Key, std::vector<int>> inserted;
+    // node on a degenerated edge -> its parameter segment
+    std::map<int, std::array<Eigen::Vector2d, 2>> poles;
 
     for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
@@ -366,10 +366,10 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
                           !has_sliver(attempt);
         if (fair && (turns_over(split, normal_at) || !turns_over(attempt, normal_at))) {
           split = std::move(attempt);
-        } else if (fair) {
-          ++unrefined;
         } else {
           ++unrefined;
+        }
+        if (!fair) {
           split.triangles.clear();
           for (size_t r = 0; r < rings.size(); ++r) {
             const std::vector<int>& ring = rings[r];

@@ -22,7 +22,7 @@ namespace blankflat::cad_detail {
 /// for every face on the edge) and each face is re-triangulated in its parameter plane with
 /// interior points so that no triangle edge is much longer than max_edge, nor than the
 /// chord that the deflections allow at the face's sharpest curvature.
-/// Faces with no triangulation are skipped and counted in *skipped.
+/// Faces with no triangulation are skipped; *skipped gets their positions in `faces`.
 struct Refinement {
   double max_edge = 0.0;    ///< mm; 0 keeps BRepMesh's triangles
   double deflection = 0.0;  ///< chordal deflection, mm
@@ -30,7 +30,7 @@ struct Refinement {
 };
 using EdgeNumber = std::function<int(const TopoDS_Edge&)>;
 TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
-                   const EdgeNumber& number_of, const Refinement& refinement, int* skipped,
-                   std::vector<std::string>& warnings);
+                   const EdgeNumber& number_of, const Refinement& refinement,
+                   std::vector<int>* skipped, std::vector<std::string>& warnings);
 
 }  // namespace blankflat::cad_detail

@@ -341,8 +341,8 @@ struct Pattern {
 template <class Scalar>
 struct VertexPattern {
   Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> matrix;
-  std::vector<std::array<int, 3>>
-      slot;  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
+  // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
+  std::vector<std::array<int, 3>> slot;
 
   explicit VertexPattern(const Sheet& s) : matrix(lower_pattern<Scalar>(s.n(), s.edges)) {
     const Edges& e = s.edges;

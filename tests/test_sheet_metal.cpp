@@ -41,8 +41,8 @@ struct Developed {
   double strain_max_percent = 0.0;
   bool converged = false;
   int holes = 0;
-  std::vector<Eigen::Vector2d>
-      hole_centres;  // of round holes, from the outline's lower left corner
+  // of round holes, from the outline's lower left corner
+  std::vector<Eigen::Vector2d> hole_centres;
   CadSheet part;
 };
 
