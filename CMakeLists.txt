@@ -45,14 +45,30 @@ if(BLANKFLAT_USE_CHOLMOD)
 endif()
 message(STATUS "blankflat: CHOLMOD ${BLANKFLAT_HAVE_CHOLMOD}")
 
-# Modules include each other as "mesh/trimesh.hpp", "flatten/flatten.hpp", ...
+# Each library has its own include root (<library>/include) and includes the others' public
+# headers as "core/trimesh.hpp", "flatten/flatten.hpp", ...; its internal headers stay in its src/.
+# blankflat_library(NAME sources...): the library NAME (blankflat::NAME, built as
+# libblankflat_NAME) with its public include root NAME/include and its private src/.
+function(blankflat_library name)
+  add_library(${name} ${ARGN})
+  add_library(blankflat::${name} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME blankflat_${name})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endfunction()
+
+add_subdirectory(core)
 add_subdirectory(mesh)
+add_subdirectory(sheet)
 add_subdirectory(flatten)
 add_subdirectory(cad)
 add_subdirectory(export)
 add_subdirectory(app)
 add_subdirectory(samples)
 
+if(BLANKFLAT_BUILD_TESTS OR BLANKFLAT_BUILD_BENCHMARKS OR BLANKFLAT_BUILD_FUZZERS)
+  add_subdirectory(testing)
+endif()
 if(BLANKFLAT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

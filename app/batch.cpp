@@ -1,4 +1,4 @@
-#include "app/batch.hpp"
+#include "batch.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -18,11 +18,11 @@
 #include <sstream>
 #include <thread>
 
-#include "app/progress.hpp"
+#include "core/atomic_file.hpp"
+#include "core/child_process.hpp"
+#include "core/error.hpp"
 #include "export/html.hpp"
-#include "mesh/atomic_file.hpp"
-#include "mesh/child_process.hpp"
-#include "mesh/error.hpp"
+#include "progress.hpp"
 
 namespace blankflat::app {
 

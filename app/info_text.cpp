@@ -1,4 +1,4 @@
-#include "app/info_text.hpp"
+#include "info_text.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>

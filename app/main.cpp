@@ -9,12 +9,12 @@
 #include <new>
 #include <nlohmann/json.hpp>
 
-#include "app/batch.hpp"
-#include "app/info_text.hpp"
-#include "app/memory_policy.hpp"
-#include "app/pipeline.hpp"
+#include "batch.hpp"
 #include "cad/isolated_read.hpp"
-#include "mesh/error.hpp"
+#include "core/error.hpp"
+#include "core/memory_policy.hpp"
+#include "info_text.hpp"
+#include "pipeline.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "app/pipeline.hpp"
+#include "pipeline.hpp"
 
 #include <fmt/format.h>
 
@@ -6,12 +6,12 @@
 #include <cctype>
 #include <chrono>
 
+#include "core/error.hpp"
 #include "export/bend_lines.hpp"
 #include "export/flat_mesh.hpp"
 #include "export/html.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
-#include "mesh/error.hpp"
 #include "mesh/io.hpp"
 
 namespace blankflat::app {
@@ -69,22 +69,10 @@ struct FlatPart {
 
 void append_sheet(FlatPart& part, const TriMesh& sheet,
                   const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv) {
-  const int vertex_offset = part.mesh.vertex_count();
-  const int face_offset = part.mesh.triangle_count();
-  const int curve_offset = static_cast<int>(part.mesh.curves.size());
-  part.mesh.V.conservativeResize(vertex_offset + sheet.vertex_count(), 3);
-  part.mesh.V.bottomRows(sheet.vertex_count()) = sheet.V;
-  part.result.uv.conservativeResize(vertex_offset + sheet.vertex_count(), 2);
-  part.result.uv.bottomRows(sheet.vertex_count()) = uv;
-  part.mesh.F.conservativeResize(face_offset + sheet.triangle_count(), 3);
-  part.mesh.F.bottomRows(sheet.triangle_count()) = sheet.F.array() + vertex_offset;
-  part.mesh.face_tags.conservativeResize(face_offset + sheet.triangle_count());
-  part.mesh.face_tags.tail(sheet.triangle_count()) = sheet.face_tags;
-  part.mesh.curves.insert(part.mesh.curves.end(), sheet.curves.begin(), sheet.curves.end());
-  for (const EdgeTag& tag : sheet.edge_tags) {
-    part.mesh.edge_tags.push_back(
-        {tag.a + vertex_offset, tag.b + vertex_offset, tag.curve + curve_offset});
-  }
+  const Eigen::Index vertex_offset = part.mesh.V.rows();
+  append_mesh(part.mesh, sheet);
+  part.result.uv.conservativeResize(vertex_offset + uv.rows(), 2);
+  part.result.uv.bottomRows(uv.rows()) = uv;
 }
 
 // How the blank was made, so that a report alone says it.

@@ -12,7 +12,7 @@
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
 #include "mesh/clean.hpp"
-#include "mesh/sheet.hpp"
+#include "sheet/sheet.hpp"
 
 namespace blankflat::app {
 

@@ -7,11 +7,11 @@ if(NOT TARGET CGAL::Eigen3_support)
   include(CGAL_Eigen3_support)
 endif()
 add_executable(bench_flatten bench_flatten.cpp)
-target_link_libraries(bench_flatten PRIVATE blankflat::flatten CGAL::CGAL CGAL::Eigen3_support)
+target_link_libraries(bench_flatten PRIVATE blankflat::flatten blankflat::testing CGAL::CGAL
+                      CGAL::Eigen3_support)
 
 add_executable(bench_sheet bench_sheet.cpp)
-target_link_libraries(bench_sheet PRIVATE blankflat::flatten CGAL::CGAL)
-target_include_directories(bench_sheet PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_sheet PRIVATE blankflat::sheet blankflat::flatten blankflat::testing CGAL::CGAL)
 
 add_executable(bench_export bench_export.cpp)
 target_link_libraries(bench_export PRIVATE blankflat::export fmt::fmt)

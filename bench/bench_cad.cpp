@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "cad/isolated_read.hpp"
-#include "mesh/error.hpp"
+#include "core/error.hpp"
 
 namespace fs = std::filesystem;
 

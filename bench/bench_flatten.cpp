@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "app/memory_policy.hpp"
-#include "bench/reference.hpp"
+#include "core/memory_policy.hpp"
 #include "flatten/flatten.hpp"
+#include "testing/reference_flatteners.hpp"
 
 using namespace blankflat;
 using reference::grid_surface;

@@ -8,8 +8,8 @@
 #include <cstdio>
 
 #include "flatten/flatten.hpp"
-#include "mesh/sheet.hpp"
-#include "test_sheet_meshes.hpp"
+#include "sheet/sheet.hpp"
+#include "testing/sheet_meshes.hpp"
 
 using namespace blankflat;
 using namespace blankflat::test;

@@ -1,22 +1,22 @@
-# STEP/IGES import with OpenCASCADE. Only the occt_*.cpp files (and their internal occt_*.hpp
-# headers) see OpenCASCADE; face_refine.cpp alone uses CGAL (2D constrained Delaunay); the public headers (load_sheet.hpp, describe.hpp,
-# isolated_read.hpp, file_check.hpp) do not, so users of this library compile without it.
-add_library(cad
-  file_check.cpp
-  k_factor.cpp
-  occt_read.cpp
-  occt_model_check.cpp
-  occt_shapes.cpp
-  occt_weld.cpp
-  occt_sheet_solid.cpp
-  sheet_mesh_ops.cpp
-  face_refine.cpp
-  load_sheet.cpp
-  describe.cpp
-  isolated_read.cpp
+# STEP/IGES import with OpenCASCADE. The public headers (include/cad/) do not include
+# OpenCASCADE, so users of this library compile without it. Internal: src/ holds the text
+# pre-checks, the mesh operations and face refinement (CGAL's 2-D constrained Delaunay);
+# src/occt/ everything that sees OpenCASCADE.
+blankflat_library(cad
+  src/file_check.cpp
+  src/k_factor.cpp
+  src/occt/occt_read.cpp
+  src/occt/occt_model_check.cpp
+  src/occt/occt_shapes.cpp
+  src/occt/occt_weld.cpp
+  src/occt/occt_sheet_solid.cpp
+  src/sheet_mesh_ops.cpp
+  src/face_refine.cpp
+  src/load_sheet.cpp
+  src/describe.cpp
+  src/isolated_read.cpp
 )
-add_library(blankflat::cad ALIAS cad)
-set_target_properties(cad PROPERTIES OUTPUT_NAME blankflat_cad)
+target_include_directories(cad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/occt)
 target_link_libraries(cad PUBLIC blankflat::mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL
   TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
   TKOffset TKBO TKPrim TKG3d TKG2d TKGeomBase TKGeomAlgo TKMath TKernel)

@@ -1,17 +1,17 @@
-add_library(export
-  contour.cpp
-  fit.cpp
-  contours.cpp
-  bend_lines.cpp
-  layers.cpp
-  orient.cpp
-  dxf.cpp
-  svg.cpp
-  flat_mesh.cpp
-  report.cpp
-  html.cpp
+# From a flat pattern to files. src/geometry/: contours, arc fitting, orientation, bend lines;
+# src/writers/: DXF, SVG, flat mesh, JSON report, HTML pages, DXF layer presets.
+blankflat_library(export
+  src/geometry/contour.cpp
+  src/geometry/fit.cpp
+  src/geometry/contours.cpp
+  src/geometry/bend_lines.cpp
+  src/geometry/orient.cpp
+  src/writers/layers.cpp
+  src/writers/dxf.cpp
+  src/writers/svg.cpp
+  src/writers/flat_mesh.cpp
+  src/writers/report.cpp
+  src/writers/html.cpp
 )
-add_library(blankflat::export ALIAS export)
-set_target_properties(export PROPERTIES OUTPUT_NAME blankflat_export)
 target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten nlohmann_json::nlohmann_json
                       PRIVATE CGAL::CGAL fmt::fmt)

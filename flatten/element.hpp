@@ -8,26 +8,20 @@
 #include <utility>
 #include <vector>
 
-#include "mesh/trimesh.hpp"
+#include "core/geometry.hpp"
+#include "core/trimesh.hpp"
 
 namespace blankflat::detail {
-
-inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-  return u.x() * v.y() - u.y() * v.x();
-}
 
 /// A 3D triangle in its own plane: p1 = (0, 0), p2 = (a, 0), p3 = (b, c) with c >= 0
 /// (the paper's edge-aligned local frame, Fig. 1).
 struct LocalTriangle {
   double a = 0.0, b = 0.0, c = 0.0;
   double area() const { return 0.5 * a * c; }
-  /// True when the triangle is too thin to have usable angles: its smallest height is below
-  /// 1e-10 of its longest edge, or it is NaN. Relative, so it does not depend on units; it
-  /// catches needles (one tiny edge) as well as caps (a corner on the opposite edge), whose
-  /// smallest angle rounds to zero.
+  /// True when the triangle is too thin to have usable angles (kThinTriangle), or it is NaN:
+  /// that catches needles (one tiny edge) as well as caps (a corner on the opposite edge).
   bool too_thin() const {
-    const double longest = std::max({a, std::hypot(b, c), std::hypot(a - b, c)});
-    return !(a * c > 1e-10 * longest * longest);
+    return is_thin(a * c, std::max({a, std::hypot(b, c), std::hypot(a - b, c)}), kThinTriangle);
   }
   /// Gradients of the linear shape functions N1, N2, N3 (the columns of the paper's B, eq. 11).
   Eigen::Matrix<double, 2, 3> gradients() const {
@@ -78,7 +72,7 @@ double corner_angle(const V& p, const V& q, const V& r) {
   const V u = q - p, v = r - p;
   double s;
   if constexpr (V::RowsAtCompileTime == 2)
-    s = std::abs(u.x() * v.y() - u.y() * v.x());
+    s = std::abs(cross2(u, v));
   else
     s = u.cross(v).norm();
   return std::atan2(s, u.dot(v));

@@ -19,8 +19,8 @@
 #include <Eigen/CholmodSupport>
 #endif
 
+#include "core/error.hpp"
 #include "flatten/element.hpp"
-#include "mesh/error.hpp"
 #include "mesh/topology.hpp"
 
 namespace blankflat {
@@ -216,7 +216,7 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
   double edge_sum = 0.0;
   for (int t = 0; t < nf; ++t) {
     for (int k = 0; k < 3; ++k) s.F[t][k] = index[mesh.F(t, k)];
-    const bool filler = mesh.face_tags.size() == nf && mesh.face_tags(t) == kFillerTag;
+    const bool filler = is_filler(mesh, t);
     s.real[t] = !filler;
     s.weight[t] = filler ? o.filler_stiffness : 1.0;
     const detail::LocalTriangle& r = s.ref[t];
@@ -587,7 +587,7 @@ Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
   for (int c = 0; c < 3; ++c) {
     const Eigen::Vector2d e2 = q[(c + 1) % 3] - q[c], e3 = q[(c + 2) % 3] - q[c];
     const double l2 = e2.squaredNorm();
-    const Complex w(e2.dot(e3) / l2, detail::cross(e2, e3) / l2);
+    const Complex w(e2.dot(e3) / l2, cross2(e2, e3) / l2);
     Eigen::RowVector3cd row;
     row(c) = w - 1.0;
     row((c + 1) % 3) = -w;
@@ -603,7 +603,7 @@ double real_area_ratio(const Sheet& s, const Layout& X) {
     if (!s.real[t]) continue;
     const auto& f = s.F[t];
     a3 += s.ref[t].area();
-    a2 += 0.5 * detail::cross(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0]));
+    a2 += 0.5 * cross2(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0]));
   }
   return a3 / a2;
 }
@@ -808,9 +808,9 @@ double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit)
     const auto& f = s.F[t];
     const Eigen::Vector2d e1 = X.row(f[1]) - X.row(f[0]), e2 = X.row(f[2]) - X.row(f[0]);
     const Eigen::Vector2d d1 = D.row(f[1]) - D.row(f[0]), d2 = D.row(f[2]) - D.row(f[0]);
-    const double c0 = detail::cross(e1, e2);
+    const double c0 = cross2(e1, e2);
     if (c0 <= 0) continue;  // already flipped: it is free to come back
-    const double c1 = detail::cross(e1, d2) + detail::cross(d1, e2), c2 = detail::cross(d1, d2);
+    const double c1 = cross2(e1, d2) + cross2(d1, e2), c2 = cross2(d1, d2);
     // Smallest positive root of c0 + c1 x + c2 x^2.
     double root = INFINITY;
     if (std::abs(c2) < 1e-300) {
@@ -832,7 +832,7 @@ double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit)
 int flipped(const Sheet& s, const Layout& X) {
   int count = 0;
   for (const auto& f : s.F)
-    if (detail::cross(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0])) <= 0) ++count;
+    if (cross2(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0])) <= 0) ++count;
   return count;
 }
 

@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
+#include "core/trimesh.hpp"
 #include "flatten/metrics.hpp"
-#include "mesh/trimesh.hpp"
 
 namespace blankflat {
 

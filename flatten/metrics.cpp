@@ -14,7 +14,6 @@ Distortion measure_distortion(const TriMesh& mesh,
   if (uv.rows() != mesh.V.rows())
     throw std::invalid_argument("measure_distortion: uv must have one row per mesh vertex");
   const int nf = mesh.triangle_count();
-  const bool tagged = mesh.face_tags.size() == nf;
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   Distortion d;
@@ -25,10 +24,10 @@ Distortion measure_distortion(const TriMesh& mesh,
   std::vector<double> flat_area2(nf, 0.0);
   int positive = 0, negative = 0;
   for (int t = 0; t < nf; ++t) {
-    if (tagged && mesh.face_tags(t) == kFillerTag) continue;
+    if (is_filler(mesh, t)) continue;
     const Eigen::Vector2d a = uv.row(mesh.F(t, 0)), b = uv.row(mesh.F(t, 1)),
                           c = uv.row(mesh.F(t, 2));
-    flat_area2[t] = detail::cross(b - a, c - a);
+    flat_area2[t] = cross2(b - a, c - a);
     if (flat_area2[t] > 0) ++positive;
     if (flat_area2[t] < 0) ++negative;
   }
@@ -39,7 +38,7 @@ Distortion measure_distortion(const TriMesh& mesh,
   int counted = 0;
   d.thinning_max_percent = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < nf; ++t) {
-    if (tagged && mesh.face_tags(t) == kFillerTag) continue;
+    if (is_filler(mesh, t)) continue;
     const detail::LocalTriangle& ref = rest[t];
     if (ref.too_thin()) continue;  // a degenerate 3D triangle has no angles or strain to compare
     const double a3 = ref.area();

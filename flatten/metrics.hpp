@@ -3,7 +3,8 @@
 
 #include <Eigen/Core>
 
-#include "mesh/trimesh.hpp"
+#include "core/geometry.hpp"
+#include "core/trimesh.hpp"
 
 namespace blankflat {
 

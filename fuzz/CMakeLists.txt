@@ -8,7 +8,7 @@ endif()
 
 set(BLANKFLAT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
-foreach(lib mesh cad flatten export)
+foreach(lib core mesh sheet cad flatten export)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
 endforeach()
 
@@ -22,23 +22,15 @@ function(blankflat_fuzzer name)
   target_link_libraries(${name} PRIVATE ${F_LIBS})
 endfunction()
 
-# The readers need only mesh I/O, cleaning and topology: built on their own, so the reader
-# targets do not wait for CGAL's hole filling to compile.
-add_library(fuzz_mesh_io STATIC ${PROJECT_SOURCE_DIR}/mesh/io.cpp ${PROJECT_SOURCE_DIR}/mesh/clean.cpp
-            ${PROJECT_SOURCE_DIR}/mesh/topology.cpp ${PROJECT_SOURCE_DIR}/mesh/atomic_file.cpp)
-target_include_directories(fuzz_mesh_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fuzz_mesh_io PUBLIC Eigen3::Eigen)
-target_compile_options(fuzz_mesh_io PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
-
 # One reader target per format: the extension of the name the bytes are read under picks it.
 foreach(format obj off stl ply)
-  blankflat_fuzzer(fuzz_read_${format} SOURCE read_mesh_fuzzer.cpp LIBS fuzz_mesh_io
+  blankflat_fuzzer(fuzz_read_${format} SOURCE read_mesh_fuzzer.cpp LIBS blankflat::mesh
                    DEFINITIONS BLANKFLAT_FUZZ_EXTENSION=".${format}")
 endforeach()
 # STEP and IGES are recognised by content; the two targets differ by their seeds and name.
 foreach(format step igs)
-  blankflat_fuzzer(fuzz_cad_${format} SOURCE cad_fuzzer.cpp LIBS blankflat::cad
+  blankflat_fuzzer(fuzz_cad_${format} SOURCE cad_fuzzer.cpp LIBS blankflat::cad blankflat::sheet
                    DEFINITIONS BLANKFLAT_FUZZ_EXTENSION=".${format}")
 endforeach()
-blankflat_fuzzer(fuzz_contours SOURCE contours_fuzzer.cpp LIBS blankflat::export)
-blankflat_fuzzer(fuzz_flatten SOURCE flatten_fuzzer.cpp LIBS blankflat::flatten)
+blankflat_fuzzer(fuzz_contours SOURCE contours_fuzzer.cpp LIBS blankflat::export blankflat::testing)
+blankflat_fuzzer(fuzz_flatten SOURCE flatten_fuzzer.cpp LIBS blankflat::flatten blankflat::testing)

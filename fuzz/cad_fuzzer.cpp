@@ -20,8 +20,8 @@
 #include <string>
 
 #include "cad/isolated_read.hpp"
-#include "mesh/error.hpp"
-#include "mesh/sheet.hpp"
+#include "core/error.hpp"
+#include "sheet/sheet.hpp"
 
 namespace {
 

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/svg.hpp"
-#include "fuzz_input.hpp"
-#include "mesh/error.hpp"
+#include "testing/fuzz_input.hpp"
 
 namespace {
 

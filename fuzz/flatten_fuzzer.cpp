@@ -11,9 +11,10 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "core/error.hpp"
+#include "core/geometry.hpp"
 #include "flatten/flatten.hpp"
-#include "fuzz_input.hpp"
-#include "mesh/error.hpp"
+#include "testing/fuzz_input.hpp"
 
 namespace {
 
@@ -50,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (mesh.face_tags[t] == kFillerTag) continue;
     const Eigen::Vector2d a = result.uv.row(mesh.F(t, 0)), b = result.uv.row(mesh.F(t, 1)),
                           c = result.uv.row(mesh.F(t, 2));
-    const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    const double cross = orient2d(a, b, c);
     (cross > 0 ? positive : cross < 0 ? negative : collapsed) += 1;
   }
   if ((positive > 0 && negative > 0) || collapsed > 0 || result.distortion.flipped_triangles != 0) {

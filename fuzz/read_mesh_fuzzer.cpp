@@ -11,8 +11,8 @@
 #include <string_view>
 #include <utility>
 
+#include "core/error.hpp"
 #include "mesh/clean.hpp"
-#include "mesh/error.hpp"
 #include "mesh/io.hpp"
 #include "mesh/topology.hpp"
 

@@ -1,17 +1,12 @@
-add_library(mesh
-  atomic_file.cpp
-  child_process.cpp
-  clean.cpp
-  io.cpp
-  topology.cpp
-  holes.cpp
-  seams.cpp
-  sheet.cpp
-  sheet_work.cpp
+# Triangle meshes as files and as graphs: reading and writing (OBJ, OFF, STL, PLY), cleaning,
+# topology.
+blankflat_library(mesh
+  src/clean.cpp
+  src/io.cpp
+  src/io_obj.cpp
+  src/io_off.cpp
+  src/io_ply.cpp
+  src/io_stl.cpp
+  src/topology.cpp
 )
-add_library(blankflat::mesh ALIAS mesh)
-set_target_properties(mesh PROPERTIES OUTPUT_NAME blankflat_mesh)
-target_include_directories(mesh PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fmt::fmt)
-# CGAL's hole fairing solves its sparse system with Eigen.
-set_source_files_properties(holes.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)
+target_link_libraries(mesh PUBLIC blankflat::core)

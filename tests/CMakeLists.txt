@@ -40,25 +40,30 @@ function(blankflat_test name)
 endfunction()
 
 
-blankflat_test(test_mesh_topology SOURCES test_mesh_topology.cpp LIBS blankflat::mesh)
+blankflat_test(test_mesh_topology SOURCES test_mesh_topology.cpp LIBS blankflat::mesh blankflat::testing)
 
 if(NOT TARGET CGAL::Eigen3_support)
   include(CGAL_Eigen3_support)
 endif()
-blankflat_test(test_flatten SOURCES test_flatten.cpp LIBS blankflat::flatten CGAL::CGAL CGAL::Eigen3_support)
-blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh)
-blankflat_test(test_child_process SOURCES test_child_process.cpp LIBS blankflat::mesh)
-blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh)
-blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::flatten CGAL::CGAL)
+blankflat_test(test_flatten SOURCES test_flatten.cpp LIBS blankflat::flatten blankflat::testing CGAL::CGAL CGAL::Eigen3_support)
+blankflat_test(test_mesh_io SOURCES test_mesh_io.cpp LIBS blankflat::mesh blankflat::testing)
+blankflat_test(test_child_process SOURCES test_child_process.cpp LIBS blankflat::core)
+blankflat_test(test_mesh_clean SOURCES test_mesh_clean.cpp LIBS blankflat::mesh blankflat::testing)
+blankflat_test(test_sheet SOURCES test_sheet.cpp LIBS blankflat::cad blankflat::sheet blankflat::flatten
+  blankflat::testing CGAL::CGAL)
 blankflat_test(test_export SOURCES test_export.cpp test_export_files.cpp test_export_e2e.cpp LIBS blankflat::export CGAL::CGAL)
 blankflat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli blankflat)
-blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::export
-  nlohmann_json::nlohmann_json)
+blankflat_test(test_bad_input SOURCES test_bad_input.cpp LIBS blankflat::cad blankflat::sheet blankflat::export
+  blankflat::testing   nlohmann_json::nlohmann_json)
 add_dependencies(test_bad_input blankflat)
-blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad nlohmann_json::nlohmann_json)
-blankflat_test(test_sheet_metal SOURCES test_sheet_metal.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)
+blankflat_test(test_cad SOURCES test_cad.cpp LIBS blankflat::cad blankflat::sheet nlohmann_json::nlohmann_json)
+# White-box tests of face refinement and the text pre-checks, which are internal to cad.
+target_include_directories(test_cad PRIVATE ${PROJECT_SOURCE_DIR}/cad/src)
+blankflat_test(test_sheet_metal SOURCES test_sheet_metal.cpp LIBS blankflat::cad blankflat::sheet blankflat::export
+  nlohmann_json::nlohmann_json)
 add_dependencies(test_sheet_metal blankflat)
-blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankflat::export nlohmann_json::nlohmann_json)
+blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankflat::sheet blankflat::export
+  nlohmann_json::nlohmann_json)
 blankflat_test(test_html SOURCES test_html.cpp LIBS blankflat::export nlohmann_json::nlohmann_json)
 add_dependencies(test_html blankflat)

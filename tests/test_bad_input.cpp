@@ -21,15 +21,15 @@
 
 #include "cad/describe.hpp"
 #include "cad/load_sheet.hpp"
+#include "core/error.hpp"
 #include "export/contours.hpp"
 #include "flatten/flatten.hpp"
-#include "fuzz/fuzz_input.hpp"
 #include "mesh/clean.hpp"
-#include "mesh/error.hpp"
 #include "mesh/io.hpp"
-#include "mesh/sheet.hpp"
 #include "mesh/topology.hpp"
+#include "sheet/sheet.hpp"
 #include "support.hpp"
+#include "testing/fuzz_input.hpp"
 
 using namespace blankflat;
 using blankflat::test::quoted;

@@ -9,13 +9,13 @@
 #include <set>
 
 #include "cad/describe.hpp"
-#include "cad/face_refine.hpp"
-#include "cad/file_check.hpp"
 #include "cad/isolated_read.hpp"
 #include "cad/load_sheet.hpp"
-#include "mesh/error.hpp"
-#include "mesh/sheet.hpp"
+#include "core/error.hpp"
+#include "face_refine.hpp"
+#include "file_check.hpp"
 #include "mesh/topology.hpp"
+#include "sheet/sheet.hpp"
 #include "support.hpp"
 
 using namespace blankflat;

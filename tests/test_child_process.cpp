@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh/child_process.hpp"
+#include "core/child_process.hpp"
 
 using blankflat::ChildLimits;
 using blankflat::ChildOutcome;

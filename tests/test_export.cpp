@@ -6,11 +6,11 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/fit.hpp"
 #include "export/orient.hpp"
-#include "mesh/error.hpp"
 #include "support.hpp"
 #include "test_export_parts.hpp"
 

@@ -10,11 +10,11 @@
 #include <set>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "export/contours.hpp"
 #include "export/flat_mesh.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
-#include "mesh/error.hpp"
 #include "mesh/io.hpp"
 #include "support.hpp"
 #include "test_export_parts.hpp"

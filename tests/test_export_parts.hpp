@@ -12,7 +12,7 @@
 #include <numbers>
 #include <vector>
 
-#include "mesh/trimesh.hpp"
+#include "core/trimesh.hpp"
 
 namespace blankflat::test {
 

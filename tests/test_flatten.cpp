@@ -8,10 +8,10 @@
 #include <cmath>
 #include <random>
 
-#include "bench/reference.hpp"
+#include "core/error.hpp"
 #include "flatten/flatten.hpp"
-#include "mesh/error.hpp"
-#include "mesh_shapes.hpp"
+#include "testing/mesh_shapes.hpp"
+#include "testing/reference_flatteners.hpp"
 
 using namespace blankflat;
 using reference::grid_surface;

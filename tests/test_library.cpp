@@ -8,7 +8,7 @@
 #include "export/contours.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
-#include "mesh/sheet.hpp"
+#include "sheet/sheet.hpp"
 #include "support.hpp"
 
 using namespace blankflat;

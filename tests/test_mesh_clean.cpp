@@ -1,10 +1,10 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "core/error.hpp"
 #include "mesh/clean.hpp"
-#include "mesh/error.hpp"
 #include "mesh/topology.hpp"
-#include "mesh_shapes.hpp"
+#include "testing/mesh_shapes.hpp"
 
 using namespace blankflat;
 using blankflat::test::grid;

@@ -5,14 +5,15 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 
-#include "mesh/atomic_file.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "mesh/clean.hpp"
-#include "mesh/error.hpp"
 #include "mesh/io.hpp"
 #include "mesh/topology.hpp"
-#include "mesh_shapes.hpp"
 #include "support.hpp"
+#include "testing/mesh_shapes.hpp"
 
 using namespace blankflat;
 using Catch::Matchers::Contains;
@@ -281,6 +282,55 @@ TEST_CASE("mesh io: non-finite values in binary files are refused", "[io][errors
   std::memcpy(ply.data() + ply.find("end_header\n") + 11 + 24 * 2 + 16, &nan, 8);  // vertex 2 z
   write_text(dir / "n.ply", ply);
   CHECK_THAT(read_error(dir / "n.ply"), Contains("vertex 2 has a non-finite coordinate"));
+}
+
+TEST_CASE("mesh io: OBJ and PLY carry a flat position per vertex; OFF and STL refuse one", "[io]") {
+  const fs::path dir = test::scratch_dir("mesh-io-uv");
+  const TriMesh m = wavy_sheet();
+  VertexUV uv(m.vertex_count(), 2);
+  for (int v = 0; v < m.vertex_count(); ++v) uv.row(v) << m.V(v, 0) / 3.0, -m.V(v, 1) / 7.0;
+
+  write_mesh(dir / "a.obj", m, uv);
+  std::ifstream obj(dir / "a.obj");
+  int vt = 0, faces = 0;
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream s(line);
+    std::string kind;
+    s >> kind;
+    if (kind == "vt") {
+      double u = 0.0, w = 0.0;
+      s >> u >> w;
+      CHECK(u == uv(vt, 0));  // written in the shortest form that reads back exactly
+      CHECK(w == uv(vt, 1));
+      ++vt;
+    } else if (kind == "f") {
+      std::string corner;
+      for (int k = 0; k < 3; ++k) {
+        s >> corner;
+        const std::string index = std::to_string(m.F(faces, k) + 1);
+        CHECK(corner == index + "/" + index);
+      }
+      ++faces;
+    }
+  }
+  CHECK(vt == m.vertex_count());
+  CHECK(faces == m.triangle_count());
+
+  // The readers skip the u and v properties and give back the mesh.
+  for (const bool binary : {false, true}) {
+    const fs::path p = dir / (binary ? "b.ply" : "a.ply");
+    write_mesh(p, m, uv, {.binary = binary});
+    const TriMesh back = read_mesh(p);
+    CHECK(back.V == m.V);
+    CHECK(back.F == m.F);
+    CHECK(back.face_tags == m.face_tags);
+  }
+  CHECK(read_mesh(dir / "a.obj").V == m.V);
+
+  CHECK_THROWS_WITH(write_mesh(dir / "a.stl", m, uv), Contains(".obj or .ply"));
+  CHECK_THROWS_WITH(write_mesh(dir / "a.off", m, uv), Contains(".obj or .ply"));
+  CHECK_THROWS_AS(write_mesh(dir / "c.obj", m, VertexUV(3, 2)), Error);
+  CHECK_FALSE(fs::exists(dir / "a.stl"));
 }
 
 TEST_CASE("mesh io: writing refuses unknown formats and unwritable places", "[io][errors]") {

@@ -4,7 +4,7 @@
 #include <set>
 
 #include "mesh/topology.hpp"
-#include "mesh_shapes.hpp"
+#include "testing/mesh_shapes.hpp"
 
 using namespace blankflat;
 using blankflat::test::grid;

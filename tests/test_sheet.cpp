@@ -9,12 +9,12 @@
 #include <set>
 
 #include "cad/load_sheet.hpp"
+#include "core/error.hpp"
 #include "flatten/flatten.hpp"
-#include "mesh/error.hpp"
-#include "mesh/sheet.hpp"
 #include "mesh/topology.hpp"
+#include "sheet/sheet.hpp"
 #include "support.hpp"
-#include "test_sheet_meshes.hpp"
+#include "testing/sheet_meshes.hpp"
 
 using namespace blankflat;
 using namespace blankflat::test;

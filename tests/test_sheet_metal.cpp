@@ -11,11 +11,11 @@
 
 #include "cad/k_factor.hpp"
 #include "cad/load_sheet.hpp"
+#include "core/error.hpp"
 #include "export/contours.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
-#include "mesh/error.hpp"
-#include "mesh/sheet.hpp"
+#include "sheet/sheet.hpp"
 #include "support.hpp"
 
 using namespace blankflat;

@@ -1,0 +1,290 @@
+#include "cad/isolated_read.hpp"
+
+#include <csignal>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string_view>
+#include <type_traits>
+
+#include "core/child_process.hpp"
+#include "core/error.hpp"
+#include "file_check.hpp"
+
+namespace blankflat {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The child sends 'E', the ErrorCode as one byte and the message for an Error, or 'S' and the
+// result.
+constexpr char kErrorReply = 'E';
+constexpr char kResultReply = 'S';
+
+// Flat binary form of a CadSheet, field by field (keep it in step with load_sheet.hpp and
+// trimesh.hpp; a test compares every field after the trip): the mesh of a large panel is megabytes,
+// and the same machine reads what it wrote, so neither text nor byte order matters.
+class Writer {
+ public:
+  template <class T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&value), sizeof value);
+  }
+  void put(const std::string& text) {
+    put(text.size());
+    bytes_ += text;
+  }
+  template <class Matrix>
+  void put_matrix(const Matrix& m) {
+    put(static_cast<long>(m.rows()));
+    put(static_cast<long>(m.cols()));
+    bytes_.append(reinterpret_cast<const char*>(m.data()),
+                  sizeof(typename Matrix::Scalar) * m.size());
+  }
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    T value;
+    std::memcpy(&value, take(sizeof value), sizeof value);
+    return value;
+  }
+  std::string get_string() {
+    const auto size = get<size_t>();
+    return std::string(take(size), size);
+  }
+  template <class Matrix>
+  void get_matrix(Matrix& m) {
+    const auto rows = get<long>();
+    const auto cols = get<long>();
+    if (rows < 0 || cols < 0) throw std::length_error("negative size");
+    m.resize(rows, cols);
+    std::memcpy(m.data(), take(sizeof(typename Matrix::Scalar) * m.size()),
+                sizeof(typename Matrix::Scalar) * m.size());
+  }
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  const char* take(size_t size) {
+    if (size > bytes_.size() - at_) throw std::length_error("truncated");
+    const char* data = bytes_.data() + at_;
+    at_ += size;
+    return data;
+  }
+  std::string_view bytes_;
+  size_t at_ = 0;
+};
+
+std::string encode(const CadSheet& sheet) {
+  Writer out;
+  const TriMesh& mesh = sheet.mesh;
+  out.put_matrix(mesh.V);
+  out.put_matrix(mesh.F);
+  out.put_matrix(mesh.face_tags);
+  out.put(mesh.curves.size());
+  for (const CadCurve& curve : mesh.curves) {
+    out.put(curve.cad_edge);
+    out.put(curve.kind);
+    out.put_matrix(curve.centre);
+    out.put_matrix(curve.axis);
+    out.put(curve.radius);
+  }
+  out.put(mesh.edge_tags.size());
+  for (const EdgeTag& tag : mesh.edge_tags) out.put(tag);
+  out.put(mesh.charts.size());
+  for (const FaceChart& chart : mesh.charts) {
+    out.put(chart.face);
+    out.put(chart.kind);
+    out.put_matrix(chart.origin);
+    out.put_matrix(chart.direction);
+    out.put(chart.radius);
+    out.put(chart.sin_half_angle);
+    out.put(chart.cos_half_angle);
+    out.put(chart.slant_offset);
+    out.put(chart.factor);
+  }
+  out.put(sheet.thickness);
+  out.put(sheet.bends.size());
+  for (const SheetBend& bend : sheet.bends) {
+    out.put(bend.face);
+    out.put(bend.shape);
+    out.put(bend.inner_radius);
+    out.put(bend.angle_deg);
+    out.put(bend.k_factor);
+  }
+  out.put(sheet.cad_faces);
+  out.put(sheet.faces_used);
+  out.put(sheet.solids);
+  out.put(sheet.chordal_deflection);
+  out.put(sheet.max_edge_length);
+  out.put(sheet.read_seconds);
+  out.put(sheet.tessellate_seconds);
+  out.put(sheet.folded_points);
+  out.put(sheet.warnings.size());
+  for (const std::string& warning : sheet.warnings) out.put(warning);
+  return out.take();
+}
+
+CadSheet decode(std::string_view bytes) {
+  Reader in(bytes);
+  CadSheet sheet;
+  TriMesh& mesh = sheet.mesh;
+  in.get_matrix(mesh.V);
+  in.get_matrix(mesh.F);
+  in.get_matrix(mesh.face_tags);
+  mesh.curves.resize(in.get<size_t>());
+  for (CadCurve& curve : mesh.curves) {
+    curve.cad_edge = in.get<int>();
+    curve.kind = in.get<CurveKind>();
+    in.get_matrix(curve.centre);
+    in.get_matrix(curve.axis);
+    curve.radius = in.get<double>();
+  }
+  mesh.edge_tags.resize(in.get<size_t>());
+  for (EdgeTag& tag : mesh.edge_tags) tag = in.get<EdgeTag>();
+  mesh.charts.resize(in.get<size_t>());
+  for (FaceChart& chart : mesh.charts) {
+    chart.face = in.get<int>();
+    chart.kind = in.get<FaceChart::Kind>();
+    in.get_matrix(chart.origin);
+    in.get_matrix(chart.direction);
+    chart.radius = in.get<double>();
+    chart.sin_half_angle = in.get<double>();
+    chart.cos_half_angle = in.get<double>();
+    chart.slant_offset = in.get<double>();
+    chart.factor = in.get<double>();
+  }
+  sheet.thickness = in.get<double>();
+  sheet.bends.resize(in.get<size_t>());
+  for (SheetBend& bend : sheet.bends) {
+    bend.face = in.get<int>();
+    bend.shape = in.get_string();
+    bend.inner_radius = in.get<double>();
+    bend.angle_deg = in.get<double>();
+    bend.k_factor = in.get<double>();
+  }
+  sheet.cad_faces = in.get<int>();
+  sheet.faces_used = in.get<int>();
+  sheet.solids = in.get<int>();
+  sheet.chordal_deflection = in.get<double>();
+  sheet.max_edge_length = in.get<double>();
+  sheet.read_seconds = in.get<double>();
+  sheet.tessellate_seconds = in.get<double>();
+  sheet.folded_points = in.get<int>();
+  sheet.warnings.resize(in.get<size_t>());
+  for (std::string& warning : sheet.warnings) warning = in.get_string();
+  if (!in.done()) throw std::length_error("trailing bytes");
+  return sheet;
+}
+
+std::string seconds_text(double seconds) {
+  std::ostringstream out;
+  out << seconds;
+  return out.str();
+}
+
+// Runs `read` (which returns the encoded result) in a child and returns the encoded result, or
+// throws the Error the child threw or the one that says how the child ended.
+template <class Read>
+std::string read_in_child(const fs::path& path, bool verbose, const IsolationOptions& isolation,
+                          Read&& read) {
+  const std::string format = check_cad_file(path) == CadFormat::step ? "STEP" : "IGES";
+  const ChildOutcome outcome = run_in_child(
+      [&]() -> std::string {
+        try {
+          return kResultReply + read();
+        } catch (const Error& e) {
+          return kErrorReply + std::string(1, static_cast<char>(e.code())) + e.what();
+        }
+      },
+      {isolation.timeout_seconds, isolation.max_memory_mb, verbose});
+  const std::string name = path.string();
+  switch (outcome.end) {
+    case ChildOutcome::End::finished:
+      if (outcome.output.size() >= 2 && outcome.output[0] == kErrorReply) {
+        const auto code = static_cast<unsigned char>(outcome.output[1]);
+        throw Error(outcome.output.substr(2), code <= static_cast<unsigned char>(ErrorCode::crashed)
+                                                  ? static_cast<ErrorCode>(code)
+                                                  : ErrorCode::other);
+      }
+      if (!outcome.output.empty() && outcome.output[0] == kResultReply)
+        return outcome.output.substr(1);
+      break;
+    case ChildOutcome::End::crashed:
+      if (outcome.signal == SIGKILL) {
+        throw Error(name + ": the process reading this " + format + " file was killed (" +
+                        signal_text(outcome.signal) +
+                        "), most often because the machine ran out of memory; "
+                        "coarsen the tessellation with --deflection or --max-edge",
+                    ErrorCode::out_of_memory);
+      }
+      throw Error(name + ": OpenCASCADE crashed with " + signal_text(outcome.signal) +
+                      " while reading this " + format +
+                      " file; the file is probably damaged: repair it or export it again",
+                  ErrorCode::crashed);
+    case ChildOutcome::End::timed_out:
+      throw Error(
+          name + ": reading this " + format + " file took longer than " +
+              seconds_text(isolation.timeout_seconds) +
+              " s and was stopped; a small file that takes so long is damaged, a large one needs "
+              "--read-timeout raised or a coarser --deflection",
+          ErrorCode::timeout);
+    case ChildOutcome::End::failed:
+      if (outcome.out_of_memory) {
+        throw Error(name + ": reading this " + format +
+                        " file ran out of memory; coarsen the "
+                        "tessellation with --deflection or --max-edge, or give it more memory",
+                    ErrorCode::out_of_memory);
+      }
+      throw Error(name + ": the process reading this " + format +
+                      " file stopped without a result (exit code " +
+                      std::to_string(outcome.exit_code) +
+                      "); the file is probably damaged: repair it or export it again",
+                  ErrorCode::crashed);
+  }
+  throw Error(name + ": the process reading this " + format +
+                  " file sent back no result it could read; "
+                  "the file is probably damaged: repair it or export it again",
+              ErrorCode::crashed);
+}
+
+}  // namespace
+
+CadSheet load_sheet_isolated(const fs::path& path, const CadOptions& options,
+                             const IsolationOptions& isolation) {
+  const std::string bytes = read_in_child(path, options.verbose, isolation,
+                                          [&] { return encode(load_sheet(path, options)); });
+  try {
+    return decode(bytes);
+  } catch (const std::length_error&) {
+    throw Error(path.string() +
+                    ": the process reading this file sent back a damaged mesh; please report it "
+                    "with the input file",
+                ErrorCode::crashed);
+  }
+}
+
+CadInfo describe_isolated(const fs::path& path, bool verbose, const IsolationOptions& isolation) {
+  const std::string text = read_in_child(
+      path, verbose, isolation, [&] { return nlohmann::json(describe(path, verbose)).dump(); });
+  try {
+    return nlohmann::json::parse(text).get<CadInfo>();
+  } catch (const nlohmann::json::exception&) {
+    throw Error(path.string() +
+                    ": the process reading this file sent back a damaged description; please "
+                    "report it with the input file",
+                ErrorCode::crashed);
+  }
+}
+
+}  // namespace blankflat

@@ -1,0 +1,218 @@
+#include "occt_read.hpp"
+
+#include <APIHeaderSection_MakeHeader.hxx>
+#include <BRep_Builder.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Reader.hxx>
+#include <IGESData_GlobalSection.hxx>
+#include <IGESData_IGESModel.hxx>
+#include <Interface_HArray1OfHAsciiString.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <STEPControl_Reader.hxx>
+#include <StepData_StepModel.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
+#include <TCollection_HAsciiString.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <mutex>
+
+#include "occt_model_check.hpp"
+
+namespace blankflat::cad_detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::recursive_mutex occt_mutex;  // the readers keep their parameters in process-wide statics
+
+std::string schema_label(std::string name) {
+  const auto has = [&name](const char* key) { return name.find(key) != std::string::npos; };
+  std::string upper = name;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  std::string ap;
+  if (upper.find("CONFIG_CONTROL_DESIGN") != std::string::npos)
+    ap = "AP203";
+  else if (upper.find("AUTOMOTIVE_DESIGN") != std::string::npos)
+    ap = "AP214";
+  else if (upper.find("AP242") != std::string::npos)
+    ap = "AP242";
+  else if (upper.find("AP203") != std::string::npos || has("ccd_"))
+    ap = "AP203";
+  return ap.empty() ? name : ap + " (" + name + ")";
+}
+
+std::string step_schema(STEPControl_Reader& reader) {
+  APIHeaderSection_MakeHeader header(reader.StepModel());
+  if (!header.HasFs() || header.NbSchemaIdentifiers() < 1) return {};
+  const Handle(TCollection_HAsciiString) id = header.SchemaIdentifiersValue(1);
+  return id.IsNull() ? std::string() : schema_label(id->ToCString());
+}
+
+std::string step_unit(STEPControl_Reader& reader) {
+  TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
+  reader.FileUnits(lengths, angles, solid_angles);
+  std::string units;
+  for (int i = 1; i <= lengths.Length(); ++i) {
+    const std::string unit = lengths.Value(i).ToCString();
+    if (units.find(unit) == std::string::npos) units += (units.empty() ? "" : ", ") + unit;
+  }
+  return units;
+}
+
+// The IGES version a global section's version flag names (IGES 5.3, global parameter 23).
+std::string iges_version(int flag) {
+  static const char* const names[] = {
+      "1.0", "ANSI Y14.26M-1981", "2.0", "3.0", "ASME/ANSI Y14.26M-1987",
+      "4.0", "ASME Y14.26M-1989", "5.0", "5.1", "5.2",
+      "5.3"};
+  const std::string number = "version flag " + std::to_string(flag);
+  return flag >= 1 && flag <= 11 ? std::string(names[flag - 1]) + " (" + number + ")" : number;
+}
+
+// The length unit of an IGES file: its unit name, else the one its unit flag stands for
+// (global parameters 15 and 14), said to be assumed when the file names none.
+std::string iges_unit(const IGESData_GlobalSection& global) {
+  if (!global.UnitName().IsNull() && global.UnitName()->Length() > 0)
+    return global.UnitName()->ToCString();
+  static const char* const names[] = {"IN", "MM",  "",   "FT", "MI", "M",
+                                      "KM", "MIL", "UM", "CM", "UIN"};
+  const int flag = global.UnitFlag();
+  const std::string unit = flag >= 1 && flag <= 11 ? names[flag - 1] : "";
+  return (unit.empty() ? "an unknown unit" : unit) +
+         " (assumed: the file names no unit, its unit flag is " + std::to_string(flag) + ")";
+}
+
+// Counts the roots and transfers them; returns the translated shape: the one shape, or a
+// compound of them all. Built here rather than by OneShape(), which adds the null shapes of
+// roots that translated to nothing to its compound and crashes there.
+template <class Reader>
+TopoDS_Shape transfer(Reader& reader, ReadShape& out) {
+  out.roots = reader.NbRootsForTransfer();
+  int done = 0;
+  for (int i = 1; i <= out.roots; ++i) {
+    if (reader.TransferOneRoot(i)) ++done;
+  }
+  out.failed_roots = out.roots - done;
+  TopoDS_Shape single;
+  TopoDS_Compound all;
+  BRep_Builder builder;
+  builder.MakeCompound(all);
+  int shapes = 0;
+  for (int i = 1; i <= reader.NbShapes(); ++i) {
+    const TopoDS_Shape shape = reader.Shape(i);
+    if (shape.IsNull()) continue;
+    builder.Add(all, shape);
+    single = shape;
+    ++shapes;
+  }
+  return shapes == 1 ? single : shapes == 0 ? TopoDS_Shape() : TopoDS_Shape(all);
+}
+}  // namespace
+
+struct OcctSession::State {
+  std::unique_lock<std::recursive_mutex> lock{occt_mutex};
+  Message_SequenceOfPrinters removed;
+};
+
+OcctSession::OcctSession(bool verbose) : state_(new State) {
+  if (verbose) return;
+  Message_SequenceOfPrinters& printers = Message::DefaultMessenger()->ChangePrinters();
+  state_->removed = printers;
+  printers.Clear();
+}
+
+OcctSession::~OcctSession() {
+  if (!state_->removed.IsEmpty()) {
+    for (const Handle(Message_Printer) & printer : state_->removed) {
+      Message::DefaultMessenger()->AddPrinter(printer);
+    }
+  }
+  delete state_;
+}
+
+ReadShape read_shape(const fs::path& path) {
+  ReadShape out;
+  const std::string name = path.string();
+  out.format = check_cad_file(path);
+
+  TopoDS_Shape shape;
+  if (out.format == CadFormat::step) {
+    guarded(path, "reading the STEP file", [&] {
+      STEPControl_Reader reader;
+      // Every length comes back in mm whatever unit the file uses.
+      Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+      if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
+        throw Error(name +
+                        ": the STEP file could not be parsed (syntax errors); export it again "
+                        "or check it with a STEP validator",
+                    ErrorCode::damaged_file);
+      }
+      const std::string broken = find_unread_step_reference(reader.StepModel());
+      if (!broken.empty()) {
+        throw Error(
+            name + ": damaged STEP file: " + broken + "; export it again from the CAD system",
+            ErrorCode::damaged_file);
+      }
+      out.schema = step_schema(reader);
+      out.file_unit = step_unit(reader);
+      shape = transfer(reader, out);
+    });
+  } else {
+    guarded(path, "reading the IGES file", [&] {
+      IGESControl_Reader reader;
+      // Frees the entities however this block is left (they may refer to each other in cycles).
+      struct Release {
+        IGESControl_Reader& reader;
+        ~Release() {
+          if (!reader.IGESModel().IsNull()) release_iges_references(reader.IGESModel());
+        }
+      } release{reader};
+      Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+      if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
+        throw Error(name + ": the IGES file could not be parsed; export it again",
+                    ErrorCode::damaged_file);
+      }
+      const std::string broken = find_broken_iges_topology(reader.IGESModel());
+      if (!broken.empty()) {
+        throw Error(
+            name + ": damaged IGES file: " + broken + "; export it again from the CAD system",
+            ErrorCode::damaged_file);
+      }
+      const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
+      out.schema = iges_version(global.IGESVersion());
+      out.file_unit = iges_unit(global);
+      shape = transfer(reader, out);
+    });
+  }
+
+  const auto failed_text = [&] {
+    return std::to_string(out.failed_roots) + " of " + std::to_string(out.roots) +
+           " entities could not be translated";
+  };
+  bool has_face = false;
+  if (!shape.IsNull()) has_face = TopExp_Explorer(shape, TopAbs_FACE).More();
+  if (!has_face) {
+    if (out.roots == 0)
+      throw Error(
+          name + ": the file holds no geometry to translate; export the part's surfaces or solids",
+          ErrorCode::unreadable);
+    if (out.failed_roots > 0) {
+      throw Error(name + ": OpenCASCADE could not translate the geometry (" + failed_text() +
+                      "); try another export format or version from the CAD system",
+                  ErrorCode::damaged_file);
+    }
+    throw Error(name +
+                    ": the file holds no surface geometry (only curves or points); "
+                    "export the part's surfaces or solids",
+                ErrorCode::unreadable);
+  }
+  if (out.failed_roots > 0) out.warnings.push_back("partly translated: " + failed_text());
+  out.shape = shape;
+  return out;
+}
+
+}  // namespace blankflat::cad_detail

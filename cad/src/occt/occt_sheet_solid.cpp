@@ -1,0 +1,387 @@
+#include "occt_sheet_solid.hpp"
+
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBuilderAPI_MakeVertex.hxx>
+#include <BRepClass_FaceClassifier.hxx>
+#include <BRepExtrema_DistShapeShape.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Eigen/Core>
+#include <Geom2d_Curve.hxx>
+#include <Poly_Triangulation.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Vertex.hxx>
+#include <algorithm>
+#include <cmath>
+#include <gp_Cone.hxx>
+#include <gp_Cylinder.hxx>
+#include <gp_Lin.hxx>
+#include <numeric>
+#include <optional>
+
+#include "cad/k_factor.hpp"
+#include "core/union_find.hpp"
+#include "occt_shapes.hpp"
+
+namespace blankflat::cad_detail {
+
+namespace {
+
+// Outward normal of `face` (as oriented in its solid) at surface parameters (u, v).
+bool oriented_normal(const BRepAdaptor_Surface& surface, const TopoDS_Face& face, double u,
+                     double v, gp_Pnt& point, gp_Vec& normal) {
+  gp_Vec du, dv;
+  surface.D1(u, v, point, du, dv);
+  normal = du.Crossed(dv);
+  if (normal.Magnitude() < 1e-12) return false;
+  normal.Normalize();
+  if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
+  return true;
+}
+
+bool normal_on_edge(const TopoDS_Edge& edge, const TopoDS_Face& face, gp_Vec& normal) {
+  double first = 0.0, last = 0.0;
+  const Handle(Geom2d_Curve) pcurve = BRep_Tool::CurveOnSurface(edge, face, first, last);
+  if (pcurve.IsNull()) return false;
+  const gp_Pnt2d uv = pcurve->Value(0.5 * (first + last));
+  gp_Pnt point;
+  return oriented_normal(BRepAdaptor_Surface(face), face, uv.X(), uv.Y(), point, normal);
+}
+
+// Whether the material angle at the edge between f1 and f2 exceeds 180 degrees (an inner
+// corner): a point just inside f1 lies above f2's tangent plane.
+bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_Face& f2) {
+  double first = 0.0, last = 0.0;
+  const Handle(Geom2d_Curve) pcurve = BRep_Tool::CurveOnSurface(edge, f1, first, last);
+  gp_Vec n2;
+  if (pcurve.IsNull() || !normal_on_edge(edge, f2, n2)) return false;
+  gp_Pnt2d uv;
+  gp_Vec2d d;
+  pcurve->D1(0.5 * (first + last), uv, d);
+  if (d.Magnitude() < 1e-12) return false;
+  d.Normalize();
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(f1, u0, u1, v0, v1);
+  const double step = 1e-3 * std::hypot(u1 - u0, v1 - v0);
+  const BRepAdaptor_Surface surface(f1);
+  const gp_Pnt p = surface.Value(uv.X(), uv.Y());
+  for (const double side : {1.0, -1.0}) {
+    const gp_Pnt2d inside(uv.X() - side * step * d.Y(), uv.Y() + side * step * d.X());
+    BRepClass_FaceClassifier classifier(f1, inside, 1e-9);
+    if (classifier.State() != TopAbs_IN) continue;
+    return gp_Vec(p, surface.Value(inside.X(), inside.Y())).Dot(n2) > 0.0;
+  }
+  return false;
+}
+
+// Points on the face's surface at the parameter centres of a few of its triangles.
+std::vector<gp_Pnt> sample_points(const TopoDS_Face& face, int wanted) {
+  std::vector<gp_Pnt> points;
+  TopLoc_Location location;
+  const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
+  if (tri.IsNull() || !tri->HasUVNodes() || tri->NbTriangles() == 0) return points;
+  const BRepAdaptor_Surface surface(face);
+  const int count = std::min(wanted, tri->NbTriangles());
+  for (int i = 0; i < count; ++i) {
+    int a = 0, b = 0, c = 0;
+    tri->Triangle(1 + (i * tri->NbTriangles()) / count).Get(a, b, c);
+    const gp_XY uv = (tri->UVNode(a).XY() + tri->UVNode(b).XY() + tri->UVNode(c).XY()) / 3.0;
+    points.push_back(surface.Value(uv.X(), uv.Y()));
+  }
+  return points;
+}
+
+TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces) {
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  for (const TopoDS_Face& face : faces) builder.Add(compound, face);
+  return compound;
+}
+
+void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS_Face>& to,
+                  std::vector<double>& out) {
+  const TopoDS_Compound target = compound_of(to);
+  for (const TopoDS_Face& face : from) {
+    for (const gp_Pnt& p : sample_points(face, 6)) {
+      BRepExtrema_DistShapeShape distance(BRepBuilderAPI_MakeVertex(p).Vertex(), target);
+      if (distance.IsDone()) out.push_back(distance.Value());
+    }
+  }
+}
+
+}  // namespace
+
+int SheetSolid::creases_on(bool b) const {
+  return static_cast<int>(
+      std::count_if(creases.begin(), creases.end(), [b](const Crease& c) { return c.on_b == b; }));
+}
+
+SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
+  SheetSolid out;
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(solid, TopAbs_FACE, faces);
+  const int n = faces.Extent();
+  std::vector<TopoDS_Face> oriented(n);  // faces as oriented in the solid
+  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) {
+    oriented[faces.FindIndex(ex.Current()) - 1] = TopoDS::Face(ex.Current());
+  }
+  std::vector<double> area(n);
+  for (int i = 0; i < n; ++i) out.area_total += area[i] = face_area(oriented[i]);
+
+  // Smooth regions: faces joined across edges where their normals agree (bends are
+  // tangent to their flanges; walls and hole sides meet the sides at an angle).
+  UnionFind regions_of(n);
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  const double smooth = std::cos(3.0 * M_PI / 180.0);
+  struct Sharp {
+    TopoDS_Edge edge;
+    int i1, i2;
+  };
+  std::vector<Sharp> creases;
+  for (int e = 1; e <= edge_faces.Extent(); ++e) {
+    const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(e));
+    const TopTools_ListOfShape& around = edge_faces.FindFromIndex(e);
+    if (around.Extent() != 2 || BRep_Tool::Degenerated(edge)) continue;
+    const TopoDS_Face& f1 = TopoDS::Face(around.First());
+    const TopoDS_Face& f2 = TopoDS::Face(around.Last());
+    gp_Vec n1, n2;
+    if (!normal_on_edge(edge, f1, n1) || !normal_on_edge(edge, f2, n2)) continue;
+    const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
+    const bool tangent = n1.Dot(n2) > smooth;
+    if (!tangent) creases.push_back({edge, i1, i2});
+    if (tangent || concave_edge(edge, f1, f2)) regions_of.unite(i1, i2);
+  }
+  std::vector<double> region_area(n, 0.0);
+  for (int i = 0; i < n; ++i) region_area[regions_of.find(i)] += area[i];
+  std::vector<int> regions;
+  for (int i = 0; i < n; ++i) {
+    if (regions_of.find(i) == i) regions.push_back(i);
+  }
+  std::sort(regions.begin(), regions.end(),
+            [&](int a, int b) { return region_area[a] > region_area[b]; });
+  if (regions.size() < 2) {
+    out.note = "a single smooth skin, no two opposite sides";
+    return out;
+  }
+  for (int i = 0; i < n; ++i) {
+    const int root = regions_of.find(i);
+    if (root == regions[0]) out.side_a.push_back(oriented[i]);
+    if (root == regions[1]) out.side_b.push_back(oriented[i]);
+  }
+  for (const Sharp& c : creases) {
+    const int root = regions_of.find(c.i1);
+    if (root != regions_of.find(c.i2) || (root != regions[0] && root != regions[1])) continue;
+    out.creases.push_back({c.edge, oriented[c.i1], oriented[c.i2], root == regions[1]});
+  }
+  out.area_a = region_area[regions[0]];
+  out.area_b = region_area[regions[1]];
+
+  std::vector<double> d;
+  distances_to(out.side_a, out.side_b, d);
+  distances_to(out.side_b, out.side_a, d);
+  if (d.empty()) {
+    out.note = "its sides could not be sampled";
+    return out;
+  }
+  std::vector<double> sorted = d;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double t = sorted[sorted.size() / 2];
+  const double tolerance = std::max(0.02 * t, 1e-3);
+  const auto close =
+      std::count_if(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= tolerance; });
+  out.thickness = t;
+  char text[200];
+  if (static_cast<double>(close) < 0.9 * static_cast<double>(d.size())) {
+    std::snprintf(
+        text, sizeof text,
+        "its two largest smooth sides are not a constant %.4g mm apart (%d of %d samples)", t,
+        static_cast<int>(close), static_cast<int>(d.size()));
+    out.note = text;
+  } else if (t > 0.2 * std::sqrt(std::min(out.area_a, out.area_b))) {
+    std::snprintf(text, sizeof text, "too thick for its size (%.4g mm apart on sides of %.4g mm^2)",
+                  t, std::min(out.area_a, out.area_b));
+    out.note = text;
+  } else if (out.area_a + out.area_b < 0.6 * out.area_total) {
+    out.note = "its two largest sides cover too little of its surface";
+  } else {
+    out.sheet = true;
+  }
+  return out;
+}
+
+namespace {
+
+// A cylinder or cone face: its axis, which side of it the material lies on, and its sweep.
+struct Curved {
+  bool cylinder = false;
+  gp_Ax1 axis;
+  gp_Pnt apex;              // cone
+  double semi_angle = 0.0;  // cone, > 0
+  gp_Pnt middle;            // the face's middle
+  double radius = 0.0;      // distance of the face's middle from the axis
+  double sweep = 0.0;       // angle about the axis, rad
+  bool inner = false;       // concave side: the material lies away from the axis
+};
+
+std::optional<Curved> curved_face(const TopoDS_Face& face) {
+  const BRepAdaptor_Surface s(face);
+  if (s.GetType() != GeomAbs_Cylinder && s.GetType() != GeomAbs_Cone) return std::nullopt;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  gp_Pnt p;
+  gp_Vec normal;
+  if (!oriented_normal(s, face, 0.5 * (u0 + u1), 0.5 * (v0 + v1), p, normal)) return std::nullopt;
+  Curved c;
+  c.cylinder = s.GetType() == GeomAbs_Cylinder;
+  c.axis = c.cylinder ? s.Cylinder().Axis() : s.Cone().Axis();
+  if (!c.cylinder) {
+    c.apex = s.Cone().Apex();
+    c.semi_angle = std::abs(s.Cone().SemiAngle());
+  }
+  gp_Vec radial(c.axis.Location(), p);
+  radial -= gp_Vec(c.axis.Direction()) * radial.Dot(gp_Vec(c.axis.Direction()));
+  c.middle = p;
+  c.radius = radial.Magnitude();
+  c.inner = normal.Dot(radial) < 0.0;  // the outward normal of the concave side points at the axis
+  c.sweep = u1 - u0;
+  return c;
+}
+
+// The bend's inner radius is the concave side's curvature radius (a cone's across its
+// generator); the convex side lies a thickness further out.
+double inner_radius_of(const Curved& c, double thickness) {
+  const double curvature_radius = c.cylinder ? c.radius : c.radius / std::cos(c.semi_angle);
+  return std::max(c.inner ? curvature_radius : curvature_radius - thickness, 0.0);
+}
+
+Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
+
+// The chart of a curved face whose neutral layer lies `offset` from it (mm, positive away
+// from the axis).
+FaceChart chart_of(const Curved& c, int tag, double offset) {
+  FaceChart chart;
+  chart.face = tag;
+  chart.direction = vec(c.axis.Direction().XYZ());
+  if (c.cylinder) {
+    chart.kind = FaceChart::Kind::cylinder;
+    chart.origin = vec(c.axis.Location().XYZ());
+    chart.radius = c.radius + offset;
+  } else {
+    chart.kind = FaceChart::Kind::cone;
+    chart.origin = vec(c.apex.XYZ());
+    if (chart.direction.dot(vec(c.middle.XYZ()) - chart.origin) < 0.0)
+      chart.direction = -chart.direction;
+    chart.sin_half_angle = std::sin(c.semi_angle);
+    chart.cos_half_angle = std::cos(c.semi_angle);
+    // Offsetting a cone by d along its normal moves its apex d cot(half-angle) along the slant.
+    chart.slant_offset = offset * chart.cos_half_angle / chart.sin_half_angle;
+  }
+  return chart;
+}
+
+bool contains(const std::vector<TopoDS_Face>& faces, const TopoDS_Shape& face) {
+  return std::any_of(faces.begin(), faces.end(),
+                     [&](const TopoDS_Face& f) { return f.IsSame(face); });
+}
+
+// The face of `side` that is the outer face of the bend whose inner corner is `edge`: a
+// cylinder whose axis is the edge.
+const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<TopoDS_Face>& side,
+                                 double thickness) {
+  TopoDS_Vertex first, last;
+  TopExp::Vertices(edge, first, last);
+  if (first.IsNull() || last.IsNull()) return nullptr;
+  const double tolerance = 1e-2 * thickness;
+  for (const TopoDS_Face& face : side) {
+    const std::optional<Curved> c = curved_face(face);
+    if (!c || !c->cylinder || c->inner) continue;
+    const gp_Lin axis(c->axis);
+    if (axis.Distance(BRep_Tool::Pnt(first)) < tolerance &&
+        axis.Distance(BRep_Tool::Pnt(last)) < tolerance)
+      return &face;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness) {
+  const std::optional<Curved> c = curved_face(face);
+  if (!c) return std::nullopt;
+  return inner_radius_of(*c, thickness);
+}
+
+std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side) {
+  if (side == SolidSide::outer) return solid.side_a;
+  if (side == SolidSide::inner) return solid.side_b;
+  return solid.creases_on(true) < solid.creases_on(false) ? solid.side_b : solid.side_a;
+}
+
+Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces,
+                         SolidSide side, const KFactorRule& rule, const TagOf& tag_of) {
+  Development out;
+  const bool neutral = side == SolidSide::neutral;
+  for (const TopoDS_Face& face : faces) {
+    if (!contains(solid.side_a, face) && !contains(solid.side_b, face)) {
+      ++out.walls;
+      continue;
+    }
+    const std::optional<Curved> c = curved_face(face);
+    if (!c) {
+      if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) ++out.freeform;
+      continue;
+    }
+    const double inner_radius = inner_radius_of(*c, t);
+    const char* shape = c->cylinder ? "cylinder" : "cone";
+    if (!neutral) {
+      // The face develops at its own radius: the inner one (K 0) or the inner one plus t (K 1).
+      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
+      out.bends.push_back(
+          {tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, c->inner ? 0.0 : 1.0});
+      continue;
+    }
+    const double k = k_factor_for(rule, inner_radius, t);
+    out.charts.push_back(chart_of(*c, tag_of(face), c->inner ? k * t : -(1.0 - k) * t));
+    out.bends.push_back({tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, k});
+  }
+  if (!neutral) return out;
+  for (const Crease& crease : solid.creases) {
+    if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
+    const TopoDS_Face* outer =
+        concave_edge(crease.edge, crease.f1, crease.f2)
+            ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
+            : nullptr;
+    gp_Vec n1, n2;
+    if (outer == nullptr || !normal_on_edge(crease.edge, crease.f1, n1) ||
+        !normal_on_edge(crease.edge, crease.f2, n2)) {
+      ++out.sharp;
+      continue;
+    }
+    const double angle = n1.Angle(n2);
+    const double k = k_factor_for(rule, 0.0, t);
+    out.strips.push_back({tag_of(crease.f1), tag_of(crease.f2), tag_of(*outer), angle * k * t});
+    out.bends.push_back({tag_of(*outer), "sharp", 0.0, angle * 180.0 / M_PI, k});
+  }
+  return out;
+}
+
+Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf& tag_of) {
+  Development out;
+  for (const TopoDS_Face& face : faces) {
+    if (const std::optional<Curved> c = curved_face(face)) {
+      out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
+    } else if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) {
+      ++out.freeform;
+    }
+  }
+  return out;
+}
+}  // namespace blankflat::cad_detail

@@ -1,0 +1,78 @@
+#pragma once
+// Internal to cad/: recognising a sheet-metal solid (two opposite sides a constant thickness
+// apart), and how the faces of one of its sides, or loose faces, develop.
+
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cad/load_sheet.hpp"
+#include "sheet_mesh_ops.hpp"
+
+namespace blankflat::cad_detail {
+
+/// A sharp (non-tangent) edge between two faces of one side.
+struct Crease {
+  TopoDS_Edge edge;
+  TopoDS_Face f1, f2;  ///< as oriented in the solid
+  bool on_b = false;   ///< on side_b, else side_a
+};
+
+struct SheetSolid {
+  bool sheet = false;
+  double thickness = 0.0;  ///< measured: the median distance between the two sides
+  std::string note;        ///< why it is not a sheet
+  std::vector<TopoDS_Face> side_a,
+      side_b;  ///< as oriented in the solid; side_a has the larger area
+  double area_a = 0.0, area_b = 0.0, area_total = 0.0;
+  std::vector<Crease> creases;
+  int creases_on(bool b) const;
+};
+
+/// Splits the faces of `solid` into regions joined across tangent edges and across concave
+/// edges (the inner corner of a bend without radius; walls and hole sides always meet a side
+/// at a convex edge), takes the two largest as the sides, measures their distance and checks
+/// that nearly every sampled point of each lies that far from the other. The solid must be
+/// tessellated already (samples are taken at triangle centres on the surface).
+SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
+
+/// The inner radius of the bend that `face` (a cylinder or cone of one side of a sheet
+/// `thickness` thick, as oriented in its solid) belongs to: its own curvature radius if it is
+/// the concave face, that minus the thickness if it is the convex one. Nothing for other
+/// surfaces.
+std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness);
+
+/// The faces to mesh for `side`: side_a (outer), side_b (inner), or for neutral the side with
+/// fewer sharp edges, which then need the fewest strips.
+std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side);
+
+/// How a set of faces develops: the charts of its curved faces, its bends, and the sharp
+/// bends to open into strips after meshing.
+struct Development {
+  std::vector<FaceChart> charts;
+  std::vector<SheetBend> bends;
+  std::vector<CreaseStrip> strips;
+  int freeform = 0;  ///< curved faces that are neither cylinders nor cones: they rest as meshed
+  int sharp = 0;     ///< sharp edges left sharp: no bend face on the other side stands for them
+  int walls = 0;     ///< faces across the thickness (edges, hole sides): they rest as meshed
+};
+
+using TagOf = std::function<int(const TopoDS_Face&)>;
+
+/// Development of `faces`, each a face of one of `solid`'s sides (others, the walls, rest as
+/// meshed). For neutral, every cylinder and cone develops on its neutral radius R + K t at the
+/// K the rule gives for its R / t, and every sharp inner corner inside `faces` whose other
+/// side has the bend's outer face becomes a strip of width theta K t; for inner and outer,
+/// every face develops as it is. `thickness` is the sheet's (measured or given).
+Development develop_side(const SheetSolid& solid, double thickness,
+                         const std::vector<TopoDS_Face>& faces, SolidSide side,
+                         const KFactorRule& rule, const TagOf& tag_of);
+
+/// Development of loose faces: every cylinder and cone at its own radius.
+Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf& tag_of);
+
+}  // namespace blankflat::cad_detail

@@ -1,0 +1,147 @@
+#include "sheet_mesh_ops.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include "core/edge_key.hpp"
+
+namespace blankflat::cad_detail {
+
+namespace {
+using Key = std::pair<int, int>;  // a directed edge
+
+}  // namespace
+
+int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double thickness) {
+  int opened = 0;
+  for (const CreaseStrip& crease : creases) {
+    const Eigen::Index nf = mesh.F.rows();
+    const auto tag = [&mesh](Eigen::Index t) { return mesh.face_tags(t); };
+    std::map<Key, Eigen::Index> runs;  // directed edge -> the triangle that runs it
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      for (int j = 0; j < 3; ++j) runs[{mesh.F(t, j), mesh.F(t, (j + 1) % 3)}] = t;
+    }
+    std::vector<Key> edges;  // as face_a's triangles run them
+    for (const auto& [edge, t] : runs) {
+      const auto other = runs.find({edge.second, edge.first});
+      if (tag(t) == crease.face_a && other != runs.end() && tag(other->second) == crease.face_b)
+        edges.push_back(edge);
+    }
+    if (edges.empty()) continue;
+    ++opened;
+    std::vector<int> on_crease;
+    for (const auto& [a, b] : edges) on_crease.insert(on_crease.end(), {a, b});
+    std::sort(on_crease.begin(), on_crease.end());
+    on_crease.erase(std::unique(on_crease.begin(), on_crease.end()), on_crease.end());
+    const Eigen::Vector3d o = mesh.V.row(on_crease.front());
+    int far = on_crease.front();
+    for (const int v : on_crease) {
+      if ((mesh.V.row(v).transpose() - o).squaredNorm() >
+          (mesh.V.row(far).transpose() - o).squaredNorm())
+        far = v;
+    }
+    const Eigen::Vector3d d = (mesh.V.row(far).transpose() - o).normalized();
+    // Directions from the crease into each face, and the lowest triangle standing on it.
+    const auto across = [&](Eigen::Index t, const Key& edge) {
+      int third = 0;
+      for (int j = 0; j < 3; ++j) {
+        if (mesh.F(t, j) != edge.first && mesh.F(t, j) != edge.second) third = mesh.F(t, j);
+      }
+      const Eigen::Vector3d w = mesh.V.row(third).transpose() - o;
+      return Eigen::Vector3d(w - w.dot(d) * d);
+    };
+    Eigen::Vector3d u1 = Eigen::Vector3d::Zero(), u2 = Eigen::Vector3d::Zero();
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Key& edge : edges) {
+      const Eigen::Vector3d w1 = across(runs[edge], edge),
+                            w2 = across(runs[{edge.second, edge.first}], edge);
+      u1 += w1.normalized();
+      u2 += w2.normalized();
+      lowest = std::min({lowest, w1.norm(), w2.norm()});
+    }
+    u1.normalize();
+    u2.normalize();
+    const double delta = std::min(0.05 * thickness, 0.25 * lowest);
+
+    // Triangles on face_b's side of the crease take the copies; so do their boundary edges.
+    std::vector<int> copy(static_cast<size_t>(mesh.V.rows()), -1);
+    int count = static_cast<int>(mesh.V.rows());
+    for (const int v : on_crease) copy[v] = count++;
+    std::vector<char> on_b(static_cast<size_t>(nf), 0);
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      bool touches = false;
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (int j = 0; j < 3; ++j) {
+        touches = touches || copy[mesh.F(t, j)] >= 0;
+        centre += mesh.V.row(mesh.F(t, j)).transpose() / 3.0;
+      }
+      if (!touches) continue;
+      on_b[t] =
+          tag(t) == crease.face_b || (tag(t) != crease.face_a && (centre - o).dot(u2 - u1) > 0.0);
+    }
+    for (EdgeTag& edge : mesh.edge_tags) {
+      if (copy[edge.a] < 0 && copy[edge.b] < 0) continue;
+      // A boundary edge is run by one triangle; an inner one (the crease's own CAD edge) by
+      // two, and its tag goes with the triangle found first.
+      auto t = runs.find({edge.a, edge.b});
+      if (t == runs.end()) t = runs.find({edge.b, edge.a});
+      if (t == runs.end() || !on_b[t->second]) continue;
+      if (copy[edge.a] >= 0) edge.a = copy[edge.a];
+      if (copy[edge.b] >= 0) edge.b = copy[edge.b];
+    }
+    for (Eigen::Index t = 0; t < nf; ++t) {
+      for (int j = 0; j < 3 && on_b[t]; ++j) {
+        if (copy[mesh.F(t, j)] >= 0) mesh.F(t, j) = copy[mesh.F(t, j)];
+      }
+    }
+    mesh.V.conservativeResize(count, 3);
+    for (const int v : on_crease) {
+      mesh.V.row(copy[v]) = mesh.V.row(v) + delta * u2.transpose();
+      mesh.V.row(v) += delta * u1.transpose();
+    }
+    // The strip, run against face_a's triangles along the crease.
+    mesh.F.conservativeResize(nf + 2 * static_cast<Eigen::Index>(edges.size()), 3);
+    mesh.face_tags.conservativeResize(mesh.F.rows());
+    Eigen::Index row = nf;
+    for (const auto& [a, b] : edges) {
+      mesh.F.row(row++) << b, a, copy[a];
+      mesh.F.row(row++) << b, copy[a], copy[b];
+    }
+    mesh.face_tags.tail(mesh.F.rows() - nf).setConstant(crease.strip_face);
+    FaceChart strip;
+    strip.face = crease.strip_face;
+    strip.kind = FaceChart::Kind::stretch;
+    strip.direction = (u2 - u1).normalized();
+    strip.factor = (crease.width + 2.0 * delta) / (delta * (u2 - u1).norm());
+    mesh.charts.push_back(strip);
+  }
+  return opened;
+}
+
+int strongly_curved_vertices(const TriMesh& mesh) {
+  std::map<EdgeKey, int> uses;
+  std::vector<double> angles(static_cast<size_t>(mesh.V.rows()), 0.0);
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    for (int j = 0; j < 3; ++j) {
+      const int a = mesh.F(t, j), b = mesh.F(t, (j + 1) % 3), c = mesh.F(t, (j + 2) % 3);
+      ++uses[edge_key(a, b)];
+      const Eigen::Vector3d u = mesh.V.row(b) - mesh.V.row(a), v = mesh.V.row(c) - mesh.V.row(a);
+      angles[a] += std::atan2(u.cross(v).norm(), u.dot(v));
+    }
+  }
+  std::vector<char> boundary(angles.size(), 0);
+  for (const auto& [edge, count] : uses) {
+    if (count != 2) boundary[key_lo(edge)] = boundary[key_hi(edge)] = 1;
+  }
+  int count = 0;
+  for (size_t v = 0; v < angles.size(); ++v) {
+    if (!boundary[v] && angles[v] > 0.0 && std::abs(angles[v] - 2.0 * M_PI) > 0.5) ++count;
+  }
+  return count;
+}
+
+}  // namespace blankflat::cad_detail

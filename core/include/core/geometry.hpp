@@ -1,0 +1,42 @@
+#pragma once
+// Small geometric primitives shared by every stage: the 2-D cross product, triangle thinness,
+// and the tolerances that decide when a triangle or a pair of points is degenerate.
+
+#include <Eigen/Core>
+
+namespace blankflat {
+
+/// Points closer than this (mm) are one point, and a triangle with a height below it has no
+/// area: the corners an STL file repeats with rounding, far below any sheet's thickness.
+inline constexpr double kWeldTolerance = 1e-4;
+
+/// A triangle whose smallest height is below this fraction of its longest edge has no usable
+/// angles (its smallest one rounds to zero): the element kernels and the face refinement skip
+/// or refuse it. Relative, so it does not depend on units.
+inline constexpr double kThinTriangle = 1e-10;
+
+/// Sheet preparation drops triangles thinner than this fraction (zero-area caps and needles,
+/// coincident corners) before it cuts seams: coarser than kThinTriangle, because a seam through
+/// a needle would leave a sliver no flattening can hold.
+inline constexpr double kDroppedSliver = 1e-8;
+
+/// The z of the 3-D cross product of two plane vectors: twice the signed area they span,
+/// positive when v is counter-clockwise of u.
+inline double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+/// Twice the signed area of the plane triangle (a, b, c): positive when it runs
+/// counter-clockwise.
+inline double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const Eigen::Vector2d& c) {
+  return cross2(b - a, c - a);
+}
+
+/// True when a triangle of twice the area `twice_area` and longest edge `longest` is thinner
+/// than `relative` (its smallest height below relative x longest), or any figure is NaN.
+inline bool is_thin(double twice_area, double longest, double relative) {
+  return !(twice_area > relative * longest * longest);
+}
+
+}  // namespace blankflat

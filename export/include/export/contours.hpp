@@ -1,0 +1,75 @@
+#pragma once
+// The blanks of a flat pattern: per connected sheet one outer contour (counter-clockwise),
+// its inner contours (clockwise) and the feature lines inside it, simplified to lines, arcs
+// and circles within a chordal tolerance and checked for crossings.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/trimesh.hpp"
+#include "export/contour.hpp"
+
+namespace blankflat {
+
+struct ContourOptions {
+  /// Chordal tolerance, mm: no written curve is farther than this from the flat boundary.
+  double tolerance = 0.01;
+  bool fit_arcs = true;     ///< replace runs of boundary edges by arcs where one fits
+  bool fit_circles = true;  ///< write round holes (CAD circles, or untagged round loops) as circles
+  /// Face lines: the interior edges where two CAD faces meet (a bend's tangent lines, and
+  /// plain face boundaries), as open curves.
+  bool face_lines = true;
+};
+
+/// A line inside a blank where two CAD faces meet.
+struct FaceLine {
+  Contour curve;                 ///< open
+  int face_a = -1, face_b = -1;  ///< the two faces' tags, face_a < face_b
+};
+
+/// A bend's centre line in a blank: the middle of its developed width, where a press brake's
+/// punch meets the sheet.
+struct BendLine {
+  /// Indices into the part's bend list: one, or several faces of one bend (a hole across a
+  /// bend cuts its face in two); the first gives the figures.
+  std::vector<int> bends;
+  std::vector<int> faces;  ///< their face tags
+  Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();  ///< mm
+  double width = 0.0;  ///< the bend's developed width across the line, mm
+  bool up = true;      ///< the flanges rise towards whoever looks at the drawing
+  std::string label;   ///< e.g. "UP 90° R2.5" (UTF-8)
+};
+
+/// One blank: a connected sheet of the flat pattern.
+struct Blank {
+  Contour outer;                     ///< closed, counter-clockwise
+  std::vector<Contour> holes;        ///< closed, clockwise
+  std::vector<FaceLine> face_lines;  ///< bend tangent lines and other face boundaries
+  std::vector<BendLine> bend_lines;  ///< filled by locate_bend_lines(), ordered along the blank
+  int component = 0;                 ///< id of its triangles in triangle_components(real triangles)
+  std::vector<std::string> warnings;  ///< what the simplification could not honour exactly
+};
+
+/// Builds the blanks of `mesh` laid flat at `uv` (#V x 2, mm). Filler triangles (kFillerTag)
+/// are dropped first, so filled holes are holes again. Boundary edges tagged as CAD lines
+/// become single straight segments when they are straight within the tolerance; CAD circles
+/// (or, with no tags, loops that are round including their chord midpoints) become circles;
+/// the rest is fitted with lines and arcs. A face line runs between one pair of faces. Blanks
+/// are ordered by component id; their bend lines are left empty.
+///
+/// Throws Error when uv does not match the mesh or is not finite, when no real triangle is
+/// left, when a sheet lies mirrored (clockwise triangles), or when the written contours would
+/// cross or touch themselves or each other: such a blank cannot be cut, and it is never
+/// returned.
+std::vector<Blank> extract_blanks(const TriMesh& mesh,
+                                  const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                                  const ContourOptions& options = {});
+
+/// Throws Error naming the place when any two segments of the blank's contours (arcs
+/// tessellated within tolerance / 4) cross, touch or overlap, other than consecutive segments
+/// of one contour at their shared end; or when the outer contour is not counter-clockwise or a
+/// hole is not clockwise or not inside the outer contour. `name` prefixes the message.
+void check_blank(const Blank& blank, double tolerance, const std::string& name);
+
+}  // namespace blankflat

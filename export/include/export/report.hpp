@@ -1,0 +1,62 @@
+#pragma once
+// The JSON report of one part: what went in, how the flattening went, how much the sheet had to
+// stretch, and the blank's figures. Key names are fixed so scripts can rely on them.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/bend.hpp"
+#include "core/trimesh.hpp"
+#include "export/contours.hpp"
+#include "export/orient.hpp"
+#include "flatten/flatten.hpp"
+
+namespace blankflat {
+
+/// Figures of one or several blanks (several: summed, boxes around all of them).
+struct BlankFigures {
+  double area_mm2 = 0.0;                              ///< material area: outer contours minus holes
+  double perimeter_mm = 0.0;                          ///< length of the outer contours
+  double cut_length_mm = 0.0;                         ///< length of all contours, holes included
+  Eigen::Vector2d bbox_mm = Eigen::Vector2d::Zero();  ///< axis-aligned box [w, h]
+  MinRectangle min_rect;  ///< minimum-area rotated rectangle around the outer contours
+  int outer_contours = 0;
+  int inner_contours = 0;
+  int lines = 0, arcs = 0, circles = 0;  ///< written entities' segments
+};
+
+/// Measures blanks exactly (arcs included); the minimum rectangle from the outer contours
+/// tessellated within `tolerance` / 10 mm.
+BlankFigures measure_blanks(const std::vector<Blank>& blanks, double tolerance = 0.01);
+
+struct ReportInfo {
+  std::string input;                  ///< the input file as the user named it
+  std::vector<std::string> warnings;  ///< from earlier stages (reading, hole filling, ...)
+  double tolerance = 0.01;            ///< the chordal tolerance the contours were made with
+  std::vector<SheetBend> bends;       ///< the part's bends; the blanks' bend lines index them
+  double thickness = 0.0;             ///< sheet thickness, mm; 0 when unknown
+  double density = 0.0;               ///< kg/m^3 for the mass; 0 when not given
+};
+
+/// The report: `input`, `units` ("mm"), `mesh` {vertices, triangles (real ones), filled_holes
+/// (connected patches of filler triangles), filler_triangles}, `flatten` {iterations, converged,
+/// initial_seconds, fem_seconds}, `distortion` {angle, area, strain_rms_percent,
+/// strain_max_percent, area_change_percent, thinning_max_percent, flipped_triangles}, `blank`
+/// {area_mm2, perimeter_mm, cut_length_mm, bbox_mm [w, h], min_rect_mm [w, h], outer_contours,
+/// inner_contours, lines, arcs, circles, bend_count}, `blanks` (the same per blank), `bends`
+/// (one per bend in the blanks' order, then bends without a line: blank (1-based), faces, shape,
+/// angle_deg, inner_radius_mm, direction "up"/"down", k_factor, allowance_mm, deduction_mm,
+/// length_mm, line [[x, y], [x, y]]; null where unknown), `cut_list` {bends, holes (round),
+/// cutouts (other inner contours), outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2,
+/// thickness_mm, mass_kg, warnings} and `warnings` (info's, the blanks', and non-convergence or
+/// flipped triangles).
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
+                           const std::vector<Blank>& blanks, const ReportInfo& info);
+
+/// Writes `report` (indented) through write_file_atomically. Throws Error when it cannot.
+void write_report(const std::filesystem::path& path, const nlohmann::json& report);
+
+}  // namespace blankflat

@@ -1,0 +1,295 @@
+#include "export/bend_lines.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/error.hpp"
+
+namespace blankflat {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+namespace {
+
+Vector3d position(const TriMesh& mesh, int v) { return mesh.V.row(v).transpose(); }
+
+Vector3d area_normal(const TriMesh& mesh, int t) {
+  const Vector3d p0 = position(mesh, mesh.F(t, 0));
+  return (position(mesh, mesh.F(t, 1)) - p0).cross(position(mesh, mesh.F(t, 2)) - p0);
+}
+
+Vector3d centroid(const TriMesh& mesh, int t) {
+  return (position(mesh, mesh.F(t, 0)) + position(mesh, mesh.F(t, 1)) +
+          position(mesh, mesh.F(t, 2))) /
+         3.0;
+}
+
+// The part of p's offset from the axis that is perpendicular to it.
+Vector3d radial(const FaceChart& chart, const Vector3d& p) {
+  const Vector3d d = p - chart.origin;
+  return d - d.dot(chart.direction) * chart.direction;
+}
+
+// Each vertex's position across the bend: its angle about the axis (measured from the middle
+// of the face's radial directions, so a sweep up to 360 degrees does not wrap), or for a strip
+// its offset along the stretch direction.
+std::unordered_map<int, double> across_bend(const TriMesh& mesh, const FaceChart& chart,
+                                            const std::vector<int>& vertices) {
+  std::unordered_map<int, double> across;
+  if (chart.kind == FaceChart::Kind::stretch) {
+    for (int v : vertices) across[v] = position(mesh, v).dot(chart.direction);
+    return across;
+  }
+  Vector3d reference = Vector3d::Zero();
+  for (int v : vertices) reference += radial(chart, position(mesh, v)).normalized();
+  reference.normalize();
+  for (int v : vertices) {
+    const Vector3d r = radial(chart, position(mesh, v));
+    across[v] = std::atan2(chart.direction.dot(reference.cross(r)), reference.dot(r));
+  }
+  return across;
+}
+
+// A curved bend is up when the front normals point towards its axis (the front is concave).
+// A strip has no curvature to read: there the flange beyond it is up when it leans towards the
+// front normal of the flange before it.
+bool bends_up(const TriMesh& mesh, const FaceChart& chart, const std::vector<int>& triangles,
+              const std::unordered_map<int, double>& across, double middle) {
+  if (chart.kind != FaceChart::Kind::stretch) {
+    double outward = 0.0;
+    for (int t : triangles)
+      outward += area_normal(mesh, t).dot(radial(chart, centroid(mesh, t)).normalized());
+    return outward < 0.0;
+  }
+  const Eigen::VectorXi& tags = mesh.face_tags;
+  const int face = tags(triangles.front());
+  Vector3d normal_before = Vector3d::Zero(), after = Vector3d::Zero(), strip = Vector3d::Zero();
+  int after_count = 0;
+  for (const auto& [v, s] : across) strip += position(mesh, v) / static_cast<double>(across.size());
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (tags(t) == face || tags(t) == kFillerTag) continue;
+    for (int k = 0; k < 3; ++k) {
+      const auto it = across.find(mesh.F(t, k));
+      if (it == across.end()) continue;
+      if (it->second < middle) {
+        normal_before += area_normal(mesh, t);
+      } else {
+        after += centroid(mesh, t);
+        ++after_count;
+      }
+      break;
+    }
+  }
+  if (after_count == 0) return true;
+  return normal_before.dot(after / after_count - strip) > 0.0;
+}
+
+bool same_bend(const FaceChart& a, const FaceChart& b, const SheetBend& p, const SheetBend& q) {
+  const double size = 1.0 + a.origin.norm() + p.inner_radius;
+  const auto near = [&](double x, double y) {
+    return std::abs(x - y) <= 1e-6 * (1.0 + std::abs(x));
+  };
+  if (a.kind != b.kind || a.kind == FaceChart::Kind::stretch || p.shape != q.shape) return false;
+  if (!near(p.angle_deg, q.angle_deg) || !near(p.inner_radius, q.inner_radius) ||
+      !near(a.radius, b.radius))
+    return false;
+  if (std::abs(a.direction.dot(b.direction)) < 1.0 - 1e-9) return false;
+  if (a.kind == FaceChart::Kind::cone) {
+    return (a.origin - b.origin).norm() <= 1e-6 * size && near(a.sin_half_angle, b.sin_half_angle);
+  }
+  return radial(a, b.origin).norm() <= 1e-6 * size;
+}
+
+std::string label_of(const SheetBend& bend, bool up) {
+  return fmt::format("{} {:.4g}\u00b0 R{:.4g}", up ? "UP" : "DOWN", bend.angle_deg,
+                     bend.inner_radius);
+}
+
+// Inside the outer contour and outside every hole.
+bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const Vector2d& p) {
+  if (!inside(p, outer_then_holes[0])) return false;
+  for (size_t h = 1; h < outer_then_holes.size(); ++h) {
+    if (inside(p, outer_then_holes[h])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool is_bend_tangent(const Blank& blank, const FaceLine& line) {
+  return std::any_of(blank.bend_lines.begin(), blank.bend_lines.end(), [&](const BendLine& bend) {
+    return std::any_of(bend.faces.begin(), bend.faces.end(),
+                       [&](int f) { return f == line.face_a || f == line.face_b; });
+  });
+}
+
+std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& line) {
+  // UTF-8 characters: every byte but continuation bytes starts one.
+  const auto characters =
+      static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
+        return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+      }));
+  Vector2d along = line.end - line.start;
+  const double length = along.norm();
+  if (!(length > 0.0) || characters <= 0) return std::nullopt;
+  along /= length;
+  // Reads left to right, and upwards along a line within a micro-radian of vertical.
+  if (std::abs(along.x()) <= 1e-6 ? along.y() < 0.0 : along.x() < 0.0) along = -along;
+  const Vector2d across(-along.y(), along.x());
+  const auto [lo, hi] = bounding_box(blank.outer);
+  std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
+  for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
+  constexpr double kWidthPerCharacter = 0.65;  // of the height, a little wider than most sans fonts
+  // At most half the line long, and no taller than a note of the part.
+  double height = std::min(
+      {0.5 * length / (kWidthPerCharacter * characters), 0.03 * (hi - lo).maxCoeff(), 20.0});
+  const Vector2d middle = 0.5 * (line.start + line.end);
+  for (int attempt = 0; attempt < 4; ++attempt, height *= 0.5) {
+    const double half_width = 0.5 * kWidthPerCharacter * characters * height;
+    for (const double side : {1.0, -1.0}) {
+      // Beyond the bend's tangent lines: the baseline clears them by 0.4 of the height on one
+      // side; on the other, the top does.
+      const double clear = 0.5 * line.width + 0.4 * height;
+      const Vector2d at = middle + across * (side > 0.0 ? clear : -clear - height);
+      bool fits = true;
+      for (int i = 0; i <= 4 && fits; ++i) {
+        for (int j = 0; j <= 2 && fits; ++j) {
+          const Vector2d p =
+              at + along * half_width * (i / 2.0 - 1.0) + across * height * (j / 2.0);
+          fits = on_sheet(sheet, p);
+        }
+      }
+      if (fits) return LabelPlace{at, std::atan2(along.y(), along.x()) * 180.0 / M_PI, height};
+    }
+  }
+  return std::nullopt;
+}
+
+void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV& uv,
+                       const std::vector<SheetBend>& bends) {
+  if (uv.rows() != mesh.V.rows()) {
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
+                            uv.rows(), mesh.V.rows()));
+  }
+  if (mesh.face_tags.size() != mesh.F.rows() || bends.empty()) return;
+  std::unordered_map<int, std::vector<int>> triangles_of_face;
+  for (int t = 0; t < mesh.triangle_count(); ++t) triangles_of_face[mesh.face_tags(t)].push_back(t);
+  std::vector<std::vector<Vector2d>> outlines;
+  for (const Blank& blank : blanks) outlines.push_back(tessellate(blank.outer, 1e-3));
+
+  // The faces of one bend: the same angle and radius about the same axis.
+  std::vector<std::vector<int>> groups;
+  std::vector<const FaceChart*> group_chart;
+  for (size_t b = 0; b < bends.size(); ++b) {
+    const auto chart = std::find_if(mesh.charts.begin(), mesh.charts.end(),
+                                    [&](const FaceChart& c) { return c.face == bends[b].face; });
+    if (chart == mesh.charts.end() || !triangles_of_face.count(bends[b].face)) continue;
+    size_t g = 0;
+    for (; g < groups.size(); ++g) {
+      if (same_bend(*group_chart[g], *chart, bends[groups[g].front()], bends[b])) break;
+    }
+    if (g == groups.size()) {
+      groups.emplace_back();
+      group_chart.push_back(&*chart);
+    }
+    groups[g].push_back(static_cast<int>(b));
+  }
+
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const SheetBend& bend = bends[groups[g].front()];
+    const FaceChart* chart = group_chart[g];
+    std::vector<int> triangles;
+    for (int b : groups[g]) {
+      const std::vector<int>& own = triangles_of_face.at(bends[b].face);
+      triangles.insert(triangles.end(), own.begin(), own.end());
+    }
+    std::unordered_set<int> unique;
+    for (int t : triangles) {
+      for (int k = 0; k < 3; ++k) unique.insert(mesh.F(t, k));
+    }
+    const std::vector<int> vertices(unique.begin(), unique.end());
+    const std::unordered_map<int, double> across = across_bend(mesh, *chart, vertices);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& [v, s] : across) {
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    const double middle = 0.5 * (lo + hi);
+    if (!(hi > lo)) continue;
+
+    // Where the middle iso-line crosses the flat triangles' edges.
+    std::vector<Vector2d> cut;
+    for (int t : triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = mesh.F(t, k), c = mesh.F(t, (k + 1) % 3);
+        const double fa = across.at(a) - middle, fc = across.at(c) - middle;
+        if ((fa < 0.0) == (fc < 0.0)) continue;
+        const double s = fa / (fa - fc);
+        cut.push_back(uv.row(a).transpose() + s * (uv.row(c) - uv.row(a)).transpose());
+      }
+    }
+    if (cut.size() < 2) continue;
+    Vector2d mean = Vector2d::Zero();
+    for (const Vector2d& p : cut) mean += p / static_cast<double>(cut.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const Vector2d& p : cut) scatter += (p - mean) * (p - mean).transpose();
+    // The principal direction of a symmetric 2x2 matrix, in closed form.
+    const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
+    const Vector2d direction(std::cos(angle), std::sin(angle));
+    double first = INFINITY, last = -INFINITY;
+    for (const Vector2d& p : cut) {
+      first = std::min(first, (p - mean).dot(direction));
+      last = std::max(last, (p - mean).dot(direction));
+    }
+
+    BendLine line;
+    line.bends = groups[g];
+    for (int b : groups[g]) line.faces.push_back(bends[b].face);
+    line.start = mean + first * direction;
+    line.end = mean + last * direction;
+    const Vector2d normal(-direction.y(), direction.x());
+    double near = INFINITY, far = -INFINITY;
+    for (int v : vertices) {
+      near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
+      far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
+    }
+    line.width = far - near;
+    line.up = bends_up(mesh, *chart, triangles, across, middle);
+    line.label = label_of(bend, line.up);
+    const Vector2d midpoint = 0.5 * (line.start + line.end);
+    for (size_t k = 0; k < blanks.size(); ++k) {
+      if (inside(midpoint, outlines[k])) {
+        blanks[k].bend_lines.push_back(line);
+        break;
+      }
+    }
+  }
+  for (Blank& blank : blanks) {
+    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
+              [](const BendLine& p, const BendLine& q) {
+                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
+                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
+                return a.y() < b.y();
+              });
+  }
+}
+
+BendFigures bend_figures(const SheetBend& bend, double thickness) {
+  const double angle = bend.angle_deg * M_PI / 180.0;
+  BendFigures figures;
+  figures.allowance_mm = angle * (bend.inner_radius + bend.k_factor * thickness);
+  if (bend.angle_deg < 180.0 - 1e-9) {
+    figures.deduction_mm =
+        2.0 * (bend.inner_radius + thickness) * std::tan(0.5 * angle) - figures.allowance_mm;
+  }
+  return figures;
+}
+
+}  // namespace blankflat

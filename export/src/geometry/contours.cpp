@@ -1,0 +1,512 @@
+#include "export/contours.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "core/geometry.hpp"
+#include "core/trimesh.hpp"
+#include "export/fit.hpp"
+#include "flat_pattern_check.hpp"
+#include "mesh/topology.hpp"
+
+namespace blankflat {
+
+using Eigen::Vector2d;
+using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+namespace {
+
+std::uint64_t directed_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+std::uint64_t undirected_key(int a, int b) { return directed_key(std::min(a, b), std::max(a, b)); }
+
+TriMesh real_triangles(const TriMesh& mesh) {
+  const bool tagged = mesh.face_tags.size() == mesh.F.rows();
+  TriMesh real;
+  real.V = mesh.V;
+  real.curves = mesh.curves;
+  real.edge_tags = mesh.edge_tags;
+  std::vector<int> keep;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (!is_filler(mesh, t)) keep.push_back(t);
+  }
+  real.F.resize(static_cast<Eigen::Index>(keep.size()), 3);
+  real.face_tags.resize(static_cast<Eigen::Index>(keep.size()));
+  for (size_t i = 0; i < keep.size(); ++i) {
+    real.F.row(static_cast<Eigen::Index>(i)) = mesh.F.row(keep[i]);
+    real.face_tags(static_cast<Eigen::Index>(i)) = tagged ? mesh.face_tags(keep[i]) : kNoFaceTag;
+  }
+  return real;
+}
+
+double triangle_area(const UV& uv, const Eigen::Vector3i& f) {
+  const Vector2d a = uv.row(f(0)).transpose();
+  return 0.5 * cross2(uv.row(f(1)).transpose() - a, uv.row(f(2)).transpose() - a);
+}
+
+double polygon_area(const std::vector<Vector2d>& p) {
+  double twice = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) twice += cross2(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * twice;
+}
+
+// Turns one boundary loop into lines, arcs or a circle.
+class LoopSimplifier {
+ public:
+  LoopSimplifier(const TriMesh& mesh, const ContourOptions& options)
+      : mesh_(mesh), options_(options) {
+    for (const EdgeTag& e : mesh.edge_tags) {
+      if (e.curve >= 0 && e.curve < static_cast<int>(mesh.curves.size())) {
+        curve_of_edge_[undirected_key(e.a, e.b)] = e.curve;
+      }
+    }
+  }
+
+  // `points` with `tags[i]` the CAD curve of the edge points[i] -> points[i + 1] (or -1);
+  // closed loops repeat nothing and their last edge runs back to the start.
+  Contour simplify_closed(const std::vector<Vector2d>& points, const std::vector<int>& tags,
+                          bool ccw, std::vector<std::string>& warnings) const {
+    const int n = static_cast<int>(points.size());
+    if (options_.fit_circles) {
+      if (auto circle = as_circle(points, tags, ccw)) return *circle;
+    }
+    // Breaks: where the CAD curve changes. A loop on one curve (or none) is split at its
+    // sharpest corner and at the point farthest from it, so no run is closed on itself.
+    std::vector<int> breaks;
+    for (int k = 0; k < n; ++k) {
+      if (tags[k] != tags[(k + n - 1) % n]) breaks.push_back(k);
+    }
+    if (breaks.empty()) {
+      const int start = sharpest_corner(points);
+      int far = start;
+      for (int k = 0; k < n; ++k) {
+        if ((points[k] - points[start]).squaredNorm() > (points[far] - points[start]).squaredNorm())
+          far = k;
+      }
+      breaks = {std::min(start, far), std::max(start, far)};
+    }
+    Contour out;
+    for (size_t b = 0; b < breaks.size(); ++b) {
+      const int from = breaks[b];
+      const int to = breaks[(b + 1) % breaks.size()];
+      std::vector<Vector2d> run;
+      for (int k = from;; k = (k + 1) % n) {
+        run.push_back(points[k]);
+        if (k == to && run.size() > 1) break;
+      }
+      append_run(run, tags[from], out, warnings);
+    }
+    return out;
+  }
+
+  // An open chain of CAD face boundary edges.
+  Contour simplify_open(const std::vector<Vector2d>& points,
+                        std::vector<std::string>& warnings) const {
+    Contour out;
+    out.closed = false;
+    append_run(points, -1, out, warnings, /*check_midpoints=*/false);
+    out.points.push_back(points.back());
+    return out;
+  }
+
+ private:
+  std::optional<Contour> as_circle(const std::vector<Vector2d>& points,
+                                   const std::vector<int>& tags, bool ccw) const {
+    const bool none_tagged = std::all_of(tags.begin(), tags.end(), [](int t) { return t < 0; });
+    const bool all_circle = std::all_of(tags.begin(), tags.end(), [&](int t) {
+      return t >= 0 && mesh_.curves[t].kind == CurveKind::circle;
+    });
+    // Untagged loops must be round including their chords, and have enough points for that
+    // to mean something; CAD circles pass through their vertices, but a coarse one (a square
+    // of four points on the circle) must be round including its chords too, or the written
+    // circle would be far from the flat boundary.
+    if (!(all_circle || (none_tagged && points.size() >= 8))) return std::nullopt;
+    const CircleFit fit = fit_circle(points, none_tagged || points.size() < 8);
+    if (!(fit.max_deviation <= options_.tolerance)) return std::nullopt;
+    return circle_contour(fit.centre, fit.radius, ccw);
+  }
+
+  static int sharpest_corner(const std::vector<Vector2d>& p) {
+    const int n = static_cast<int>(p.size());
+    int best = 0;
+    double best_turn = -1.0;
+    for (int k = 0; k < n; ++k) {
+      const Vector2d in = p[k] - p[(k + n - 1) % n];
+      const Vector2d out = p[(k + 1) % n] - p[k];
+      const double turn = std::abs(std::atan2(cross2(in, out), in.dot(out)));
+      if (turn > best_turn + 1e-12) {
+        best_turn = turn;
+        best = k;
+      }
+    }
+    return best;
+  }
+
+  void append_run(const std::vector<Vector2d>& run, int curve, Contour& out,
+                  std::vector<std::string>& warnings,
+                  std::optional<bool> check_midpoints = std::nullopt) const {
+    const CurveKind kind = curve >= 0 ? mesh_.curves[curve].kind : CurveKind::unknown;
+    if (kind == CurveKind::line) {
+      const double bend = deviation_from_chord(run);
+      if (bend <= options_.tolerance) {
+        out.points.push_back(run.front());
+        out.bulges.push_back(0.0);
+        return;
+      }
+      warnings.push_back(fmt::format(
+          "straight CAD edge {} bends by {:.3g} mm in the flat pattern (the surface is not "
+          "developable there); it is written as the curve it became",
+          mesh_.curves[curve].cad_edge, bend));
+    }
+    FitOptions fit;
+    fit.tolerance = options_.tolerance;
+    fit.arcs = options_.fit_arcs;
+    // Vertices on a CAD curve lie on the true curve, chords do not; a CAD line that bent in the
+    // flat pattern is no CAD curve any more, so its fit must follow the chords like an untagged
+    // run.
+    fit.check_midpoints = check_midpoints.value_or(curve < 0 || kind == CurveKind::line);
+    const FittedRun fitted = fit_lines_and_arcs(run, fit);
+    for (size_t s = 0; s < fitted.bulges.size(); ++s) {
+      out.points.push_back(run[fitted.breaks[s]]);
+      out.bulges.push_back(fitted.bulges[s]);
+    }
+  }
+
+ public:
+  int curve_of(int a, int b) const {
+    const auto it = curve_of_edge_.find(undirected_key(a, b));
+    return it == curve_of_edge_.end() ? -1 : it->second;
+  }
+
+ private:
+  const TriMesh& mesh_;
+  const ContourOptions& options_;
+  std::unordered_map<std::uint64_t, int> curve_of_edge_;
+};
+
+// Chains of interior edges where two different CAD faces meet, per component; each chain runs
+// between one pair of faces.
+struct FaceChain {
+  int face_a, face_b;
+  std::vector<int> vertices;
+};
+std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real,
+                                                         const Eigen::VectorXi& comp,
+                                                         int components) {
+  std::map<std::uint64_t, std::vector<int>> tris_of_edge;
+  for (int t = 0; t < real.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k)
+      tris_of_edge[undirected_key(real.F(t, k), real.F(t, (k + 1) % 3))].push_back(t);
+  }
+  // Per face pair, the adjacency of its edges and the component of its vertices.
+  struct PairEdges {
+    std::map<int, std::vector<int>> next;
+    int component = 0;
+  };
+  std::map<std::pair<int, int>, PairEdges> pairs;
+  for (const auto& [key, tris] : tris_of_edge) {
+    if (tris.size() != 2) continue;
+    const int fa = real.face_tags(tris[0]);
+    const int fb = real.face_tags(tris[1]);
+    if (fa < 0 || fb < 0 || fa == fb) continue;
+    const int a = static_cast<int>(key >> 32);
+    const int b = static_cast<int>(key & 0xffffffffu);
+    PairEdges& edges = pairs[{std::min(fa, fb), std::max(fa, fb)}];
+    edges.next[a].push_back(b);
+    edges.next[b].push_back(a);
+    edges.component = comp(tris[0]);
+  }
+  std::vector<std::vector<FaceChain>> chains(static_cast<size_t>(components));
+  for (auto& pair : pairs) {
+    const std::pair<int, int> faces = pair.first;
+    const int component = pair.second.component;
+    auto& next = pair.second.next;
+    std::map<std::uint64_t, bool> used;
+    auto walk = [&](int start, int second) {
+      std::vector<int> chain = {start};
+      int prev = start;
+      int cur = second;
+      used[undirected_key(start, second)] = true;
+      while (true) {
+        chain.push_back(cur);
+        if (cur == start || next[cur].size() != 2) break;
+        const int after = next[cur][0] == prev ? next[cur][1] : next[cur][0];
+        if (used[undirected_key(cur, after)]) break;
+        used[undirected_key(cur, after)] = true;
+        prev = cur;
+        cur = after;
+      }
+      chains[component].push_back({faces.first, faces.second, std::move(chain)});
+    };
+    // Open chains start at ends and junctions; what is left are closed cycles.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const auto& [v, adjacent] : next) {
+        if (pass == 0 && adjacent.size() == 2) continue;
+        for (int w : adjacent) {
+          if (!used[undirected_key(v, w)]) walk(v, w);
+        }
+      }
+    }
+  }
+  return chains;
+}
+
+}  // namespace
+
+std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
+                                  const ContourOptions& options) {
+  export_detail::check_flat_pattern(mesh, uv, "write");
+  if (!(options.tolerance > 0.0)) {
+    throw Error(
+        fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance),
+        ErrorCode::bad_option);
+  }
+  const TriMesh real = real_triangles(mesh);
+  if (real.triangle_count() == 0) {
+    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write",
+                ErrorCode::bad_mesh);
+  }
+  int components = 0;
+  const Eigen::VectorXi comp = triangle_components(real, &components);
+
+  std::vector<double> area(static_cast<size_t>(components), 0.0);
+  for (int t = 0; t < real.triangle_count(); ++t) area[comp(t)] += triangle_area(uv, real.F.row(t));
+  for (int c = 0; c < components; ++c) {
+    if (!(area[c] > 0.0)) {
+      throw Error(
+          fmt::format("blank {} lies mirrored in the flat pattern (its triangles run clockwise); "
+                      "orient the blanks first so the sheet's front faces up",
+                      c + 1),
+          ErrorCode::folded);
+    }
+  }
+
+  std::unordered_map<std::uint64_t, int> tri_of_halfedge;
+  for (int t = 0; t < real.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k)
+      tri_of_halfedge[directed_key(real.F(t, k), real.F(t, (k + 1) % 3))] = t;
+  }
+
+  std::vector<Blank> blanks(static_cast<size_t>(components));
+  for (int c = 0; c < components; ++c) blanks[c].component = c;
+  const LoopSimplifier simplifier(real, options);
+
+  // Raw loops in flat coordinates, grouped per blank.
+  struct Raw {
+    std::vector<Vector2d> points;
+    std::vector<int> tags;
+    double area;
+  };
+  std::vector<std::vector<Raw>> raw(static_cast<size_t>(components));
+  const double scale = 1.0 + uv.cwiseAbs().maxCoeff();
+  for (const std::vector<int>& loop : boundary_loops(real)) {
+    if (loop.size() < 2) continue;
+    const int c = comp(tri_of_halfedge.at(directed_key(loop[0], loop[1])));
+    Raw r;
+    const int n = static_cast<int>(loop.size());
+    for (int k = 0; k < n; ++k) {
+      const Vector2d p = uv.row(loop[k]).transpose();
+      const int tag = simplifier.curve_of(loop[k], loop[(k + 1) % n]);
+      // A zero-length flat edge is dropped; the edge after it keeps its own CAD curve.
+      if (!r.points.empty() && (p - r.points.back()).norm() <= 1e-12 * scale) {
+        r.tags.back() = tag;
+        continue;
+      }
+      r.points.push_back(p);
+      r.tags.push_back(tag);
+    }
+    if (r.points.size() > 1 && (r.points.back() - r.points.front()).norm() <= 1e-12 * scale) {
+      r.points.pop_back();
+      r.tags.pop_back();
+    }
+    if (r.points.size() < 3) {
+      throw Error(
+          fmt::format("blank {} has a boundary loop that collapsed to {} point(s) in the flat "
+                      "pattern; the flattening is degenerate there",
+                      c + 1, r.points.size()),
+          ErrorCode::folded);
+    }
+    r.area = polygon_area(r.points);
+    raw[c].push_back(std::move(r));
+  }
+
+  for (int c = 0; c < components; ++c) {
+    Blank& blank = blanks[c];
+    const std::string name = fmt::format("blank {}", c + 1);
+    auto& loops = raw[c];
+    const auto outer = std::max_element(loops.begin(), loops.end(),
+                                        [](const Raw& a, const Raw& b) { return a.area < b.area; });
+    if (outer == loops.end() || !(outer->area > 0.0)) {
+      throw Error(name +
+                      " has no outer boundary in the flat pattern (is the sheet closed?); "
+                      "cut it open along a seam first",
+                  ErrorCode::closed_surface);
+    }
+    for (auto it = loops.begin(); it != loops.end(); ++it) {
+      if (it == outer) continue;
+      if (it->area >= 0.0) {
+        throw Error(
+            fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
+                        "pattern overlaps itself; it cannot be cut from one sheet",
+                        name, it->points[0].x(), it->points[0].y()),
+            ErrorCode::folded);
+      }
+    }
+    blank.outer = simplifier.simplify_closed(outer->points, outer->tags, true, blank.warnings);
+    for (auto it = loops.begin(); it != loops.end(); ++it) {
+      if (it != outer)
+        blank.holes.push_back(
+            simplifier.simplify_closed(it->points, it->tags, false, blank.warnings));
+    }
+    check_blank(blank, options.tolerance, name);
+  }
+
+  if (options.face_lines) {
+    const auto chains = face_boundary_chains(real, comp, components);
+    for (int c = 0; c < components; ++c) {
+      for (const FaceChain& chain : chains[c]) {
+        std::vector<Vector2d> points;
+        for (int v : chain.vertices) points.push_back(uv.row(v).transpose());
+        auto add = [&](std::vector<Vector2d> run) {
+          blanks[c].face_lines.push_back(
+              {simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
+        };
+        if ((points.back() - points.front()).norm() <= 1e-12 * scale && points.size() > 2) {
+          // A closed loop: written as two open halves so every run has two ends.
+          const size_t half = points.size() / 2;
+          add({points.begin(), points.begin() + half + 1});
+          add({points.begin() + half, points.end()});
+        } else {
+          add(points);
+        }
+      }
+    }
+  }
+  return blanks;
+}
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+struct Piece {
+  K::Segment_2 segment;
+  int contour;
+  int index;
+  int count;  // segments in its contour
+};
+
+std::string contour_name(int contour) {
+  return contour == 0 ? "the outer contour" : fmt::format("hole {}", contour);
+}
+
+}  // namespace
+
+void check_blank(const Blank& blank, double tolerance, const std::string& name) {
+  if (!(signed_area(blank.outer) > 0.0)) {
+    throw Error(name +
+                    ": the flat pattern's outline runs clockwise, so the flattening turned it over "
+                    "or folded it "
+                    "onto itself and no blank of it is right; develop fewer faces at a time with "
+                    "--faces, or repair the "
+                    "surface in the CAD system",
+                ErrorCode::folded);
+  }
+  std::vector<std::vector<Vector2d>> polygons;
+  polygons.push_back(tessellate(blank.outer, tolerance / 4.0));
+  for (size_t h = 0; h < blank.holes.size(); ++h) {
+    if (!(signed_area(blank.holes[h]) < 0.0)) {
+      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken",
+                              name, h + 1),
+                  ErrorCode::folded);
+    }
+    polygons.push_back(tessellate(blank.holes[h], tolerance / 4.0));
+  }
+
+  std::vector<Piece> pieces;
+  for (size_t c = 0; c < polygons.size(); ++c) {
+    const auto& p = polygons[c];
+    const int n = static_cast<int>(p.size());
+    for (int i = 0; i < n; ++i) {
+      const Vector2d& a = p[i];
+      const Vector2d& b = p[(i + 1) % n];
+      pieces.push_back({K::Segment_2(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y())),
+                        static_cast<int>(c), i, n});
+    }
+  }
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, const Piece*>;
+  std::vector<Box> boxes;
+  boxes.reserve(pieces.size());
+  for (const Piece& piece : pieces) boxes.emplace_back(piece.segment.bbox(), &piece);
+
+  // Keep the first fault in contour/segment order so the message does not depend on the sweep.
+  std::optional<std::tuple<int, int, int, int>> fault;
+  K::Point_2 where;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+    const Piece* a = x.handle();
+    const Piece* b = y.handle();
+    if (a->contour > b->contour || (a->contour == b->contour && a->index > b->index))
+      std::swap(a, b);
+    const bool neighbours =
+        a->contour == b->contour &&
+        (b->index == a->index + 1 || (a->index == 0 && b->index == a->count - 1));
+    bool bad;
+    if (neighbours) {
+      // Consecutive segments share one end; anything more is a fold-back overlap.
+      const auto meet = CGAL::intersection(a->segment, b->segment);
+      bad = meet && boost::get<K::Segment_2>(&*meet) != nullptr;
+    } else {
+      bad = CGAL::do_intersect(a->segment, b->segment);
+    }
+    if (!bad) return;
+    const auto key = std::make_tuple(a->contour, a->index, b->contour, b->index);
+    if (!fault || key < *fault) {
+      fault = key;
+      where = a->segment.source();
+    }
+  });
+  if (fault) {
+    const int ca = std::get<0>(*fault);
+    const int cb = std::get<2>(*fault);
+    const std::string what = ca == cb
+                                 ? contour_name(ca) + " crosses itself"
+                                 : contour_name(cb) + " touches or crosses " + contour_name(ca);
+    throw Error(
+        fmt::format(
+            "{}: {} near ({:.3f}, {:.3f}) mm, so the flat pattern overlaps itself and "
+            "cannot be cut from one sheet; cut the part into pieces or check the flattening",
+            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())),
+        ErrorCode::folded);
+  }
+  // Without crossings, one point decides whether a hole is inside the outline and not nested.
+  for (size_t h = 1; h < polygons.size(); ++h) {
+    if (!inside(polygons[h][0], polygons[0])) {
+      throw Error(
+          fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken",
+                      name, h),
+          ErrorCode::folded);
+    }
+    for (size_t g = 1; g < polygons.size(); ++g) {
+      if (g != h && inside(polygons[h][0], polygons[g])) {
+        throw Error(
+            fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g),
+            ErrorCode::folded);
+      }
+    }
+  }
+}
+
+}  // namespace blankflat

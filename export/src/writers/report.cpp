@@ -1,0 +1,190 @@
+#include "export/report.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "core/atomic_file.hpp"
+#include "export/bend_lines.hpp"
+#include "mesh/topology.hpp"
+
+namespace blankflat {
+
+using Eigen::Vector2d;
+
+BlankFigures measure_blanks(const std::vector<Blank>& blanks, double tolerance) {
+  BlankFigures fig;
+  Vector2d lo = Vector2d::Constant(INFINITY);
+  Vector2d hi = Vector2d::Constant(-INFINITY);
+  std::vector<Vector2d> outline;
+  auto count = [&fig](const Contour& c) {
+    if (c.is_circle) {
+      ++fig.circles;
+      return;
+    }
+    for (double b : c.bulges) ++(b == 0.0 ? fig.lines : fig.arcs);
+  };
+  for (const Blank& b : blanks) {
+    ++fig.outer_contours;
+    fig.area_mm2 += signed_area(b.outer);
+    fig.perimeter_mm += length(b.outer);
+    fig.cut_length_mm += length(b.outer);
+    count(b.outer);
+    const auto [l, h] = bounding_box(b.outer);
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(h);
+    const std::vector<Vector2d> points = tessellate(b.outer, tolerance / 10.0);
+    outline.insert(outline.end(), points.begin(), points.end());
+    for (const Contour& c : b.holes) {
+      ++fig.inner_contours;
+      fig.area_mm2 += signed_area(c);  // negative: holes run clockwise
+      fig.cut_length_mm += length(c);
+      count(c);
+    }
+  }
+  if (!blanks.empty()) fig.bbox_mm = hi - lo;
+  fig.min_rect = min_area_rectangle(outline);
+  return fig;
+}
+
+namespace {
+
+nlohmann::json figures_json(const BlankFigures& f) {
+  return {{"area_mm2", f.area_mm2},
+          {"perimeter_mm", f.perimeter_mm},
+          {"cut_length_mm", f.cut_length_mm},
+          {"bbox_mm", {f.bbox_mm.x(), f.bbox_mm.y()}},
+          {"min_rect_mm", {f.min_rect.width, f.min_rect.height}},
+          {"outer_contours", f.outer_contours},
+          {"inner_contours", f.inner_contours},
+          {"lines", f.lines},
+          {"arcs", f.arcs},
+          {"circles", f.circles}};
+}
+
+using nlohmann::json;
+
+json or_null(bool known, double value) { return known ? json(value) : json(nullptr); }
+
+json bend_json(const SheetBend& bend, const BendLine* line, int blank, double thickness) {
+  const BendFigures figures = bend_figures(bend, thickness);
+  return {{"blank", line != nullptr ? json(blank + 1) : json(nullptr)},
+          {"faces", {bend.face}},
+          {"shape", bend.shape},
+          {"angle_deg", bend.angle_deg},
+          {"inner_radius_mm", bend.inner_radius},
+          {"direction", line == nullptr ? json(nullptr) : json(line->up ? "up" : "down")},
+          {"k_factor", bend.k_factor},
+          {"allowance_mm", figures.allowance_mm},
+          {"deduction_mm",
+           or_null(figures.deduction_mm.has_value(), figures.deduction_mm.value_or(0.0))},
+          {"length_mm",
+           or_null(line != nullptr, line != nullptr ? (line->end - line->start).norm() : 0.0)},
+          {"line", line == nullptr
+                       ? json(nullptr)
+                       : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}}};
+}
+
+}  // namespace
+
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
+                           const std::vector<Blank>& blanks, const ReportInfo& info) {
+  TriMesh filler;
+  filler.V = mesh.V;
+  std::vector<int> filler_rows;
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    if (is_filler(mesh, t)) filler_rows.push_back(t);
+  }
+  filler.F.resize(static_cast<Eigen::Index>(filler_rows.size()), 3);
+  for (size_t i = 0; i < filler_rows.size(); ++i)
+    filler.F.row(static_cast<Eigen::Index>(i)) = mesh.F.row(filler_rows[i]);
+  int filled_holes = 0;
+  if (!filler_rows.empty()) triangle_components(filler, &filled_holes);
+
+  std::vector<std::string> warnings = info.warnings;
+  if (!flat.converged) {
+    warnings.push_back(
+        fmt::format("the flattening did not reach equilibrium in {} iterations; the blank is "
+                    "usable but its strain figures are not final",
+                    flat.iterations));
+  }
+  if (flat.distortion.flipped_triangles > 0) {
+    warnings.push_back(
+        fmt::format("{} flat triangles are flipped; the blank outline may be wrong near them",
+                    flat.distortion.flipped_triangles));
+  }
+  nlohmann::json per_blank = nlohmann::json::array();
+  for (size_t b = 0; b < blanks.size(); ++b) {
+    per_blank.push_back(figures_json(measure_blanks({blanks[b]}, info.tolerance)));
+    per_blank.back()["bend_count"] = blanks[b].bend_lines.size();
+    for (const std::string& w : blanks[b].warnings) {
+      warnings.push_back(blanks.size() > 1 ? fmt::format("blank {}: {}", b + 1, w) : w);
+    }
+  }
+  json bends = json::array();
+  std::vector<char> drawn(info.bends.size(), 0);
+  for (size_t b = 0; b < blanks.size(); ++b) {
+    for (const BendLine& line : blanks[b].bend_lines) {
+      bends.push_back(bend_json(info.bends.at(static_cast<size_t>(line.bends.front())), &line,
+                                static_cast<int>(b), info.thickness));
+      bends.back()["faces"] = line.faces;
+      for (int i : line.bends) drawn.at(static_cast<size_t>(i)) = 1;
+    }
+  }
+  for (size_t i = 0; i < info.bends.size(); ++i) {
+    if (!drawn[i]) bends.push_back(bend_json(info.bends[i], nullptr, -1, info.thickness));
+  }
+  const BlankFigures all = measure_blanks(blanks, info.tolerance);
+  int round_holes = 0, cutouts = 0;
+  for (const Blank& blank : blanks) {
+    for (const Contour& hole : blank.holes) ++(hole.is_circle ? round_holes : cutouts);
+  }
+  const bool weighed = info.density > 0.0 && info.thickness > 0.0;
+  json figures = figures_json(all);
+  figures["bend_count"] = bends.size();
+  const Distortion& d = flat.distortion;
+  return {
+      {"input", info.input},
+      {"units", "mm"},
+      {"mesh",
+       {{"vertices", mesh.vertex_count()},
+        {"triangles", mesh.triangle_count() - static_cast<int>(filler_rows.size())},
+        {"filled_holes", filled_holes},
+        {"filler_triangles", static_cast<int>(filler_rows.size())}}},
+      {"flatten",
+       {{"iterations", flat.iterations},
+        {"converged", flat.converged},
+        {"initial_seconds", flat.initial_seconds},
+        {"fem_seconds", flat.fem_seconds}}},
+      {"distortion",
+       {{"angle", d.angle},
+        {"area", d.area},
+        {"strain_rms_percent", d.strain_rms_percent},
+        {"strain_max_percent", d.strain_max_percent},
+        {"area_change_percent", d.area_change_percent},
+        {"thinning_max_percent", d.thinning_max_percent},
+        {"flipped_triangles", d.flipped_triangles}}},
+      {"blank", figures},
+      {"blanks", per_blank},
+      {"bends", bends},
+      {"cut_list",
+       {{"bends", bends.size()},
+        {"holes", round_holes},
+        {"cutouts", cutouts},
+        {"outer_cut_mm", all.perimeter_mm},
+        {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
+        {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},
+        {"area_mm2", all.area_mm2},
+        {"thickness_mm", or_null(info.thickness > 0.0, info.thickness)},
+        // mm^2 x mm = 1e-9 m^3
+        {"mass_kg", or_null(weighed, all.area_mm2 * info.thickness * 1e-9 * info.density)},
+        {"warnings", warnings.size()}}},
+      {"warnings", warnings},
+  };
+}
+
+void write_report(const std::filesystem::path& path, const nlohmann::json& report) {
+  write_file_atomically(path, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
+}
+
+}  // namespace blankflat
