@@ -619,7 +619,9 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
     throw Error("interrupted: finished parts are complete; run the same command again to resume");
   }
   progress.finish();
-  const RunFacts run{options.options_fingerprint, options.options_text, seconds_since(started)};
+  const RunFacts run{.fingerprint = options.options_fingerprint,
+                     .options = options.options_text,
+                     .elapsed_seconds = seconds_since(started)};
   write_summary(options.outdir, options.summary_name, records, run);
   if (options.html) {
     std::vector<IndexRow> rows;
@@ -685,7 +687,10 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   for (const std::string& text : options)
     options_text += (options_text.empty() ? "" : " | ") + text;
   if (options.size() > 1) options_text = "mixed: " + options_text;
-  const RunFacts run{fingerprint, options_text, elapsed, static_cast<int>(read.size())};
+  const RunFacts run{.fingerprint = fingerprint,
+                     .options = options_text,
+                     .elapsed_seconds = elapsed,
+                     .runs = static_cast<int>(read.size())};
   std::vector<Record> records;
   std::vector<IndexRow> rows;
   for (const auto& [key, part] : merged) {

@@ -202,8 +202,12 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
                     "--faces, or raise --max-strain if the material can take it",
                 ErrorCode::not_credible);
   }
-  ReportInfo info{input.string(), loaded.warnings,  options.contours.tolerance,
-                  loaded.bends,   loaded.thickness, options.density};
+  ReportInfo info{.input = input.string(),
+                  .warnings = loaded.warnings,
+                  .tolerance = options.contours.tolerance,
+                  .bends = loaded.bends,
+                  .thickness = loaded.thickness,
+                  .density = options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);
   report["options_fingerprint"] = options.options_fingerprint;
   report["sheet"] = {
@@ -229,7 +233,7 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     DxfOptions dxf = options.dxf;
     dxf.part_name = stem;
     dxf.thickness = loaded.thickness;
-    SvgOptions svg{1.0, stem, options.dxf.content};
+    SvgOptions svg{.margin = 1.0, .title = stem, .content = options.dxf.content};
     svg.content.bend_labels = true;  // a picture is read by people: always say what each bend is
     const auto out = [&](const char* suffix) {
       return written.emplace_back(outdir / (stem + suffix));
@@ -244,7 +248,10 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
     if (options.strain_map) {
       write_strain_svg(as(files.strain_svg, ".strain.svg"), flat.mesh, flat.result.uv,
                        flat.result.distortion,
-                       {StrainQuantity::strain, 1.0, 0.0, stem + " strain"});
+                       {.quantity = StrainQuantity::strain,
+                        .margin = 1.0,
+                        .scale_percent = 0.0,
+                        .title = stem + " strain"});
     }
     if (options.flat_mesh) {
       write_flat_obj(as(files.flat_obj, ".flat.obj"), flat.mesh, flat.result.uv);
