@@ -257,14 +257,90 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
   }
 }
 
-// Identifies the part options in effect, so a batch rerun with other options redoes parts.
-std::string options_fingerprint(CLI::App* command) {
+// The part options in effect, however they were spelt, as JSON: every field that can change a
+// part's outputs (or whether it is refused), with enums as their numbers. Objects sort their
+// keys and numbers print as the shortest text that reads back the same, so the dump is
+// canonical.
+json resolved_options(const app::PartOptions& o) {
+  const auto code = [](auto value) { return static_cast<int>(value); };
+  const CadOptions& cad = o.cad;
+  const FlattenOptions& flat = o.flatten;
+  const DrawingContent& content = o.dxf.content;
+  json layers = json::array();
+  for (const Layer& layer : o.dxf.layers.layers)
+    layers.push_back({{"name", layer.name}, {"colour", layer.colour}});
+  // Left out: cad.verbose (OpenCASCADE's messages only); o.reading, a time and memory limit
+  // (a part within it comes out the same, one stopped by it is always redone); flatten.parallel
+  // (the result does not depend on it) and flatten.progress (a callback); dxf.part_name and
+  // dxf.thickness (each part's own, set as it is written); html_page (a batch looks for the page
+  // itself, and nothing else depends on it); options_fingerprint (this).
+  return {{"cad",
+           {{"faces", cad.faces},
+            {"sewing_tolerance", cad.sewing_tolerance},
+            {"chordal_deflection", cad.chordal_deflection},
+            {"relative_deflection", cad.relative_deflection},
+            {"angular_deflection", cad.angular_deflection},
+            {"max_edge_length", cad.max_edge_length},
+            {"k_factor",
+             {{"source", code(cad.k_factor.source)},
+              {"value", cad.k_factor.value},
+              {"table", cad.k_factor.table}}},
+            {"thickness", cad.thickness},
+            {"side", code(cad.side)}}},
+          {"clean",
+           {{"weld_tolerance", o.clean.weld_tolerance},
+            {"degenerate_height", o.clean.degenerate_height},
+            {"remove_duplicates", o.clean.remove_duplicates},
+            {"remove_unreferenced", o.clean.remove_unreferenced}}},
+          {"sheet",
+           {{"holes", code(o.sheet.holes)},
+            {"gap_tolerance", o.sheet.gap_tolerance},
+            {"min_loop_length", o.sheet.min_loop_length},
+            {"hole_curvature", o.sheet.hole_curvature},
+            {"cut_edges", o.sheet.cut_edges}}},
+          {"flatten",
+           {{"method", code(flat.method)},
+            {"constraint", code(flat.constraint)},
+            {"youngs_modulus", flat.youngs_modulus},
+            {"poisson", flat.poisson},
+            {"thickness", flat.thickness},
+            {"filler_stiffness", flat.filler_stiffness},
+            {"relaxation", flat.relaxation},
+            {"displacement_tolerance", flat.displacement_tolerance},
+            {"force_tolerance", flat.force_tolerance},
+            {"max_iterations", flat.max_iterations},
+            {"use_cholmod", flat.use_cholmod}}},
+          {"orient",
+           {{"orientation", code(o.orient.orientation)},
+            {"direction", {o.orient.direction.x(), o.orient.direction.y(), o.orient.direction.z()}},
+            {"gap", o.orient.gap}}},
+          {"contours",
+           {{"tolerance", o.contours.tolerance},
+            {"fit_arcs", o.contours.fit_arcs},
+            {"fit_circles", o.contours.fit_circles},
+            {"face_lines", o.contours.face_lines}}},
+          {"dxf",
+           {{"version", code(o.dxf.version)},
+            {"notes", o.dxf.notes},
+            {"content",
+             {{"bend_lines", code(content.bend_lines)},
+              {"bend_labels", content.bend_labels},
+              {"face_lines", content.face_lines},
+              {"center_marks", content.center_marks}}},
+            {"layers", layers}}},
+          {"flat_mesh", o.flat_mesh},
+          {"strain_map", o.strain_map},
+          {"density", o.density},
+          {"max_triangles", o.max_triangles},
+          {"max_strain_percent", o.max_strain_percent}};
+}
+
+// Identifies the part options in effect, so a batch rerun with other options redoes parts and
+// one with the same options spelt otherwise does not.
+std::string options_fingerprint(const app::PartOptions& options) {
   std::string text = std::string("blankflat ") + kVersion;
-  for (const CLI::Option* option : command->get_options()) {
-    if (option->get_group() != kPartGroup || option->count() == 0) continue;
-    text += ";" + option->get_name() + "=";
-    for (const std::string& result : option->results()) text += result + ",";
-  }
+  text += ";";
+  text += resolved_options(options).dump();
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
   for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
   return fmt::format("{:016x}", hash);
@@ -426,8 +502,7 @@ int main(int argc, char** argv) {
       return kExitUsage;  // an option's value is wrong: nothing was read yet
     }
     part.cad.verbose = verbose;
-    CLI::App* command = *flatten_cmd ? flatten_cmd : batch_cmd;
-    part.options_fingerprint = options_fingerprint(command);
+    part.options_fingerprint = options_fingerprint(part);
 
     if (*flatten_cmd) {
       auto status = [&](const std::string& what) {

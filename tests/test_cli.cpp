@@ -585,6 +585,34 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
 }
 
+TEST_CASE("a batch rerun with the options spelt otherwise is up to date, with other values redone",
+          "[cli][batch]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-batch-spelling");
+  const std::string inputs = quoted(blankflat::test::samples_dir() / "strip_z.step") + " " +
+                             quoted(blankflat::test::samples_dir() / "tray.step");
+  std::string output;
+  const auto batch = [&](const std::string& options) {
+    CHECK(run(exe() + " batch " + inputs + " -o " + quoted(out) + " -j 2 " + options, &output) ==
+          0);
+    return read_json(out / "summary.json");
+  };
+  batch("--k-factor 0.44");
+  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 up to date, 0 failed"));
+
+  // Another spelling of the same value, defaults given explicitly, another order.
+  batch("--poisson 0.3 --k-factor=0.440 --tolerance 0.010");
+  CHECK_THAT(output, Contains("2 parts: 0 ok, 2 up to date, 0 failed"));
+
+  const json summary = batch("--k-factor 0.45");
+  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 up to date, 0 failed"));
+  for (const json& part : summary["parts"]) {
+    const fs::path input = part["input"].get<std::string>();
+    const json report =
+        read_json(out / part["output"].get<std::string>() / (input.stem().string() + ".json"));
+    CHECK(report["settings"]["k_factor"] == 0.45);
+  }
+}
+
 TEST_CASE("every bad option value exits 2 with one line naming the range the help names", "[cli]") {
   const fs::path out = blankflat::test::scratch_dir("cli-bad-options");
   const std::string part = quoted(blankflat::test::samples_dir() / "strip_z.step");
