@@ -31,11 +31,27 @@ struct LoadedPart {
   std::vector<std::string> warnings;
 };
 
+// Runs a stage that does not know the file, naming the file in its errors: the user needs to
+// know which part failed. The readers name the file themselves.
+template <class Stage>
+auto naming_the_file(const fs::path& input, Stage&& stage) {
+  try {
+    return stage();
+  } catch (const Error& e) {
+    std::string message = input.string();
+    message += ": ";
+    message += e.what();
+    throw Error(message, e.code());
+  }
+}
+
 LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   LoadedPart part;
   if (is_mesh_file(input)) {
     const auto started = std::chrono::steady_clock::now();
-    CleanResult cleaned = clean_mesh(read_mesh(input), options.clean);
+    TriMesh read = read_mesh(input);
+    CleanResult cleaned =
+        naming_the_file(input, [&] { return clean_mesh(std::move(read), options.clean); });
     part.mesh = std::move(cleaned.mesh);
     part.thickness = options.cad.thickness;
     if (cleaned.report.welded_vertices > 0 || cleaned.report.removed_triangles() > 0) {
@@ -116,22 +132,9 @@ bool is_mesh_file(const fs::path& path) {
 
 namespace {
 
-json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const PartOptions& options,
-                          const std::function<void(const std::string&)>& status) {
-  auto tell = [&](const std::string& what) {
-    if (status) status(what);
-  };
-  tell("reading");
-  LoadedPart loaded = load_part(input, options);
-  if (loaded.mesh.triangle_count() > options.max_triangles) {
-    throw Error("'" + input.string() + "' tessellates into " +
-                    std::to_string(loaded.mesh.triangle_count()) +
-                    " triangles, more than --max-triangles " +
-                    std::to_string(options.max_triangles) +
-                    ": coarsen with --deflection / --max-edge or raise --max-triangles",
-                ErrorCode::too_large);
-  }
-
+// Every stage after reading, on the part as read.
+json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& outdir,
+                  const PartOptions& options, const std::function<void(const std::string&)>& tell) {
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
@@ -265,14 +268,20 @@ json flatten_part_unnamed(const fs::path& input, const fs::path& outdir, const P
 
 json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptions& options,
                   const std::function<void(const std::string&)>& status) {
-  try {
-    return flatten_part_unnamed(input, outdir, options, status);
-  } catch (const Error& e) {
-    // Stages after reading do not know the file; the user needs to know which part failed.
-    const std::string message = e.what();
-    if (message.find(input.filename().string()) != std::string::npos) throw;
-    throw Error(input.string() + ": " + message, e.code());
+  const auto tell = [&](const std::string& what) {
+    if (status) status(what);
+  };
+  tell("reading");
+  LoadedPart loaded = load_part(input, options);
+  if (loaded.mesh.triangle_count() > options.max_triangles) {
+    throw Error("'" + input.string() + "' tessellates into " +
+                    std::to_string(loaded.mesh.triangle_count()) +
+                    " triangles, more than --max-triangles " +
+                    std::to_string(options.max_triangles) +
+                    ": coarsen with --deflection / --max-edge or raise --max-triangles",
+                ErrorCode::too_large);
   }
+  return naming_the_file(input, [&] { return develop_part(input, loaded, outdir, options, tell); });
 }
 
 }  // namespace blankflat::app

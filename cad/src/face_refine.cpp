@@ -12,8 +12,10 @@
 #include <cmath>
 #include <list>
 #include <map>
+#include <optional>
 #include <set>
 
+#include "core/edge_key.hpp"
 #include "core/geometry.hpp"
 
 namespace blankflat::cad_detail {
@@ -122,8 +124,6 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge) 
 }
 
 namespace {
-using EdgeKey = std::pair<int, int>;
-EdgeKey edge_key(int a, int b) { return a < b ? EdgeKey{a, b} : EdgeKey{b, a}; }
 
 // Cuts triangle t (counter-clockwise) at the longest of its edges that have a midpoint, then
 // each half at the rest, and appends the pieces.
@@ -268,7 +268,7 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
   const size_t first_added = face.points.size();
   const double limit = max_edge * max_edge;
   const auto length = [&face](const EdgeKey& e) {
-    return (face.points[e.first] - face.points[e.second]).squaredNorm();
+    return (face.points[key_lo(e)] - face.points[key_hi(e)]).squaredNorm();
   };
   // The boundary (edges on one triangle) as it is given: splitting never makes more of it.
   std::set<EdgeKey> fixed;
@@ -278,7 +278,7 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
       for (int j = 0; j < 3; ++j) ++uses[edge_key(t[j], t[(j + 1) % 3])];
     }
     for (const auto& [e, n] : uses) {
-      if (n == 1 || face.on_edges.count({e.first, e.second}) > 0) fixed.insert(e);
+      if (n == 1 || face.on_edges.count({key_lo(e), key_hi(e)}) > 0) fixed.insert(e);
     }
   }
   // Plenty for any face: each pass halves the long edges.
@@ -314,27 +314,27 @@ bool split_long_edges(SurfaceTriangles& face, double max_edge, size_t max_added,
     while (!waiting.empty()) {
       const auto& t = face.triangles[waiting.back()];
       waiting.pop_back();
-      EdgeKey longest{-1, -1};
+      std::optional<EdgeKey> longest;
       for (int j = 0; j < 3; ++j) {
         const EdgeKey e = edge_key(t[j], t[(j + 1) % 3]);
-        if (splittable(e) && (longest.first < 0 || length(e) > length(longest))) longest = e;
+        if (splittable(e) && (!longest || length(e) > length(*longest))) longest = e;
       }
-      if (longest.first >= 0 && midpoint.emplace(longest, -1).second) {
-        const std::vector<int>& next = on_edge.at(longest);
+      if (longest && midpoint.emplace(*longest, -1).second) {
+        const std::vector<int>& next = on_edge.at(*longest);
         waiting.insert(waiting.end(), next.begin(), next.end());
       }
     }
     if (face.points.size() - first_added + midpoint.size() > max_added) return false;
     for (auto& [e, node] : midpoint) {
-      const Eigen::Vector2d& b = face.uv[e.second];
-      const Eigen::Vector2d a = end_towards(face, e.first, b);
-      const Eigen::Vector2d uv = 0.5 * (a + end_towards(face, e.second, a));
+      const int lo = key_lo(e), hi = key_hi(e);
+      const Eigen::Vector2d& b = face.uv[hi];
+      const Eigen::Vector2d a = end_towards(face, lo, b);
+      const Eigen::Vector2d uv = 0.5 * (a + end_towards(face, hi, a));
       const Eigen::Vector3d point = surface_at(uv);
       // The middle in parameters should be near the middle on the surface; where it is not,
       // the parameters are too uneven for splitting to converge.
       const double half = 0.8 * std::sqrt(length(e));
-      if (!((point - face.points[e.first]).norm() < half &&
-            (point - face.points[e.second]).norm() < half))
+      if (!((point - face.points[lo]).norm() < half && (point - face.points[hi]).norm() < half))
         return false;
       node = static_cast<int>(face.points.size());
       face.uv.push_back(uv);

@@ -21,6 +21,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "core/edge_key.hpp"
 #include "core/trimesh.hpp"
 #include "face_refine.hpp"
 
@@ -29,7 +30,6 @@ namespace blankflat::cad_detail {
 namespace {
 
 using Key = std::pair<int, int>;
-Key undirected(int a, int b) { return a < b ? Key{a, b} : Key{b, a}; }
 
 CadCurve curve_of(const TopoDS_Edge& edge, int index) {
   CadCurve curve;
@@ -70,7 +70,7 @@ struct Weld {
   std::vector<int> triangle_tags;
   std::vector<int> vertex_global;       // CAD vertex -> mesh vertex
   std::map<Key, int> edge_node_global;  // (CAD edge, position along its refined polygon) -> vertex
-  std::map<Key, int> segment_edge;      // mesh edge on a CAD edge -> that edge's index
+  std::map<EdgeKey, int> segment_edge;  // mesh edge on a CAD edge -> that edge's index
   int mismatches = 0, unrefined = 0;
   double scale = 0.0;  // a length of the part, for the weld check
 };
@@ -217,7 +217,7 @@ void weld_edge_nodes(Weld& weld, FaceWork& work, int edge_index, const std::vect
     if (work.global[node] < 0) work.global[node] = *slot;
     if (pos > 0) work.boundary.push_back({sequence[pos - 1], node});
     if (!degenerated && previous >= 0 && previous != *slot)
-      weld.segment_edge[undirected(previous, *slot)] = edge_index;
+      weld.segment_edge[edge_key(previous, *slot)] = edge_index;
     previous = *slot;
   }
 }
@@ -532,9 +532,9 @@ TriMesh mesh_of(const Weld& weld) {
 
 // Tags the mesh edges on CAD edges with their edge's curve, one curve per CAD edge.
 void map_curves(const Weld& weld, const EdgeNumber& number_of, TriMesh& mesh) {
-  std::set<Key> used;
+  std::set<EdgeKey> used;
   for (const auto& t : weld.triangles) {
-    for (int j = 0; j < 3; ++j) used.insert(undirected(t[j], t[(j + 1) % 3]));
+    for (int j = 0; j < 3; ++j) used.insert(edge_key(t[j], t[(j + 1) % 3]));
   }
   std::unordered_map<int, int> curve_of_edge;
   for (const auto& [segment, edge_index] : weld.segment_edge) {
@@ -545,7 +545,7 @@ void map_curves(const Weld& weld, const EdgeNumber& number_of, TriMesh& mesh) {
       const TopoDS_Edge& edge = TopoDS::Edge(weld.edge_map.FindKey(edge_index));
       mesh.curves.push_back(curve_of(edge, number_of(edge)));
     }
-    mesh.edge_tags.push_back({segment.first, segment.second, slot->second});
+    mesh.edge_tags.push_back({key_lo(segment), key_hi(segment), slot->second});
   }
 }
 
