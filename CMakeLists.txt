@@ -47,6 +47,7 @@ message(STATUS "blankflat: CHOLMOD ${BLANKFLAT_HAVE_CHOLMOD}")
 
 # Modules include each other as "mesh/trimesh.hpp", "flatten/flatten.hpp", ...
 add_subdirectory(mesh)
+add_subdirectory(numerics)
 add_subdirectory(flatten)
 add_subdirectory(cad)
 add_subdirectory(export)

@@ -1,7 +1,6 @@
 #include "flatten/flatten.hpp"
 
 #include <Eigen/Geometry>
-#include <Eigen/OrderingMethods>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <array>
@@ -15,20 +14,21 @@
 #include <numbers>
 #include <string>
 
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
-#endif
-
 #include "flatten/element.hpp"
 #include "mesh/error.hpp"
 #include "mesh/topology.hpp"
+#include "numerics/ordering.hpp"
+#include "numerics/sparse_pattern.hpp"
+#include "numerics/spd_solver.hpp"
 
 namespace blankflat {
 namespace {
 
+using numerics::Solves;
+using numerics::SpdSolver;
+
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Complex = std::complex<double>;
-using CSpMat = Eigen::SparseMatrix<Complex, Eigen::ColMajor, int>;
 using Layout = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 using Block6 = Eigen::Matrix<double, 6, 6>;
 
@@ -47,6 +47,7 @@ struct Edges {
   int count() const { return static_cast<int>(larger.size()); }
   /// Position of edge e among the larger neighbours of its smaller end u.
   int rank(int e, int u) const { return e - start[u]; }
+  numerics::UpperGraph graph() const { return {start, larger}; }
 };
 
 /// Counting sort of the triangle sides by smaller end, then a sort of each (short) bucket by
@@ -105,36 +106,6 @@ int piece_count(int m, const Edges& e) {
       if (a != b) parent[std::max(a, b)] = std::min(a, b), --pieces;
     }
   return pieces;
-}
-
-/// The n x n lower-triangular pattern of the vertex graph, column-major: per column v the
-/// diagonal first, then v's larger neighbours in ascending order. Values are left unset.
-template <class Scalar>
-Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> lower_pattern(int n, const Edges& e) {
-  Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> lower(n, n);
-  lower.resizeNonZeros(n + e.count());
-  int* outer = lower.outerIndexPtr();
-  int* inner = lower.innerIndexPtr();
-  int q = 0;
-  for (int v = 0; v < n; ++v) {
-    outer[v] = q;
-    inner[q++] = v;
-    for (int k = e.start[v]; k < e.start[v + 1]; ++k) inner[q++] = e.larger[k];
-  }
-  outer[n] = q;
-  return lower;
-}
-
-/// A fill-reducing elimination order of the vertex graph (approximate minimum degree):
-/// order[k] is the vertex eliminated k-th. Every system of the solver has this graph, so one
-/// ordering serves them all, and numbering the vertices by it also keeps each element's
-/// vertices close in memory.
-std::vector<int> elimination_order(int n, const Edges& e) {
-  SpMat lower = lower_pattern<double>(n, e);
-  std::fill(lower.valuePtr(), lower.valuePtr() + lower.nonZeros(), 1.0);
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
-  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), order);
-  return {order.indices().data(), order.indices().data() + n};
 }
 
 struct Sheet {
@@ -245,7 +216,9 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
         "flatten: the mesh is a closed surface with no boundary; cut a seam before flattening",
         ErrorCode::closed_surface);
 
-  const std::vector<int> order = elimination_order(s.n(), edges);
+  // Every system of the solver has the vertex graph, so one ordering serves them all, and
+  // numbering the vertices by it also keeps each element's vertices close in memory.
+  const std::vector<int> order = numerics::elimination_order(edges.graph());
   std::vector<int> position(s.n());
   for (int k = 0; k < s.n(); ++k) position[order[k]] = k;
   const Eigen::Matrix<double, Eigen::Dynamic, 3> V = s.V;
@@ -344,7 +317,8 @@ struct VertexPattern {
   // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
   std::vector<std::array<int, 3>> slot;
 
-  explicit VertexPattern(const Sheet& s) : matrix(lower_pattern<Scalar>(s.n(), s.edges)) {
+  explicit VertexPattern(const Sheet& s)
+      : matrix(numerics::lower_pattern<Scalar>(s.edges.graph())) {
     const Edges& e = s.edges;
     const int* outer = matrix.outerIndexPtr();
     slot.resize(s.m());
@@ -377,123 +351,6 @@ struct VertexPattern {
       sum += std::real(matrix.valuePtr()[matrix.outerIndexPtr()[c]]);
     return sum / static_cast<double>(matrix.cols());
   }
-};
-
-// ---------------------------------------------------------------------------------------------
-// Sparse symmetric positive definite solves, symbolic analysis done once per pattern.
-
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-/// Eigen's CHOLMOD decomposition, with solves that reuse their result and workspace
-/// (cholmod_solve2) where Eigen's allocate them afresh: the release solves dozens of times with
-/// one factor, and first touches of fresh pages cost as much as the solve on large sheets.
-template <class Matrix>
-class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
- public:
-  Cholmod() = default;
-  Cholmod(const Cholmod&) = delete;
-  Cholmod& operator=(const Cholmod&) = delete;
-  ~Cholmod() {
-    for (cholmod_dense** d : {&x_, &y_, &e_})
-      if (*d) cholmod_free_dense(d, &this->cholmod());
-  }
-  bool solve_into(const Layout& b, Layout& x) const {
-    cholmod_dense rhs{};
-    rhs.nrow = rhs.d = static_cast<std::size_t>(b.rows());
-    rhs.ncol = 2;
-    rhs.nzmax = rhs.nrow * 2;
-    rhs.x = const_cast<double*>(b.data());
-    rhs.xtype = CHOLMOD_REAL;
-    rhs.dtype = CHOLMOD_DOUBLE;
-    if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &rhs, nullptr, &x_, nullptr, &y_, &e_,
-                        &const_cast<Cholmod*>(this)->cholmod()))
-      return false;
-    x.resize(b.rows(), 2);
-    std::copy_n(static_cast<const double*>(x_->x), 2 * b.rows(), x.data());
-    return true;
-  }
-
- private:
-  mutable cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
-};
-#endif
-
-/// How a factor will be used, which decides CHOLMOD's kind of factor.
-enum class Solves {
-  one,   ///< one solve: the supernodal factor, faster to compute, where its blocks are large
-  many,  ///< dozens of solves: the simplicial factor, whose solves are faster
-};
-
-/// The sheet's vertices are already numbered in a fill-reducing order (prepare), so every
-/// factorization keeps that order instead of computing one of its own.
-template <class Matrix>
-class SpdSolver {
- public:
-  SpdSolver(bool want_cholmod, Solves solves) {
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-    if (want_cholmod) {
-      cholmod_ = std::make_unique<Cholmod<Matrix>>();
-      cholmod_common& c = cholmod_->cholmod();
-      c.nmethods = 1;
-      c.method[0].ordering = CHOLMOD_NATURAL;
-      // Measured for the initial graph's complex factor: simplicial twice as fast at 13k
-      // vertices (47 flops per factor entry), supernodal 1.45x faster at 126k (158 flops per
-      // entry); CHOLMOD's automatic choice with the switch between the two. The release's
-      // repeated solves are faster with the simplicial factor at every size measured.
-      c.supernodal = solves == Solves::one ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
-      c.supernodal_switch = 100;
-    }
-#else
-    (void)want_cholmod;
-    (void)solves;
-#endif
-    if (!cholmod_) ldlt_ = std::make_unique<Ldlt>();
-  }
-
-  /// Factorizes `a`; the first call also analyses its pattern. False when `a` is not positive
-  /// definite.
-  bool factorize(const Matrix& a) {
-    if (cholmod_) {
-      if (!analysed_) cholmod_->analyzePattern(a);
-      analysed_ = true;
-      // CHOLMOD divides by a pivot before it knows the pivot is not positive, and then reports
-      // the failure; floating-point traps the caller enabled would stop the process there
-      // instead (fuzz_flatten). They are held for the factorization and restored, unraised.
-      std::fenv_t caller;
-      std::feholdexcept(&caller);
-      cholmod_->factorize(a);
-      std::fesetenv(&caller);
-      return cholmod_->info() == Eigen::Success;
-    }
-    if (!analysed_) ldlt_->analyzePattern(a);
-    analysed_ = true;
-    ldlt_->factorize(a);
-    return ldlt_->info() == Eigen::Success && (ldlt_->vectorD().real().array() > 0).all();
-  }
-
-  template <class Rhs>
-  Rhs solve(const Rhs& b) const {
-    if (cholmod_) return cholmod_->solve(b);
-    return ldlt_->solve(b);
-  }
-
-  /// x = A^-1 b for the two columns of a layout, into x's storage. False if the solve failed.
-  bool solve_into(const Layout& b, Layout& x) const {
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-    if (cholmod_) return cholmod_->solve_into(b, x);
-#endif
-    x = ldlt_->solve(b);
-    return true;
-  }
-
- private:
-  using Ldlt = Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
-  bool analysed_ = false;
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-  std::unique_ptr<Cholmod<Matrix>> cholmod_;
-#else
-  std::unique_ptr<Ldlt> cholmod_;  // never set
-#endif
-  std::unique_ptr<Ldlt> ldlt_;
 };
 
 /// Interleaved degrees of freedom (x0 y0 x1 y1 ...) of the paper's 2n x 2n system, to and
@@ -616,7 +473,7 @@ void scale_to_area(const Sheet& s, Layout& X) {
   X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
 }
 
-Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<CSpMat>& solver,
+Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<Complex>& solver,
                      InitialConstraint constraint) {
   pattern.clear();
   for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
@@ -904,7 +761,7 @@ class Monitor {
 Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat,
                        const ReleaseSettings& set, Layout& X, FlatResult& result) {
   Pattern pattern(s);
-  SpdSolver<SpMat> solver(cholmod, Solves::one);
+  SpdSolver<double> solver(cholmod, Solves::one);
   Monitor monitor(s, set, result);
   Layout f;
   internal_forces(s, el, mat, true, X, f);
@@ -947,8 +804,8 @@ Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Materia
 /// of 32 iterations on the 30k-triangle fender, 19 instead of 25 on the 250k floor, at the same
 /// tolerance. It depends on the 3D sheet only, so it is factorized once, and can be while the
 /// initial graph is solved. Null when it is not positive definite.
-std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Elements& el,
-                                                   const Material& mat, int anchor, bool cholmod) {
+std::unique_ptr<SpdSolver<double>> factorize_metric(const Sheet& s, const Elements& el,
+                                                    const Material& mat, int anchor, bool cholmod) {
   VertexPattern<double> pattern(s);
   const double half_modulus = 0.25 * (mat.d11 + mat.d33);
   for (int t = 0; t < s.m(); ++t) {
@@ -957,7 +814,7 @@ std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Element
     pattern.add_element(t, s.F[t], M);
   }
   pattern.add_diagonal(anchor, pattern.mean_diagonal());
-  auto solver = std::make_unique<SpdSolver<SpMat>>(cholmod, Solves::many);
+  auto solver = std::make_unique<SpdSolver<double>>(cholmod, Solves::many);
   if (!solver->factorize(pattern.matrix)) return nullptr;
   return solver;
 }
@@ -968,7 +825,7 @@ std::unique_ptr<SpdSolver<SpMat>> factorize_metric(const Sheet& s, const Element
 /// 2n x 2n stiffness every step). What the metric leaves out (the rotations, the direction
 /// dependence of the stiffness and the coupling of x and y), L-BFGS learns. Steps are cut back
 /// until the energy decreases (Armijo) and never flip a triangle.
-Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<SpMat>& metric,
+Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<double>& metric,
                       const Material& mat, const ReleaseSettings& set, Layout& X,
                       FlatResult& result) {
   Monitor monitor(s, set, result);
@@ -1067,7 +924,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   // sheets, where starting a thread costs about what it saves (measured: 10 % faster at 6 000
   // and 15 000 vertices). The second thread takes the caller's floating-point environment, so
   // traps the caller enabled hold there too.
-  std::future<std::unique_ptr<SpdSolver<SpMat>>> metric;
+  std::future<std::unique_ptr<SpdSolver<double>>> metric;
   if (!paper) {
     constexpr int kParallelVertices = 5000;
     const bool parallel = options.parallel && s.n() >= kParallelVertices;
@@ -1081,7 +938,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   Layout X;
   {
     VertexPattern<Complex> pattern(s);
-    SpdSolver<CSpMat> solver(options.use_cholmod, Solves::one);
+    SpdSolver<Complex> solver(options.use_cholmod, Solves::one);
     X = initial_graph(s, pattern, solver, options.constraint);
   }
   FlatResult result;
@@ -1104,7 +961,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
                                                      : 1e-7 * E * h * s.mean_edge * rms;
   set.max_iterations = options.max_iterations;
   set.progress = &options.progress;
-  std::unique_ptr<SpdSolver<SpMat>> metric_solver = paper ? nullptr : metric.get();
+  std::unique_ptr<SpdSolver<double>> metric_solver = paper ? nullptr : metric.get();
 
   auto release = [&](Layout& Y) -> Release {
     if (paper) return newton_release(s, el, options.use_cholmod, mat, set, Y, result);

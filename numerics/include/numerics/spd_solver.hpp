@@ -1,0 +1,62 @@
+#pragma once
+// Sparse symmetric positive definite solves: CHOLMOD when the library was built with it and the
+// caller asks for it, else Eigen's SimplicialLDLT. The symbolic analysis is done once per
+// pattern, and factorizations keep the matrix's own numbering of the unknowns: number them in a
+// fill-reducing order first (see elimination_order).
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <complex>
+#include <concepts>
+#include <memory>
+
+namespace blankflat::numerics {
+
+/// A dense right-hand side or solution of two columns (for example x and y of a plane layout).
+using TwoColumns = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
+/// How a factor will be used, which decides CHOLMOD's kind of factor.
+enum class Solves {
+  one,   ///< one solve: the supernodal factor, faster to compute, where its blocks are large
+  many,  ///< dozens of solves: the simplicial factor, whose solves are faster
+};
+
+/// Factorizes and solves A x = b for sparse A given by its lower triangle (column-major), with
+/// real or complex (Hermitian) entries. Instantiated for double and std::complex<double>.
+/// Floating-point traps the caller enabled stay enabled except inside a CHOLMOD factorization,
+/// where they are held and restored unraised. Failures are reported by the return values; only
+/// allocation throws.
+template <class Scalar>
+class SpdSolver {
+ public:
+  using Matrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  /// Uses CHOLMOD when `want_cholmod` and the library has it, else SimplicialLDLT (which
+  /// ignores `solves`).
+  SpdSolver(bool want_cholmod, Solves solves);
+  ~SpdSolver();
+  SpdSolver(const SpdSolver&) = delete;
+  SpdSolver& operator=(const SpdSolver&) = delete;
+
+  /// Factorizes `a`; the first call also analyses its pattern, which every later `a` must
+  /// share. False when `a` is not positive definite.
+  bool factorize(const Matrix& a);
+
+  /// A^-1 b with the last factor.
+  Vector solve(const Vector& b) const;
+
+  /// x = A^-1 b for two columns at once, into x's storage where it can (CHOLMOD keeps its
+  /// result and workspace from one call to the next). Real matrices only; false if the solve
+  /// failed.
+  bool solve_into(const TwoColumns& b, TwoColumns& x) const requires std::same_as<Scalar, double>;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class SpdSolver<double>;
+extern template class SpdSolver<std::complex<double>>;
+
+}  // namespace blankflat::numerics
