@@ -1,9 +1,11 @@
 add_library(flatten
-  flatten.cpp
-  metrics.cpp
-  rest.cpp
+  src/flatten.cpp
+  src/metrics.cpp
+  src/rest.cpp
 )
 add_library(blankflat::flatten ALIAS flatten)
 set_target_properties(flatten PROPERTIES OUTPUT_NAME blankflat_flatten)
+target_include_directories(flatten PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
 target_link_libraries(flatten PUBLIC blankflat::mesh PRIVATE blankflat::numerics Threads::Threads)

@@ -14,7 +14,7 @@
 #include <numbers>
 #include <string>
 
-#include "flatten/element.hpp"
+#include "element.hpp"
 #include "mesh/error.hpp"
 #include "mesh/topology.hpp"
 #include "numerics/ordering.hpp"

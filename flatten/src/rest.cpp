@@ -1,7 +1,7 @@
 #include <Eigen/Geometry>
 #include <unordered_map>
 
-#include "flatten/element.hpp"
+#include "element.hpp"
 
 namespace blankflat::detail {
 

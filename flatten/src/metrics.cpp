@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "flatten/element.hpp"
+#include "element.hpp"
 
 namespace blankflat {
 
