@@ -1,7 +1,13 @@
 add_library(flatten
+  src/convex_layout.cpp
+  src/elements.cpp
   src/flatten.cpp
+  src/initial_graph.cpp
+  src/lbfgs_release.cpp
   src/metrics.cpp
+  src/newton_release.cpp
   src/rest.cpp
+  src/sheet_system.cpp
 )
 add_library(blankflat::flatten ALIAS flatten)
 set_target_properties(flatten PROPERTIES OUTPUT_NAME blankflat_flatten)

@@ -1,0 +1,66 @@
+#pragma once
+// The release's element kernels over the whole sheet (co-rotated constant-strain triangles,
+// paper eq. 9-15): internal forces and energy, the stiffness of eq. 16, the flip-free step and
+// the flip count; and the layout arithmetic the releases share. One triangle's geometry is in
+// element.hpp.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "patterns.hpp"
+#include "sheet_system.hpp"
+
+namespace blankflat::flatten_detail {
+
+struct Material {
+  double d11, d12, d33;  // plane-stress elasticity matrix D, times the thickness h
+};
+
+struct Elements {
+  std::vector<Eigen::Matrix<double, 2, 3>> grad;  // shape-function gradients in the local frame
+  std::vector<double> volume;                     // A * weight (times h via Material)
+  std::vector<Eigen::Vector2d> rot;               // co-rotation (cos, sin) of the current step
+  std::vector<Eigen::Vector4d> stress;            // h A R sigma of the current step (column-major)
+  std::vector<double> energy;                     // per element, summed in a fixed order
+  std::vector<int> first, corner;                 // vertex -> (triangle * 3 + corner) incidence
+};
+
+/// Shape-function gradients, weights and the vertex-to-corner incidence of the sheet's
+/// current rest shapes; the per-step fields sized, unset.
+Elements make_elements(const Sheet& s);
+
+/// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
+/// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
+/// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
+/// Element stresses first, then a gather per vertex: no scattered writes, so either loop can
+/// be split across threads without changing the result.
+double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames,
+                       const Layout& X, Layout& f);
+
+/// Global stiffness of eq. 16: element stiffness B^T D B h A (eq. 10) in each element's
+/// co-rotated frame. For an isotropic material that is the stiffness built from the rotated
+/// gradients, so no explicit T^T k T product is needed.
+void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat, Pattern& pattern);
+
+/// Largest step in (0, limit] along D that keeps every counter-clockwise triangle
+/// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
+double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit);
+
+/// Number of triangles of X that are clockwise or collapsed.
+int flipped(const Sheet& s, const Layout& X);
+
+/// Interleaved degrees of freedom (x0 y0 x1 y1 ...) of the paper's 2n x 2n system, to and
+/// from a layout.
+inline Layout from_dofs(const Eigen::VectorXd& x) {
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
+      x.data(), x.size() / 2, 2);
+}
+inline Eigen::VectorXd to_dofs(const Layout& X) {
+  Eigen::VectorXd x(2 * X.rows());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(x.data(), X.rows(), 2) = X;
+  return x;
+}
+
+inline double dot(const Layout& a, const Layout& b) { return (a.array() * b.array()).sum(); }
+
+}  // namespace blankflat::flatten_detail
