@@ -1,6 +1,5 @@
 // The fallback layout: Tutte's embedding of the sheet.
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -8,11 +7,12 @@
 #include <vector>
 
 #include "layouts.hpp"
+#include "mesh/error.hpp"
 #include "mesh/topology.hpp"
 
 namespace blankflat::flatten_detail {
 
-Layout convex_layout(const TriMesh& mesh, const Sheet& s) {
+Layout convex_layout(const TriMesh& mesh, const Sheet& s, bool cholmod) {
   std::vector<int> index(mesh.vertex_count(), -1);
   for (int i = 0; i < s.n(); ++i) index[s.original[i]] = i;
   const auto loops = boundary_loops(mesh);
@@ -39,7 +39,7 @@ Layout convex_layout(const TriMesh& mesh, const Sheet& s) {
   int nu = 0;
   for (auto& u : unknown) u = u < 0 ? -1 : nu++;
   std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu, 2);
+  Layout rhs = Layout::Zero(nu, 2);
   for (const auto& f : s.F)
     for (int k = 0; k < 3; ++k) {
       const int a = f[k], b = f[(k + 1) % 3];
@@ -53,12 +53,20 @@ Layout convex_layout(const TriMesh& mesh, const Sheet& s) {
           entries.emplace_back(unknown[p], unknown[q], -1.0);
       }
     }
-  SpMat L(nu, nu);
-  L.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLDLT<SpMat> ldlt(L);
-  const Eigen::MatrixXd inside = ldlt.solve(rhs);
-  for (int v = 0; v < s.n(); ++v)
-    if (unknown[v] >= 0) X.row(v) = inside.row(unknown[v]);
+  if (nu > 0) {  // else every vertex is on the circle
+    SpMat L(nu, nu);
+    L.setFromTriplets(entries.begin(), entries.end());
+    // The interior vertices keep the sheet's fill-reducing order, which the solver keeps too.
+    numerics::SpdSolver<double> solver(cholmod, numerics::Solves::one);
+    Layout inside;
+    if (!solver.factorize(L) || !solver.solve_into(rhs, inside) || !all_finite(inside))
+      throw Error(
+          "flatten: the fallback layout (Tutte's embedding) could not be solved; the mesh may "
+          "have near-degenerate triangles",
+          ErrorCode::bad_mesh);
+    for (int v = 0; v < s.n(); ++v)
+      if (unknown[v] >= 0) X.row(v) = inside.row(unknown[v]);
+  }
   scale_to_area(s, X);
   return X;
 }

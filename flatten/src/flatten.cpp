@@ -115,7 +115,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   // not, it starts again from a layout that has none and keeps it so.
   Release r = release(X);
   if (flipped(s, X) > 0) {
-    X = convex_layout(mesh, s);
+    X = convex_layout(mesh, s, options.use_cholmod);
     result.history.clear();
     r = release(X);
   }

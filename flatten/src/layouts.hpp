@@ -25,7 +25,8 @@ Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern,
 
 /// A layout that is guaranteed free of flips for a disk: the longest boundary loop on a circle
 /// of its 3D length, every other vertex the average of its neighbours (Tutte's embedding).
-/// Scaled to the real triangles' 3D area.
-Layout convex_layout(const TriMesh& mesh, const Sheet& s);
+/// Scaled to the real triangles' 3D area; `cholmod` asks for CHOLMOD. Throws Error (bad_mesh)
+/// when its system cannot be solved.
+Layout convex_layout(const TriMesh& mesh, const Sheet& s, bool cholmod);
 
 }  // namespace blankflat::flatten_detail
