@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cfenv>
+#include <type_traits>
 
 #ifdef BLANKFLAT_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -26,7 +27,8 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
     for (cholmod_dense** d : {&x_, &y_, &e_})
       if (*d) cholmod_free_dense(d, &this->cholmod());
   }
-  bool solve_into(const TwoColumns& b, TwoColumns& x) const {
+  bool solve_into(const Eigen::Matrix<double, Eigen::Dynamic, 2>& b,
+                  Eigen::Matrix<double, Eigen::Dynamic, 2>& x) const {
     cholmod_dense rhs{};
     rhs.nrow = rhs.d = static_cast<std::size_t>(b.rows());
     rhs.ncol = 2;
@@ -114,10 +116,16 @@ typename SpdSolver<Scalar>::Vector SpdSolver<Scalar>::solve(const Vector& b) con
 }
 
 template <class Scalar>
-bool SpdSolver<Scalar>::solve_into(const TwoColumns& b,
-                                   TwoColumns& x) const requires std::same_as<Scalar, double> {
+bool SpdSolver<Scalar>::solve_into(const Columns& b, Columns& x) const {
 #ifdef BLANKFLAT_HAVE_CHOLMOD
-  if (impl_->cholmod) return impl_->cholmod->solve_into(b, x);
+  if (impl_->cholmod) {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      return impl_->cholmod->solve_into(b, x);
+    } else {  // no reusing solve for complex factors: no caller solves with one repeatedly
+      x = impl_->cholmod->solve(b);
+      return true;
+    }
+  }
 #endif
   x = impl_->ldlt->solve(b);
   return true;

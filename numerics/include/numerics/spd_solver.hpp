@@ -7,13 +7,9 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <complex>
-#include <concepts>
 #include <memory>
 
 namespace blankflat::numerics {
-
-/// A dense right-hand side or solution of two columns (for example x and y of a plane layout).
-using TwoColumns = Eigen::Matrix<double, Eigen::Dynamic, 2>;
 
 /// How a factor will be used, which decides CHOLMOD's kind of factor.
 enum class Solves {
@@ -31,6 +27,8 @@ class SpdSolver {
  public:
   using Matrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  /// Two right-hand sides or solutions at once (for example x and y of a plane layout).
+  using Columns = Eigen::Matrix<Scalar, Eigen::Dynamic, 2>;
 
   /// Uses CHOLMOD when `want_cholmod` and the library has it, else SimplicialLDLT (which
   /// ignores `solves`).
@@ -46,10 +44,10 @@ class SpdSolver {
   /// A^-1 b with the last factor.
   Vector solve(const Vector& b) const;
 
-  /// x = A^-1 b for two columns at once, into x's storage where it can (CHOLMOD keeps its
-  /// result and workspace from one call to the next). Real matrices only; false if the solve
-  /// failed.
-  bool solve_into(const TwoColumns& b, TwoColumns& x) const requires std::same_as<Scalar, double>;
+  /// x = A^-1 b for two columns at once, into x's storage where it can (with CHOLMOD and a
+  /// real matrix, its result and workspace are kept from one call to the next). False if the
+  /// solve failed.
+  bool solve_into(const Columns& b, Columns& x) const;
 
  private:
   struct Impl;
