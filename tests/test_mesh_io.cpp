@@ -284,7 +284,7 @@ TEST_CASE("mesh io: non-finite values in binary files are refused", "[io][errors
   CHECK_THAT(read_error(dir / "n.ply"), Contains("vertex 2 has a non-finite coordinate"));
 }
 
-TEST_CASE("mesh io: OBJ and PLY carry a flat position per vertex; OFF and STL refuse one", "[io]") {
+TEST_CASE("mesh io: OBJ and PLY carry a flat position per vertex, OFF and STL refuse one", "[io]") {
   const fs::path dir = test::scratch_dir("mesh-io-uv");
   const TriMesh m = wavy_sheet();
   VertexUV uv(m.vertex_count(), 2);

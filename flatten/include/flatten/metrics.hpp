@@ -3,7 +3,6 @@
 
 #include <Eigen/Core>
 
-#include "core/geometry.hpp"
 #include "core/trimesh.hpp"
 
 namespace blankflat {
