@@ -100,235 +100,297 @@ void report(const Development& development, std::vector<std::string>& warnings) 
 
 }  // namespace
 
-CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
-  check_options(options);
-  OcctSession session(options.verbose);
-  const auto started = std::chrono::steady_clock::now();
-  ReadShape read = read_shape(path);
-  const auto was_read = std::chrono::steady_clock::now();
-  const std::string name = path.string();
-  CadSheet sheet;
-  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
-  sheet.warnings = read.warnings;
-  sheet.thickness = options.thickness;
+namespace {
 
-  guarded(path, "building the sheet mesh", [&] {
-    const TopTools_IndexedMapOfShape all_faces = face_map(read.shape);
-    sheet.cad_faces = all_faces.Extent();
-    const TagOf tag_of = [&all_faces](const TopoDS_Face& face) {
-      return all_faces.FindIndex(face) - 1;
-    };
-    TopTools_IndexedMapOfShape all_edges;  // numbers the edges as describe() lists them
-    TopExp::MapShapes(read.shape, TopAbs_EDGE, all_edges);
-    const EdgeNumber file_number = [&all_edges](const TopoDS_Edge& edge) {
-      const int index = all_edges.FindIndex(edge);
-      return index > 0 ? index : -1;
-    };
+// What every step of load_sheet shares: the file's numbering of faces and edges, how fine to
+// mesh, and the sheet as it grows.
+struct Loading {
+  const std::string& name;
+  const CadOptions& options;
+  const TopTools_IndexedMapOfShape& all_faces;
+  const TopTools_IndexedMapOfShape& all_edges;  // numbers the edges as describe() lists them
+  TagOf tag_of;
+  EdgeNumber file_number;
+  CadSheet& sheet;
+  Refinement refinement{};
+  double deflection = 0.0;
+  int skipped = 0;                       // faces that could not be tessellated
+  std::map<double, int> thicknesses{};   // of the sheet-metal solids developed
+  Development loose_development{};       // the picked faces' charts and crease strips
+  std::vector<TopoDS_Face> developed{};  // picked faces a sheet solid's development covers
+};
 
-    std::vector<TopoDS_Face> loose, picked;
-    std::vector<TopoDS_Shape> solids;
-    for (const Body& body : bodies_of(read.shape)) {
-      if (body.kind == "solid") {
-        solids.push_back(body.shape);
-        continue;
-      }
-      for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next())
-        loose.push_back(TopoDS::Face(ex.Current()));
-    }
-    for (const int i : options.faces) {
-      if (i < 0 || i >= all_faces.Extent()) {
-        throw Error(name + ": there is no face " + std::to_string(i) +
-                        "; the file has faces 0 to " + std::to_string(all_faces.Extent() - 1) +
-                        " (see blankflat info)",
-                    ErrorCode::bad_option);
-      }
-    }
-    // Every face named is no choice at all: the part develops as without --faces.
-    const std::set<int> named(options.faces.begin(), options.faces.end());
-    if (!named.empty() && static_cast<int>(named.size()) < all_faces.Extent()) {
-      for (const int i : named) picked.push_back(TopoDS::Face(all_faces.FindKey(i + 1)));
-      loose = picked;
-    }
+struct FaceChoice {
+  std::vector<TopoDS_Face> loose;    // faces meshed as surfaces: the loose ones, or the picked
+  std::vector<TopoDS_Face> picked;   // the faces --faces names, when it leaves some out
+  std::vector<TopoDS_Shape> solids;  // developed as sheet metal, or searched for picked faces
+};
 
-    const double size = picked.empty() ? size_of(loose, solids) : size_of(picked, {});
-    const double deflection =
-        std::max(options.chordal_deflection, options.relative_deflection * size);
-    sheet.chordal_deflection = deflection;
-    sheet.max_edge_length =
-        options.max_edge_length == 0.0 ? size / 40.0 : std::max(options.max_edge_length, 0.0);
-    const Refinement refinement{sheet.max_edge_length, deflection, options.angular_deflection};
-    int skipped_total = 0;
-    std::map<double, int> thicknesses;
-    Development loose_development;
-    std::vector<TopoDS_Face> developed;  // loose faces a sheet solid's development covers
-    for (size_t s = 0; s < solids.size(); ++s) {
-      std::vector<TopoDS_Face> own;  // picked faces of this solid, as oriented in it
-      if (!picked.empty()) {
-        for (TopExp_Explorer ex(solids[s], TopAbs_FACE); ex.More(); ex.Next()) {
-          const TopoDS_Face& face = TopoDS::Face(ex.Current());
-          const bool wanted = std::any_of(picked.begin(), picked.end(),
-                                          [&](const TopoDS_Face& f) { return f.IsSame(face); });
-          const bool seen = std::any_of(own.begin(), own.end(),
-                                        [&](const TopoDS_Face& f) { return f.IsSame(face); });
-          if (wanted && !seen) own.push_back(face);
-        }
-        if (own.empty()) continue;
-      }
-      mesh_shape(solids[s], deflection, options.angular_deflection);
-      const SheetSolid analysis = analyse_sheet_solid(solids[s]);
-      if (!analysis.sheet) {
-        if (!picked.empty()) continue;  // its faces are plain surfaces
-        throw Error(name + ": solid " + std::to_string(s + 1) +
-                        " is not a sheet of constant thickness (" + analysis.note +
-                        "); blankflat develops surfaces and sheet-metal solids, so export "
-                        "the sheet's surface or pick its faces",
-                    ErrorCode::not_a_sheet);
-      }
-      const double t =
-          checked_thickness(name, static_cast<int>(s) + 1, analysis.thickness, options.thickness);
-      ++thicknesses[std::round(t * 1e6) / 1e6];
-      sheet.thickness = t;
-      const std::vector<TopoDS_Face> faces =
-          picked.empty() ? side_faces(analysis, options.side) : own;
-      const Development development =
-          develop_side(analysis, t, faces, options.side, options.k_factor, tag_of);
-      report(development, sheet.warnings);
-      sheet.bends.insert(sheet.bends.end(), development.bends.begin(), development.bends.end());
-      if (!picked.empty()) {
-        // Meshed with the other picked faces, sewn to them.
-        loose_development.charts.insert(loose_development.charts.end(), development.charts.begin(),
-                                        development.charts.end());
-        loose_development.strips.insert(loose_development.strips.end(), development.strips.begin(),
-                                        development.strips.end());
-        developed.insert(developed.end(), own.begin(), own.end());
-        continue;
-      }
-      std::vector<int> tags;
-      for (const TopoDS_Face& face : faces) tags.push_back(tag_of(face));
-      std::vector<int> skipped;
-      TriMesh part = weld_faces(faces, tags, file_number, refinement, &skipped, sheet.warnings);
-      open_creases(part, development.strips, t);
-      // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
-      // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
-      if (!faces.empty() && !analysis.side_a.empty() &&
-          faces.front().IsSame(analysis.side_a.front())) {
-        part.F.col(1).swap(part.F.col(2));
-      }
-      part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
-      skipped_total += static_cast<int>(skipped.size());
-      append_mesh(sheet.mesh, part);
-      sheet.faces_used += static_cast<int>(faces.size() - skipped.size());
-      ++sheet.solids;
+FaceChoice choose_faces(const TopoDS_Shape& shape, const Loading& at) {
+  FaceChoice choice;
+  for (const Body& body : bodies_of(shape)) {
+    if (body.kind == "solid") {
+      choice.solids.push_back(body.shape);
+      continue;
     }
-    if (thicknesses.size() > 1)
-      sheet.warnings.push_back(
-          "the sheet-metal solids differ in thickness; the last one is reported");
-    const bool solid_sheet = !thicknesses.empty();
-    if (!solid_sheet && options.k_factor.source != KFactorRule::Source::none) {
-      sheet.warnings.push_back(
-          "the K-factor changes nothing here: a surface develops as it is, bends at their own "
-          "radius; develop the sheet-metal solid to put each bend on its neutral layer");
+    for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next())
+      choice.loose.push_back(TopoDS::Face(ex.Current()));
+  }
+  const int count = at.all_faces.Extent();
+  for (const int i : at.options.faces) {
+    if (i < 0 || i >= count) {
+      throw Error(at.name + ": there is no face " + std::to_string(i) +
+                      "; the file has faces 0 to " + std::to_string(count - 1) +
+                      " (see blankflat info)",
+                  ErrorCode::bad_option);
     }
+  }
+  // Every face named is no choice at all: the part develops as without --faces.
+  const std::set<int> named(at.options.faces.begin(), at.options.faces.end());
+  if (!named.empty() && static_cast<int>(named.size()) < count) {
+    for (const int i : named) choice.picked.push_back(TopoDS::Face(at.all_faces.FindKey(i + 1)));
+    choice.loose = choice.picked;
+  }
+  return choice;
+}
 
-    if (!loose.empty()) {
-      std::vector<TopoDS_Face> surfaces;
-      for (const TopoDS_Face& face : loose) {
-        if (std::none_of(developed.begin(), developed.end(),
-                         [&](const TopoDS_Face& f) { return f.IsSame(face); })) {
-          surfaces.push_back(face);
-        }
+bool contains(const std::vector<TopoDS_Face>& faces, const TopoDS_Face& face) {
+  return std::any_of(faces.begin(), faces.end(),
+                     [&](const TopoDS_Face& f) { return f.IsSame(face); });
+}
+
+// The picked faces of `solid`, as oriented in it, each once.
+std::vector<TopoDS_Face> picked_in(const TopoDS_Shape& solid,
+                                   const std::vector<TopoDS_Face>& picked) {
+  std::vector<TopoDS_Face> own;
+  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(ex.Current());
+    if (contains(picked, face) && !contains(own, face)) own.push_back(face);
+  }
+  return own;
+}
+
+// Develops sheet-metal solid number `number` (1-based) on its neutral layer: meshes its chosen
+// side, or, when faces are picked, hands its charts to the picked faces' mesh.
+void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
+                   const std::vector<TopoDS_Face>& picked) {
+  const std::vector<TopoDS_Face> own =
+      picked.empty() ? std::vector<TopoDS_Face>{} : picked_in(solid, picked);
+  if (!picked.empty() && own.empty()) return;
+  mesh_shape(solid, at.deflection, at.options.angular_deflection);
+  const SheetSolid analysis = analyse_sheet_solid(solid);
+  if (!analysis.sheet) {
+    if (!picked.empty()) return;  // its faces are plain surfaces
+    throw Error(at.name + ": solid " + std::to_string(number) +
+                    " is not a sheet of constant thickness (" + analysis.note +
+                    "); blankflat develops surfaces and sheet-metal solids, so export "
+                    "the sheet's surface or pick its faces",
+                ErrorCode::not_a_sheet);
+  }
+  CadSheet& sheet = at.sheet;
+  const double t = checked_thickness(at.name, number, analysis.thickness, at.options.thickness);
+  ++at.thicknesses[std::round(t * 1e6) / 1e6];
+  sheet.thickness = t;
+  const std::vector<TopoDS_Face> faces =
+      picked.empty() ? side_faces(analysis, at.options.side) : own;
+  const Development development =
+      develop_side(analysis, t, faces, at.options.side, at.options.k_factor, at.tag_of);
+  report(development, sheet.warnings);
+  sheet.bends.insert(sheet.bends.end(), development.bends.begin(), development.bends.end());
+  if (!picked.empty()) {
+    // Meshed with the other picked faces, sewn to them.
+    Development& loose = at.loose_development;
+    loose.charts.insert(loose.charts.end(), development.charts.begin(), development.charts.end());
+    loose.strips.insert(loose.strips.end(), development.strips.begin(), development.strips.end());
+    at.developed.insert(at.developed.end(), own.begin(), own.end());
+    return;
+  }
+  std::vector<int> tags;
+  for (const TopoDS_Face& face : faces) tags.push_back(at.tag_of(face));
+  std::vector<int> skipped;
+  TriMesh part = weld_faces(faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);
+  open_creases(part, development.strips, t);
+  // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
+  // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
+  if (!faces.empty() && !analysis.side_a.empty() && faces.front().IsSame(analysis.side_a.front())) {
+    part.F.col(1).swap(part.F.col(2));
+  }
+  part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
+  at.skipped += static_cast<int>(skipped.size());
+  append_mesh(sheet.mesh, part);
+  sheet.faces_used += static_cast<int>(faces.size() - skipped.size());
+  ++sheet.solids;
+}
+
+// Refuses the faces whose surface folds back over itself, naming them.
+void refuse_folded(const std::vector<TopoDS_Face>& surfaces, const Loading& at) {
+  std::string folded;
+  int folds = 0;
+  for (const TopoDS_Face& face : surfaces) {
+    if (!surface_folds(face)) continue;
+    folded += (folds++ == 0 ? "" : ", ") + std::to_string(at.tag_of(face));
+  }
+  if (folds > 0) {
+    throw Error(at.name + ": the surface of face" + (folds > 1 ? "s " : " ") + folded +
+                    " folds back over itself (its normal turns right round between "
+                    "neighbouring points), so no blank of it is right; leave it out with "
+                    "--faces ('blankflat info' lists the faces), or repair it in the CAD "
+                    "system",
+                ErrorCode::folded);
+  }
+}
+
+// The loose faces sewn, with each sewn face's tag and each sewn edge's file number (two file
+// edges sewn into one: the lower number stands for both).
+struct Sewn {
+  TopoDS_Shape shape;
+  TopTools_DataMapOfShapeInteger tag_of, number_of;
+};
+
+Sewn sew(const std::vector<TopoDS_Face>& loose, const Loading& at) {
+  BRepBuilderAPI_Sewing sewing(at.options.sewing_tolerance);
+  for (const TopoDS_Face& face : loose) sewing.Add(face);
+  sewing.Perform();
+  Sewn sewn;
+  sewn.shape = sewing.SewedShape();
+  for (const TopoDS_Face& face : loose) {
+    sewn.tag_of.Bind(sewing.IsModified(face) ? sewing.Modified(face) : face, at.tag_of(face));
+    for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+      const TopoDS_Shape sewn_edge = sewing.IsModifiedSubShape(ex.Current())
+                                         ? sewing.ModifiedSubShape(ex.Current())
+                                         : ex.Current();
+      const int number = at.all_edges.FindIndex(ex.Current());
+      if (!sewn.number_of.IsBound(sewn_edge) || number < sewn.number_of.Find(sewn_edge)) {
+        sewn.number_of.Bind(sewn_edge, number);
       }
-      std::string folded;  // the faces whose surface folds back over itself
-      int folds = 0;
-      for (const TopoDS_Face& face : surfaces) {
-        if (!surface_folds(face)) continue;
-        folded += (folds++ == 0 ? "" : ", ") + std::to_string(tag_of(face));
-      }
-      if (folds > 0) {
-        throw Error(name + ": the surface of face" + (folds > 1 ? "s " : " ") + folded +
-                        " folds back over itself (its normal turns right round between "
-                        "neighbouring points), so no blank of it is right; leave it out with "
-                        "--faces ('blankflat info' lists the faces), or repair it in the CAD "
-                        "system",
-                    ErrorCode::folded);
-      }
-      const Development own = develop_surfaces(surfaces, tag_of);
-      loose_development.charts.insert(loose_development.charts.end(), own.charts.begin(),
-                                      own.charts.end());
-      BRepBuilderAPI_Sewing sewing(options.sewing_tolerance);
-      for (const TopoDS_Face& face : loose) sewing.Add(face);
-      sewing.Perform();
-      const TopoDS_Shape sewn = sewing.SewedShape();
-      TopTools_DataMapOfShapeInteger tag_of_sewn, number_of_sewn;
-      for (const TopoDS_Face& face : loose) {
-        tag_of_sewn.Bind(sewing.IsModified(face) ? sewing.Modified(face) : face, tag_of(face));
-        for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
-          const TopoDS_Shape sewn_edge = sewing.IsModifiedSubShape(ex.Current())
-                                             ? sewing.ModifiedSubShape(ex.Current())
-                                             : ex.Current();
-          // Two file edges sewn into one: the lower number stands for both.
-          const int number = all_edges.FindIndex(ex.Current());
-          if (!number_of_sewn.IsBound(sewn_edge) || number < number_of_sewn.Find(sewn_edge)) {
-            number_of_sewn.Bind(sewn_edge, number);
-          }
-        }
-      }
-      // Meshed in smooth pieces: each piece keeps its face's tag and its edges' numbers.
-      const SmoothPieces smooth = split_at_creases(sewn);
-      TopTools_DataMapOfShapeInteger number_of_piece, owner_of_piece;
-      for (TopTools_DataMapOfShapeInteger::Iterator it(number_of_sewn); it.More(); it.Next()) {
-        for (const TopoDS_Shape& piece : pieces_of(smooth, it.Key(), TopAbs_EDGE)) {
-          if (!number_of_piece.IsBound(piece) || it.Value() < number_of_piece.Find(piece))
-            number_of_piece.Bind(piece, it.Value());
-        }
-      }
-      const EdgeNumber sewn_number = [&number_of_piece](const TopoDS_Edge& edge) {
-        return number_of_piece.IsBound(edge) ? number_of_piece.Find(edge) : -1;
-      };
-      const TopTools_IndexedMapOfShape sewn_faces = face_map(sewn);
-      std::vector<int> tag_of_owner;  // by sewn face
-      for (int i = 1; i <= sewn_faces.Extent(); ++i) {
-        tag_of_owner.push_back(tag_of_sewn.IsBound(sewn_faces(i)) ? tag_of_sewn.Find(sewn_faces(i))
-                                                                  : kNoFaceTag);
-        for (const TopoDS_Shape& piece : pieces_of(smooth, sewn_faces(i), TopAbs_FACE)) {
-          if (!owner_of_piece.IsBound(piece)) owner_of_piece.Bind(piece, i - 1);
-        }
-      }
-      std::vector<TopoDS_Face> faces;
-      std::vector<int> tags, owner;  // owner: the sewn face a piece is of
-      TopTools_IndexedMapOfShape seen;
-      for (TopExp_Explorer ex(smooth.shape, TopAbs_FACE); ex.More(); ex.Next()) {
-        if (seen.Contains(ex.Current())) continue;
-        seen.Add(ex.Current());
-        faces.push_back(TopoDS::Face(ex.Current()));
-        owner.push_back(owner_of_piece.IsBound(ex.Current()) ? owner_of_piece.Find(ex.Current())
+    }
+  }
+  return sewn;
+}
+
+// The smooth pieces of the sewn faces, as weld_faces takes them: each keeps its face's tag and
+// its edges' numbers, and knows the sewn face it is of.
+struct Pieces {
+  SmoothPieces smooth;
+  std::vector<TopoDS_Face> faces;
+  std::vector<int> tags, owner;  // owner: the sewn face a piece is of, -1 when none
+  int sewn_faces = 0;
+  TopTools_DataMapOfShapeInteger number_of;  // edge pieces' file numbers
+};
+
+Pieces pieces_of_sewn(const Sewn& sewn) {
+  Pieces out;
+  out.smooth = split_at_creases(sewn.shape);
+  for (TopTools_DataMapOfShapeInteger::Iterator it(sewn.number_of); it.More(); it.Next()) {
+    for (const TopoDS_Shape& piece : pieces_of(out.smooth, it.Key(), TopAbs_EDGE)) {
+      if (!out.number_of.IsBound(piece) || it.Value() < out.number_of.Find(piece))
+        out.number_of.Bind(piece, it.Value());
+    }
+  }
+  const TopTools_IndexedMapOfShape sewn_faces = face_map(sewn.shape);
+  out.sewn_faces = sewn_faces.Extent();
+  std::vector<int> tag_of_owner;  // by sewn face
+  TopTools_DataMapOfShapeInteger owner_of_piece;
+  for (int i = 1; i <= sewn_faces.Extent(); ++i) {
+    tag_of_owner.push_back(sewn.tag_of.IsBound(sewn_faces(i)) ? sewn.tag_of.Find(sewn_faces(i))
+                                                              : kNoFaceTag);
+    for (const TopoDS_Shape& piece : pieces_of(out.smooth, sewn_faces(i), TopAbs_FACE)) {
+      if (!owner_of_piece.IsBound(piece)) owner_of_piece.Bind(piece, i - 1);
+    }
+  }
+  TopTools_IndexedMapOfShape seen;
+  for (TopExp_Explorer ex(out.smooth.shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    if (seen.Contains(ex.Current())) continue;
+    seen.Add(ex.Current());
+    out.faces.push_back(TopoDS::Face(ex.Current()));
+    out.owner.push_back(owner_of_piece.IsBound(ex.Current()) ? owner_of_piece.Find(ex.Current())
                                                              : -1);
-        tags.push_back(owner.back() >= 0 ? tag_of_owner[owner.back()] : kNoFaceTag);
-      }
-      mesh_shape(smooth.shape, deflection, options.angular_deflection);
-      std::vector<int> skipped;
-      TriMesh part = weld_faces(faces, tags, sewn_number, refinement, &skipped, sheet.warnings);
-      // Counted by sewn faces: one is left out when none of its pieces has triangles.
-      std::vector<char> piece_meshed(faces.size(), 1);
-      for (const int i : skipped) piece_meshed[static_cast<size_t>(i)] = 0;
-      std::set<int> meshed;
-      for (size_t i = 0; i < faces.size(); ++i) {
-        if (piece_meshed[i]) meshed.insert(owner[i]);
-      }
-      open_creases(part, loose_development.strips, sheet.thickness);
-      part.charts.insert(part.charts.end(), loose_development.charts.begin(),
-                         loose_development.charts.end());
-      meshed.erase(-1);
-      skipped_total += static_cast<int>(tag_of_owner.size() - meshed.size());
-      append_mesh(sheet.mesh, part);
-      sheet.faces_used += static_cast<int>(meshed.size());
-    }
-    if (skipped_total > 0) {
-      sheet.warnings.push_back(plural(skipped_total, "face") +
-                               " could not be tessellated (invalid geometry) and were left out");
-    }
-  });
+    out.tags.push_back(out.owner.back() >= 0 ? tag_of_owner[out.owner.back()] : kNoFaceTag);
+  }
+  return out;
+}
 
+// Meshes the loose (or picked) faces as one sewn surface, split into smooth pieces.
+void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
+  std::vector<TopoDS_Face> surfaces;
+  for (const TopoDS_Face& face : loose) {
+    if (!contains(at.developed, face)) surfaces.push_back(face);
+  }
+  refuse_folded(surfaces, at);
+  const Development own = develop_surfaces(surfaces, at.tag_of);
+  Development& development = at.loose_development;
+  development.charts.insert(development.charts.end(), own.charts.begin(), own.charts.end());
+  const Pieces pieces = pieces_of_sewn(sew(loose, at));
+  const EdgeNumber number_of = [&pieces](const TopoDS_Edge& edge) {
+    return pieces.number_of.IsBound(edge) ? pieces.number_of.Find(edge) : -1;
+  };
+  mesh_shape(pieces.smooth.shape, at.deflection, at.options.angular_deflection);
+  CadSheet& sheet = at.sheet;
+  std::vector<int> skipped;
+  TriMesh part =
+      weld_faces(pieces.faces, pieces.tags, number_of, at.refinement, &skipped, sheet.warnings);
+  // Counted by sewn faces: one is left out when none of its pieces has triangles.
+  std::vector<char> piece_meshed(pieces.faces.size(), 1);
+  for (const int i : skipped) piece_meshed[static_cast<size_t>(i)] = 0;
+  std::set<int> meshed;
+  for (size_t i = 0; i < pieces.faces.size(); ++i) {
+    if (piece_meshed[i]) meshed.insert(pieces.owner[i]);
+  }
+  open_creases(part, development.strips, sheet.thickness);
+  part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
+  meshed.erase(-1);
+  at.skipped += pieces.sewn_faces - static_cast<int>(meshed.size());
+  append_mesh(sheet.mesh, part);
+  sheet.faces_used += static_cast<int>(meshed.size());
+}
+
+// Builds the sheet mesh of the shape read: sheet-metal solids developed, loose or picked faces
+// sewn and meshed.
+void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const CadOptions& options,
+                      CadSheet& sheet) {
+  const TopTools_IndexedMapOfShape all_faces = face_map(shape);
+  TopTools_IndexedMapOfShape all_edges;
+  TopExp::MapShapes(shape, TopAbs_EDGE, all_edges);
+  Loading at{
+      .name = name,
+      .options = options,
+      .all_faces = all_faces,
+      .all_edges = all_edges,
+      .tag_of = [&all_faces](const TopoDS_Face& face) { return all_faces.FindIndex(face) - 1; },
+      .file_number =
+          [&all_edges](const TopoDS_Edge& edge) {
+            const int index = all_edges.FindIndex(edge);
+            return index > 0 ? index : -1;
+          },
+      .sheet = sheet};
+  sheet.cad_faces = all_faces.Extent();
+  const FaceChoice choice = choose_faces(shape, at);
+  const double size =
+      choice.picked.empty() ? size_of(choice.loose, choice.solids) : size_of(choice.picked, {});
+  at.deflection = std::max(options.chordal_deflection, options.relative_deflection * size);
+  sheet.chordal_deflection = at.deflection;
+  sheet.max_edge_length =
+      options.max_edge_length == 0.0 ? size / 40.0 : std::max(options.max_edge_length, 0.0);
+  at.refinement = {sheet.max_edge_length, at.deflection, options.angular_deflection};
+  for (size_t s = 0; s < choice.solids.size(); ++s)
+    develop_solid(at, choice.solids[s], static_cast<int>(s) + 1, choice.picked);
+  if (at.thicknesses.size() > 1)
+    sheet.warnings.push_back(
+        "the sheet-metal solids differ in thickness; the last one is reported");
+  if (at.thicknesses.empty() && options.k_factor.source != KFactorRule::Source::none) {
+    sheet.warnings.push_back(
+        "the K-factor changes nothing here: a surface develops as it is, bends at their own "
+        "radius; develop the sheet-metal solid to put each bend on its neutral layer");
+  }
+  if (!choice.loose.empty()) mesh_loose_faces(at, choice.loose);
+  if (at.skipped > 0) {
+    sheet.warnings.push_back(plural(at.skipped, "face") +
+                             " could not be tessellated (invalid geometry) and were left out");
+  }
+}
+
+// The checks and clean-up of the whole sheet mesh once every part of it is in.
+void finish_sheet(const std::string& name, CadSheet& sheet) {
   if (sheet.mesh.triangle_count() == 0) {
     throw Error(name +
                     ": none of its faces could be tessellated (invalid or degenerate surfaces); "
@@ -350,6 +412,24 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
         "the sheet is not orientable (a Moebius-like band); triangle orientation is not "
         "consistent");
   remove_unused_vertices(sheet.mesh);
+}
+
+}  // namespace
+
+CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
+  check_options(options);
+  OcctSession session(options.verbose);
+  const auto started = std::chrono::steady_clock::now();
+  ReadShape read = read_shape(path);
+  const auto was_read = std::chrono::steady_clock::now();
+  const std::string name = path.string();
+  CadSheet sheet;
+  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
+  sheet.warnings = read.warnings;
+  sheet.thickness = options.thickness;
+  guarded(path, "building the sheet mesh",
+          [&] { build_sheet_mesh(read.shape, name, options, sheet); });
+  finish_sheet(name, sheet);
   sheet.tessellate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - was_read).count();
   return sheet;
