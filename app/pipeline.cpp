@@ -132,20 +132,10 @@ bool is_mesh_file(const fs::path& path) {
 
 namespace {
 
-// Every stage after reading, on the part as read.
-json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& outdir,
-                  const PartOptions& options, const std::function<void(const std::string&)>& tell) {
-  using Clock = std::chrono::steady_clock;
-  const auto seconds_since = [](Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  };
-  tell("preparing sheets");
-  auto started = Clock::now();
-  SheetReport sheet_report;
-  const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, options.sheet, &sheet_report);
-  const double prepare_seconds = seconds_since(started);
-  started = Clock::now();
-
+// Flattens every sheet and gathers them into one mesh with one result.
+FlatPart flatten_sheets(const std::vector<Sheet>& sheets, const LoadedPart& loaded,
+                        const PartOptions& options,
+                        const std::function<void(const std::string&)>& tell) {
   FlatPart flat;
   flat.result.converged = true;
   FlattenOptions flatten_options = options.flatten;
@@ -160,58 +150,42 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     flat.result.initial_seconds += result.initial_seconds;
     flat.result.fem_seconds += result.fem_seconds;
   }
-
-  const double flatten_seconds = seconds_since(started);
-  started = Clock::now();
-  tell("writing the blank");
   flat.mesh.charts = loaded.mesh.charts;  // face tags are the part's, in every sheet
-  flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
-  std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
-  locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
-  flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
-  const Distortion& strain = flat.result.distortion;
-  if (options.max_strain_percent > 0 &&
-      !(strain.strain_rms_percent <= options.max_strain_percent)) {
-    const std::string figures = fmt::format(
-        "the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond "
-        "--max-strain {:g} %: ",
-        strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent);
-    // A folded tessellation, not the surface, may be what cannot lie flat.
-    if (loaded.folded_points > 0) {
-      throw Error(
-          figures +
-              fmt::format(
-                  "the surface's tessellation folds over itself at {} points, so no blank of it is "
-                  "right; try another --deflection or --max-edge, or repair the surface in the CAD "
-                  "system (its parameter lines may cross)",
-                  loaded.folded_points),
-          ErrorCode::not_credible);
-    }
-    throw Error(figures +
-                    "this surface does not lie flat, so no blank of it is right; develop a smaller "
-                    "region with "
-                    "--faces, or raise --max-strain if the material can take it",
-                ErrorCode::not_credible);
-  }
-  ReportInfo info{.input = input.string(),
-                  .warnings = loaded.warnings,
-                  .tolerance = options.contours.tolerance,
-                  .bends = loaded.bends,
-                  .thickness = loaded.thickness,
-                  .density = options.density};
-  json report = make_report(flat.mesh, flat.result, blanks, info);
-  report["options_fingerprint"] = options.options_fingerprint;
-  report["sheet"] = {
-      {"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
-      {"sheets", sheet_report.sheets},
-      {"holes", sheet_report.holes},
-      {"seams", sheet_report.seams},
-      {"gaps_closed", sheet_report.gaps_closed},
-      {"stitched_vertices", sheet_report.stitched_vertices},
-      {"degenerate_triangles", sheet_report.degenerate_triangles}};
-  report["settings"] = settings_json(options, loaded);
-  report["sketch"] = sketch_json(sketch_blanks(blanks));
+  return flat;
+}
 
+// The credibility gate: refuses a flat pattern strained beyond --max-strain.
+void check_credible(const Distortion& strain, const LoadedPart& loaded,
+                    const PartOptions& options) {
+  if (!(options.max_strain_percent > 0) || strain.strain_rms_percent <= options.max_strain_percent)
+    return;
+  const std::string figures = fmt::format(
+      "the flat pattern strains the sheet by {:.1f} % rms (worst {:.1f} %), beyond "
+      "--max-strain {:g} %: ",
+      strain.strain_rms_percent, strain.strain_max_percent, options.max_strain_percent);
+  // A folded tessellation, not the surface, may be what cannot lie flat.
+  if (loaded.folded_points > 0) {
+    throw Error(
+        figures +
+            fmt::format(
+                "the surface's tessellation folds over itself at {} points, so no blank of it is "
+                "right; try another --deflection or --max-edge, or repair the surface in the CAD "
+                "system (its parameter lines may cross)",
+                loaded.folded_points),
+        ErrorCode::not_credible);
+  }
+  throw Error(figures +
+                  "this surface does not lie flat, so no blank of it is right; develop a smaller "
+                  "region with "
+                  "--faces, or raise --max-strain if the material can take it",
+              ErrorCode::not_credible);
+}
+
+// Writes the part's files into outdir, the report last: its presence tells a batch rerun
+// that the part is complete. A failure removes what was written, so no partial set is left.
+void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPart& loaded,
+                   const FlatPart& flat, const std::vector<Blank>& blanks, json& report,
+                   const PartOptions& options, const std::function<double()>& export_seconds) {
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec)
@@ -248,19 +222,64 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
       write_flat_obj(as(files.flat_obj, ".flat.obj"), flat.mesh, flat.result.uv);
       write_flat_ply(as(files.flat_ply, ".flat.ply"), flat.mesh, flat.result.uv);
     }
-    // The report goes last: its presence tells a batch rerun that the part is complete.
-    report["timings"] = {{"read_seconds", loaded.read_seconds},
-                         {"tessellate_seconds", loaded.tessellate_seconds},
-                         {"prepare_seconds", prepare_seconds},
-                         {"flatten_seconds", flatten_seconds},
-                         {"export_seconds", seconds_since(started)}};
+    report["timings"]["export_seconds"] = export_seconds();
     files.json = stem + ".json";
     if (options.html_page) write_part_page(out(".html"), report, files);
     write_report(out(".json"), report);
   } catch (...) {
-    for (const fs::path& path : written) fs::remove(path, ec);  // no partial set of outputs
+    for (const fs::path& path : written) fs::remove(path, ec);
     throw;
   }
+}
+
+// Every stage after reading, on the part as read.
+json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& outdir,
+                  const PartOptions& options, const std::function<void(const std::string&)>& tell) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  tell("preparing sheets");
+  auto started = Clock::now();
+  SheetReport sheet_report;
+  const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, options.sheet, &sheet_report);
+  const double prepare_seconds = seconds_since(started);
+  started = Clock::now();
+  FlatPart flat = flatten_sheets(sheets, loaded, options, tell);
+  const double flatten_seconds = seconds_since(started);
+
+  started = Clock::now();
+  tell("writing the blank");
+  flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
+  std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
+  flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
+  check_credible(flat.result.distortion, loaded, options);
+  ReportInfo info{.input = input.string(),
+                  .warnings = loaded.warnings,
+                  .tolerance = options.contours.tolerance,
+                  .bends = loaded.bends,
+                  .thickness = loaded.thickness,
+                  .density = options.density};
+  json report = make_report(flat.mesh, flat.result, blanks, info);
+  report["options_fingerprint"] = options.options_fingerprint;
+  report["sheet"] = {
+      {"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
+      {"sheets", sheet_report.sheets},
+      {"holes", sheet_report.holes},
+      {"seams", sheet_report.seams},
+      {"gaps_closed", sheet_report.gaps_closed},
+      {"stitched_vertices", sheet_report.stitched_vertices},
+      {"degenerate_triangles", sheet_report.degenerate_triangles}};
+  report["settings"] = settings_json(options, loaded);
+  report["sketch"] = sketch_json(sketch_blanks(blanks));
+  report["timings"] = {{"read_seconds", loaded.read_seconds},
+                       {"tessellate_seconds", loaded.tessellate_seconds},
+                       {"prepare_seconds", prepare_seconds},
+                       {"flatten_seconds", flatten_seconds},
+                       {"export_seconds", 0.0}};
+  write_outputs(input, outdir, loaded, flat, blanks, report, options,
+                [&] { return seconds_since(started); });
   return report;
 }
 
