@@ -12,7 +12,7 @@
 
 namespace blankflat::flatten_detail {
 
-Layout convex_layout(const TriMesh& mesh, const Sheet& s, bool cholmod) {
+Layout convex_layout(const TriMesh& mesh, const ElementMesh& s, bool cholmod) {
   std::vector<int> index(mesh.vertex_count(), -1);
   for (int i = 0; i < s.n(); ++i) index[s.original[i]] = i;
   const auto loops = boundary_loops(mesh);

@@ -6,7 +6,7 @@
 
 namespace blankflat::flatten_detail {
 
-Elements make_elements(const Sheet& s) {
+Elements make_elements(const ElementMesh& s) {
   Elements el;
   el.grad.resize(s.m());
   el.volume.resize(s.m());
@@ -28,7 +28,7 @@ Elements make_elements(const Sheet& s) {
   return el;
 }
 
-double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames,
+double internal_forces(const ElementMesh& s, Elements& el, const Material& mat, bool edge_frames,
                        const Layout& X, Layout& f) {
   const int m = s.m(), n = s.n();
   const double* x = X.data();
@@ -78,7 +78,8 @@ double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool e
   return energy;
 }
 
-void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat, Pattern& pattern) {
+void assemble_stiffness(const ElementMesh& s, const Elements& el, const Material& mat,
+                        Pattern& pattern) {
   pattern.clear();
   Block6 k;
   for (int t = 0; t < s.m(); ++t) {
@@ -100,7 +101,7 @@ void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat,
   }
 }
 
-double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit) {
+double safe_step(const ElementMesh& s, const Layout& X, const Layout& D, double limit) {
   double step = limit;
   for (int t = 0; t < s.m(); ++t) {
     const auto& f = s.F[t];
@@ -127,7 +128,7 @@ double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit)
   return step;
 }
 
-int flipped(const Sheet& s, const Layout& X) {
+int flipped(const ElementMesh& s, const Layout& X) {
   int count = 0;
   for (const auto& f : s.F)
     if (cross2(X.row(f[1]) - X.row(f[0]), X.row(f[2]) - X.row(f[0])) <= 0) ++count;

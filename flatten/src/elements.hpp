@@ -27,27 +27,28 @@ struct Elements {
 
 /// Shape-function gradients, weights and the vertex-to-corner incidence of the sheet's
 /// current rest shapes; the per-step fields sized, unset.
-Elements make_elements(const Sheet& s);
+Elements make_elements(const ElementMesh& s);
 
 /// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
 /// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
 /// paper does; otherwise the best-fit rotation (polar decomposition of the deformation gradient).
 /// Element stresses first, then a gather per vertex: no scattered writes, so either loop can
 /// be split across threads without changing the result.
-double internal_forces(const Sheet& s, Elements& el, const Material& mat, bool edge_frames,
+double internal_forces(const ElementMesh& s, Elements& el, const Material& mat, bool edge_frames,
                        const Layout& X, Layout& f);
 
 /// Global stiffness of eq. 16: element stiffness B^T D B h A (eq. 10) in each element's
 /// co-rotated frame. For an isotropic material that is the stiffness built from the rotated
 /// gradients, so no explicit T^T k T product is needed.
-void assemble_stiffness(const Sheet& s, const Elements& el, const Material& mat, Pattern& pattern);
+void assemble_stiffness(const ElementMesh& s, const Elements& el, const Material& mat,
+                        Pattern& pattern);
 
 /// Largest step in (0, limit] along D that keeps every counter-clockwise triangle
 /// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
-double safe_step(const Sheet& s, const Layout& X, const Layout& D, double limit);
+double safe_step(const ElementMesh& s, const Layout& X, const Layout& D, double limit);
 
 /// Number of triangles of X that are clockwise or collapsed.
-int flipped(const Sheet& s, const Layout& X);
+int flipped(const ElementMesh& s, const Layout& X);
 
 /// Interleaved degrees of freedom (x0 y0 x1 y1 ...) of the paper's 2n x 2n system, to and
 /// from a layout.

@@ -26,6 +26,7 @@ namespace {
 using flatten_detail::check_options;
 using flatten_detail::Complex;
 using flatten_detail::convex_layout;
+using flatten_detail::ElementMesh;
 using flatten_detail::Elements;
 using flatten_detail::factorize_metric;
 using flatten_detail::far_pair;
@@ -39,7 +40,6 @@ using flatten_detail::newton_release;
 using flatten_detail::prepare;
 using flatten_detail::Release;
 using flatten_detail::ReleaseSettings;
-using flatten_detail::Sheet;
 using flatten_detail::VertexPattern;
 using numerics::Solves;
 using numerics::SpdSolver;
@@ -53,7 +53,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   check_options(options);
   const auto t0 = std::chrono::steady_clock::now();
-  Sheet s = prepare(mesh, options);
+  ElementMesh s = prepare(mesh, options);
   const bool paper = options.method == FlattenMethod::paper;
   const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
   const double d = E * h / (1.0 - nu * nu);

@@ -16,7 +16,7 @@ namespace {
 
 /// A patch of triangles around the vertex nearest the centroid, unfolded across its edges so
 /// that every patch triangle keeps its 3D shape: each added triangle brings one new vertex.
-std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
+std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const ElementMesh& s) {
   const Eigen::RowVector3d centre = s.V.colwise().mean();
   int seed = 0;
   (s.V.rowwise() - centre).rowwise().squaredNorm().minCoeff(&seed);
@@ -71,7 +71,7 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const Sheet& s) {
 /// previous p3), p1p3 - lambda R(alpha) p1p2 = 0 with the rest shape's angle alpha and length
 /// ratio lambda (eq. 1, 3; the paper's 3D triangle, or its chart's exact shape). In complex
 /// positions that residual is z3 - z1 - w (z2 - z1) with w = lambda e^(i alpha).
-Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
+Eigen::Matrix3cd intrinsic_block(const ElementMesh& s, int t) {
   Eigen::Matrix3cd k = Eigen::Matrix3cd::Zero();
   const detail::LocalTriangle& r = s.ref[t];
   const Eigen::Vector2d q[3] = {{0.0, 0.0}, {r.a, 0.0}, {r.b, r.c}};  // counter-clockwise
@@ -88,7 +88,7 @@ Eigen::Matrix3cd intrinsic_block(const Sheet& s, int t) {
   return k;
 }
 
-double real_area_ratio(const Sheet& s, const Layout& X) {
+double real_area_ratio(const ElementMesh& s, const Layout& X) {
   double a3 = 0.0, a2 = 0.0;
   for (int t = 0; t < s.m(); ++t) {
     if (!s.real[t]) continue;
@@ -101,7 +101,7 @@ double real_area_ratio(const Sheet& s, const Layout& X) {
 
 }  // namespace
 
-std::pair<int, int> far_pair(const Sheet& s) {
+std::pair<int, int> far_pair(const ElementMesh& s) {
   const Eigen::RowVector3d centre = s.V.colwise().mean();
   int a = 0, b = 0;
   (s.V.rowwise() - centre).rowwise().squaredNorm().maxCoeff(&a);
@@ -109,15 +109,15 @@ std::pair<int, int> far_pair(const Sheet& s) {
   return {a, b};
 }
 
-void scale_to_area(const Sheet& s, Layout& X) {
+void scale_to_area(const ElementMesh& s, Layout& X) {
   const double ratio = real_area_ratio(s, X);
   if (!(ratio > 0) || !std::isfinite(ratio)) return;  // a degenerate start; the FEM sorts it out
   const Eigen::RowVector2d c = X.colwise().mean();
   X = ((X.rowwise() - c) * std::sqrt(ratio)).rowwise() + c;
 }
 
-Layout initial_graph(const Sheet& s, VertexPattern<Complex>& pattern, SpdSolver<Complex>& solver,
-                     InitialConstraint constraint) {
+Layout initial_graph(const ElementMesh& s, VertexPattern<Complex>& pattern,
+                     SpdSolver<Complex>& solver, InitialConstraint constraint) {
   pattern.clear();
   for (int t = 0; t < s.m(); ++t) pattern.add_element(t, s.F[t], intrinsic_block(s, t));
 

@@ -11,7 +11,7 @@ namespace blankflat::flatten_detail {
 using numerics::Solves;
 using numerics::SpdSolver;
 
-std::unique_ptr<SpdSolver<double>> factorize_metric(const Sheet& s, const Elements& el,
+std::unique_ptr<SpdSolver<double>> factorize_metric(const ElementMesh& s, const Elements& el,
                                                     const Material& mat, int anchor, bool cholmod) {
   VertexPattern<double> pattern(s);
   const double half_modulus = 0.25 * (mat.d11 + mat.d33);
@@ -26,7 +26,7 @@ std::unique_ptr<SpdSolver<double>> factorize_metric(const Sheet& s, const Elemen
   return solver;
 }
 
-Release lbfgs_release(const Sheet& s, Elements& el, const SpdSolver<double>& metric,
+Release lbfgs_release(const ElementMesh& s, Elements& el, const SpdSolver<double>& metric,
                       const Material& mat, const ReleaseSettings& set, Layout& X,
                       FlatResult& result) {
   Monitor monitor(s, set, result);

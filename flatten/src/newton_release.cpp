@@ -8,7 +8,7 @@ namespace blankflat::flatten_detail {
 using numerics::Solves;
 using numerics::SpdSolver;
 
-Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat,
+Release newton_release(const ElementMesh& s, Elements& el, bool cholmod, const Material& mat,
                        const ReleaseSettings& set, Layout& X, FlatResult& result) {
   Pattern pattern(s);
   SpdSolver<double> solver(cholmod, Solves::one);

@@ -24,7 +24,7 @@ struct Pattern {
   SpMat matrix;
   const Edges& edges;
 
-  explicit Pattern(const Sheet& s) : edges(s.edges) {
+  explicit Pattern(const ElementMesh& s) : edges(s.edges) {
     const int n = s.n();
     const auto& start = edges.start;
     matrix.resize(2 * n, 2 * n);
@@ -99,7 +99,7 @@ struct VertexPattern {
   // per triangle: value index of corner pairs (0,1),(1,2),(2,0)
   std::vector<std::array<int, 3>> slot;
 
-  explicit VertexPattern(const Sheet& s)
+  explicit VertexPattern(const ElementMesh& s)
       : matrix(numerics::lower_pattern<Scalar>(s.edges.graph())) {
     const Edges& e = s.edges;
     const int* outer = matrix.outerIndexPtr();

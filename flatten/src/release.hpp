@@ -34,7 +34,7 @@ struct ReleaseSettings {
 /// Bookkeeping shared by both releases: the eq. 17/18 norms, history, progress, criteria.
 class Monitor {
  public:
-  Monitor(const Sheet& s, const ReleaseSettings& set, FlatResult& result)
+  Monitor(const ElementMesh& s, const ReleaseSettings& set, FlatResult& result)
       : n_(s.n()), set_(set), result_(result) {}
   double norm(const Layout& v) const { return v.norm() / n_; }
   bool balanced(const Layout& f) const { return norm(f) < set_.force_tolerance; }
@@ -61,7 +61,7 @@ class Monitor {
 /// edge-aligned frames, refactorized every step, relaxed by omega (shortened only where a full
 /// step would flip a triangle).
 /// `cholmod` asks for CHOLMOD. Ends early, unconverged, when a step cannot be solved.
-Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Material& mat,
+Release newton_release(const ElementMesh& s, Elements& el, bool cholmod, const Material& mat,
                        const ReleaseSettings& set, Layout& X, FlatResult& result);
 
 /// The metric of blankflat's release: the stiffness of one displacement component averaged over
@@ -73,7 +73,8 @@ Release newton_release(const Sheet& s, Elements& el, bool cholmod, const Materia
 /// of 32 iterations on the 30k-triangle fender, 19 instead of 25 on the 250k floor, at the same
 /// tolerance. It depends on the 3D sheet only, so it is factorized once, and can be while the
 /// initial graph is solved. Null when it is not positive definite.
-std::unique_ptr<numerics::SpdSolver<double>> factorize_metric(const Sheet& s, const Elements& el,
+std::unique_ptr<numerics::SpdSolver<double>> factorize_metric(const ElementMesh& s,
+                                                              const Elements& el,
                                                               const Material& mat, int anchor,
                                                               bool cholmod);
 
@@ -84,7 +85,7 @@ std::unique_ptr<numerics::SpdSolver<double>> factorize_metric(const Sheet& s, co
 /// dependence of the stiffness and the coupling of x and y), L-BFGS learns. Steps are cut back
 /// until the energy decreases (Armijo) and never flip a triangle.
 /// Ends early, unconverged, when no descent is left or the metric cannot be solved.
-Release lbfgs_release(const Sheet& s, Elements& el, const numerics::SpdSolver<double>& metric,
+Release lbfgs_release(const ElementMesh& s, Elements& el, const numerics::SpdSolver<double>& metric,
                       const Material& mat, const ReleaseSettings& set, Layout& X,
                       FlatResult& result);
 

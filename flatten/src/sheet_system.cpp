@@ -94,7 +94,7 @@ void check_options(const FlattenOptions& o) {
   if (o.max_iterations < 0) fail("the iteration cap must not be negative");
 }
 
-Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
+ElementMesh prepare(const TriMesh& mesh, const FlattenOptions& o) {
   const int nv = mesh.vertex_count(), nf = mesh.triangle_count();
   if (nv == 0 || nf == 0)
     throw Error("flatten: the mesh is empty; give a sheet with at least one triangle",
@@ -117,7 +117,7 @@ Sheet prepare(const TriMesh& mesh, const FlattenOptions& o) {
     throw Error("flatten: a triangle refers to a vertex that does not exist; the mesh is corrupt",
                 ErrorCode::bad_mesh);
 
-  Sheet s;
+  ElementMesh s;
   std::vector<int> index(nv, -1);
   for (int t = 0; t < nf; ++t)
     for (int k = 0; k < 3; ++k)

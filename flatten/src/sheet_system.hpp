@@ -1,6 +1,6 @@
 #pragma once
-// The sheet as the solver sees it (Sheet, with its Edges), built and checked by prepare(); and
-// the types every stage of the flattening shares.
+// The sheet as the solver sees it (ElementMesh, with its Edges), built and checked by prepare();
+// and the types every stage of the flattening shares.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -34,9 +34,9 @@ struct Edges {
   numerics::UpperGraph graph() const { return {start, larger}; }
 };
 
-/// Only vertices that some triangle uses, numbered in a fill-reducing order, with its edges and
-/// element geometry.
-struct Sheet {
+/// The sheet as the solver sees it (not sheet/'s Sheet): only vertices that some triangle
+/// uses, numbered in a fill-reducing order, with its edges and element geometry.
+struct ElementMesh {
   Eigen::Matrix<double, Eigen::Dynamic, 3> V;
   std::vector<std::array<int, 3>> F;
   std::vector<double> weight;  // 1 for real triangles, filler_stiffness for filler ones
@@ -55,6 +55,6 @@ void check_options(const FlattenOptions& o);
 /// The sheet of `mesh`, its vertices renumbered by numerics::elimination_order. Throws Error
 /// when the mesh is empty, corrupt, not finite, in more than one piece, closed, all filler or
 /// has a degenerate triangle.
-Sheet prepare(const TriMesh& mesh, const FlattenOptions& o);
+ElementMesh prepare(const TriMesh& mesh, const FlattenOptions& o);
 
 }  // namespace blankflat::flatten_detail
