@@ -238,11 +238,10 @@ TriMesh read_stl_binary(const std::filesystem::path& file, std::string_view data
 TriMesh read_ply(const std::filesystem::path& file, std::string_view data, bool binary);
 
 /// The writers; `uv` (a row per vertex, or null) is written by OBJ and PLY only.
-void write_obj(Out& o, const TriMesh& m, const Eigen::Matrix<double, Eigen::Dynamic, 2>* uv);
+void write_obj(Out& o, const TriMesh& m, const VertexUV* uv);
 void write_off(Out& o, const TriMesh& m);
 void write_stl_ascii(Out& o, const TriMesh& m);
 void write_stl_binary(Out& o, const TriMesh& m);
-void write_ply(Out& o, const TriMesh& m, bool binary,
-               const Eigen::Matrix<double, Eigen::Dynamic, 2>* uv);
+void write_ply(Out& o, const TriMesh& m, bool binary, const VertexUV* uv);
 
 }  // namespace blankflat::mesh_io

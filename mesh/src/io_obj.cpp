@@ -36,7 +36,7 @@ TriMesh read_obj(const fs::path& file, std::string_view data) {
   return b.finish(file);
 }
 
-void write_obj(Out& o, const TriMesh& m, const Eigen::Matrix<double, Eigen::Dynamic, 2>* uv) {
+void write_obj(Out& o, const TriMesh& m, const VertexUV* uv) {
   o << "# blankflat mesh: " << m.vertex_count() << " vertices, " << m.triangle_count()
     << " triangles" << (uv != nullptr ? "; vt = flat position, mm" : "") << "\n";
   for (int i = 0; i < m.vertex_count(); ++i) {

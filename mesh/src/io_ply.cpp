@@ -273,8 +273,7 @@ TriMesh read_ply(const fs::path& file, std::string_view data, bool binary) {
   return b.finish(file);
 }
 
-void write_ply(Out& o, const TriMesh& m, bool binary,
-               const Eigen::Matrix<double, Eigen::Dynamic, 2>* uv) {
+void write_ply(Out& o, const TriMesh& m, bool binary, const VertexUV* uv) {
   const bool tags = has_tags(m);
   o << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\n"
     << "comment written by blankflat, units mm\n"

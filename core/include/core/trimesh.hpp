@@ -82,6 +82,10 @@ struct TriMesh {
   int triangle_count() const { return static_cast<int>(F.rows()); }
 };
 
+/// Flat positions of a mesh's vertices, one (u, v) row per vertex, in mm: what a flattening
+/// gives and export draws.
+using VertexUV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+
 /// Appends `part` to `mesh`: its vertex, triangle and curve indices shifted past mesh's, its
 /// tags, curves, edge tags and charts kept.
 void append_mesh(TriMesh& mesh, const TriMesh& part);

@@ -14,7 +14,7 @@ namespace blankflat {
 
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+using UV = VertexUV;
 
 namespace {
 

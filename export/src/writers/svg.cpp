@@ -19,7 +19,7 @@
 namespace blankflat {
 
 using Eigen::Vector2d;
-using UV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
+using UV = VertexUV;
 
 namespace {
 

@@ -54,9 +54,6 @@ struct WriteMeshOptions {
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh,
                 const WriteMeshOptions& options = {});
 
-/// Flat positions, one (u, v) row per vertex, in mm.
-using VertexUV = Eigen::Matrix<double, Eigen::Dynamic, 2>;
-
 /// write_mesh() with a flat position per vertex: OBJ writes it as texture coordinates (`vt`,
 /// faces `f v/vt` with the same index for both), PLY as the vertex properties `u` and `v`.
 /// Throws Error as write_mesh() does, and when uv does not have a row per vertex or the format
