@@ -185,7 +185,8 @@ void check_credible(const Distortion& strain, const LoadedPart& loaded,
 // that the part is complete. A failure removes what was written, so no partial set is left.
 void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPart& loaded,
                    const FlatPart& flat, const std::vector<Blank>& blanks, json& report,
-                   const PartOptions& options, const std::function<double()>& export_seconds) {
+                   const PartOptions& options,
+                   std::chrono::steady_clock::time_point export_started) {
   std::error_code ec;
   fs::create_directories(outdir, ec);
   if (ec)
@@ -222,7 +223,8 @@ void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPa
       write_flat_obj(as(files.flat_obj, ".flat.obj"), flat.mesh, flat.result.uv);
       write_flat_ply(as(files.flat_ply, ".flat.ply"), flat.mesh, flat.result.uv);
     }
-    report["timings"]["export_seconds"] = export_seconds();
+    report["timings"]["export_seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - export_started).count();
     files.json = stem + ".json";
     if (options.html_page) write_part_page(out(".html"), report, files);
     write_report(out(".json"), report);
@@ -277,9 +279,8 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
                        {"tessellate_seconds", loaded.tessellate_seconds},
                        {"prepare_seconds", prepare_seconds},
                        {"flatten_seconds", flatten_seconds},
-                       {"export_seconds", 0.0}};
-  write_outputs(input, outdir, loaded, flat, blanks, report, options,
-                [&] { return seconds_since(started); });
+                       {"export_seconds", 0.0}};  // set as the files are written
+  write_outputs(input, outdir, loaded, flat, blanks, report, options, started);
   return report;
 }
 
