@@ -4,6 +4,8 @@
 #include <zlib.h>
 
 #include <array>
+// The event listener below needs Catch2's reporter interfaces.
+#define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -54,8 +56,43 @@ std::optional<fs::path> crash_data_dir() {
 
 fs::path samples_dir() { return fs::path(BLANKFLAT_SOURCE_DIR) / "samples"; }
 
+namespace {
+
+// This process's own folder under the system's temporary folder, made by mkdtemp so that no
+// other process (another test case, another suite on the same machine) can share it; empty
+// until the first scratch_dir of a test case.
+fs::path& process_scratch_root() {
+  static fs::path root;
+  return root;
+}
+
+// Removes the test case's scratch folders when it ends, passed or failed, so that nothing of
+// one test case is seen by the next one in the same process.
+struct ScratchCleaner : Catch::TestEventListenerBase {
+  using TestEventListenerBase::TestEventListenerBase;
+  void testCaseEnded(const Catch::TestCaseStats& stats) override {
+    fs::path& root = process_scratch_root();
+    if (!root.empty()) {
+      std::error_code ignored;
+      fs::remove_all(root, ignored);
+      root.clear();
+    }
+    TestEventListenerBase::testCaseEnded(stats);
+  }
+};
+
+}  // namespace
+
+CATCH_REGISTER_LISTENER(ScratchCleaner)
+
 fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("blankflat-test-" + name);
+  fs::path& root = process_scratch_root();
+  if (root.empty()) {
+    std::string pattern = (fs::temp_directory_path() / "blankflat-test-XXXXXX").string();
+    REQUIRE(::mkdtemp(pattern.data()) != nullptr);
+    root = pattern;
+  }
+  const fs::path dir = root / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -26,7 +26,9 @@ std::optional<std::filesystem::path> chromium();
 /// The project's samples/ folder.
 std::filesystem::path samples_dir();
 
-/// A fresh empty temporary folder for one test, removed at the next call with the same name.
+/// A fresh empty folder for one test case, inside a folder of this process's own (made by
+/// mkdtemp), so no other test case or suite can touch it. Emptied again by the next call with
+/// the same name, and removed with the process's folder when the test case ends.
 std::filesystem::path scratch_dir(const std::string& name);
 
 /// A python3 interpreter that imports ezdxf (Debian's /usr/bin/python3).
