@@ -83,7 +83,7 @@ struct RawPartOptions {
   std::string faces;
   std::string cut_edges;
   std::string method = "default";
-  std::string holes = "fill";
+  std::string holes = "auto";
   std::string dxf_version = "R2000";
   std::string orient = "min-rect";
   std::string side = "neutral";
@@ -129,8 +129,10 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "seconds a STEP/IGES file may take to read and tessellate (0: none)")
       ->check(kNonNegative);
   // Sheet preparation
-  add("--holes", raw.holes, "fill holes for the solve (pierced after forming) or keep them open")
-      ->check(CLI::IsMember({"fill", "keep"}));
+  add("--holes", raw.holes,
+      "fill holes for the solve (pierced after forming), keep them open, or auto: keep them in "
+      "a sheet-metal solid, fill them in a surface")
+      ->check(CLI::IsMember({"auto", "fill", "keep"}));
   add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm")
       ->check(kNonNegative);
   add("--cut-edges", raw.cut_edges, "CAD edges to cut a closed sheet open along (e.g. 4,9)");
@@ -235,7 +237,9 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
   o.cad.side = raw.side == "inner"   ? SolidSide::inner
                : raw.side == "outer" ? SolidSide::outer
                                      : SolidSide::neutral;
-  o.sheet.holes = raw.holes == "keep" ? HoleHandling::keep : HoleHandling::fill;
+  o.sheet.holes = raw.holes == "keep"   ? HoleHandling::keep
+                  : raw.holes == "fill" ? HoleHandling::fill
+                                        : HoleHandling::automatic;
   o.flatten.method = raw.method == "paper" ? FlattenMethod::paper : FlattenMethod::standard;
   o.dxf.version =
       (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;

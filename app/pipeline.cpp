@@ -92,7 +92,8 @@ void append_sheet(FlatPart& part, const TriMesh& sheet,
 }
 
 // How the blank was made, so that a report alone says it.
-json settings_json(const PartOptions& options, const LoadedPart& part) {
+// `holes`: how the holes were handled in the end (never automatic).
+json settings_json(const PartOptions& options, const LoadedPart& part, HoleHandling holes) {
   const KFactorRule& rule = options.cad.k_factor;
   const char* source = rule.source == KFactorRule::Source::value     ? "value"
                        : rule.source == KFactorRule::Source::din6935 ? "din6935"
@@ -112,6 +113,7 @@ json settings_json(const PartOptions& options, const LoadedPart& part) {
                    : side == SolidSide::outer ? "outer"
                                               : "neutral"},
           {"thickness_source", thickness},
+          {"holes", holes == HoleHandling::keep ? "kept" : "filled"},
           {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
           {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
                          : lines == BendLineStyle::both  ? "both"
@@ -241,19 +243,40 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
   const auto seconds_since = [](Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
   };
-  tell("preparing sheets");
-  auto started = Clock::now();
+  // A sheet-metal solid's charts give its rest shapes exactly, so its holes need no filler.
+  SheetOptions sheet_options = options.sheet;
+  if (sheet_options.holes == HoleHandling::automatic)
+    sheet_options.holes = loaded.solids > 0 ? HoleHandling::keep : HoleHandling::fill;
+  double prepare_seconds = 0.0, flatten_seconds = 0.0;
   SheetReport sheet_report;
-  const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, options.sheet, &sheet_report);
-  const double prepare_seconds = seconds_since(started);
-  started = Clock::now();
-  FlatPart flat = flatten_sheets(sheets, loaded, options, tell);
-  const double flatten_seconds = seconds_since(started);
-
-  started = Clock::now();
-  tell("writing the blank");
-  flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
-  std::vector<Blank> blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  FlatPart flat;
+  std::vector<Blank> blanks;
+  auto started = Clock::now();
+  const auto develop = [&] {
+    tell("preparing sheets");
+    started = Clock::now();
+    sheet_report = {};
+    const std::vector<Sheet> sheets = prepare_sheets(loaded.mesh, sheet_options, &sheet_report);
+    prepare_seconds += seconds_since(started);
+    started = Clock::now();
+    flat = flatten_sheets(sheets, loaded, options, tell);
+    flatten_seconds += seconds_since(started);
+    started = Clock::now();
+    tell("writing the blank");
+    flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
+    blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+  };
+  try {
+    develop();
+  } catch (const Error& e) {
+    // A filler that bulges past its hole's rim can cross the blank's own contours; the open
+    // holes need no filler, and their blank is as right.
+    if (e.code() != ErrorCode::folded || sheet_report.holes_filled == 0) throw;
+    loaded.warnings.push_back(std::string("with its holes filled the flat pattern overlapped (") +
+                              e.what() + "); it was developed with its holes open (--holes keep)");
+    sheet_options.holes = HoleHandling::keep;
+    develop();
+  }
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   check_credible(flat.result.distortion, loaded, options);
@@ -273,7 +296,7 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
       {"gaps_closed", sheet_report.gaps_closed},
       {"stitched_vertices", sheet_report.stitched_vertices},
       {"degenerate_triangles", sheet_report.degenerate_triangles}};
-  report["settings"] = settings_json(options, loaded);
+  report["settings"] = settings_json(options, loaded, sheet_options.holes);
   report["sketch"] = sketch_json(sketch_blanks(blanks));
   report["timings"] = {{"read_seconds", loaded.read_seconds},
                        {"tessellate_seconds", loaded.tessellate_seconds},

@@ -90,6 +90,18 @@ void report(const Development& development, std::vector<std::string>& warnings) 
         " picked from a sheet-metal solid lie across its thickness (its edge or a hole's side), "
         "not on one of its sides: they are developed as plain surfaces joined to the blank");
   }
+  if (!development.features.empty()) {
+    std::string where;
+    const size_t shown = std::min<size_t>(development.features.size(), 4);
+    for (size_t i = 0; i < shown; ++i) where += (i == 0 ? "" : "; ") + development.features[i];
+    if (shown < development.features.size())
+      where += "; and " + std::to_string(development.features.size() - shown) + " more";
+    warnings.push_back(
+        plural(static_cast<int>(development.features.size()), "face") +
+        " of formed features (embosses, extruded holes, bosses) lie off the sheet's thickness "
+        "and cannot develop exactly; they are flattened with the strain they need (see "
+        "--strain-map): " + where);
+  }
   if (development.sharp > 0) {
     warnings.push_back(
         plural(development.sharp, "sharp edge") +

@@ -142,7 +142,7 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
 
   sheet.outer = loops[c.outer];
   for (int h : c.holes) sheet.holes.push_back(loops[h]);
-  if (o.holes == HoleHandling::fill && !sheet.holes.empty()) {
+  if (o.holes != HoleHandling::keep && !sheet.holes.empty()) {
     sheet.filler_triangles = detail::fill_holes(s, sheet.holes);
     sheet.holes_filled = true;
     r.holes_filled += static_cast<int>(sheet.holes.size());

@@ -1,7 +1,9 @@
 #include "occt_sheet_solid.hpp"
 
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
+#include <Bnd_Box.hxx>
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepTools.hxx>
@@ -105,15 +107,57 @@ TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces) {
   return compound;
 }
 
+// A point of one side and its distance to the other side, standing for `weight` mm^2 of its
+// face.
+struct SideSample {
+  double distance = 0.0, weight = 0.0;
+  int face = 0;  // index into the side's faces
+};
+
 void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS_Face>& to,
-                  std::vector<double>& out) {
+                  std::vector<SideSample>& out) {
   const TopoDS_Compound target = compound_of(to);
-  for (const TopoDS_Face& face : from) {
-    for (const gp_Pnt& p : sample_points(face, 6)) {
+  for (size_t f = 0; f < from.size(); ++f) {
+    const std::vector<gp_Pnt> points = sample_points(from[f], 6);
+    const double weight = face_area(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
+    for (const gp_Pnt& p : points) {
       BRepExtrema_DistShapeShape distance(BRepBuilderAPI_MakeVertex(p).Vertex(), target);
-      if (distance.IsDone()) out.push_back(distance.Value());
+      if (distance.IsDone()) out.push_back({distance.Value(), weight, static_cast<int>(f)});
     }
   }
+}
+
+// How far apart two distances may be and still be the same thickness.
+double thickness_tolerance(double t) { return std::max(0.02 * t, 1e-3); }
+
+// The distance that the most area of the samples agrees with (the weighted mode): a sheet
+// engineer's thickness, which formed features, bosses and hole sides cover too little of the
+// sides to move.
+double thickness_of_most_area(std::vector<SideSample> samples) {
+  std::sort(samples.begin(), samples.end(),
+            [](const SideSample& a, const SideSample& b) { return a.distance < b.distance; });
+  double best = 0.0, best_weight = -1.0;
+  size_t lo = 0, hi = 0;
+  double weight = 0.0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double centre = samples[i].distance, tolerance = thickness_tolerance(centre);
+    while (hi < samples.size() && samples[hi].distance <= centre + tolerance)
+      weight += samples[hi++].weight;
+    while (samples[lo].distance < centre - tolerance) weight -= samples[lo++].weight;
+    if (weight > best_weight) {
+      best_weight = weight;
+      best = centre;
+    }
+  }
+  // The mean of the samples that agree, so the figure does not depend on which one was centre.
+  double sum = 0.0, sum_weight = 0.0;
+  for (const SideSample& s : samples) {
+    if (std::abs(s.distance - best) <= thickness_tolerance(best)) {
+      sum += s.weight * s.distance;
+      sum_weight += s.weight;
+    }
+  }
+  return sum_weight > 0.0 ? sum / sum_weight : best;
 }
 
 }  // namespace
@@ -184,26 +228,42 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   out.area_a = region_area[regions[0]];
   out.area_b = region_area[regions[1]];
 
-  std::vector<double> d;
-  distances_to(out.side_a, out.side_b, d);
-  distances_to(out.side_b, out.side_a, d);
-  if (d.empty()) {
+  std::vector<SideSample> a_to_b, b_to_a;
+  distances_to(out.side_a, out.side_b, a_to_b);
+  distances_to(out.side_b, out.side_a, b_to_a);
+  std::vector<SideSample> all = a_to_b;
+  all.insert(all.end(), b_to_a.begin(), b_to_a.end());
+  if (all.empty()) {
     out.note = "its sides could not be sampled";
     return out;
   }
-  std::vector<double> sorted = d;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double t = sorted[sorted.size() / 2];
-  const double tolerance = std::max(0.02 * t, 1e-3);
-  const auto close =
-      std::count_if(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= tolerance; });
+  const double t = thickness_of_most_area(all);
   out.thickness = t;
+  // A face of a side most of whose area lies off the thickness is a formed feature (an emboss,
+  // an extruded hole, a boss): it belongs to the sheet, but is no flange or bend of it.
+  double on_thickness = 0.0, sampled = 0.0;
+  const auto find_features = [&](const std::vector<SideSample>& samples,
+                                 const std::vector<TopoDS_Face>& side) {
+    std::vector<double> close(side.size(), 0.0), total(side.size(), 0.0);
+    for (const SideSample& s : samples) {
+      total[s.face] += s.weight;
+      if (std::abs(s.distance - t) <= thickness_tolerance(t)) close[s.face] += s.weight;
+    }
+    for (size_t f = 0; f < side.size(); ++f) {
+      on_thickness += close[f];
+      sampled += total[f];
+      if (total[f] > 0.0 && close[f] < 0.5 * total[f]) out.features.push_back(side[f]);
+    }
+  };
+  find_features(a_to_b, out.side_a);
+  find_features(b_to_a, out.side_b);
   char text[200];
-  if (static_cast<double>(close) < 0.9 * static_cast<double>(d.size())) {
-    std::snprintf(
-        text, sizeof text,
-        "its two largest smooth sides are not a constant %.4g mm apart (%d of %d samples)", t,
-        static_cast<int>(close), static_cast<int>(d.size()));
+  // A sheet's sides lie its thickness apart over most of their area; features and the rims of
+  // holes take the rest.
+  if (on_thickness < 0.75 * sampled) {
+    std::snprintf(text, sizeof text,
+                  "its two largest smooth sides are %.4g mm apart over only %.0f %% of their area",
+                  t, 100.0 * on_thickness / sampled);
     out.note = text;
   } else if (t > 0.2 * std::sqrt(std::min(out.area_a, out.area_b))) {
     std::snprintf(text, sizeof text, "too thick for its size (%.4g mm apart on sides of %.4g mm^2)",
@@ -311,6 +371,21 @@ const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<Topo
   return nullptr;
 }
 
+// "face 12 near (x, y, z) mm": where a user finds a formed feature.
+std::string describe_feature(const TopoDS_Face& face, int tag) {
+  Bnd_Box box;
+  BRepBndLib::Add(face, box);
+  char text[120];
+  if (box.IsVoid()) {
+    std::snprintf(text, sizeof text, "face %d", tag);
+  } else {
+    const gp_Pnt centre = box.CornerMin().Translated(0.5 * gp_Vec(box.CornerMin(), box.CornerMax()));
+    std::snprintf(text, sizeof text, "face %d near (%.1f, %.1f, %.1f) mm", tag, centre.X(),
+                  centre.Y(), centre.Z());
+  }
+  return text;
+}
+
 }  // namespace
 
 std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness) {
@@ -332,6 +407,10 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
   for (const TopoDS_Face& face : faces) {
     if (!contains(solid.side_a, face) && !contains(solid.side_b, face)) {
       ++out.walls;
+      continue;
+    }
+    if (contains(solid.features, face)) {
+      out.features.push_back(describe_feature(face, tag_of(face)));
       continue;
     }
     const std::optional<Curved> c = curved_face(face);

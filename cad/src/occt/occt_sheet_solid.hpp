@@ -24,19 +24,23 @@ struct Crease {
 
 struct SheetSolid {
   bool sheet = false;
-  double thickness = 0.0;  ///< measured: the median distance between the two sides
+  double thickness = 0.0;  ///< measured: the distance between the sides over most of their area
   std::string note;        ///< why it is not a sheet
   std::vector<TopoDS_Face> side_a,
       side_b;  ///< as oriented in the solid; side_a has the larger area
   double area_a = 0.0, area_b = 0.0, area_total = 0.0;
   std::vector<Crease> creases;
+  /// Faces of a side that lie mostly off the thickness from the other side: formed features
+  /// (embosses, extruded holes, bosses). They develop as meshed, never as bends.
+  std::vector<TopoDS_Face> features;
   int creases_on(bool b) const;
 };
 
 /// Splits the faces of `solid` into regions joined across tangent edges and across concave
 /// edges (the inner corner of a bend without radius; walls and hole sides always meet a side
-/// at a convex edge), takes the two largest as the sides, measures their distance and checks
-/// that nearly every sampled point of each lies that far from the other. The solid must be
+/// at a convex edge), takes the two largest as the sides, and takes as the thickness the
+/// distance between them that most of their area agrees with; three quarters of their area
+/// must lie that far apart. The faces that mostly do not are its formed features. The solid must be
 /// tessellated already (samples are taken at triangle centres on the surface).
 SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
 
@@ -59,6 +63,9 @@ struct Development {
   int freeform = 0;  ///< curved faces that are neither cylinders nor cones: they rest as meshed
   int sharp = 0;     ///< sharp edges left sharp: no bend face on the other side stands for them
   int walls = 0;     ///< faces across the thickness (edges, hole sides): they rest as meshed
+  /// The formed features among the faces, each as "face N near (x, y, z) mm": they rest as
+  /// meshed, so the flattening stretches them as forming would.
+  std::vector<std::string> features;
 };
 
 using TagOf = std::function<int(const TopoDS_Face&)>;

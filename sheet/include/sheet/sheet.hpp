@@ -32,6 +32,9 @@ namespace blankflat {
 enum class HoleHandling {
   fill,  ///< fill holes with faired filler triangles (kFillerTag): holes pierced after forming
   keep,  ///< leave holes open: flatten the perforated sheet (pre-pierced blank)
+  /// The caller chooses per part: keep for a developed sheet-metal solid, whose rest shapes
+  /// are exact without filler, fill for a surface. prepare_sheets takes it as fill.
+  automatic,
 };
 
 /// How a seam was found, in order of preference.
@@ -43,7 +46,7 @@ enum class SeamSource {
 };
 
 struct SheetOptions {
-  HoleHandling holes = HoleHandling::fill;
+  HoleHandling holes = HoleHandling::fill;  ///< never automatic here: see HoleHandling
   double gap_tolerance = 0.01;   ///< mm: cracks narrower than this are stitched (<= 0: off)
   double min_loop_length = 0.5;  ///< mm: boundary loops shorter than this are gaps, closed
   double hole_curvature = 0.4;   ///< rad: a loop whose closing disk carries at most this is a hole
