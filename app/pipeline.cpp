@@ -183,6 +183,24 @@ void check_credible(const Distortion& strain, const LoadedPart& loaded,
               ErrorCode::not_credible);
 }
 
+// Every bend the report lists has its line in the blank, or a warning that says why not.
+void warn_of_undrawn_bends(const std::vector<Blank>& blanks, LoadedPart& loaded) {
+  std::vector<char> drawn(loaded.bends.size(), 0);
+  for (const Blank& blank : blanks) {
+    for (const BendLine& line : blank.bend_lines) {
+      for (const int b : line.bends) drawn[static_cast<size_t>(b)] = 1;
+    }
+  }
+  for (size_t b = 0; b < loaded.bends.size(); ++b) {
+    if (drawn[b]) continue;
+    const SheetBend& bend = loaded.bends[b];
+    loaded.warnings.push_back(fmt::format(
+        "the bend of face {} ({:.4g} degrees, R {:.4g} mm) has no line in the blank: its flat "
+        "triangles give no line inside a blank's outline; mark it by hand",
+        bend.face, bend.angle_deg, bend.inner_radius));
+  }
+}
+
 // Writes the part's files into outdir, the report last: its presence tells a batch rerun
 // that the part is complete. A failure removes what was written, so no partial set is left.
 void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPart& loaded,
@@ -278,6 +296,7 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     develop();
   }
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
+  warn_of_undrawn_bends(blanks, loaded);
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   check_credible(flat.result.distortion, loaded, options);
   ReportInfo info{.input = input.string(),

@@ -149,15 +149,19 @@ double thickness_of_most_area(std::vector<SideSample> samples) {
       best = centre;
     }
   }
-  // The mean of the samples that agree, so the figure does not depend on which one was centre.
-  double sum = 0.0, sum_weight = 0.0;
+  // The weighted median of the samples that agree: a measured distance itself (a flat sheet's
+  // exact thickness), whichever sample was the centre.
+  double total = 0.0;
   for (const SideSample& s : samples) {
-    if (std::abs(s.distance - best) <= thickness_tolerance(best)) {
-      sum += s.weight * s.distance;
-      sum_weight += s.weight;
-    }
+    if (std::abs(s.distance - best) <= thickness_tolerance(best)) total += s.weight;
   }
-  return sum_weight > 0.0 ? sum / sum_weight : best;
+  double below = 0.0;
+  for (const SideSample& s : samples) {
+    if (std::abs(s.distance - best) > thickness_tolerance(best)) continue;
+    below += s.weight;
+    if (below >= 0.5 * total) return s.distance;
+  }
+  return best;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "core/error.hpp"
+#include "core/union_find.hpp"
 
 namespace blankflat {
 
@@ -121,6 +122,40 @@ bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const 
   return true;
 }
 
+// Bends on one axis that do not touch (two tabs bent on one line, either side of a gap) are
+// bends of their own, each with its own line; the faces of one bend that a cut splits touch.
+std::vector<std::vector<int>> split_into_connected(
+    const std::vector<std::vector<int>>& groups, const std::vector<SheetBend>& bends,
+    const TriMesh& mesh, const std::unordered_map<int, std::vector<int>>& triangles_of_face,
+    std::vector<const FaceChart*>& group_chart) {
+  std::vector<std::vector<int>> pieces;
+  std::vector<const FaceChart*> piece_chart;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const std::vector<int>& group = groups[g];
+    UnionFind touching(static_cast<int>(group.size()));
+    std::unordered_map<int, int> first_with_vertex;
+    for (size_t i = 0; i < group.size(); ++i) {
+      for (int t : triangles_of_face.at(bends[group[i]].face)) {
+        for (int k = 0; k < 3; ++k) {
+          const auto [it, added] = first_with_vertex.emplace(mesh.F(t, k), static_cast<int>(i));
+          if (!added) touching.unite(it->second, static_cast<int>(i));
+        }
+      }
+    }
+    std::unordered_map<int, size_t> piece_of_root;
+    for (size_t i = 0; i < group.size(); ++i) {
+      const auto [it, added] = piece_of_root.emplace(touching.find(static_cast<int>(i)), pieces.size());
+      if (added) {
+        pieces.emplace_back();
+        piece_chart.push_back(group_chart[g]);
+      }
+      pieces[it->second].push_back(group[i]);
+    }
+  }
+  group_chart = piece_chart;
+  return pieces;
+}
+
 }  // namespace
 
 bool is_bend_tangent(const Blank& blank, const FaceLine& line) {
@@ -201,6 +236,7 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     }
     groups[g].push_back(static_cast<int>(b));
   }
+  groups = split_into_connected(groups, bends, mesh, triangles_of_face, group_chart);
 
   for (size_t g = 0; g < groups.size(); ++g) {
     const SheetBend& bend = bends[groups[g].front()];
