@@ -801,6 +801,34 @@ TEST_CASE("bad input: a STEP instance number longer than any integer is read wit
           "damaged STEP file: #1 refers to #9223372036854775807, which the file does not define"));
 }
 
+TEST_CASE("bad input: a STEP whose solid-angle unit is malformed, as some writers make it, is read",
+          "[bad_input][cad]") {
+  // Spatial InterOp writes SI_UNIT with the wrong count of parameters for the steradian unit
+  // ("Count of Parameters is not 2 for si_unit"). No shape translation reads that unit, and
+  // OpenCASCADE reads the file; so must the text check. The other units are still checked.
+  const std::string text = read_bytes(test::samples_dir() / "bracket_z.step");
+  const std::string good = "SI_UNIT($,.STERADIAN.)";
+  const size_t at = text.find(good);
+  REQUIRE(at != std::string::npos);
+  const fs::path dir = test::scratch_dir("bad-steradian");
+  for (const std::string& written :
+       {std::string("SI_UNIT(.STERADIAN.)"), std::string("SI_UNIT($,.STERADIAN.,$)")}) {
+    INFO(written);
+    std::string edited = text;
+    edited.replace(at, good.size(), written);
+    write_bytes(dir / "part.step", edited);
+    const CadSheet sheet = load_sheet(dir / "part.step");
+    CHECK(sheet.solids == 1);
+    CHECK(sheet.thickness == Approx(2.0).margin(1e-9));
+  }
+  std::string edited = text;
+  const std::string metre = "SI_UNIT(.MILLI.,.METRE.)";
+  REQUIRE(edited.find(metre) != std::string::npos);
+  edited.replace(edited.find(metre), metre.size(), "SI_UNIT(.METRE.)");
+  write_bytes(dir / "length.step", edited);
+  CHECK_THROWS_WITH(load_sheet(dir / "length.step"), Contains("Count of Parameters is not 2"));
+}
+
 TEST_CASE(
     "bad input: STEP statements that OpenCASCADE cannot parse are refused before it reads them",
     "[bad_input][fuzz][cad]") {

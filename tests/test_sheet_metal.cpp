@@ -660,3 +660,135 @@ TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator
   report = flatten_report(channel, out, "--face-lines");
   CHECK(count_on(test::read_dxf(out / "u_channel_faces.dxf"), "LWPOLYLINE", "FACE_LINES") > 0);
 }
+
+namespace {
+
+// ../shared/data/sheet_metal: real sheet-metal parts with their vendors' flat patterns.
+std::optional<fs::path> sheet_metal_dir() {
+  const auto cad = test::cad_data_dir();
+  if (!cad) return std::nullopt;
+  const fs::path dir = cad->parent_path() / "sheet_metal";
+  REQUIRE(fs::is_directory(dir));
+  return dir;
+}
+
+// tests/compare_flat.py on our blank and the vendor's DXF (both read with ezdxf).
+nlohmann::json compare_with_vendor(const fs::path& ours, const fs::path& vendor) {
+  std::string out;
+  const int code =
+      test::run(test::python() + " " +
+                    test::quoted(test::samples_dir().parent_path() / "tests" / "compare_flat.py") +
+                    " " + test::quoted(ours) + " " + test::quoted(vendor),
+                &out);
+  INFO(out);
+  REQUIRE(code == 0);
+  return nlohmann::json::parse(out);
+}
+
+}  // namespace
+
+TEST_CASE("real sheet metal: the openamr brackets match the vendor's flat pattern to 0.01 mm",
+          "[sheet-metal][real]") {
+  const auto dir = sheet_metal_dir();
+  if (!dir) return;
+  // The vendor's K: the repository's README gives 0.47; the center bracket's DXF matches 0.40.
+  for (const auto& [stem, k] : {std::pair{"openamr_mmp030001_wheel_bracket_outer", "0.47"},
+                                {"openamr_mmp040001_center_bracket", "0.40"}}) {
+    INFO(stem);
+    const fs::path out = test::scratch_dir(std::string("vendor-") + stem);
+    const nlohmann::json report =
+        flatten_report(*dir / (std::string(stem) + ".step"), out, std::string("--k-factor ") + k);
+    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(2.0).margin(1e-6));
+    CHECK(report["settings"]["holes"] == "kept");
+    const nlohmann::json c = compare_with_vendor(out / (std::string(stem) + ".dxf"),
+                                                 *dir / (std::string(stem) + ".flat.dxf"));
+    INFO(c.dump());
+    CHECK(c["outline_deviation"].get<double>() <= 0.01);
+    CHECK(c["outline_area"][0].get<double>() ==
+          Approx(c["outline_area"][1].get<double>()).margin(0.5));
+    // Every bend drawn, each as long as the vendor's line.
+    const auto& ours = c["bend_lines"][0];
+    const auto& theirs = c["bend_lines"][1];
+    REQUIRE(ours.size() == theirs.size());
+    for (size_t i = 0; i < ours.size(); ++i)
+      CHECK(ours[i].get<double>() == Approx(theirs[i].get<double>()).margin(0.01));
+    for (const nlohmann::json& bend : report["bends"]) CHECK(!bend["line"].is_null());
+    // Circle by circle, but for the vendor's Ø1.5 marks where the STEP has larger holes.
+    for (const nlohmann::json& circle : c["circle_deviation"]) {
+      INFO(circle.dump());
+      if (circle[0].get<double>() == Approx(1.5)) continue;
+      REQUIRE(!circle[1].is_null());
+      CHECK(circle[1].get<double>() <= 0.01);
+    }
+  }
+}
+
+TEST_CASE("real sheet metal: the openamr panels develop with their holes open, every bend drawn",
+          "[sheet-metal][real]") {
+  const auto dir = sheet_metal_dir();
+  if (!dir) return;
+  for (const char* stem : {"openamr_mmp000002_back_panel", "openamr_mmp000001_front_panel"}) {
+    INFO(stem);
+    const fs::path out = test::scratch_dir(std::string("vendor-") + stem);
+    // The filler used to bulge past a hole near a bend and cross the blank's outline.
+    const nlohmann::json report =
+        flatten_report(*dir / (std::string(stem) + ".step"), out, "--k-factor 0.47");
+    CHECK(report["settings"]["holes"] == "kept");
+    REQUIRE(report["bends"].size() == 4);
+    for (const nlohmann::json& bend : report["bends"]) CHECK(!bend["line"].is_null());
+    const nlohmann::json c = compare_with_vendor(out / (std::string(stem) + ".dxf"),
+                                                 *dir / (std::string(stem) + ".flat.dxf"));
+    INFO(c.dump());
+    // The outline's extents are the vendor's (417.693 x 197.893 mm); its corner reliefs are not.
+    const auto& box = report["blank"]["bbox_mm"];
+    CHECK(std::max(box[0].get<double>(), box[1].get<double>()) == Approx(417.6929).margin(0.01));
+    CHECK(std::min(box[0].get<double>(), box[1].get<double>()) == Approx(197.8929).margin(0.01));
+    if (std::string(stem) == "openamr_mmp000002_back_panel") {
+      for (const nlohmann::json& circle : c["circle_deviation"]) {
+        INFO(circle.dump());
+        REQUIRE(!circle[1].is_null());
+        CHECK(circle[1].get<double>() <= 0.01);
+      }
+    }
+  }
+}
+
+TEST_CASE(
+    "real sheet metal: one body of an assembly picked whole develops as a solid, K 0.5 the "
+    "mean of its sides",
+    "[sheet-metal][real]") {
+  const auto dir = sheet_metal_dir();
+  if (!dir) return;
+  const fs::path part = *dir / "mightyzap_ir-mb05_assembly.step";
+  std::map<std::string, nlohmann::json> box;
+  for (const char* side : {"neutral", "inner", "outer"}) {
+    INFO(side);
+    const fs::path out = test::scratch_dir(std::string("mb05-") + side);
+    const nlohmann::json report =
+        flatten_report(part, out, std::string("--faces 0-103 --side ") + side);
+    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(1.0).margin(1e-6));
+    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 0.01);
+    REQUIRE(report["bends"].size() == 5);
+    for (const nlohmann::json& bend : report["bends"]) CHECK(!bend["line"].is_null());
+    box[side] = report["blank"]["bbox_mm"];
+  }
+  for (int i = 0; i < 2; ++i) {
+    CHECK(
+        box["neutral"][i].get<double>() ==
+        Approx(0.5 * (box["inner"][i].get<double>() + box["outer"][i].get<double>())).margin(0.01));
+  }
+}
+
+TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the thickness",
+          "[sheet-metal][real]") {
+  const auto dir = sheet_metal_dir();
+  if (!dir) return;
+  for (const auto& [stem, t] :
+       {std::pair{"ender3_lcd_support", 2.0}, {"ender3_sheetmetal_enclosure_bottom", 0.8}}) {
+    INFO(stem);
+    const fs::path out = test::scratch_dir(std::string("ender3-") + stem);
+    const nlohmann::json report = flatten_report(*dir / (std::string(stem) + ".step"), out, "");
+    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-6));
+    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
+  }
+}

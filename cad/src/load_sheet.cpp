@@ -100,7 +100,8 @@ void report(const Development& development, std::vector<std::string>& warnings) 
         plural(static_cast<int>(development.features.size()), "face") +
         " of formed features (embosses, extruded holes, bosses) lie off the sheet's thickness "
         "and cannot develop exactly; they are flattened with the strain they need (see "
-        "--strain-map): " + where);
+        "--strain-map): " +
+        where);
   }
   if (development.sharp > 0) {
     warnings.push_back(
@@ -384,8 +385,23 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
   sheet.max_edge_length =
       options.max_edge_length == 0.0 ? size / 40.0 : std::max(options.max_edge_length, 0.0);
   at.refinement = {sheet.max_edge_length, at.deflection, options.angular_deflection};
-  for (size_t s = 0; s < choice.solids.size(); ++s)
-    develop_solid(at, choice.solids[s], static_cast<int>(s) + 1, choice.picked);
+  std::vector<TopoDS_Face> loose = choice.loose;
+  for (size_t s = 0; s < choice.solids.size(); ++s) {
+    const TopoDS_Shape& solid = choice.solids[s];
+    const int number = static_cast<int>(s) + 1;
+    if (choice.picked.empty()) {
+      develop_solid(at, solid, number, {});
+      continue;
+    }
+    // Every face of a solid picked (one body of an assembly): it develops as a solid.
+    const std::vector<TopoDS_Face> own = picked_in(solid, choice.picked);
+    if (!own.empty() && static_cast<int>(own.size()) == face_map(solid).Extent()) {
+      std::erase_if(loose, [&](const TopoDS_Face& face) { return contains(own, face); });
+      develop_solid(at, solid, number, {});
+    } else {
+      develop_solid(at, solid, number, choice.picked);
+    }
+  }
   if (at.thicknesses.size() > 1)
     sheet.warnings.push_back(
         "the sheet-metal solids differ in thickness; the last one is reported");
@@ -394,7 +410,7 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
         "the K-factor changes nothing here: a surface develops as it is, bends at their own "
         "radius; develop the sheet-metal solid to put each bend on its neutral layer");
   }
-  if (!choice.loose.empty()) mesh_loose_faces(at, choice.loose);
+  if (!loose.empty()) mesh_loose_faces(at, loose);
   if (at.skipped > 0) {
     sheet.warnings.push_back(plural(at.skipped, "face") +
                              " could not be tessellated (invalid geometry) and were left out");

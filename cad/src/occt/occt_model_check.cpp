@@ -139,6 +139,9 @@ std::string find_unread_step_reference(const Handle(StepData_StepModel) & model)
                      [&](const char* package) { return type.rfind(package, 0) == 0; })) {
       continue;
     }
+    // A solid-angle unit names how steradians are written; no shape translation reads it, so
+    // a malformed one (as some writers make it) leaves nothing unset that the reader follows.
+    if (type.find("SolidAngleUnit") != std::string::npos) continue;
     const auto label = [&] {  // built by appends: GCC 12 warns falsely (-Wrestrict) on "#" + ...
       std::string text = "#";
       text += std::to_string(model->IdentLabel(entity));

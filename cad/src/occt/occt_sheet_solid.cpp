@@ -3,12 +3,12 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
-#include <Bnd_Box.hxx>
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
 #include <Eigen/Core>
 #include <Geom2d_Curve.hxx>
 #include <Poly_Triangulation.hxx>
@@ -119,7 +119,8 @@ void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS
   const TopoDS_Compound target = compound_of(to);
   for (size_t f = 0; f < from.size(); ++f) {
     const std::vector<gp_Pnt> points = sample_points(from[f], 6);
-    const double weight = face_area(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
+    const double weight =
+        face_area(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
     for (const gp_Pnt& p : points) {
       BRepExtrema_DistShapeShape distance(BRepBuilderAPI_MakeVertex(p).Vertex(), target);
       if (distance.IsDone()) out.push_back({distance.Value(), weight, static_cast<int>(f)});
@@ -383,7 +384,8 @@ std::string describe_feature(const TopoDS_Face& face, int tag) {
   if (box.IsVoid()) {
     std::snprintf(text, sizeof text, "face %d", tag);
   } else {
-    const gp_Pnt centre = box.CornerMin().Translated(0.5 * gp_Vec(box.CornerMin(), box.CornerMax()));
+    const gp_Pnt centre =
+        box.CornerMin().Translated(0.5 * gp_Vec(box.CornerMin(), box.CornerMax()));
     std::snprintf(text, sizeof text, "face %d near (%.1f, %.1f, %.1f) mm", tag, centre.X(),
                   centre.Y(), centre.Z());
   }

@@ -144,7 +144,8 @@ std::vector<std::vector<int>> split_into_connected(
     }
     std::unordered_map<int, size_t> piece_of_root;
     for (size_t i = 0; i < group.size(); ++i) {
-      const auto [it, added] = piece_of_root.emplace(touching.find(static_cast<int>(i)), pieces.size());
+      const auto [it, added] =
+          piece_of_root.emplace(touching.find(static_cast<int>(i)), pieces.size());
       if (added) {
         pieces.emplace_back();
         piece_chart.push_back(group_chart[g]);
