@@ -122,38 +122,29 @@ bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const 
   return true;
 }
 
-// Bends on one axis that do not touch (two tabs bent on one line, either side of a gap) are
-// bends of their own, each with its own line; the faces of one bend that a cut splits touch.
-std::vector<std::vector<int>> split_into_connected(
-    const std::vector<std::vector<int>>& groups, const std::vector<SheetBend>& bends,
-    const TriMesh& mesh, const std::unordered_map<int, std::vector<int>>& triangles_of_face,
-    std::vector<const FaceChart*>& group_chart) {
-  std::vector<std::vector<int>> pieces;
-  std::vector<const FaceChart*> piece_chart;
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const std::vector<int>& group = groups[g];
-    UnionFind touching(static_cast<int>(group.size()));
-    std::unordered_map<int, int> first_with_vertex;
-    for (size_t i = 0; i < group.size(); ++i) {
-      for (int t : triangles_of_face.at(bends[group[i]].face)) {
-        for (int k = 0; k < 3; ++k) {
-          const auto [it, added] = first_with_vertex.emplace(mesh.F(t, k), static_cast<int>(i));
-          if (!added) touching.unite(it->second, static_cast<int>(i));
-        }
+// The pieces of a group of bends on one axis that touch each other (the faces of one bend
+// that a cut splits touch; two tabs bent on one line, either side of a gap, do not).
+std::vector<std::vector<int>> connected_pieces(
+    const std::vector<int>& group, const std::vector<SheetBend>& bends, const TriMesh& mesh,
+    const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
+  UnionFind touching(static_cast<int>(group.size()));
+  std::unordered_map<int, int> first_with_vertex;
+  for (size_t i = 0; i < group.size(); ++i) {
+    for (int t : triangles_of_face.at(bends[group[i]].face)) {
+      for (int k = 0; k < 3; ++k) {
+        const auto [it, added] = first_with_vertex.emplace(mesh.F(t, k), static_cast<int>(i));
+        if (!added) touching.unite(it->second, static_cast<int>(i));
       }
-    }
-    std::unordered_map<int, size_t> piece_of_root;
-    for (size_t i = 0; i < group.size(); ++i) {
-      const auto [it, added] =
-          piece_of_root.emplace(touching.find(static_cast<int>(i)), pieces.size());
-      if (added) {
-        pieces.emplace_back();
-        piece_chart.push_back(group_chart[g]);
-      }
-      pieces[it->second].push_back(group[i]);
     }
   }
-  group_chart = piece_chart;
+  std::vector<std::vector<int>> pieces;
+  std::unordered_map<int, size_t> piece_of_root;
+  for (size_t i = 0; i < group.size(); ++i) {
+    const auto [it, added] =
+        piece_of_root.emplace(touching.find(static_cast<int>(i)), pieces.size());
+    if (added) pieces.emplace_back();
+    pieces[it->second].push_back(group[i]);
+  }
   return pieces;
 }
 
@@ -237,13 +228,16 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     }
     groups[g].push_back(static_cast<int>(b));
   }
-  groups = split_into_connected(groups, bends, mesh, triangles_of_face, group_chart);
 
+  // Groups grow as they are worked: a group whose line falls outside every blank is split into
+  // the pieces that touch, each a bend of its own, once.
+  std::vector<char> split(groups.size(), 0);
   for (size_t g = 0; g < groups.size(); ++g) {
-    const SheetBend& bend = bends[groups[g].front()];
+    const std::vector<int> group = groups[g];
+    const SheetBend& bend = bends[group.front()];
     const FaceChart* chart = group_chart[g];
     std::vector<int> triangles;
-    for (int b : groups[g]) {
+    for (int b : group) {
       const std::vector<int>& own = triangles_of_face.at(bends[b].face);
       triangles.insert(triangles.end(), own.begin(), own.end());
     }
@@ -287,8 +281,8 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     }
 
     BendLine line;
-    line.bends = groups[g];
-    for (int b : groups[g]) line.faces.push_back(bends[b].face);
+    line.bends = group;
+    for (int b : group) line.faces.push_back(bends[b].face);
     line.start = mean + first * direction;
     line.end = mean + last * direction;
     const Vector2d normal(-direction.y(), direction.x());
@@ -301,10 +295,17 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
     line.up = bends_up(mesh, *chart, triangles, across, middle);
     line.label = label_of(bend, line.up);
     const Vector2d midpoint = 0.5 * (line.start + line.end);
-    for (size_t k = 0; k < blanks.size(); ++k) {
-      if (inside(midpoint, outlines[k])) {
-        blanks[k].bend_lines.push_back(line);
-        break;
+    const auto blank = std::find_if(outlines.begin(), outlines.end(),
+                                    [&](const auto& outline) { return inside(midpoint, outline); });
+    if (blank != outlines.end()) {
+      blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(line);
+    } else if (!split[g] && group.size() > 1) {
+      const auto pieces = connected_pieces(group, bends, mesh, triangles_of_face);
+      if (pieces.size() < 2) continue;
+      for (const std::vector<int>& piece : pieces) {
+        groups.push_back(piece);
+        group_chart.push_back(chart);
+        split.push_back(1);
       }
     }
   }
