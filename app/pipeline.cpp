@@ -290,8 +290,9 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     // A filler that bulges past its hole's rim can cross the blank's own contours; the open
     // holes need no filler, and their blank is as right.
     if (e.code() != ErrorCode::folded || sheet_report.holes_filled == 0) throw;
-    loaded.warnings.push_back(std::string("with its holes filled the flat pattern overlapped (") +
-                              e.what() + "); it was developed with its holes open (--holes keep)");
+    loaded.warnings.push_back(
+        "the filler of a hole crossed the blank's contours, so the part was developed with its "
+        "holes open (as --holes keep)");
     sheet_options.holes = HoleHandling::keep;
     develop();
   }

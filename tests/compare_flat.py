@@ -20,6 +20,8 @@ import sys
 import ezdxf
 from ezdxf import path as dxfpath
 
+from dxf_roundtrip import measure
+
 FLAT = 0.001  # mm: chordal distance of the points curves are flattened into
 JOIN = 0.01  # mm: ends of LINEs and ARCs closer than this are one point
 
@@ -67,11 +69,11 @@ def read(filename):
 
 
 def area(loop):
-    return 0.5 * sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(loop, loop[1:] + loop[:1]))
+    return measure(loop, True)[0]
 
 
 def perimeter(loop):
-    return sum(math.dist(a, b) for a, b in zip(loop, loop[1:] + loop[:1]))
+    return measure(loop, True)[1]
 
 
 def frame(loop):

@@ -52,7 +52,7 @@ std::string mm(double x) {
 // which must then agree with it.
 double checked_thickness(const std::string& name, int index, double measured, double given) {
   if (given == 0.0) return measured;
-  if (std::abs(given - measured) > std::max(0.02 * measured, 1e-3)) {
+  if (std::abs(given - measured) > thickness_tolerance(measured)) {
     throw Error(name + ": solid " + std::to_string(index) + " is " + mm(measured) +
                     " thick (measured between its sides), "
                     "but the thickness given is " +

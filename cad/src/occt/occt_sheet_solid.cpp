@@ -128,9 +128,6 @@ void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS
   }
 }
 
-// How far apart two distances may be and still be the same thickness.
-double thickness_tolerance(double t) { return std::max(0.02 * t, 1e-3); }
-
 // The distance that the most area of the samples agrees with (the weighted mode): a sheet
 // engineer's thickness, which formed features, bosses and hole sides cover too little of the
 // sides to move.
@@ -166,6 +163,8 @@ double thickness_of_most_area(std::vector<SideSample> samples) {
 }
 
 }  // namespace
+
+double thickness_tolerance(double t) { return std::max(0.02 * t, 1e-3); }
 
 int SheetSolid::creases_on(bool b) const {
   return static_cast<int>(

@@ -36,6 +36,10 @@ struct SheetSolid {
   int creases_on(bool b) const;
 };
 
+/// How far apart two thicknesses may be and still be one (mm): 2 % of `t`, at least 1 µm. Both
+/// the sides' samples and a given thickness are held to it.
+double thickness_tolerance(double t);
+
 /// Splits the faces of `solid` into regions joined across tangent edges and across concave
 /// edges (the inner corner of a bend without radius; walls and hole sides always meet a side
 /// at a convex edge), takes the two largest as the sides, and takes as the thickness the
