@@ -791,4 +791,17 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
     CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-6));
     CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
   }
+  // The LCD support's standoffs stand on the concave side of its one sharp 65 degree bend,
+  // which makes that side the larger. The outer side is still the convex one: it develops, its
+  // bend on its own radius (K 1), (1 - 0.5) t theta longer than the neutral blank.
+  const fs::path lcd = *dir / "ender3_lcd_support.step";
+  const nlohmann::json neutral = flatten_report(lcd, test::scratch_dir("ender3-neutral"), "");
+  const nlohmann::json outer =
+      flatten_report(lcd, test::scratch_dir("ender3-outer"), "--side outer");
+  REQUIRE(outer["bends"].size() == 1);
+  CHECK(outer["bends"][0]["k_factor"].get<double>() == 1.0);
+  CHECK(outer["bends"][0]["angle_deg"].get<double>() == Approx(65.0).margin(1e-6));
+  CHECK(outer["blank"]["bbox_mm"][0].get<double>() ==
+        Approx(neutral["blank"]["bbox_mm"][0].get<double>() + 0.5 * 2.0 * 65.0 * M_PI / 180.0)
+            .margin(0.01));
 }

@@ -14,8 +14,8 @@ namespace blankflat {
 /// Which surface of a sheet-metal solid is developed.
 enum class SolidSide {
   neutral,  ///< the layer k*t from the inner side of every bend (the default)
-  inner,    ///< the side with the smaller area (concave side of the bends)
-  outer,    ///< the side with the larger area
+  inner,    ///< the concave side of the bends (where no bend tells, the smaller side)
+  outer,    ///< the convex side of the bends (where no bend tells, the larger side)
 };
 
 /// Options of load_sheet(); the defaults are the documented behaviour.

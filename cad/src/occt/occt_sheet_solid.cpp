@@ -162,6 +162,9 @@ double thickness_of_most_area(std::vector<SideSample> samples) {
   return best;
 }
 
+// Puts the outer side (convex at its bends) in side_a; defined with the bends' geometry below.
+void put_outer_side_first(SheetSolid& solid);
+
 }  // namespace
 
 double thickness_tolerance(double t) { return std::max(0.02 * t, 1e-3); }
@@ -277,6 +280,7 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     out.note = "its two largest sides cover too little of its surface";
   } else {
     out.sheet = true;
+    put_outer_side_first(out);
   }
   return out;
 }
@@ -373,6 +377,27 @@ const TopoDS_Face* outer_face_of(const TopoDS_Edge& edge, const std::vector<Topo
       return &face;
   }
   return nullptr;
+}
+
+// How much more a side bends concavely than convexly: its concave bend faces less its convex
+// ones (a sharp inner corner has no face, its outer side a convex one). Formed features are
+// no bends.
+int concavity(const std::vector<TopoDS_Face>& side, const std::vector<TopoDS_Face>& features) {
+  int score = 0;
+  for (const TopoDS_Face& face : side) {
+    if (contains(features, face)) continue;
+    if (const std::optional<Curved> c = curved_face(face)) score += c->inner ? 1 : -1;
+  }
+  return score;
+}
+
+void put_outer_side_first(SheetSolid& solid) {
+  // The larger side is the outer one of a plain bent sheet, but formed features on the
+  // inner side (bosses, extruded holes) can make it the larger; the bends decide.
+  if (concavity(solid.side_a, solid.features) <= concavity(solid.side_b, solid.features)) return;
+  std::swap(solid.side_a, solid.side_b);
+  std::swap(solid.area_a, solid.area_b);
+  for (Crease& crease : solid.creases) crease.on_b = !crease.on_b;
 }
 
 // "face 12 near (x, y, z) mm": where a user finds a formed feature.

@@ -26,8 +26,9 @@ struct SheetSolid {
   bool sheet = false;
   double thickness = 0.0;  ///< measured: the distance between the sides over most of their area
   std::string note;        ///< why it is not a sheet
-  std::vector<TopoDS_Face> side_a,
-      side_b;  ///< as oriented in the solid; side_a has the larger area
+  /// As oriented in the solid. side_a is the outer side: the one that bends convexly, or where
+  /// the bends do not tell, the larger.
+  std::vector<TopoDS_Face> side_a, side_b;
   double area_a = 0.0, area_b = 0.0, area_total = 0.0;
   std::vector<Crease> creases;
   /// Faces of a side that lie mostly off the thickness from the other side: formed features
