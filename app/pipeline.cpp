@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "export/bend_lines.hpp"
+#include "export/countersinks.hpp"
 #include "export/flat_mesh.hpp"
 #include "export/html.hpp"
 #include "export/report.hpp"
@@ -26,6 +27,7 @@ struct LoadedPart {
   TriMesh mesh;
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
+  std::vector<Countersink> countersinks;
   int solids = 0;  ///< sheet-metal solids developed (their thickness is measured or confirmed)
   int folded_points = 0;  ///< where the tessellation folded over itself (CadSheet::folded_points)
   std::vector<std::string> warnings;
@@ -68,6 +70,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.mesh = std::move(sheet.mesh);
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
+  part.countersinks = std::move(sheet.countersinks);
   part.solids = sheet.solids;
   part.read_seconds = sheet.read_seconds;
   part.tessellate_seconds = sheet.tessellate_seconds;
@@ -298,12 +301,21 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
   }
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
   warn_of_undrawn_bends(blanks, loaded);
+  for (const int c : locate_countersinks(blanks, flat.mesh, flat.result.uv, loaded.countersinks)) {
+    const Countersink& countersink = loaded.countersinks[static_cast<size_t>(c)];
+    loaded.warnings.push_back(fmt::format(
+        "the {} of face {} (cut Ø{:.4g}) has no mark in the blank: its hole was not found there; "
+        "mark it by hand",
+        countersink.angle_deg > 0 ? "countersink" : "counterbore", countersink.face,
+        countersink.cut_diameter));
+  }
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   check_credible(flat.result.distortion, loaded, options);
   ReportInfo info{.input = input.string(),
                   .warnings = loaded.warnings,
                   .tolerance = options.contours.tolerance,
                   .bends = loaded.bends,
+                  .countersinks = loaded.countersinks,
                   .thickness = loaded.thickness,
                   .density = options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);

@@ -13,6 +13,7 @@
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepGProp.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeRevol.hxx>
@@ -485,6 +486,46 @@ int main(int argc, char** argv) {
         {"holes", 1},
         {"flat_length", strip_flat_length(pieces, t)},
         {"k_table", kTable}};
+  }
+
+  // 9b. A flange (t 2, inner radius 3, 90 degrees, flanges 40/30, 30 wide) with a 90 degree
+  //     countersink of Ø7 cut Ø4 in its first flange, opening on the bend's convex (outer)
+  //     side, and a counterbore of Ø8, 1 deep, cut Ø4.5 in its second, opening on the concave
+  //     (inner) side, both in their flange's middle, 20 mm from the strip's start and end
+  //     along their flange. A laser cuts the narrowest sections; the centres lie 20 + 10 mm of
+  //     flange and the bend's theta (R + K t) apart.
+  {
+    const double t = 2, r = 3, w = 30, rm = r + 0.5 * t;
+    const std::vector<Piece> pieces = {{40}, {0, M_PI / 2, r}, {30}};
+    TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    // The first flange lies at z in [-t/2, t/2], its convex side below; the cone starts 1 mm
+    // below it, so it is Ø7 at the surface and Ø4 1.5 deep.
+    const gp_Ax2 down_up(gp_Pnt(20, w / 2, -0.5 * t - 1), gp::DZ());
+    solid = BRepAlgoAPI_Cut(solid, BRepPrimAPI_MakeCylinder(down_up, 2, 10).Shape()).Shape();
+    solid = BRepAlgoAPI_Cut(solid, BRepPrimAPI_MakeCone(down_up, 4.5, 0, 4.5).Shape()).Shape();
+    // The second flange stands at x in [40 + r, 40 + r + t], its concave side towards -x.
+    const double z = rm + 30 - 20;
+    const gp_Ax2 in_out(gp_Pnt(40 + r - 1, w / 2, z), gp::DX());
+    solid = BRepAlgoAPI_Cut(solid, BRepPrimAPI_MakeCylinder(in_out, 2.25, 10).Shape()).Shape();
+    solid = BRepAlgoAPI_Cut(solid, BRepPrimAPI_MakeCylinder(in_out, 4, 2).Shape()).Shape();
+    write_step(solid, out / "strip_countersunk.step");
+    json apart = json::object();
+    for (const auto& [side, k] : {std::pair{"inner", 0.0}, {"neutral_k0.5", 0.5}, {"outer", 1.0}})
+      apart[side] = (40 - 20) + (z - rm) + 0.5 * M_PI * (r + k * t);
+    expected["strip_countersunk.step"] = {
+        {"what",
+         "90 degree flange, t 2, inner radius 3, flanges 40/30, a countersink Ø7 90 degrees cut "
+         "Ø4 opening outside and a counterbore Ø8 cut Ø4.5 opening inside"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", w},
+        {"holes", 2},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable},
+        {"countersinks",
+         {{{"cut_diameter", 4.0}, {"diameter", 7.0}, {"angle_deg", 90.0}, {"side", "outer"}},
+          {{"cut_diameter", 4.5}, {"diameter", 8.0}, {"angle_deg", 0.0}, {"side", "inner"}}}},
+        {"centre_distance", apart}};
   }
 
   // 10. A tray: a 120 x 80 base, t 1.5, with a 20 mm flange bent up 90 degrees (inner radius

@@ -503,6 +503,61 @@ int count_on(const nlohmann::json& dxf, const std::string& type, const std::stri
 }  // namespace
 
 TEST_CASE(
+    "countersinks and counterbores: cut at their narrowest section on every side, marked on "
+    "COUNTERSINK",
+    "[sheet-metal][countersink][dxf]") {
+  const nlohmann::json& e = expected().at("strip_countersunk.step");
+  const fs::path part = test::samples_dir() / "strip_countersunk.step";
+  for (const char* side : {"neutral", "inner", "outer"}) {
+    INFO(side);
+    const fs::path out = test::scratch_dir(std::string("countersunk-") + side);
+    const nlohmann::json report = flatten_report(part, out, std::string("--notes --side ") + side);
+    const nlohmann::json dxf = test::read_dxf(out / "strip_countersunk.dxf");
+    INFO(report["countersinks"].dump(1) << "\n" << dxf.dump(1));
+    CHECK(report["cut_list"]["holes"] == 2);
+    REQUIRE(report["countersinks"].size() == e.at("countersinks").size());
+    std::vector<Eigen::Vector2d> centres;
+    for (const nlohmann::json& truth : e.at("countersinks")) {
+      const double cut = truth.at("cut_diameter"), diameter = truth.at("diameter");
+      const auto found = std::find_if(report["countersinks"].begin(), report["countersinks"].end(),
+                                      [&](const nlohmann::json& c) {
+                                        return c["cut_diameter_mm"].get<double>() == Approx(cut);
+                                      });
+      REQUIRE(found != report["countersinks"].end());
+      CHECK((*found)["diameter_mm"].get<double>() == Approx(diameter).margin(1e-6));
+      CHECK((*found)["side"] == truth.at("side"));
+      CHECK((*found)["blank"] == 1);
+      if (truth.at("angle_deg").get<double>() > 0) {
+        CHECK((*found)["kind"] == "countersink");
+        CHECK((*found)["angle_deg"].get<double>() == Approx(truth.at("angle_deg").get<double>()));
+      } else {
+        CHECK((*found)["kind"] == "counterbore");
+        CHECK((*found)["angle_deg"].is_null());
+      }
+      // The hole cut is the narrowest section, the mark the width where it opens, about one
+      // centre, the mark dashed so that no one cuts it.
+      const auto circle_on = [&](const char* layer, double d) {
+        return std::count_if(dxf["entities"].begin(), dxf["entities"].end(), [&](const auto& c) {
+          return c["type"] == "CIRCLE" && c["layer"] == layer &&
+                 std::abs(2.0 * c["radius"].template get<double>() - d) < 1e-4 &&
+                 (point(c["centre"]) - point((*found)["centre_mm"])).norm() < 1e-4;
+        });
+      };
+      CHECK(circle_on("HOLES", cut) == 1);
+      CHECK(circle_on("COUNTERSINK", diameter) == 1);
+      CHECK(circle_on("HOLES", diameter) == 0);
+      centres.push_back(point((*found)["centre_mm"]));
+    }
+    CHECK(count_on(dxf, "CIRCLE", "COUNTERSINK") == 2);
+    CHECK(count_on(dxf, "TEXT", "COUNTERSINK") == 2);
+    CHECK(dxf["layer_linetypes"]["COUNTERSINK"] == "DASHED");
+    const std::string key = side == std::string("neutral") ? "neutral_k0.5" : side;
+    CHECK((centres[0] - centres[1]).norm() ==
+          Approx(e.at("centre_distance").at(key).get<double>()).margin(kLength));
+  }
+}
+
+TEST_CASE(
     "bend lines in every DXF variant: centre lines in CENTER, tangents, labels, layer presets",
     "[sheet-metal][bends][dxf]") {
   const fs::path out = test::scratch_dir("sheet-metal-bend-dxf");
@@ -743,11 +798,19 @@ TEST_CASE("real sheet metal: the openamr panels develop with their holes open, e
     const auto& box = report["blank"]["bbox_mm"];
     CHECK(std::max(box[0].get<double>(), box[1].get<double>()) == Approx(417.6929).margin(0.01));
     CHECK(std::min(box[0].get<double>(), box[1].get<double>()) == Approx(197.8929).margin(0.01));
-    if (std::string(stem) == "openamr_mmp000002_back_panel") {
-      for (const nlohmann::json& circle : c["circle_deviation"]) {
-        INFO(circle.dump());
-        REQUIRE(!circle[1].is_null());
-        CHECK(circle[1].get<double>() <= 0.01);
+    // Circle by circle: the front panel's countersunk holes are cut Ø3.4, as the vendor's.
+    for (const nlohmann::json& circle : c["circle_deviation"]) {
+      INFO(circle.dump());
+      REQUIRE(!circle[1].is_null());
+      CHECK(circle[1].get<double>() <= 0.01);
+    }
+    if (std::string(stem) == "openamr_mmp000001_front_panel") {
+      REQUIRE(report["countersinks"].size() == 4);
+      for (const nlohmann::json& csk : report["countersinks"]) {
+        CHECK(csk["cut_diameter_mm"].get<double>() == Approx(3.4));
+        CHECK(csk["diameter_mm"].get<double>() == Approx(6.6));
+        CHECK(csk["angle_deg"].get<double>() == Approx(90.0));
+        CHECK(csk["blank"] == 1);
       }
     }
   }

@@ -122,6 +122,16 @@ std::string encode(const CadSheet& sheet) {
     out.put(bend.angle_deg);
     out.put(bend.k_factor);
   }
+  out.put(sheet.countersinks.size());
+  for (const Countersink& c : sheet.countersinks) {
+    out.put(c.face);
+    out.put_matrix(c.centre);
+    out.put_matrix(c.axis);
+    out.put(c.cut_diameter);
+    out.put(c.diameter);
+    out.put(c.angle_deg);
+    out.put(c.side);
+  }
   out.put(sheet.cad_faces);
   out.put(sheet.faces_used);
   out.put(sheet.solids);
@@ -172,6 +182,16 @@ CadSheet decode(std::string_view bytes) {
     bend.inner_radius = in.get<double>();
     bend.angle_deg = in.get<double>();
     bend.k_factor = in.get<double>();
+  }
+  sheet.countersinks.resize(in.get<size_t>());
+  for (Countersink& c : sheet.countersinks) {
+    c.face = in.get<int>();
+    in.get_matrix(c.centre);
+    in.get_matrix(c.axis);
+    c.cut_diameter = in.get<double>();
+    c.diameter = in.get<double>();
+    c.angle_deg = in.get<double>();
+    c.side = in.get_string();
   }
   sheet.cad_faces = in.get<int>();
   sheet.faces_used = in.get<int>();

@@ -1,11 +1,13 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepBuilderAPI_Sewing.hxx>
+#include <BRep_Builder.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 
 #include "mesh/clean.hpp"
 #include "mesh/topology.hpp"
+#include "occt_countersinks.hpp"
 #include "occt_read.hpp"
 #include "occt_shapes.hpp"
 #include "occt_sheet_solid.hpp"
@@ -220,8 +223,21 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   }
   std::vector<int> tags;
   for (const TopoDS_Face& face : faces) tags.push_back(at.tag_of(face));
+  // A laser cuts a countersunk hole at its narrowest section; the cone is a second operation.
+  const NarrowedHoles narrowed = cut_holes_at_narrowest(solid, analysis, faces, tags);
+  sheet.countersinks.insert(sheet.countersinks.end(), narrowed.countersinks.begin(),
+                            narrowed.countersinks.end());
+  sheet.warnings.insert(sheet.warnings.end(), narrowed.warnings.begin(), narrowed.warnings.end());
+  if (narrowed.changed) {
+    TopoDS_Compound side;
+    BRep_Builder builder;
+    builder.MakeCompound(side);
+    for (const TopoDS_Face& face : narrowed.faces) builder.Add(side, face);
+    mesh_shape(side, at.deflection, at.options.angular_deflection);
+  }
   std::vector<int> skipped;
-  TriMesh part = weld_faces(faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);
+  TriMesh part =
+      weld_faces(narrowed.faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);
   open_creases(part, development.strips, t);
   // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
   // it shows every solid from its inner side (the inside of a tray: its flanges bend up).

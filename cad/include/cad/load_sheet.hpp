@@ -7,6 +7,7 @@
 
 #include "cad/k_factor.hpp"
 #include "core/bend.hpp"
+#include "core/countersink.hpp"
 #include "core/trimesh.hpp"
 
 namespace blankflat {
@@ -72,6 +73,9 @@ struct CadSheet {
   double thickness = 0.0;
   /// every curved or sharp bend of the sheet-metal solids developed through a side
   std::vector<SheetBend> bends;
+  /// The countersunk and counterbored holes of the sheet-metal solids developed. The mesh has
+  /// each at its narrowest section (what is cut), whichever side was developed.
+  std::vector<Countersink> countersinks;
   int cad_faces = 0;                ///< faces in the file
   int faces_used = 0;               ///< faces tessellated into the mesh
   int solids = 0;                   ///< sheet-metal solids developed through one of their sides

@@ -41,13 +41,23 @@ struct BendLine {
   std::string label;   ///< e.g. "UP 90° R2.5" (UTF-8)
 };
 
+/// A countersink or counterbore in a blank, a second operation after cutting: its hole is
+/// cut at the narrowest section, and the mark is a circle of the diameter where it opens.
+struct CountersinkMark {
+  int countersink = -1;                              ///< index into the part's countersink list
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< mm
+  double diameter = 0.0;                             ///< mm
+  std::string label;                                 ///< e.g. "CSK Ø6.6 90° OUTER" (UTF-8)
+};
+
 /// One blank: a connected sheet of the flat pattern.
 struct Blank {
   Contour outer;                     ///< closed, counter-clockwise
   std::vector<Contour> holes;        ///< closed, clockwise
   std::vector<FaceLine> face_lines;  ///< bend tangent lines and other face boundaries
   std::vector<BendLine> bend_lines;  ///< filled by locate_bend_lines(), ordered along the blank
-  int component = 0;                 ///< id of its triangles in triangle_components(real triangles)
+  std::vector<CountersinkMark> countersinks;  ///< filled by locate_countersinks()
+  int component = 0;  ///< id of its triangles in triangle_components(real triangles)
   std::vector<std::string> warnings;  ///< what the simplification could not honour exactly
 };
 

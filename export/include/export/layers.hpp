@@ -18,9 +18,10 @@ enum class LayerRole {
   bend_notes,    ///< bend labels
   face_lines,    ///< CAD face boundaries that are not bends
   center_marks,  ///< crosses at round holes' centres
+  countersinks,  ///< countersinks and counterbores: a second operation, not a cut
   notes,         ///< the part's name, thickness and area
 };
-inline constexpr int kLayerRoles = 9;
+inline constexpr int kLayerRoles = 10;
 
 /// The role's name in a layer map file: "outline", "holes", "bend_up", ...
 const char* role_name(LayerRole role);
@@ -38,12 +39,12 @@ struct LayerSet {
 };
 
 /// blankflat's layers: OUTLINE, HOLES, BEND_UP, BEND_DOWN, BEND_TANGENT, BEND_NOTES,
-/// FACE_LINES, CENTER_MARKS, NOTES.
+/// FACE_LINES, CENTER_MARKS, COUNTERSINK, NOTES.
 LayerSet blankflat_layers();
 
 /// Inventor's flat-pattern layers where it has one: IV_OUTER_PROFILE, IV_INTERIOR_PROFILES,
 /// IV_BEND, IV_BEND_DOWN, IV_TANGENT, IV_FEATURE_PROFILES, IV_ARC_CENTERS; blankflat's names
-/// for the notes.
+/// for the notes and countersinks.
 LayerSet inventor_layers();
 
 /// "blankflat", "inventor", or the path of a JSON file mapping role names to a layer name or

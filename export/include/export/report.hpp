@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/bend.hpp"
+#include "core/countersink.hpp"
 #include "core/trimesh.hpp"
 #include "export/contours.hpp"
 #include "export/orient.hpp"
@@ -37,8 +38,10 @@ struct ReportInfo {
   std::vector<std::string> warnings;  ///< from earlier stages (reading, hole filling, ...)
   double tolerance = 0.01;            ///< the chordal tolerance the contours were made with
   std::vector<SheetBend> bends;       ///< the part's bends; the blanks' bend lines index them
-  double thickness = 0.0;             ///< sheet thickness, mm; 0 when unknown
-  double density = 0.0;               ///< kg/m^3 for the mass; 0 when not given
+  /// the part's countersinks and counterbores; the blanks' marks index them
+  std::vector<Countersink> countersinks;
+  double thickness = 0.0;  ///< sheet thickness, mm; 0 when unknown
+  double density = 0.0;    ///< kg/m^3 for the mass; 0 when not given
 };
 
 /// The report: `input`, `units` ("mm"), `mesh` {vertices, triangles (real ones), filled_holes
@@ -49,10 +52,13 @@ struct ReportInfo {
 /// inner_contours, lines, arcs, circles, bend_count}, `blanks` (the same per blank), `bends`
 /// (one per bend in the blanks' order, then bends without a line: blank (1-based), faces, shape,
 /// angle_deg, inner_radius_mm, direction "up"/"down", k_factor, allowance_mm, deduction_mm,
-/// length_mm, line [[x, y], [x, y]]; null where unknown), `cut_list` {bends, holes (round),
-/// cutouts (other inner contours), outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2,
-/// thickness_mm, mass_kg, warnings} and `warnings` (info's, the blanks', and non-convergence or
-/// flipped triangles).
+/// length_mm, line [[x, y], [x, y]]; null where unknown), `countersinks` (one per countersink
+/// or counterbore: blank (1-based), centre_mm [x, y], null where it has no mark; face, kind
+/// "countersink"/"counterbore", cut_diameter_mm (the hole cut), diameter_mm (where it opens),
+/// angle_deg (null for a counterbore), side "outer"/"inner", label), `cut_list` {bends, holes
+/// (round), cutouts (other inner contours), countersinks, outer_cut_mm, inner_cut_mm,
+/// min_rect_mm, area_mm2, thickness_mm, mass_kg, warnings} and `warnings` (info's, the
+/// blanks', and non-convergence or flipped triangles).
 nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
                            const std::vector<Blank>& blanks, const ReportInfo& info);
 

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/trimesh.hpp"
+#include "export/countersinks.hpp"
 
 namespace blankflat {
 
@@ -148,6 +149,17 @@ class DxfWriter {
           segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm),
                   layer(LayerRole::center_marks));
         }
+      }
+      for (const CountersinkMark& mark : blank.countersinks) {
+        // Dashed, so that no one takes it for a contour to cut.
+        const double radius = 0.5 * mark.diameter;
+        contour(circle_contour(mark.centre, radius, true), layer(LayerRole::countersinks),
+                kDashed.name);
+        if (!content.bend_labels) continue;
+        const double height = countersink_label_height(mark);
+        text({mark.centre + Vector2d(radius, radius) + Vector2d::Constant(0.3 * height), height,
+              dxf_text(mark.label)},
+             layer(LayerRole::countersinks));
       }
       for (const Note& note : notes[b]) text(note, layer(LayerRole::notes));
     }
@@ -461,7 +473,7 @@ class DxfWriter {
       return used;
     };
     if (only({LayerRole::bend_up, LayerRole::bend_down})) return kCenter.name;
-    if (only({LayerRole::bend_tangent})) return kDashed.name;
+    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks})) return kDashed.name;
     return r2000_ ? "Continuous" : "CONTINUOUS";
   }
 

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "export/bend_lines.hpp"
+#include "export/countersinks.hpp"
 #include "mesh/topology.hpp"
 
 namespace blankflat {
@@ -134,6 +135,25 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
   for (size_t i = 0; i < info.bends.size(); ++i) {
     if (!drawn[i]) bends.push_back(bend_json(info.bends[i], nullptr, -1, info.thickness));
   }
+  json countersinks = json::array();
+  for (const Countersink& c : info.countersinks) {
+    countersinks.push_back({{"blank", nullptr},
+                            {"centre_mm", nullptr},
+                            {"face", c.face},
+                            {"kind", c.angle_deg > 0.0 ? "countersink" : "counterbore"},
+                            {"cut_diameter_mm", c.cut_diameter},
+                            {"diameter_mm", c.diameter},
+                            {"angle_deg", or_null(c.angle_deg > 0.0, c.angle_deg)},
+                            {"side", c.side},
+                            {"label", countersink_label(c)}});
+  }
+  for (size_t b = 0; b < blanks.size(); ++b) {
+    for (const CountersinkMark& mark : blanks[b].countersinks) {
+      json& entry = countersinks.at(static_cast<size_t>(mark.countersink));
+      entry["blank"] = b + 1;
+      entry["centre_mm"] = {mark.centre.x(), mark.centre.y()};
+    }
+  }
   const BlankFigures all = measure_blanks(blanks, info.tolerance);
   int round_holes = 0, cutouts = 0;
   for (const Blank& blank : blanks) {
@@ -167,10 +187,12 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       {"blank", figures},
       {"blanks", per_blank},
       {"bends", bends},
+      {"countersinks", countersinks},
       {"cut_list",
        {{"bends", bends.size()},
         {"holes", round_holes},
         {"cutouts", cutouts},
+        {"countersinks", countersinks.size()},
         {"outer_cut_mm", all.perimeter_mm},
         {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
         {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},

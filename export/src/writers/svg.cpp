@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/geometry.hpp"
+#include "export/countersinks.hpp"
 #include "export/html.hpp"
 
 namespace blankflat {
@@ -22,6 +23,13 @@ using Eigen::Vector2d;
 using UV = VertexUV;
 
 namespace {
+
+std::vector<CountersinkMark> marks_of(const std::vector<Blank>& blanks) {
+  std::vector<CountersinkMark> marks;
+  for (const Blank& b : blanks)
+    marks.insert(marks.end(), b.countersinks.begin(), b.countersinks.end());
+  return marks;
+}
 
 // Flat millimetres (y up) to SVG user units (y down), the box's top-left corner at the margin.
 struct Frame {
@@ -170,9 +178,10 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       {"bend-tangents", "#7a7a7a", fmt::format(" stroke-dasharray=\"{} {}\"", dash, gap)},
       {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
       {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
-      {"center-marks", "#b000b0", ""}};
+      {"center-marks", "#b000b0", ""},
+      {"countersinks", "#e08000", fmt::format(" stroke-dasharray=\"{} {}\"", gap, gap)}};
   const double width = line_width((f.hi - f.lo).maxCoeff());
-  for (int g = 0; g < 7; ++g) {
+  for (int g = 0; g < 8; ++g) {
     std::string paths;
     auto write = [&](const std::string& d) { paths += "<path d=\"" + d + "\"/>\n"; };
     auto segment = [&](const Vector2d& a, const Vector2d& b) {
@@ -201,6 +210,8 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
         segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm));
       }
     }
+    for (const CountersinkMark& mark : g == 7 ? marks_of(blanks) : std::vector<CountersinkMark>{})
+      write(path_data(circle_contour(mark.centre, 0.5 * mark.diameter, true), f));
     if (paths.empty() && g >= 2) continue;
     out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}>\n",
                        groups[g].id, groups[g].stroke, num(width), groups[g].extra)
@@ -224,6 +235,17 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
     if (!labels.empty()) {
       out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n"
           << labels << "</g>\n";
+    }
+    std::string notes;
+    for (const CountersinkMark& mark : marks_of(blanks)) {
+      const double height = countersink_label_height(mark), r = 0.5 * mark.diameter;
+      const Vector2d at = f.map(mark.centre + Vector2d(r, r) + Vector2d::Constant(0.3 * height));
+      notes += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
+                           num(at.y()), num(height), escape_markup(mark.label));
+    }
+    if (!notes.empty()) {
+      out << "<g id=\"countersink-labels\" font-family=\"sans-serif\" fill=\"#e08000\">\n"
+          << notes << "</g>\n";
     }
   }
   out << "</svg>\n";

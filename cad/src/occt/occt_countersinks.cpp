@@ -1,0 +1,224 @@
+#include "occt_countersinks.hpp"
+
+#include <BRepAdaptor_Curve.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepLib.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_MapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Iterator.hxx>
+#include <TopoDS_Wire.hxx>
+#include <cmath>
+#include <optional>
+
+namespace blankflat::cad_detail {
+
+namespace {
+
+// Lengths below this (mm) are one: CAD systems write a hole's circles to far better.
+constexpr double kSame = 1e-3;
+// Wall faces walked from one rim before the hole is taken for something else.
+constexpr int kMostWallFaces = 32;
+
+struct Axis {
+  gp_Pnt location;
+  gp_Dir direction;
+  bool contains(const gp_Pnt& p) const {
+    return gp_Vec(location, p).Crossed(gp_Vec(direction)).Magnitude() < kSame;
+  }
+  bool along(const gp_Dir& d) const { return std::abs(d.Dot(direction)) > 1.0 - 1e-9; }
+};
+
+// The radius of `edge` when it is a circle about `axis`; nothing for other curves.
+std::optional<double> circle_radius(const TopoDS_Edge& edge, const Axis& axis) {
+  if (BRep_Tool::Degenerated(edge)) return std::nullopt;
+  const BRepAdaptor_Curve curve(edge);
+  if (curve.GetType() != GeomAbs_Circle) return std::nullopt;
+  const gp_Circ circle = curve.Circle();
+  if (!axis.along(circle.Axis().Direction()) || !axis.contains(circle.Location()))
+    return std::nullopt;
+  return circle.Radius();
+}
+
+// What the wall of one hole is: its circles' radii and its cone, if any.
+struct Wall {
+  double narrowest = INFINITY, widest = 0.0;
+  double cone_angle_deg = 0.0;  // included angle of its first cone
+  bool opens_on_a = false;      // its widest circle lies on side_a
+};
+
+// Walks the faces of a hole's wall from the rim `wire` of `face` and measures it; nothing when
+// the wall is not a round hole on `axis` (its faces are not cylinders, cones and annuli on that
+// axis, or a curve of it is neither a circle about the axis nor a straight line).
+std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& face, const Axis& axis,
+                                 const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
+                                 const TopTools_MapOfShape& sides, const TopTools_MapOfShape& side_a) {
+  std::vector<TopoDS_Face> wall;
+  TopTools_MapOfShape seen;
+  const auto reach_across = [&](const TopoDS_Shape& edge, const TopoDS_Shape& from) {
+    const int e = edge_faces.FindIndex(edge);
+    if (e == 0) return;
+    for (const TopoDS_Shape& other : edge_faces.FindFromIndex(e)) {
+      if (other.IsSame(from) || sides.Contains(other) || !seen.Add(other)) continue;
+      wall.push_back(TopoDS::Face(other));
+    }
+  };
+  for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next()) reach_across(ex.Current(), face);
+  Wall out;
+  TopoDS_Edge widest;
+  for (size_t i = 0; i < wall.size(); ++i) {
+    if (static_cast<int>(wall.size()) > kMostWallFaces) return std::nullopt;
+    const BRepAdaptor_Surface surface(wall[i], false);
+    switch (surface.GetType()) {
+      case GeomAbs_Cylinder: {
+        const gp_Ax1 a = surface.Cylinder().Axis();
+        if (!axis.along(a.Direction()) || !axis.contains(a.Location())) return std::nullopt;
+        break;
+      }
+      case GeomAbs_Cone: {
+        const gp_Cone cone = surface.Cone();
+        if (!axis.along(cone.Axis().Direction()) || !axis.contains(cone.Apex()))
+          return std::nullopt;
+        if (out.cone_angle_deg == 0.0)
+          out.cone_angle_deg = 2.0 * std::abs(cone.SemiAngle()) * 180.0 / M_PI;
+        break;
+      }
+      case GeomAbs_Plane:  // a counterbore's floor
+        if (!axis.along(surface.Plane().Axis().Direction())) return std::nullopt;
+        break;
+      default:
+        return std::nullopt;
+    }
+    for (TopExp_Explorer ex(wall[i], TopAbs_EDGE); ex.More(); ex.Next()) {
+      const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
+      reach_across(edge, wall[i]);
+      if (BRep_Tool::Degenerated(edge) || BRep_Tool::IsClosed(edge, wall[i])) continue;
+      const std::optional<double> r = circle_radius(edge, axis);
+      if (!r) {
+        if (BRepAdaptor_Curve(edge).GetType() == GeomAbs_Line) continue;  // splits a face
+        return std::nullopt;
+      }
+      out.narrowest = std::min(out.narrowest, *r);
+      if (*r > out.widest) {
+        out.widest = *r;
+        widest = edge;
+      }
+    }
+  }
+  if (wall.empty() || out.widest - out.narrowest < kSame) return std::nullopt;
+  for (const TopoDS_Shape& f : edge_faces.FindFromKey(widest))
+    out.opens_on_a = out.opens_on_a || side_a.Contains(f);
+  return out;
+}
+
+// The axis of a round hole `wire` in the plane `face`, and its radius: every edge a circle about
+// one axis along the plane's normal.
+std::optional<std::pair<Axis, double>> round_hole(const TopoDS_Wire& wire, const gp_Pln& plane) {
+  std::optional<std::pair<Axis, double>> hole;
+  for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
+    if (BRep_Tool::Degenerated(edge)) continue;
+    const BRepAdaptor_Curve curve(edge);
+    if (curve.GetType() != GeomAbs_Circle) return std::nullopt;
+    const gp_Circ circle = curve.Circle();
+    if (!hole) {
+      const Axis axis{circle.Location(), plane.Axis().Direction()};
+      if (!axis.along(circle.Axis().Direction())) return std::nullopt;
+      hole.emplace(axis, circle.Radius());
+    }
+    const std::optional<double> r = circle_radius(edge, hole->first);
+    if (!r || std::abs(*r - hole->second) > kSame) return std::nullopt;
+  }
+  return hole;
+}
+
+// `face` with the wires `old_rims` replaced by `new_rims` (as explored from the face); a null
+// face when the copy is invalid.
+TopoDS_Face with_rims(const TopoDS_Face& face, const std::vector<TopoDS_Wire>& old_rims,
+                      const std::vector<TopoDS_Wire>& new_rims) {
+  TopoDS_Face copy = TopoDS::Face(face.EmptyCopied());
+  BRep_Builder builder;  // adds each wire relative to the copy's orientation and location
+  for (TopoDS_Iterator it(face); it.More(); it.Next()) {
+    size_t k = 0;
+    while (k < old_rims.size() && !old_rims[k].IsSame(it.Value())) ++k;
+    builder.Add(copy, k == old_rims.size() ? it.Value() : new_rims[k]);
+  }
+  for (const TopoDS_Wire& rim : new_rims) {
+    for (TopExp_Explorer ex(rim, TopAbs_EDGE); ex.More(); ex.Next())
+      BRepLib::BuildPCurveForEdgeOnPlane(TopoDS::Edge(ex.Current()), copy);
+  }
+  return BRepCheck_Analyzer(copy).IsValid() ? copy : TopoDS_Face();
+}
+
+}  // namespace
+
+NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid& analysis,
+                                     const std::vector<TopoDS_Face>& faces,
+                                     const std::vector<int>& tags) {
+  NarrowedHoles out;
+  out.faces = faces;
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  TopTools_MapOfShape sides, side_a;
+  for (const TopoDS_Face& f : analysis.side_a) sides.Add(f), side_a.Add(f);
+  for (const TopoDS_Face& f : analysis.side_b) sides.Add(f);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const TopoDS_Face& face = faces[i];
+    const BRepAdaptor_Surface surface(face, false);
+    if (surface.GetType() != GeomAbs_Plane || !sides.Contains(face)) continue;
+    const TopoDS_Wire outer = BRepTools::OuterWire(face);
+    // The surface's normal is XDir x YDir, against the axis in a left-handed placement.
+    const gp_Ax3 placement = surface.Plane().Position();
+    const gp_Dir plane_normal = placement.Direct() ? placement.Direction()
+                                                   : placement.Direction().Reversed();
+    const gp_Dir outward =
+        face.Orientation() == TopAbs_REVERSED ? plane_normal.Reversed() : plane_normal;
+    std::vector<TopoDS_Wire> old_rims, new_rims;
+    for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
+      const TopoDS_Wire& rim = TopoDS::Wire(ex.Current());
+      if (rim.IsSame(outer)) continue;
+      const auto hole = round_hole(rim, surface.Plane());
+      if (!hole) continue;
+      const auto& [axis, radius] = *hole;
+      const std::optional<Wall> wall = measure_wall(rim, face, axis, edge_faces, sides, side_a);
+      if (!wall) continue;
+      const gp_Pnt c = axis.location;
+      const gp_Dir d = axis.direction;
+      out.countersinks.push_back({.face = tags[i],
+                                  .centre = {c.X(), c.Y(), c.Z()},
+                                  .axis = {d.X(), d.Y(), d.Z()},
+                                  .cut_diameter = 2.0 * wall->narrowest,
+                                  .diameter = 2.0 * wall->widest,
+                                  .angle_deg = wall->cone_angle_deg,
+                                  .side = wall->opens_on_a ? "outer" : "inner"});
+      if (radius - wall->narrowest < kSame) continue;  // cut narrow on this side already
+      // A hole runs clockwise seen from the face's outward side (material on its left).
+      const TopoDS_Edge edge =
+          BRepBuilderAPI_MakeEdge(gp_Circ(gp_Ax2(c, outward.Reversed()), wall->narrowest));
+      old_rims.push_back(rim);
+      new_rims.push_back(BRepBuilderAPI_MakeWire(edge).Wire());
+    }
+    if (old_rims.empty()) continue;
+    const TopoDS_Face narrowed = with_rims(face, old_rims, new_rims);
+    if (narrowed.IsNull()) {
+      out.warnings.push_back(
+          "face " + std::to_string(tags[i]) + " has " + std::to_string(old_rims.size()) +
+          " countersunk or counterbored holes that could not be cut at their narrowest section, "
+          "so the blank has them at their widest: check them before cutting");
+      continue;
+    }
+    out.faces[i] = narrowed;
+    out.changed = true;
+  }
+  return out;
+}
+
+}  // namespace blankflat::cad_detail
