@@ -138,8 +138,18 @@ TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 
     }
     // Each side has two bends on their outer radius t and two sharp inner corners: at
     // K 0.5 both are as long as the neutral layer.
+    // Every bend on either side: its outer faces at K 1, its sharp corners at K 0.
     for (const SolidSide side : {SolidSide::inner, SolidSide::outer}) {
-      check_exact(develop(path, with_side(side)), hat_flats(hat) + 0.5 * kSumThetaT, 10.0);
+      const Developed d = develop(path, with_side(side));
+      check_exact(d, hat_flats(hat) + 0.5 * kSumThetaT, 10.0);
+      REQUIRE(d.part.bends.size() == 4);
+      int sharp = 0;
+      for (const SheetBend& bend : d.part.bends) {
+        sharp += bend.shape == "sharp";
+        CHECK(bend.k_factor == (bend.shape == "sharp" ? 0.0 : 1.0));
+        CHECK(bend.angle_deg == Approx(90.0).margin(1e-6));
+      }
+      CHECK(sharp == 2);
     }
     CHECK((length[0.7] - length[0.33]) / (0.7 - 0.33) == Approx(kSumThetaT).epsilon(1e-5));
   }
@@ -501,6 +511,42 @@ int count_on(const nlohmann::json& dxf, const std::string& type, const std::stri
 }
 
 }  // namespace
+
+TEST_CASE("every side gives every bend its line, sharp corners too, in the neutral's order",
+          "[sheet-metal][bends]") {
+  std::vector<fs::path> parts = {test::samples_dir() / "strip_sharp.step"};
+  if (const auto dir = test::cad_data_dir()) {
+    for (const Hat& hat : kHats) parts.push_back(*dir / hat.file);
+  }
+  for (const fs::path& part : parts) {
+    INFO(part.filename());
+    std::map<std::string, std::vector<std::string>> directions;
+    for (const char* side : {"neutral", "inner", "outer"}) {
+      INFO(side);
+      const fs::path out = test::scratch_dir(std::string("sides-") + side);
+      const nlohmann::json report = flatten_report(part, out, std::string("--side ") + side);
+      const nlohmann::json dxf = test::read_dxf(out / (part.stem().string() + ".dxf"));
+      const size_t bends = part.stem() == "strip_sharp" ? 2 : 4;
+      REQUIRE(report["bends"].size() == bends);
+      CHECK(report["cut_list"]["bends"] == bends);
+      for (const nlohmann::json& bend : report["bends"]) {
+        CHECK(!bend["line"].is_null());
+        CHECK(bend["angle_deg"].get<double>() == Approx(90.0).margin(1e-6));
+        directions[side].push_back(bend["direction"]);
+      }
+      CHECK(count_on(dxf, "LINE", "BEND_UP") + count_on(dxf, "LINE", "BEND_DOWN") ==
+            static_cast<int>(bends));
+      for (const auto& warning : report["warnings"])
+        CHECK_THAT(warning.get<std::string>(), !Contains("sharp"));
+    }
+    // Seen from the same side of the sheet, the bends run the same way in the same order, left
+    // to right or right to left.
+    for (const char* side : {"inner", "outer"}) {
+      std::vector<std::string> reversed(directions[side].rbegin(), directions[side].rend());
+      CHECK((directions[side] == directions["neutral"] || reversed == directions["neutral"]));
+    }
+  }
+}
 
 TEST_CASE(
     "countersinks and counterbores: cut at their narrowest section on every side, marked on "

@@ -461,7 +461,9 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
     out.charts.push_back(chart_of(*c, tag_of(face), c->inner ? k * t : -(1.0 - k) * t));
     out.bends.push_back({tag_of(face), shape, inner_radius, c->sweep * 180.0 / M_PI, k});
   }
-  if (!neutral) return out;
+  // A sharp inner corner is a bend too: on the neutral layer a strip of its bend allowance; on
+  // the side that holds it, its own radius is 0, so K 0 and a strip of no width, which still
+  // carries the bend's line.
   for (const Crease& crease : solid.creases) {
     if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
     const TopoDS_Face* outer =
@@ -475,7 +477,7 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
       continue;
     }
     const double angle = n1.Angle(n2);
-    const double k = k_factor_for(rule, 0.0, t);
+    const double k = neutral ? k_factor_for(rule, 0.0, t) : 0.0;
     out.strips.push_back({tag_of(crease.f1), tag_of(crease.f2), tag_of(*outer), angle * k * t});
     out.bends.push_back({tag_of(*outer), "sharp", 0.0, angle * 180.0 / M_PI, k});
   }

@@ -79,7 +79,8 @@ using TagOf = std::function<int(const TopoDS_Face&)>;
 /// meshed). For neutral, every cylinder and cone develops on its neutral radius R + K t at the
 /// K the rule gives for its R / t, and every sharp inner corner inside `faces` whose other
 /// side has the bend's outer face becomes a strip of width theta K t; for inner and outer,
-/// every face develops as it is. `thickness` is the sheet's (measured or given).
+/// every face develops as it is, and such a corner is a bend at K 0 (a strip of no width, which
+/// carries its line). `thickness` is the sheet's (measured or given).
 Development develop_side(const SheetSolid& solid, double thickness,
                          const std::vector<TopoDS_Face>& faces, SolidSide side,
                          const KFactorRule& rule, const TagOf& tag_of);

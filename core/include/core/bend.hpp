@@ -16,8 +16,9 @@ struct SheetBend {
   double inner_radius = 0.0;  ///< mm (a cone's at the middle of its face)
   double angle_deg =
       0.0;  ///< bend angle (a cylinder's or cone's sweep about its axis), 90 for a right angle
-  /// The K it develops at: arc length angle x (inner_radius + K t). On the inner side 0, on the
-  /// outer side 1 (that side's own radius).
+  /// The K it develops at: arc length angle x (inner_radius + K t). On an inner or outer side,
+  /// that side's own radius: 0 where the side holds the bend's inner face or sharp corner, 1
+  /// where it holds its outer face.
   double k_factor = 0.5;
 };
 
