@@ -60,7 +60,8 @@ struct Wall {
 // axis, or a curve of it is neither a circle about the axis nor a straight line).
 std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& face, const Axis& axis,
                                  const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
-                                 const TopTools_MapOfShape& sides, const TopTools_MapOfShape& side_a) {
+                                 const TopTools_MapOfShape& sides,
+                                 const TopTools_MapOfShape& side_a) {
   std::vector<TopoDS_Face> wall;
   TopTools_MapOfShape seen;
   const auto reach_across = [&](const TopoDS_Shape& edge, const TopoDS_Shape& from) {
@@ -71,7 +72,8 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
       wall.push_back(TopoDS::Face(other));
     }
   };
-  for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next()) reach_across(ex.Current(), face);
+  for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next())
+    reach_across(ex.Current(), face);
   Wall out;
   TopoDS_Edge widest;
   for (size_t i = 0; i < wall.size(); ++i) {
@@ -177,8 +179,8 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     const TopoDS_Wire outer = BRepTools::OuterWire(face);
     // The surface's normal is XDir x YDir, against the axis in a left-handed placement.
     const gp_Ax3 placement = surface.Plane().Position();
-    const gp_Dir plane_normal = placement.Direct() ? placement.Direction()
-                                                   : placement.Direction().Reversed();
+    const gp_Dir plane_normal =
+        placement.Direct() ? placement.Direction() : placement.Direction().Reversed();
     const gp_Dir outward =
         face.Orientation() == TopAbs_REVERSED ? plane_normal.Reversed() : plane_normal;
     std::vector<TopoDS_Wire> old_rims, new_rims;

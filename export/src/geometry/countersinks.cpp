@@ -31,8 +31,7 @@ std::vector<Eigen::Vector2d> flat_rim(const TriMesh& mesh,
       if (taken[static_cast<size_t>(v)]) continue;
       const Eigen::Vector3d d = mesh.V.row(v).transpose() - c.centre;
       const double along = d.dot(c.axis);
-      if (std::abs(along) > kOnCircle ||
-          std::abs((d - along * c.axis).norm() - radius) > kOnCircle)
+      if (std::abs(along) > kOnCircle || std::abs((d - along * c.axis).norm() - radius) > kOnCircle)
         continue;
       taken[static_cast<size_t>(v)] = 1;
       rim.push_back(uv.row(v).transpose());
@@ -46,7 +45,8 @@ std::vector<Eigen::Vector2d> flat_rim(const TriMesh& mesh,
 std::string countersink_label(const Countersink& c) {
   std::string side = c.side;
   for (char& ch : side) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  if (c.angle_deg > 0.0) return fmt::format("CSK Ø{:.4g} {:.4g}° {}", c.diameter, c.angle_deg, side);
+  if (c.angle_deg > 0.0)
+    return fmt::format("CSK Ø{:.4g} {:.4g}° {}", c.diameter, c.angle_deg, side);
   return fmt::format("CBORE Ø{:.4g} {}", c.diameter, side);
 }
 
@@ -64,9 +64,8 @@ std::vector<int> locate_countersinks(std::vector<Blank>& blanks, const TriMesh& 
   std::vector<int> missing;
   for (size_t i = 0; i < countersinks.size(); ++i) {
     const Countersink& c = countersinks[i];
-    const CircleFit fit = mesh.face_tags.size() == mesh.F.rows()
-                              ? fit_circle(flat_rim(mesh, uv, c))
-                              : CircleFit{};
+    const CircleFit fit =
+        mesh.face_tags.size() == mesh.F.rows() ? fit_circle(flat_rim(mesh, uv, c)) : CircleFit{};
     Blank* home = nullptr;
     if (std::abs(2.0 * fit.radius - c.cut_diameter) < 0.01 * c.cut_diameter + kOnCircle) {
       for (Blank& blank : blanks) {
