@@ -18,7 +18,7 @@ blankflat_library(cad
   src/isolated_read.cpp
 )
 target_include_directories(cad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/occt)
-target_link_libraries(cad PUBLIC blankflat::mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL
+target_link_libraries(cad PUBLIC blankflat::mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL fmt::fmt
   TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
   TKOffset TKBO TKPrim TKG3d TKG2d TKGeomBase TKGeomAlgo TKMath TKernel)
 target_include_directories(cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -503,9 +503,17 @@ TEST_CASE("bad input: faces that fail BRepCheck or OpenCASCADE's translation sti
   REQUIRE(f45.faces.size() == 1);
   CHECK_FALSE(f45.faces[0].valid);
   nlohmann::json report = expect_cli_blank(*data / "occt_invalid_face_f45.igs", dir / "f45");
-  // The blank of a curved face is about as large as the face (strain stays small), whether
-  // the bad trim loop leaves it in one piece or not.
+  // The blank of a curved face is about as large as the face (strain stays small).
   CHECK(report["blank"]["area_mm2"].get<double>() == Approx(f45.faces[0].area).epsilon(0.02));
+  // Its trim loop doubles back at one corner, where BRepMesh leaves a stray piece 0.016 mm
+  // across: dropped and named, it neither becomes a sliver blank nor cuts a slit into the
+  // outline, so the blank is one piece 61.3 mm long.
+  CHECK(report["blank"]["outer_contours"] == 1);
+  CHECK(report["sheet"]["stitched_vertices"] == 0);
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(61.32).margin(0.05));
+  CHECK(std::count_if(report["warnings"].begin(), report["warnings"].end(), [](const auto& w) {
+          return w.template get<std::string>().find("face 0: a stray piece") != std::string::npos;
+        }) == 1);
   // A CATIA trimmed surface that other OpenCASCADE readers turn into a null shape.
   const CadInfo t1 = describe(*data / "occt_untranslatable_t1.igs");
   REQUIRE(t1.faces.size() == 1);

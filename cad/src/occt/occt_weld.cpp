@@ -1,10 +1,13 @@
 #include "occt_weld.hpp"
 
+#include <fmt/format.h>
+
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
 #include <Eigen/Dense>
 #include <Geom2d_Curve.hxx>
 #include <Poly_PolygonOnTriangulation.hxx>
@@ -15,6 +18,7 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Vertex.hxx>
+#include <algorithm>
 #include <cmath>
 #include <gp_Circ.hxx>
 #include <map>
@@ -23,6 +27,7 @@
 
 #include "core/edge_key.hpp"
 #include "core/trimesh.hpp"
+#include "core/union_find.hpp"
 #include "face_refine.hpp"
 
 namespace blankflat::cad_detail {
@@ -72,7 +77,8 @@ struct Weld {
   std::map<Key, int> edge_node_global;  // (CAD edge, position along its refined polygon) -> vertex
   std::map<EdgeKey, int> segment_edge;  // mesh edge on a CAD edge -> that edge's index
   int mismatches = 0, unrefined = 0;
-  double scale = 0.0;  // a length of the part, for the weld check
+  double scale = 0.0;               // a length of the part, for the weld check
+  std::vector<std::string> strays;  // the stray pieces dropped, in words
 };
 
 // One face while it is welded: its nodes (BRepMesh's and those added on its edges or inside),
@@ -487,6 +493,65 @@ void refine_face(Weld& weld, FaceWork& work, const Refinement& refinement) {
 }
 
 // The face's remaining nodes become vertices of their own, its triangles the mesh's.
+// The largest tolerance of the face's vertices and edges: how far apart the CAD model itself
+// lets points be that are one.
+double cad_tolerance(const TopoDS_Face& face) {
+  double tolerance = 0.0;
+  for (TopExp_Explorer ex(face, TopAbs_VERTEX); ex.More(); ex.Next())
+    tolerance = std::max(tolerance, BRep_Tool::Tolerance(TopoDS::Vertex(ex.Current())));
+  for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next())
+    tolerance = std::max(tolerance, BRep_Tool::Tolerance(TopoDS::Edge(ex.Current())));
+  return tolerance;
+}
+
+// Drops the pieces of the face's triangles (joined across their edges) that are not its
+// largest and lie within the CAD model's tolerance, or the deflection, of one point. Where a
+// face's boundary doubles back on itself (a hairpin of edges shorter than its vertices'
+// tolerance), BRepMesh leaves such a piece, touching the rest at one vertex; the gap stitcher
+// would fold it into the sheet's outline as a slit and a sliver blank.
+void drop_stray_pieces(Weld& weld, FaceWork& work, int tag, double deflection) {
+  const int n = static_cast<int>(work.local.size());
+  if (n < 2) return;
+  UnionFind pieces(n);
+  std::map<Key, int> first_with;
+  for (int t = 0; t < n; ++t) {
+    for (int j = 0; j < 3; ++j) {
+      const int a = work.local[t][j], b = work.local[t][(j + 1) % 3];
+      const auto [it, added] = first_with.try_emplace({std::min(a, b), std::max(a, b)}, t);
+      if (!added) pieces.unite(t, it->second);
+    }
+  }
+  std::map<int, double> area;
+  std::map<int, Bnd_Box> box;
+  for (int t = 0; t < n; ++t) {
+    const auto& [a, b, c] = work.local[t];
+    const gp_Pnt &pa = work.nodes[a].p, &pb = work.nodes[b].p, &pc = work.nodes[c].p;
+    area[pieces.find(t)] += 0.5 * gp_Vec(pa, pb).Crossed(gp_Vec(pa, pc)).Magnitude();
+    for (const gp_Pnt& p : {pa, pb, pc}) box[pieces.find(t)].Add(p);
+  }
+  if (area.size() < 2) return;
+  const int largest = std::max_element(area.begin(), area.end(), [](const auto& x, const auto& y) {
+                        return x.second < y.second;
+                      })->first;
+  const double limit = std::max(cad_tolerance(work.face), deflection);
+  std::set<int> dropped;
+  for (const auto& [piece, piece_box] : box) {
+    const double across = std::sqrt(piece_box.SquareExtent());
+    if (piece == largest || across > limit) continue;
+    dropped.insert(piece);
+    const gp_Pnt at = piece_box.CornerMin();
+    weld.strays.push_back(fmt::format(
+        "face {}: a stray piece of its tessellation, {:.3g} mm across near ({:.3f}, {:.3f}, "
+        "{:.3f}) mm and within the CAD model's tolerance there ({:.3g} mm), was dropped",
+        tag, across, at.X(), at.Y(), at.Z(), limit));
+  }
+  std::vector<std::array<int, 3>> kept;
+  for (int t = 0; t < n; ++t) {
+    if (!dropped.count(pieces.find(t))) kept.push_back(work.local[t]);
+  }
+  work.local = std::move(kept);
+}
+
 void add_face_triangles(Weld& weld, FaceWork& work, int tag) {
   for (size_t i = 0; i < work.nodes.size(); ++i) {
     if (work.global[i] < 0) {
@@ -505,6 +570,7 @@ void add_face_triangles(Weld& weld, FaceWork& work, int tag) {
 }
 
 void report_weld(const Weld& weld, std::vector<std::string>& warnings) {
+  warnings.insert(warnings.end(), weld.strays.begin(), weld.strays.end());
   if (weld.mismatches > 0) {
     warnings.push_back(std::to_string(weld.mismatches) +
                        " edge nodes of neighbouring faces did not coincide and were left unwelded");
@@ -569,6 +635,7 @@ TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       weld.scale = work.nodes.front().p.Distance(work.nodes.back().p);
     weld_face_edges(weld, work, refinement.max_edge);
     work.local = brepmesh_triangles(*tri);
+    drop_stray_pieces(weld, work, tags[k], refinement.deflection);
     if (work.refine) refine_face(weld, work, refinement);
     add_face_triangles(weld, work, tags[k]);
   }
