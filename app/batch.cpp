@@ -22,6 +22,7 @@
 #include "core/child_process.hpp"
 #include "core/error.hpp"
 #include "export/html.hpp"
+#include "pipeline.hpp"
 #include "progress.hpp"
 
 namespace blankflat::app {
@@ -338,15 +339,18 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
 }
 
 // index.html beside summary.json; index.shard-K-of-N.html beside a shard's summary.
+fs::path index_path(const fs::path& outdir, const std::string& summary_name) {
+  return outdir / ("index" + summary_name.substr(std::string("summary").size()) + ".html");
+}
+
 void write_index(const fs::path& outdir, const std::string& summary_name,
                  const std::vector<IndexRow>& rows, const RunFacts& run) {
-  const std::string name = "index" + summary_name.substr(std::string("summary").size()) + ".html";
   BatchFacts facts;
   facts.title = "blankflat batch: " + fs::weakly_canonical(outdir).filename().string();
   facts.elapsed_seconds = run.elapsed_seconds;
   facts.runs = run.runs;
   facts.options = run.options;
-  write_batch_index(outdir / name, rows, facts);
+  write_batch_index(index_path(outdir, summary_name), rows, facts);
 }
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -439,7 +443,11 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
                       ? message.value("code", std::string(code_name(ErrorCode::crashed)))
                       : std::string(code_name(ErrorCode::crashed));
   }
-  if (record.status == "failed") remove_temporaries(folder, pid);
+  if (record.status == "failed") {
+    // A worker that crashed or was stopped could not clear the part's earlier outputs.
+    remove_temporaries(folder, pid);
+    remove_part_outputs(folder, parts[worker.index].input.stem().string());
+  }
 }
 
 }  // namespace
@@ -538,6 +546,8 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
     std::error_code ec;
     const auto earlier = refused.find(records[i].output);
     if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
+      // Complete; but for a part page that this run, writing none, would leave stale.
+      if (!options.html) fs::remove(folder / (parts[i].input.stem().string() + ".html"), ec);
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
       progress.part_done(records[i].name(), records[i].status, "", 0.0);
@@ -628,6 +638,9 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
     for (const Record& record : records)
       rows.push_back(index_row(to_json(record), options.outdir, options.outdir));
     write_index(options.outdir, options.summary_name, rows, run);
+  } else {
+    std::error_code ec;  // an earlier run's index would link pages this run does not write
+    fs::remove(index_path(options.outdir, options.summary_name), ec);
   }
   if (!options.quiet) {
     std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),
@@ -698,7 +711,11 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
     if (html) rows.push_back(index_row(part.first, part.second, outdir));
   }
   write_summary(outdir, "summary", records, run);
-  if (html) write_index(outdir, "summary", rows, run);
+  std::error_code ec;
+  if (html)
+    write_index(outdir, "summary", rows, run);
+  else
+    fs::remove(index_path(outdir, "summary"), ec);
 
   write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
     out << counts_line(records) << "\n\n";

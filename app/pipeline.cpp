@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "export/bend_lines.hpp"
@@ -255,6 +256,27 @@ void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPa
     for (const fs::path& path : written) fs::remove(path, ec);
     throw;
   }
+  remove_part_outputs(outdir, stem, written);
+}
+
+// Refuses to write over the outputs of another input of the same stem (a.igs after a.step):
+// one would silently replace the other.
+void refuse_other_part(const fs::path& input, const fs::path& outdir) {
+  const fs::path report_path = outdir / (input.stem().string() + ".json");
+  std::error_code ec;
+  if (!fs::exists(report_path, ec)) return;
+  std::string earlier;
+  try {
+    std::ifstream in(report_path);
+    earlier = json::parse(in).value("input", "");
+  } catch (const json::exception&) {
+    return;  // not a report of ours that can be read: nothing to keep apart
+  }
+  if (earlier.empty() || fs::path(earlier).filename() == input.filename()) return;
+  throw Error("'" + outdir.string() + "' already holds the blank of '" + earlier +
+                  "', whose outputs have the same names as those of '" + input.string() +
+                  "': write it into another folder with -o, or remove those files",
+              ErrorCode::bad_option);
 }
 
 // Every stage after reading, on the part as read.
@@ -346,17 +368,34 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
   const auto tell = [&](const std::string& what) {
     if (status) status(what);
   };
-  tell("reading");
-  LoadedPart loaded = load_part(input, options);
-  if (loaded.mesh.triangle_count() > options.max_triangles) {
-    throw Error("'" + input.string() + "' tessellates into " +
-                    std::to_string(loaded.mesh.triangle_count()) +
-                    " triangles, more than --max-triangles " +
-                    std::to_string(options.max_triangles) +
-                    ": coarsen with --deflection / --max-edge or raise --max-triangles",
-                ErrorCode::too_large);
+  refuse_other_part(input, outdir);
+  try {
+    tell("reading");
+    LoadedPart loaded = load_part(input, options);
+    if (loaded.mesh.triangle_count() > options.max_triangles) {
+      throw Error("'" + input.string() + "' tessellates into " +
+                      std::to_string(loaded.mesh.triangle_count()) +
+                      " triangles, more than --max-triangles " +
+                      std::to_string(options.max_triangles) +
+                      ": coarsen with --deflection / --max-edge or raise --max-triangles",
+                  ErrorCode::too_large);
+    }
+    return naming_the_file(input,
+                           [&] { return develop_part(input, loaded, outdir, options, tell); });
+  } catch (...) {
+    // A part that fails leaves no outputs: a shop collecting *.dxf must not cut an old blank.
+    remove_part_outputs(outdir, input.stem().string());
+    throw;
   }
-  return naming_the_file(input, [&] { return develop_part(input, loaded, outdir, options, tell); });
+}
+
+void remove_part_outputs(const fs::path& outdir, const std::string& stem,
+                         const std::vector<fs::path>& keep) {
+  std::error_code ec;
+  for (const char* suffix : kPartOutputs) {
+    const fs::path path = outdir / (stem + suffix);
+    if (std::find(keep.begin(), keep.end(), path) == keep.end()) fs::remove(path, ec);
+  }
 }
 
 }  // namespace blankflat::app

@@ -1,10 +1,12 @@
 #pragma once
 // One part through every stage: read, prepare the sheets, flatten, lay out, export.
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cad/isolated_read.hpp"
 #include "export/contours.hpp"
@@ -44,10 +46,23 @@ struct PartOptions {
 /// as STEP/IGES.
 bool is_mesh_file(const std::filesystem::path& path);
 
+/// The suffixes, after the input's stem, of every file flatten_part may write: the one list a
+/// run clears its part's stale files by.
+inline constexpr std::array<const char*, 7> kPartOutputs = {
+    ".dxf", ".svg", ".strain.svg", ".flat.obj", ".flat.ply", ".html", ".json"};
+
+/// Removes the files `stem` + kPartOutputs in `outdir` but those in `keep`.
+void remove_part_outputs(const std::filesystem::path& outdir, const std::string& stem,
+                         const std::vector<std::filesystem::path>& keep = {});
+
 /// Flattens `input` and writes <stem>.dxf, <stem>.svg and, last, <stem>.json into `outdir`
 /// (created when missing), plus the optional outputs. The report carries the blank's `sketch`
-/// (export/html.hpp), from which the part page and a batch's index draw it. Nothing is written when
-/// a stage fails. Returns the report. Throws Error from any stage; `status` is told what runs now.
+/// (export/html.hpp), from which the part page and a batch's index draw it. Afterwards `outdir`
+/// holds exactly this run's outputs of the part: those of an earlier run that this one leaves
+/// out are removed once the new ones are complete, and when a stage fails the earlier ones are
+/// removed too, so a failed part leaves none. Returns the report. Throws Error from any stage,
+/// and before reading when `outdir` holds the outputs of another input of the same stem
+/// (a.igs after a.step), which are left as they are; `status` is told what runs now.
 nlohmann::json flatten_part(const std::filesystem::path& input, const std::filesystem::path& outdir,
                             const PartOptions& options,
                             const std::function<void(const std::string&)>& status = {});

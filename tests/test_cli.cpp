@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -315,6 +316,13 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
       CHECK(fs::exists(folder / (stem + ".dxf")));
       CHECK(fs::exists(folder / (stem + ".svg")));
       CHECK(part["figures"]["flipped_triangles"] == 0);
+      // No blank is a sliver far below the contours' tolerance: such a piece is an artefact.
+      const json report = read_json(folder / (stem + ".json"));
+      const double tolerance = report["settings"]["tolerance_mm"];
+      for (const json& blank : report["blanks"]) {
+        const auto& box = blank["bbox_mm"];
+        CHECK(std::min(box[0].get<double>(), box[1].get<double>()) > 10.0 * tolerance);
+      }
     } else {
       CHECK(part["status"] == "failed");
       CHECK(!part["error"].get<std::string>().empty());
@@ -764,4 +772,76 @@ TEST_CASE(
   REQUIRE(run(exe() + " batch " + quoted(panel) + " -o " + quoted(dir / "ok") + " -q", &output) ==
           0);
   CHECK(read_json(dir / "ok" / "summary.json")["parts"][0]["code"] == "");
+}
+
+TEST_CASE("stale outputs: a part's folder holds its latest run's outputs, a failed part's none",
+          "[cli][batch]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-stale-outputs");
+  const fs::path samples = blankflat::test::samples_dir();
+  fs::create_directories(dir / "in");
+  const fs::path part = dir / "in" / "part.step";
+  fs::copy_file(samples / "bracket_z.step", part);
+  const fs::path out = dir / "out";
+  const auto outputs_of = [](const fs::path& folder, const std::string& stem) {
+    std::set<std::string> names;
+    if (!fs::is_directory(folder)) return names;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind(stem + ".", 0) == 0) names.insert(name.substr(stem.size()));
+    }
+    return names;
+  };
+  const auto damage = [](const fs::path& file) {
+    std::ofstream(file, std::ios::trunc) << "ISO-10303-21;\nHEADER;\nnot a part\n";
+  };
+  std::string output;
+  // flatten: a rerun without the optional outputs removes them.
+  REQUIRE(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out) +
+                  " --strain-map --flat-mesh --html",
+              &output) == 0);
+  CHECK(outputs_of(out, "part") == std::set<std::string>{".dxf", ".svg", ".json", ".strain.svg",
+                                                         ".flat.obj", ".flat.ply", ".html"});
+  REQUIRE(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out), &output) == 0);
+  CHECK(outputs_of(out, "part") == std::set<std::string>{".dxf", ".svg", ".json"});
+  // Another input of the same stem is refused in one line, the first part's blank kept.
+  const fs::path other = dir / "in" / "part.igs";
+  fs::copy_file(samples / "bspline_panel.igs", other);
+  CHECK(run(exe() + " -q flatten " + quoted(other) + " -o " + quoted(out), &output) == 1);
+  CHECK_THAT(output, Contains("already holds the blank of") && Contains("part.step"));
+  CHECK(count_lines(output) == 1);
+  CHECK(outputs_of(out, "part") == std::set<std::string>{".dxf", ".svg", ".json"});
+  CHECK(fs::path(read_json(out / "part.json")["input"].get<std::string>()).filename() ==
+        "part.step");
+  fs::remove(other);
+  // A part that fails leaves nothing of its earlier blank.
+  damage(part);
+  CHECK(run(exe() + " -q flatten " + quoted(part) + " -o " + quoted(out), &output) == 1);
+  CHECK(outputs_of(out, "part").empty());
+
+  // batch: a part damaged since its good run leaves none of its outputs; a --no-html rerun
+  // leaves no index and no part pages.
+  fs::create_directories(dir / "batch");
+  fs::copy_file(samples / "bracket_z.step", dir / "batch" / "good.step");
+  fs::copy_file(samples / "strip_z.step", dir / "batch" / "other.step");
+  const fs::path bout = dir / "bout";
+  const std::string batch = exe() + " -q batch " + quoted(dir / "batch") + " -o " + quoted(bout);
+  REQUIRE(run(batch, &output) == 0);
+  std::map<std::string, fs::path> folder;
+  const json summary = read_json(bout / "summary.json");
+  for (const json& record : summary["parts"]) {
+    folder[fs::path(record["input"].get<std::string>()).stem().string()] =
+        bout / record["output"].get<std::string>();
+  }
+  REQUIRE(folder.size() == 2);
+  CHECK(outputs_of(folder["good"], "good") ==
+        std::set<std::string>{".dxf", ".svg", ".json", ".html"});
+  CHECK(fs::exists(bout / "index.html"));
+  damage(dir / "batch" / "good.step");
+  CHECK(run(batch, &output) == 1);
+  CHECK(outputs_of(folder["good"], "good").empty());
+  CHECK(outputs_of(folder["other"], "other") ==
+        std::set<std::string>{".dxf", ".svg", ".json", ".html"});
+  CHECK(run(batch + " --no-html", &output) == 1);
+  CHECK_FALSE(fs::exists(bout / "index.html"));
+  CHECK(outputs_of(folder["other"], "other") == std::set<std::string>{".dxf", ".svg", ".json"});
 }
