@@ -383,19 +383,22 @@ double default_memory_limit_mb(int jobs) {
                              const PartJob& job) {
   become_worker(options.verbose, memory_mb);
   json message;
+  const json out_of_memory = {
+      {"ok", false},
+      {"code", code_name(ErrorCode::out_of_memory)},
+      {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
+                    " MB per worker): raise --max-memory or coarsen with --deflection"}};
   try {
     message = {{"ok", true}, {"report", job(part.input, folder)}};
   } catch (const std::bad_alloc&) {
-    message = {
-        {"ok", false},
-        {"code", code_name(ErrorCode::out_of_memory)},
-        {"error", "ran out of memory (limit " + std::to_string(static_cast<long>(memory_mb)) +
-                      " MB per worker): raise --max-memory or coarsen with --deflection"}};
+    message = out_of_memory;
   } catch (const Error& e) {
-    message = {{"ok", false},
-               {"refused", e.of_the_input()},
-               {"code", code_name(e.code())},
-               {"error", e.what()}};
+    // Near the limit, a verdict on the part may be an allocation that failed unseen.
+    message = e.of_the_input() && came_near_memory_limit() ? out_of_memory
+                                                           : json{{"ok", false},
+                                                                  {"refused", e.of_the_input()},
+                                                                  {"code", code_name(e.code())},
+                                                                  {"error", e.what()}};
   } catch (const std::exception& e) {
     message = {{"ok", false}, {"code", code_name(ErrorCode::crashed)}, {"error", e.what()}};
   }

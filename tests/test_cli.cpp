@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/child_process.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -844,4 +845,36 @@ TEST_CASE("stale outputs: a part's folder holds its latest run's outputs, a fail
   CHECK(run(batch + " --no-html", &output) == 1);
   CHECK_FALSE(fs::exists(bout / "index.html"));
   CHECK(outputs_of(folder["other"], "other") == std::set<std::string>{".dxf", ".svg", ".json"});
+}
+
+TEST_CASE("a batch short of memory ends its parts as out-of-memory, never as a verdict on them",
+          "[cli][batch]") {
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  const fs::path dir = blankflat::test::scratch_dir("cli-out-of-memory");
+  // Its sides' sampling once failed unseen under these limits, and it was called no sheet.
+  const fs::path part = *cad / "mightyzap_ir-mb03-b_bracket.step";
+  const std::string batch = exe() + " -q batch " + quoted(part) + " -o " + quoted(dir / "out");
+  std::string output;
+  int short_of_memory = 0;
+  for (const int megabytes : {50, 80, 120}) {
+    INFO(megabytes << " MB");
+    const int code = run(batch + " --max-memory " + std::to_string(megabytes), &output);
+    const json record = read_json(dir / "out" / "summary.json")["parts"][0];
+    INFO(record.dump());
+    if (!blankflat::kAddressSpaceCanBeLimited) {
+      CHECK(code == 0);  // the sanitizers' shadow memory leaves no limit to apply
+      continue;
+    }
+    if (record["status"] == "failed") {
+      ++short_of_memory;
+      CHECK(code == 1);
+      CHECK(record["code"] == "out-of-memory");
+      CHECK(record["refused"] == false);
+    }
+  }
+  if (blankflat::kAddressSpaceCanBeLimited) CHECK(short_of_memory > 0);
+  // Without the limit the part is tried again, not refused from the record.
+  REQUIRE(run(batch, &output) == 0);
+  CHECK(read_json(dir / "out" / "summary.json")["parts"][0]["status"] != "failed");
 }

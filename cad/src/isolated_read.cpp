@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <cstring>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
@@ -224,6 +225,8 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
         try {
           return kResultReply + read();
         } catch (const Error& e) {
+          // Under a tight memory limit a refusal may be an allocation that failed unseen.
+          if (e.of_the_input() && came_near_memory_limit()) throw std::bad_alloc();
           return kErrorReply + std::string(1, static_cast<char>(e.code())) + e.what();
         }
       },

@@ -11,7 +11,9 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <new>
 #include <utility>
 
@@ -80,6 +82,21 @@ void limit_address_space(double megabytes) {
   if (current.rlim_max != RLIM_INFINITY) bytes = std::min(bytes, current.rlim_max);
   const rlimit limit{bytes, current.rlim_max};
   setrlimit(RLIMIT_AS, &limit);
+}
+
+bool came_near_memory_limit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return false;
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmPeak:", 0) != 0) continue;
+    const double peak_bytes = std::strtod(line.c_str() + 7, nullptr) * 1024.0;  // given in kB
+    // One failed request may have been large: the headroom left must exceed what one stage of a
+    // part asks at once (tens of MB).
+    const double bytes = static_cast<double>(limit.rlim_cur);
+    return peak_bytes + std::max(64.0 * 1024.0 * 1024.0, 0.25 * bytes) >= bytes;
+  }
+  return false;
 }
 
 std::string signal_text(int signal) {

@@ -67,6 +67,13 @@ inline constexpr bool kAddressSpaceCanBeLimited = true;
 /// address space for its shadow memory so that any limit would fail every allocation.
 void limit_address_space(double megabytes);
 
+/// True when the calling process has an address-space limit and its peak virtual size
+/// (/proc/self/status VmPeak) came within 64 MB or a quarter of it, whichever is more. A verdict on
+/// a part reached there may only say that an allocation failed inside a library that reports such
+/// failures its own way (OpenCASCADE's algorithms catch their out-of-memory exceptions and just end
+/// not done).
+bool came_near_memory_limit();
+
 /// "signal 11 (Segmentation fault)": a signal's number and name for messages.
 std::string signal_text(int signal);
 
