@@ -1,6 +1,7 @@
 #include "batch.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -428,6 +429,11 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
     record.error = "stopped after " + std::to_string(static_cast<long>(options.timeout_seconds)) +
                    " s (--timeout): the part is too big or its reader hangs; raise --timeout";
     record.code = code_name(ErrorCode::timeout);
+  } else if (WIFSIGNALED(status) && g_interrupted &&
+             (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) {
+    record.status.clear();  // stopped with the batch by the user: not finished, not failed
+    remove_temporaries(folder, pid);
+    return;
   } else if (WIFSIGNALED(status)) {
     record.status = "failed";
     record.error = "the worker crashed with " + signal_text(WTERMSIG(status)) +
@@ -628,8 +634,8 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
       close(worker.fd);
       remove_temporaries(options.outdir / parts[worker.index].key, pid);
     }
-    progress.finish();
-    throw Error("interrupted: finished parts are complete; run the same command again to resume");
+    // The summary of what finished, so a rerun repeats its refusals and does only the rest.
+    std::erase_if(records, [](const Record& r) { return r.status.empty(); });
   }
   progress.finish();
   const RunFacts run{.fingerprint = options.options_fingerprint,
@@ -644,6 +650,13 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
   } else {
     std::error_code ec;  // an earlier run's index would link pages this run does not write
     fs::remove(index_path(options.outdir, options.summary_name), ec);
+  }
+  if (g_interrupted) {
+    throw Error(fmt::format("interrupted: {} of {} parts finished, their outputs complete (see "
+                            "{}); run the same command again to do the rest",
+                            records.size(), parts.size(),
+                            (options.outdir / (options.summary_name + ".csv")).string()),
+                ErrorCode::interrupted);
   }
   if (!options.quiet) {
     std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),

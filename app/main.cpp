@@ -2,6 +2,8 @@
 // in the libraries (cad, mesh, flatten, export) and in pipeline.cpp / batch.cpp.
 
 #include <fmt/core.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -11,6 +13,7 @@
 
 #include "batch.hpp"
 #include "cad/isolated_read.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/memory_policy.hpp"
 #include "info_text.hpp"
@@ -29,6 +32,24 @@ constexpr const char* kVersion = BLANKFLAT_VERSION;
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report a Ctrl-C
+
+// Ctrl-C or SIGTERM during flatten or info: stop at once, leaving no partial file (outputs are
+// written under temporary names; the one being written is removed). A reader process dies
+// with this one.
+extern "C" void stop_at_once(int) {
+  if (const char* temporary = temporary_in_progress()) unlink(temporary);
+  constexpr char kMessage[] = "blankflat: interrupted\n";
+  [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  _exit(kExitInterrupted);
+}
+
+void stop_at_once_on_interrupt() {
+  struct sigaction action {};
+  action.sa_handler = stop_at_once;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 std::vector<int> parse_index_list(const std::string& text, const char* option) {
   std::vector<int> indices;
@@ -143,8 +164,19 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       ->check(number(0.0, true, 0.499, "in [0, 0.499]"));
   add("--youngs-modulus", o.flatten.youngs_modulus, "Young's modulus E, N/mm^2")->check(kPositive);
   add("--relaxation", o.flatten.relaxation,
-      "relaxation factor omega of each release step (<0: the method's: 1, or 0.7 with --method "
-      "paper)");
+      "relaxation factor omega of each release step, in (0, 1] (<0: the method's: 1, or 0.7 "
+      "with --method paper)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            std::string copy = text;
+            const std::string not_a_number = number(-INFINITY, false, INFINITY, "")(copy);
+            if (!not_a_number.empty()) return not_a_number;
+            const double value = std::stod(text);
+            return value < 0.0 || (value > 0.0 && value <= 1.0)
+                       ? std::string()
+                       : "must be in (0, 1], or < 0 for the method's";
+          },
+          "", "relaxation"));
   add("--displacement-tolerance", o.flatten.displacement_tolerance,
       "convergence: displacement norm, mm (<0: method's)");
   add("--force-tolerance", o.flatten.force_tolerance,
@@ -161,8 +193,9 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "direction")
       ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
   add("--rolling-direction", raw.rolling_direction,
-      "3D direction X Y Z laid along X (implies --orient direction)")
-      ->expected(3);
+      "3D direction X Y Z (or X,Y,Z) laid along X (implies --orient direction)")
+      ->expected(3)
+      ->delimiter(',');
   add("--gap", o.orient.gap, "space between blanks of one part, mm")->check(kNonNegative);
   add("--bend-lines", raw.bend_lines,
       "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
@@ -255,9 +288,28 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     if (raw.rolling_direction.size() != 3) {
       throw Error("--orient direction needs --rolling-direction X Y Z", ErrorCode::bad_option);
     }
+    const auto& d = raw.rolling_direction;
+    if (!(std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2])) ||
+        d[0] * d[0] + d[1] * d[1] + d[2] * d[2] == 0.0) {
+      throw Error("--rolling-direction must be a direction: three finite numbers, not all 0",
+                  ErrorCode::bad_option);
+    }
     o.orient.orientation = Orientation::direction;
     o.orient.direction = {raw.rolling_direction[0], raw.rolling_direction[1],
                           raw.rolling_direction[2]};
+  }
+}
+
+// --shard K/N, with 1 <= K <= N.
+void parse_shard(const std::string& text, int& k, int& n) {
+  char slash = 0;
+  std::stringstream in(text);
+  if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
+    throw Error("--shard '" + text + "' is not K/N: write e.g. --shard 2/4", ErrorCode::bad_option);
+  }
+  if (n < 1 || k < 1 || k > n) {
+    throw Error("--shard " + text + " is out of range: use K/N with 1 <= K <= N",
+                ErrorCode::bad_option);
   }
 }
 
@@ -395,7 +447,8 @@ int main(int argc, char** argv) {
   blankflat::keep_freed_memory();
   CLI::App cli{
       "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
-      "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line."};
+      "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line, 130 "
+      "interrupted (Ctrl-C)."};
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
   cli.fallthrough();  // -q and -v work after the subcommand too
@@ -476,6 +529,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // batch handles these itself: it stops its workers and writes the summary of what finished.
+    if (!*batch_cmd) stop_at_once_on_interrupt();
     if (*info_cmd) {
       const CadInfo info = describe_isolated(input, verbose, part.reading);
       if (info_json) {
@@ -499,8 +554,10 @@ int main(int argc, char** argv) {
       return code;
     }
 
+    int shard_k = 0, shard_n = 0;
     try {
       finish_part_options(part, raw);
+      if (!shard.empty()) parse_shard(shard, shard_k, shard_n);
     } catch (const Error& e) {
       fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
       return kExitUsage;  // an option's value is wrong: nothing was read yet
@@ -519,16 +576,8 @@ int main(int argc, char** argv) {
 
     std::vector<app::BatchPart> parts = app::collect_parts(inputs);
     if (!shard.empty()) {
-      int k = 0;
-      int n = 0;
-      char slash = 0;
-      std::stringstream in(shard);
-      if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
-        throw Error("--shard '" + shard + "' is not K/N: write e.g. --shard 2/4",
-                    ErrorCode::bad_option);
-      }
-      parts = app::shard_parts(parts, k, n);
-      batch.summary_name = fmt::format("summary.shard-{}-of-{}", k, n);
+      parts = app::shard_parts(parts, shard_k, shard_n);
+      batch.summary_name = fmt::format("summary.shard-{}-of-{}", shard_k, shard_n);
     }
     batch.quiet = quiet;
     batch.verbose = verbose;
@@ -543,7 +592,7 @@ int main(int argc, char** argv) {
                           });
   } catch (const Error& e) {
     fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
-    return kExitFailed;
+    return e.code() == ErrorCode::interrupted ? kExitInterrupted : kExitFailed;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr,
                "blankflat: out of memory: coarsen the mesh with --deflection or --max-edge\n");

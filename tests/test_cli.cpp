@@ -1,6 +1,7 @@
 // The blankflat program driven as a user drives it: exit codes, outputs, batch behaviour.
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -446,10 +448,12 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
   const fs::path out = blankflat::test::scratch_dir("cli-kill");
   const std::string command = exe() + " batch " + quoted(blankflat::test::samples_dir()) + " -o " +
                               quoted(out) + " -j 1 -q";
+  const fs::path said = out.parent_path() / "cli-kill-stderr.txt";
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", ("exec " + command + " 2>" + quoted(said)).c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait for the first finished part, then interrupt the batch while it works on the next.
@@ -470,6 +474,19 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
   for (const fs::path& file : files_under(out)) {
     INFO(file);
     CHECK(file.filename().string().find(".tmp.") == std::string::npos);
+  }
+  // Exit 130, one line saying so, and the summary of the parts that finished, so the rerun
+  // repeats their refusals rather than redoing them.
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  std::ifstream told(said);
+  const std::string lines((std::istreambuf_iterator<char>(told)), std::istreambuf_iterator<char>());
+  CHECK_THAT(lines, Contains("blankflat: interrupted:") && Contains("parts finished"));
+  {
+    const auto finished = parts_by_name(read_json(out / "summary.json"));
+    CHECK(finished.size() >= 1);
+    CHECK(finished.size() < sample_parts().size());
+    for (const auto& [key, part] : finished) CHECK(part["status"] != "");
   }
   std::string output;
   REQUIRE(run(command, &output) == 1);  // the block sample is refused every time
@@ -637,7 +654,11 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
            {"--tolerance -1", "> 0"},
            {"--max-strain -3", ">= 0"},
            {"--bend-lines dotted", "dotted"},
-           {"--layers no-such-file.json", "layer map"}}) {
+           {"--layers no-such-file.json", "layer map"},
+           {"--relaxation 5", "(0, 1]"},
+           {"--relaxation 0", "(0, 1]"},
+           {"--rolling-direction 0 0 0", "not all 0"},
+           {"--rolling-direction 0,0,0", "not all 0"}}) {
     INFO(option);
     std::string output;
     CHECK(run(exe() + " flatten " + part + " -o " + quoted(out / "o") + " " + option, &output) ==
@@ -649,6 +670,23 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
     CHECK(!fs::exists(out / "o"));
   }
   CHECK_THAT(help, Contains("in [0, 0.499]"));
+  // A batch's bad --shard is told before any part is read.
+  for (const char* shard : {"5/4", "0/4", "a/b", "1/0"}) {
+    INFO(shard);
+    std::string output;
+    CHECK(run(exe() + " batch " + part + " -o " + quoted(out / "shard") + " --shard " + shard,
+              &output) == 2);
+    CHECK(count_lines(output) == 1);
+    CHECK_THAT(output, Contains("--shard"));
+    CHECK(!fs::exists(out / "shard"));
+  }
+  // A direction given with commas is the same as one given with spaces.
+  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "spaces") +
+              " --rolling-direction 1 0 0") == 0);
+  REQUIRE(run(exe() + " -q flatten " + part + " -o " + quoted(out / "commas") +
+              " --rolling-direction 1,0,0") == 0);
+  CHECK(read_json(out / "spaces" / "strip_z.json")["blank"]["bbox_mm"] ==
+        read_json(out / "commas" / "strip_z.json")["blank"]["bbox_mm"]);
 
   // Naming every face is the same as naming none.
   std::string text;
@@ -877,4 +915,39 @@ TEST_CASE("a batch short of memory ends its parts as out-of-memory, never as a v
   // Without the limit the part is tried again, not refused from the record.
   REQUIRE(run(batch, &output) == 0);
   CHECK(read_json(dir / "out" / "summary.json")["parts"][0]["status"] != "failed");
+}
+
+TEST_CASE("Ctrl-C stops flatten at once: exit 130, one line, nothing written", "[cli]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-interrupt-flatten");
+  // A pipe that nobody writes: reading it waits until the signal comes.
+  const fs::path part = dir / "waiting.step";
+  REQUIRE(mkfifo(part.c_str(), 0600) == 0);
+  const fs::path said = dir / "stderr.txt";
+  const std::string command =
+      exe() + " -v flatten " + quoted(part) + " -o " + quoted(dir / "out") + " 2>" + quoted(said);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto told = [&] {
+    std::ifstream in(said);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  // -v tells "reading" once the program is past its start.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (told().find("reading") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  REQUIRE(told().find("reading") != std::string::npos);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  CHECK_THAT(told(), Contains("blankflat: interrupted"));
+  CHECK_FALSE(fs::exists(dir / "out" / "waiting.json"));
+  CHECK_FALSE(fs::exists(dir / "out" / "waiting.dxf"));
 }

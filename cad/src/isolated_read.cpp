@@ -244,6 +244,10 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
         return outcome.output.substr(1);
       break;
     case ChildOutcome::End::crashed:
+      if (outcome.signal == SIGINT || outcome.signal == SIGTERM) {
+        throw Error(name + ": interrupted while reading this " + format + " file",
+                    ErrorCode::interrupted);
+      }
       if (outcome.signal == SIGKILL) {
         throw Error(name + ": the process reading this " + format + " file was killed (" +
                         signal_text(outcome.signal) +

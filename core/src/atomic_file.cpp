@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <fstream>
 #include <string>
 
@@ -12,12 +13,32 @@ namespace blankflat {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Written before the file is made and cleared after it is renamed or removed, so a signal
+// handler sees either nothing or a complete name.
+char g_in_progress[4096];
+volatile std::sig_atomic_t g_writing = 0;
+
+}  // namespace
+
+const char* temporary_in_progress() { return g_writing ? g_in_progress : nullptr; }
+
 void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& write,
                            bool binary) {
   // A name unique per process and call, so parallel workers never share a temporary file.
   static std::atomic<unsigned> counter{0};
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  const std::string name = tmp.string();
+  if (name.size() < sizeof(g_in_progress)) {
+    name.copy(g_in_progress, name.size());
+    g_in_progress[name.size()] = '\0';
+    g_writing = 1;
+  }
+  struct Done {
+    ~Done() { g_writing = 0; }
+  } done;
   try {
     {
       std::ofstream out(tmp, binary ? std::ios::out | std::ios::binary : std::ios::out);

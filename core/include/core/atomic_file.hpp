@@ -14,4 +14,9 @@ namespace blankflat {
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write, bool binary = false);
 
+/// The temporary file write_file_atomically is writing in this process now, or nullptr: for
+/// a signal handler that ends the process and must leave nothing partial (reading it is
+/// async-signal-safe). One writer at a time; parallel writers are separate processes.
+const char* temporary_in_progress();
+
 }  // namespace blankflat

@@ -23,6 +23,7 @@ enum class ErrorCode {
   too_large,       ///< more triangles than --max-triangles allows
   timeout,         ///< the work took longer than its limit
   out_of_memory,   ///< the work ran out of memory
+  interrupted,     ///< stopped by the user (Ctrl-C, SIGINT or SIGTERM)
   crashed,  ///< the process doing the work crashed or stopped without a result; the last code
 };
 
@@ -43,7 +44,7 @@ class Error : public std::runtime_error {
   /// running out of memory or a crash, where running it again may give another outcome.
   bool of_the_input() const {
     return code_ != ErrorCode::timeout && code_ != ErrorCode::out_of_memory &&
-           code_ != ErrorCode::crashed;
+           code_ != ErrorCode::interrupted && code_ != ErrorCode::crashed;
   }
 
  private:
@@ -78,6 +79,8 @@ inline std::string_view code_name(ErrorCode code) {
       return "timeout";
     case ErrorCode::out_of_memory:
       return "out-of-memory";
+    case ErrorCode::interrupted:
+      return "interrupted";
     case ErrorCode::crashed:
       return "crashed";
   }
