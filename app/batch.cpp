@@ -335,7 +335,9 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
   }
   std::error_code ec;
   const fs::path page = folder / (stem + ".html");
-  if (fs::exists(page, ec)) row.link = fs::relative(page, index_folder, ec).generic_string();
+  // Both absolute: an index folder not made yet has no canonical form to be relative to.
+  if (fs::exists(page, ec))
+    row.link = fs::relative(fs::absolute(page), fs::absolute(index_folder), ec).generic_string();
   return row;
 }
 

@@ -95,6 +95,16 @@ CLI::Validator number(double lowest, bool lowest_allowed, double highest,
       },
       range);
 }
+// An output folder: made when missing, never a file that is there.
+const CLI::Validator kOutputFolder(
+    [](std::string& text) -> std::string {
+      std::error_code ec;
+      if (!fs::exists(text, ec) || fs::is_directory(text, ec)) return "";
+      return "'" + text + "' is a file, not a folder: give a folder for the outputs (it is made " +
+             "when missing)";
+    },
+    "FOLDER", "output folder");
+
 const CLI::Validator kPositive = number(0.0, false, INFINITY, "> 0");
 const CLI::Validator kNonNegative = number(0.0, true, INFINITY, ">= 0");
 
@@ -465,7 +475,9 @@ int main(int argc, char** argv) {
   std::string input;
   fs::path outdir = "out";
   flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
-  flatten_cmd->add_option("-o,--output", outdir, "output folder")->capture_default_str();
+  flatten_cmd->add_option("-o,--output", outdir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
   flatten_cmd->add_flag("--html", part.html_page,
                         "also write <stem>.html, a page with the drawing, strains, bends, "
                         "cut list, warnings and links to the files");
@@ -488,7 +500,9 @@ int main(int argc, char** argv) {
   std::string shard;
   batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")
       ->required();
-  batch_cmd->add_option("-o,--output", batch.outdir, "output folder")->required();
+  batch_cmd->add_option("-o,--output", batch.outdir, "output folder")
+      ->required()
+      ->check(kOutputFolder);
   batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")
       ->check(kNonNegative);
   batch_cmd->add_option("--shard", shard,
@@ -515,9 +529,10 @@ int main(int argc, char** argv) {
   fs::path summary_out;
   summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")
       ->required();
-  summary_cmd->add_option("-o,--output", summary_out,
-                          "where summary.json/.csv/.txt and index.html go (default: "
-                          "first FOLDER)");
+  summary_cmd
+      ->add_option("-o,--output", summary_out,
+                   "where summary.json/.csv/.txt and index.html go (default: first FOLDER)")
+      ->check(kOutputFolder);
   summary_cmd->add_flag("--no-html", no_html, "write no index.html");
 
   try {

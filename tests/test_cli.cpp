@@ -951,3 +951,36 @@ TEST_CASE("Ctrl-C stops flatten at once: exit 130, one line, nothing written", "
   CHECK_FALSE(fs::exists(dir / "out" / "waiting.json"));
   CHECK_FALSE(fs::exists(dir / "out" / "waiting.dxf"));
 }
+
+TEST_CASE("an output path that is a file is refused at the start; summary -o links from anywhere",
+          "[cli][batch]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-output-paths");
+  const fs::path file = dir / "a-file";
+  std::ofstream(file) << "not a folder\n";
+  const std::string part = quoted(blankflat::test::samples_dir() / "bracket_z.step");
+  for (const std::string& command : {exe() + " flatten " + part + " -o " + quoted(file),
+                                     exe() + " batch " + part + " -o " + quoted(file),
+                                     exe() + " summary " + quoted(dir) + " -o " + quoted(file)}) {
+    INFO(command);
+    std::string output;
+    CHECK(run(command, &output) == 2);
+    CHECK(count_lines(output) == 1);
+    CHECK_THAT(output, Contains("is a file, not a folder"));
+  }
+  // A batch, merged into another folder given relatively: every part's link works from there.
+  std::string output;
+  REQUIRE(run(exe() + " -q batch " + part + " -o " + quoted(dir / "run"), &output) == 0);
+  REQUIRE(run("cd " + quoted(dir) + " && " + exe() + " -q summary run -o merged", &output) == 0);
+  std::ifstream in(dir / "merged" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int links = 0;
+  for (size_t at = page.find("href=\""); at != std::string::npos;
+       at = page.find("href=\"", at + 1)) {
+    const std::string target = page.substr(at + 6, page.find('"', at + 6) - at - 6);
+    if (target.find(".html") == std::string::npos || target[0] == '#') continue;
+    ++links;
+    INFO(target);
+    CHECK(fs::exists(dir / "merged" / target));
+  }
+  CHECK(links >= 1);
+}
