@@ -211,11 +211,13 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
       "two tangent lines (BEND_TANGENT), both, or none")
       ->check(CLI::IsMember({"center", "tangent", "both", "none"}));
+  std::string roles;
+  for (int r = 0; r < kLayerRoles; ++r)
+    roles += std::string(r == 0 ? "" : ", ") + role_name(static_cast<LayerRole>(r));
   add("--layers", raw.layers,
-      "DXF layer names: blankflat, inventor (IV_OUTER_PROFILE, IV_BEND, ...), or a JSON "
-      "file mapping roles (outline, holes, bend_up, bend_down, bend_tangent, bend_notes, "
-      "face_lines, center_marks, "
-      "notes) to names or {\"name\", \"color\"}");
+      "DXF layer names: blankflat, inventor (IV_OUTER_PROFILE, IV_BEND, ...), or a JSON file "
+      "mapping roles (" +
+          roles + ") to names or {\"name\", \"color\"}");
   add("--density", o.density,
       "material density in kg/m^3 for the cut list's mass (e.g. 7850 for steel; 0: no mass)")
       ->check(kNonNegative);
@@ -347,8 +349,12 @@ json resolved_options(const app::PartOptions& o) {
             {"relative_deflection", cad.relative_deflection},
             {"angular_deflection", cad.angular_deflection},
             {"max_edge_length", cad.max_edge_length},
+            // K 0.5 given is the default rule: the same K for every bend.
             {"k_factor",
-             {{"source", code(cad.k_factor.source)},
+             {{"source", code(cad.k_factor.source == KFactorRule::Source::value &&
+                                      cad.k_factor.value == KFactorRule{}.value
+                                  ? KFactorRule::Source::none
+                                  : cad.k_factor.source)},
               {"value", cad.k_factor.value},
               {"table", cad.k_factor.table}}},
             {"thickness", cad.thickness},

@@ -984,3 +984,61 @@ TEST_CASE("an output path that is a file is refused at the start; summary -o lin
   }
   CHECK(links >= 1);
 }
+
+TEST_CASE("a batch rerun giving any option's default is up to date, another value redoes the part",
+          "[cli][batch]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-option-defaults");
+  fs::create_directories(dir / "in");
+  fs::copy_file(blankflat::test::samples_dir() / "bracket_z.step", dir / "in" / "part.step");
+  const auto batch = [&](const fs::path& out, const std::string& option) {
+    std::string output;
+    run(exe() + " -q batch " + quoted(dir / "in") + " -o " + quoted(out) + " " + option, &output);
+    INFO(output);
+    return read_json(out / "summary.json")["parts"].at(0)["status"].get<std::string>();
+  };
+  REQUIRE(batch(dir / "out", "") == "ok");
+  // Every option the help gives a default for, read from the help itself, so a new option is
+  // covered as soon as it is there.
+  std::string help;
+  REQUIRE(run(exe() + " batch --help", &help) == 0);
+  std::map<std::string, std::string> defaults = {{"--k-factor", "0.5"}};  // said in words
+  std::stringstream lines(help);
+  for (std::string line; std::getline(lines, line);) {
+    const size_t start = line.find("--");
+    if (start == std::string::npos || line.find_first_not_of(' ') != start) continue;
+    const std::string signature = line.substr(start, line.find("  ", start) - start);
+    const size_t equals = signature.rfind('=');
+    if (equals == std::string::npos || signature[equals - 1] == '>' ||
+        signature[equals - 1] == '<' || signature[equals + 1] == '[')
+      continue;
+    defaults[signature.substr(0, signature.find(' '))] = signature.substr(equals + 1);
+  }
+  // Another value of each: it changes the part, so the part is redone. Limits on the work do
+  // not change a finished part: any value keeps it up to date.
+  const std::map<std::string, std::string> other = {
+      {"--deflection", "0.004"},     {"--angular-deflection", "0.09"},
+      {"--max-edge", "-1"},          {"--sewing-tolerance", "0.02"},
+      {"--thickness", "2"},          {"--k-factor", "0.44"},
+      {"--side", "inner"},           {"--max-triangles", "2999999"},
+      {"--max-strain", "24"},        {"--holes", "keep"},
+      {"--gap-tolerance", "0.02"},   {"--method", "paper"},
+      {"--poisson", "0.25"},         {"--youngs-modulus", "200000"},
+      {"--relaxation", "0.9"},       {"--displacement-tolerance", "1e-7"},
+      {"--force-tolerance", "1e-6"}, {"--max-iterations", "99"},
+      {"--tolerance", "0.02"},       {"--dxf-version", "R12"},
+      {"--orient", "keep"},          {"--gap", "5"},
+      {"--bend-lines", "both"},      {"--layers", "inventor"},
+      {"--density", "7850"}};
+  const std::map<std::string, std::string> limits = {{"--read-timeout", "300"}};
+  CHECK(defaults.size() == other.size() + limits.size());
+  for (const auto& [option, value] : defaults) {
+    INFO(option << " " << value);
+    CHECK(batch(dir / "out", option + " " + value) == "skipped");
+    const bool limit = limits.count(option) > 0;
+    REQUIRE((limit || other.count(option) > 0));
+    const fs::path copy = dir / ("out" + option);
+    fs::copy(dir / "out", copy, fs::copy_options::recursive);
+    const std::string changed = limit ? limits.at(option) : other.at(option);
+    CHECK(batch(copy, option + " " + changed) == (limit ? "skipped" : "ok"));
+  }
+}
