@@ -169,13 +169,13 @@ Record record_from_json(const json& part) {
   return record;
 }
 
-// "5 parts: 2 ok, 2 up to date, 1 failed".
+// "5 parts: 2 ok, 2 skipped, 1 failed": the statuses as the files write them.
 std::string counts_line(const std::vector<Record>& records) {
-  int ok = 0, up_to_date = 0, failed = 0;
+  int ok = 0, skipped = 0, failed = 0;
   for (const Record& record : records)
-    ++(record.status == "ok" ? ok : record.status == "skipped" ? up_to_date : failed);
+    ++(record.status == "ok" ? ok : record.status == "skipped" ? skipped : failed);
   return std::to_string(records.size()) + " parts: " + std::to_string(ok) + " ok, " +
-         std::to_string(up_to_date) + " up to date, " + std::to_string(failed) + " failed";
+         std::to_string(skipped) + " skipped, " + std::to_string(failed) + " failed";
 }
 
 // The error without the part's path in front, for lines that name the part already.
@@ -507,11 +507,11 @@ std::vector<BatchPart> shard_parts(const std::vector<BatchPart>& parts, int k, i
 
 namespace {
 
-// The parts earlier summaries in outdir show refused with these options, by output key, with
-// the time of the summary that says so.
-std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(
+// The parts earlier summaries in outdir record with these options, by output key, with the
+// time of the summary that says so (this run's own summary name first).
+std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_records(
     const BatchOptions& options) {
-  std::map<std::string, std::pair<Record, fs::file_time_type>> refused;
+  std::map<std::string, std::pair<Record, fs::file_time_type>> earlier;
   for (const std::string& name : {options.summary_name, std::string("summary")}) {
     const fs::path path = options.outdir / (name + ".json");
     std::error_code ec;
@@ -527,11 +527,10 @@ std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_refusals(
     if (summary.value("options_fingerprint", "") != options.options_fingerprint) continue;
     for (const json& part : summary.value("parts", json::array())) {
       const Record record = record_from_json(part);
-      if (record.status == "failed" && record.refused)
-        refused.emplace(record.output, std::pair(record, written));
+      earlier.emplace(record.output, std::pair(record, written));
     }
   }
-  return refused;
+  return earlier;
 }
 
 }  // namespace
@@ -547,25 +546,28 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
   std::vector<Record> records(parts.size());
   Progress progress(parts.size(), options.quiet);
   std::vector<size_t> pending;
-  const auto refused = options.force || options.retry_failed ? decltype(earlier_refusals(options)){}
-                                                             : earlier_refusals(options);
+  const auto earlier_runs = earlier_records(options);
+  const bool repeat_refusals = !options.force && !options.retry_failed;
   for (size_t i = 0; i < parts.size(); ++i) {
     records[i].input = parts[i].input.string();
     records[i].output = parts[i].key.string();
     const fs::path folder = options.outdir / parts[i].key;
     json report;
     std::error_code ec;
-    const auto earlier = refused.find(records[i].output);
+    const auto earlier = earlier_runs.find(records[i].output);
+    const Record* before = earlier == earlier_runs.end() ? nullptr : &earlier->second.first;
     if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
       // Complete; but for a part page that this run, writing none, would leave stale.
       if (!options.html) fs::remove(folder / (parts[i].input.stem().string() + ".html"), ec);
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
-      progress.part_done(records[i].name(), records[i].status, "", 0.0);
-    } else if (earlier != refused.end() && earlier->second.first.input == records[i].input &&
+      // The seconds of the run that made it, as the earlier summary has them.
+      if (before != nullptr && before->status != "failed") records[i].seconds = before->seconds;
+      progress.part_done(records[i].name(), records[i].status, "", records[i].seconds);
+    } else if (repeat_refusals && before != nullptr && before->status == "failed" &&
+               before->refused && before->input == records[i].input &&
                fs::last_write_time(parts[i].input, ec) <= earlier->second.second && !ec) {
-      records[i] = earlier->second.first;  // the same file and options: the same refusal
-      records[i].seconds = 0.0;
+      records[i] = *before;  // the same file and options: the same refusal
       progress.part_done(records[i].name(), records[i].status, error_of_part(records[i]), 0.0);
     } else {
       pending.push_back(i);
@@ -738,9 +740,9 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   write_file_atomically(outdir / "summary.txt", [&](std::ostream& out) {
     out << counts_line(records) << "\n\n";
     for (const Record& record : records) {
-      out << (record.status == "failed" ? "FAILED    "
-              : record.status == "ok"   ? "ok        "
-                                        : "up to date")
+      out << (record.status == "failed" ? "FAILED "
+              : record.status == "ok"   ? "ok     "
+                                        : "skipped")
           << "  " << record.name();
       if (record.figures.contains("area_mm2"))
         out << "  area " << figure_text(record.figures, "area_mm2") << " mm2";

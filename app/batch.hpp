@@ -62,7 +62,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, 
 /// Merges the summary files (summary*.json) found in `folders` into one summary.json,
 /// summary.csv and summary.txt in `outdir` (with `html` also index.html, linking each part's
 /// page where it lies), and tells which files it read and the parts' counts ("5 parts: 2 ok,
-/// 2 up to date, 1 failed"). The merged elapsed time is the summaries' times added. Returns 0
+/// 2 skipped, 1 failed"). The merged elapsed time is the summaries' times added. Returns 0
 /// when no part failed, 1 otherwise.
 int merge_summaries(const std::vector<std::filesystem::path>& folders,
                     const std::filesystem::path& outdir,

@@ -35,7 +35,7 @@ void Progress::part_done(const std::string& part, const std::string& status,
   } else if (status == "ok") {
     fmt::print(stderr, "ok      {} ({:.1f} s)\n", part, seconds);
   } else if (!terminal_) {
-    fmt::print(stderr, "up to date {}\n", part);  // a skipped part
+    fmt::print(stderr, "skipped {} (up to date)\n", part);
   }
   draw();
 }

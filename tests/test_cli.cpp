@@ -595,7 +595,8 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   CHECK(again.at("parts/strip_z.step")["status"] == "skipped");
   CHECK(again.at("parts/block.step")["status"] == "failed");
   CHECK(again.at("parts/block.step")["error"] == first.at("parts/block.step")["error"]);
-  CHECK(again.at("parts/block.step")["seconds"] == 0.0);  // repeated, not redone
+  // Repeated, not redone: the seconds of the run that refused it.
+  CHECK(again.at("parts/block.step")["seconds"] == first.at("parts/block.step")["seconds"]);
   CHECK(again.at("parts/crash.igs")["status"] == "failed");
   CHECK(again.at("parts/crash.igs")["seconds"].get<double>() >
         0.0);  // a crash is always tried again
@@ -611,7 +612,7 @@ TEST_CASE("a batch rerun repeats refusals of unchanged parts, and redoes crashes
   CHECK(again.at("parts/block.step")["seconds"].get<double>() > 0.0);
 }
 
-TEST_CASE("a batch rerun with the options spelt otherwise is up to date, with other values redone",
+TEST_CASE("a batch rerun with the options spelt otherwise is skipped, with other values redone",
           "[cli][batch]") {
   const fs::path out = blankflat::test::scratch_dir("cli-batch-spelling");
   const std::string inputs = quoted(blankflat::test::samples_dir() / "strip_z.step") + " " +
@@ -622,15 +623,28 @@ TEST_CASE("a batch rerun with the options spelt otherwise is up to date, with ot
           0);
     return read_json(out / "summary.json");
   };
-  batch("--k-factor 0.44");
-  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 up to date, 0 failed"));
+  const json first = batch("--k-factor 0.44");
+  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 skipped, 0 failed"));
 
   // Another spelling of the same value, defaults given explicitly, another order.
-  batch("--poisson 0.3 --k-factor=0.440 --tolerance 0.010");
-  CHECK_THAT(output, Contains("2 parts: 0 ok, 2 up to date, 0 failed"));
+  const json second = batch("--poisson 0.3 --k-factor=0.440 --tolerance 0.010");
+  CHECK_THAT(output, Contains("2 parts: 0 ok, 2 skipped, 0 failed"));
+  // A skipped part keeps the seconds of the run that made it, in every file; twice skipped too.
+  const json third = batch("--k-factor 0.44");
+  for (size_t i = 0; i < 2; ++i) {
+    const double seconds = first["parts"][i]["seconds"];
+    CHECK(seconds > 0.0);
+    CHECK(second["parts"][i]["seconds"] == seconds);
+    CHECK(third["parts"][i]["seconds"] == seconds);
+  }
+  std::ifstream csv(out / "summary.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  CHECK_THAT(row, Contains(",skipped,") && !Contains(",skipped,0,"));
 
   const json summary = batch("--k-factor 0.45");
-  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 up to date, 0 failed"));
+  CHECK_THAT(output, Contains("2 parts: 2 ok, 0 skipped, 0 failed"));
   for (const json& part : summary["parts"]) {
     const fs::path input = part["input"].get<std::string>();
     const json report =
@@ -710,18 +724,18 @@ TEST_CASE("what a batch and a merge tell: counts in words, each failed part's pa
                              quoted(blankflat::test::samples_dir() / "block.step");
   std::string output;
   CHECK(run(exe() + " batch " + inputs + " -o " + quoted(out), &output) == 1);
-  CHECK_THAT(output, Contains("2 parts: 1 ok, 0 up to date, 1 failed"));
+  CHECK_THAT(output, Contains("2 parts: 1 ok, 0 skipped, 1 failed"));
   CHECK(run(exe() + " batch " + inputs + " -o " + quoted(out), &output) == 1);
   INFO(output);
-  CHECK_THAT(output, Contains("2 parts: 0 ok, 1 up to date, 1 failed"));
-  CHECK_THAT(output, Contains("up to date strip_z.step"));
+  CHECK_THAT(output, Contains("2 parts: 0 ok, 1 skipped, 1 failed"));
+  CHECK_THAT(output, Contains("skipped strip_z.step (up to date)"));
   const size_t failed = output.find("FAILED  block.step: ");
   REQUIRE(failed != std::string::npos);
   const std::string line = output.substr(failed, output.find('\n', failed) - failed);
   CHECK(line.find("block.step", 20) == std::string::npos);  // the path once
   CHECK(run(exe() + " summary " + quoted(out), &output) == 1);
-  CHECK_THAT(output, Contains("merged ") &&
-                         Contains("summary.json: 2 parts: 0 ok, 1 up to date, 1 failed"));
+  CHECK_THAT(output,
+             Contains("merged ") && Contains("summary.json: 2 parts: 0 ok, 1 skipped, 1 failed"));
 }
 
 namespace {
@@ -985,7 +999,7 @@ TEST_CASE("an output path that is a file is refused at the start; summary -o lin
   CHECK(links >= 1);
 }
 
-TEST_CASE("a batch rerun giving any option's default is up to date, another value redoes the part",
+TEST_CASE("a batch rerun giving any option's default is skipped, another value redoes the part",
           "[cli][batch]") {
   const fs::path dir = blankflat::test::scratch_dir("cli-option-defaults");
   fs::create_directories(dir / "in");
