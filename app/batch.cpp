@@ -114,17 +114,29 @@ json key_figures(const json& report) {
        {"area_mm2", "perimeter_mm", "bbox_mm", "outer_contours", "inner_contours"}) {
     copy("blank", key);
   }
-  for (const char* key : {"angle", "area", "strain_rms_percent", "strain_max_percent",
-                          "thinning_max_percent", "flipped_triangles"}) {
+  // Unitless, so named apart from the blank's area in mm^2.
+  if (report.contains("distortion")) {
+    figures["angle_distortion"] = report["distortion"].value("angle", json());
+    figures["area_distortion"] = report["distortion"].value("area", json());
+  }
+  for (const char* key :
+       {"strain_rms_percent", "strain_max_percent", "thinning_max_percent", "flipped_triangles"}) {
     copy("distortion", key);
   }
+  if (report.contains("blank") && report["blank"].contains("bbox_mm") &&
+      report["blank"]["bbox_mm"].size() == 2) {
+    figures["blank_w_mm"] = report["blank"]["bbox_mm"][0];
+    figures["blank_h_mm"] = report["blank"]["bbox_mm"][1];
+  }
+  copy("settings", "k_factor");
+  copy("settings", "k_factor_source");
   copy("flatten", "iterations");
   copy("flatten", "converged");
   if (report.contains("cut_list")) {
     const json& cut = report["cut_list"];
     figures["bend_count"] = cut.value("bends", 0);
-    for (const char* key :
-         {"holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "mass_kg", "warnings"}) {
+    for (const char* key : {"holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "thickness_mm",
+                            "mass_kg", "warnings"}) {
       if (cut.contains(key)) figures[key] = cut[key];
     }
     if (cut.contains("min_rect_mm") && cut["min_rect_mm"].size() == 2) {
@@ -195,19 +207,25 @@ std::string figure_text(const json& figures, const char* key) {
   if (!figures.contains(key) || figures[key].is_null()) return "";
   const json& value = figures[key];
   if (value.is_number_float()) {
+    // What a person reads; the reports keep full precision.
     std::ostringstream out;
-    out.precision(10);
+    out.precision(4);
     out << value.get<double>();
     return out.str();
   }
-  return value.dump();
+  return value.is_string() ? value.get<std::string>() : value.dump();
 }
 
 // The figures, then the cut list.
-constexpr const char* kCsvFigures[] = {"area_mm2",
+constexpr const char* kCsvFigures[] = {"blank_w_mm",
+                                       "blank_h_mm",
+                                       "area_mm2",
                                        "perimeter_mm",
-                                       "angle",
-                                       "area",
+                                       "thickness_mm",
+                                       "k_factor",
+                                       "k_factor_source",
+                                       "angle_distortion",
+                                       "area_distortion",
                                        "strain_rms_percent",
                                        "strain_max_percent",
                                        "thinning_max_percent",

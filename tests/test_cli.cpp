@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -392,9 +393,13 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     for (std::string name; std::getline(names, name, ',');) header.push_back(name);
     for (const char* column :
          {"bend_count", "holes", "cutouts", "outer_cut_mm", "inner_cut_mm", "min_rect_w_mm",
-          "min_rect_h_mm", "area_mm2", "mass_kg", "warnings"}) {
+          "min_rect_h_mm", "area_mm2", "mass_kg", "warnings", "blank_w_mm", "blank_h_mm",
+          "thickness_mm", "k_factor", "k_factor_source", "angle_distortion", "area_distortion"}) {
       CHECK(std::count(header.begin(), header.end(), column) == 1);
     }
+    // No unitless column that could be taken for an area.
+    CHECK(std::count(header.begin(), header.end(), "area") == 0);
+    CHECK(std::count(header.begin(), header.end(), "angle") == 0);
     const auto column = [&](const char* name) {
       return std::find(header.begin(), header.end(), name) - header.begin();
     };
@@ -407,11 +412,21 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
       for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
       INFO(line);
       REQUIRE(cells.size() >= header.size() - 1);  // the error, last, is empty
-      for (const char* name :
-           {"bend_count", "holes", "cutouts", "outer_cut_mm", "min_rect_w_mm", "warnings"}) {
+      for (const char* name : {"bend_count", "holes", "cutouts", "outer_cut_mm", "min_rect_w_mm",
+                               "warnings", "blank_w_mm", "blank_h_mm", "k_factor_source"}) {
         CHECK(!cells.at(column(name)).empty());
       }
       CHECK(cells.at(column("mass_kg")).empty());  // no --density
+      // Rounded to what a person reads: at most 4 significant digits.
+      for (const char* name : {"blank_w_mm", "area_mm2", "outer_cut_mm", "strain_rms_percent"}) {
+        const std::string cell = cells.at(column(name));
+        const std::string mantissa = cell.substr(0, cell.find('e'));
+        std::string digits;
+        for (const char c : mantissa)
+          if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
+        digits.erase(0, digits.find_first_not_of('0'));
+        CHECK(digits.size() <= 4);
+      }
     }
     CHECK(rows == parts.size());
   }
