@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -553,8 +554,49 @@ std::map<std::string, std::pair<Record, fs::file_time_type>> earlier_records(
 
 }  // namespace
 
+namespace {
+
+// Holds `OUT/.<summary name>.lock` (flock) while the batch runs, so a second batch writing the
+// same summary into the same folder is refused; shards write summaries of their own and run
+// side by side. The kernel releases the lock when the batch and its workers end, however.
+class OutputLock {
+ public:
+  explicit OutputLock(const BatchOptions& options) {
+    fs::create_directories(options.outdir);
+    const fs::path path = options.outdir / ("." + options.summary_name + ".lock");
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw Error("cannot write into '" + options.outdir.string() + "': " + std::strerror(errno),
+                  ErrorCode::write_failed);
+    }
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char holder[512] = {};
+      const ssize_t n = pread(fd_, holder, sizeof holder - 1, 0);
+      std::string who = n > 0 ? std::string(holder, static_cast<size_t>(n)) : "another batch";
+      while (!who.empty() && who.back() == '\n') who.pop_back();
+      close(fd_);
+      throw Error("'" + options.outdir.string() + "' is being written by " + who +
+                      ": wait for it to end, or give this batch another -o",
+                  ErrorCode::bad_option);
+    }
+    const std::string me = "the batch of process " + std::to_string(getpid());
+    if (ftruncate(fd_, 0) == 0) {
+      [[maybe_unused]] const ssize_t written = pwrite(fd_, me.data(), me.size(), 0);
+    }
+  }
+  ~OutputLock() { close(fd_); }
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
               const PartJob& job) {
+  const OutputLock lock(options);
   const auto started = Clock::now();
   const int jobs = options.jobs > 0
                        ? options.jobs

@@ -1,6 +1,8 @@
 // The blankflat program driven as a user drives it: exit codes, outputs, batch behaviour.
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -1070,4 +1072,30 @@ TEST_CASE("a batch rerun giving any option's default is skipped, another value r
     const std::string changed = limit ? limits.at(option) : other.at(option);
     CHECK(batch(copy, option + " " + changed) == (limit ? "skipped" : "ok"));
   }
+}
+
+TEST_CASE("a second batch into a folder another batch is writing is refused, naming it",
+          "[cli][batch]") {
+  const fs::path out = blankflat::test::scratch_dir("cli-batch-lock");
+  const std::string batch = exe() + " -q batch " +
+                            quoted(blankflat::test::samples_dir() / "bracket_z.step") + " -o " +
+                            quoted(out);
+  std::string output;
+  REQUIRE(run(batch, &output) == 0);
+  // Hold the lock as a running batch holds it: the file names the batch that last took it.
+  const fs::path lock = out / ".summary.lock";
+  REQUIRE(fs::exists(lock));
+  std::ifstream in(lock);
+  const std::string holder((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(holder, Contains("the batch of process"));
+  const int fd = open(lock.c_str(), O_RDWR);
+  REQUIRE(fd >= 0);
+  REQUIRE(flock(fd, LOCK_EX | LOCK_NB) == 0);
+  CHECK(run(batch + " --force", &output) == 1);
+  CHECK(count_lines(output) == 1);
+  CHECK_THAT(output, Contains("is being written by " + holder));
+  // A shard writes a summary of its own, so it runs beside the other batch.
+  CHECK(run(batch + " --force --shard 1/1", &output) == 0);
+  close(fd);
+  CHECK(run(batch + " --force", &output) == 0);
 }
