@@ -69,12 +69,21 @@ void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
                 ErrorCode::unreadable);
   std::string line;
   bool any = false;
-  while (std::getline(in, line)) {
+  for (int number = 1; std::getline(in, line); ++number) {
     line.erase(0, line.find_first_not_of(" \t\r"));
     line.erase(line.find_last_not_of(" \t\r") + 1);
     if (line.empty() || line[0] == '#') continue;
-    add_input(line, list.parent_path(), parts);
     any = true;
+    const fs::path entry =
+        fs::path(line).is_absolute() ? fs::path(line) : list.parent_path() / line;
+    std::error_code ec;
+    if (!fs::exists(entry, ec)) {
+      // One missing entry is one failed part, not a failed batch.
+      parts.push_back({entry, part_folder(entry.filename()),
+                       "'" + list.string() + "' line " + std::to_string(number)});
+      continue;
+    }
+    add_input(entry, {}, parts);
   }
   if (!any)
     throw Error("the list file '" + list.string() + "' names no parts: put one path per line",
@@ -91,12 +100,12 @@ void add_input(const fs::path& given, const fs::path& base, std::vector<BatchPar
     const fs::path name = folder_name(input);
     for (const auto& entry : fs::recursive_directory_iterator(input)) {
       if (entry.is_regular_file() && is_cad_file(entry.path())) {
-        parts.push_back({entry.path(), name / part_folder(fs::relative(entry.path(), input))});
+        parts.push_back({entry.path(), name / part_folder(fs::relative(entry.path(), input)), {}});
       }
     }
     return;
   }
-  parts.push_back({input, part_folder(input.filename())});
+  parts.push_back({input, part_folder(input.filename()), {}});
 }
 
 double seconds_since(Clock::time_point start) {
@@ -496,9 +505,13 @@ std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs) {
   std::sort(parts.begin(), parts.end(),
             [](const BatchPart& a, const BatchPart& b) { return a.key < b.key; });
   std::vector<BatchPart> unique;
+  std::set<fs::path> files;  // each file once, though a folder and a list both name it
   for (const BatchPart& part : parts) {
+    std::error_code ec;
+    if (part.missing_from.empty() && !files.insert(fs::weakly_canonical(part.input, ec)).second)
+      continue;
     if (!unique.empty() && unique.back().key == part.key) {
-      if (fs::equivalent(unique.back().input, part.input)) continue;
+      if (fs::equivalent(unique.back().input, part.input, ec)) continue;
       throw Error("batch inputs '" + unique.back().input.string() + "' and '" +
                       part.input.string() + "' would both write to '" + part.key.string() +
                       "': rename one or run them apart",
@@ -616,7 +629,15 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
     std::error_code ec;
     const auto earlier = earlier_runs.find(records[i].output);
     const Record* before = earlier == earlier_runs.end() ? nullptr : &earlier->second.first;
-    if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
+    if (!parts[i].missing_from.empty()) {
+      records[i].status = "failed";
+      records[i].code = code_name(ErrorCode::unreadable);
+      records[i].refused = true;
+      records[i].error = "'" + parts[i].input.string() + "', named in " + parts[i].missing_from +
+                         ", does not exist: check the path";
+      remove_part_outputs(folder, parts[i].input.stem().string());
+      progress.part_done(records[i].name(), records[i].status, error_of_part(records[i]), 0.0);
+    } else if (!options.force && up_to_date(parts[i].input, folder, options, &report)) {
       // Complete; but for a part page that this run, writing none, would leave stale.
       if (!options.html) fs::remove(folder / (parts[i].input.stem().string() + ".html"), ec);
       records[i].status = "skipped";

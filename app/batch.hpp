@@ -15,11 +15,16 @@ struct BatchPart {
   /// Relative output folder: <folder name>/<path inside the folder, the extension joined by '_'>
   /// (cad/brackets/part_step for cad/brackets/part.step).
   std::filesystem::path key;
+  /// For a part an @list names that does not exist: where ("parts.txt line 3"); it is recorded
+  /// as unreadable without running.
+  std::string missing_from;
 };
 
 /// Expands files, folders (searched recursively for STEP/IGES) and @list files (one path per
-/// line, '#' comments, relative paths taken from the list's folder) into parts sorted by key.
-/// Throws Error for a missing input, an empty list, or two inputs with the same key.
+/// line, '#' comments, relative paths taken from the list's folder) into parts sorted by key,
+/// each file once however many inputs name it (the first key wins). A list's entry that does
+/// not exist is a part with missing_from set. Throws Error for a missing input on the command
+/// line, an unreadable or empty list, or two files with the same key.
 std::vector<BatchPart> collect_parts(const std::vector<std::string>& inputs);
 
 /// The k-th (1-based) of n deterministic slices of `parts`: every n-th part from the k-th on,

@@ -1099,3 +1099,33 @@ TEST_CASE("a second batch into a folder another batch is writing is refused, nam
   close(fd);
   CHECK(run(batch + " --force", &output) == 0);
 }
+
+TEST_CASE(
+    "@list: a missing entry is one unreadable part naming the list's line; a part named "
+    "twice is done once",
+    "[cli][batch]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-list");
+  fs::create_directories(dir / "parts");
+  fs::copy_file(blankflat::test::samples_dir() / "bracket_z.step", dir / "parts" / "a.step");
+  std::ofstream(dir / "parts" / "list.txt") << "# the bracket, and one that is not there\n"
+                                            << "a.step\nmissing.step\n";
+  std::string output;
+  CHECK(run(exe() + " batch " + quoted(dir / "parts") + " @" + quoted(dir / "parts" / "list.txt") +
+                " -o " + quoted(dir / "out"),
+            &output) == 1);
+  INFO(output);
+  const json summary = read_json(dir / "out" / "summary.json");
+  REQUIRE(summary["parts"].size() == 2);
+  int missing = 0;
+  for (const json& part : summary["parts"]) {
+    if (part["status"] == "ok") {
+      CHECK(fs::path(part["input"].get<std::string>()).filename() == "a.step");
+      continue;
+    }
+    ++missing;
+    CHECK(part["code"] == "unreadable");
+    CHECK_THAT(part["error"].get<std::string>(),
+               Contains("missing.step") && Contains("list.txt' line 3"));
+  }
+  CHECK(missing == 1);
+}
