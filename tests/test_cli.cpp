@@ -1129,3 +1129,34 @@ TEST_CASE(
   }
   CHECK(missing == 1);
 }
+
+TEST_CASE("LibreCAD draws every sample and real part as ezdxf reads it, in R2000 and R12",
+          "[cli][dxf][librecad]") {
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  const fs::path out = blankflat::test::scratch_dir("cli-librecad");
+  const std::string inputs = quoted(blankflat::test::samples_dir()) + " " + quoted(*cad) + " " +
+                             quoted(cad->parent_path() / "sheet_metal");
+  const fs::path script =
+      blankflat::test::samples_dir().parent_path() / "tests" / "librecad_raster.py";
+  int drawings = 0;
+  for (const char* version : {"R2000", "R12"}) {
+    std::string output;
+    run(exe() + " -q batch " + inputs + " -o " + quoted(out / version) +
+            " -j 2 --no-html --timeout 300 --dxf-version " + version,
+        &output);
+    for (const fs::path& dxf : files_under(out / version)) {
+      if (dxf.extension() != ".dxf") continue;
+      INFO(version << " " << dxf);
+      std::string said;
+      REQUIRE(run(blankflat::test::python() + " " + quoted(script) + " " + quoted(dxf) + " " +
+                      quoted(out / "raster"),
+                  &said) == 0);
+      INFO(said);
+      const json comparison = json::parse(said);
+      CHECK(comparison["ok"] == true);
+      ++drawings;
+    }
+  }
+  CHECK(drawings >= 60);
+}

@@ -596,7 +596,7 @@ TEST_CASE(
     }
     CHECK(count_on(dxf, "CIRCLE", "COUNTERSINK") == 2);
     CHECK(count_on(dxf, "TEXT", "COUNTERSINK") == 2);
-    CHECK(dxf["layer_linetypes"]["COUNTERSINK"] == "DASHED");
+    CHECK(dxf["layer_linetypes"]["COUNTERSINK"] == "DASHEDTINY");  // a 76 mm blank
     const std::string key = side == std::string("neutral") ? "neutral_k0.5" : side;
     CHECK((centres[0] - centres[1]).norm() ==
           Approx(e.at("centre_distance").at(key).get<double>()).margin(kLength));
@@ -632,11 +632,14 @@ TEST_CASE(
       CHECK(count_on(dxf, std::string(version) == "R12" ? "POLYLINE" : "LWPOLYLINE",
                      "BEND_TANGENT") == (tangents ? 8 : 0));
       CHECK(count_on(dxf, "TEXT", "BEND_NOTES") == 0);  // labels come with --notes
-      CHECK(dxf["layer_linetypes"]["BEND_UP"] == "CENTER");
-      CHECK(dxf["layer_linetypes"]["BEND_TANGENT"] == "DASHED");
-      CHECK(dxf["linetypes"]["CENTER"].size() >= 4);  // a dash-dot pattern, not a solid line
+      // The hat's blank is 141 mm long, so its linetypes' period is 4.7 mm: the names are those
+      // of LibreCAD's built-in patterns nearest it (CENTERTINY's period is 8 mm, CENTER2's 25),
+      // for it draws by name alone.
+      CHECK(dxf["layer_linetypes"]["BEND_UP"] == "CENTERTINY");
+      CHECK(dxf["layer_linetypes"]["BEND_TANGENT"] == "DASHEDTINY");
+      CHECK(dxf["linetypes"]["CENTERTINY"].size() >= 4);  // a dash-dot pattern, not a solid line
       for (const auto& e : dxf["entities"]) {
-        if (e["type"] == "LINE") CHECK(e["linetype"] == "CENTER");
+        if (e["type"] == "LINE") CHECK(e["linetype"] == "CENTERTINY");
         CHECK(e["layer"] != "FACE_LINES");
       }
       // Each centre line is the report's line.
@@ -702,7 +705,7 @@ TEST_CASE(
     CHECK(count_on(dxf, "LINE", "BEND+") == 2);
     CHECK(count_on(dxf, "LINE", "BEND-") == 2);
     CHECK(dxf["layer_colours"]["BEND+"] == 2);
-    CHECK(dxf["layer_linetypes"]["BEND+"] == "CENTER");
+    CHECK(dxf["layer_linetypes"]["BEND+"] == "CENTERTINY");
   }
   std::string output;
   for (const auto& [map, words] : std::vector<std::pair<std::string, std::string>>{

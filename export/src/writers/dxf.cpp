@@ -20,12 +20,20 @@ namespace {
 
 // The linetypes beside Continuous: a bend's centre line, and its tangent lines.
 struct Linetype {
-  const char* name;
+  const char* name;  // the family; the drawing's period adds a suffix (linetype_suffix)
   const char* description;
   std::array<double, 4> pattern;  // dash lengths (> 0) and gaps (< 0), as fractions of one period
 };
 constexpr Linetype kCenter{"CENTER", "Center ____ _ ____ _ ____", {0.64, -0.12, 0.12, -0.12}};
 constexpr Linetype kDashed{"DASHED", "Dashed __ __ __ __ __", {0.6, -0.4, 0.0, 0.0}};
+
+// LibreCAD (libdxfrw) ignores the LTYPE table and every linetype scale: it draws a linetype
+// by its name, from built-in patterns of fixed length (CENTER's period 50 mm, CENTER2's 25,
+// CENTERTINY's 8; DASHED's 18, 9 and 3). The name whose period is nearest the drawing's makes
+// it show the dashes too; readers that honour the table draw the table's pattern.
+const char* linetype_suffix(double period) {
+  return period < 14.1 ? "TINY" : period < 35.4 ? "2" : "";
+}
 
 // Non-ASCII characters as the \U+XXXX escapes DXF text understands, so the file stays
 // plain ASCII whatever code page the reader assumes.
@@ -104,6 +112,8 @@ class DxfWriter {
     // One period of the dashed linetypes: a few per bend line on a bracket, not hundreds on a
     // panel.
     period_ = std::clamp((hi_ - lo_).maxCoeff() / 30.0, 2.0, 50.0);
+    center_ = std::string(kCenter.name) + linetype_suffix(period_);
+    dashed_ = std::string(kDashed.name) + linetype_suffix(period_);
     allocate_handles();
     // Everything after the header first, so $HANDSEED can name the first unused handle.
     std::ostringstream body;
@@ -124,7 +134,7 @@ class DxfWriter {
       for (const Contour& hole : blank.holes) contour(hole, layer(LayerRole::holes));
       for (const FaceLine& line : blank.face_lines) {
         if (is_bend_tangent(blank, line)) {
-          if (tangents) contour(line.curve, layer(LayerRole::bend_tangent), kDashed.name);
+          if (tangents) contour(line.curve, layer(LayerRole::bend_tangent), dashed_.c_str());
         } else if (content.face_lines) {
           contour(line.curve, layer(LayerRole::face_lines));
         }
@@ -132,7 +142,7 @@ class DxfWriter {
       for (const BendLine& bend : blank.bend_lines) {
         if (centres) {
           segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
-                  kCenter.name);
+                  center_.c_str());
         }
         if (!content.bend_labels) continue;
         if (const auto place = place_bend_label(blank, bend)) {
@@ -154,7 +164,7 @@ class DxfWriter {
         // Dashed, so that no one takes it for a contour to cut.
         const double radius = 0.5 * mark.diameter;
         contour(circle_contour(mark.centre, radius, true), layer(LayerRole::countersinks),
-                kDashed.name);
+                dashed_.c_str());
         if (!content.bend_labels) continue;
         const double height = countersink_label_height(mark);
         text({mark.centre + Vector2d(radius, radius) + Vector2d::Constant(0.3 * height), height,
@@ -351,9 +361,9 @@ class DxfWriter {
       group(40, 0.0);
     }
     int index = 3;
-    for (const Linetype& type : {kCenter, kDashed}) {
+    for (const auto& [type, name] : {std::pair{kCenter, center_}, std::pair{kDashed, dashed_}}) {
       record("LTYPE", h_.ltypes[index++], h_.ltype_table, "AcDbLinetypeTableRecord");
-      group(2, type.name);
+      group(2, name);
       group(70, 0);
       group(3, type.description);
       group(72, 65);
@@ -472,8 +482,8 @@ class DxfWriter {
       }
       return used;
     };
-    if (only({LayerRole::bend_up, LayerRole::bend_down})) return kCenter.name;
-    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks})) return kDashed.name;
+    if (only({LayerRole::bend_up, LayerRole::bend_down})) return center_;
+    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks})) return dashed_;
     return r2000_ ? "Continuous" : "CONTINUOUS";
   }
 
@@ -637,6 +647,7 @@ class DxfWriter {
   const DxfOptions& options_;
   std::vector<Layer> layers_;
   double period_ = 10.0;
+  std::string center_ = kCenter.name, dashed_ = kDashed.name;  // with the period's suffix
   Vector2d lo_, hi_;
   Handles h_{};
   unsigned next_entity_ = 0;
