@@ -5,7 +5,7 @@ Usage: dxf_roundtrip.py FILE.dxf
 
 Prints {"version", "audit_errors", "audit_fixes", "recover_errors", "insunits", "measurement",
 "layers", "layer_linetypes", "layer_colours", "linetypes" (name: dash and gap lengths), "entities": [{"type", "layer",
-"linetype", "closed", "area", "length", "radius", "centre"; LINEs "start", "end"; TEXTs "text",
+"linetype", "colour" (256: the layer's), "closed", "area", "length", "radius", "centre"; LINEs "start", "end"; TEXTs "text",
 "at", "height", "rotation"}]}. Areas and
 lengths come from points sampled 0.0005 mm apart along the arcs that ezdxf's bulge_to_arc makes
 of the bulges (and along the circles), so they test how ezdxf reads the file, not how the writer
@@ -61,7 +61,8 @@ def main():
     entities = []
     for e in doc.modelspace():
         kind = e.dxftype()
-        item = {"type": kind, "layer": e.dxf.layer, "linetype": e.dxf.get("linetype", "BYLAYER")}
+        item = {"type": kind, "layer": e.dxf.layer, "linetype": e.dxf.get("linetype", "BYLAYER"),
+                "colour": e.dxf.get("color", 256)}  # 256: the layer's
         if kind == "LINE":
             item["start"] = [e.dxf.start.x, e.dxf.start.y]
             item["end"] = [e.dxf.end.x, e.dxf.end.y]

@@ -143,13 +143,15 @@ TEST_CASE("real brackets B and C: the blank is exact at every K, the sides at K 
       const Developed d = develop(path, with_side(side));
       check_exact(d, hat_flats(hat) + 0.5 * kSumThetaT, 10.0);
       REQUIRE(d.part.bends.size() == 4);
-      int sharp = 0;
+      int corners = 0;
       for (const SheetBend& bend : d.part.bends) {
-        sharp += bend.shape == "sharp";
-        CHECK(bend.k_factor == (bend.shape == "sharp" ? 0.0 : 1.0));
+        corners += bend.k_factor == 0.0;
+        CHECK((bend.k_factor == 0.0 || bend.k_factor == 1.0));
+        CHECK(bend.shape == "sharp");  // inner radius 0, whichever side holds its outer face
+        CHECK(bend.inner_radius == 0.0);
         CHECK(bend.angle_deg == Approx(90.0).margin(1e-6));
       }
-      CHECK(sharp == 2);
+      CHECK(corners == 2);
     }
     CHECK((length[0.7] - length[0.33]) / (0.7 - 0.33) == Approx(kSumThetaT).epsilon(1e-5));
   }
@@ -544,6 +546,42 @@ TEST_CASE("every side gives every bend its line, sharp corners too, in the neutr
     for (const char* side : {"inner", "outer"}) {
       std::vector<std::string> reversed(directions[side].rbegin(), directions[side].rend());
       CHECK((directions[side] == directions["neutral"] || reversed == directions["neutral"]));
+    }
+  }
+}
+
+TEST_CASE("bend labels: radii to the micrometre, readable sizes, every bend, coloured by direction",
+          "[sheet-metal][bends][dxf]") {
+  std::vector<fs::path> parts = {test::samples_dir() / "strip_hole_across_bend.step",
+                                 test::samples_dir() / "strip_hat.step"};
+  if (const auto dir = test::cad_data_dir()) {
+    for (const Hat& hat : kHats) parts.push_back(*dir / hat.file);
+  }
+  for (const fs::path& part : parts) {
+    INFO(part.filename());
+    const fs::path out = test::scratch_dir("bend-labels");
+    const nlohmann::json report = flatten_report(part, out, "--notes");
+    const nlohmann::json dxf = test::read_dxf(out / (part.stem().string() + ".dxf"));
+    int labels = 0;
+    for (const auto& e : dxf["entities"]) {
+      if (e["type"] != "TEXT" || e["layer"] != "BEND_NOTES") continue;
+      ++labels;
+      const std::string text = e["text"];
+      INFO(text);
+      CHECK(text.find("e-") == std::string::npos);  // never R8.882e-16
+      // 2.5 mm where that fits beside the line; never below 2 mm on these parts (bracket C's
+      // 10 mm wide strip, whose labels were once 0.45 mm high).
+      CHECK(e["height"].get<double>() >= 2.0);
+      // The bend lines' colours, green up and blue down, as the SVG draws them.
+      const bool up = text.rfind("UP", 0) == 0;
+      CHECK(e["colour"] == dxf["layer_colours"][up ? "BEND_UP" : "BEND_DOWN"]);
+    }
+    CHECK(labels == static_cast<int>(report["bends"].size()));
+    if (part.stem().string().find("mightyzap") != std::string::npos) {
+      for (const nlohmann::json& bend : report["bends"]) {
+        CHECK(bend["shape"] == "sharp");  // inner radius 0 on whichever side
+        CHECK(bend["inner_radius_mm"] == 0.0);
+      }
     }
   }
 }

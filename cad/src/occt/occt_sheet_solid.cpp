@@ -327,7 +327,10 @@ std::optional<Curved> curved_face(const TopoDS_Face& face) {
 // generator); the convex side lies a thickness further out.
 double inner_radius_of(const Curved& c, double thickness) {
   const double curvature_radius = c.cylinder ? c.radius : c.radius / std::cos(c.semi_angle);
-  return std::max(c.inner ? curvature_radius : curvature_radius - thickness, 0.0);
+  const double inner = c.inner ? curvature_radius : curvature_radius - thickness;
+  // A micrometre is below any bend radius: what is left is rounding (8.9e-16 of an outer
+  // radius t), and the bend is sharp.
+  return inner < 1e-3 ? 0.0 : inner;
 }
 
 Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
@@ -449,7 +452,8 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
       continue;
     }
     const double inner_radius = inner_radius_of(*c, t);
-    const char* shape = c->cylinder ? "cylinder" : "cone";
+    // The outer face of a sharp bend is a cylinder of radius t: the bend is sharp all the same.
+    const char* shape = inner_radius == 0.0 ? "sharp" : c->cylinder ? "cylinder" : "cone";
     if (!neutral) {
       // The face develops at its own radius: the inner one (K 0) or the inner one plus t (K 1).
       out.charts.push_back(chart_of(*c, tag_of(face), 0.0));

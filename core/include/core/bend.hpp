@@ -11,8 +11,9 @@ struct SheetBend {
   /// The mesh's face tag of the bend: the meshed side's bend face; for a sharp bend, the strip
   /// that stands in for it (tagged with the other side's bend face).
   int face = -1;
-  std::string shape;  ///< "cylinder", "cone", or "sharp" (the meshed side has an inner corner
-                      ///< without radius)
+  /// "cylinder", "cone", or "sharp": no inner radius (the meshed side holds its inner corner,
+  /// or its outer face of radius t)
+  std::string shape;
   double inner_radius = 0.0;  ///< mm (a cone's at the middle of its face)
   double angle_deg =
       0.0;  ///< bend angle (a cylinder's or cone's sweep about its axis), 90 for a right angle

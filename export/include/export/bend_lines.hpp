@@ -40,15 +40,17 @@ struct DrawingContent {
 bool is_bend_tangent(const Blank& blank, const FaceLine& line);
 
 /// Where a bend's label goes: centred on `at` (the middle of its baseline), turned by
-/// `angle_deg` so it reads along the line from left to right, `height` mm high.
+/// `angle_deg` so it reads from left to right (or upwards), `height` mm high.
 struct LabelPlace {
   Eigen::Vector2d at = Eigen::Vector2d::Zero();
   double angle_deg = 0.0;
   double height = 0.0;
 };
 /// A place beside the centre line, beyond the bend's width, where its label fits inside the
-/// blank (outside its holes),
-/// tried on either side at smaller and smaller sizes; none when even a small one does not fit.
+/// blank (outside its holes): as high as 3 % of the blank's larger side (2.5 to 20 mm) or less,
+/// but at least 2.5 mm, along the line or else across it, at its middle or nearer an end, on
+/// either side; below 2.5 mm (down to 0.5 mm) only where neither fits. None when even that does
+/// not fit.
 std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& line);
 
 /// Finds the centre line of every bend of `bends` in the flat pattern `uv` (#V x 2, mm) of

@@ -109,8 +109,9 @@ bool same_bend(const FaceChart& a, const FaceChart& b, const SheetBend& p, const
 }
 
 std::string label_of(const SheetBend& bend, bool up) {
+  // To the micrometre: a sharp bend is R0, never R8.882e-16.
   return fmt::format("{} {:.4g}\u00b0 R{:.4g}", up ? "UP" : "DOWN", bend.angle_deg,
-                     bend.inner_radius);
+                     std::round(bend.inner_radius * 1e3) / 1e3 + 0.0);
 }
 
 // Inside the outer contour and outside every hole.
@@ -167,33 +168,63 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
   const double length = along.norm();
   if (!(length > 0.0) || characters <= 0) return std::nullopt;
   along /= length;
-  // Reads left to right, and upwards along a line within a micro-radian of vertical.
-  if (std::abs(along.x()) <= 1e-6 ? along.y() < 0.0 : along.x() < 0.0) along = -along;
   const Vector2d across(-along.y(), along.x());
   const auto [lo, hi] = bounding_box(blank.outer);
   std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
   for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
   constexpr double kWidthPerCharacter = 0.65;  // of the height, a little wider than most sans fonts
-  // At most half the line long, and no taller than a note of the part.
-  double height = std::min(
-      {0.5 * length / (kWidthPerCharacter * characters), 0.03 * (hi - lo).maxCoeff(), 20.0});
-  const Vector2d middle = 0.5 * (line.start + line.end);
-  for (int attempt = 0; attempt < 4; ++attempt, height *= 0.5) {
+  // Reads left to right, or upwards where it runs within a micro-radian of vertical.
+  const auto readable = [](Vector2d u) {
+    return (std::abs(u.x()) <= 1e-6 ? u.y() < 0.0 : u.x() < 0.0) ? Vector2d(-u) : u;
+  };
+  // Whether a label of `height` whose baseline runs along `u` from its middle `at`, its top
+  // towards `v`, lies on the sheet.
+  const auto fits = [&](const Vector2d& at, const Vector2d& u, const Vector2d& v, double height) {
     const double half_width = 0.5 * kWidthPerCharacter * characters * height;
-    for (const double side : {1.0, -1.0}) {
-      // Beyond the bend's tangent lines: the baseline clears them by 0.4 of the height on one
-      // side; on the other, the top does.
-      const double clear = 0.5 * line.width + 0.4 * height;
-      const Vector2d at = middle + across * (side > 0.0 ? clear : -clear - height);
-      bool fits = true;
-      for (int i = 0; i <= 4 && fits; ++i) {
-        for (int j = 0; j <= 2 && fits; ++j) {
-          const Vector2d p =
-              at + along * half_width * (i / 2.0 - 1.0) + across * height * (j / 2.0);
-          fits = on_sheet(sheet, p);
-        }
+    for (int i = 0; i <= 4; ++i) {
+      for (int j = 0; j <= 2; ++j) {
+        if (!on_sheet(sheet, at + u * half_width * (i / 2.0 - 1.0) + v * height * (j / 2.0)))
+          return false;
       }
-      if (fits) return LabelPlace{at, std::atan2(along.y(), along.x()) * 180.0 / M_PI, height};
+    }
+    return true;
+  };
+  // As large as a note of the part, and at least 2.5 mm (the smallest lettering drawings use)
+  // where it fits: along the line, else across it, at its middle or nearer an end (a hole may
+  // lie across the middle), on either side; smaller than 2.5 mm only where neither fits.
+  const double largest = std::clamp(0.03 * (hi - lo).maxCoeff(), 2.5, 20.0);
+  constexpr double kReadable = 2.5;
+  const Vector2d middle = 0.5 * (line.start + line.end);
+  const auto place = [&](bool parallel, double height) -> std::optional<LabelPlace> {
+    const double half_width = 0.5 * kWidthPerCharacter * characters * height;
+    const double clear = 0.5 * line.width + 0.4 * height;  // beyond the bend's tangent lines
+    for (const double shift : {0.0, -0.25, 0.25, -0.4, 0.4}) {
+      const Vector2d on_line = middle + along * shift * length;
+      for (const double side : {1.0, -1.0}) {
+        Vector2d at, u = parallel ? readable(along) : readable(across * side), v;
+        if (parallel) {
+          // The baseline clears the tangent line by 0.4 of the height on one side; on the
+          // other, the top does.
+          v = across;
+          at = on_line + across * (side > 0.0 ? clear : -clear - height);
+        } else {
+          v = Vector2d(-u.y(), u.x());
+          at = on_line + across * side * (clear + half_width) - v * (0.5 * height);
+        }
+        if (fits(at, u, v, height))
+          return LabelPlace{at, std::atan2(u.y(), u.x()) * 180.0 / M_PI, height};
+      }
+    }
+    return std::nullopt;
+  };
+  for (const bool parallel : {true, false}) {
+    for (double height = largest; height >= kReadable - 1e-9; height *= 0.9) {
+      if (const auto found = place(parallel, height)) return found;
+    }
+  }
+  for (double height = kReadable * 0.9; height >= 0.2 * kReadable; height *= 0.9) {
+    for (const bool parallel : {true, false}) {
+      if (const auto found = place(parallel, height)) return found;
     }
   }
   return std::nullopt;

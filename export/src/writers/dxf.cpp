@@ -146,8 +146,10 @@ class DxfWriter {
         }
         if (!content.bend_labels) continue;
         if (const auto place = place_bend_label(blank, bend)) {
+          // In its bend line's colour, as the SVG draws it: up and down apart at a glance.
+          const LayerRole role = bend.up ? LayerRole::bend_up : LayerRole::bend_down;
           text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes),
-               place->angle_deg, true);
+               place->angle_deg, true, options.layers[role].colour);
         }
       }
       if (content.center_marks) {
@@ -488,7 +490,9 @@ class DxfWriter {
   }
 
   // --- entities ------------------------------------------------------------------------------
-  void entity(const char* type, const std::string& layer, const char* linetype = nullptr) {
+  // `colour` (an ACI, 0: the layer's) overrides the layer's colour.
+  void entity(const char* type, const std::string& layer, const char* linetype = nullptr,
+              int colour = 0) {
     group(0, type);
     if (r2000_) {
       handle(5, entity_handle());
@@ -497,6 +501,7 @@ class DxfWriter {
     }
     group(8, layer);
     if (linetype != nullptr) group(6, linetype);
+    if (colour > 0) group(62, colour);
   }
 
   void segment(const Vector2d& a, const Vector2d& b, const std::string& layer,
@@ -544,8 +549,8 @@ class DxfWriter {
 
   // A note, or with `centred` a label whose baseline is centred on note.at.
   void text(const Note& note, const std::string& layer, double angle_deg = 0.0,
-            bool centred = false) {
-    entity("TEXT", layer);
+            bool centred = false, int colour = 0) {
+    entity("TEXT", layer, nullptr, colour);
     subclass("AcDbText");
     point(10, note.at);
     group(40, note.height);
