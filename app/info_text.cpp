@@ -16,10 +16,11 @@ constexpr size_t kAllEdgesUpTo = 200;
 std::string info_text(const CadInfo& info) {
   std::string text = fmt::format("{}: {} {}, written in {}; all figures in mm\n",
                                  info.file.string(), info.format, info.schema, info.file_unit);
-  text += fmt::format("  size {:.3f} x {:.3f} x {:.3f} mm, {} faces, {} edges ({} free)\n",
+  text += fmt::format("  size {:.3f} x {:.3f} x {:.3f} mm, {} {}, {} {} ({} free)\n",
                       info.bbox_max[0] - info.bbox_min[0], info.bbox_max[1] - info.bbox_min[1],
-                      info.bbox_max[2] - info.bbox_min[2], info.faces.size(), info.edges,
-                      info.free_edges);
+                      info.bbox_max[2] - info.bbox_min[2], info.faces.size(),
+                      info.faces.size() == 1 ? "face" : "faces", info.edges,
+                      info.edges == 1 ? "edge" : "edges", info.free_edges);
   if (info.failed_roots > 0) {
     text +=
         fmt::format("  {} of {} entities could not be translated\n", info.failed_roots, info.roots);

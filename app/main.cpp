@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <new>
@@ -295,6 +296,18 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
                                                 : BendLineStyle::center;
   o.dxf.content.bend_labels = o.dxf.notes;
   o.dxf.layers = layer_set(raw.layers);
+  if (o.dxf.version == DxfVersion::r12) {
+    // R12 names are plain ASCII: its readers take an escape in a name for the name itself.
+    for (const Layer& layer : o.dxf.layers.layers) {
+      if (std::any_of(layer.name.begin(), layer.name.end(),
+                      [](char c) { return static_cast<unsigned char>(c) >= 0x80; })) {
+        throw Error("the layer name '" + layer.name +
+                        "' is not ASCII, which DXF R12 cannot hold: give an ASCII name or "
+                        "--dxf-version R2000",
+                    ErrorCode::bad_option);
+      }
+    }
+  }
   o.orient.orientation = raw.orient == "keep" ? Orientation::keep : Orientation::min_rectangle;
   if (raw.orient == "direction" || !raw.rolling_direction.empty()) {
     if (raw.rolling_direction.size() != 3) {
@@ -444,12 +457,15 @@ std::string one_line(std::string text) {
 void print_part_line(const fs::path& input, const fs::path& outdir, const json& report) {
   const json& blank = report["blank"];
   const json& distortion = report["distortion"];
+  const auto counted = [](int n, const char* one, const char* many) {
+    return fmt::format("{} {}", n, n == 1 ? one : many);
+  };
   fmt::print(
-      "{}: {} blank(s), {} hole(s), area {:.2f} mm2, strain rms {:.4f} % max {:.4f} %, {} "
-      "iteration(s) -> {}\n",
-      input.filename().string(), blank.value("outer_contours", 0), blank.value("inner_contours", 0),
-      blank.value("area_mm2", 0.0), distortion.value("strain_rms_percent", 0.0),
-      distortion.value("strain_max_percent", 0.0), report["flatten"].value("iterations", 0),
+      "{}: {}, {}, area {:.2f} mm2, strain rms {:.4f} % max {:.4f} %, {} -> {}\n",
+      input.filename().string(), counted(blank.value("outer_contours", 0), "blank", "blanks"),
+      counted(blank.value("inner_contours", 0), "hole", "holes"), blank.value("area_mm2", 0.0),
+      distortion.value("strain_rms_percent", 0.0), distortion.value("strain_max_percent", 0.0),
+      counted(report["flatten"].value("iterations", 0), "iteration", "iterations"),
       (outdir / (input.stem().string() + ".dxf")).string());
   for (const auto& warning : report.value("warnings", json::array())) {
     fmt::print(stderr, "warning: {}: {}\n", input.filename().string(), warning.get<std::string>());
@@ -464,14 +480,25 @@ int main(int argc, char** argv) {
   CLI::App cli{
       "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
       "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line, 130 "
-      "interrupted (Ctrl-C)."};
+      "interrupted (Ctrl-C).",
+      "blankflat"};
+  cli.footer(
+      "Examples:\n"
+      "  blankflat flatten part.step -o out/                 out/part.dxf, part.svg, part.json\n"
+      "  blankflat flatten bracket.step -o out/ --k-factor 0.44 --notes\n"
+      "  blankflat info part.step                            bodies, faces, edges, thickness\n"
+      "  blankflat batch parts/ @list.txt -o out/ -j 4       every part, with a summary\n"
+      "  blankflat summary out/                              merge the shards' summaries\n"
+      "Each command's options: blankflat COMMAND --help");
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
   cli.fallthrough();  // -q and -v work after the subcommand too
   bool quiet = false;
   bool verbose = false;
   cli.add_flag("-q,--quiet", quiet, "print errors only");
-  cli.add_flag("-v,--verbose", verbose, "tell each stage, and let OpenCASCADE speak");
+  cli.add_flag(
+      "-v,--verbose", verbose,
+      "tell each stage, and let OpenCASCADE print its messages (it has some for damaged files)");
 
   app::PartOptions part;
   RawPartOptions raw;
@@ -553,6 +580,13 @@ int main(int argc, char** argv) {
     // batch handles these itself: it stops its workers and writes the summary of what finished.
     if (!*batch_cmd) stop_at_once_on_interrupt();
     if (*info_cmd) {
+      if (app::is_mesh_file(input)) {
+        fmt::print(stderr,
+                   "blankflat: info describes STEP and IGES files, and '{}' is a mesh: flatten it "
+                   "directly\n",
+                   input);
+        return kExitUsage;
+      }
       const CadInfo info = describe_isolated(input, verbose, part.reading);
       if (info_json) {
         json out = info;

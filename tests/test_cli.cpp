@@ -673,6 +673,7 @@ TEST_CASE("a batch rerun with the options spelt otherwise is skipped, with other
 TEST_CASE("every bad option value exits 2 with one line naming the range the help names", "[cli]") {
   const fs::path out = blankflat::test::scratch_dir("cli-bad-options");
   const std::string part = quoted(blankflat::test::samples_dir() / "strip_z.step");
+  std::ofstream(out / "umlaut.json") << "{\"outline\": \"Ma\u00df\"}";
   std::string help;
   REQUIRE(run(exe() + " flatten --help", &help) == 0);
   for (const auto& [option, words] : std::vector<std::pair<std::string, std::string>>{
@@ -689,7 +690,8 @@ TEST_CASE("every bad option value exits 2 with one line naming the range the hel
            {"--relaxation 5", "(0, 1]"},
            {"--relaxation 0", "(0, 1]"},
            {"--rolling-direction 0 0 0", "not all 0"},
-           {"--rolling-direction 0,0,0", "not all 0"}}) {
+           {"--rolling-direction 0,0,0", "not all 0"},
+           {"--dxf-version R12 --layers " + quoted(out / "umlaut.json"), "not ASCII"}}) {
     INFO(option);
     std::string output;
     CHECK(run(exe() + " flatten " + part + " -o " + quoted(out / "o") + " " + option, &output) ==
@@ -1159,4 +1161,29 @@ TEST_CASE("LibreCAD draws every sample and real part as ezdxf reads it, in R2000
     }
   }
   CHECK(drawings >= 60);
+}
+
+TEST_CASE("what the program says: counts in the singular, an assumed unit warned, info of a mesh",
+          "[cli]") {
+  const fs::path dir = blankflat::test::scratch_dir("cli-wording");
+  std::string output;
+  REQUIRE(run(exe() + " flatten " + quoted(blankflat::test::samples_dir() / "tray.step") + " -o " +
+                  quoted(dir / "out"),
+              &output) == 0);
+  CHECK_THAT(output, Contains(": 1 blank, 2 holes,"));
+  CHECK_THAT(output, !Contains("(s)"));
+  // info of a mesh says what to do with it, and the help shows the name and examples.
+  std::ofstream(dir / "m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  CHECK(run(exe() + " info " + quoted(dir / "m.obj"), &output) == 2);
+  CHECK_THAT(output, Contains("is a mesh: flatten it directly"));
+  REQUIRE(run(exe() + " --help", &output) == 0);
+  CHECK_THAT(output, Contains("Usage: blankflat ") && Contains("Examples:"));
+  const auto cad = blankflat::test::cad_data_dir();
+  if (!cad) return;
+  // An IGES file that names no unit: flatten warns as info tells, in the singular for one face.
+  const fs::path part = *cad / "occt_bad_header.igs";
+  REQUIRE(run(exe() + " flatten " + quoted(part) + " -o " + quoted(dir / "iges"), &output) == 0);
+  CHECK_THAT(output, Contains("assumed: the file names no unit"));
+  REQUIRE(run(exe() + " info " + quoted(part), &output) == 0);
+  CHECK_THAT(output, Contains(" 1 face, 4 edges"));
 }

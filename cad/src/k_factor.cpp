@@ -114,7 +114,12 @@ std::vector<std::array<double, 2>> read_k_factor_table(const std::filesystem::pa
   try {
     check_k_factor_rule(rule);
   } catch (const Error& e) {
-    throw Error("K-factor table '" + path.string() + "': " + e.what(), ErrorCode::bad_option);
+    // "K-factor table row 2 ..." becomes "K-factor table 'x': row 2 ...": rows count the rows,
+    // lines the file's lines.
+    std::string what = e.what();
+    const std::string said = "K-factor table ";
+    if (what.rfind(said, 0) == 0) what.erase(0, said.size());
+    throw Error("K-factor table '" + path.string() + "': " + what, ErrorCode::bad_option);
   }
   return rows;
 }

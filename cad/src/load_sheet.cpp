@@ -470,6 +470,9 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   CadSheet sheet;
   sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
   sheet.warnings = read.warnings;
+  // A unit the file does not name may be wrong by a factor of 25.4: the user must know.
+  if (read.file_unit.find("assumed") != std::string::npos)
+    sheet.warnings.push_back("the length unit is " + read.file_unit + "; check the blank's size");
   sheet.thickness = options.thickness;
   guarded(path, "building the sheet mesh",
           [&] { build_sheet_mesh(read.shape, name, options, sheet); });

@@ -468,7 +468,10 @@ void refine_on_surface(Weld& weld, FaceWork& work, double size, size_t max_added
                     !has_sliver(attempt);
   if (fair && (turns_over(split, normal_at) || !turns_over(attempt, normal_at))) {
     split = std::move(attempt);
-  } else {
+  } else if (const GeomAbs_SurfaceType type = work.surface.GetType();
+             type != GeomAbs_Plane && type != GeomAbs_Cylinder && type != GeomAbs_Cone) {
+    // A plane, cylinder or cone rests in its exact development however coarse its triangles;
+    // a freeform face's blank follows them.
     ++weld.unrefined;
   }
   if (!fair) fan_rings(work, rings, split);
@@ -572,12 +575,19 @@ void add_face_triangles(Weld& weld, FaceWork& work, int tag) {
 void report_weld(const Weld& weld, std::vector<std::string>& warnings) {
   warnings.insert(warnings.end(), weld.strays.begin(), weld.strays.end());
   if (weld.mismatches > 0) {
-    warnings.push_back(std::to_string(weld.mismatches) +
-                       " edge nodes of neighbouring faces did not coincide and were left unwelded");
+    warnings.push_back(fmt::format(
+        "{} of neighbouring faces did not coincide and {} left unwelded",
+        weld.mismatches == 1 ? "1 edge node" : std::to_string(weld.mismatches) + " edge nodes",
+        weld.mismatches == 1 ? "was" : "were"));
   }
   if (weld.unrefined > 0) {
-    warnings.push_back(std::to_string(weld.unrefined) +
-                       " faces could not be refined on their surface and kept coarser triangles");
+    warnings.push_back(fmt::format(
+        "{} (neither plane, cylinder nor cone) could not be refined on {} surface and kept "
+        "BRepMesh's coarser triangles, which the blank follows there; a smaller --deflection "
+        "makes them finer",
+        weld.unrefined == 1 ? "1 freeform face"
+                            : std::to_string(weld.unrefined) + " freeform faces",
+        weld.unrefined == 1 ? "its" : "their"));
   }
 }
 
