@@ -955,3 +955,41 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
         Approx(neutral["blank"]["bbox_mm"][0].get<double>() + 0.5 * 2.0 * 65.0 * M_PI / 180.0)
             .margin(0.01));
 }
+
+TEST_CASE("real sheet metal: every part of docs/real_parts.md's vendor table gives its row",
+          "[sheet-metal][real]") {
+  const auto dir = sheet_metal_dir();
+  if (!dir) return;
+  std::ifstream table(test::samples_dir().parent_path() / "docs" / "real_parts.md");
+  REQUIRE(table);
+  int rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    std::vector<std::string> cells;
+    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos;
+         start = bar + 2) {
+      std::string cell = line.substr(start, bar - start);
+      cell.erase(0, cell.find_first_not_of(' '));
+      cells.push_back(cell);
+    }
+    // | file | options | thickness (mm) | blank (mm) | bends drawn / listed | time (s) | what |
+    if (line.rfind("| ", 0) != 0 || cells.size() != 7 || !fs::exists(*dir / cells[0])) continue;
+    ++rows;
+    INFO(line);
+    std::string options = cells[1];
+    std::erase(options, '`');
+    const fs::path out = test::scratch_dir("vendor-table");
+    const nlohmann::json report = flatten_report(*dir / cells[0], out, options);
+    double thickness = 0.0, width = 0.0, height = 0.0;
+    int drawn = 0, listed = 0;
+    REQUIRE(std::sscanf(cells[2].c_str(), "%lf", &thickness) == 1);
+    REQUIRE(std::sscanf(cells[3].c_str(), "%lf x %lf", &width, &height) == 2);
+    REQUIRE(std::sscanf(cells[4].c_str(), "%d / %d", &drawn, &listed) == 2);
+    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(thickness).margin(1e-6));
+    CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(width).margin(0.006));
+    CHECK(report["blank"]["bbox_mm"][1].get<double>() == Approx(height).margin(0.006));
+    REQUIRE(report["bends"].size() == static_cast<size_t>(listed));
+    CHECK(std::count_if(report["bends"].begin(), report["bends"].end(),
+                        [](const nlohmann::json& b) { return !b["line"].is_null(); }) == drawn);
+  }
+  CHECK(rows == 7);
+}
