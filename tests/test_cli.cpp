@@ -985,8 +985,9 @@ TEST_CASE("Ctrl-C stops flatten at once: exit 130, one line, nothing written", "
   CHECK_FALSE(fs::exists(dir / "out" / "waiting.dxf"));
 }
 
-TEST_CASE("an output path that is a file is refused at the start; summary -o links from anywhere",
-          "[cli][batch]") {
+TEST_CASE(
+    "an output path that is a file is refused at the start, and summary -o links from anywhere",
+    "[cli][batch]") {
   const fs::path dir = blankflat::test::scratch_dir("cli-output-paths");
   const fs::path file = dir / "a-file";
   std::ofstream(file) << "not a folder\n";
@@ -1103,7 +1104,7 @@ TEST_CASE("a second batch into a folder another batch is writing is refused, nam
 }
 
 TEST_CASE(
-    "@list: a missing entry is one unreadable part naming the list's line; a part named "
+    "@list: a missing entry is one unreadable part naming the list's line, and a part named "
     "twice is done once",
     "[cli][batch]") {
   const fs::path dir = blankflat::test::scratch_dir("cli-list");
