@@ -100,6 +100,18 @@ fs::path scratch_dir(const std::string& name) {
 
 std::string python() { return BLANKFLAT_PYTHON; }
 
+std::vector<std::string> table_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  if (line.rfind("| ", 0) != 0) return cells;
+  for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos;
+       start = bar + 2) {
+    std::string cell = line.substr(start, bar - start);
+    cell.erase(0, cell.find_first_not_of(' '));
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
 nlohmann::json read_dxf(const fs::path& dxf) {
   std::string out;
   const int rc =

@@ -40,6 +40,10 @@ std::filesystem::path blankflat_exe();
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output` when given.
 int run(const std::string& command, std::string* output = nullptr);
 
+/// The cells of a Markdown table row ("| a | b |" gives {"a", "b"}), trimmed at the front;
+/// none for a line that is no row.
+std::vector<std::string> table_cells(const std::string& line);
+
 /// What ezdxf (an independent reader) finds in a DXF file: tests/dxf_roundtrip.py's JSON.
 /// Fails the test when the script fails.
 nlohmann::json read_dxf(const std::filesystem::path& dxf);

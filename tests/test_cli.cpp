@@ -347,16 +347,8 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
   REQUIRE(table);
   size_t rows = 0;
   for (std::string line; std::getline(table, line);) {
-    std::vector<std::string> cells;
-    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos;
-         start = bar + 2) {
-      std::string cell = line.substr(start, bar - start);
-      cell.erase(0, cell.find_first_not_of(' '));
-      cells.push_back(cell);
-    }
-    if (line.rfind("| ", 0) != 0 || cells.size() != 6 ||
-        (cells[1] != "ok" && cells[1] != "refused"))
-      continue;
+    const std::vector<std::string> cells = blankflat::test::table_cells(line);
+    if (cells.size() != 6 || (cells[1] != "ok" && cells[1] != "refused")) continue;
     ++rows;
     INFO(line);
     const json& part = parts.at("cad/" + cells[0]);

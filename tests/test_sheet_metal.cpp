@@ -964,15 +964,9 @@ TEST_CASE("real sheet metal: every part of docs/real_parts.md's vendor table giv
   REQUIRE(table);
   int rows = 0;
   for (std::string line; std::getline(table, line);) {
-    std::vector<std::string> cells;
-    for (size_t start = 1, bar; (bar = line.find(" |", start)) != std::string::npos;
-         start = bar + 2) {
-      std::string cell = line.substr(start, bar - start);
-      cell.erase(0, cell.find_first_not_of(' '));
-      cells.push_back(cell);
-    }
     // | file | options | thickness (mm) | blank (mm) | bends drawn / listed | time (s) | what |
-    if (line.rfind("| ", 0) != 0 || cells.size() != 7 || !fs::exists(*dir / cells[0])) continue;
+    const std::vector<std::string> cells = test::table_cells(line);
+    if (cells.size() != 7 || !fs::exists(*dir / cells[0])) continue;
     ++rows;
     INFO(line);
     std::string options = cells[1];
