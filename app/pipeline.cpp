@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <fstream>
@@ -29,6 +30,7 @@ struct LoadedPart {
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
   std::vector<Countersink> countersinks;
+  std::vector<std::array<int, 2>> sewn_edges;  ///< CadSheet::sewn_edges
   int solids = 0;  ///< sheet-metal solids developed (their thickness is measured or confirmed)
   int folded_points = 0;  ///< where the tessellation folded over itself (CadSheet::folded_points)
   std::vector<std::string> warnings;
@@ -72,6 +74,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
   part.countersinks = std::move(sheet.countersinks);
+  part.sewn_edges = std::move(sheet.sewn_edges);
   part.solids = sheet.solids;
   part.read_seconds = sheet.read_seconds;
   part.tessellate_seconds = sheet.tessellate_seconds;
@@ -288,6 +291,12 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
   };
   // A sheet-metal solid's charts give its rest shapes exactly, so its holes need no filler.
   SheetOptions sheet_options = options.sheet;
+  // A cut edge named by a file edge that was sewn into another goes by that one's number.
+  for (int& edge : sheet_options.cut_edges) {
+    for (const auto& [number, standing] : loaded.sewn_edges) {
+      if (edge == number) edge = standing;
+    }
+  }
   if (sheet_options.holes == HoleHandling::automatic)
     sheet_options.holes = loaded.solids > 0 ? HoleHandling::keep : HoleHandling::fill;
   double prepare_seconds = 0.0, flatten_seconds = 0.0;

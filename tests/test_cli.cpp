@@ -185,6 +185,16 @@ TEST_CASE(
   CHECK(size[0] == Approx(80.0).epsilon(1e-3));
   CHECK(size[1] == Approx(60.0 * M_PI).epsilon(1e-3));
 
+  // Loose faces sewn: a cap's rim sewn onto the cylinder's goes by the lower number in the
+  // mesh, and --cut-edges takes the number info lists for either.
+  if (const auto cad = blankflat::test::cad_data_dir()) {
+    std::string said;
+    run(exe() + " -q flatten " + quoted(*cad / "occt_cylinder_catia.igs") + " -o " +
+            quoted(out / "catia") + " --cut-edges 9",
+        &said);
+    CHECK_THAT(said, !Contains("not an edge of the meshed faces"));
+  }
+
   // The bends of a sheet-metal solid are told with their inner radius.
   REQUIRE(run(exe() + " info " + quoted(blankflat::test::samples_dir() / "strip_z.step"), &text) ==
           0);

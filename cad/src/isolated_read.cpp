@@ -133,6 +133,8 @@ std::string encode(const CadSheet& sheet) {
     out.put(c.angle_deg);
     out.put(c.side);
   }
+  out.put(sheet.sewn_edges.size());
+  for (const std::array<int, 2>& pair : sheet.sewn_edges) out.put(pair);
   out.put(sheet.cad_faces);
   out.put(sheet.faces_used);
   out.put(sheet.solids);
@@ -194,6 +196,8 @@ CadSheet decode(std::string_view bytes) {
     c.angle_deg = in.get<double>();
     c.side = in.get_string();
   }
+  sheet.sewn_edges.resize(in.get<size_t>());
+  for (std::array<int, 2>& pair : sheet.sewn_edges) pair = in.get<std::array<int, 2>>();
   sheet.cad_faces = in.get<int>();
   sheet.faces_used = in.get<int>();
   sheet.solids = in.get<int>();

@@ -294,6 +294,19 @@ Sewn sew(const std::vector<TopoDS_Face>& loose, const Loading& at) {
       }
     }
   }
+  // Every file edge that now goes by another's number, so --cut-edges may name either.
+  std::set<std::array<int, 2>> sewn_into;
+  for (const TopoDS_Face& face : loose) {
+    for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+      const TopoDS_Shape sewn_edge = sewing.IsModifiedSubShape(ex.Current())
+                                         ? sewing.ModifiedSubShape(ex.Current())
+                                         : ex.Current();
+      const int number = at.all_edges.FindIndex(ex.Current());
+      const int standing = sewn.number_of.Find(sewn_edge);
+      if (number != standing) sewn_into.insert({number, standing});
+    }
+  }
+  at.sheet.sewn_edges.assign(sewn_into.begin(), sewn_into.end());
   return sewn;
 }
 

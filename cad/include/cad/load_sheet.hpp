@@ -1,6 +1,7 @@
 #pragma once
 // Reading a STEP or IGES part and turning its sheet into one welded, tagged TriMesh (mm).
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -76,6 +77,9 @@ struct CadSheet {
   /// The countersunk and counterbored holes of the sheet-metal solids developed. The mesh has
   /// each at its narrowest section (what is cut), whichever side was developed.
   std::vector<Countersink> countersinks;
+  /// File edges sewn into another: {its number, the number its mesh curves carry}, the lower
+  /// of the two. --cut-edges may name either.
+  std::vector<std::array<int, 2>> sewn_edges;
   int cad_faces = 0;                ///< faces in the file
   int faces_used = 0;               ///< faces tessellated into the mesh
   int solids = 0;                   ///< sheet-metal solids developed through one of their sides
