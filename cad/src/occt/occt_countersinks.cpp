@@ -99,10 +99,12 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
       default:
         return std::nullopt;
     }
-    for (TopExp_Explorer ex(wall[i], TopAbs_EDGE); ex.More(); ex.Next()) {
+    // A copy: reaching across grows `wall`, which may move its faces.
+    const TopoDS_Face here = wall[i];
+    for (TopExp_Explorer ex(here, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
-      reach_across(edge, wall[i]);
-      if (BRep_Tool::Degenerated(edge) || BRep_Tool::IsClosed(edge, wall[i])) continue;
+      reach_across(edge, here);
+      if (BRep_Tool::Degenerated(edge) || BRep_Tool::IsClosed(edge, here)) continue;
       const std::optional<double> r = circle_radius(edge, axis);
       if (!r) {
         if (BRepAdaptor_Curve(edge).GetType() == GeomAbs_Line) continue;  // splits a face
