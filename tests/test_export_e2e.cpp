@@ -106,3 +106,23 @@ TEST_CASE("a cylinder patch goes from 3D to a DXF rectangle of its exact develop
   CHECK(report["blank"]["min_rect_mm"][0].get<double>() == Approx(width).margin(1e-3));
   CHECK(report["warnings"].empty());
 }
+
+TEST_CASE("a blank's straight side is one segment, however many CAD edges run along it",
+          "[export][dxf]") {
+  // bracket_z: a 40 mm wide strip whose long sides each run along five CAD edges (flanges and
+  // bends); its outline is a rectangle of four segments, not twelve.
+  const std::filesystem::path out = test::scratch_dir("export-collinear");
+  std::string output;
+  REQUIRE(test::run(test::quoted(test::blankflat_exe()) + " -q flatten " +
+                        test::quoted(test::samples_dir() / "bracket_z.step") + " -o " +
+                        test::quoted(out),
+                    &output) == 0);
+  const nlohmann::json dxf = test::read_dxf(out / "bracket_z.dxf");
+  int outlines = 0;
+  for (const auto& e : dxf["entities"]) {
+    if (e["layer"] != "OUTLINE") continue;
+    ++outlines;
+    CHECK(e["vertices"] == 4);
+  }
+  CHECK(outlines == 1);
+}

@@ -109,7 +109,32 @@ class LoopSimplifier {
       }
       append_run(run, tags[from], out, warnings);
     }
+    merge_collinear_lines(out);
     return out;
+  }
+
+  // Joins straight segments that continue one another in a line (CAD edges end to end along a
+  // blank's side, where bend tangent lines meet it): one segment per side, as a draughtsman
+  // draws it. "In line": the middle point within a hundredth of the tolerance of the chord.
+  void merge_collinear_lines(Contour& c) const {
+    const double in_line = 0.01 * options_.tolerance;
+    for (bool merged = true; merged && c.points.size() > 3;) {
+      merged = false;
+      const int n = static_cast<int>(c.points.size());
+      for (int k = 0; k < n && c.points.size() > 3; ++k) {
+        const int before = (k + n - 1) % n;
+        if (c.bulges[before] != 0.0 || c.bulges[k] != 0.0) continue;
+        const Vector2d a = c.points[before], p = c.points[k], b = c.points[(k + 1) % n];
+        const Vector2d chord = b - a;
+        const double length = chord.norm();
+        if (!(length > 0.0) || (p - a).dot(chord) <= 0.0 || (b - p).dot(chord) <= 0.0) continue;
+        if (std::abs(cross2(chord, p - a)) / length > in_line) continue;
+        c.points.erase(c.points.begin() + k);
+        c.bulges.erase(c.bulges.begin() + k);
+        merged = true;
+        break;
+      }
+    }
   }
 
   // An open chain of CAD face boundary edges.
