@@ -171,6 +171,8 @@ TEST_CASE(
   REQUIRE(as_written.size() == rows.size());
   int failed = 0;
   for (const Row& row : rows) {
+    // A path may break after its folder, never inside the file's name.
+    CHECK_THAT(row.html, Contains("samples/<wbr>"));
     if (row.status != "failed") {
       CHECK(row.status == "ok");
       CHECK(row.area.has_value());
@@ -291,9 +293,9 @@ TEST_CASE("html: part names and messages with < & and quotes are escaped", "[htm
   CHECK(count_of(index, "<script") == 1);  // the page's own script, not the part's name
   CHECK(index.find("<i>") == std::string::npos);
   CHECK(index.find("a&b") == std::string::npos);
-  CHECK_THAT(index, Contains(">parts/&lt;script&gt;.step</a>"));
+  CHECK_THAT(index, Contains(">parts/<wbr>&lt;script&gt;.step</a>"));
   CHECK_THAT(index, Contains("href=\"parts/%3Cscript%3E_step/%3Cscript%3E.html\""));
-  CHECK_THAT(index, Contains(">parts/a&amp;b &quot;c&quot; &#39;d&#39; &lt;i&gt;.step</td>"));
+  CHECK_THAT(index, Contains(">parts/<wbr>a&amp;b &quot;c&quot; &#39;d&#39; &lt;i&gt;.step</td>"));
   CHECK_THAT(index, Contains("so export the sheet&#39;s surface"));  // its reason, a quote in it
 
   const std::string page = slurp(out / "run" / "parts" / "<script>_step" / "<script>.html");

@@ -736,7 +736,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
          "#parts th[aria-sort=descending]::after{content:\" \\25BC\"}\n"
          "#parts tr[data-href]{cursor:pointer}#parts tbody tr:hover{background:#f6f8fa}\n"
          "td.thumb{padding:2px 6px}td.thumb "
-         "svg{display:block}td.name{min-width:13em;max-width:20em;overflow-wrap:anywhere}\n"
+         "svg{display:block}td.name{min-width:13em;max-width:20em;overflow-wrap:break-word}\n"
          ".o{fill:#e3ebf5;stroke:#222;stroke-width:1.5;fill-rule:evenodd}.h{fill:none;stroke:#"
          "d01c1c;stroke-width:1.2}"
          ".u,.d{fill:none;stroke-width:1.2;stroke-dasharray:6 "
@@ -748,7 +748,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
   out << "<h1>" << escape_markup(facts.title) << "</h1>\n";
   out << "<p class=\"counts\"><strong>" << rows.size() << " parts:</strong> <span class=\"st ok\">"
       << ok << " ok</span><span class=\"st skipped\">" << skipped
-      << " up to date</span><span class=\"st failed\">" << failed
+      << " skipped</span><span class=\"st failed\">" << failed
       << " failed</span></p>\n<dl class=\"facts\">\n";
   out << "<dt>elapsed</dt><dd id=\"elapsed\">" << duration(facts.elapsed_seconds)
       << (facts.runs > 1 ? fmt::format(" ({} runs, their times added)", facts.runs) : std::string())
@@ -764,7 +764,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
       << "</code></dd>\n</dl>\n";
   out << "<div id=\"controls\" hidden><label>status <select id=\"status\"><option "
          "value=\"\">all</option>"
-         "<option value=\"ok\">ok</option><option value=\"skipped\">up to date</option>"
+         "<option value=\"ok\">ok</option><option value=\"skipped\">skipped</option>"
          "<option value=\"failed\">failed</option></select></label> "
          "<label>find <input id=\"search\" type=\"search\" placeholder=\"part name or "
          "message\"></label></div>\n";
@@ -797,13 +797,17 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
     if (!href.empty()) out << " data-href=\"" << href << "\"";
     out << "><td class=\"thumb\">" << thumbnail_svg(row.sketch, options)
         << "</td><td class=\"name\">";
+    // A long path breaks after a folder's slash, never inside a file name's extension.
+    std::string name;
+    for (const char c : escape_markup(row.name))
+      name += c == '/' ? std::string("/<wbr>") : std::string(1, c);
     if (href.empty()) {
-      out << escape_markup(row.name);
+      out << name;
     } else {
-      out << "<a href=\"" << href << "\">" << escape_markup(row.name) << "</a>";
+      out << "<a href=\"" << href << "\">" << name << "</a>";
     }
-    out << "</td><td data-v=\"" << status << "\"><span class=\"st " << status << "\">"
-        << (status == "skipped" ? "up to date" : status) << "</span>";
+    out << "</td><td data-v=\"" << status << "\"><span class=\"st " << status << "\">" << status
+        << "</span>";
     if (!row.error.empty() || !row.code.empty()) {
       out << "<div class=\"reason\">";
       if (!row.code.empty()) out << "<code>" << escape_markup(row.code) << "</code> ";
