@@ -45,6 +45,12 @@ std::vector<fs::path> sample_parts() {
   return parts;
 }
 
+// The whole file; empty while it does not exist (a test may wait for a program to write it).
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 json read_json(const fs::path& path) {
   std::ifstream in(path);
   REQUIRE(in);
@@ -498,8 +504,7 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
   // repeats their refusals rather than redoing them.
   CHECK(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
-  std::ifstream told(said);
-  const std::string lines((std::istreambuf_iterator<char>(told)), std::istreambuf_iterator<char>());
+  const std::string lines = read_text(said);
   CHECK_THAT(lines, Contains("blankflat: interrupted:") && Contains("parts finished"));
   {
     const auto finished = parts_by_name(read_json(out / "summary.json"));
@@ -822,8 +827,7 @@ TEST_CASE(
     CHECK(csv_code(dir / "out" / "summary.csv", file) == expected.at(file));
   }
   CHECK(summary["parts"].size() == expected.size());
-  std::ifstream html(dir / "out" / "index.html");
-  const std::string index((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  const std::string index = read_text(dir / "out" / "index.html");
   CHECK_THAT(index,
              Contains("<code>not-a-sheet</code>") && Contains("<code>closed-surface</code>"));
 
@@ -966,10 +970,7 @@ TEST_CASE("Ctrl-C stops flatten at once: exit 130, one line, nothing written", "
     execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto told = [&] {
-    std::ifstream in(said);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  const auto told = [&] { return read_text(said); };
   // -v tells "reading" once the program is past its start.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (told().find("reading") == std::string::npos &&
@@ -1007,8 +1008,7 @@ TEST_CASE(
   std::string output;
   REQUIRE(run(exe() + " -q batch " + part + " -o " + quoted(dir / "run"), &output) == 0);
   REQUIRE(run("cd " + quoted(dir) + " && " + exe() + " -q summary run -o merged", &output) == 0);
-  std::ifstream in(dir / "merged" / "index.html");
-  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string page = read_text(dir / "merged" / "index.html");
   int links = 0;
   for (size_t at = page.find("href=\""); at != std::string::npos;
        at = page.find("href=\"", at + 1)) {
@@ -1090,8 +1090,7 @@ TEST_CASE("a second batch into a folder another batch is writing is refused, nam
   // Hold the lock as a running batch holds it: the file names the batch that last took it.
   const fs::path lock = out / ".summary.lock";
   REQUIRE(fs::exists(lock));
-  std::ifstream in(lock);
-  const std::string holder((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string holder = read_text(lock);
   CHECK_THAT(holder, Contains("the batch of process"));
   const int fd = open(lock.c_str(), O_RDWR);
   REQUIRE(fd >= 0);

@@ -1,13 +1,11 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepBuilderAPI_Sewing.hxx>
-#include <BRep_Builder.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
-#include <TopoDS_Compound.hxx>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -228,13 +226,8 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   sheet.countersinks.insert(sheet.countersinks.end(), narrowed.countersinks.begin(),
                             narrowed.countersinks.end());
   sheet.warnings.insert(sheet.warnings.end(), narrowed.warnings.begin(), narrowed.warnings.end());
-  if (narrowed.changed) {
-    TopoDS_Compound side;
-    BRep_Builder builder;
-    builder.MakeCompound(side);
-    for (const TopoDS_Face& face : narrowed.faces) builder.Add(side, face);
-    mesh_shape(side, at.deflection, at.options.angular_deflection);
-  }
+  if (narrowed.changed)
+    mesh_shape(compound_of(narrowed.faces), at.deflection, at.options.angular_deflection);
   std::vector<int> skipped;
   TriMesh part =
       weld_faces(narrowed.faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);

@@ -5,6 +5,7 @@
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
+#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <IMeshTools_Parameters.hxx>
@@ -14,6 +15,7 @@
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <functional>
 #include <optional>
 
@@ -147,6 +149,14 @@ bool surface_folds(const TopoDS_Face& face) {
     }
   }
   return false;
+}
+
+TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces) {
+  TopoDS_Compound compound;
+  BRep_Builder builder;
+  builder.MakeCompound(compound);
+  for (const TopoDS_Face& face : faces) builder.Add(compound, face);
+  return compound;
 }
 
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {

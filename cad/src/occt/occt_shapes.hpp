@@ -4,6 +4,7 @@
 
 #include <ShapeBuild_ReShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS_Compound.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <string>
@@ -50,6 +51,9 @@ std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Sha
 /// to opposite sides. A smooth sheet turns far less between samples a 40th of the face apart;
 /// a surface whose parameter lines cross (a cusp) turns right round there.
 bool surface_folds(const TopoDS_Face& face);
+
+/// The faces as one compound (the same shapes, not copies).
+TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces);
 
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);

@@ -6,7 +6,6 @@
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepTools.hxx>
-#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <Eigen/Core>
@@ -97,14 +96,6 @@ std::vector<gp_Pnt> sample_points(const TopoDS_Face& face, int wanted) {
     points.push_back(surface.Value(uv.X(), uv.Y()));
   }
   return points;
-}
-
-TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces) {
-  TopoDS_Compound compound;
-  BRep_Builder builder;
-  builder.MakeCompound(compound);
-  for (const TopoDS_Face& face : faces) builder.Add(compound, face);
-  return compound;
 }
 
 // A point of one side and its distance to the other side, standing for `weight` mm^2 of its
