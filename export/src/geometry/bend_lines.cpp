@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 #include <unordered_set>
@@ -158,7 +159,25 @@ bool is_bend_tangent(const Blank& blank, const FaceLine& line) {
   });
 }
 
-std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& line) {
+namespace {
+
+// The area a label covers: its baseline's middle, reading direction, up direction and size.
+struct LabelBox {
+  Vector2d at, u, v;
+  double half_width, height;
+  bool covers(const Vector2d& p) const {
+    const Vector2d d = p - at;
+    return std::abs(d.dot(u)) <= half_width && d.dot(v) >= 0.0 && d.dot(v) <= height;
+  }
+  std::array<Vector2d, 5> points() const {
+    return {at - u * half_width, at + u * half_width, at - u * half_width + v * height,
+            at + u * half_width + v * height, at + v * (0.5 * height)};
+  }
+};
+
+std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
+                                      const std::vector<std::vector<Vector2d>>& sheet,
+                                      std::vector<LabelBox>& taken) {
   // UTF-8 characters: every byte but continuation bytes starts one.
   const auto characters =
       static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
@@ -170,23 +189,36 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
   along /= length;
   const Vector2d across(-along.y(), along.x());
   const auto [lo, hi] = bounding_box(blank.outer);
-  std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
-  for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
   constexpr double kWidthPerCharacter = 0.65;  // of the height, a little wider than most sans fonts
   // Reads left to right, or upwards where it runs within a micro-radian of vertical.
   const auto readable = [](Vector2d u) {
     return (std::abs(u.x()) <= 1e-6 ? u.y() < 0.0 : u.x() < 0.0) ? Vector2d(-u) : u;
   };
   // Whether a label of `height` whose baseline runs along `u` from its middle `at`, its top
-  // towards `v`, lies on the sheet.
+  // towards `v`, lies on the sheet, clear of every contour and of the labels placed before
+  // (then it takes its place).
   const auto fits = [&](const Vector2d& at, const Vector2d& u, const Vector2d& v, double height) {
-    const double half_width = 0.5 * kWidthPerCharacter * characters * height;
+    const LabelBox box{at, u, v, 0.5 * kWidthPerCharacter * characters * height, height};
     for (int i = 0; i <= 4; ++i) {
       for (int j = 0; j <= 2; ++j) {
-        if (!on_sheet(sheet, at + u * half_width * (i / 2.0 - 1.0) + v * height * (j / 2.0)))
-          return false;
+        const Vector2d p = at + u * box.half_width * (i / 2.0 - 1.0) + v * height * (j / 2.0);
+        if (!on_sheet(sheet, p)) return false;
+        for (const LabelBox& other : taken) {
+          if (other.covers(p)) return false;
+        }
       }
     }
+    for (const LabelBox& other : taken) {
+      for (const Vector2d& p : other.points()) {
+        if (box.covers(p)) return false;
+      }
+    }
+    for (const std::vector<Vector2d>& contour : sheet) {
+      for (const Vector2d& p : contour) {
+        if (box.covers(p)) return false;
+      }
+    }
+    taken.push_back(box);
     return true;
   };
   // As large as a note of the part, and at least 2.5 mm (the smallest lettering drawings use)
@@ -228,6 +260,18 @@ std::optional<LabelPlace> place_bend_label(const Blank& blank, const BendLine& l
     }
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank) {
+  std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
+  for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
+  std::vector<LabelBox> taken;
+  std::vector<std::optional<LabelPlace>> places;
+  for (const BendLine& line : blank.bend_lines)
+    places.push_back(place_label(blank, line, sheet, taken));
+  return places;
 }
 
 void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV& uv,

@@ -139,13 +139,16 @@ class DxfWriter {
           contour(line.curve, layer(LayerRole::face_lines));
         }
       }
-      for (const BendLine& bend : blank.bend_lines) {
+      const auto places =
+          content.bend_labels ? place_bend_labels(blank) : std::vector<std::optional<LabelPlace>>{};
+      for (size_t i = 0; i < blank.bend_lines.size(); ++i) {
+        const BendLine& bend = blank.bend_lines[i];
         if (centres) {
           segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
                   center_.c_str());
         }
         if (!content.bend_labels) continue;
-        if (const auto place = place_bend_label(blank, bend)) {
+        if (const auto& place = places[i]) {
           // In its bend line's colour, as the SVG draws it: up and down apart at a glance.
           const LayerRole role = bend.up ? LayerRole::bend_up : LayerRole::bend_down;
           text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes),

@@ -220,8 +220,10 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
   if (content.bend_labels) {
     std::string labels;
     for (const Blank& b : blanks) {
-      for (const BendLine& bend : b.bend_lines) {
-        const auto place = place_bend_label(b, bend);
+      const auto places = place_bend_labels(b);
+      for (size_t i = 0; i < b.bend_lines.size(); ++i) {
+        const BendLine& bend = b.bend_lines[i];
+        const auto& place = places[i];
         if (!place) continue;
         const Vector2d at = f.map(place->at);
         // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
