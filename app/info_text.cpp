@@ -19,8 +19,8 @@ std::string info_text(const CadInfo& info) {
   text += fmt::format("  size {:.3f} x {:.3f} x {:.3f} mm, {} {}, {} {} ({} free)\n",
                       info.bbox_max[0] - info.bbox_min[0], info.bbox_max[1] - info.bbox_min[1],
                       info.bbox_max[2] - info.bbox_min[2], info.faces.size(),
-                      info.faces.size() == 1 ? "face" : "faces", info.edges,
-                      info.edges == 1 ? "edge" : "edges", info.free_edges);
+                      info.faces.size() == 1 ? "face" : "faces", info.edges.size(),
+                      info.edges.size() == 1 ? "edge" : "edges", info.free_edges);
   if (info.failed_roots > 0) {
     text +=
         fmt::format("  {} of {} entities could not be translated\n", info.failed_roots, info.roots);
@@ -49,14 +49,14 @@ std::string info_text(const CadInfo& info) {
   }
   // A large part's edges would drown the rest; the free ones are those a blank's outline and
   // --cut-edges are most often about.
-  const bool all = info.edge_list.size() <= kAllEdgesUpTo;
-  const auto free_count = std::count_if(info.edge_list.begin(), info.edge_list.end(),
+  const bool all = info.edges.size() <= kAllEdgesUpTo;
+  const auto free_count = std::count_if(info.edges.begin(), info.edges.end(),
                                         [](const CadEdgeInfo& e) { return e.free; });
-  text += all ? fmt::format("edges ({}; the numbers --cut-edges takes):\n", info.edge_list.size())
+  text += all ? fmt::format("edges ({}; the numbers --cut-edges takes):\n", info.edges.size())
               : fmt::format("free edges ({} of {}; the numbers --cut-edges takes):\n", free_count,
-                            info.edge_list.size());
+                            info.edges.size());
   int left_out = 0;
-  for (const CadEdgeInfo& edge : info.edge_list) {
+  for (const CadEdgeInfo& edge : info.edges) {
     if (!all && !edge.free) {
       ++left_out;
       continue;
@@ -65,7 +65,7 @@ std::string info_text(const CadInfo& info) {
                       : edge.seam       ? "seam"
                       : edge.degenerate ? "degenerate"
                                         : "shared";
-    text += fmt::format("  {:<5} {:<6} length {:>12.3f} mm  {:<10} faces {}\n", edge.index,
+    text += fmt::format("  #{:<4} {:<6} length {:>12.3f} mm  {:<10} faces {}\n", edge.index,
                         edge.curve, edge.length, use, fmt::join(edge.faces, ","));
   }
   if (left_out > 0)

@@ -151,7 +151,7 @@ FlatPart flatten_sheets(const std::vector<Sheet>& sheets, const LoadedPart& load
   if (loaded.thickness > 0)
     flatten_options.thickness = loaded.thickness;  // uniform: it never changes the shape
   for (size_t i = 0; i < sheets.size(); ++i) {
-    tell("flattening sheet " + std::to_string(i + 1) + " of " + std::to_string(sheets.size()));
+    tell(fmt::format("flattening sheet {} ({} of {})", i, i + 1, sheets.size()));
     const FlatResult result = flatten(sheets[i].mesh, flatten_options);
     append_sheet(flat, sheets[i].mesh, result.uv);
     flat.result.iterations = std::max(flat.result.iterations, result.iterations);

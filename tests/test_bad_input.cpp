@@ -533,7 +533,7 @@ TEST_CASE("bad input: a surface whose parameter speed jumps at creases develops 
   const CadInfo info = describe(file);
   REQUIRE(info.faces.size() == 1);
   double boundary = 0.0;
-  for (const CadEdgeInfo& edge : info.edge_list) {
+  for (const CadEdgeInfo& edge : info.edges) {
     CHECK(edge.free);
     boundary += edge.length;
   }
@@ -561,7 +561,7 @@ TEST_CASE("bad input: the T4 panel's cut-outs match their CAD loops, within its 
   for (const CadFaceInfo& face : info.faces) {
     for (const std::vector<int>& hole : face.hole_edges) {
       double length = 0.0;
-      for (const int edge : hole) length += info.edge_list.at(static_cast<size_t>(edge - 1)).length;
+      for (const int edge : hole) length += info.edges.at(static_cast<size_t>(edge)).length;
       cad_loops.push_back(length);
     }
   }

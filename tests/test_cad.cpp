@@ -240,12 +240,11 @@ TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and 
   // cylinder_patch: R 50, 90 degrees, 100 mm long: two arcs of 25 pi and two lines of 100,
   // all on the boundary of its one face.
   const CadInfo patch = describe(test::samples_dir() / "cylinder_patch.step");
-  REQUIRE(patch.edge_list.size() == 4);
-  CHECK(patch.edges == 4);
+  REQUIRE(patch.edges.size() == 4);
   std::map<std::string, std::vector<double>> lengths;
-  for (size_t i = 0; i < patch.edge_list.size(); ++i) {
-    const CadEdgeInfo& e = patch.edge_list[i];
-    CHECK(e.index == static_cast<int>(i) + 1);
+  for (size_t i = 0; i < patch.edges.size(); ++i) {
+    const CadEdgeInfo& e = patch.edges[i];
+    CHECK(e.index == static_cast<int>(i));
     CHECK(e.free);
     CHECK_FALSE(e.seam);
     CHECK(e.faces == std::vector<int>{0});
@@ -259,15 +258,16 @@ TEST_CASE("info lists the edges in OpenCASCADE's numbering with their curve and 
   const CadSheet sheet = load_sheet(test::samples_dir() / "cylinder_patch.step");
   REQUIRE(sheet.mesh.curves.size() == 4);
   for (const CadCurve& c : sheet.mesh.curves) {
-    REQUIRE(c.cad_edge >= 1);
-    REQUIRE(c.cad_edge <= 4);
-    CHECK(patch.edge_list[c.cad_edge - 1].curve == (c.kind == CurveKind::line ? "line" : "circle"));
+    REQUIRE(c.cad_edge >= 0);
+    REQUIRE(c.cad_edge < 4);
+    CHECK(patch.edges[static_cast<size_t>(c.cad_edge)].curve ==
+          (c.kind == CurveKind::line ? "line" : "circle"));
   }
 
   // strip_z: a closed solid, every edge shared by two faces; the free edges are none.
   const CadInfo z = describe(test::samples_dir() / "strip_z.step");
-  CHECK(static_cast<int>(z.edge_list.size()) == z.edges);
-  for (const CadEdgeInfo& e : z.edge_list) CHECK(e.faces.size() == 2);
+  CHECK_FALSE(z.edges.empty());
+  for (const CadEdgeInfo& e : z.edges) CHECK(e.faces.size() == 2);
 }
 
 TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edges takes it",
@@ -275,8 +275,8 @@ TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edge
   // closed_tube: R 30, 80 long, no caps: its seam is a line of 80 along the cylinder.
   const fs::path path = test::samples_dir() / "closed_tube.step";
   const CadInfo info = describe(path);
-  int seam = 0;
-  for (const CadEdgeInfo& e : info.edge_list) {
+  int seam = -1;
+  for (const CadEdgeInfo& e : info.edges) {
     if (e.seam) {
       CHECK(e.curve == "line");
       CHECK(e.length == Approx(80.0));
@@ -287,7 +287,7 @@ TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edge
       CHECK(e.free);
     }
   }
-  REQUIRE(seam > 0);
+  REQUIRE(seam >= 0);
   const CadSheet sheet = load_sheet(path);
   SheetOptions cut;
   cut.cut_edges = {seam};
@@ -299,7 +299,7 @@ TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edge
   CHECK(sheets[0].holes.empty());
   // An index past the file's last edge is refused.
   SheetOptions wrong;
-  wrong.cut_edges = {info.edges + 1};
+  wrong.cut_edges = {static_cast<int>(info.edges.size())};
   CHECK_THROWS_AS(prepare_sheets(sheet.mesh, wrong), Error);
 }
 

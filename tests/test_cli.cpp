@@ -169,15 +169,17 @@ TEST_CASE(
   std::string text;
   REQUIRE(run(exe() + " info --json " + quoted(tube) + " 2>/dev/null", &text) == 0);
   const json info = json::parse(text);
-  int seam = 0;
-  for (const json& edge : info["edge_list"]) {
+  int seam = -1;
+  for (const json& edge : info["edges"]) {
     if (edge["seam"].get<bool>()) seam = edge["index"].get<int>();
   }
-  REQUIRE(seam > 0);
+  REQUIRE(seam >= 0);
   REQUIRE(run(exe() + " info " + quoted(tube), &text) == 0);
   CHECK_THAT(text, Contains("edges (3; the numbers --cut-edges takes):"));
-  CHECK_THAT(text, Contains("  " + std::to_string(seam) +
-                            "     line   length       80.000 mm  seam       faces 0\n"));
+  std::string number = std::to_string(seam);
+  number.resize(4, ' ');
+  CHECK_THAT(text,
+             Contains("  #" + number + " line   length       80.000 mm  seam       faces 0\n"));
   CHECK_THAT(text, Contains("  #0    body 0   cylinder   area"));
   CHECK_THAT(text, Contains("holes 0  surface\n"));
 
@@ -196,7 +198,7 @@ TEST_CASE(
   if (const auto cad = blankflat::test::cad_data_dir()) {
     std::string said;
     run(exe() + " -q flatten " + quoted(*cad / "occt_cylinder_catia.igs") + " -o " +
-            quoted(out / "catia") + " --cut-edges 9",
+            quoted(out / "catia") + " --cut-edges 8",
         &said);
     CHECK_THAT(said, !Contains("not an edge of the meshed faces"));
   }

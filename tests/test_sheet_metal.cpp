@@ -4,6 +4,7 @@
 // generator's analytic developments (samples/expected.json), never from blankflat.
 
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -101,6 +102,15 @@ struct Hat {
 constexpr double kBracketT = 1.5;
 constexpr Hat kHats[] = {{"mightyzap_ir-mb03-b_bracket.step", 27.9, 19.5},
                          {"mightyzap_ir-mb03-c_bracket.step", 21.3, 26.6}};
+
+// ../shared/data/sheet_metal: real sheet-metal parts with their vendors' flat patterns.
+std::optional<fs::path> sheet_metal_dir() {
+  const auto cad = test::cad_data_dir();
+  if (!cad) return std::nullopt;
+  const fs::path dir = cad->parent_path() / "sheet_metal";
+  REQUIRE(fs::is_directory(dir));
+  return dir;
+}
 
 double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
 constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
@@ -512,6 +522,42 @@ int count_on(const nlohmann::json& dxf, const std::string& type, const std::stri
       [&](const nlohmann::json& e) { return e["type"] == type && e["layer"] == layer; }));
 }
 
+// The corners of a centred TEXT as ezdxf reads it: its baseline centred on `at`, turned by
+// `rotation`, each character 0.6 of the height wide (narrow for a sans font, so that only a
+// true overlap counts).
+std::array<Eigen::Vector2d, 4> text_corners(const nlohmann::json& text) {
+  const double h = text["height"].get<double>();
+  const std::string s = text["text"];
+  const auto characters = std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
+  const double angle = text["rotation"].get<double>() * M_PI / 180.0;
+  const Eigen::Vector2d at(text["at"][0].get<double>(), text["at"][1].get<double>());
+  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  const Eigen::Vector2d half = 0.3 * h * static_cast<double>(characters) * u;
+  return {at - half, at + half, at + half + h * v, at - half + h * v};
+}
+
+// Two convex quadrilaterals overlap unless one of their edges' normals separates them.
+bool overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* box : {&a, &b}) {
+    for (size_t i = 0; i < 4; ++i) {
+      const Eigen::Vector2d edge = (*box)[(i + 1) % 4] - (*box)[i];
+      const Eigen::Vector2d normal(-edge.y(), edge.x());
+      double lo_a = INFINITY, hi_a = -INFINITY, lo_b = INFINITY, hi_b = -INFINITY;
+      for (const Eigen::Vector2d& p : a) {
+        lo_a = std::min(lo_a, normal.dot(p));
+        hi_a = std::max(hi_a, normal.dot(p));
+      }
+      for (const Eigen::Vector2d& p : b) {
+        lo_b = std::min(lo_b, normal.dot(p));
+        hi_b = std::max(hi_b, normal.dot(p));
+      }
+      if (hi_a <= lo_b || hi_b <= lo_a) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("every side gives every bend its line, sharp corners too, in the neutral's order",
@@ -557,15 +603,22 @@ TEST_CASE("bend labels: radii to the micrometre, readable sizes, every bend, col
   if (const auto dir = test::cad_data_dir()) {
     for (const Hat& hat : kHats) parts.push_back(*dir / hat.file);
   }
+  // Real parts of 4 to 16 bends, some close together.
+  if (const auto dir = sheet_metal_dir()) {
+    for (const char* stem :
+         {"openamr_mmp000001_front_panel", "openamr_mmp000002_back_panel",
+          "openamr_mmp030001_wheel_bracket_outer", "openamr_mmp040001_center_bracket"})
+      parts.push_back(*dir / (std::string(stem) + ".step"));
+  }
   for (const fs::path& part : parts) {
     INFO(part.filename());
     const fs::path out = test::scratch_dir("bend-labels");
     const nlohmann::json report = flatten_report(part, out, "--notes");
     const nlohmann::json dxf = test::read_dxf(out / (part.stem().string() + ".dxf"));
-    int labels = 0;
+    std::vector<nlohmann::json> labels;
     for (const auto& e : dxf["entities"]) {
       if (e["type"] != "TEXT" || e["layer"] != "BEND_NOTES") continue;
-      ++labels;
+      labels.push_back(e);
       const std::string text = e["text"];
       INFO(text);
       CHECK(text.find("e-") == std::string::npos);  // never R8.882e-16
@@ -576,7 +629,14 @@ TEST_CASE("bend labels: radii to the micrometre, readable sizes, every bend, col
       const bool up = text.rfind("UP", 0) == 0;
       CHECK(e["colour"] == dxf["layer_colours"][up ? "BEND_UP" : "BEND_DOWN"]);
     }
-    CHECK(labels == static_cast<int>(report["bends"].size()));
+    CHECK(labels.size() == report["bends"].size());
+    // No label covers another, whatever the number of bends.
+    for (size_t i = 0; i < labels.size(); ++i) {
+      for (size_t j = i + 1; j < labels.size(); ++j) {
+        INFO(labels[i].dump() << "\n" << labels[j].dump());
+        CHECK_FALSE(overlap(text_corners(labels[i]), text_corners(labels[j])));
+      }
+    }
     if (part.stem().string().find("mightyzap") != std::string::npos) {
       for (const nlohmann::json& bend : report["bends"]) {
         CHECK(bend["shape"] == "sharp");  // inner radius 0 on whichever side
@@ -610,7 +670,7 @@ TEST_CASE(
       REQUIRE(found != report["countersinks"].end());
       CHECK((*found)["diameter_mm"].get<double>() == Approx(diameter).margin(1e-6));
       CHECK((*found)["side"] == truth.at("side"));
-      CHECK((*found)["blank"] == 1);
+      CHECK((*found)["blank"] == 0);
       if (truth.at("angle_deg").get<double>() > 0) {
         CHECK((*found)["kind"] == "countersink");
         CHECK((*found)["angle_deg"].get<double>() == Approx(truth.at("angle_deg").get<double>()));
@@ -805,15 +865,6 @@ TEST_CASE("cut list, centre marks and face lines: what the CAM and the estimator
 
 namespace {
 
-// ../shared/data/sheet_metal: real sheet-metal parts with their vendors' flat patterns.
-std::optional<fs::path> sheet_metal_dir() {
-  const auto cad = test::cad_data_dir();
-  if (!cad) return std::nullopt;
-  const fs::path dir = cad->parent_path() / "sheet_metal";
-  REQUIRE(fs::is_directory(dir));
-  return dir;
-}
-
 // tests/compare_flat.py on our blank and the vendor's DXF (both read with ezdxf).
 nlohmann::json compare_with_vendor(const fs::path& ours, const fs::path& vendor) {
   std::string out;
@@ -897,7 +948,7 @@ TEST_CASE("real sheet metal: the openamr panels develop with their holes open, e
         CHECK(csk["cut_diameter_mm"].get<double>() == Approx(3.4));
         CHECK(csk["diameter_mm"].get<double>() == Approx(6.6));
         CHECK(csk["angle_deg"].get<double>() == Approx(90.0));
-        CHECK(csk["blank"] == 1);
+        CHECK(csk["blank"] == 0);
       }
     }
   }

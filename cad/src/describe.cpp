@@ -49,7 +49,7 @@ std::vector<CadEdgeInfo> edge_list(const TopTools_IndexedMapOfShape& edges,
   for (int i = 1; i <= edges.Extent(); ++i) {
     const TopoDS_Edge& edge = TopoDS::Edge(edges(i));
     CadEdgeInfo& e = out.emplace_back();
-    e.index = i;
+    e.index = i - 1;
     e.degenerate = BRep_Tool::Degenerated(edge);
     e.curve = "other";
     if (!e.degenerate) {
@@ -118,9 +118,8 @@ CadInfo describe(const fs::path& path, bool verbose) {
     const TopTools_IndexedMapOfShape faces = face_map(shape);
     TopTools_IndexedMapOfShape edges;
     TopExp::MapShapes(shape, TopAbs_EDGE, edges);
-    info.edges = edges.Extent();
     info.free_edges = free_edge_count(shape);
-    info.edge_list = edge_list(edges, faces, shape);
+    info.edges = edge_list(edges, faces, shape);
     Bnd_Box box;
     BRepBndLib::AddOptimal(shape, box, false, false);
     // Degenerate edges of some exports carry curves that run off to 1e100; the box of the
@@ -157,14 +156,14 @@ CadInfo describe(const fs::path& path, bool verbose) {
         std::vector<int>& hole = f.hole_edges.emplace_back();
         for (BRepTools_WireExplorer edge(TopoDS::Wire(ex.Current()), face); edge.More();
              edge.Next()) {
-          hole.push_back(edges.FindIndex(edge.Current()));
+          hole.push_back(edges.FindIndex(edge.Current()) - 1);
         }
         // A wire whose edges do not connect (an invalid face) is listed as stored.
         TopTools_IndexedMapOfShape stored;
         TopExp::MapShapes(ex.Current(), TopAbs_EDGE, stored);
         if (static_cast<int>(hole.size()) < stored.Extent()) {
           hole.clear();
-          for (int k = 1; k <= stored.Extent(); ++k) hole.push_back(edges.FindIndex(stored(k)));
+          for (int k = 1; k <= stored.Extent(); ++k) hole.push_back(edges.FindIndex(stored(k)) - 1);
         }
       }
       f.holes = static_cast<int>(f.hole_edges.size());
@@ -216,14 +215,13 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
                         {"file_unit", info.file_unit},
                         {"roots", info.roots},
                         {"failed_roots", info.failed_roots},
-                        {"edges", info.edges},
                         {"free_edges", info.free_edges},
                         {"bbox_min", info.bbox_min},
                         {"bbox_max", info.bbox_max},
                         {"warnings", info.warnings},
                         {"bodies", nlohmann::json::array()},
                         {"faces", nlohmann::json::array()},
-                        {"edge_list", nlohmann::json::array()}};
+                        {"edges", nlohmann::json::array()}};
   for (const CadBodyInfo& b : info.bodies) {
     json["bodies"].push_back({{"index", b.index},
                               {"kind", b.kind},
@@ -248,14 +246,14 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
                              {"radius_mm", f.radius_mm},
                              {"side", f.side}});
   }
-  for (const CadEdgeInfo& e : info.edge_list) {
-    json["edge_list"].push_back({{"index", e.index},
-                                 {"curve", e.curve},
-                                 {"length", e.length},
-                                 {"faces", e.faces},
-                                 {"free", e.free},
-                                 {"seam", e.seam},
-                                 {"degenerate", e.degenerate}});
+  for (const CadEdgeInfo& e : info.edges) {
+    json["edges"].push_back({{"index", e.index},
+                             {"curve", e.curve},
+                             {"length", e.length},
+                             {"faces", e.faces},
+                             {"free", e.free},
+                             {"seam", e.seam},
+                             {"degenerate", e.degenerate}});
   }
 }
 
@@ -267,7 +265,6 @@ void from_json(const nlohmann::json& json, CadInfo& info) {
   json.at("file_unit").get_to(info.file_unit);
   json.at("roots").get_to(info.roots);
   json.at("failed_roots").get_to(info.failed_roots);
-  json.at("edges").get_to(info.edges);
   json.at("free_edges").get_to(info.free_edges);
   json.at("bbox_min").get_to(info.bbox_min);
   json.at("bbox_max").get_to(info.bbox_max);
@@ -298,8 +295,8 @@ void from_json(const nlohmann::json& json, CadInfo& info) {
     f.at("radius_mm").get_to(face.radius_mm);
     f.at("side").get_to(face.side);
   }
-  for (const nlohmann::json& e : json.at("edge_list")) {
-    CadEdgeInfo& edge = info.edge_list.emplace_back();
+  for (const nlohmann::json& e : json.at("edges")) {
+    CadEdgeInfo& edge = info.edges.emplace_back();
     e.at("index").get_to(edge.index);
     e.at("curve").get_to(edge.curve);
     e.at("length").get_to(edge.length);

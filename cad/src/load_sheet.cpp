@@ -138,13 +138,17 @@ struct FaceChoice {
   std::vector<TopoDS_Face> loose;    // faces meshed as surfaces: the loose ones, or the picked
   std::vector<TopoDS_Face> picked;   // the faces --faces names, when it leaves some out
   std::vector<TopoDS_Shape> solids;  // developed as sheet metal, or searched for picked faces
+  std::vector<int> solid_bodies;     // each solid's body index, as info lists the bodies
 };
 
 FaceChoice choose_faces(const TopoDS_Shape& shape, const Loading& at) {
   FaceChoice choice;
-  for (const Body& body : bodies_of(shape)) {
+  const std::vector<Body> bodies = bodies_of(shape);
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const Body& body = bodies[b];
     if (body.kind == "solid") {
       choice.solids.push_back(body.shape);
+      choice.solid_bodies.push_back(static_cast<int>(b));
       continue;
     }
     for (TopExp_Explorer ex(body.shape, TopAbs_FACE); ex.More(); ex.Next())
@@ -184,8 +188,9 @@ std::vector<TopoDS_Face> picked_in(const TopoDS_Shape& solid,
   return own;
 }
 
-// Develops sheet-metal solid number `number` (1-based) on its neutral layer: meshes its chosen
-// side, or, when faces are picked, hands its charts to the picked faces' mesh.
+// Develops sheet-metal solid `number` (its body index, as info lists the bodies) on its neutral
+// layer: meshes its chosen side, or, when faces are picked, hands its charts to the picked faces'
+// mesh.
 void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
                    const std::vector<TopoDS_Face>& picked) {
   const std::vector<TopoDS_Face> own =
@@ -281,7 +286,7 @@ Sewn sew(const std::vector<TopoDS_Face>& loose, const Loading& at) {
       const TopoDS_Shape sewn_edge = sewing.IsModifiedSubShape(ex.Current())
                                          ? sewing.ModifiedSubShape(ex.Current())
                                          : ex.Current();
-      const int number = at.all_edges.FindIndex(ex.Current());
+      const int number = at.all_edges.FindIndex(ex.Current()) - 1;
       if (!sewn.number_of.IsBound(sewn_edge) || number < sewn.number_of.Find(sewn_edge)) {
         sewn.number_of.Bind(sewn_edge, number);
       }
@@ -294,7 +299,7 @@ Sewn sew(const std::vector<TopoDS_Face>& loose, const Loading& at) {
       const TopoDS_Shape sewn_edge = sewing.IsModifiedSubShape(ex.Current())
                                          ? sewing.ModifiedSubShape(ex.Current())
                                          : ex.Current();
-      const int number = at.all_edges.FindIndex(ex.Current());
+      const int number = at.all_edges.FindIndex(ex.Current()) - 1;
       const int standing = sewn.number_of.Find(sewn_edge);
       if (number != standing) sewn_into.insert({number, standing});
     }
@@ -394,8 +399,7 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
       .tag_of = [&all_faces](const TopoDS_Face& face) { return all_faces.FindIndex(face) - 1; },
       .file_number =
           [&all_edges](const TopoDS_Edge& edge) {
-            const int index = all_edges.FindIndex(edge);
-            return index > 0 ? index : -1;
+            return all_edges.FindIndex(edge) - 1;  // -1 for an edge not in the file
           },
       .sheet = sheet};
   sheet.cad_faces = all_faces.Extent();
@@ -410,7 +414,7 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
   std::vector<TopoDS_Face> loose = choice.loose;
   for (size_t s = 0; s < choice.solids.size(); ++s) {
     const TopoDS_Shape& solid = choice.solids[s];
-    const int number = static_cast<int>(s) + 1;
+    const int number = choice.solid_bodies[s];
     if (choice.picked.empty()) {
       develop_solid(at, solid, number, {});
       continue;

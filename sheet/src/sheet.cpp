@@ -94,7 +94,7 @@ std::string closed_message(int index, int triangles) {
       "the faces to develop (one side of the sheet), or give CAD edges to cut it open along with "
       "--cut-edges "
       "('blankflat info' lists the edges by index)",
-      index + 1, triangles);
+      index, triangles);
 }
 
 Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r) {
@@ -137,7 +137,7 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
             "sheet {} ({} triangles) has {} handle(s) (like a torus or a pipe junction), so "
             "it does not open into one flat piece: give CAD edges to cut it along with "
             "--cut-edges ('blankflat info' lists the edges by index)",
-            index + 1, s.face_count(), (1 - holes - euler) / 2),
+            index, s.face_count(), (1 - holes - euler) / 2),
         ErrorCode::closed_surface);
 
   sheet.outer = loops[c.outer];

@@ -35,8 +35,9 @@ struct CadFaceInfo {
 
 /// One edge of the file, in the order of the file's edge map.
 struct CadEdgeInfo {
-  /// 1-based, as in OpenCASCADE's TopExp::MapShapes(shape, TopAbs_EDGE): the number
-  /// CadCurve::cad_edge carries and SheetOptions::cut_edges (--cut-edges) takes.
+  /// From 0, like faces and bodies, in the order of OpenCASCADE's TopExp::MapShapes(shape,
+  /// TopAbs_EDGE): the number CadCurve::cad_edge carries and SheetOptions::cut_edges
+  /// (--cut-edges) takes.
   int index = 0;
   std::string curve;       ///< line, circle or other
   double length = 0.0;     ///< mm; 0 for a degenerate edge
@@ -71,11 +72,10 @@ struct CadInfo {
   int failed_roots = 0;   ///< of which OpenCASCADE could not translate
   std::vector<CadBodyInfo> bodies;
   std::vector<CadFaceInfo> faces;
-  int edges = 0;
+  std::vector<CadEdgeInfo> edges;  ///< every edge, edges[i].index == i
   int free_edges = 0;
-  std::vector<CadEdgeInfo> edge_list;  ///< every edge, edge_list[i].index == i + 1
-  std::array<double, 3> bbox_min{};    ///< mm
-  std::array<double, 3> bbox_max{};    ///< mm
+  std::array<double, 3> bbox_min{};  ///< mm
+  std::array<double, 3> bbox_max{};  ///< mm
   std::vector<std::string> warnings;
 };
 

@@ -63,7 +63,7 @@ struct CadSheet {
   /// of a sheet-metal solid (the side of smaller area, the inside of a tray), seen from the
   /// CAD faces' normal side on surfaces; face_tags are CAD face indices (as in
   /// describe()); mesh edges on CAD edges (boundary and inner ones) carry edge_tags into
-  /// curves, whose cad_edge is the edge's 1-based index in the file's edge map, as
+  /// curves, whose cad_edge is the edge's index from 0 in the file's edge map, as
   /// describe() lists them (of two file edges sewn into one, the lower). Cylinders and cones
   /// carry charts of their exact development (on a solid's neutral layer, their neutral
   /// radius), and a sharp bend of a solid is opened into a strip of triangles with a chart of

@@ -20,8 +20,8 @@ enum class CurveKind { unknown, line, circle, other };
 
 /// A CAD edge that some edges of the mesh lie on.
 struct CadCurve {
-  /// Index of the edge in the CAD file's edge map (1-based, as in OpenCASCADE's
-  /// TopExp::MapShapes), -1 when unknown.
+  /// Index of the edge in the CAD file's edge map, from 0 in the order of OpenCASCADE's
+  /// TopExp::MapShapes (as `blankflat info` lists the edges), -1 when unknown.
   int cad_edge = -1;
   CurveKind kind = CurveKind::unknown;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< circle centre (mm), circles only

@@ -314,7 +314,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
       throw Error(
           fmt::format("blank {} lies mirrored in the flat pattern (its triangles run clockwise); "
                       "orient the blanks first so the sheet's front faces up",
-                      c + 1),
+                      c),
           ErrorCode::folded);
     }
   }
@@ -361,7 +361,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
       throw Error(
           fmt::format("blank {} has a boundary loop that collapsed to {} point(s) in the flat "
                       "pattern; the flattening is degenerate there",
-                      c + 1, r.points.size()),
+                      c, r.points.size()),
           ErrorCode::folded);
     }
     r.area = polygon_area(r.points);
@@ -370,7 +370,7 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
 
   for (int c = 0; c < components; ++c) {
     Blank& blank = blanks[c];
-    const std::string name = fmt::format("blank {}", c + 1);
+    const std::string name = fmt::format("blank {}", c);
     auto& loops = raw[c];
     const auto outer = std::max_element(loops.begin(), loops.end(),
                                         [](const Raw& a, const Raw& b) { return a.area < b.area; });
@@ -434,8 +434,9 @@ struct Piece {
   int count;  // segments in its contour
 };
 
+// Holes are numbered from 0, like everything else the user is told of; contour 0 is the outline.
 std::string contour_name(int contour) {
-  return contour == 0 ? "the outer contour" : fmt::format("hole {}", contour);
+  return contour == 0 ? "the outer contour" : fmt::format("hole {}", contour - 1);
 }
 
 }  // namespace
@@ -454,9 +455,9 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
   polygons.push_back(tessellate(blank.outer, tolerance / 4.0));
   for (size_t h = 0; h < blank.holes.size(); ++h) {
     if (!(signed_area(blank.holes[h]) < 0.0)) {
-      throw Error(fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken",
-                              name, h + 1),
-                  ErrorCode::folded);
+      throw Error(
+          fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken", name, h),
+          ErrorCode::folded);
     }
     polygons.push_back(tessellate(blank.holes[h], tolerance / 4.0));
   }
@@ -519,15 +520,15 @@ void check_blank(const Blank& blank, double tolerance, const std::string& name) 
   // Without crossings, one point decides whether a hole is inside the outline and not nested.
   for (size_t h = 1; h < polygons.size(); ++h) {
     if (!inside(polygons[h][0], polygons[0])) {
-      throw Error(
-          fmt::format("{}: hole {} lies outside the outer contour; the flat pattern is broken",
-                      name, h),
-          ErrorCode::folded);
+      throw Error(fmt::format("{}: {} lies outside the outer contour; the flat pattern is broken",
+                              name, contour_name(static_cast<int>(h))),
+                  ErrorCode::folded);
     }
     for (size_t g = 1; g < polygons.size(); ++g) {
       if (g != h && inside(polygons[h][0], polygons[g])) {
         throw Error(
-            fmt::format("{}: hole {} lies inside hole {}; the flat pattern is broken", name, h, g),
+            fmt::format("{}: {} lies inside {}; the flat pattern is broken", name,
+                        contour_name(static_cast<int>(h)), contour_name(static_cast<int>(g))),
             ErrorCode::folded);
       }
     }

@@ -158,7 +158,7 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
         throw Error(
             fmt::format("the direction ({}, {}, {}) is normal to blank {} (or cancels out over "
                         "it), so it cannot be aligned with X; give a direction along the sheet",
-                        d.x(), d.y(), d.z(), c + 1),
+                        d.x(), d.y(), d.z(), c),
             ErrorCode::bad_option);
       }
       axis = sum.normalized();

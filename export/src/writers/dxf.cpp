@@ -104,8 +104,7 @@ class DxfWriter {
     std::vector<std::vector<Note>> notes(blanks.size());
     if (options.notes) {
       for (size_t b = 0; b < blanks.size(); ++b) {
-        notes[b] =
-            notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b + 1) : "", options);
+        notes[b] = notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b) : "", options);
       }
     }
     extents(blanks, notes);

@@ -351,7 +351,7 @@ std::string drawing_svg(const Sketch& sketch, double margin) {
         bend.up ? "bend up" : "bend down", short_number(a.x(), 3), short_number(a.y(), 3),
         short_number(b.x(), 3), short_number(b.y(), 3), dash, gap,
         short_number(mid.x() + 0.4 * font, 3), short_number(mid.y() - 0.4 * font, 3),
-        short_number(font, 3), i + 1);
+        short_number(font, 3), i);
   }
   // The scale bar: a round length near a quarter of the drawing, ticks at its ends and middle.
   const double bar = round_length(std::max(size.x(), 1.0) / 4.0);
@@ -477,12 +477,12 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
            "<th class=\"n\">inner radius mm</th><th>direction</th><th class=\"n\">K</th>"
            "<th class=\"n\">allowance mm</th><th class=\"n\">deduction mm</th><th "
            "class=\"n\">length mm</th></tr>\n";
-    int index = 0;
+    int index = 0;  // from 0, as the report's bends and the sketch number them
     for (const json& bend : bends) {
       const auto cell = [&](const char* key, int decimals) {
         return "<td class=\"n\">" + fixed(number_at(bend, {key}), decimals) + "</td>";
       };
-      out << "<tr><td>" << ++index << "</td>" << cell("blank", 0) << "<td>"
+      out << "<tr><td>" << index++ << "</td>" << cell("blank", 0) << "<td>"
           << escape_markup(text_at(bend, "shape")) << "</td>" << cell("angle_deg", 2)
           << cell("inner_radius_mm", 3) << "<td>" << escape_markup(text_at(bend, "direction"))
           << "</td>" << cell("k_factor", 3) << cell("allowance_mm", 3) << cell("deduction_mm", 3)

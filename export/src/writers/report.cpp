@@ -69,7 +69,7 @@ json or_null(bool known, double value) { return known ? json(value) : json(nullp
 
 json bend_json(const SheetBend& bend, const BendLine* line, int blank, double thickness) {
   const BendFigures figures = bend_figures(bend, thickness);
-  return {{"blank", line != nullptr ? json(blank + 1) : json(nullptr)},
+  return {{"blank", line != nullptr ? json(blank) : json(nullptr)},
           {"faces", {bend.face}},
           {"shape", bend.shape},
           {"angle_deg", bend.angle_deg},
@@ -119,7 +119,7 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
     per_blank.push_back(figures_json(measure_blanks({blanks[b]}, info.tolerance)));
     per_blank.back()["bend_count"] = blanks[b].bend_lines.size();
     for (const std::string& w : blanks[b].warnings) {
-      warnings.push_back(blanks.size() > 1 ? fmt::format("blank {}: {}", b + 1, w) : w);
+      warnings.push_back(blanks.size() > 1 ? fmt::format("blank {}: {}", b, w) : w);
     }
   }
   json bends = json::array();
@@ -150,7 +150,7 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
   for (size_t b = 0; b < blanks.size(); ++b) {
     for (const CountersinkMark& mark : blanks[b].countersinks) {
       json& entry = countersinks.at(static_cast<size_t>(mark.countersink));
-      entry["blank"] = b + 1;
+      entry["blank"] = b;
       entry["centre_mm"] = {mark.centre.x(), mark.centre.y()};
     }
   }
