@@ -124,6 +124,7 @@ struct RawPartOptions {
   std::vector<double> rolling_direction;
   std::string bend_lines = "center";
   std::string layers = "blankflat";
+  bool exact_corners = false;
 };
 
 void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& raw) {
@@ -237,6 +238,11 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
                  "draw a cross at each round hole's centre, on "
                  "layer CENTER_MARKS")
       ->group(kPartGroup);
+  command
+      ->add_flag("--exact-corners", raw.exact_corners,
+                 "cut a corner where two bends meet without a relief as its exact development "
+                 "(a slit between the bends' ends) instead of as the flange ends meet")
+      ->group(kPartGroup);
   command->add_flag("--flat-mesh", o.flat_mesh, "also write <stem>.flat.obj and .flat.ply")
       ->group(kPartGroup);
   command->add_flag("--strain-map", o.strain_map, "also write <stem>.strain.svg")
@@ -295,6 +301,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
                              : lines == "none"  ? BendLineStyle::none
                                                 : BendLineStyle::center;
   o.dxf.content.bend_labels = o.dxf.notes;
+  o.contours.close_bend_corners = !raw.exact_corners;
   o.dxf.layers = layer_set(raw.layers);
   if (o.dxf.version == DxfVersion::r12) {
     // R12 names are plain ASCII: its readers take an escape in a name for the name itself.
@@ -403,7 +410,8 @@ json resolved_options(const app::PartOptions& o) {
            {{"tolerance", o.contours.tolerance},
             {"fit_arcs", o.contours.fit_arcs},
             {"fit_circles", o.contours.fit_circles},
-            {"face_lines", o.contours.face_lines}}},
+            {"face_lines", o.contours.face_lines},
+            {"close_bend_corners", o.contours.close_bend_corners}}},
           {"dxf",
            {{"version", code(o.dxf.version)},
             {"notes", o.dxf.notes},

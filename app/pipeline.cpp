@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "export/bend_corners.hpp"
 #include "export/bend_lines.hpp"
 #include "export/countersinks.hpp"
 #include "export/flat_mesh.hpp"
@@ -331,6 +332,9 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     develop();
   }
   locate_bend_lines(blanks, flat.mesh, flat.result.uv, loaded.bends);
+  if (options.contours.close_bend_corners) {
+    for (Blank& blank : blanks) close_bend_corners(blank, options.contours.tolerance);
+  }
   warn_of_undrawn_bends(blanks, loaded);
   for (const int c : locate_countersinks(blanks, flat.mesh, flat.result.uv, loaded.countersinks)) {
     const Countersink& countersink = loaded.countersinks[static_cast<size_t>(c)];

@@ -5,6 +5,7 @@ blankflat_library(export
   src/geometry/fit.cpp
   src/geometry/contours.cpp
   src/geometry/bend_lines.cpp
+  src/geometry/bend_corners.cpp
   src/geometry/countersinks.cpp
   src/geometry/orient.cpp
   src/writers/layers.cpp

@@ -7,7 +7,8 @@ Each file's cut contours are its closed LWPOLYLINEs and CIRCLEs and the loops it
 ARCs chain into; its bend lines are the LINEs whose linetype or layer names CENTER or BEND.
 The second pattern is moved onto the first by the rigid motion (a mirror allowed, as a blank
 may be drawn from either side) that lays their outlines' centroids and principal axes on each
-other. Prints JSON: "outline_area" and "outline_perimeter" of each, "outline_deviation" (the
+other: of the four such motions, the one that lays the outlines closest, and of equally close
+ones (a symmetric outline) the one that lays the circles closest. Prints JSON: "outline_area" and "outline_perimeter" of each, "outline_deviation" (the
 largest distance from a point of either outline to the other, mm), "circles" of each (their
 diameters, sorted), "circle_deviation" (per circle of the second pattern, the distance of its
 centre to the nearest circle of the first plus the difference of their diameters; null where
@@ -139,7 +140,9 @@ def main():
             moved = [move(p) for p in outer[1]]
             step = max(1, len(moved) // 400)
             near = Segments(outer[0])
-            score = max(near.distance(p) for p in moved[::step])
+            # A symmetric outline fits several motions equally; the circles tell them apart.
+            circles = sum(min((math.dist(move(c), o) for o, _ in ours[1]), default=0.0) for c, _ in theirs[1])
+            score = (round(max(near.distance(p) for p in moved[::step]), 3), circles)
             if best is None or score < best[0]:
                 best = (score, move)
     move = best[1]

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "export/bend_corners.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/fit.hpp"
@@ -492,4 +493,69 @@ TEST_CASE("DXF R2000 and R12 read back through ezdxf to the same contours", "[ex
   CHECK(dxf["extmin"][0].get<double>() == Approx(0.0).margin(1e-9));
   CHECK(dxf["extmax"][0].get<double>() == Approx(260.0));
   CHECK(dxf["extmax"][1].get<double>() == Approx(plate.h));
+}
+
+namespace {
+
+// A corner of a blank between two bend zones 5 mm wide, as a part without a relief develops:
+// the front flange (below y = -5) ends at x = -e, the left one (left of x = -5) at y = -e, and
+// each bend's developed end runs straight from its flange's end to the base's corner, the
+// origin, where the two meet in a slit.
+Blank slit_corner(double e) {
+  const double w = 5.0, f = 20.0;
+  Blank blank;
+  blank.outer.points = {{-e, -w - f}, {100, -w - f}, {100, 100}, {-w - f, 100},
+                        {-w - f, -e}, {-w, -e},      {0, 0},     {-e, -w}};
+  blank.outer.bulges.assign(blank.outer.points.size(), 0.0);
+  BendLine front, left;
+  front.start = {100, -w / 2};
+  front.end = {-e / 2, -w / 2};  // where the centre line meets the developed end
+  left.start = {-w / 2, 100};
+  left.end = {-w / 2, -e / 2};
+  front.width = left.width = w;
+  blank.bend_lines = {front, left};
+  return blank;
+}
+
+}  // namespace
+
+TEST_CASE("a closed corner between two bends is cut as the flange ends meet, a relief is kept",
+          "[export][corners]") {
+  Blank blank = slit_corner(2.0);
+  const double before = signed_area(blank.outer);
+  close_bend_corners(blank, 0.01);
+  CHECK(blank.closed_corners == 1);
+  // The slit B (-5, -2), tip (0, 0), A (-2, -5) becomes the corner (-2, -2) where the flange
+  // ends' lines meet: a kite of diagonals 2 sqrt 2 and 3 sqrt 2 is filled, 6 mm^2.
+  const std::vector<Vector2d> expected = {{-2, -25},  {100, -25}, {100, 100},
+                                          {-25, 100}, {-25, -2},  {-2, -2}};
+  REQUIRE(blank.outer.points.size() == expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    // the same cycle, wherever it starts
+    const auto at =
+        std::find_if(blank.outer.points.begin(), blank.outer.points.end(),
+                     [&](const Vector2d& p) { return (p - expected[0]).norm() < 1e-9; });
+    REQUIRE(at != blank.outer.points.end());
+    const size_t k = (static_cast<size_t>(at - blank.outer.points.begin()) + i) % expected.size();
+    CHECK((blank.outer.points[k] - expected[i]).norm() < 1e-9);
+  }
+  CHECK(signed_area(blank.outer) - before == Approx(6.0).epsilon(1e-12));
+  // Each bend line now reaches its flange's end line.
+  CHECK((blank.bend_lines[0].end - Vector2d(-2, -2.5)).norm() < 1e-9);
+  CHECK((blank.bend_lines[1].end - Vector2d(-2.5, -2)).norm() < 1e-9);
+
+  // An open corner, whose outline already runs along the flange ends to the corner (their
+  // ends flush with the base's sides), is kept: the flange ends' lines meet at the tip itself.
+  Blank relief = slit_corner(0.0);
+  const Contour kept = relief.outer;
+  close_bend_corners(relief, 0.01);
+  CHECK(relief.closed_corners == 0);
+  CHECK(relief.outer.points == kept.points);
+
+  // Without bend lines nothing is a bend corner.
+  Blank plain = slit_corner(2.0);
+  plain.bend_lines.clear();
+  close_bend_corners(plain, 0.01);
+  CHECK(plain.closed_corners == 0);
+  CHECK(plain.outer.points.size() == 8);
 }

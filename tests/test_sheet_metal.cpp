@@ -932,10 +932,19 @@ TEST_CASE("real sheet metal: the openamr panels develop with their holes open, e
     const nlohmann::json c = compare_with_vendor(out / (std::string(stem) + ".dxf"),
                                                  *dir / (std::string(stem) + ".flat.dxf"));
     INFO(c.dump());
-    // The outline's extents are the vendor's (417.693 x 197.893 mm); its corner reliefs are not.
+    // The outline is the vendor's (417.693 x 197.893 mm), its four closed corners too: there
+    // the bends' exact developments leave a slit 3.29 mm deep to the base's corner, which the
+    // vendor cuts as the flange ends' lines meet.
     const auto& box = report["blank"]["bbox_mm"];
     CHECK(std::max(box[0].get<double>(), box[1].get<double>()) == Approx(417.6929).margin(0.01));
     CHECK(std::min(box[0].get<double>(), box[1].get<double>()) == Approx(197.8929).margin(0.01));
+    CHECK(report["blank"]["closed_corners"] == 4);
+    CHECK(c["outline_deviation"].get<double>() <= 0.01);
+    // The bend lines run from flange end to flange end, as the vendor's (160.859 and 380.659).
+    const auto& lines = c["bend_lines"];
+    REQUIRE(lines[0].size() == lines[1].size());
+    for (size_t i = 0; i < lines[0].size(); ++i)
+      CHECK(lines[0][i].get<double>() == Approx(lines[1][i].get<double>()).margin(0.001));
     // Circle by circle: the front panel's countersunk holes are cut Ø3.4, as the vendor's.
     for (const nlohmann::json& circle : c["circle_deviation"]) {
       INFO(circle.dump());
@@ -950,6 +959,14 @@ TEST_CASE("real sheet metal: the openamr panels develop with their holes open, e
         CHECK(csk["angle_deg"].get<double>() == Approx(90.0));
         CHECK(csk["blank"] == 0);
       }
+      // Asked for, the exact development keeps its slits.
+      const fs::path exact = test::scratch_dir("vendor-exact-corners");
+      const nlohmann::json slits = flatten_report(*dir / (std::string(stem) + ".step"), exact,
+                                                  "--k-factor 0.47 --exact-corners");
+      CHECK(slits["blank"]["closed_corners"] == 0);
+      const nlohmann::json d = compare_with_vendor(exact / (std::string(stem) + ".dxf"),
+                                                   *dir / (std::string(stem) + ".flat.dxf"));
+      CHECK(d["outline_deviation"].get<double>() == Approx(3.2946).margin(0.001));
     }
   }
 }

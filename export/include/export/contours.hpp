@@ -20,6 +20,10 @@ struct ContourOptions {
   /// Face lines: the interior edges where two CAD faces meet (a bend's tangent lines, and
   /// plain face boundaries), as open curves.
   bool face_lines = true;
+  /// Cut each corner where two bends meet without a relief as the flange ends' lines extended
+  /// until they meet, as sheet-metal CAD draws flat patterns (close_bend_corners), rather than
+  /// as the slit their exact development leaves.
+  bool close_bend_corners = true;
 };
 
 /// A line inside a blank where two CAD faces meet.
@@ -57,7 +61,9 @@ struct Blank {
   std::vector<FaceLine> face_lines;  ///< bend tangent lines and other face boundaries
   std::vector<BendLine> bend_lines;  ///< filled by locate_bend_lines(), ordered along the blank
   std::vector<CountersinkMark> countersinks;  ///< filled by locate_countersinks()
-  int component = 0;  ///< id of its triangles in triangle_components(real triangles)
+  int component = 0;       ///< id of its triangles in triangle_components(real triangles)
+  int closed_corners = 0;  ///< corners between two bends cut as their flange ends meet
+                           ///< (close_bend_corners)
   std::vector<std::string> warnings;  ///< what the simplification could not honour exactly
 };
 

@@ -27,6 +27,7 @@ struct BlankFigures {
   int outer_contours = 0;
   int inner_contours = 0;
   int lines = 0, arcs = 0, circles = 0;  ///< written entities' segments
+  int closed_corners = 0;                ///< Blank::closed_corners, summed
 };
 
 /// Measures blanks exactly (arcs included); the minimum rectangle from the outer contours
@@ -49,16 +50,16 @@ struct ReportInfo {
 /// initial_seconds, fem_seconds}, `distortion` {angle, area, strain_rms_percent,
 /// strain_max_percent, area_change_percent, thinning_max_percent, flipped_triangles}, `blank`
 /// {area_mm2, perimeter_mm, cut_length_mm, bbox_mm [w, h], min_rect_mm [w, h], outer_contours,
-/// inner_contours, lines, arcs, circles, bend_count}, `blanks` (the same per blank), `bends`
-/// (one per bend in the blanks' order, then bends without a line: blank (its index in `blanks`),
-/// faces, shape, angle_deg, inner_radius_mm, direction "up"/"down", k_factor, allowance_mm,
-/// deduction_mm, length_mm, line [[x, y], [x, y]]; null where unknown), `countersinks` (one per
-/// countersink or counterbore: blank (index in `blanks`), centre_mm [x, y], null where it has no
-/// mark; face, kind "countersink"/"counterbore", cut_diameter_mm (the hole cut), diameter_mm (where
-/// it opens), angle_deg (null for a counterbore), side "outer"/"inner", label), `cut_list` {bends,
-/// holes (round), cutouts (other inner contours), countersinks, outer_cut_mm, inner_cut_mm,
-/// min_rect_mm, area_mm2, thickness_mm, mass_kg, warnings} and `warnings` (info's, the
-/// blanks', and non-convergence or flipped triangles).
+/// inner_contours, lines, arcs, circles, closed_corners, bend_count}, `blanks` (the same per
+/// blank), `bends` (one per bend in the blanks' order, then bends without a line: blank (its index
+/// in `blanks`), faces, shape, angle_deg, inner_radius_mm, direction "up"/"down", k_factor,
+/// allowance_mm, deduction_mm, length_mm, line [[x, y], [x, y]]; null where unknown),
+/// `countersinks` (one per countersink or counterbore: blank (index in `blanks`), centre_mm [x, y],
+/// null where it has no mark; face, kind "countersink"/"counterbore", cut_diameter_mm (the hole
+/// cut), diameter_mm (where it opens), angle_deg (null for a counterbore), side "outer"/"inner",
+/// label), `cut_list` {bends, holes (round), cutouts (other inner contours), countersinks,
+/// outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2, thickness_mm, mass_kg, warnings} and
+/// `warnings` (info's, the blanks', and non-convergence or flipped triangles).
 nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
                            const std::vector<Blank>& blanks, const ReportInfo& info);
 

@@ -27,6 +27,7 @@ BlankFigures measure_blanks(const std::vector<Blank>& blanks, double tolerance) 
   };
   for (const Blank& b : blanks) {
     ++fig.outer_contours;
+    fig.closed_corners += b.closed_corners;
     fig.area_mm2 += signed_area(b.outer);
     fig.perimeter_mm += length(b.outer);
     fig.cut_length_mm += length(b.outer);
@@ -58,6 +59,7 @@ nlohmann::json figures_json(const BlankFigures& f) {
           {"min_rect_mm", {f.min_rect.width, f.min_rect.height}},
           {"outer_contours", f.outer_contours},
           {"inner_contours", f.inner_contours},
+          {"closed_corners", f.closed_corners},
           {"lines", f.lines},
           {"arcs", f.arcs},
           {"circles", f.circles}};
