@@ -1004,10 +1004,25 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
   for (const auto& [stem, t] :
        {std::pair{"ender3_lcd_support", 2.0}, {"ender3_sheetmetal_enclosure_bottom", 0.8}}) {
     INFO(stem);
-    const fs::path out = test::scratch_dir(std::string("ender3-") + stem);
-    const nlohmann::json report = flatten_report(*dir / (std::string(stem) + ".step"), out, "");
-    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-6));
-    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
+    // Every side develops: the standoffs (and the enclosure's bend end caps and the edge faces
+    // at its outline's inner corners) meet the inner side at a concave foot, but are walls, not
+    // part of that side. At K 0.5 the neutral blank is the mean of the inner and outer ones.
+    std::map<std::string, nlohmann::json> box;
+    for (const char* side : {"neutral", "inner", "outer"}) {
+      INFO(side);
+      const fs::path out = test::scratch_dir(std::string("ender3-") + side);
+      const nlohmann::json report =
+          flatten_report(*dir / (std::string(stem) + ".step"), out, std::string("--side ") + side);
+      CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-6));
+      CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
+      CHECK(report["bends"].size() == (t == 2.0 ? 1u : 3u));
+      box[side] = report["blank"]["bbox_mm"];
+    }
+    for (int i = 0; i < 2; ++i) {
+      CHECK(box["neutral"][i].get<double>() ==
+            Approx(0.5 * (box["inner"][i].get<double>() + box["outer"][i].get<double>()))
+                .margin(0.01));
+    }
   }
   // The LCD support's standoffs stand on the concave side of its one sharp 65 degree bend,
   // which makes that side the larger. The outer side is still the convex one: it develops, its

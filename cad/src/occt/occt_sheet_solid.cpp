@@ -1,5 +1,6 @@
 #include "occt_sheet_solid.hpp"
 
+#include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
@@ -9,6 +10,7 @@
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <Eigen/Core>
+#include <GCPnts_AbscissaPoint.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Poly_Triangulation.hxx>
 #include <TopExp.hxx>
@@ -153,6 +155,17 @@ double thickness_of_most_area(std::vector<SideSample> samples) {
   return best;
 }
 
+// The length of the face's longest edge, mm.
+double longest_edge(const TopoDS_Face& face) {
+  double longest = 0.0;
+  for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
+    if (BRep_Tool::Degenerated(edge)) continue;
+    longest = std::max(longest, GCPnts_AbscissaPoint::Length(BRepAdaptor_Curve(edge)));
+  }
+  return longest;
+}
+
 // Puts the outer side (convex at its bends) in side_a; defined with the bends' geometry below.
 void put_outer_side_first(SheetSolid& solid);
 
@@ -177,17 +190,17 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   std::vector<double> area(n);
   for (int i = 0; i < n; ++i) out.area_total += area[i] = face_area(oriented[i]);
 
-  // Smooth regions: faces joined across edges where their normals agree (bends are
-  // tangent to their flanges; walls and hole sides meet the sides at an angle).
-  UnionFind regions_of(n);
+  // The edges between two faces: tangent ones (bends and their flanges) and sharp ones, of
+  // which the concave ones may be the inner corner of a bend without radius.
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   const double smooth = std::cos(3.0 * M_PI / 180.0);
-  struct Sharp {
+  struct Join {
     TopoDS_Edge edge;
     int i1, i2;
+    bool tangent, concave;
   };
-  std::vector<Sharp> creases;
+  std::vector<Join> joins;
   for (int e = 1; e <= edge_faces.Extent(); ++e) {
     const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(e));
     const TopTools_ListOfShape& around = edge_faces.FindFromIndex(e);
@@ -196,65 +209,120 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     const TopoDS_Face& f2 = TopoDS::Face(around.Last());
     gp_Vec n1, n2;
     if (!normal_on_edge(edge, f1, n1) || !normal_on_edge(edge, f2, n2)) continue;
-    const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
     const bool tangent = n1.Dot(n2) > smooth;
-    if (!tangent) creases.push_back({edge, i1, i2});
-    if (tangent || concave_edge(edge, f1, f2)) regions_of.unite(i1, i2);
+    joins.push_back({edge, faces.FindIndex(f1) - 1, faces.FindIndex(f2) - 1, tangent,
+                     !tangent && concave_edge(edge, f1, f2)});
   }
-  std::vector<double> region_area(n, 0.0);
-  for (int i = 0; i < n; ++i) region_area[regions_of.find(i)] += area[i];
-  std::vector<int> regions;
-  for (int i = 0; i < n; ++i) {
-    if (regions_of.find(i) == i) regions.push_back(i);
-  }
-  std::sort(regions.begin(), regions.end(),
-            [&](int a, int b) { return region_area[a] > region_area[b]; });
-  if (regions.size() < 2) {
+
+  // Smooth regions: faces joined across tangent edges, and across concave ones except at the
+  // foot of a wall (a sharp bend's flanges meet concavely too, but both lie the thickness from
+  // the other side). The two largest are the sides. `wall` marks the faces known to lie mostly
+  // off the thickness and to stand at least half of it high: the first grouping knows none,
+  // and so lets a boss's or a wall's foot join its side.
+  std::vector<int> side_of(n, -1);  // 0: side_a, 1: side_b
+  const auto group = [&](const std::vector<char>& walls) {
+    UnionFind regions_of(n);
+    for (const Join& j : joins) {
+      if (j.tangent || (j.concave && !walls[j.i1] && !walls[j.i2])) regions_of.unite(j.i1, j.i2);
+    }
+    std::vector<double> region_area(n, 0.0);
+    for (int i = 0; i < n; ++i) region_area[regions_of.find(i)] += area[i];
+    std::vector<int> regions;
+    for (int i = 0; i < n; ++i) {
+      if (regions_of.find(i) == i) regions.push_back(i);
+    }
+    std::sort(regions.begin(), regions.end(),
+              [&](int a, int b) { return region_area[a] > region_area[b]; });
+    out.side_a.clear();
+    out.side_b.clear();
+    out.creases.clear();
+    std::fill(side_of.begin(), side_of.end(), -1);
+    if (regions.size() < 2) return false;
+    for (int i = 0; i < n; ++i) {
+      const int root = regions_of.find(i);
+      if (root == regions[0] || root == regions[1]) {
+        side_of[i] = root == regions[0] ? 0 : 1;
+        (root == regions[0] ? out.side_a : out.side_b).push_back(oriented[i]);
+      }
+    }
+    for (const Join& j : joins) {
+      const int root = regions_of.find(j.i1);
+      if (j.tangent || root != regions_of.find(j.i2) || side_of[j.i1] < 0) continue;
+      out.creases.push_back({j.edge, oriented[j.i1], oriented[j.i2], side_of[j.i1] == 1});
+    }
+    out.area_a = region_area[regions[0]];
+    out.area_b = region_area[regions[1]];
+    return true;
+  };
+
+  // The thickness: the distance between the sides that most of their area agrees with. A face
+  // of a side most of whose area lies off it is a formed feature (an emboss, an extruded hole,
+  // a boss): it belongs to the sheet, but is no flange or bend of it.
+  double on_thickness = 0.0, sampled = 0.0;
+  std::vector<char> off(n, 0);
+  const auto measure = [&] {
+    std::vector<SideSample> a_to_b, b_to_a;
+    distances_to(out.side_a, out.side_b, a_to_b);
+    distances_to(out.side_b, out.side_a, b_to_a);
+    std::vector<SideSample> all = a_to_b;
+    all.insert(all.end(), b_to_a.begin(), b_to_a.end());
+    if (all.empty()) return false;
+    const double t = thickness_of_most_area(all);
+    out.thickness = t;
+    out.features.clear();
+    on_thickness = sampled = 0.0;
+    const auto find_features = [&](const std::vector<SideSample>& samples,
+                                   const std::vector<TopoDS_Face>& side) {
+      std::vector<double> close(side.size(), 0.0), total(side.size(), 0.0);
+      for (const SideSample& s : samples) {
+        total[s.face] += s.weight;
+        if (std::abs(s.distance - t) <= thickness_tolerance(t)) close[s.face] += s.weight;
+      }
+      for (size_t f = 0; f < side.size(); ++f) {
+        on_thickness += close[f];
+        sampled += total[f];
+        if (total[f] > 0.0 && close[f] < 0.5 * total[f]) {
+          out.features.push_back(side[f]);
+          off[faces.FindIndex(side[f]) - 1] = 1;
+        }
+      }
+    };
+    find_features(a_to_b, out.side_a);
+    find_features(b_to_a, out.side_b);
+    return true;
+  };
+
+  if (!group(off)) {
     out.note = "a single smooth skin, no two opposite sides";
     return out;
   }
-  for (int i = 0; i < n; ++i) {
-    const int root = regions_of.find(i);
-    if (root == regions[0]) out.side_a.push_back(oriented[i]);
-    if (root == regions[1]) out.side_b.push_back(oriented[i]);
-  }
-  for (const Sharp& c : creases) {
-    const int root = regions_of.find(c.i1);
-    if (root != regions_of.find(c.i2) || (root != regions[0] && root != regions[1])) continue;
-    out.creases.push_back({c.edge, oriented[c.i1], oriented[c.i2], root == regions[1]});
-  }
-  out.area_a = region_area[regions[0]];
-  out.area_b = region_area[regions[1]];
-
-  std::vector<SideSample> a_to_b, b_to_a;
-  distances_to(out.side_a, out.side_b, a_to_b);
-  distances_to(out.side_b, out.side_a, b_to_a);
-  std::vector<SideSample> all = a_to_b;
-  all.insert(all.end(), b_to_a.begin(), b_to_a.end());
-  if (all.empty()) {
+  if (!measure()) {
     out.note = "its sides could not be sampled";
     return out;
   }
-  const double t = thickness_of_most_area(all);
-  out.thickness = t;
-  // A face of a side most of whose area lies off the thickness is a formed feature (an emboss,
-  // an extruded hole, a boss): it belongs to the sheet, but is no flange or bend of it.
-  double on_thickness = 0.0, sampled = 0.0;
-  const auto find_features = [&](const std::vector<SideSample>& samples,
-                                 const std::vector<TopoDS_Face>& side) {
-    std::vector<double> close(side.size(), 0.0), total(side.size(), 0.0);
-    for (const SideSample& s : samples) {
-      total[s.face] += s.weight;
-      if (std::abs(s.distance - t) <= thickness_tolerance(t)) close[s.face] += s.weight;
+  // Walls that joined a side only at a concave foot (bosses, standoffs, the edge faces of an
+  // outline's inner corners, a bend's end cap) are no part of it: group again without them,
+  // and measure anew. A face off the thickness but far lower than it (its area over its
+  // longest edge) is a step in the skin, not a wall, and stays.
+  std::vector<char> wall(n, 0);
+  for (int i = 0; i < n; ++i) {
+    wall[i] = off[i] && area[i] >= 0.5 * out.thickness * longest_edge(oriented[i]);
+  }
+  const bool walls_joined = std::any_of(joins.begin(), joins.end(), [&](const Join& j) {
+    return j.concave && side_of[j.i1] >= 0 && wall[j.i1] != wall[j.i2];
+  });
+  if (walls_joined) {
+    if (!group(wall)) {
+      out.note = "a single smooth skin, no two opposite sides";
+      return out;
     }
-    for (size_t f = 0; f < side.size(); ++f) {
-      on_thickness += close[f];
-      sampled += total[f];
-      if (total[f] > 0.0 && close[f] < 0.5 * total[f]) out.features.push_back(side[f]);
+    std::fill(off.begin(), off.end(), 0);
+    if (!measure()) {
+      out.note = "its sides could not be sampled";
+      return out;
     }
-  };
-  find_features(a_to_b, out.side_a);
-  find_features(b_to_a, out.side_b);
+  }
+  const double t = out.thickness;
   char text[200];
   // A sheet's sides lie its thickness apart over most of their area; features and the rims of
   // holes take the rest.

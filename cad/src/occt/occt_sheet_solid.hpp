@@ -42,11 +42,14 @@ struct SheetSolid {
 double thickness_tolerance(double t);
 
 /// Splits the faces of `solid` into regions joined across tangent edges and across concave
-/// edges (the inner corner of a bend without radius; walls and hole sides always meet a side
-/// at a convex edge), takes the two largest as the sides, and takes as the thickness the
-/// distance between them that most of their area agrees with; three quarters of their area
-/// must lie that far apart. The faces that mostly do not are its formed features. The solid must be
-/// tessellated already (samples are taken at triangle centres on the surface).
+/// edges (the inner corner of a bend without radius), takes the two largest as the sides, and
+/// takes as the thickness the distance between them that most of their area agrees with; three
+/// quarters of their area must lie that far apart. The faces that mostly do not are its formed
+/// features. A wall that meets a side at a concave foot (a boss or standoff, an edge face at an
+/// inner corner of the outline) joins it only there: the faces are grouped again with concave
+/// edges joining only faces that lie the thickness apart from the other side, and measured
+/// anew, so such walls are no part of either side. The solid must be tessellated already
+/// (samples are taken at triangle centres on the surface).
 SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
 
 /// The inner radius of the bend that `face` (a cylinder or cone of one side of a sheet
