@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "cad/k_factor.hpp"
 #include "cad/load_sheet.hpp"
@@ -1007,7 +1008,9 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
     // Every side develops: the standoffs (and the enclosure's bend end caps and the edge faces
     // at its outline's inner corners) meet the inner side at a concave foot, but are walls, not
     // part of that side. At K 0.5 the neutral blank is the mean of the inner and outer ones.
+    // The standoffs are solid: every side has the same holes, none where they stand.
     std::map<std::string, nlohmann::json> box;
+    std::set<int> holes;
     for (const char* side : {"neutral", "inner", "outer"}) {
       INFO(side);
       const fs::path out = test::scratch_dir(std::string("ender3-") + side);
@@ -1017,7 +1020,9 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
       CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
       CHECK(report["bends"].size() == (t == 2.0 ? 1u : 3u));
       box[side] = report["blank"]["bbox_mm"];
+      holes.insert(report["blank"]["inner_contours"].get<int>());
     }
+    CHECK(holes == std::set<int>{t == 2.0 ? 4 : 35});
     for (int i = 0; i < 2; ++i) {
       CHECK(box["neutral"][i].get<double>() ==
             Approx(0.5 * (box["inner"][i].get<double>() + box["outer"][i].get<double>()))

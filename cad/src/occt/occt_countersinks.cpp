@@ -123,6 +123,37 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
   return out;
 }
 
+// Whether the faces reached from the rim `wire` of `face` without crossing a side (the walls of
+// what stands on or is sunk into the face there) form a closed cap that never meets the other
+// side: the foot of a boss or standoff, not a hole through the sheet. False when they reach the
+// other side, or are too many to tell.
+bool blind(const TopoDS_Wire& wire, const TopoDS_Face& face,
+           const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
+           const TopTools_MapOfShape& own_side, const TopTools_MapOfShape& other_side) {
+  std::vector<TopoDS_Shape> wall;
+  TopTools_MapOfShape seen;
+  bool through = false;
+  const auto reach_across = [&](const TopoDS_Shape& edge, const TopoDS_Shape& from) {
+    const int e = edge_faces.FindIndex(edge);
+    if (e == 0) return;
+    for (const TopoDS_Shape& other : edge_faces.FindFromIndex(e)) {
+      if (other.IsSame(from)) continue;
+      through = through || other_side.Contains(other);
+      if (!own_side.Contains(other) && !other_side.Contains(other) && seen.Add(other))
+        wall.push_back(other);
+    }
+  };
+  for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next())
+    reach_across(ex.Current(), face);
+  for (size_t i = 0; i < wall.size() && !through; ++i) {
+    if (static_cast<int>(wall.size()) > kMostWallFaces) return false;
+    const TopoDS_Shape here = wall[i];  // a copy: reaching across grows `wall`
+    for (TopExp_Explorer ex(here, TopAbs_EDGE); ex.More(); ex.Next())
+      reach_across(ex.Current(), here);
+  }
+  return !wall.empty() && !through;
+}
+
 // The axis of a round hole `wire` in the plane `face`, and its radius: every edge a circle about
 // one axis along the plane's normal.
 std::optional<std::pair<Axis, double>> round_hole(const TopoDS_Wire& wire, const gp_Pln& plane) {
@@ -144,8 +175,8 @@ std::optional<std::pair<Axis, double>> round_hole(const TopoDS_Wire& wire, const
   return hole;
 }
 
-// `face` with the wires `old_rims` replaced by `new_rims` (as explored from the face); a null
-// face when the copy is invalid.
+// `face` with the wires `old_rims` replaced by `new_rims` (as explored from the face; a null
+// wire drops its rim); a null face when the copy is invalid.
 TopoDS_Face with_rims(const TopoDS_Face& face, const std::vector<TopoDS_Wire>& old_rims,
                       const std::vector<TopoDS_Wire>& new_rims) {
   TopoDS_Face copy = TopoDS::Face(face.EmptyCopied());
@@ -153,7 +184,11 @@ TopoDS_Face with_rims(const TopoDS_Face& face, const std::vector<TopoDS_Wire>& o
   for (TopoDS_Iterator it(face); it.More(); it.Next()) {
     size_t k = 0;
     while (k < old_rims.size() && !old_rims[k].IsSame(it.Value())) ++k;
-    builder.Add(copy, k == old_rims.size() ? it.Value() : new_rims[k]);
+    if (k == old_rims.size()) {
+      builder.Add(copy, it.Value());
+    } else if (!new_rims[k].IsNull()) {
+      builder.Add(copy, new_rims[k]);
+    }
   }
   for (const TopoDS_Wire& rim : new_rims) {
     for (TopExp_Explorer ex(rim, TopAbs_EDGE); ex.More(); ex.Next())
@@ -171,9 +206,9 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
   out.faces = faces;
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
-  TopTools_MapOfShape sides, side_a;
+  TopTools_MapOfShape sides, side_a, side_b;
   for (const TopoDS_Face& f : analysis.side_a) sides.Add(f), side_a.Add(f);
-  for (const TopoDS_Face& f : analysis.side_b) sides.Add(f);
+  for (const TopoDS_Face& f : analysis.side_b) sides.Add(f), side_b.Add(f);
   for (size_t i = 0; i < faces.size(); ++i) {
     const TopoDS_Face& face = faces[i];
     const BRepAdaptor_Surface surface(face, false);
@@ -186,9 +221,17 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     const gp_Dir outward =
         face.Orientation() == TopAbs_REVERSED ? plane_normal.Reversed() : plane_normal;
     std::vector<TopoDS_Wire> old_rims, new_rims;
+    const bool on_a = side_a.Contains(face);
+    int feet = 0;
     for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
       const TopoDS_Wire& rim = TopoDS::Wire(ex.Current());
       if (rim.IsSame(outer)) continue;
+      if (blind(rim, face, edge_faces, on_a ? side_a : side_b, on_a ? side_b : side_a)) {
+        old_rims.push_back(rim);  // the sheet goes on under the boss
+        new_rims.emplace_back();
+        ++feet;
+        continue;
+      }
       const auto hole = round_hole(rim, surface.Plane());
       if (!hole) continue;
       const auto& [axis, radius] = *hole;
@@ -215,12 +258,19 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     if (narrowed.IsNull()) {
       out.warnings.push_back(
           "face " + std::to_string(tags[i]) + " has " + std::to_string(old_rims.size()) +
-          " countersunk or counterbored holes that could not be cut at their narrowest section, "
-          "so the blank has them at their widest: check them before cutting");
+          " countersunk or counterbored holes or boss feet that could not be cut at their "
+          "narrowest section, so the blank has them at their widest: check them before cutting");
       continue;
     }
     out.faces[i] = narrowed;
     out.changed = true;
+    if (feet > 0) {
+      out.warnings.push_back("face " + std::to_string(tags[i]) + " carries " +
+                             std::to_string(feet) +
+                             (feet == 1 ? " boss or standoff" : " bosses or standoffs") +
+                             " with no hole through the sheet: the blank is whole under " +
+                             (feet == 1 ? "it" : "them"));
+    }
   }
   return out;
 }

@@ -16,7 +16,8 @@ namespace blankflat::cad_detail {
 /// narrows through the sheet cut at its narrowest section, and those holes.
 struct NarrowedHoles {
   /// `faces`, a plane face with a hole wider than its narrowest section replaced by a copy in
-  /// which that hole is a circle of the narrowest section; unchanged faces are the same shapes.
+  /// which that hole is a circle of the narrowest section (and a boss's foot is no hole);
+  /// unchanged faces are the same shapes.
   std::vector<TopoDS_Face> faces;
   bool changed = false;  ///< some face was replaced: the faces need meshing again
   /// One per hole, on whichever side it opens; `face` is tags[i] of the face it is in.
@@ -28,7 +29,9 @@ struct NarrowedHoles {
 /// faces reached from its rim without crossing a side) are cylinders, cones and annular planes
 /// on one axis along the face's normal whose circles are not all of one radius; its narrowest
 /// circle is what a laser cuts, the rest (a countersink's cone, a counterbore's step) a second
-/// operation. Other holes stay as they are.
+/// operation. An inner wire of a plane face whose wall never reaches the other side (the foot
+/// of a boss or standoff standing on the face) has no section through the sheet at all: it is
+/// dropped, so the blank is whole there, with a warning. Other holes stay as they are.
 /// `analysis` is analyse_sheet_solid(solid).
 NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid& analysis,
                                      const std::vector<TopoDS_Face>& faces,
