@@ -488,6 +488,34 @@ int main(int argc, char** argv) {
         {"k_table", kTable}};
   }
 
+  // 9c. A flange (t 2, inner radius 2, 90 degrees, flanges 40/30, 30 wide) with a solid boss,
+  //     radius 4 and 8 high, standing on the inside of its first flange, as a welded or
+  //     pressed-in standoff does: its wall meets that side at a concave foot. No hole goes
+  //     through the sheet: every side's blank is whole, the flanges plus theta (R + K t).
+  {
+    const double t = 2, r = 2, w = 30, q = M_PI / 2;
+    const std::vector<Piece> pieces = {{40}, {0, q, r}, {30}};
+    const TopoDS_Shape strip =
+        BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    const TopoDS_Shape boss =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(20, w / 2, 0.5 * t), gp::DZ()), 4, 8).Shape();
+    ShapeUpgrade_UnifySameDomain unify(BRepAlgoAPI_Fuse(strip, boss).Shape(), true, true, true);
+    unify.Build();
+    write_step(unify.Shape(), out / "strip_boss.step");
+    expected["strip_boss.step"] = {
+        {"what",
+         "90 degree flange, t 2, inner radius 2, flanges 40/30, a solid boss R 4 x 8 standing "
+         "on the inside"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", w},
+        {"holes", 0},
+        {"inner_length", 70 + q * r},
+        {"outer_length", 70 + q * (r + t)},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable}};
+  }
+
   // 9b. A flange (t 2, inner radius 3, 90 degrees, flanges 40/30, 30 wide) with a 90 degree
   //     countersink of Ø7 cut Ø4 in its first flange, opening on the bend's convex (outer)
   //     side, and a counterbore of Ø8, 1 deep, cut Ø4.5 in its second, opening on the concave

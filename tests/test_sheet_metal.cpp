@@ -359,7 +359,7 @@ TEST_CASE(
     "[sheet-metal]") {
   for (const char* name :
        {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step",
-        "strip_hem.step", "strip_hole_across_bend.step", "tray.step"}) {
+        "strip_hem.step", "strip_hole_across_bend.step", "tray.step", "strip_boss.step"}) {
     const nlohmann::json& e = expected().at(name);
     for (const auto& [rule, length] : e.at("flat_length").items()) {
       INFO(name << " at " << rule);
@@ -374,6 +374,29 @@ TEST_CASE(
       CHECK_THROWS_WITH(load_sheet(test::samples_dir() / name, rule_named("din6935", e)),
                         Contains("DIN 6935 gives no K-factor"));
     }
+  }
+}
+
+TEST_CASE("sample: a boss on the inside is a wall, and the blank is whole under it, on every side",
+          "[sheet-metal]") {
+  // The boss's wall meets the inner side at a concave foot, as a sharp bend's flanges do; it
+  // once joined that side, which then could not lie flat (--side inner was refused).
+  const nlohmann::json& e = expected().at("strip_boss.step");
+  const fs::path part = test::samples_dir() / "strip_boss.step";
+  const double t = e.at("thickness"), width = e.at("width");
+  for (const auto& [side, length] : {std::pair{"inner", e.at("inner_length").get<double>()},
+                                     {"outer", e.at("outer_length").get<double>()},
+                                     {"neutral", 0.5 * (e.at("inner_length").get<double>() +
+                                                        e.at("outer_length").get<double>())}}) {
+    INFO(side);
+    const fs::path out = test::scratch_dir(std::string("boss-") + side);
+    const nlohmann::json report = flatten_report(part, out, std::string("--side ") + side);
+    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-9));
+    CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(length).margin(kLength));
+    CHECK(report["blank"]["bbox_mm"][1].get<double>() == Approx(width).margin(kLength));
+    CHECK(report["blank"]["inner_contours"] == 0);
+    CHECK(report["bends"].size() == 1);
+    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1e-4);
   }
 }
 
