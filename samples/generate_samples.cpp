@@ -223,7 +223,12 @@ std::map<std::string, double> k_factors(double r, double t) {
     }
   }
   std::map<std::string, double> k = {{"k0.33", 0.33}, {"k0.42", 0.42}, {"table", table}};
-  if (ratio > 0.0) k["din6935"] = 0.5 * (ratio < 5 ? 0.65 + 0.5 * std::log10(ratio) : 1.0);
+  // DIN's k is not positive below R/t 0.05, where it gives none.
+  if (ratio >= 5) {
+    k["din6935"] = 0.5;
+  } else if (ratio > 0.0 && 0.65 + 0.5 * std::log10(ratio) > 0.0) {
+    k["din6935"] = 0.5 * (0.65 + 0.5 * std::log10(ratio));
+  }
   return k;
 }
 
@@ -451,6 +456,11 @@ int main(int argc, char** argv) {
          "a hem: 180 degree bend, t 1, inner radius 1, flanges 60/25",
          1.0,
          {{60}, {0, M_PI, 1}, {25}}},
+        {"strip_r0002.step",
+         "two bends both ways with the inner radius 0.002 some CAD systems give a sharp "
+         "corner, t 2, flanges 30/40/30",
+         2.0,
+         {{30}, {0, q, 0.002}, {40}, {0, -q, 0.002}, {30}}},
     };
     for (const Strip& strip : strips) {
       const double w = 30;

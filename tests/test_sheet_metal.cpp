@@ -355,11 +355,12 @@ CadOptions rule_named(const std::string& rule, const nlohmann::json& entry) {
 }  // namespace
 
 TEST_CASE(
-    "samples: bends both ways, odd angles, sharp corners, a hem, a tray, a hole across a bend",
+    "samples: bends both ways, odd angles, sharp corners (r 0 and r 0.002), a hem, a tray, a hole "
+    "across a bend, a boss",
     "[sheet-metal]") {
-  for (const char* name :
-       {"strip_z.step", "strip_hat.step", "strip_odd_angles.step", "strip_sharp.step",
-        "strip_hem.step", "strip_hole_across_bend.step", "tray.step", "strip_boss.step"}) {
+  for (const char* name : {"strip_z.step", "strip_hat.step", "strip_odd_angles.step",
+                           "strip_sharp.step", "strip_hem.step", "strip_hole_across_bend.step",
+                           "tray.step", "strip_boss.step", "strip_r0002.step"}) {
     const nlohmann::json& e = expected().at(name);
     for (const auto& [rule, length] : e.at("flat_length").items()) {
       INFO(name << " at " << rule);
