@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "export/bend_corners.hpp"
+#include "export/bend_lines.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/fit.hpp"
@@ -558,4 +559,44 @@ TEST_CASE("a closed corner between two bends is cut as the flange ends meet, a r
   close_bend_corners(plain, 0.01);
   CHECK(plain.closed_corners == 0);
   CHECK(plain.outer.points.size() == 8);
+}
+
+TEST_CASE("a bend label lies beside its line, inside the blank, whichever way the line runs",
+          "[export][labels]") {
+  // A 100 x 60 plate with one bend 2 mm wide across its middle, its line running down or up,
+  // left or right. A drawing program sets a text's top a quarter turn counter-clockwise from
+  // its reading direction; the label's box so drawn must stay on the plate and off the bend.
+  for (const auto& [from, to] : {std::pair{Vector2d(50, 60), Vector2d(50, 0)},
+                                 {Vector2d(50, 0), Vector2d(50, 60)},
+                                 {Vector2d(100, 30), Vector2d(0, 30)},
+                                 {Vector2d(0, 30), Vector2d(100, 30)}}) {
+    INFO(from.transpose() << " to " << to.transpose());
+    Blank blank;
+    blank.outer.points = {{0, 0}, {100, 0}, {100, 60}, {0, 60}};
+    blank.outer.bulges.assign(4, 0.0);
+    BendLine line;
+    line.start = from;
+    line.end = to;
+    line.width = 2.0;
+    line.label = "UP 90° R2";
+    blank.bend_lines = {line};
+    const auto places = place_bend_labels(blank);
+    REQUIRE(places.size() == 1);
+    REQUIRE(places[0]);
+    const LabelPlace& place = *places[0];
+    const double angle = place.angle_deg * M_PI / 180.0;
+    const Vector2d u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+    const double half = 0.3 * place.height * 9;  // 9 characters, 0.6 of the height each
+    const Vector2d across = Vector2d(-(to - from).y(), (to - from).x()).normalized();
+    for (const Vector2d& corner : {Vector2d(place.at - half * u), Vector2d(place.at + half * u),
+                                   Vector2d(place.at - half * u + place.height * v),
+                                   Vector2d(place.at + half * u + place.height * v)}) {
+      INFO(corner.transpose());
+      CHECK(corner.x() >= 0.0);
+      CHECK(corner.x() <= 100.0);
+      CHECK(corner.y() >= 0.0);
+      CHECK(corner.y() <= 60.0);
+      CHECK(std::abs((corner - from).dot(across)) >= 1.0);  // off the bend zone
+    }
+  }
 }

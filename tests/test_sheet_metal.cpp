@@ -1043,6 +1043,27 @@ TEST_CASE("real sheet metal: bosses, vents and formed features do not hide the t
       CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(t).margin(1e-6));
       CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1.0);
       CHECK(report["bends"].size() == (t == 2.0 ? 1u : 3u));
+      // Every bend is drawn. One of the enclosure's is trimmed short over the middle 93 mm of
+      // its 111.5 by a cut-out: its line is drawn on the two tabs where it bends fully, the CAD
+      // edges of 8.493 and 10 mm that the tabs meet it along.
+      std::vector<double> pieces;
+      for (const nlohmann::json& bend : report["bends"]) {
+        REQUIRE(!bend["line"].is_null());
+        if (bend["pieces"].size() < 2) continue;
+        for (const nlohmann::json& piece : bend["pieces"]) {
+          pieces.push_back(std::hypot(piece[1][0].get<double>() - piece[0][0].get<double>(),
+                                      piece[1][1].get<double>() - piece[0][1].get<double>()));
+        }
+        CHECK(bend["length_mm"].get<double>() == Approx(18.493).margin(0.01));
+      }
+      std::sort(pieces.begin(), pieces.end());
+      REQUIRE(pieces.size() == (t == 2.0 ? 0u : 2u));
+      if (!pieces.empty()) {
+        CHECK(pieces[0] == Approx(8.493).margin(0.01));
+        CHECK(pieces[1] == Approx(10.0).margin(0.01));
+      }
+      // The enclosure's standoffs have bores: cut as the bores, they are no counterbores.
+      CHECK(report["countersinks"].empty());
       box[side] = report["blank"]["bbox_mm"];
       holes.insert(report["blank"]["inner_contours"].get<int>());
     }

@@ -53,12 +53,16 @@ struct Wall {
   double narrowest = INFINITY, widest = 0.0;
   double cone_angle_deg = 0.0;  // included angle of its first cone
   bool opens_on_a = false;      // its widest circle lies on side_a
+  bool protrudes = false;       // it stands out of the sheet: a standoff's or boss's bore
 };
 
 // Walks the faces of a hole's wall from the rim `wire` of `face` and measures it; nothing when
 // the wall is not a round hole on `axis` (its faces are not cylinders, cones and annuli on that
 // axis, or a curve of it is neither a circle about the axis nor a straight line).
+// `outward` is the face's outward normal and `thickness` the sheet's: a wall reaching beyond
+// either side protrudes.
 std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& face, const Axis& axis,
+                                 const gp_Dir& outward, double thickness,
                                  const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
                                  const TopTools_MapOfShape& sides,
                                  const TopTools_MapOfShape& side_a) {
@@ -101,6 +105,11 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
     }
     // A copy: reaching across grows `wall`, which may move its faces.
     const TopoDS_Face here = wall[i];
+    for (TopExp_Explorer ex(here, TopAbs_VERTEX); ex.More(); ex.Next()) {
+      const double depth =
+          gp_Vec(axis.location, BRep_Tool::Pnt(TopoDS::Vertex(ex.Current()))).Dot(gp_Vec(outward));
+      out.protrudes = out.protrudes || depth > kSame || depth < -thickness - kSame;
+    }
     for (TopExp_Explorer ex(here, TopAbs_EDGE); ex.More(); ex.Next()) {
       const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
       reach_across(edge, here);
@@ -222,7 +231,7 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
         face.Orientation() == TopAbs_REVERSED ? plane_normal.Reversed() : plane_normal;
     std::vector<TopoDS_Wire> old_rims, new_rims;
     const bool on_a = side_a.Contains(face);
-    int feet = 0;
+    int feet = 0, bores = 0;
     for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
       const TopoDS_Wire& rim = TopoDS::Wire(ex.Current());
       if (rim.IsSame(outer)) continue;
@@ -235,17 +244,23 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
       const auto hole = round_hole(rim, surface.Plane());
       if (!hole) continue;
       const auto& [axis, radius] = *hole;
-      const std::optional<Wall> wall = measure_wall(rim, face, axis, edge_faces, sides, side_a);
+      const std::optional<Wall> wall =
+          measure_wall(rim, face, axis, outward, analysis.thickness, edge_faces, sides, side_a);
       if (!wall) continue;
       const gp_Pnt c = axis.location;
       const gp_Dir d = axis.direction;
-      out.countersinks.push_back({.face = tags[i],
-                                  .centre = {c.X(), c.Y(), c.Z()},
-                                  .axis = {d.X(), d.Y(), d.Z()},
-                                  .cut_diameter = 2.0 * wall->narrowest,
-                                  .diameter = 2.0 * wall->widest,
-                                  .angle_deg = wall->cone_angle_deg,
-                                  .side = wall->opens_on_a ? "outer" : "inner"});
+      // A standoff's bore is cut, as the other side has it, but is no second operation.
+      if (wall->protrudes) {
+        ++bores;
+      } else {
+        out.countersinks.push_back({.face = tags[i],
+                                    .centre = {c.X(), c.Y(), c.Z()},
+                                    .axis = {d.X(), d.Y(), d.Z()},
+                                    .cut_diameter = 2.0 * wall->narrowest,
+                                    .diameter = 2.0 * wall->widest,
+                                    .angle_deg = wall->cone_angle_deg,
+                                    .side = wall->opens_on_a ? "outer" : "inner"});
+      }
       if (radius - wall->narrowest < kSame) continue;  // cut narrow on this side already
       // A hole runs clockwise seen from the face's outward side (material on its left).
       const TopoDS_Edge edge =
@@ -264,6 +279,13 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     }
     out.faces[i] = narrowed;
     out.changed = true;
+    if (bores > 0) {
+      out.warnings.push_back("face " + std::to_string(tags[i]) + " carries " +
+                             std::to_string(bores) +
+                             (bores == 1 ? " standoff or boss" : " standoffs or bosses") +
+                             " with a bore: the blank has " + (bores == 1 ? "its" : "their") +
+                             " bore as the hole, as the other side does");
+    }
     if (feet > 0) {
       out.warnings.push_back("face " + std::to_string(tags[i]) + " carries " +
                              std::to_string(feet) +

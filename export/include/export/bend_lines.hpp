@@ -36,6 +36,9 @@ struct DrawingContent {
   bool center_marks = false;  ///< a cross at the centre of each round hole
 };
 
+/// The segments to draw of a bend's centre line: its pieces, or start to end.
+std::vector<std::array<Eigen::Vector2d, 2>> drawn_pieces(const BendLine& line);
+
 /// True when `line` is where one of the blank's bends meets a flange (a tangent line).
 bool is_bend_tangent(const Blank& blank, const FaceLine& line);
 
@@ -59,7 +62,9 @@ std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank);
 /// `mesh` and adds it to the blank it lies in, the blanks' lines ordered left to right (then
 /// bottom to top) by their midpoints. The centre is the iso-line half-way across the bend's
 /// face in its chart (half its sweep about the axis; half a sharp bend's strip), cut from the
-/// flat triangles and fitted with a straight line; it spans the bend's developed extent.
+/// flat triangles and fitted with a straight line; it spans the bend's developed extent. Where
+/// notches open to the outline cut the bend zone so that the line's middle lies off the blank,
+/// the line is kept as its pieces on the blank (BendLine::pieces).
 /// A bend is `up` when its face is concave on the mesh's front, which is the side of the
 /// sheet a drawing of the blank shows (orient_blanks lays every sheet front up): the flanges
 /// then rise towards the viewer. Bends whose face has no triangles or no chart in `mesh` get

@@ -4,6 +4,7 @@
 // and circles within a chordal tolerance and checked for crossings.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ struct BendLine {
   std::vector<int> bends;
   std::vector<int> faces;  ///< their face tags
   Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();  ///< mm
+  /// Where a notch open to the outline cuts the bend zone, the pieces of start-end on the
+  /// blank, in order; empty when the whole line is (see drawn_pieces()).
+  std::vector<std::array<Eigen::Vector2d, 2>> pieces;
   double width = 0.0;  ///< the bend's developed width across the line, mm
   bool up = true;      ///< the flanges rise towards whoever looks at the drawing
   std::string label;   ///< e.g. "UP 90° R2.5" (UTF-8)

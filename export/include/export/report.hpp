@@ -53,7 +53,9 @@ struct ReportInfo {
 /// inner_contours, lines, arcs, circles, closed_corners, bend_count}, `blanks` (the same per
 /// blank), `bends` (one per bend in the blanks' order, then bends without a line: blank (its index
 /// in `blanks`), faces, shape, angle_deg, inner_radius_mm, direction "up"/"down", k_factor,
-/// allowance_mm, deduction_mm, length_mm, line [[x, y], [x, y]]; null where unknown),
+/// allowance_mm, deduction_mm, length_mm (of its pieces), line [[x, y], [x, y]], pieces
+/// [[[x, y], [x, y]], ...] (the line's parts on the blank: the line itself unless notches cut
+/// the bend zone); null where unknown),
 /// `countersinks` (one per countersink or counterbore: blank (index in `blanks`), centre_mm [x, y],
 /// null where it has no mark; face, kind "countersink"/"counterbore", cut_diameter_mm (the hole
 /// cut), diameter_mm (where it opens), angle_deg (null for a counterbore), side "outer"/"inner",

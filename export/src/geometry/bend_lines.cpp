@@ -126,6 +126,33 @@ bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const 
 
 // The pieces of a group of bends on one axis that touch each other (the faces of one bend
 // that a cut splits touch; two tabs bent on one line, either side of a gap, do not).
+// The parts of segment a-b inside the closed polygon, as parameters [s0, s1] along it, in order.
+std::vector<std::array<double, 2>> spans_inside(const Vector2d& a, const Vector2d& b,
+                                                const std::vector<Vector2d>& polygon) {
+  std::vector<double> cuts = {0.0, 1.0};
+  const Vector2d d = b - a;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2d p = polygon[i], q = polygon[(i + 1) % polygon.size()], e = q - p;
+    const double denominator = d.x() * e.y() - d.y() * e.x();
+    if (std::abs(denominator) < 1e-12) continue;
+    const Vector2d w = p - a;
+    const double s = (w.x() * e.y() - w.y() * e.x()) / denominator;
+    const double u = (w.x() * d.y() - w.y() * d.x()) / denominator;
+    if (s > 0.0 && s < 1.0 && u >= 0.0 && u <= 1.0) cuts.push_back(s);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<std::array<double, 2>> spans;
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    if (!inside(a + 0.5 * (cuts[i] + cuts[i + 1]) * d, polygon)) continue;
+    if (!spans.empty() && spans.back()[1] == cuts[i]) {
+      spans.back()[1] = cuts[i + 1];
+    } else {
+      spans.push_back({cuts[i], cuts[i + 1]});
+    }
+  }
+  return spans;
+}
+
 std::vector<std::vector<int>> connected_pieces(
     const std::vector<int>& group, const std::vector<SheetBend>& bends, const TriMesh& mesh,
     const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
@@ -233,14 +260,16 @@ std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
     for (const double shift : {0.0, -0.25, 0.25, -0.4, 0.4}) {
       const Vector2d on_line = middle + along * shift * length;
       for (const double side : {1.0, -1.0}) {
-        Vector2d at, u = parallel ? readable(along) : readable(across * side), v;
+        // The text's top lies a quarter turn counter-clockwise from its reading direction, as
+        // every drawing program sets it.
+        const Vector2d u = parallel ? readable(along) : readable(across * side);
+        const Vector2d v(-u.y(), u.x());
+        Vector2d at;
         if (parallel) {
           // The baseline clears the tangent line by 0.4 of the height on one side; on the
           // other, the top does.
-          v = across;
-          at = on_line + across * (side > 0.0 ? clear : -clear - height);
+          at = on_line + v * (side > 0.0 ? clear : -clear - height);
         } else {
-          v = Vector2d(-u.y(), u.x());
           at = on_line + across * side * (clear + half_width) - v * (0.5 * height);
         }
         if (fits(at, u, v, height))
@@ -374,15 +403,40 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
                                     [&](const auto& outline) { return inside(midpoint, outline); });
     if (blank != outlines.end()) {
       blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(line);
-    } else if (!split[g] && group.size() > 1) {
+      continue;
+    }
+    if (!split[g] && group.size() > 1) {
       const auto pieces = connected_pieces(group, bends, mesh, triangles_of_face);
-      if (pieces.size() < 2) continue;
-      for (const std::vector<int>& piece : pieces) {
-        groups.push_back(piece);
-        group_chart.push_back(chart);
-        split.push_back(1);
+      if (pieces.size() > 1) {
+        for (const std::vector<int>& piece : pieces) {
+          groups.push_back(piece);
+          group_chart.push_back(chart);
+          split.push_back(1);
+        }
+        continue;
       }
     }
+    // One face whose zone notches cut (a bend trimmed short over part of its length): the
+    // line's pieces on the blank that holds most of it.
+    size_t best = outlines.size();
+    double most = 0.0;
+    std::vector<std::array<double, 2>> spans;
+    for (size_t o = 0; o < outlines.size(); ++o) {
+      const auto own = spans_inside(line.start, line.end, outlines[o]);
+      double inside_length = 0.0;
+      for (const auto& [s0, s1] : own) inside_length += s1 - s0;
+      if (inside_length > most) {
+        most = inside_length;
+        best = o;
+        spans = own;
+      }
+    }
+    if (best == outlines.size() || most * (line.end - line.start).norm() < 1e-3) continue;
+    for (const auto& [s0, s1] : spans) {
+      line.pieces.push_back(
+          {line.start + s0 * (line.end - line.start), line.start + s1 * (line.end - line.start)});
+    }
+    blanks[best].bend_lines.push_back(line);
   }
   for (Blank& blank : blanks) {
     std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
@@ -392,6 +446,11 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
                 return a.y() < b.y();
               });
   }
+}
+
+std::vector<std::array<Vector2d, 2>> drawn_pieces(const BendLine& line) {
+  if (!line.pieces.empty()) return line.pieces;
+  return {{line.start, line.end}};
 }
 
 BendFigures bend_figures(const SheetBend& bend, double thickness) {

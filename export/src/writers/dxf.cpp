@@ -143,8 +143,10 @@ class DxfWriter {
       for (size_t i = 0; i < blank.bend_lines.size(); ++i) {
         const BendLine& bend = blank.bend_lines[i];
         if (centres) {
-          segment(bend.start, bend.end, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
-                  center_.c_str());
+          for (const auto& [from, to] : drawn_pieces(bend)) {
+            segment(from, to, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
+                    center_.c_str());
+          }
         }
         if (!content.bend_labels) continue;
         if (const auto& place = places[i]) {

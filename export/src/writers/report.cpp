@@ -71,6 +71,14 @@ json or_null(bool known, double value) { return known ? json(value) : json(nullp
 
 json bend_json(const SheetBend& bend, const BendLine* line, int blank, double thickness) {
   const BendFigures figures = bend_figures(bend, thickness);
+  double length = 0.0;
+  json pieces = json::array();
+  if (line != nullptr) {
+    for (const auto& [from, to] : drawn_pieces(*line)) {
+      length += (to - from).norm();
+      pieces.push_back({{from.x(), from.y()}, {to.x(), to.y()}});
+    }
+  }
   return {{"blank", line != nullptr ? json(blank) : json(nullptr)},
           {"faces", {bend.face}},
           {"shape", bend.shape},
@@ -81,11 +89,11 @@ json bend_json(const SheetBend& bend, const BendLine* line, int blank, double th
           {"allowance_mm", figures.allowance_mm},
           {"deduction_mm",
            or_null(figures.deduction_mm.has_value(), figures.deduction_mm.value_or(0.0))},
-          {"length_mm",
-           or_null(line != nullptr, line != nullptr ? (line->end - line->start).norm() : 0.0)},
+          {"length_mm", or_null(line != nullptr, length)},
           {"line", line == nullptr
                        ? json(nullptr)
-                       : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}}};
+                       : json{{line->start.x(), line->start.y()}, {line->end.x(), line->end.y()}}},
+          {"pieces", line == nullptr ? json(nullptr) : pieces}};
 }
 
 }  // namespace

@@ -200,7 +200,8 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       }
       for (const BendLine& bend :
            (g == 4 || g == 5) && centres ? b.bend_lines : std::vector<BendLine>{}) {
-        if (bend.up == (g == 4)) segment(bend.start, bend.end);
+        if (bend.up != (g == 4)) continue;
+        for (const auto& [from, to] : drawn_pieces(bend)) segment(from, to);
       }
       for (const Contour& hole :
            g == 6 && content.center_marks ? b.holes : std::vector<Contour>{}) {
