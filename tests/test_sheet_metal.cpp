@@ -997,28 +997,43 @@ TEST_CASE("real sheet metal: the openamr panels develop with their holes open, e
 }
 
 TEST_CASE(
-    "real sheet metal: one body of an assembly picked whole develops as a solid, K 0.5 the "
-    "mean of its sides",
+    "real sheet metal: each body of an assembly picked whole develops as a solid, K 0.5 the "
+    "mean of its sides, extruded holes too",
     "[sheet-metal][real]") {
   const auto dir = sheet_metal_dir();
   if (!dir) return;
   const fs::path part = *dir / "mightyzap_ir-mb05_assembly.step";
-  std::map<std::string, nlohmann::json> box;
-  for (const char* side : {"neutral", "inner", "outer"}) {
-    INFO(side);
-    const fs::path out = test::scratch_dir(std::string("mb05-") + side);
-    const nlohmann::json report =
-        flatten_report(part, out, std::string("--faces 0-103 --side ") + side);
-    CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(1.0).margin(1e-6));
-    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 0.01);
-    REQUIRE(report["bends"].size() == 5);
-    for (const nlohmann::json& bend : report["bends"]) CHECK(!bend["line"].is_null());
-    box[side] = report["blank"]["bbox_mm"];
-  }
-  for (int i = 0; i < 2; ++i) {
-    CHECK(
-        box["neutral"][i].get<double>() ==
-        Approx(0.5 * (box["inner"][i].get<double>() + box["outer"][i].get<double>())).margin(0.01));
+  // Body 1 carries four countersinks and four extruded holes, whose collars (tori and bores
+  // standing out of the sheet) once made the blank a crushed disc at 1707 % rms strain.
+  for (const char* faces : {"0-103", "104-299"}) {
+    INFO(faces);
+    const bool second = std::string(faces) == "104-299";
+    std::map<std::string, nlohmann::json> box;
+    for (const char* side : {"neutral", "inner", "outer"}) {
+      INFO(side);
+      const fs::path out = test::scratch_dir(std::string("mb05-") + side);
+      const nlohmann::json report =
+          flatten_report(part, out, std::string("--faces ") + faces + " --side " + side);
+      CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(1.0).margin(1e-6));
+      CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 0.01);
+      REQUIRE(report["bends"].size() == 5);
+      for (const nlohmann::json& bend : report["bends"]) CHECK(!bend["line"].is_null());
+      box[side] = report["blank"]["bbox_mm"];
+      if (!second) continue;
+      CHECK(report["countersinks"].size() == 4);
+      int extruded = 0;
+      for (const nlohmann::json& w : report["warnings"])
+        extruded += w.get<std::string>().find("extruded hole") != std::string::npos;
+      CHECK(extruded == 4);
+      // Every hole is round: the countersinks cut Ø3.2, the extruded holes at their bore Ø1.7.
+      CHECK(report["blank"]["inner_contours"] == 14);
+      CHECK(report["blank"]["circles"] == 14);
+    }
+    for (int i = 0; i < 2; ++i) {
+      CHECK(box["neutral"][i].get<double>() ==
+            Approx(0.5 * (box["inner"][i].get<double>() + box["outer"][i].get<double>()))
+                .margin(0.01));
+    }
   }
 }
 
@@ -1118,5 +1133,5 @@ TEST_CASE("real sheet metal: every part of docs/real_parts.md's vendor table giv
     CHECK(std::count_if(report["bends"].begin(), report["bends"].end(),
                         [](const nlohmann::json& b) { return !b["line"].is_null(); }) == drawn);
   }
-  CHECK(rows == 7);
+  CHECK(rows == 8);  // the seven parts, the assembly's two sheet-metal bodies apart
 }

@@ -210,8 +210,22 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   const double t = checked_thickness(at.name, number, analysis.thickness, at.options.thickness);
   ++at.thicknesses[std::round(t * 1e6) / 1e6];
   sheet.thickness = t;
-  const std::vector<TopoDS_Face> faces =
-      picked.empty() ? side_faces(analysis, at.options.side) : own;
+  std::vector<TopoDS_Face> faces = picked.empty() ? side_faces(analysis, at.options.side) : own;
+  std::vector<int> tags;
+  for (const TopoDS_Face& face : faces) tags.push_back(at.tag_of(face));
+  // A laser cuts a countersunk hole at its narrowest section; the cone is a second operation.
+  NarrowedHoles narrowed;
+  if (picked.empty()) {
+    narrowed = cut_holes_at_narrowest(solid, analysis, faces, tags);
+    // Extruded holes' collars are formed after cutting: they are no part of the blank.
+    for (size_t i = faces.size(); i-- > 0;) {
+      if (!contains(narrowed.collars, faces[i])) continue;
+      const auto at_i = static_cast<std::ptrdiff_t>(i);
+      faces.erase(faces.begin() + at_i);
+      narrowed.faces.erase(narrowed.faces.begin() + at_i);
+      tags.erase(tags.begin() + at_i);
+    }
+  }
   const Development development =
       develop_side(analysis, t, faces, at.options.side, at.options.k_factor, at.tag_of);
   report(development, sheet.warnings);
@@ -224,10 +238,6 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
     at.developed.insert(at.developed.end(), own.begin(), own.end());
     return;
   }
-  std::vector<int> tags;
-  for (const TopoDS_Face& face : faces) tags.push_back(at.tag_of(face));
-  // A laser cuts a countersunk hole at its narrowest section; the cone is a second operation.
-  const NarrowedHoles narrowed = cut_holes_at_narrowest(solid, analysis, faces, tags);
   sheet.countersinks.insert(sheet.countersinks.end(), narrowed.countersinks.begin(),
                             narrowed.countersinks.end());
   sheet.warnings.insert(sheet.warnings.end(), narrowed.warnings.begin(), narrowed.warnings.end());
@@ -239,7 +249,7 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   open_creases(part, development.strips, t);
   // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
   // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
-  if (!faces.empty() && !analysis.side_a.empty() && faces.front().IsSame(analysis.side_a.front())) {
+  if (!faces.empty() && contains(analysis.side_a, faces.front())) {
     part.F.col(1).swap(part.F.col(2));
   }
   part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());

@@ -17,6 +17,7 @@
 #include <TopoDS_Iterator.hxx>
 #include <TopoDS_Wire.hxx>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 namespace blankflat::cad_detail {
@@ -48,37 +49,65 @@ std::optional<double> circle_radius(const TopoDS_Edge& edge, const Axis& axis) {
   return circle.Radius();
 }
 
+// Whether `edge` lies in a plane through `axis`: a line or circle along which a face of
+// revolution about it is split (a cylinder's seam, a torus's meridian).
+bool meridian(const TopoDS_Edge& edge, const Axis& axis) {
+  const BRepAdaptor_Curve curve(edge);
+  if (curve.GetType() == GeomAbs_Line) return true;
+  if (curve.GetType() != GeomAbs_Circle) return false;
+  const gp_Circ circle = curve.Circle();
+  const gp_Dir normal = circle.Axis().Direction();
+  return std::abs(normal.Dot(axis.direction)) < 1e-9 &&
+         std::abs(gp_Vec(circle.Location(), axis.location).Dot(gp_Vec(normal))) < kSame;
+}
+
 // What the wall of one hole is: its circles' radii and its cone, if any.
 struct Wall {
   double narrowest = INFINITY, widest = 0.0;
   double cone_angle_deg = 0.0;  // included angle of its first cone
   bool opens_on_a = false;      // its widest circle lies on side_a
   bool protrudes = false;       // it stands out of the sheet: a standoff's or boss's bore
+  bool rounded = false;         // a torus in it: the rounded foot of a formed collar
+  /// Faces of the face's own side that the wall runs through: a formed collar (an extruded
+  /// hole), which the side meshes no more.
+  std::vector<TopoDS_Face> collar;
 };
 
 // Walks the faces of a hole's wall from the rim `wire` of `face` and measures it; nothing when
-// the wall is not a round hole on `axis` (its faces are not cylinders, cones and annuli on that
-// axis, or a curve of it is neither a circle about the axis nor a straight line).
-// `outward` is the face's outward normal and `thickness` the sheet's: a wall reaching beyond
-// either side protrudes.
+// the wall is not a round hole on `axis` (its faces are not cylinders, cones, tori and annuli
+// on that axis, or a curve of it is neither a circle about the axis nor a straight line). The
+// wall runs through faces that are no side, and through the formed features (`features`) of
+// either side, but a wall that meets another plain face of the face's own side is no hole
+// (an emboss's top). `outward` is the face's outward normal and `thickness` the sheet's: a
+// wall reaching beyond either side protrudes.
 std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& face, const Axis& axis,
                                  const gp_Dir& outward, double thickness,
                                  const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
                                  const TopTools_MapOfShape& sides,
-                                 const TopTools_MapOfShape& side_a) {
+                                 const TopTools_MapOfShape& side_a,
+                                 const TopTools_MapOfShape& features) {
   std::vector<TopoDS_Face> wall;
   TopTools_MapOfShape seen;
+  const bool on_a = side_a.Contains(face);
+  bool closed = false;  // it met another plain face of the face's own side
+  Wall out;
   const auto reach_across = [&](const TopoDS_Shape& edge, const TopoDS_Shape& from) {
     const int e = edge_faces.FindIndex(edge);
     if (e == 0) return;
     for (const TopoDS_Shape& other : edge_faces.FindFromIndex(e)) {
-      if (other.IsSame(from) || sides.Contains(other) || !seen.Add(other)) continue;
+      if (other.IsSame(from) || other.IsSame(face)) continue;
+      if (sides.Contains(other) && !features.Contains(other)) {
+        closed = closed || side_a.Contains(other) == on_a;
+        continue;
+      }
+      if (!seen.Add(other)) continue;
       wall.push_back(TopoDS::Face(other));
+      if (sides.Contains(other) && side_a.Contains(other) == on_a)
+        out.collar.push_back(TopoDS::Face(other));
     }
   };
   for (TopExp_Explorer ex(wire, TopAbs_EDGE); ex.More(); ex.Next())
     reach_across(ex.Current(), face);
-  Wall out;
   TopoDS_Edge widest;
   for (size_t i = 0; i < wall.size(); ++i) {
     if (static_cast<int>(wall.size()) > kMostWallFaces) return std::nullopt;
@@ -100,6 +129,12 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
       case GeomAbs_Plane:  // a counterbore's floor
         if (!axis.along(surface.Plane().Axis().Direction())) return std::nullopt;
         break;
+      case GeomAbs_Torus: {  // an extruded hole's rounded foot
+        const gp_Ax1 a = surface.Torus().Axis();
+        if (!axis.along(a.Direction()) || !axis.contains(a.Location())) return std::nullopt;
+        out.rounded = true;
+        break;
+      }
       default:
         return std::nullopt;
     }
@@ -116,7 +151,7 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
       if (BRep_Tool::Degenerated(edge) || BRep_Tool::IsClosed(edge, here)) continue;
       const std::optional<double> r = circle_radius(edge, axis);
       if (!r) {
-        if (BRepAdaptor_Curve(edge).GetType() == GeomAbs_Line) continue;  // splits a face
+        if (meridian(edge, axis)) continue;  // splits a face of revolution
         return std::nullopt;
       }
       out.narrowest = std::min(out.narrowest, *r);
@@ -126,7 +161,7 @@ std::optional<Wall> measure_wall(const TopoDS_Wire& wire, const TopoDS_Face& fac
       }
     }
   }
-  if (wall.empty() || out.widest - out.narrowest < kSame) return std::nullopt;
+  if (closed || wall.empty() || out.widest - out.narrowest < kSame) return std::nullopt;
   for (const TopoDS_Shape& f : edge_faces.FindFromKey(widest))
     out.opens_on_a = out.opens_on_a || side_a.Contains(f);
   return out;
@@ -215,9 +250,10 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
   out.faces = faces;
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndUniqueAncestors(solid, TopAbs_EDGE, TopAbs_FACE, edge_faces);
-  TopTools_MapOfShape sides, side_a, side_b;
+  TopTools_MapOfShape sides, side_a, side_b, features;
   for (const TopoDS_Face& f : analysis.side_a) sides.Add(f), side_a.Add(f);
   for (const TopoDS_Face& f : analysis.side_b) sides.Add(f), side_b.Add(f);
+  for (const TopoDS_Face& f : analysis.features) features.Add(f);
   for (size_t i = 0; i < faces.size(); ++i) {
     const TopoDS_Face& face = faces[i];
     const BRepAdaptor_Surface surface(face, false);
@@ -232,6 +268,7 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     std::vector<TopoDS_Wire> old_rims, new_rims;
     const bool on_a = side_a.Contains(face);
     int feet = 0, bores = 0;
+    std::vector<double> extruded;  // the bores of the extruded holes, mm
     for (TopExp_Explorer ex(face, TopAbs_WIRE); ex.More(); ex.Next()) {
       const TopoDS_Wire& rim = TopoDS::Wire(ex.Current());
       if (rim.IsSame(outer)) continue;
@@ -244,13 +281,19 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
       const auto hole = round_hole(rim, surface.Plane());
       if (!hole) continue;
       const auto& [axis, radius] = *hole;
-      const std::optional<Wall> wall =
-          measure_wall(rim, face, axis, outward, analysis.thickness, edge_faces, sides, side_a);
+      const std::optional<Wall> wall = measure_wall(rim, face, axis, outward, analysis.thickness,
+                                                    edge_faces, sides, side_a, features);
       if (!wall) continue;
       const gp_Pnt c = axis.location;
       const gp_Dir d = axis.direction;
-      // A standoff's bore is cut, as the other side has it, but is no second operation.
-      if (wall->protrudes) {
+      // An extruded hole's collar (standing out of the sheet on a rounded foot) is formed after
+      // cutting: the side meshes it no more, and the hole is cut at the collar's bore, the
+      // least a pilot hole can be. A standoff's bore is cut as the other side has it. Neither
+      // is a second operation of the cutter's.
+      if (!wall->collar.empty() || (wall->protrudes && wall->rounded)) {
+        out.collars.insert(out.collars.end(), wall->collar.begin(), wall->collar.end());
+        extruded.push_back(2.0 * wall->narrowest);
+      } else if (wall->protrudes) {
         ++bores;
       } else {
         out.countersinks.push_back({.face = tags[i],
@@ -279,6 +322,15 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     }
     out.faces[i] = narrowed;
     out.changed = true;
+    if (!extruded.empty()) {
+      char diameters[64];
+      std::snprintf(diameters, sizeof diameters, "%.4g", extruded.front());
+      out.warnings.push_back(
+          "face " + std::to_string(tags[i]) + " carries " + std::to_string(extruded.size()) +
+          (extruded.size() == 1 ? " extruded hole" : " extruded holes") +
+          " (a collar formed after cutting): cut at the collar's bore, Ø" + diameters +
+          " mm, the least its pilot hole can be; size the pilot hole for the forming tool");
+    }
     if (bores > 0) {
       out.warnings.push_back("face " + std::to_string(tags[i]) + " carries " +
                              std::to_string(bores) +

@@ -22,6 +22,8 @@ struct NarrowedHoles {
   bool changed = false;  ///< some face was replaced: the faces need meshing again
   /// One per hole, on whichever side it opens; `face` is tags[i] of the face it is in.
   std::vector<Countersink> countersinks;
+  /// Faces of `faces` that are formed collars of extruded holes: not to be meshed.
+  std::vector<TopoDS_Face> collars;
   std::vector<std::string> warnings;  ///< holes that could not be cut narrow, and why
 };
 
@@ -31,7 +33,10 @@ struct NarrowedHoles {
 /// circle is what a laser cuts, the rest (a countersink's cone, a counterbore's step) a second
 /// operation. An inner wire of a plane face whose wall never reaches the other side (the foot
 /// of a boss or standoff standing on the face) has no section through the sheet at all: it is
-/// dropped, so the blank is whole there, with a warning. Other holes stay as they are.
+/// dropped, so the blank is whole there, with a warning. A round hole whose wall runs through
+/// formed features of the face's own side (tori, cylinders on the axis: the collar of an
+/// extruded hole) is cut at its narrowest section, the collar's bore, and those faces are
+/// `collars`, with a warning. Other holes stay as they are.
 /// `analysis` is analyse_sheet_solid(solid).
 NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid& analysis,
                                      const std::vector<TopoDS_Face>& faces,
