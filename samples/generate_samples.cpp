@@ -498,6 +498,32 @@ int main(int argc, char** argv) {
         {"k_table", kTable}};
   }
 
+  // 9d. A flange (t 2, inner radius 4, 90 degrees, flanges 40/35, 40 wide) whose second flange
+  //     and the bend beyond 30 degrees are cut away over the middle 20 mm of its width, by a
+  //     plane through the bend's axis: the bend is one face, bent fully only at the two 10 mm
+  //     tabs. Its centre line is drawn on them, two pieces of 10 mm. Flat at K 0.5 (neutral
+  //     radius 5): the whole 40 x (40 + 5 pi / 2 + 35) less 20 x (5 pi / 3 + 35).
+  {
+    const double t = 2, r = 4, w = 40, q = M_PI / 2, cut = M_PI / 6;
+    const std::vector<Piece> pieces = {{40}, {0, q, r}, {35}};
+    const TopoDS_Shape strip =
+        BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    // A box on the far side of the plane through the axis (x 40, z 5) at 30 degrees.
+    const gp_Dir depth(std::cos(cut), 0, std::sin(cut)), up(-std::sin(cut), 0, std::cos(cut));
+    const gp_Pnt corner = gp_Pnt(40, 10, r + 0.5 * t).Translated(gp_Vec(up) * -100);
+    const TopoDS_Shape notch = BRepPrimAPI_MakeBox(gp_Ax2(corner, up, depth), 100, 20, 200).Shape();
+    write_step(BRepAlgoAPI_Cut(strip, notch).Shape(), out / "strip_notched_bend.step");
+    const double neutral = r + 0.5 * t;
+    expected["strip_notched_bend.step"] = {
+        {"what",
+         "90 degree flange, t 2, inner radius 4, flanges 40/35, 40 wide, its second flange and "
+         "the bend beyond 30 degrees cut away over the middle 20 mm"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"bend_pieces", {10.0, 10.0}},
+        {"neutral_area_k0.5", w * (40 + q * neutral + 35) - 20 * ((q - cut) * neutral + 35)}};
+  }
+
   // 9c. A flange (t 2, inner radius 2, 90 degrees, flanges 40/30, 30 wide) with a solid boss,
   //     radius 4 and 8 high, standing on the inside of its first flange, as a welded or
   //     pressed-in standoff does: its wall meets that side at a concave foot. No hole goes

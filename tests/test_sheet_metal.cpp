@@ -1135,3 +1135,34 @@ TEST_CASE("real sheet metal: every part of docs/real_parts.md's vendor table giv
   }
   CHECK(rows == 8);  // the seven parts, the assembly's two sheet-metal bodies apart
 }
+
+TEST_CASE("sample: a bend cut short over the middle of its width is drawn on its two tabs",
+          "[sheet-metal][bends]") {
+  // The bend's centre line once had its middle off the blank, and was dropped with a warning.
+  const nlohmann::json& e = expected().at("strip_notched_bend.step");
+  const fs::path part = test::samples_dir() / "strip_notched_bend.step";
+  for (const char* side : {"neutral", "inner", "outer"}) {
+    INFO(side);
+    const fs::path out = test::scratch_dir(std::string("notched-") + side);
+    const nlohmann::json report = flatten_report(part, out, std::string("--side ") + side);
+    REQUIRE(report["bends"].size() == 1);
+    const nlohmann::json& bend = report["bends"][0];
+    REQUIRE(bend["pieces"].size() == 2);
+    for (size_t i = 0; i < 2; ++i) {
+      const nlohmann::json& piece = bend["pieces"][i];
+      CHECK(std::hypot(piece[1][0].get<double>() - piece[0][0].get<double>(),
+                       piece[1][1].get<double>() - piece[0][1].get<double>()) ==
+            Approx(e.at("bend_pieces")[i].get<double>()).margin(kLength));
+    }
+    CHECK(bend["length_mm"].get<double>() == Approx(20.0).margin(kLength));
+    CHECK(report["warnings"].empty());
+    if (std::string(side) == "neutral") {
+      CHECK(report["blank"]["area_mm2"].get<double>() ==
+            Approx(e.at("neutral_area_k0.5").get<double>()).epsilon(1e-6));
+    }
+    // The DXF draws both pieces on the bend's layer.
+    CHECK(count_on(test::read_dxf(out / "strip_notched_bend.dxf"), "LINE", "BEND_UP") +
+              count_on(test::read_dxf(out / "strip_notched_bend.dxf"), "LINE", "BEND_DOWN") ==
+          2);
+  }
+}
