@@ -829,6 +829,12 @@ TEST_CASE("bad input: a STEP whose solid-angle unit is malformed, as some writer
     CHECK(sheet.solids == 1);
     CHECK(sheet.thickness == Approx(2.0).margin(1e-9));
   }
+  // The blank of the file so written is the generated bracket's own: its analytic flat length
+  // at K 0.5 (samples/expected.json).
+  std::ifstream truth(test::samples_dir() / "expected.json");
+  const double length = nlohmann::json::parse(truth)["bracket_z.step"]["flat_length"]["k0.5"];
+  const nlohmann::json report = expect_cli_blank(dir / "part.step", dir / "out");
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(length).margin(1e-3));
   std::string edited = text;
   const std::string metre = "SI_UNIT(.MILLI.,.METRE.)";
   REQUIRE(edited.find(metre) != std::string::npos);
