@@ -562,11 +562,13 @@ std::array<Eigen::Vector2d, 4> text_corners(const nlohmann::json& text) {
   return {at - half, at + half, at + half + h * v, at - half + h * v};
 }
 
-// Two convex quadrilaterals overlap unless one of their edges' normals separates them.
+// Two convex quadrilaterals (or a segment written as a, b, b, a) overlap unless one of their
+// edges' normals separates them.
 bool overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
   for (const auto* box : {&a, &b}) {
     for (size_t i = 0; i < 4; ++i) {
       const Eigen::Vector2d edge = (*box)[(i + 1) % 4] - (*box)[i];
+      if (edge.squaredNorm() == 0.0) continue;
       const Eigen::Vector2d normal(-edge.y(), edge.x());
       double lo_a = INFINITY, hi_a = -INFINITY, lo_b = INFINITY, hi_b = -INFINITY;
       for (const Eigen::Vector2d& p : a) {
@@ -655,11 +657,18 @@ TEST_CASE("bend labels: radii to the micrometre, readable sizes, every bend, col
       CHECK(e["colour"] == dxf["layer_colours"][up ? "BEND_UP" : "BEND_DOWN"]);
     }
     CHECK(labels.size() == report["bends"].size());
-    // No label covers another, whatever the number of bends.
+    // No label covers another, or any bend line, whatever the number of bends.
     for (size_t i = 0; i < labels.size(); ++i) {
       for (size_t j = i + 1; j < labels.size(); ++j) {
         INFO(labels[i].dump() << "\n" << labels[j].dump());
         CHECK_FALSE(overlap(text_corners(labels[i]), text_corners(labels[j])));
+      }
+      for (const auto& e : dxf["entities"]) {
+        if (e["type"] != "LINE" || (e["layer"] != "BEND_UP" && e["layer"] != "BEND_DOWN")) continue;
+        const Eigen::Vector2d a(e["start"][0].get<double>(), e["start"][1].get<double>());
+        const Eigen::Vector2d b(e["end"][0].get<double>(), e["end"][1].get<double>());
+        INFO(labels[i].dump() << "\n" << e.dump());
+        CHECK_FALSE(overlap(text_corners(labels[i]), {a, b, b, a}));
       }
     }
     if (part.stem().string().find("mightyzap") != std::string::npos) {

@@ -54,8 +54,8 @@ struct LabelPlace {
 /// but at least 2.5 mm, along the line or else across it, at its middle or nearer an end, on
 /// either side; below 2.5 mm (down to 0.5 mm) only where neither fits. None when even that does
 /// not fit.
-/// One for each of blank.bend_lines, in order, each clear of the contours and of the labels
-/// before it.
+/// One for each of blank.bend_lines, in order, each clear of the contours, of every bend line
+/// and of the labels before it.
 std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank);
 
 /// Finds the centre line of every bend of `bends` in the flat pattern `uv` (#V x 2, mm) of

@@ -205,6 +205,11 @@ struct LabelBox {
 std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
                                       const std::vector<std::vector<Vector2d>>& sheet,
                                       std::vector<LabelBox>& taken) {
+  // The blank's bend lines, which no label may cover either.
+  std::vector<std::array<Vector2d, 2>> lines;
+  for (const BendLine& other : blank.bend_lines) {
+    for (const auto& piece : drawn_pieces(other)) lines.push_back(piece);
+  }
   // UTF-8 characters: every byte but continuation bytes starts one.
   const auto characters =
       static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
@@ -243,6 +248,13 @@ std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
     for (const std::vector<Vector2d>& contour : sheet) {
       for (const Vector2d& p : contour) {
         if (box.covers(p)) return false;
+      }
+    }
+    // Points a quarter of the height apart: no line crosses the box between two of them.
+    for (const auto& [from, to] : lines) {
+      const int steps = 1 + static_cast<int>((to - from).norm() / (0.25 * height));
+      for (int k = 0; k <= steps; ++k) {
+        if (box.covers(from + (to - from) * (static_cast<double>(k) / steps))) return false;
       }
     }
     taken.push_back(box);
