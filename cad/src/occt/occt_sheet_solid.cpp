@@ -270,6 +270,7 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     const double t = thickness_of_most_area(all);
     out.thickness = t;
     out.features.clear();
+    std::fill(off.begin(), off.end(), 0);
     on_thickness = sampled = 0.0;
     const auto find_features = [&](const std::vector<SideSample>& samples,
                                    const std::vector<TopoDS_Face>& side) {
@@ -292,12 +293,14 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     return true;
   };
 
-  if (!group(off)) {
-    out.note = "a single smooth skin, no two opposite sides";
-    return out;
-  }
-  if (!measure()) {
-    out.note = "its sides could not be sampled";
+  // The sides grouped without the faces `walls` marks, and measured; why not, when they cannot.
+  const auto sides_without = [&](const std::vector<char>& walls) -> std::optional<std::string> {
+    if (!group(walls)) return "a single smooth skin, no two opposite sides";
+    if (!measure()) return "its sides could not be sampled";
+    return std::nullopt;
+  };
+  if (const auto why = sides_without(std::vector<char>(n, 0))) {
+    out.note = *why;
     return out;
   }
   // Walls that joined a side only at a concave foot (bosses, standoffs, the edge faces of an
@@ -312,13 +315,8 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     return j.concave && side_of[j.i1] >= 0 && wall[j.i1] != wall[j.i2];
   });
   if (walls_joined) {
-    if (!group(wall)) {
-      out.note = "a single smooth skin, no two opposite sides";
-      return out;
-    }
-    std::fill(off.begin(), off.end(), 0);
-    if (!measure()) {
-      out.note = "its sides could not be sampled";
+    if (const auto why = sides_without(wall)) {
+      out.note = *why;
       return out;
     }
   }

@@ -202,14 +202,11 @@ struct LabelBox {
   }
 };
 
+// `lines` are the blank's bend lines drawn, which no label may cover either.
 std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
                                       const std::vector<std::vector<Vector2d>>& sheet,
+                                      const std::vector<std::array<Vector2d, 2>>& lines,
                                       std::vector<LabelBox>& taken) {
-  // The blank's bend lines, which no label may cover either.
-  std::vector<std::array<Vector2d, 2>> lines;
-  for (const BendLine& other : blank.bend_lines) {
-    for (const auto& piece : drawn_pieces(other)) lines.push_back(piece);
-  }
   // UTF-8 characters: every byte but continuation bytes starts one.
   const auto characters =
       static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
@@ -308,10 +305,14 @@ std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
 std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank) {
   std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
   for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
+  std::vector<std::array<Vector2d, 2>> lines;
+  for (const BendLine& line : blank.bend_lines) {
+    for (const auto& piece : drawn_pieces(line)) lines.push_back(piece);
+  }
   std::vector<LabelBox> taken;
   std::vector<std::optional<LabelPlace>> places;
   for (const BendLine& line : blank.bend_lines)
-    places.push_back(place_label(blank, line, sheet, taken));
+    places.push_back(place_label(blank, line, sheet, lines, taken));
   return places;
 }
 
