@@ -119,6 +119,7 @@ struct RawPartOptions {
   std::string dxf_version = "R2000";
   std::string orient = "min-rect";
   std::string side = "neutral";
+  std::string forms = "stretch";
   std::string k_factor;
   std::string k_factor_table;
   std::vector<double> rolling_direction;
@@ -152,6 +153,11 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "CSV file of rows r_over_t,K: each bend's K, linear between rows");
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
       ->check(CLI::IsMember({"neutral", "inner", "outer"}));
+  add("--forms", raw.forms,
+      "formed features standing inside one flat face (embosses, beads): stretch them flat into "
+      "their foot, or outline them (left out of the blank, formed after cutting); either way "
+      "their foot is drawn on layer FORMS")
+      ->check(CLI::IsMember({"stretch", "outline"}));
   add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles")
       ->check(kPositive);
   add("--max-strain", o.max_strain_percent,
@@ -289,6 +295,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
   o.cad.side = raw.side == "inner"   ? SolidSide::inner
                : raw.side == "outer" ? SolidSide::outer
                                      : SolidSide::neutral;
+  o.cad.forms = raw.forms == "outline" ? FormHandling::outline : FormHandling::stretch;
   o.sheet.holes = raw.holes == "keep"   ? HoleHandling::keep
                   : raw.holes == "fill" ? HoleHandling::fill
                                         : HoleHandling::automatic;
@@ -378,7 +385,8 @@ json resolved_options(const app::PartOptions& o) {
               {"value", cad.k_factor.value},
               {"table", cad.k_factor.table}}},
             {"thickness", cad.thickness},
-            {"side", code(cad.side)}}},
+            {"side", code(cad.side)},
+            {"forms", code(cad.forms)}}},
           {"clean",
            {{"weld_tolerance", o.clean.weld_tolerance},
             {"degenerate_height", o.clean.degenerate_height},

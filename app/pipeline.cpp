@@ -13,6 +13,7 @@
 #include "export/bend_lines.hpp"
 #include "export/countersinks.hpp"
 #include "export/flat_mesh.hpp"
+#include "export/forms.hpp"
 #include "export/html.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
@@ -31,6 +32,7 @@ struct LoadedPart {
   double thickness = 0.0;  ///< 0: a surface given none
   std::vector<SheetBend> bends;
   std::vector<Countersink> countersinks;
+  std::vector<FormFeature> forms;
   std::vector<std::array<int, 2>> sewn_edges;  ///< CadSheet::sewn_edges
   int solids = 0;  ///< sheet-metal solids developed (their thickness is measured or confirmed)
   int folded_points = 0;  ///< where the tessellation folded over itself (CadSheet::folded_points)
@@ -75,6 +77,7 @@ LoadedPart load_part(const fs::path& input, const PartOptions& options) {
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
   part.countersinks = std::move(sheet.countersinks);
+  part.forms = std::move(sheet.forms);
   part.sewn_edges = std::move(sheet.sewn_edges);
   part.solids = sheet.solids;
   part.read_seconds = sheet.read_seconds;
@@ -120,6 +123,7 @@ json settings_json(const PartOptions& options, const LoadedPart& part, HoleHandl
           {"side", side == SolidSide::inner   ? "inner"
                    : side == SolidSide::outer ? "outer"
                                               : "neutral"},
+          {"forms", options.cad.forms == FormHandling::outline ? "outline" : "stretch"},
           {"thickness_source", thickness},
           {"holes", holes == HoleHandling::keep ? "kept" : "filled"},
           {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
@@ -318,16 +322,20 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     tell("writing the blank");
     flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
     blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
+    if (sheet_report.holes_filled > 0)
+      check_credible(measure_distortion(flat.mesh, flat.result.uv), loaded, options);
   };
   try {
     develop();
   } catch (const Error& e) {
-    // A filler that bulges past its hole's rim can cross the blank's own contours; the open
+    // Filler on a coarse mesh can bulge past its hole's rim and cross the blank's own contours,
+    // or fold so that the layout starts again from a circle and comes out crushed; the open
     // holes need no filler, and their blank is as right.
-    if (e.code() != ErrorCode::folded || sheet_report.holes_filled == 0) throw;
+    const bool filler_failed = e.code() == ErrorCode::folded || e.code() == ErrorCode::not_credible;
+    if (!filler_failed || sheet_report.holes_filled == 0) throw;
     loaded.warnings.push_back(
-        "the filler of a hole crossed the blank's contours, so the part was developed with its "
-        "holes open (as --holes keep)");
+        "the filler of a hole crossed the blank's contours or strained it beyond --max-strain, so "
+        "the part was developed with its holes open (as --holes keep)");
     sheet_options.holes = HoleHandling::keep;
     develop();
   }
@@ -344,6 +352,14 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
         countersink.angle_deg > 0 ? "countersink" : "counterbore", countersink.face,
         countersink.cut_diameter));
   }
+  for (const int f :
+       locate_forms(blanks, flat.mesh, flat.result.uv, loaded.forms, options.contours.tolerance)) {
+    const FormFeature& form = loaded.forms[static_cast<size_t>(f)];
+    loaded.warnings.push_back(fmt::format(
+        "the formed feature on face {} near ({:.1f}, {:.1f}, {:.1f}) mm has no mark in the blank: "
+        "its foot was not found there; mark it by hand",
+        form.base, form.centre.x(), form.centre.y(), form.centre.z()));
+  }
   flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   check_credible(flat.result.distortion, loaded, options);
   ReportInfo info{.input = input.string(),
@@ -351,6 +367,7 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
                   .tolerance = options.contours.tolerance,
                   .bends = loaded.bends,
                   .countersinks = loaded.countersinks,
+                  .forms = loaded.forms,
                   .thickness = loaded.thickness,
                   .density = options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);

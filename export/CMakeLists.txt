@@ -7,6 +7,7 @@ blankflat_library(export
   src/geometry/bend_lines.cpp
   src/geometry/bend_corners.cpp
   src/geometry/countersinks.cpp
+  src/geometry/forms.cpp
   src/geometry/orient.cpp
   src/writers/layers.cpp
   src/writers/dxf.cpp

@@ -1053,20 +1053,32 @@ TEST_CASE("a batch rerun giving any option's default is skipped, another value r
   }
   // Another value of each: it changes the part, so the part is redone. Limits on the work do
   // not change a finished part: any value keeps it up to date.
-  const std::map<std::string, std::string> other = {
-      {"--deflection", "0.004"},     {"--angular-deflection", "0.09"},
-      {"--max-edge", "-1"},          {"--sewing-tolerance", "0.02"},
-      {"--thickness", "2"},          {"--k-factor", "0.44"},
-      {"--side", "inner"},           {"--max-triangles", "2999999"},
-      {"--max-strain", "24"},        {"--holes", "keep"},
-      {"--gap-tolerance", "0.02"},   {"--method", "paper"},
-      {"--poisson", "0.25"},         {"--youngs-modulus", "200000"},
-      {"--relaxation", "0.9"},       {"--displacement-tolerance", "1e-7"},
-      {"--force-tolerance", "1e-6"}, {"--max-iterations", "99"},
-      {"--tolerance", "0.02"},       {"--dxf-version", "R12"},
-      {"--orient", "keep"},          {"--gap", "5"},
-      {"--bend-lines", "both"},      {"--layers", "inventor"},
-      {"--density", "7850"}};
+  const std::map<std::string, std::string> other = {{"--deflection", "0.004"},
+                                                    {"--angular-deflection", "0.09"},
+                                                    {"--max-edge", "-1"},
+                                                    {"--sewing-tolerance", "0.02"},
+                                                    {"--thickness", "2"},
+                                                    {"--k-factor", "0.44"},
+                                                    {"--side", "inner"},
+                                                    {"--forms", "outline"},
+                                                    {"--max-triangles", "2999999"},
+                                                    {"--max-strain", "24"},
+                                                    {"--holes", "keep"},
+                                                    {"--gap-tolerance", "0.02"},
+                                                    {"--method", "paper"},
+                                                    {"--poisson", "0.25"},
+                                                    {"--youngs-modulus", "200000"},
+                                                    {"--relaxation", "0.9"},
+                                                    {"--displacement-tolerance", "1e-7"},
+                                                    {"--force-tolerance", "1e-6"},
+                                                    {"--max-iterations", "99"},
+                                                    {"--tolerance", "0.02"},
+                                                    {"--dxf-version", "R12"},
+                                                    {"--orient", "keep"},
+                                                    {"--gap", "5"},
+                                                    {"--bend-lines", "both"},
+                                                    {"--layers", "inventor"},
+                                                    {"--density", "7850"}};
   const std::map<std::string, std::string> limits = {{"--read-timeout", "300"}};
   CHECK(defaults.size() == other.size() + limits.size());
   for (const auto& [option, value] : defaults) {

@@ -113,6 +113,7 @@ std::string encode(const CadSheet& sheet) {
     out.put(chart.cos_half_angle);
     out.put(chart.slant_offset);
     out.put(chart.factor);
+    out.put(chart.stiffness);
   }
   out.put(sheet.thickness);
   out.put(sheet.bends.size());
@@ -132,6 +133,18 @@ std::string encode(const CadSheet& sheet) {
     out.put(c.diameter);
     out.put(c.angle_deg);
     out.put(c.side);
+  }
+  out.put(sheet.forms.size());
+  for (const FormFeature& form : sheet.forms) {
+    out.put(form.base);
+    out.put(form.faces.size());
+    for (const int face : form.faces) out.put(face);
+    out.put(form.foot_edges.size());
+    for (const int edge : form.foot_edges) out.put(edge);
+    out.put_matrix(form.centre);
+    out.put(form.height);
+    out.put(static_cast<char>(form.up));
+    out.put(static_cast<char>(form.meshed));
   }
   out.put(sheet.sewn_edges.size());
   for (const std::array<int, 2>& pair : sheet.sewn_edges) out.put(pair);
@@ -176,6 +189,7 @@ CadSheet decode(std::string_view bytes) {
     chart.cos_half_angle = in.get<double>();
     chart.slant_offset = in.get<double>();
     chart.factor = in.get<double>();
+    chart.stiffness = in.get<double>();
   }
   sheet.thickness = in.get<double>();
   sheet.bends.resize(in.get<size_t>());
@@ -195,6 +209,18 @@ CadSheet decode(std::string_view bytes) {
     c.diameter = in.get<double>();
     c.angle_deg = in.get<double>();
     c.side = in.get_string();
+  }
+  sheet.forms.resize(in.get<size_t>());
+  for (FormFeature& form : sheet.forms) {
+    form.base = in.get<int>();
+    form.faces.resize(in.get<size_t>());
+    for (int& face : form.faces) face = in.get<int>();
+    form.foot_edges.resize(in.get<size_t>());
+    for (int& edge : form.foot_edges) edge = in.get<int>();
+    in.get_matrix(form.centre);
+    form.height = in.get<double>();
+    form.up = in.get<char>() != 0;
+    form.meshed = in.get<char>() != 0;
   }
   sheet.sewn_edges.resize(in.get<size_t>());
   for (std::array<int, 2>& pair : sheet.sewn_edges) pair = in.get<std::array<int, 2>>();

@@ -97,12 +97,17 @@ void report(const Development& development, std::vector<std::string>& warnings) 
     for (size_t i = 0; i < shown; ++i) where += (i == 0 ? "" : "; ") + development.features[i];
     if (shown < development.features.size())
       where += "; and " + std::to_string(development.features.size() - shown) + " more";
-    warnings.push_back(
-        plural(static_cast<int>(development.features.size()), "face") +
-        " of formed features (embosses, extruded holes, bosses) lie off the sheet's thickness "
-        "and cannot develop exactly; they are flattened with the strain they need (see "
-        "--strain-map): " +
-        where);
+    const std::string outline =
+        development.islands == 0
+            ? ""
+            : "; --forms outline leaves the " + plural(development.islands, "feature") +
+                  " standing inside one flat face out of the blank instead, to be formed after "
+                  "cutting";
+    warnings.push_back(plural(static_cast<int>(development.features.size()), "face") +
+                       " of formed features (embosses, drawn corners, bosses) cannot lie flat: "
+                       "they are flattened with the strain they need, and the developable faces "
+                       "round them keep their size (see --strain-map)" +
+                       outline + ": " + where);
   }
   if (development.sharp > 0) {
     warnings.push_back(
@@ -188,6 +193,36 @@ std::vector<TopoDS_Face> picked_in(const TopoDS_Shape& solid,
   return own;
 }
 
+// Records in the sheet the formed features that stand inside one flat face of `faces` (one
+// side of `analysis`); with --forms outline, leaves their faces out of `faces`, `meshed` (the
+// faces to mesh, one per face) and `tags` alike.
+void record_forms(Loading& at, const SheetSolid& analysis, std::vector<TopoDS_Face>& faces,
+                  std::vector<TopoDS_Face>& meshed, std::vector<int>& tags) {
+  const bool outline = at.options.forms == FormHandling::outline;
+  std::vector<TopoDS_Face> left_out;
+  for (const FormIsland& island : formed_features(analysis, faces).islands) {
+    FormFeature form;
+    form.base = at.tag_of(island.base);
+    for (const TopoDS_Face& face : island.faces) form.faces.push_back(at.tag_of(face));
+    for (const TopoDS_Edge& edge : island.foot) form.foot_edges.push_back(at.file_number(edge));
+    form.centre = {island.centre.X(), island.centre.Y(), island.centre.Z()};
+    form.height = island.height;
+    // A drawing shows a solid from its inner side: a base on that side faces whoever looks.
+    form.up = island.outward == contains(analysis.side_b, island.base);
+    form.meshed = !outline;
+    at.sheet.forms.push_back(form);
+    left_out.insert(left_out.end(), island.faces.begin(), island.faces.end());
+  }
+  if (!outline) return;
+  for (size_t i = faces.size(); i-- > 0;) {
+    if (!contains(left_out, faces[i])) continue;
+    const auto at_i = static_cast<std::ptrdiff_t>(i);
+    faces.erase(faces.begin() + at_i);
+    meshed.erase(meshed.begin() + at_i);
+    tags.erase(tags.begin() + at_i);
+  }
+}
+
 // Develops sheet-metal solid `number` (its body index, as info lists the bodies) on its neutral
 // layer: meshes its chosen side, or, when faces are picked, hands its charts to the picked faces'
 // mesh.
@@ -226,6 +261,7 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
       tags.erase(tags.begin() + at_i);
     }
   }
+  if (picked.empty()) record_forms(at, analysis, faces, narrowed.faces, tags);
   const Development development =
       develop_side(analysis, t, faces, at.options.side, at.options.k_factor, at.tag_of);
   report(development, sheet.warnings);

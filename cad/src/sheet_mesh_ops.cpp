@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "core/edge_key.hpp"
@@ -137,9 +138,22 @@ int strongly_curved_vertices(const TriMesh& mesh) {
   for (const auto& [edge, count] : uses) {
     if (count != 2) boundary[key_lo(edge)] = boundary[key_hi(edge)] = 1;
   }
+  // A formed feature's faces curve both ways: their angles fall short of 360 degrees by their
+  // curvature, which is no fold.
+  std::set<int> formed;
+  for (const FaceChart& chart : mesh.charts)
+    if (chart.stiffness < 1.0) formed.insert(chart.face);
+  std::vector<char> on_formed(angles.size(), 0);
+  if (!formed.empty() && mesh.face_tags.size() == mesh.F.rows()) {
+    for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+      if (!formed.count(mesh.face_tags(t))) continue;
+      for (int j = 0; j < 3; ++j) on_formed[static_cast<size_t>(mesh.F(t, j))] = 1;
+    }
+  }
   int count = 0;
   for (size_t v = 0; v < angles.size(); ++v) {
-    if (!boundary[v] && angles[v] > 0.0 && std::abs(angles[v] - 2.0 * M_PI) > 0.5) ++count;
+    if (!boundary[v] && !on_formed[v] && angles[v] > 0.0 && std::abs(angles[v] - 2.0 * M_PI) > 0.5)
+      ++count;
   }
   return count;
 }

@@ -24,7 +24,8 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
 /// Interior vertices whose triangles' corner angles add up to more than 0.5 rad away from
 /// 2 pi: a tessellation folded over itself, or a cone's apex. No smooth sheet meshed at the
 /// deflections' chord lengths comes near that (its defect is its Gaussian curvature times
-/// the area around the vertex).
+/// the area around the vertex). Vertices on a formed feature's faces (charts of stiffness
+/// below 1), which curve both ways, are left out.
 int strongly_curved_vertices(const TriMesh& mesh);
 
 }  // namespace blankflat::cad_detail

@@ -41,7 +41,7 @@ std::vector<LocalTriangle> rest_triangles(const TriMesh& mesh) {
     Eigen::Vector3d p[3];
     for (int k = 0; k < 3; ++k) p[k] = mesh.V.row(mesh.F(t, k)).transpose();
     const auto it = tagged ? chart_of.find(mesh.face_tags(t)) : chart_of.end();
-    if (it != chart_of.end()) {
+    if (it != chart_of.end() && it->second->kind != FaceChart::Kind::meshed) {
       const FaceChart& c = *it->second;
       // Angles are measured from the corner farthest from the axis: a corner on it (a cone's
       // apex) has no direction.

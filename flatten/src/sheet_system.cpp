@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/union_find.hpp"
@@ -132,12 +133,16 @@ ElementMesh prepare(const TriMesh& mesh, const FlattenOptions& o) {
   s.weight.resize(nf);
   s.real.resize(nf);
   s.ref = detail::rest_triangles(mesh);
+  std::unordered_map<int, double> stiffness_of;
+  for (const FaceChart& c : mesh.charts) stiffness_of.emplace(c.face, c.stiffness);
+  const bool tagged = mesh.face_tags.size() == nf;
   double edge_sum = 0.0;
   for (int t = 0; t < nf; ++t) {
     for (int k = 0; k < 3; ++k) s.F[t][k] = index[mesh.F(t, k)];
     const bool filler = is_filler(mesh, t);
     s.real[t] = !filler;
-    s.weight[t] = filler ? o.filler_stiffness : 1.0;
+    const auto chart = tagged ? stiffness_of.find(mesh.face_tags(t)) : stiffness_of.end();
+    s.weight[t] = filler ? o.filler_stiffness : chart != stiffness_of.end() ? chart->second : 1.0;
     const detail::LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +

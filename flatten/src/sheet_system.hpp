@@ -39,7 +39,8 @@ struct Edges {
 struct ElementMesh {
   Eigen::Matrix<double, Eigen::Dynamic, 3> V;
   std::vector<std::array<int, 3>> F;
-  std::vector<double> weight;  // 1 for real triangles, filler_stiffness for filler ones
+  std::vector<double>
+      weight;  // the face chart's stiffness (1 without), filler_stiffness for filler
   std::vector<char> real;
   std::vector<int> original;  // sheet vertex -> mesh vertex
   std::vector<detail::LocalTriangle> ref;

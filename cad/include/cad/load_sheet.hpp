@@ -9,6 +9,7 @@
 #include "cad/k_factor.hpp"
 #include "core/bend.hpp"
 #include "core/countersink.hpp"
+#include "core/form.hpp"
 #include "core/trimesh.hpp"
 
 namespace blankflat {
@@ -18,6 +19,13 @@ enum class SolidSide {
   neutral,  ///< the layer k*t from the inner side of every bend (the default)
   inner,    ///< the concave side of the bends (where no bend tells, the smaller side)
   outer,    ///< the convex side of the bends (where no bend tells, the larger side)
+};
+
+/// What becomes of a formed feature standing inside one flat face of a sheet-metal solid (an
+/// emboss, a bead: see FormFeature). Other formed faces (a drawn corner) are always stretched.
+enum class FormHandling {
+  stretch,  ///< flattened into its foot with the strain it needs, its foot drawn on FORMS
+  outline,  ///< left out of the blank's mesh, its foot drawn on FORMS: formed after cutting
 };
 
 /// Options of load_sheet(); the defaults are the documented behaviour.
@@ -53,6 +61,8 @@ struct CadOptions {
   double thickness = 0.0;
   /// Which surface of a sheet-metal solid is developed.
   SolidSide side = SolidSide::neutral;
+  /// What becomes of the formed features standing inside one flat face.
+  FormHandling forms = FormHandling::stretch;
   /// Let OpenCASCADE print its own messages to the console (silenced otherwise).
   bool verbose = false;
 };
@@ -77,6 +87,8 @@ struct CadSheet {
   /// The countersunk and counterbored holes of the sheet-metal solids developed. The mesh has
   /// each at its narrowest section (what is cut), whichever side was developed.
   std::vector<Countersink> countersinks;
+  /// The formed features of the sheet-metal solids developed that stand inside one flat face.
+  std::vector<FormFeature> forms;
   /// File edges sewn into another: {its number, the number its mesh curves carry}, the lower
   /// of the two. --cut-edges may name either.
   std::vector<std::array<int, 2>> sewn_edges;

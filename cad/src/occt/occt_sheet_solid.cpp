@@ -6,6 +6,7 @@
 #include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_DistShapeShape.hxx>
+#include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
@@ -17,14 +18,17 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Vertex.hxx>
+#include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
 #include <gp_Cone.hxx>
 #include <gp_Cylinder.hxx>
 #include <gp_Lin.hxx>
+#include <gp_Pln.hxx>
 #include <numeric>
 #include <optional>
 
@@ -476,6 +480,65 @@ std::string describe_feature(const TopoDS_Face& face, int tag) {
   return text;
 }
 
+// Whether `face` curves both ways somewhere (a torus, a sphere, a doubly curved B-spline): no
+// flat shape fits it. Its principal curvatures are sampled over its parameter box; the smaller
+// one below 1 / (10 m) is none.
+bool doubly_curved(const TopoDS_Face& face) {
+  const BRepAdaptor_Surface surface(face);
+  const GeomAbs_SurfaceType type = surface.GetType();
+  if (type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone) return false;
+  if (type == GeomAbs_Sphere || type == GeomAbs_Torus) return true;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  constexpr int kSamples = 5;
+  constexpr double kNoCurvature = 1e-4;  // 1/mm
+  BRepLProp_SLProps props(surface, 2, 1e-9);
+  for (int i = 1; i <= kSamples; ++i) {
+    for (int j = 1; j <= kSamples; ++j) {
+      props.SetParameters(u0 + (u1 - u0) * i / (kSamples + 1), v0 + (v1 - v0) * j / (kSamples + 1));
+      if (!props.IsCurvatureDefined()) continue;
+      if (std::min(std::abs(props.MinCurvature()), std::abs(props.MaxCurvature())) > kNoCurvature)
+        return true;
+    }
+  }
+  return false;
+}
+
+// Whether the doubly curved `face` is a surface of revolution about the axis of `curved` (a
+// sphere: about any line through its centre): a drawn corner's torus and its wall, an emboss's
+// fillet and its side, are one revolved profile.
+bool coaxial(const TopoDS_Face& face, const Curved& curved) {
+  const BRepAdaptor_Surface surface(face);
+  const gp_Lin axis(curved.axis);
+  constexpr double kAngle = 1e-6, kDistance = 1e-4;  // rad, mm
+  switch (surface.GetType()) {
+    case GeomAbs_Sphere:
+      return axis.Distance(surface.Sphere().Location()) < kDistance;
+    case GeomAbs_Torus:
+    case GeomAbs_SurfaceOfRevolution: {
+      const gp_Ax1 other =
+          surface.GetType() == GeomAbs_Torus ? surface.Torus().Axis() : surface.AxeOfRevolution();
+      return other.IsParallel(curved.axis, kAngle) && axis.Distance(other.Location()) < kDistance;
+    }
+    default:
+      return false;
+  }
+}
+
+// For each edge of `faces`, the faces of `faces` it bounds.
+TopTools_IndexedDataMapOfShapeListOfShape edge_faces(const std::vector<TopoDS_Face>& faces) {
+  TopTools_IndexedDataMapOfShapeListOfShape map;
+  for (const TopoDS_Face& face : faces) {
+    for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) {
+      const int i = map.Add(ex.Current(), TopTools_ListOfShape());
+      bool listed = false;
+      for (const TopoDS_Shape& f : map(i)) listed = listed || f.IsSame(face);
+      if (!listed) map(i).Append(face);
+    }
+  }
+  return map;
+}
+
 }  // namespace
 
 std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thickness) {
@@ -490,17 +553,129 @@ std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side) {
   return solid.creases_on(true) < solid.creases_on(false) ? solid.side_b : solid.side_a;
 }
 
+FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS_Face>& faces) {
+  FormedFeatures out;
+  const TopTools_IndexedDataMapOfShapeListOfShape edges = edge_faces(faces);
+  std::vector<char> formed(faces.size(), 0);
+  const auto index_of = [&](const TopoDS_Shape& face) {
+    for (size_t i = 0; i < faces.size(); ++i)
+      if (faces[i].IsSame(face)) return static_cast<int>(i);
+    return -1;
+  };
+  for (size_t i = 0; i < faces.size(); ++i)
+    formed[i] = contains(solid.features, faces[i]) || doubly_curved(faces[i]);
+  // A cylinder or cone that meets a doubly curved face revolved about its own axis is drawn
+  // with it: a drawn corner's wall round its torus, an emboss's side. A straight bend that runs
+  // into the torus is not: the torus turns about another axis.
+  std::vector<char> curved_both_ways = formed;
+  for (int e = 1; e <= edges.Extent(); ++e) {
+    if (edges(e).Extent() != 2) continue;
+    const int a = index_of(edges(e).First()), b = index_of(edges(e).Last());
+    for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+      if (!curved_both_ways[from] || formed[to]) continue;
+      if (const std::optional<Curved> c = curved_face(faces[to]); c && coaxial(faces[from], *c))
+        formed[to] = 1;
+    }
+  }
+  // Islands: the faces inside an inner wire of a plane of the side, reached across that wire
+  // and joined to nothing but each other and it (no wall, no free edge: no hole, no lance), as
+  // a form tool leaves them; one of them at least formed.
+  for (size_t p = 0; p < faces.size(); ++p) {
+    if (formed[p] || BRepAdaptor_Surface(faces[p]).GetType() != GeomAbs_Plane) continue;
+    const TopoDS_Wire outer = BRepTools::OuterWire(faces[p]);
+    for (TopExp_Explorer wire(faces[p], TopAbs_WIRE); wire.More(); wire.Next()) {
+      if (wire.Current().IsSame(outer)) continue;
+      FormIsland island;
+      island.base = faces[p];
+      for (TopExp_Explorer ex(wire.Current(), TopAbs_EDGE); ex.More(); ex.Next()) {
+        if (!BRep_Tool::Degenerated(TopoDS::Edge(ex.Current())))
+          island.foot.push_back(TopoDS::Edge(ex.Current()));
+      }
+      const auto on_foot = [&](const TopoDS_Shape& edge) {
+        return std::any_of(island.foot.begin(), island.foot.end(),
+                           [&](const TopoDS_Edge& e) { return e.IsSame(edge); });
+      };
+      std::vector<char> in(faces.size(), 0);
+      in[p] = 1;
+      std::vector<int> stack = {static_cast<int>(p)};
+      bool closed = true;
+      while (closed && !stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (TopExp_Explorer ex(faces[f], TopAbs_EDGE); closed && ex.More(); ex.Next()) {
+          const TopoDS_Edge& edge = TopoDS::Edge(ex.Current());
+          if (BRep_Tool::Degenerated(edge) || (f == static_cast<int>(p) && !on_foot(edge)))
+            continue;
+          const TopTools_ListOfShape& by = edges.FindFromKey(edge);
+          if (by.Extent() != 2) {
+            closed = BRep_Tool::IsClosed(edge, faces[f]);  // a seam, else a wall or free edge
+            continue;
+          }
+          for (const TopoDS_Shape& g : by) {
+            const int i = index_of(g);
+            if (i == static_cast<int>(p) && f != static_cast<int>(p) && !on_foot(edge))
+              closed = false;  // it meets its base elsewhere than round its foot
+            if (in[i]) continue;
+            in[i] = 1;
+            stack.push_back(i);
+          }
+        }
+      }
+      if (!closed) continue;
+      bool any_formed = false;
+      for (size_t i = 0; i < faces.size(); ++i) {
+        if (!in[i] || i == p) continue;
+        island.faces.push_back(faces[i]);
+        any_formed = any_formed || formed[i];
+      }
+      if (!any_formed) continue;
+      for (const TopoDS_Face& face : island.faces) formed[index_of(face)] = 1;
+      Bnd_Box foot;
+      for (const TopoDS_Edge& edge : island.foot) BRepBndLib::Add(edge, foot);
+      island.centre = foot.CornerMin().Translated(0.5 * gp_Vec(foot.CornerMin(), foot.CornerMax()));
+      const gp_Pln plane = BRepAdaptor_Surface(island.base).Plane();
+      gp_Vec normal(plane.Axis().Direction());
+      if (island.base.Orientation() == TopAbs_REVERSED) normal.Reverse();
+      double out_most = 0.0, in_most = 0.0;
+      for (const TopoDS_Face& face : island.faces) {
+        TopLoc_Location where;
+        const Handle(Poly_Triangulation) mesh = BRep_Tool::Triangulation(face, where);
+        if (mesh.IsNull()) continue;
+        for (int i = 1; i <= mesh->NbNodes(); ++i) {
+          const gp_Pnt p = mesh->Node(i).Transformed(where.Transformation());
+          const double d = gp_Vec(plane.Location(), p).Dot(normal);
+          out_most = std::max(out_most, d);
+          in_most = std::min(in_most, d);
+        }
+      }
+      island.outward = out_most >= -in_most;
+      island.height = island.outward ? out_most : -in_most;
+      out.islands.push_back(island);
+    }
+  }
+  for (size_t i = 0; i < faces.size(); ++i)
+    if (formed[i]) out.faces.push_back(faces[i]);
+  return out;
+}
+
 Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces,
                          SolidSide side, const KFactorRule& rule, const TagOf& tag_of) {
   Development out;
   const bool neutral = side == SolidSide::neutral;
+  const FormedFeatures formed = formed_features(solid, faces);
+  out.islands = static_cast<int>(formed.islands.size());
   for (const TopoDS_Face& face : faces) {
     if (!contains(solid.side_a, face) && !contains(solid.side_b, face)) {
       ++out.walls;
       continue;
     }
-    if (contains(solid.features, face)) {
+    if (contains(formed.faces, face)) {
       out.features.push_back(describe_feature(face, tag_of(face)));
+      FaceChart chart;
+      chart.face = tag_of(face);
+      chart.kind = FaceChart::Kind::meshed;
+      chart.stiffness = kFormedStiffness;
+      out.charts.push_back(chart);
       continue;
     }
     const std::optional<Curved> c = curved_face(face);

@@ -6,6 +6,7 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <functional>
+#include <gp_Pnt.hxx>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,32 @@ std::optional<double> bend_inner_radius(const TopoDS_Face& face, double thicknes
 /// fewer sharp edges, which then need the fewest strips.
 std::vector<TopoDS_Face> side_faces(const SheetSolid& solid, SolidSide side);
 
+/// Relative stiffness of a formed feature's triangles (FaceChart::stiffness): low enough that
+/// the developable faces round it keep their exact development to about 1e-3 of its strain.
+inline constexpr double kFormedStiffness = 1e-3;
+
+/// A formed feature that stands inside one plane of the side, joined to it all round its foot
+/// and to nothing else (an emboss, a bead, a drawn cup in a flange): a form tool can make it
+/// after cutting.
+struct FormIsland {
+  std::vector<TopoDS_Face> faces;
+  TopoDS_Face base;               ///< the plane it stands in
+  std::vector<TopoDS_Edge> foot;  ///< the edges it shares with the base
+  gp_Pnt centre;                  ///< the middle of the foot's bounding box
+  double height = 0.0;            ///< how far its mesh nodes reach out of the base's plane, mm
+  bool outward = true;            ///< it stands out on the side the base's outward normal points to
+};
+
+/// The faces of `faces` (one side of `solid`) that no flat shape fits, and the islands among
+/// them. Formed are: the solid's features (off its thickness), faces curved both ways (a
+/// torus, a sphere, a doubly curved B-spline), cylinders and cones that meet those along a
+/// curve (a drawn corner's wall), and every face of an island.
+struct FormedFeatures {
+  std::vector<TopoDS_Face> faces;
+  std::vector<FormIsland> islands;
+};
+FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS_Face>& faces);
+
 /// How a set of faces develops: the charts of its curved faces, its bends, and the sharp
 /// bends to open into strips after meshing.
 struct Development {
@@ -71,8 +98,10 @@ struct Development {
   int freeform = 0;  ///< curved faces that are neither cylinders nor cones: they rest as meshed
   int sharp = 0;     ///< sharp edges left sharp: no bend face on the other side stands for them
   int walls = 0;     ///< faces across the thickness (edges, hole sides): they rest as meshed
-  /// The formed features among the faces, each as "face N near (x, y, z) mm": they rest as
-  /// meshed, so the flattening stretches them as forming would.
+  int islands = 0;   ///< formed features standing inside one plane (see FormIsland)
+  /// The formed faces (formed_features), each as "face N near (x, y, z) mm": they rest as
+  /// meshed and soft (kFormedStiffness), so the flattening strains them as forming would and
+  /// the developable faces round them keep their size.
   std::vector<std::string> features;
 };
 

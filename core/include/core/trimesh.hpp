@@ -39,7 +39,7 @@ struct EdgeTag {
 /// The exact flat metric of a CAD face that develops without strain. Triangles on the face take
 /// their rest shape from it instead of from their 3D chord triangle, which is short by the chord
 /// error on a curved face and cannot know the neutral radius of a bend. A face with no chart
-/// (a plane, a freeform face) rests in its 3D shape.
+/// (a plane, a freeform face) rests in its 3D shape, at full stiffness.
 struct FaceChart {
   enum class Kind {
     /// (radius x angle about the axis, position along the axis).
@@ -52,6 +52,8 @@ struct FaceChart {
     /// The 3D shape stretched by `factor` along `direction`: a strip of triangles that stands in
     /// for a bend the meshed side shows as a sharp edge.
     stretch,
+    /// Its 3D shape, as with no chart: a face that carries only a stiffness.
+    meshed,
   };
   int face = -1;  ///< the face tag this chart is for
   Kind kind = Kind::cylinder;
@@ -64,6 +66,10 @@ struct FaceChart {
   double cos_half_angle = 0.0;  ///< cone, > 0
   double slant_offset = 0.0;    ///< cone: mm added to every slant
   double factor = 1.0;          ///< stretch: > 0
+  /// Relative stiffness of the face's triangles, in (0, 1]: a formed feature (an emboss, a
+  /// drawn corner), which no flat shape fits, gives way to the developable faces around it
+  /// instead of straining them.
+  double stiffness = 1.0;
 };
 
 /// Triangle mesh in millimetres. Triangles are counter-clockwise seen from the sheet's front.

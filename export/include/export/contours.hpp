@@ -58,6 +58,16 @@ struct CountersinkMark {
   std::string label;                                 ///< e.g. "CSK Ø6.6 90° OUTER" (UTF-8)
 };
 
+/// A formed feature in a blank (an emboss, a bead), made by a form tool after cutting: the
+/// outline of its foot, drawn on the FORMS layer, never cut.
+struct FormMark {
+  int form = -1;                 ///< index into the part's form list
+  std::vector<Contour> outline;  ///< its foot: one closed contour, or the pieces of it
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< the middle of the foot, mm
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();    ///< the foot's extent along x and y, mm
+  std::string label;                                 ///< e.g. "FORM UP H3.7"
+};
+
 /// One blank: a connected sheet of the flat pattern.
 struct Blank {
   Contour outer;                     ///< closed, counter-clockwise
@@ -65,6 +75,7 @@ struct Blank {
   std::vector<FaceLine> face_lines;  ///< bend tangent lines and other face boundaries
   std::vector<BendLine> bend_lines;  ///< filled by locate_bend_lines(), ordered along the blank
   std::vector<CountersinkMark> countersinks;  ///< filled by locate_countersinks()
+  std::vector<FormMark> forms;                ///< filled by locate_forms()
   int component = 0;       ///< id of its triangles in triangle_components(real triangles)
   int closed_corners = 0;  ///< corners between two bends cut as their flange ends meet
                            ///< (close_bend_corners)

@@ -19,9 +19,10 @@ enum class LayerRole {
   face_lines,    ///< CAD face boundaries that are not bends
   center_marks,  ///< crosses at round holes' centres
   countersinks,  ///< countersinks and counterbores: a second operation, not a cut
+  forms,         ///< the feet of formed features (embosses, beads): a form tool's, not a cut
   notes,         ///< the part's name, thickness and area
 };
-inline constexpr int kLayerRoles = 10;
+inline constexpr int kLayerRoles = 11;
 
 /// The role's name in a layer map file: "outline", "holes", "bend_up", ...
 const char* role_name(LayerRole role);
@@ -39,12 +40,12 @@ struct LayerSet {
 };
 
 /// blankflat's layers: OUTLINE, HOLES, BEND_UP, BEND_DOWN, BEND_TANGENT, BEND_NOTES,
-/// FACE_LINES, CENTER_MARKS, COUNTERSINK, NOTES.
+/// FACE_LINES, CENTER_MARKS, COUNTERSINK, FORMS, NOTES.
 LayerSet blankflat_layers();
 
 /// Inventor's flat-pattern layers where it has one: IV_OUTER_PROFILE, IV_INTERIOR_PROFILES,
 /// IV_BEND, IV_BEND_DOWN, IV_TANGENT, IV_FEATURE_PROFILES, IV_ARC_CENTERS; blankflat's names
-/// for the notes and countersinks.
+/// for the notes, countersinks and forms.
 LayerSet inventor_layers();
 
 /// "blankflat", "inventor", or the path of a JSON file mapping role names to a layer name or

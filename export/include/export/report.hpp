@@ -10,6 +10,7 @@
 
 #include "core/bend.hpp"
 #include "core/countersink.hpp"
+#include "core/form.hpp"
 #include "core/trimesh.hpp"
 #include "export/contours.hpp"
 #include "export/orient.hpp"
@@ -41,8 +42,9 @@ struct ReportInfo {
   std::vector<SheetBend> bends;       ///< the part's bends; the blanks' bend lines index them
   /// the part's countersinks and counterbores; the blanks' marks index them
   std::vector<Countersink> countersinks;
-  double thickness = 0.0;  ///< sheet thickness, mm; 0 when unknown
-  double density = 0.0;    ///< kg/m^3 for the mass; 0 when not given
+  std::vector<FormFeature> forms;  ///< the part's formed features; the blanks' marks index them
+  double thickness = 0.0;          ///< sheet thickness, mm; 0 when unknown
+  double density = 0.0;            ///< kg/m^3 for the mass; 0 when not given
 };
 
 /// The report: `input`, `units` ("mm"), `mesh` {vertices, triangles (real ones), filled_holes
@@ -59,7 +61,10 @@ struct ReportInfo {
 /// `countersinks` (one per countersink or counterbore: blank (index in `blanks`), centre_mm [x, y],
 /// null where it has no mark; face, kind "countersink"/"counterbore", cut_diameter_mm (the hole
 /// cut), diameter_mm (where it opens), angle_deg (null for a counterbore), side "outer"/"inner",
-/// label), `cut_list` {bends, holes (round), cutouts (other inner contours), countersinks,
+/// label), `forms` (one per formed feature standing inside one flat face: blank, centre_mm
+/// [x, y] and size_mm [w, h] of its foot, null where it has no mark; base_face, faces,
+/// height_mm, direction "up"/"down", meshed (false: left out of the blank, --forms outline),
+/// label), `cut_list` {bends, holes (round), cutouts (other inner contours), countersinks, forms,
 /// outer_cut_mm, inner_cut_mm, min_rect_mm, area_mm2, thickness_mm, mass_kg, warnings} and
 /// `warnings` (info's, the blanks', and non-convergence or flipped triangles).
 nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,

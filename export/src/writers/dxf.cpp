@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/trimesh.hpp"
 #include "export/countersinks.hpp"
+#include "export/forms.hpp"
 
 namespace blankflat {
 
@@ -176,6 +177,15 @@ class DxfWriter {
         text({mark.centre + Vector2d(radius, radius) + Vector2d::Constant(0.3 * height), height,
               dxf_text(mark.label)},
              layer(LayerRole::countersinks));
+      }
+      for (const FormMark& mark : blank.forms) {
+        // Dashed too: a form tool's outline, not a cut.
+        for (const Contour& piece : mark.outline)
+          contour(piece, layer(LayerRole::forms), dashed_.c_str());
+        if (!content.bend_labels) continue;
+        const double height = form_label_height(mark);
+        text({mark.centre - Vector2d(0.0, 0.5 * height), height, dxf_text(mark.label)},
+             layer(LayerRole::forms), 0.0, true);
       }
       for (const Note& note : notes[b]) text(note, layer(LayerRole::notes));
     }
@@ -489,7 +499,9 @@ class DxfWriter {
       return used;
     };
     if (only({LayerRole::bend_up, LayerRole::bend_down})) return center_;
-    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks})) return dashed_;
+    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks}) ||
+        only({LayerRole::forms}))
+      return dashed_;
     return r2000_ ? "Continuous" : "CONTINUOUS";
   }
 

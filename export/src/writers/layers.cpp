@@ -10,13 +10,13 @@ namespace blankflat {
 namespace {
 
 constexpr const char* kRoleNames[kLayerRoles] = {
-    "outline",    "holes",      "bend_up",      "bend_down",    "bend_tangent",
-    "bend_notes", "face_lines", "center_marks", "countersinks", "notes"};
+    "outline",    "holes",        "bend_up",      "bend_down", "bend_tangent", "bend_notes",
+    "face_lines", "center_marks", "countersinks", "forms",     "notes"};
 
 LayerSet make(const std::array<const char*, kLayerRoles>& names) {
   // Colours by role: cut geometry white/red, up bends green, down bends blue, countersinks
-  // orange, the rest grey.
-  constexpr std::array<int, kLayerRoles> colours = {7, 1, 3, 5, 8, 3, 9, 6, 30, 8};
+  // orange, forms magenta, the rest grey.
+  constexpr std::array<int, kLayerRoles> colours = {7, 1, 3, 5, 8, 3, 9, 6, 30, 200, 8};
   LayerSet set;
   for (int i = 0; i < kLayerRoles; ++i) set.layers[i] = {names[i], colours[i]};
   return set;
@@ -38,12 +38,13 @@ const char* role_name(LayerRole role) { return kRoleNames[static_cast<size_t>(ro
 
 LayerSet blankflat_layers() {
   return make({"OUTLINE", "HOLES", "BEND_UP", "BEND_DOWN", "BEND_TANGENT", "BEND_NOTES",
-               "FACE_LINES", "CENTER_MARKS", "COUNTERSINK", "NOTES"});
+               "FACE_LINES", "CENTER_MARKS", "COUNTERSINK", "FORMS", "NOTES"});
 }
 
 LayerSet inventor_layers() {
   return make({"IV_OUTER_PROFILE", "IV_INTERIOR_PROFILES", "IV_BEND", "IV_BEND_DOWN", "IV_TANGENT",
-               "BEND_NOTES", "IV_FEATURE_PROFILES", "IV_ARC_CENTERS", "COUNTERSINK", "NOTES"});
+               "BEND_NOTES", "IV_FEATURE_PROFILES", "IV_ARC_CENTERS", "COUNTERSINK", "FORMS",
+               "NOTES"});
 }
 
 LayerSet layer_set(const std::string& preset_or_file) {

@@ -7,6 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "export/bend_lines.hpp"
 #include "export/countersinks.hpp"
+#include "export/forms.hpp"
 #include "mesh/topology.hpp"
 
 namespace blankflat {
@@ -164,6 +165,26 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       entry["centre_mm"] = {mark.centre.x(), mark.centre.y()};
     }
   }
+  json forms = json::array();
+  for (const FormFeature& f : info.forms) {
+    forms.push_back({{"blank", nullptr},
+                     {"centre_mm", nullptr},
+                     {"size_mm", nullptr},
+                     {"base_face", f.base},
+                     {"faces", f.faces},
+                     {"height_mm", f.height},
+                     {"direction", f.up ? "up" : "down"},
+                     {"meshed", f.meshed},
+                     {"label", form_label(f)}});
+  }
+  for (size_t b = 0; b < blanks.size(); ++b) {
+    for (const FormMark& mark : blanks[b].forms) {
+      json& entry = forms.at(static_cast<size_t>(mark.form));
+      entry["blank"] = b;
+      entry["centre_mm"] = {mark.centre.x(), mark.centre.y()};
+      entry["size_mm"] = {mark.size.x(), mark.size.y()};
+    }
+  }
   const BlankFigures all = measure_blanks(blanks, info.tolerance);
   int round_holes = 0, cutouts = 0;
   for (const Blank& blank : blanks) {
@@ -198,11 +219,13 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       {"blanks", per_blank},
       {"bends", bends},
       {"countersinks", countersinks},
+      {"forms", forms},
       {"cut_list",
        {{"bends", bends.size()},
         {"holes", round_holes},
         {"cutouts", cutouts},
         {"countersinks", countersinks.size()},
+        {"forms", forms.size()},
         {"outer_cut_mm", all.perimeter_mm},
         {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
         {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},

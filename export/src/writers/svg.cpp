@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/geometry.hpp"
 #include "export/countersinks.hpp"
+#include "export/forms.hpp"
 #include "export/html.hpp"
 
 namespace blankflat {
@@ -179,9 +180,10 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
       {"bends-up", "#1a9850", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
       {"bends-down", "#2166ac", fmt::format(" stroke-dasharray=\"{0} {1} {1} {1}\"", dash, gap)},
       {"center-marks", "#b000b0", ""},
-      {"countersinks", "#e08000", fmt::format(" stroke-dasharray=\"{} {}\"", gap, gap)}};
+      {"countersinks", "#e08000", fmt::format(" stroke-dasharray=\"{} {}\"", gap, gap)},
+      {"forms", "#c000c0", fmt::format(" stroke-dasharray=\"{} {}\"", gap, gap)}};
   const double width = line_width((f.hi - f.lo).maxCoeff());
-  for (int g = 0; g < 8; ++g) {
+  for (int g = 0; g < 9; ++g) {
     std::string paths;
     auto write = [&](const std::string& d) { paths += "<path d=\"" + d + "\"/>\n"; };
     auto segment = [&](const Vector2d& a, const Vector2d& b) {
@@ -213,6 +215,11 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
     }
     for (const CountersinkMark& mark : g == 7 ? marks_of(blanks) : std::vector<CountersinkMark>{})
       write(path_data(circle_contour(mark.centre, 0.5 * mark.diameter, true), f));
+    for (const Blank& b : g == 8 ? blanks : std::vector<Blank>{}) {
+      for (const FormMark& mark : b.forms) {
+        for (const Contour& piece : mark.outline) write(path_data(piece, f));
+      }
+    }
     if (paths.empty() && g >= 2) continue;
     out << fmt::format("<g id=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{}>\n",
                        groups[g].id, groups[g].stroke, num(width), groups[g].extra)
@@ -249,6 +256,20 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
     if (!notes.empty()) {
       out << "<g id=\"countersink-labels\" font-family=\"sans-serif\" fill=\"#e08000\">\n"
           << notes << "</g>\n";
+    }
+    std::string forms;
+    for (const Blank& b : blanks) {
+      for (const FormMark& mark : b.forms) {
+        const double height = form_label_height(mark);
+        const Vector2d at = f.map(mark.centre - Vector2d(0.0, 0.5 * height));
+        forms += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
+                             num(at.y()), num(height), escape_markup(mark.label));
+      }
+    }
+    if (!forms.empty()) {
+      out << "<g id=\"form-labels\" font-family=\"sans-serif\" text-anchor=\"middle\" "
+             "fill=\"#c000c0\">\n"
+          << forms << "</g>\n";
     }
   }
   out << "</svg>\n";
