@@ -498,6 +498,149 @@ int main(int argc, char** argv) {
         {"k_table", kTable}};
   }
 
+  // 9e. A wide flange (t 2, inner radius 2, 90 degrees, flanges 200/20, 400 wide) with five
+  //     holes of diameter 5 in its short flange, their centres 6 mm beyond the bend, 40 mm from
+  //     each end and 80 apart. The part is large, so its mesh is coarse, and a hole's filler
+  //     continues the bend's curve. Flat: the strip's, the holes' centres 14 mm from the short
+  //     flange's edge.
+  {
+    const double t = 2, r = 2, w = 400, q = M_PI / 2, rm = r + 0.5 * t, beyond = 6;
+    const std::vector<Piece> pieces = {{200}, {0, q, r}, {20}};
+    TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    for (int i = 0; i < 5; ++i) {
+      const gp_Ax2 axis(gp_Pnt(200 + rm - 5, 40 + 80 * i, rm + beyond), gp::DX());
+      solid = BRepAlgoAPI_Cut(solid, BRepPrimAPI_MakeCylinder(axis, 2.5, 10).Shape()).Shape();
+    }
+    write_step(solid, out / "strip_holes_near_bend.step");
+    expected["strip_holes_near_bend.step"] = {
+        {"what",
+         "90 degree flange, t 2, inner radius 2, flanges 200/20, 400 wide, five 5 mm holes 6 mm "
+         "beyond the bend in the short flange"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", w},
+        {"holes", 5},
+        {"hole_from_edge", 20 - beyond},
+        {"hole_diameter", 5.0},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable}};
+  }
+
+  // 9f. A flange (t 1.5, inner radius 2, 90 degrees, flanges 80/30, 60 wide) with a round
+  //     emboss centred in its first flange, 40 from its start, rising towards the bend's inside:
+  //     a flat top of radius 5 (on the middle layer), fillets of inner radius 2 turning 45
+  //     degrees, a 3 mm conical wall. The sheet keeps its thickness over it, but it cannot lie
+  //     flat: it is formed. Its foot, where the fillet meets the flange, is a circle of radius
+  //     5 + 2 (2 + t / 2) sin 45 + 3 cos 45 on both sides. Formed after cutting, the blank is
+  //     the strip's and the foot is its outline.
+  {
+    const double t = 1.5, r = 2, w = 60, q = M_PI / 2, theta = M_PI / 4, fillet = 2, wall = 3;
+    const std::vector<Piece> pieces = {{80}, {0, q, r}, {30}};
+    const double fm = fillet + 0.5 * t;
+    const double foot = 5 + 2 * fm * std::sin(theta) + wall * std::cos(theta);
+    const double height = 2 * fm * (1 - std::cos(theta)) + wall * std::sin(theta);
+    const double rim = foot + 3;
+    // The profile from the axis outwards, its middle line from the top down to the flange's.
+    const std::vector<Piece> profile = {
+        {5}, {0, -theta, fillet}, {wall}, {0, theta, fillet}, {rim - foot}};
+    gp_Trsf place;
+    place.SetTranslation(gp_Vec(40, 0.5 * w, 0) + gp_Vec(0, 0, height));
+    const TopoDS_Shape section = BRepBuilderAPI_Transform(strip_section(profile, t), place).Shape();
+    const TopoDS_Shape emboss =
+        BRepPrimAPI_MakeRevol(section, gp_Ax1(gp_Pnt(40, 0.5 * w, 0), gp::DZ()), 2 * M_PI).Shape();
+    TopoDS_Shape solid = BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    solid =
+        BRepAlgoAPI_Cut(
+            solid,
+            BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(40, 0.5 * w, -t), gp::DZ()), rim, 2 * t).Shape())
+            .Shape();
+    ShapeUpgrade_UnifySameDomain unify(BRepAlgoAPI_Fuse(solid, emboss).Shape(), true, true, true);
+    unify.Build();
+    write_step(unify.Shape(), out / "strip_emboss.step");
+    expected["strip_emboss.step"] = {
+        {"what",
+         "90 degree flange, t 1.5, inner radius 2, flanges 80/30, 60 wide, a round emboss "
+         "centred in its first flange, its foot Ø" +
+             std::to_string(2 * foot).substr(0, 6)},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", w},
+        {"inner_length", 110 + q * r},
+        {"outer_length", 110 + q * (r + t)},
+        {"emboss_centre", {40.0, 0.5 * w}},
+        {"emboss_foot_diameter", 2 * foot},
+        {"emboss_height", height},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable}};
+  }
+
+  // 9g. A tray corner: a base 100 x 70, t 1.5, whose corner (100, 70) is rounded to radius 30 in
+  //     plan, with 8 mm flanges bent up 90 degrees (inner radius 2) along its sides x = 100 and
+  //     y = 70 and round the corner between them. There the bend is a torus and the flange a
+  //     cylinder: a formed corner, which cannot lie flat. On the neutral layer (radius 2 + K t
+  //     about the bend's axis) its area is exact by Pappus; the straight bends and flanges are
+  //     developable.
+  {
+    const double a = 100, b = 70, t = 1.5, r = 2, h = 8, corner = 30, q = M_PI / 2;
+    const std::vector<Piece> side = {{0, q, r}, {h}};
+    const TopoDS_Face section = strip_section(side, t);
+    BRepBuilderAPI_MakeWire outline;
+    const gp_Pnt p0(0, 0, -0.5 * t), p1(a, 0, -0.5 * t), p2(a, b - corner, -0.5 * t),
+        p3(a - corner, b, -0.5 * t), p4(0, b, -0.5 * t);
+    const gp_Pnt mid(a - corner + corner * std::sqrt(0.5), b - corner + corner * std::sqrt(0.5),
+                     -0.5 * t);
+    outline.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p0, p1).Value()).Edge());
+    outline.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p1, p2).Value()).Edge());
+    outline.Add(BRepBuilderAPI_MakeEdge(GC_MakeArcOfCircle(p2, mid, p3).Value()).Edge());
+    outline.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p3, p4).Value()).Edge());
+    outline.Add(BRepBuilderAPI_MakeEdge(GC_MakeSegment(p4, p0).Value()).Edge());
+    const TopoDS_Shape base =
+        BRepPrimAPI_MakePrism(BRepBuilderAPI_MakeFace(outline.Wire(), true).Face(), gp_Vec(0, 0, t))
+            .Shape();
+    gp_Trsf to_x, to_corner, turn, to_y;
+    to_x.SetTranslation(gp_Vec(a, 0, 0));
+    to_corner.SetTranslation(gp_Vec(a, b - corner, 0));
+    turn.SetRotation(gp::OZ(), q);
+    to_y.SetTranslation(gp_Vec(a - corner, b, 0));
+    TopTools_ListOfShape arguments, tools;
+    arguments.Append(base);
+    tools.Append(BRepPrimAPI_MakePrism(BRepBuilderAPI_Transform(section, to_x).Shape(),
+                                       gp_Vec(0, b - corner, 0))
+                     .Shape());
+    tools.Append(BRepPrimAPI_MakeRevol(BRepBuilderAPI_Transform(section, to_corner).Shape(),
+                                       gp_Ax1(gp_Pnt(a - corner, b - corner, 0), gp::DZ()), q)
+                     .Shape());
+    tools.Append(BRepPrimAPI_MakePrism(BRepBuilderAPI_Transform(section, to_y * turn).Shape(),
+                                       gp_Vec(-(a - corner), 0, 0))
+                     .Shape());
+    BRepAlgoAPI_Fuse fuse;
+    fuse.SetArguments(arguments);
+    fuse.SetTools(tools);
+    fuse.Build();
+    if (!fuse.IsDone()) throw std::runtime_error("cannot fuse the tray corner");
+    ShapeUpgrade_UnifySameDomain unify(fuse.Shape(), true, true, true);
+    unify.Build();
+    write_step(unify.Shape(), out / "tray_round_corner.step");
+    // The base, the straight bends and flanges, the torus (Pappus: its arc times the path of
+    // the arc's centroid) and the flange round the corner, on the neutral layer at K.
+    const auto neutral_area = [&](double k) {
+      const double neutral = r + k * t, straight = (a - corner) + (b - corner);
+      return a * b - corner * corner * (1 - M_PI / 4) + straight * (q * neutral + h) +
+             q * neutral * (q * corner + neutral) + q * (corner + r + k * t) * h;
+    };
+    expected["tray_round_corner.step"] = {
+        {"what",
+         "tray corner: base 100 x 70, t 1.5, rounded to R 30 in plan at one corner, 8 mm flanges "
+         "bent up (inner radius 2) along two sides and round the corner"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"corner_centre", {a - corner, b - corner}},
+        // At K 0.5 the blank is the box of the base and a bend and flange on two sides.
+        {"flat_box_k0.5", {a + q * (r + 0.5 * t) + h, b + q * (r + 0.5 * t) + h}},
+        {"bend_lengths", {b - corner, a - corner}},  // shortest first
+        {"neutral_area_k0.5", neutral_area(0.5)}};
+  }
+
   // 9d. A flange (t 2, inner radius 4, 90 degrees, flanges 40/35, 40 wide) whose second flange
   //     and the bend beyond 30 degrees are cut away over the middle 20 mm of its width, by a
   //     plane through the bend's axis: the bend is one face, bent fully only at the two 10 mm

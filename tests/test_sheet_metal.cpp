@@ -1175,3 +1175,158 @@ TEST_CASE("sample: a bend cut short over the middle of its width is drawn on its
           2);
   }
 }
+
+TEST_CASE(
+    "sample: an emboss is stretched into its foot or left out, the blank exact, its foot on "
+    "FORMS",
+    "[sheet-metal][forms][dxf]") {
+  // The emboss's conical side was once listed as a bend of 360 degrees, and its excess area
+  // pushed the whole blank out of size.
+  const nlohmann::json& e = expected().at("strip_emboss.step");
+  const fs::path part = test::samples_dir() / "strip_emboss.step";
+  const double inner = e.at("inner_length"), outer = e.at("outer_length"), width = e.at("width");
+  const Eigen::Vector2d centre = point(e.at("emboss_centre"));
+  for (const char* forms : {"stretch", "outline"}) {
+    const bool outline = std::string(forms) == "outline";
+    // Left out, nothing of the blank strains; stretched into its foot, the feature gives way to
+    // the flange round it, which keeps its size to about 1e-3 of the feature's strain.
+    const double margin = outline ? kLength : 5e-3;
+    for (const auto& [side, length] :
+         {std::pair{"inner", inner}, {"outer", outer}, {"neutral", 0.5 * (inner + outer)}}) {
+      INFO(forms << " " << side);
+      const fs::path out = test::scratch_dir(std::string("emboss-") + forms + "-" + side);
+      const nlohmann::json report =
+          flatten_report(part, out, std::string("--notes --forms ") + forms + " --side " + side);
+      INFO(report["warnings"].dump(1));
+      CHECK(report["sheet"]["thickness_mm"].get<double>() ==
+            Approx(e.at("thickness").get<double>()));
+      CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(length).margin(margin));
+      CHECK(report["blank"]["bbox_mm"][1].get<double>() == Approx(width).margin(margin));
+      CHECK(report["bends"].size() == 1);
+      CHECK(report["cut_list"]["holes"] == 0);
+      CHECK(report["cut_list"]["cutouts"] == 0);
+      REQUIRE(report["forms"].size() == 1);
+      const nlohmann::json& form = report["forms"][0];
+      CHECK(form["blank"] == 0);
+      CHECK(form["meshed"] == !outline);
+      CHECK(form["direction"] == "up");  // towards the bend's inside, as the flange rises
+      CHECK(form["height_mm"].get<double>() ==
+            Approx(e.at("emboss_height").get<double>()).margin(1e-6));
+      CHECK(form["label"] == "FORM UP H3.73");
+      // Its foot, 40 from the first flange's end (the blank's either end) and in the middle.
+      const double foot = e.at("emboss_foot_diameter");
+      CHECK(form["size_mm"][0].get<double>() == Approx(foot).margin(margin));
+      CHECK(form["size_mm"][1].get<double>() == Approx(foot).margin(margin));
+      const Eigen::Vector2d at = point(form["centre_mm"]);
+      CHECK(std::min(std::abs(at.x() - centre.x()), std::abs(at.x() - (length - centre.x()))) <
+            margin);
+      CHECK(at.y() == Approx(centre.y()).margin(margin));
+      if (outline) {
+        CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1e-4);
+        CHECK(report["warnings"].empty());
+      } else {
+        REQUIRE(report["warnings"].size() == 1);
+        CHECK_THAT(report["warnings"][0].get<std::string>(), Contains("formed features") &&
+                                                                 Contains("near (40.0, 30.0,") &&
+                                                                 Contains("--forms outline"));
+      }
+      // The DXF: no hole where the emboss stands, its foot dashed on FORMS with its label.
+      const nlohmann::json dxf = test::read_dxf(out / "strip_emboss.dxf");
+      CHECK(count_on(dxf, "CIRCLE", "HOLES") + count_on(dxf, "LWPOLYLINE", "HOLES") == 0);
+      CHECK(count_on(dxf, "CIRCLE", "FORMS") + count_on(dxf, "LWPOLYLINE", "FORMS") +
+                count_on(dxf, "ARC", "FORMS") >=
+            1);
+      CHECK(count_on(dxf, "TEXT", "FORMS") == 1);
+      CHECK(dxf["layer_linetypes"]["FORMS"].get<std::string>().rfind("DASHED", 0) == 0);
+    }
+  }
+}
+
+TEST_CASE(
+    "sample: a drawn tray corner is stretched, its straight bends and flanges keep their size",
+    "[sheet-metal][forms]") {
+  // The corner's torus and its flange round it could not lie flat, and strained the whole
+  // blank: its straight bend lines came out 0.06 and 0.15 mm long.
+  const nlohmann::json& e = expected().at("tray_round_corner.step");
+  const fs::path part = test::samples_dir() / "tray_round_corner.step";
+  const fs::path out = test::scratch_dir("tray-round-corner");
+  const nlohmann::json report = flatten_report(part, out, "--k-factor 0.5");
+  INFO(report["warnings"].dump(1));
+  CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(e.at("thickness").get<double>()));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() ==
+        Approx(e.at("flat_box_k0.5")[0].get<double>()).margin(0.01));
+  CHECK(report["blank"]["bbox_mm"][1].get<double>() ==
+        Approx(e.at("flat_box_k0.5")[1].get<double>()).margin(0.01));
+  REQUIRE(report["bends"].size() == 2);
+  std::vector<double> lengths;
+  for (const nlohmann::json& bend : report["bends"]) {
+    CHECK(bend["inner_radius_mm"].get<double>() == Approx(2.0).margin(1e-6));
+    lengths.push_back(bend["length_mm"].get<double>());
+  }
+  std::sort(lengths.begin(), lengths.end());
+  CHECK(lengths[0] == Approx(e.at("bend_lengths")[0].get<double>()).margin(0.01));
+  CHECK(lengths[1] == Approx(e.at("bend_lengths")[1].get<double>()).margin(0.01));
+  // Flattening a flange drawn round a corner stretches it: the blank holds more than the
+  // neutral layer's exact area, but not much more.
+  const double neutral = e.at("neutral_area_k0.5"), area = report["blank"]["area_mm2"];
+  CHECK(area > neutral);
+  CHECK(area < 1.03 * neutral);
+  // The warning names the corner's faces where they are, all within the rounded corner.
+  REQUIRE(report["warnings"].size() == 1);
+  const std::string warning = report["warnings"][0];
+  CHECK_THAT(warning, Contains("formed features") && !Contains("--forms outline"));
+  const Eigen::Vector2d corner = point(e.at("corner_centre"));
+  int named = 0;
+  for (size_t at = warning.find("near ("); at != std::string::npos;
+       at = warning.find("near (", at + 1)) {
+    double x = 0, y = 0;
+    REQUIRE(std::sscanf(warning.c_str() + at, "near (%lf, %lf", &x, &y) == 2);
+    CHECK(x >= corner.x());
+    CHECK(y >= corner.y());
+    ++named;
+  }
+  CHECK(named >= 1);
+  CHECK(report["forms"].empty());
+}
+
+TEST_CASE(
+    "sample: holes near a bend develop where they belong, filled or open, the mesh fine or "
+    "coarse",
+    "[sheet-metal][holes]") {
+  // On a coarse mesh, filling these holes once cost the blank: the filler crossed the blank's
+  // contours (--max-edge 26), or its layout came out crushed, strained by 4948 % (--max-edge 30).
+  const nlohmann::json& e = expected().at("strip_holes_near_bend.step");
+  const fs::path part = test::samples_dir() / "strip_holes_near_bend.step";
+  const double length = e.at("flat_length").at("k0.42"), width = e.at("width");
+  const double from_edge = e.at("hole_from_edge"), diameter = e.at("hole_diameter");
+  for (const auto& [holes, max_edge] :
+       {std::pair{"keep", "0"}, {"fill", "0"}, {"fill", "26"}, {"fill", "30"}}) {
+    INFO(holes << " --max-edge " << max_edge);
+    const fs::path out = test::scratch_dir(std::string("holes-near-bend-") + holes + max_edge);
+    const nlohmann::json report = flatten_report(
+        part, out, std::string("--k-factor 0.42 --holes ") + holes + " --max-edge " + max_edge);
+    INFO(report["warnings"].dump(1));
+    CHECK(report["blank"]["bbox_mm"][0].get<double>() == Approx(width).margin(kLength));
+    CHECK(report["blank"]["bbox_mm"][1].get<double>() == Approx(length).margin(kLength));
+    CHECK(report["distortion"]["strain_rms_percent"].get<double>() < 1e-4);
+    if (std::string(max_edge) != "0") {
+      REQUIRE(report["warnings"].size() == 1);
+      CHECK_THAT(report["warnings"][0].get<std::string>(),
+                 Contains("developed with its holes open"));
+    }
+    // Five round holes across the width, each its centre 14 mm from the short flange's edge.
+    const nlohmann::json dxf = test::read_dxf(out / "strip_holes_near_bend.dxf");
+    std::vector<double> across;
+    for (const nlohmann::json& c : dxf["entities"]) {
+      if (c["type"] != "CIRCLE" || c["layer"] != "HOLES") continue;
+      CHECK(2.0 * c["radius"].get<double>() == Approx(diameter).margin(kLength));
+      const Eigen::Vector2d at = point(c["centre"]);
+      CHECK(std::min(at.y(), length - at.y()) == Approx(from_edge).margin(kLength));
+      across.push_back(at.x());
+    }
+    REQUIRE(across.size() == 5);
+    std::sort(across.begin(), across.end());
+    for (size_t i = 0; i < across.size(); ++i)
+      CHECK(across[i] == Approx(40.0 + 80.0 * static_cast<double>(i)).margin(kLength));
+  }
+}
