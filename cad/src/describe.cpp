@@ -187,7 +187,7 @@ CadInfo describe(const fs::path& path, bool verbose) {
       body.free_edges = free_edge_count(bodies[b].shape);
       body.closed = body.free_edges == 0;
       if (body.kind == "solid") {
-        mesh_shape(bodies[b].shape, 1e-3 * diagonal, 0.5);
+        mesh_for_analysis(bodies[b].shape, diagonal);
         const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape);
         body.sheet = sheet.sheet;
         body.thickness = sheet.sheet ? sheet.thickness : 0.0;

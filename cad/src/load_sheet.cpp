@@ -1,6 +1,8 @@
 #include "cad/load_sheet.hpp"
 
+#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
+#include <Bnd_Box.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
@@ -231,7 +233,10 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   const std::vector<TopoDS_Face> own =
       picked.empty() ? std::vector<TopoDS_Face>{} : picked_in(solid, picked);
   if (!picked.empty() && own.empty()) return;
-  mesh_shape(solid, at.deflection, at.options.angular_deflection);
+  // Only the faces developed are meshed finely, once the analysis has picked them.
+  Bnd_Box box;
+  BRepBndLib::Add(solid, box);
+  mesh_for_analysis(solid, box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent()));
   const SheetSolid analysis = analyse_sheet_solid(solid);
   if (!analysis.sheet) {
     if (!picked.empty()) return;  // its faces are plain surfaces
@@ -277,8 +282,7 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   sheet.countersinks.insert(sheet.countersinks.end(), narrowed.countersinks.begin(),
                             narrowed.countersinks.end());
   sheet.warnings.insert(sheet.warnings.end(), narrowed.warnings.begin(), narrowed.warnings.end());
-  if (narrowed.changed)
-    mesh_shape(compound_of(narrowed.faces), at.deflection, at.options.angular_deflection);
+  mesh_shape(compound_of(narrowed.faces), at.deflection, at.options.angular_deflection);
   std::vector<int> skipped;
   TriMesh part =
       weld_faces(narrowed.faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);

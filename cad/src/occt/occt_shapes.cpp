@@ -169,4 +169,8 @@ void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {
   BRepMesh_IncrementalMesh mesher(shape, params);
 }
 
+void mesh_for_analysis(const TopoDS_Shape& shape, double size) {
+  mesh_shape(shape, 1e-3 * size, 0.5);
+}
+
 }  // namespace blankflat::cad_detail

@@ -58,4 +58,9 @@ TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces);
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);
 
+/// Meshes `shape` as coarsely as analyse_sheet_solid() takes it (its samples lie on the exact
+/// surfaces; it needs triangles, not fine ones): chords within 1/1000 of `size` (the part's box
+/// diagonal, mm) and 0.5 rad between neighbouring normals.
+void mesh_for_analysis(const TopoDS_Shape& shape, double size);
+
 }  // namespace blankflat::cad_detail

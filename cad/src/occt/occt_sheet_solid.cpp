@@ -29,6 +29,7 @@
 #include <gp_Cylinder.hxx>
 #include <gp_Lin.hxx>
 #include <gp_Pln.hxx>
+#include <limits>
 #include <numeric>
 #include <optional>
 
@@ -113,14 +114,28 @@ struct SideSample {
 
 void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS_Face>& to,
                   std::vector<SideSample>& out) {
-  const TopoDS_Compound target = compound_of(to);
+  // The exact distance to the nearest face, found nearest box first: a face whose box lies
+  // farther than the best distance so far cannot be nearer. Measuring against the whole side at
+  // once made OpenCASCADE box every face of it again for every sample.
+  std::vector<Bnd_Box> boxes(to.size());
+  for (size_t g = 0; g < to.size(); ++g) BRepBndLib::Add(to[g], boxes[g]);
+  std::vector<std::pair<double, size_t>> order(to.size());
   for (size_t f = 0; f < from.size(); ++f) {
     const std::vector<gp_Pnt> points = sample_points(from[f], 6);
     const double weight =
         face_area(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
     for (const gp_Pnt& p : points) {
-      BRepExtrema_DistShapeShape distance(BRepBuilderAPI_MakeVertex(p).Vertex(), target);
-      if (distance.IsDone()) out.push_back({distance.Value(), weight, static_cast<int>(f)});
+      for (size_t g = 0; g < to.size(); ++g)
+        order[g] = {boxes[g].IsVoid() ? 0.0 : boxes[g].Distance(Bnd_Box(p, p)), g};
+      std::sort(order.begin(), order.end());
+      const TopoDS_Vertex vertex = BRepBuilderAPI_MakeVertex(p).Vertex();
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& [box_distance, g] : order) {
+        if (box_distance > best) break;
+        BRepExtrema_DistShapeShape distance(vertex, to[g]);
+        if (distance.IsDone()) best = std::min(best, distance.Value());
+      }
+      if (std::isfinite(best)) out.push_back({best, weight, static_cast<int>(f)});
     }
   }
 }
