@@ -418,10 +418,40 @@ int main(int argc, char** argv) {
                                    {"faces", 1},
                                    {"bbox_mm", {a, b, 0.0}}};
   }
-  // 8. A block: a solid that is not a sheet, to be refused.
+  // 8. A block: a solid that is not a sheet, to be refused; two of them, refused each with its
+  //    reason; and the Z strip of 9 with a block and a pin beside it, as hardware shares an
+  //    assembly's file with the sheet metal: the strip develops, the others are left out.
   {
     write_step(BRepPrimAPI_MakeBox(40, 30, 20).Shape(), out / "block.step");
     expected["block.step"] = {{"what", "40 x 30 x 20 mm block, not a sheet"}, {"kind", "block"}};
+    BRep_Builder builder;
+    TopoDS_Compound blocks;
+    builder.MakeCompound(blocks);
+    builder.Add(blocks, BRepPrimAPI_MakeBox(40, 30, 20).Shape());
+    builder.Add(blocks, BRepPrimAPI_MakeBox(gp_Pnt(60, 0, 0), 10, 10, 10).Shape());
+    write_step(blocks, out / "blocks.step");
+    expected["blocks.step"] = {{"what", "two blocks, 40 x 30 x 20 and 10 x 10 x 10 mm, no sheet"},
+                               {"kind", "block"},
+                               {"solids", 2}};
+    const double t = 1.5;
+    const std::vector<Piece> pieces = {{40}, {0, M_PI / 2, 2}, {30}, {0, -M_PI / 2, 2}, {50}};
+    TopoDS_Compound parts;
+    builder.MakeCompound(parts);
+    builder.Add(parts, BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, 30, 0)).Shape());
+    builder.Add(parts, BRepPrimAPI_MakeBox(gp_Pnt(0, 50, 0), 10, 10, 10).Shape());
+    builder.Add(parts,
+                BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(30, 70, 0), gp::DZ()), 3, 20).Shape());
+    write_step(parts, out / "strip_and_hardware.step");
+    expected["strip_and_hardware.step"] = {
+        {"what",
+         "the Z profile of strip_z.step, a 10 mm cube and a pin R 3 x 20 beside it, three solids"},
+        {"kind", "sheet solid"},
+        {"thickness", t},
+        {"width", 30.0},
+        {"solids", 3},
+        {"not_sheets", 2},
+        {"flat_length", strip_flat_length(pieces, t)},
+        {"k_table", kTable}};
   }
 
   // 9. Bent strips, each a solid extruded 30 mm along y: a Z profile and a hat section (bends

@@ -1330,3 +1330,29 @@ TEST_CASE(
       CHECK(across[i] == Approx(40.0 + 80.0 * static_cast<double>(i)).margin(kLength));
   }
 }
+
+TEST_CASE("solids that are no sheet metal are left out and named, never the whole file's failure",
+          "[sheet-metal][assembly]") {
+  // Hardware beside the sheet metal once refused the whole file with its first screw.
+  const nlohmann::json& e = expected().at("strip_and_hardware.step");
+  const fs::path out = test::scratch_dir("strip-and-hardware");
+  const nlohmann::json report =
+      flatten_report(test::samples_dir() / "strip_and_hardware.step", out, "--k-factor 0.42");
+  INFO(report["warnings"].dump(1));
+  CHECK(report["sheet"]["thickness_mm"].get<double>() == Approx(e.at("thickness").get<double>()));
+  CHECK(report["blank"]["bbox_mm"][0].get<double>() ==
+        Approx(e.at("flat_length").at("k0.42").get<double>()).margin(kLength));
+  CHECK(report["blank"]["bbox_mm"][1].get<double>() ==
+        Approx(e.at("width").get<double>()).margin(kLength));
+  CHECK(report["bends"].size() == 2);
+  REQUIRE(report["warnings"].size() == 1);
+  CHECK_THAT(report["warnings"][0].get<std::string>(), Contains("2 solids not sheet metal") &&
+                                                           Contains("solid 1 (too thick") &&
+                                                           Contains("solid 2 (too thick"));
+  // With no sheet among them, the file is refused, each solid with its reason.
+  CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "blocks.step"),
+                    Contains("none of its 2 solids is a sheet of constant thickness") &&
+                        Contains("solid 0 (too thick") && Contains("solid 1 (too thick"));
+  CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "block.step"),
+                    Contains("solid 0 is not a sheet of constant thickness (too thick"));
+}

@@ -135,10 +135,11 @@ struct Loading {
   CadSheet& sheet;
   Refinement refinement{};
   double deflection = 0.0;
-  int skipped = 0;                       // faces that could not be tessellated
-  std::map<double, int> thicknesses{};   // of the sheet-metal solids developed
-  Development loose_development{};       // the picked faces' charts and crease strips
-  std::vector<TopoDS_Face> developed{};  // picked faces a sheet solid's development covers
+  int skipped = 0;                        // faces that could not be tessellated
+  std::map<double, int> thicknesses{};    // of the sheet-metal solids developed
+  std::vector<std::string> not_sheets{};  // "solid 2 (why not)": the solids left out
+  Development loose_development{};        // the picked faces' charts and crease strips
+  std::vector<TopoDS_Face> developed{};   // picked faces a sheet solid's development covers
 };
 
 struct FaceChoice {
@@ -240,11 +241,9 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   const SheetSolid analysis = analyse_sheet_solid(solid);
   if (!analysis.sheet) {
     if (!picked.empty()) return;  // its faces are plain surfaces
-    throw Error(at.name + ": solid " + std::to_string(number) +
-                    " is not a sheet of constant thickness (" + analysis.note +
-                    "); blankflat develops surfaces and sheet-metal solids, so export "
-                    "the sheet's surface or pick its faces",
-                ErrorCode::not_a_sheet);
+    // Hardware, machined and printed parts share files with the sheet metal: left out.
+    at.not_sheets.push_back("solid " + std::to_string(number) + " (" + analysis.note + ")");
+    return;
   }
   CadSheet& sheet = at.sheet;
   const double t = checked_thickness(at.name, number, analysis.thickness, at.options.thickness);
@@ -477,6 +476,31 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
     } else {
       develop_solid(at, solid, number, choice.picked);
     }
+  }
+  if (!at.not_sheets.empty()) {
+    constexpr size_t kShown = 6;  // the rest are in blankflat info
+    std::string which;
+    for (size_t i = 0; i < std::min(kShown, at.not_sheets.size()); ++i)
+      which += (i == 0 ? "" : "; ") + at.not_sheets[i];
+    if (at.not_sheets.size() > kShown)
+      which += "; and " + std::to_string(at.not_sheets.size() - kShown) + " more (blankflat info)";
+    if (at.thicknesses.empty() && loose.empty()) {
+      std::string what = at.not_sheets.front();  // "solid 0 (why)"
+      if (at.not_sheets.size() == 1) {
+        what.insert(what.find(" ("), " is not a sheet of constant thickness");
+      } else {
+        what = "none of its " + std::to_string(at.not_sheets.size()) +
+               " solids is a sheet of constant thickness: " + which;
+      }
+      throw Error(name + ": " + what +
+                      "; blankflat develops surfaces and sheet-metal solids, so export the "
+                      "sheet's surface or pick its faces",
+                  ErrorCode::not_a_sheet);
+    }
+    sheet.warnings.push_back(plural(static_cast<int>(at.not_sheets.size()), "solid") +
+                             " not sheet metal (hardware, machined or printed parts) were left "
+                             "out: " +
+                             which);
   }
   if (at.thicknesses.size() > 1)
     sheet.warnings.push_back(
