@@ -113,6 +113,7 @@ const CLI::Validator kNonNegative = number(0.0, true, INFINITY, ">= 0");
 struct RawPartOptions {
   std::string thickness = "auto";
   std::string faces;
+  std::string bodies;
   std::string cut_edges;
   std::string method = "default";
   std::string holes = "auto";
@@ -135,6 +136,9 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   // Reading and tessellation
   add("--faces", raw.faces,
       "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
+  add("--bodies", raw.bodies,
+      "bodies to use, by the index 'blankflat info' lists (e.g. 1,3); default every sheet-metal "
+      "body and surface, the solids that are no sheet metal left out");
   add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")
       ->check(kPositive);
   add("--angular-deflection", o.cad.angular_deflection,
@@ -269,6 +273,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     }
   }
   if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
+  if (!raw.bodies.empty()) o.cad.bodies = parse_index_list(raw.bodies, "--bodies");
   if (!raw.k_factor.empty() && !raw.k_factor_table.empty()) {
     throw Error("give --k-factor or --k-factor-table, not both", ErrorCode::bad_option);
   }
@@ -371,6 +376,7 @@ json resolved_options(const app::PartOptions& o) {
   // itself, and nothing else depends on it); options_fingerprint (this).
   return {{"cad",
            {{"faces", cad.faces},
+            {"bodies", cad.bodies},
             {"sewing_tolerance", cad.sewing_tolerance},
             {"chordal_deflection", cad.chordal_deflection},
             {"relative_deflection", cad.relative_deflection},

@@ -1355,4 +1355,20 @@ TEST_CASE("solids that are no sheet metal are left out and named, never the whol
                         Contains("solid 0 (too thick") && Contains("solid 1 (too thick"));
   CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "block.step"),
                     Contains("solid 0 is not a sheet of constant thickness (too thick"));
+  // --bodies picks bodies by info's index: the strip alone develops as it is, warned of nothing;
+  // a body named that is no sheet, or none that exists, is refused.
+  CadOptions strip = with_k(0.42);
+  strip.bodies = {0};
+  const Developed alone = develop(test::samples_dir() / "strip_and_hardware.step", strip);
+  check_exact(alone, e.at("flat_length").at("k0.42").get<double>(), e.at("width").get<double>());
+  CHECK(alone.part.warnings.empty());
+  CadOptions cube;
+  cube.bodies = {0, 1};
+  CHECK_THROWS_WITH(
+      load_sheet(test::samples_dir() / "strip_and_hardware.step", cube),
+      Contains("body 1 is not a sheet of constant thickness") && Contains("--bodies names it"));
+  CadOptions none;
+  none.bodies = {3};
+  CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "strip_and_hardware.step", none),
+                    Contains("there is no body 3; the file has bodies 0 to 2"));
 }

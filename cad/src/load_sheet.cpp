@@ -152,8 +152,20 @@ struct FaceChoice {
 FaceChoice choose_faces(const TopoDS_Shape& shape, const Loading& at) {
   FaceChoice choice;
   const std::vector<Body> bodies = bodies_of(shape);
+  const std::set<int> wanted(at.options.bodies.begin(), at.options.bodies.end());
+  if (!wanted.empty() && !at.options.faces.empty())
+    throw Error(at.name + ": give --faces or --bodies, not both", ErrorCode::bad_option);
+  for (const int b : wanted) {
+    if (b < 0 || b >= static_cast<int>(bodies.size())) {
+      throw Error(at.name + ": there is no body " + std::to_string(b) +
+                      "; the file has bodies 0 to " +
+                      std::to_string(static_cast<int>(bodies.size()) - 1) + " (see blankflat info)",
+                  ErrorCode::bad_option);
+    }
+  }
   for (size_t b = 0; b < bodies.size(); ++b) {
     const Body& body = bodies[b];
+    if (!wanted.empty() && !wanted.count(static_cast<int>(b))) continue;
     if (body.kind == "solid") {
       choice.solids.push_back(body.shape);
       choice.solid_bodies.push_back(static_cast<int>(b));
@@ -241,6 +253,13 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   const SheetSolid analysis = analyse_sheet_solid(solid);
   if (!analysis.sheet) {
     if (!picked.empty()) return;  // its faces are plain surfaces
+    if (!at.options.bodies.empty()) {
+      throw Error(at.name + ": body " + std::to_string(number) +
+                      " is not a sheet of constant thickness (" + analysis.note +
+                      "); --bodies names it, so leave it out there (blankflat info tells what "
+                      "each body is)",
+                  ErrorCode::not_a_sheet);
+    }
     // Hardware, machined and printed parts share files with the sheet metal: left out.
     at.not_sheets.push_back("solid " + std::to_string(number) + " (" + analysis.note + ")");
     return;

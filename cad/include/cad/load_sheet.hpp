@@ -34,6 +34,9 @@ struct CadOptions {
   /// Empty: every face. Faces picked from a sheet-metal solid keep its thickness and develop
   /// like its `side`; faces of other solids are surfaces.
   std::vector<int> faces;
+  /// Bodies to use, by the 0-based index describe() lists. Empty: every body, the solids that
+  /// are no sheet metal left out (warned); a body named here that is no sheet is refused.
+  std::vector<int> bodies;
   /// Sewing tolerance in mm: face boundaries closer than this are joined into one sheet.
   double sewing_tolerance = 0.01;
   /// Chordal deflection of the tessellation in mm. The one in effect is the larger of this and
@@ -109,8 +112,9 @@ struct CadSheet {
 /// it to mm, picks the sheet (all faces, options.faces, or the chosen side of each sheet-metal
 /// solid), sews touching faces and tessellates them into one mesh welded along shared edges.
 /// Throws blankflat::Error naming the file when it is missing, empty, not STEP/IGES,
-/// unreadable, holds no surface, holds a solid that is not a sheet (a block), names faces that
-/// do not exist, or when OpenCASCADE fails on it.
+/// unreadable, holds no surface, holds no solid that is a sheet and no surface (a block), names
+/// faces or bodies that do not exist, names a body that is no sheet, or when OpenCASCADE fails
+/// on it.
 ///
 /// Process-wide state: OpenCASCADE keeps its readers' parameters and its message printers in
 /// statics, so load_sheet (and describe()) hold one process-wide lock while they use
