@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "export/contour.hpp"
@@ -113,7 +114,8 @@ std::vector<fs::path> sample_parts() {
   return parts;
 }
 
-// A batch over the samples into `out`; block.step is refused (not a sheet), so it exits 1.
+// A batch over the samples into `out`; block.step and blocks.step are refused (not sheets), so
+// it exits 1.
 void batch_samples(const fs::path& out) {
   std::string output;
   const int code = run(exe() + " -q batch " + quoted(blankflat::test::samples_dir()) + " -o " +
@@ -169,6 +171,12 @@ TEST_CASE(
   const std::vector<Row> rows = index_rows(dump_dom(*chromium, out / "index.html"));
   REQUIRE(rows.size() == sample_parts().size());
   REQUIRE(as_written.size() == rows.size());
+  // The samples that are no sheet (samples/expected.json says) fail, each with its reason.
+  std::set<std::string> refused;
+  const json truths = read_json(blankflat::test::samples_dir() / "expected.json");
+  for (const auto& [name, truth] : truths.items())
+    if (truth.value("kind", "") == "block") refused.insert("samples/<wbr>" + name + "<");
+  REQUIRE(refused.size() >= 2);
   int failed = 0;
   for (const Row& row : rows) {
     // A path may break after its folder, never inside the file's name.
@@ -180,10 +188,12 @@ TEST_CASE(
       continue;
     }
     ++failed;
-    CHECK_THAT(row.html, Contains("block.step"));
-    CHECK_THAT(row.html, Contains("class=\"reason\"") && Contains("not a sheet"));
+    CHECK(std::any_of(refused.begin(), refused.end(), [&](const std::string& name) {
+      return row.html.find(name) != std::string::npos;
+    }));
+    CHECK_THAT(row.html, Contains("class=\"reason\"") && Contains("a sheet of constant thickness"));
   }
-  CHECK(failed == 1);
+  CHECK(failed == static_cast<int>(refused.size()));
 
   const auto areas = [](const std::vector<Row>& list) {
     std::vector<double> known;
@@ -201,14 +211,14 @@ TEST_CASE(
     std::vector<double> by_area = areas(sorted);
     if (hash[6] == '-') std::reverse(by_area.begin(), by_area.end());
     CHECK(std::is_sorted(by_area.begin(), by_area.end()));
-    CHECK(by_area.size() == rows.size() - 1);
+    CHECK(by_area.size() == rows.size() - refused.size());
     CHECK(sorted.back().status == "failed");  // a part without an area goes last either way
   }
   // Filtering by status from the URL hides the other rows.
   const std::string failed_only = dump_dom(*chromium, out / "index.html", "#status=failed");
   int shown = 0;
   for (const Row& row : index_rows(failed_only)) shown += attribute(row.html, "hidden") ? 0 : 1;
-  CHECK(shown == 1);
+  CHECK(shown == static_cast<int>(refused.size()));
 }
 
 TEST_CASE("html: a part page's drawing has the blank's size in mm and a true scale bar",
