@@ -102,7 +102,7 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     INFO(output);
     if (refused_sample(part)) {
       CHECK(code == 1);
-      CHECK(output.find("not a sheet") != std::string::npos);
+      CHECK(output.find("a sheet of constant thickness") != std::string::npos);
       CHECK(fs::is_empty(out));
       continue;
     }
