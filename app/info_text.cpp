@@ -41,6 +41,7 @@ std::string info_text(const CadInfo& info) {
                         face.body, face.surface, face.area, face.holes, face.role);
     if (face.role == "bend")
       text += fmt::format(" (side {}, inner radius {:.4g} mm)", face.side, face.radius_mm);
+    if (face.role == "formed") text += fmt::format(" (side {})", face.side);
     for (size_t h = 0; h < face.hole_edges.size(); ++h) {
       text +=
           fmt::format("{}{}", h == 0 ? "  hole edges " : " | ", fmt::join(face.hole_edges[h], ","));

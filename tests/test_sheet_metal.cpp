@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "cad/describe.hpp"
 #include "cad/k_factor.hpp"
 #include "cad/load_sheet.hpp"
 #include "core/error.hpp"
@@ -1287,6 +1288,16 @@ TEST_CASE(
   }
   CHECK(named >= 1);
   CHECK(report["forms"].empty());
+  // info tells the same: the straight bends' two sides are bends, the torus and the flange
+  // round the corner on either side formed.
+  int bends = 0, formed = 0;
+  for (const CadFaceInfo& face : describe(part).faces) {
+    bends += face.role == "bend";
+    formed += face.role == "formed";
+    if (face.surface == "torus") CHECK(face.role == "formed");
+  }
+  CHECK(bends == 4);
+  CHECK(formed == 4);
 }
 
 TEST_CASE(

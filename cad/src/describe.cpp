@@ -14,6 +14,7 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Wire.hxx>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -89,11 +90,16 @@ void set_roles(const SheetSolid& sheet, const TopTools_IndexedMapOfShape& own,
     }
   }
   for (const bool b : {false, true}) {
-    for (const TopoDS_Face& face : b ? sheet.side_b : sheet.side_a) {
+    const std::vector<TopoDS_Face>& side = b ? sheet.side_b : sheet.side_a;
+    const FormedFeatures formed = formed_features(sheet, side);
+    for (const TopoDS_Face& face : side) {
       CadFaceInfo& f = info[static_cast<size_t>(faces.FindIndex(face) - 1)];
       f.side = b ? "B" : "A";
-      const std::optional<double> radius = bend_inner_radius(face, sheet.thickness);
-      f.role = radius ? "bend" : std::string("side ") + f.side;
+      const bool is_formed = std::any_of(formed.faces.begin(), formed.faces.end(),
+                                         [&](const TopoDS_Face& g) { return g.IsSame(face); });
+      const std::optional<double> radius =
+          is_formed ? std::nullopt : bend_inner_radius(face, sheet.thickness);
+      f.role = is_formed ? "formed" : radius ? "bend" : std::string("side ") + f.side;
       f.radius_mm = radius.value_or(0.0);
     }
   }

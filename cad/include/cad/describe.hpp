@@ -24,13 +24,14 @@ struct CadFaceInfo {
   bool valid = true;  ///< passes OpenCASCADE's BRepCheck
   /// What the face is in its body. In a sheet-metal solid: "side A" or "side B" (a face of
   /// one of the two sides, A the larger; flat or freeform), "bend" (a cylinder or cone of a
-  /// side), "hole wall" (a face across the thickness on an inner wire of a side face: a hole's
-  /// side) or "edge face" (any other face across the thickness). "not a sheet" in a solid that
-  /// is not a sheet, "surface" in a shell or a loose face.
+  /// side), "formed" (a face of a side that cannot lie flat: an emboss's, a drawn corner's, one
+  /// off the thickness), "hole wall" (a face across the thickness on an inner wire of a side
+  /// face: a hole's side) or "edge face" (any other face across the thickness). "not a sheet" in a
+  /// solid that is not a sheet, "surface" in a shell or a loose face.
   std::string role;
   double radius_mm =
       0.0;           ///< bend: the bend's inner radius (the same for its inner and outer face)
-  std::string side;  ///< side A, side B and bend: "A" or "B"; else empty
+  std::string side;  ///< side A, side B, bend and formed: "A" or "B"; else empty
 };
 
 /// One edge of the file, in the order of the file's edge map.
