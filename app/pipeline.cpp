@@ -322,8 +322,8 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
     tell("writing the blank");
     flat.result.uv = orient_blanks(flat.mesh, flat.result.uv, options.orient);
     blanks = extract_blanks(flat.mesh, flat.result.uv, options.contours);
-    if (sheet_report.holes_filled > 0)
-      check_credible(measure_distortion(flat.mesh, flat.result.uv), loaded, options);
+    flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
+    if (sheet_report.holes_filled > 0) check_credible(flat.result.distortion, loaded, options);
   };
   try {
     develop();
@@ -360,7 +360,6 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
         "its foot was not found there; mark it by hand",
         form.base, form.centre.x(), form.centre.y(), form.centre.z()));
   }
-  flat.result.distortion = measure_distortion(flat.mesh, flat.result.uv);
   check_credible(flat.result.distortion, loaded, options);
   ReportInfo info{.input = input.string(),
                   .warnings = loaded.warnings,

@@ -572,11 +572,9 @@ FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS
   FormedFeatures out;
   const TopTools_IndexedDataMapOfShapeListOfShape edges = edge_faces(faces);
   std::vector<char> formed(faces.size(), 0);
-  const auto index_of = [&](const TopoDS_Shape& face) {
-    for (size_t i = 0; i < faces.size(); ++i)
-      if (faces[i].IsSame(face)) return static_cast<int>(i);
-    return -1;
-  };
+  TopTools_IndexedMapOfShape numbered;
+  for (const TopoDS_Face& face : faces) numbered.Add(face);
+  const auto index_of = [&](const TopoDS_Shape& face) { return numbered.FindIndex(face) - 1; };
   for (size_t i = 0; i < faces.size(); ++i)
     formed[i] = contains(solid.features, faces[i]) || doubly_curved(faces[i]);
   // A cylinder or cone that meets a doubly curved face revolved about its own axis is drawn
