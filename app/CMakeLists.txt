@@ -1,5 +1,6 @@
 add_executable(blankflat
   main.cpp
+  assembly.cpp
   batch.cpp
   info_text.cpp
   pipeline.cpp

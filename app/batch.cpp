@@ -22,6 +22,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "export/html.hpp"
 #include "pipeline.hpp"
@@ -204,13 +205,6 @@ std::string counts_line(const std::vector<Record>& records) {
 std::string error_of_part(const Record& record) {
   const std::string prefix = record.input + ": ";
   return record.error.rfind(prefix, 0) == 0 ? record.error.substr(prefix.size()) : record.error;
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
 }
 
 std::string figure_text(const json& figures, const char* key) {

@@ -12,6 +12,7 @@
 #include <new>
 #include <nlohmann/json.hpp>
 
+#include "assembly.hpp"
 #include "batch.hpp"
 #include "cad/isolated_read.hpp"
 #include "core/atomic_file.hpp"
@@ -494,6 +495,39 @@ void print_part_line(const fs::path& input, const fs::path& outdir, const json& 
   }
 }
 
+// One line per part of an assembly, and one for the bodies left out; true when every part has
+// its blank.
+bool print_assembly_lines(const fs::path& input, const fs::path& outdir, const json& report,
+                          bool quiet) {
+  const json& assembly = report["assembly"];
+  const fs::path folder = outdir / input.stem();
+  bool all = true;
+  for (const json& part : assembly["parts"]) {
+    const std::string name = part["name"].get<std::string>();
+    const int quantity = part["quantity"].get<int>();
+    if (part["status"] == "ok") {
+      if (!quiet)
+        fmt::print("{}: {} x{} -> {}\n", input.filename().string(), name, quantity,
+                   (folder / (name + ".dxf")).string());
+      continue;
+    }
+    all = false;
+    fmt::print(stderr, "blankflat: {}: {} x{} has no blank: {}\n", input.filename().string(), name,
+               quantity, one_line(part["error"].get<std::string>()));
+  }
+  if (!quiet) {
+    int skipped = 0;
+    for (const json& body : assembly["skipped"]) skipped += static_cast<int>(body["bodies"].size());
+    fmt::print("{}: {} parts, {} bodies not sheet metal left out; cut list {}\n",
+               input.filename().string(), assembly["parts"].size(), skipped,
+               (folder / app::kCutListCsv).string());
+  }
+  for (const auto& warning : report.value("warnings", json::array())) {
+    fmt::print(stderr, "warning: {}: {}\n", input.filename().string(), warning.get<std::string>());
+  }
+  return all;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -647,6 +681,8 @@ int main(int argc, char** argv) {
         if (verbose) fmt::print(stderr, "{}: {}\n", input, what);
       };
       const json report = app::flatten_part(input, outdir, part, status);
+      if (report.contains("assembly"))
+        return print_assembly_lines(input, outdir, report, quiet) ? kExitOk : kExitFailed;
       if (!quiet) print_part_line(input, outdir, report);
       return kExitOk;
     }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 
+#include "assembly.hpp"
 #include "core/error.hpp"
 #include "export/bend_corners.hpp"
 #include "export/bend_lines.hpp"
@@ -53,26 +54,27 @@ auto naming_the_file(const fs::path& input, Stage&& stage) {
   }
 }
 
-LoadedPart load_part(const fs::path& input, const PartOptions& options) {
+LoadedPart load_mesh_part(const fs::path& input, const PartOptions& options) {
   LoadedPart part;
-  if (is_mesh_file(input)) {
-    const auto started = std::chrono::steady_clock::now();
-    TriMesh read = read_mesh(input);
-    CleanResult cleaned =
-        naming_the_file(input, [&] { return clean_mesh(std::move(read), options.clean); });
-    part.mesh = std::move(cleaned.mesh);
-    part.thickness = options.cad.thickness;
-    if (cleaned.report.welded_vertices > 0 || cleaned.report.removed_triangles() > 0) {
-      part.warnings.push_back("mesh cleaned: " + std::to_string(cleaned.report.welded_vertices) +
-                              " vertices welded, " +
-                              std::to_string(cleaned.report.removed_triangles()) +
-                              " degenerate or duplicate triangles removed");
-    }
-    part.read_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return part;
+  const auto started = std::chrono::steady_clock::now();
+  TriMesh read = read_mesh(input);
+  CleanResult cleaned =
+      naming_the_file(input, [&] { return clean_mesh(std::move(read), options.clean); });
+  part.mesh = std::move(cleaned.mesh);
+  part.thickness = options.cad.thickness;
+  if (cleaned.report.welded_vertices > 0 || cleaned.report.removed_triangles() > 0) {
+    part.warnings.push_back("mesh cleaned: " + std::to_string(cleaned.report.welded_vertices) +
+                            " vertices welded, " +
+                            std::to_string(cleaned.report.removed_triangles()) +
+                            " degenerate or duplicate triangles removed");
   }
-  CadSheet sheet = load_sheet_isolated(input, options.cad, options.reading);
+  part.read_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return part;
+}
+
+LoadedPart loaded_of(CadSheet&& sheet) {
+  LoadedPart part;
   part.mesh = std::move(sheet.mesh);
   part.thickness = sheet.thickness;
   part.bends = std::move(sheet.bends);
@@ -215,7 +217,7 @@ void warn_of_undrawn_bends(const std::vector<Blank>& blanks, LoadedPart& loaded)
 
 // Writes the part's files into outdir, the report last: its presence tells a batch rerun
 // that the part is complete. A failure removes what was written, so no partial set is left.
-void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPart& loaded,
+void write_outputs(const std::string& stem, const fs::path& outdir, const LoadedPart& loaded,
                    const FlatPart& flat, const std::vector<Blank>& blanks, json& report,
                    const PartOptions& options,
                    std::chrono::steady_clock::time_point export_started) {
@@ -224,7 +226,6 @@ void write_outputs(const fs::path& input, const fs::path& outdir, const LoadedPa
   if (ec)
     throw Error("cannot create the output folder '" + outdir.string() + "': " + ec.message(),
                 ErrorCode::write_failed);
-  const std::string stem = input.stem().string();
   std::vector<fs::path> written;
   PartFiles files;  // what the part page links to
   try {
@@ -288,8 +289,17 @@ void refuse_other_part(const fs::path& input, const fs::path& outdir) {
 }
 
 // Every stage after reading, on the part as read.
-json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& outdir,
-                  const PartOptions& options, const std::function<void(const std::string&)>& tell) {
+json develop_part(const fs::path& input, const std::string& stem, LoadedPart& loaded,
+                  const fs::path& outdir, const PartOptions& options, const json& part,
+                  const std::function<void(const std::string&)>& tell) {
+  if (loaded.mesh.triangle_count() > options.max_triangles) {
+    throw Error("'" + input.string() + "' tessellates into " +
+                    std::to_string(loaded.mesh.triangle_count()) +
+                    " triangles, more than --max-triangles " +
+                    std::to_string(options.max_triangles) +
+                    ": coarsen with --deflection / --max-edge or raise --max-triangles",
+                ErrorCode::too_large);
+  }
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
@@ -371,6 +381,7 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
                   .density = options.density};
   json report = make_report(flat.mesh, flat.result, blanks, info);
   report["options_fingerprint"] = options.options_fingerprint;
+  if (!part.is_null()) report["part"] = part;
   report["sheet"] = {
       {"thickness_mm", loaded.thickness > 0 ? json(loaded.thickness) : json(nullptr)},
       {"sheets", sheet_report.sheets},
@@ -386,11 +397,34 @@ json develop_part(const fs::path& input, LoadedPart& loaded, const fs::path& out
                        {"prepare_seconds", prepare_seconds},
                        {"flatten_seconds", flatten_seconds},
                        {"export_seconds", 0.0}};  // set as the files are written
-  write_outputs(input, outdir, loaded, flat, blanks, report, options, started);
+  write_outputs(stem, outdir, loaded, flat, blanks, report, options, started);
   return report;
 }
 
 }  // namespace
+
+json develop_sheet(const fs::path& input, const std::string& stem, CadSheet sheet,
+                   const fs::path& outdir, const PartOptions& options, const json& part,
+                   const std::function<void(const std::string&)>& status) {
+  const auto tell = [&](const std::string& what) {
+    if (status) status(what);
+  };
+  LoadedPart loaded = loaded_of(std::move(sheet));
+  return naming_the_file(
+      input, [&] { return develop_part(input, stem, loaded, outdir, options, part, tell); });
+}
+
+json part_json(const CadPart& part) {
+  json out = {{"name", part.name}, {"quantity", part.quantity}, {"bodies", part.bodies}};
+  const auto add = [&](const char* key, const std::string& value) {
+    out[key] = value.empty() ? json(nullptr) : json(value);
+  };
+  add("product", part.product);
+  add("material", part.material);
+  add("colour", part.colour);
+  out["mirrored"] = part.mirrored;
+  return out;
+}
 
 json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptions& options,
                   const std::function<void(const std::string&)>& status) {
@@ -398,22 +432,27 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
     if (status) status(what);
   };
   refuse_other_part(input, outdir);
+  const std::string stem = input.stem().string();
   try {
     tell("reading");
-    LoadedPart loaded = load_part(input, options);
-    if (loaded.mesh.triangle_count() > options.max_triangles) {
-      throw Error("'" + input.string() + "' tessellates into " +
-                      std::to_string(loaded.mesh.triangle_count()) +
-                      " triangles, more than --max-triangles " +
-                      std::to_string(options.max_triangles) +
-                      ": coarsen with --deflection / --max-edge or raise --max-triangles",
-                  ErrorCode::too_large);
+    if (is_mesh_file(input)) {
+      LoadedPart loaded = load_mesh_part(input, options);
+      return naming_the_file(
+          input, [&] { return develop_part(input, stem, loaded, outdir, options, nullptr, tell); });
     }
-    return naming_the_file(input,
-                           [&] { return develop_part(input, loaded, outdir, options, tell); });
+    CadParts parts = load_parts_isolated(input, options.cad, options.reading);
+    if (parts.assembly) {
+      remove_part_outputs(outdir, stem);  // of an earlier run that found one part
+      return flatten_assembly(input, parts, outdir, options, status);
+    }
+    remove_assembly_outputs(outdir / stem, {});
+    CadPart& part = parts.parts.front();
+    return develop_sheet(input, stem, std::move(part.sheet), outdir, options, part_json(part),
+                         status);
   } catch (...) {
     // A part that fails leaves no outputs: a shop collecting *.dxf must not cut an old blank.
-    remove_part_outputs(outdir, input.stem().string());
+    remove_part_outputs(outdir, stem);
+    remove_assembly_outputs(outdir / stem, {});
     throw;
   }
 }

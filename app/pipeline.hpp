@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cad/isolated_read.hpp"
+#include "cad/load_parts.hpp"
 #include "export/contours.hpp"
 #include "export/dxf.hpp"
 #include "export/orient.hpp"
@@ -55,8 +56,22 @@ inline constexpr std::array<const char*, 7> kPartOutputs = {
 void remove_part_outputs(const std::filesystem::path& outdir, const std::string& stem,
                          const std::vector<std::filesystem::path>& keep = {});
 
+/// The `part` key of a report: name, quantity, bodies, product, material, colour (null where the
+/// file gives none) and mirrored.
+nlohmann::json part_json(const CadPart& part);
+
+/// Every stage after reading for `sheet`, read from `input`: writes <stem>.* into `outdir` as
+/// flatten_part() does, the report carrying `part` unless it is null. Throws Error naming the
+/// file from any stage.
+nlohmann::json develop_sheet(const std::filesystem::path& input, const std::string& stem,
+                             CadSheet sheet, const std::filesystem::path& outdir,
+                             const PartOptions& options, const nlohmann::json& part,
+                             const std::function<void(const std::string&)>& status = {});
+
 /// Flattens `input` and writes <stem>.dxf, <stem>.svg and, last, <stem>.json into `outdir`
-/// (created when missing), plus the optional outputs. The report carries the blank's `sketch`
+/// (created when missing), plus the optional outputs. A STEP or IGES file whose parts each get
+/// a blank (load_parts: an assembly) is written by flatten_assembly() into `outdir`/<stem>/
+/// instead, and its report returned. The report carries the blank's `sketch`
 /// (export/html.hpp), from which the part page and a batch's index draw it. Afterwards `outdir`
 /// holds exactly this run's outputs of the part: those of an earlier run that this one leaves
 /// out are removed once the new ones are complete, and when a stage fails the earlier ones are

@@ -1,7 +1,7 @@
 // Reading and tessellating CAD parts with the default options: seconds and peak memory
 // (median of several runs, each in a fresh child process so peak memory is its own), in this
-// process (load_sheet) and in a reader process of its own as the command line reads
-// (load_sheet_isolated), so the cost of the isolation shows as a ratio of the two.
+// process (load_parts) and in a reader process of its own as the command line reads
+// (load_parts_isolated), so the cost of the isolation shows as a ratio of the two.
 //
 //   bench_cad [runs] [file ...]   (default: the largest sample and the largest real part)
 
@@ -57,8 +57,10 @@ Run run_once(const fs::path& file, bool isolated) {
     Run r;
     const auto start = std::chrono::steady_clock::now();
     try {
-      r.triangles = (isolated ? blankflat::load_sheet_isolated(file) : blankflat::load_sheet(file))
-                        .mesh.triangle_count();
+      const blankflat::CadParts parts =
+          isolated ? blankflat::load_parts_isolated(file) : blankflat::load_parts(file);
+      for (const blankflat::CadPart& part : parts.parts)
+        r.triangles += part.sheet.mesh.triangle_count();
       r.ok = true;
     } catch (const blankflat::Error&) {
     }

@@ -6,6 +6,8 @@ blankflat_library(cad
   src/file_check.cpp
   src/k_factor.cpp
   src/occt/occt_read.cpp
+  src/occt/occt_products.cpp
+  src/occt/occt_congruent.cpp
   src/occt/occt_model_check.cpp
   src/occt/occt_shapes.cpp
   src/occt/occt_weld.cpp
@@ -14,11 +16,12 @@ blankflat_library(cad
   src/sheet_mesh_ops.cpp
   src/face_refine.cpp
   src/load_sheet.cpp
+  src/load_parts.cpp
   src/describe.cpp
   src/isolated_read.cpp
 )
 target_include_directories(cad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/occt)
 target_link_libraries(cad PUBLIC blankflat::mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL fmt::fmt
-  TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
+  TKXDESTEP TKXCAF TKLCAF TKCAF TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
   TKOffset TKBO TKPrim TKG3d TKG2d TKGeomBase TKGeomAlgo TKMath TKernel)
 target_include_directories(cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

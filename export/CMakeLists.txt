@@ -14,6 +14,7 @@ blankflat_library(export
   src/writers/svg.cpp
   src/writers/flat_mesh.cpp
   src/writers/report.cpp
+  src/writers/cut_list.cpp
   src/writers/html.cpp
 )
 target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten nlohmann_json::nlohmann_json

@@ -1,5 +1,5 @@
 // Fuzzes the STEP/IGES entry of cad/ as the command line uses it: describe_isolated() and
-// load_sheet_isolated() on the bytes written to a temporary file (OpenCASCADE reads files
+// load_parts_isolated() on the bytes written to a temporary file (OpenCASCADE reads files
 // only), then sheet preparation on the mesh that comes back. Any input must either give a
 // description and a mesh whose triangles index its vertices, or throw blankflat::Error.
 // OpenCASCADE's translation runs in a child process, whose coverage the fuzzer does not see
@@ -52,15 +52,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.relative_deflection = 1e-3;
     options.angular_deflection = 0.5;
     options.max_edge_length = -1.0;
-    const blankflat::CadSheet sheet = blankflat::load_sheet_isolated(path, options, isolation);
-    const blankflat::TriMesh& m = sheet.mesh;
-    if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count()))
-      std::abort();
-    if (!blankflat::all_finite(m.V)) std::abort();
-    for (const blankflat::Sheet& prepared : blankflat::prepare_sheets(m)) {
-      const blankflat::TriMesh& p = prepared.mesh;
-      if (p.triangle_count() > 0 && (p.F.minCoeff() < 0 || p.F.maxCoeff() >= p.vertex_count()))
+    for (const blankflat::CadPart& part :
+         blankflat::load_parts_isolated(path, options, isolation).parts) {
+      const blankflat::TriMesh& m = part.sheet.mesh;
+      if (m.triangle_count() > 0 && (m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.vertex_count()))
         std::abort();
+      if (!blankflat::all_finite(m.V)) std::abort();
+      for (const blankflat::Sheet& prepared : blankflat::prepare_sheets(m)) {
+        const blankflat::TriMesh& p = prepared.mesh;
+        if (p.triangle_count() > 0 && (p.F.minCoeff() < 0 || p.F.maxCoeff() >= p.vertex_count()))
+          std::abort();
+      }
     }
   } catch (const blankflat::Error&) {
   }

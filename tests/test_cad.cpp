@@ -435,7 +435,11 @@ TEST_CASE("reading in a child process gives what reading in this process gives",
     INFO(name);
     const fs::path file = test::samples_dir() / name;
     const CadSheet here = load_sheet(file, options);
-    const CadSheet there = load_sheet_isolated(file, options);
+    const CadParts there_parts = load_parts_isolated(file, options);
+    REQUIRE(there_parts.parts.size() == 1);
+    CHECK_FALSE(there_parts.assembly);
+    CHECK(there_parts.parts[0].name == file.stem().string());
+    const CadSheet& there = there_parts.parts[0].sheet;
     if (std::string(name) != "bspline_panel.igs" && std::string(name) != "cylinder_patch.step") {
       CHECK_FALSE(here.mesh.charts.empty());
     }
@@ -500,7 +504,7 @@ TEST_CASE(
     const std::string here = refusal(file, options);
     std::string there;
     try {
-      load_sheet_isolated(file, options);
+      load_parts_isolated(file, options);
     } catch (const Error& e) {
       there = e.what();
     }
@@ -512,7 +516,7 @@ TEST_CASE("a reader that runs past its time is stopped with a message that says 
           "[cad][isolated]") {
   IsolationOptions isolation;
   isolation.timeout_seconds = 0.001;  // no part reads and tessellates in a millisecond
-  CHECK_THROWS_WITH(load_sheet_isolated(test::samples_dir() / "bracket_z.step", {}, isolation),
+  CHECK_THROWS_WITH(load_parts_isolated(test::samples_dir() / "bracket_z.step", {}, isolation),
                     Catch::Contains("bracket_z.step: reading this STEP file took longer than") &&
                         Catch::Contains("--read-timeout"));
 }

@@ -96,8 +96,8 @@ std::vector<Row> index_rows(const std::string& html) {
   for (const std::string& tr : elements(html, "<tr class=\"part\"", "</tr>")) {
     Row row{attribute(tr, "data-status").value_or(""), std::nullopt, tr};
     const std::vector<std::string> cells = elements(tr, "<td", "</td>");
-    REQUIRE(cells.size() == 12);
-    const std::string v = attribute(cells[4], "data-v").value_or("");  // the area column
+    REQUIRE(cells.size() == 14);
+    const std::string v = attribute(cells[6], "data-v").value_or("");  // the area column
     if (!v.empty()) row.area = std::stod(v);
     rows.push_back(row);
   }

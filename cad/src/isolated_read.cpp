@@ -23,9 +23,10 @@ namespace {
 constexpr char kErrorReply = 'E';
 constexpr char kResultReply = 'S';
 
-// Flat binary form of a CadSheet, field by field (keep it in step with load_sheet.hpp and
-// trimesh.hpp; a test compares every field after the trip): the mesh of a large panel is megabytes,
-// and the same machine reads what it wrote, so neither text nor byte order matters.
+// Flat binary form of CadParts, field by field (keep it in step with load_parts.hpp,
+// load_sheet.hpp and trimesh.hpp; a test compares every field after the trip): the mesh of a large
+// panel is megabytes, and the same machine reads what it wrote, so neither text nor byte order
+// matters.
 class Writer {
  public:
   template <class T>
@@ -86,8 +87,29 @@ class Reader {
   size_t at_ = 0;
 };
 
-std::string encode(const CadSheet& sheet) {
-  Writer out;
+void put_strings(Writer& out, const std::vector<std::string>& texts) {
+  out.put(texts.size());
+  for (const std::string& text : texts) out.put(text);
+}
+
+std::vector<std::string> get_strings(Reader& in) {
+  std::vector<std::string> texts(in.get<size_t>());
+  for (std::string& text : texts) text = in.get_string();
+  return texts;
+}
+
+void put_ints(Writer& out, const std::vector<int>& values) {
+  out.put(values.size());
+  for (const int value : values) out.put(value);
+}
+
+std::vector<int> get_ints(Reader& in) {
+  std::vector<int> values(in.get<size_t>());
+  for (int& value : values) value = in.get<int>();
+  return values;
+}
+
+void put_sheet(Writer& out, const CadSheet& sheet) {
   const TriMesh& mesh = sheet.mesh;
   out.put_matrix(mesh.V);
   out.put_matrix(mesh.F);
@@ -156,13 +178,10 @@ std::string encode(const CadSheet& sheet) {
   out.put(sheet.read_seconds);
   out.put(sheet.tessellate_seconds);
   out.put(sheet.folded_points);
-  out.put(sheet.warnings.size());
-  for (const std::string& warning : sheet.warnings) out.put(warning);
-  return out.take();
+  put_strings(out, sheet.warnings);
 }
 
-CadSheet decode(std::string_view bytes) {
-  Reader in(bytes);
+CadSheet get_sheet(Reader& in) {
   CadSheet sheet;
   TriMesh& mesh = sheet.mesh;
   in.get_matrix(mesh.V);
@@ -232,10 +251,63 @@ CadSheet decode(std::string_view bytes) {
   sheet.read_seconds = in.get<double>();
   sheet.tessellate_seconds = in.get<double>();
   sheet.folded_points = in.get<int>();
-  sheet.warnings.resize(in.get<size_t>());
-  for (std::string& warning : sheet.warnings) warning = in.get_string();
-  if (!in.done()) throw std::length_error("trailing bytes");
+  sheet.warnings = get_strings(in);
   return sheet;
+}
+
+std::string encode(const CadParts& parts) {
+  Writer out;
+  out.put(static_cast<char>(parts.assembly));
+  out.put(parts.parts.size());
+  for (const CadPart& part : parts.parts) {
+    put_strings(out, {part.name, part.product, part.material, part.colour, part.error});
+    out.put(part.quantity);
+    put_ints(out, part.bodies);
+    out.put(static_cast<char>(part.mirrored));
+    out.put(part.error_code);
+    put_sheet(out, part.sheet);
+  }
+  out.put(parts.skipped.size());
+  for (const SkippedBody& body : parts.skipped) {
+    put_strings(out, {body.name, body.reason});
+    put_ints(out, body.bodies);
+  }
+  put_strings(out, parts.warnings);
+  out.put(parts.read_seconds);
+  return out.take();
+}
+
+CadParts decode(std::string_view bytes) {
+  Reader in(bytes);
+  CadParts parts;
+  parts.assembly = in.get<char>() != 0;
+  parts.parts.resize(in.get<size_t>());
+  for (CadPart& part : parts.parts) {
+    std::vector<std::string> texts = get_strings(in);
+    if (texts.size() != 5) throw std::length_error("part texts");
+    part.name = texts[0];
+    part.product = texts[1];
+    part.material = texts[2];
+    part.colour = texts[3];
+    part.error = texts[4];
+    part.quantity = in.get<int>();
+    part.bodies = get_ints(in);
+    part.mirrored = in.get<char>() != 0;
+    part.error_code = in.get<ErrorCode>();
+    part.sheet = get_sheet(in);
+  }
+  parts.skipped.resize(in.get<size_t>());
+  for (SkippedBody& body : parts.skipped) {
+    std::vector<std::string> texts = get_strings(in);
+    if (texts.size() != 2) throw std::length_error("skipped texts");
+    body.name = texts[0];
+    body.reason = texts[1];
+    body.bodies = get_ints(in);
+  }
+  parts.warnings = get_strings(in);
+  parts.read_seconds = in.get<double>();
+  if (!in.done()) throw std::length_error("trailing bytes");
+  return parts;
 }
 
 std::string seconds_text(double seconds) {
@@ -317,10 +389,10 @@ std::string read_in_child(const fs::path& path, bool verbose, const IsolationOpt
 
 }  // namespace
 
-CadSheet load_sheet_isolated(const fs::path& path, const CadOptions& options,
+CadParts load_parts_isolated(const fs::path& path, const CadOptions& options,
                              const IsolationOptions& isolation) {
   const std::string bytes = read_in_child(path, options.verbose, isolation,
-                                          [&] { return encode(load_sheet(path, options)); });
+                                          [&] { return encode(load_parts(path, options)); });
   try {
     return decode(bytes);
   } catch (const std::length_error&) {

@@ -23,15 +23,42 @@
 #include "occt_sheet_solid.hpp"
 #include "occt_weld.hpp"
 #include "sheet_mesh_ops.hpp"
+#include "sheet_of_shape.hpp"
 
 namespace blankflat {
 
 namespace fs = std::filesystem;
 using namespace cad_detail;
 
-namespace {
+void cad_detail::check_bodies(const std::string& name, const CadOptions& options, int bodies) {
+  if (!options.bodies.empty() && !options.faces.empty())
+    throw Error(name + ": give --faces or --bodies, not both", ErrorCode::bad_option);
+  for (const int b : options.bodies) {
+    if (b < 0 || b >= bodies) {
+      throw Error(name + ": there is no body " + std::to_string(b) + "; the file has bodies 0 to " +
+                      std::to_string(bodies - 1) + " (see blankflat info)",
+                  ErrorCode::bad_option);
+    }
+  }
+}
 
-void check_options(const CadOptions& o) {
+void cad_detail::refuse_named_body(const std::string& name, int body, const std::string& note) {
+  throw Error(name + ": body " + std::to_string(body) + " is not a sheet of constant thickness (" +
+                  note +
+                  "); --bodies names it, so leave it out there (blankflat info tells what each "
+                  "body is)",
+              ErrorCode::not_a_sheet);
+}
+
+std::vector<std::string> cad_detail::file_warnings(const ReadShape& read) {
+  std::vector<std::string> warnings = read.warnings;
+  // A unit the file does not name may be wrong by a factor of 25.4: the user must know.
+  if (read.file_unit.find("assumed") != std::string::npos)
+    warnings.push_back("the length unit is " + read.file_unit + "; check the blank's size");
+  return warnings;
+}
+
+void cad_detail::check_cad_options(const CadOptions& o) {
   const auto fail = [](const std::string& what) {
     throw Error("invalid CAD option: " + what, ErrorCode::bad_option);
   };
@@ -44,6 +71,8 @@ void check_options(const CadOptions& o) {
   if (std::isnan(o.max_edge_length)) fail("the maximum edge length must be a number");
   check_k_factor_rule(o.k_factor);
 }
+
+namespace {
 
 std::string mm(double x) {
   char text[32];
@@ -135,11 +164,12 @@ struct Loading {
   CadSheet& sheet;
   Refinement refinement{};
   double deflection = 0.0;
-  int skipped = 0;                        // faces that could not be tessellated
-  std::map<double, int> thicknesses{};    // of the sheet-metal solids developed
-  std::vector<std::string> not_sheets{};  // "solid 2 (why not)": the solids left out
-  Development loose_development{};        // the picked faces' charts and crease strips
-  std::vector<TopoDS_Face> developed{};   // picked faces a sheet solid's development covers
+  int skipped = 0;                           // faces that could not be tessellated
+  std::map<double, int> thicknesses{};       // of the sheet-metal solids developed
+  std::vector<std::string> not_sheets{};     // "solid 2 (why not)": the solids left out
+  Development loose_development{};           // the picked faces' charts and crease strips
+  std::vector<TopoDS_Face> developed{};      // picked faces a sheet solid's development covers
+  const AnalysedSolids* analysed = nullptr;  // solids analysed already, by body index
 };
 
 struct FaceChoice {
@@ -153,16 +183,7 @@ FaceChoice choose_faces(const TopoDS_Shape& shape, const Loading& at) {
   FaceChoice choice;
   const std::vector<Body> bodies = bodies_of(shape);
   const std::set<int> wanted(at.options.bodies.begin(), at.options.bodies.end());
-  if (!wanted.empty() && !at.options.faces.empty())
-    throw Error(at.name + ": give --faces or --bodies, not both", ErrorCode::bad_option);
-  for (const int b : wanted) {
-    if (b < 0 || b >= static_cast<int>(bodies.size())) {
-      throw Error(at.name + ": there is no body " + std::to_string(b) +
-                      "; the file has bodies 0 to " +
-                      std::to_string(static_cast<int>(bodies.size()) - 1) + " (see blankflat info)",
-                  ErrorCode::bad_option);
-    }
-  }
+  check_bodies(at.name, at.options, static_cast<int>(bodies.size()));
   for (size_t b = 0; b < bodies.size(); ++b) {
     const Body& body = bodies[b];
     if (!wanted.empty() && !wanted.count(static_cast<int>(b))) continue;
@@ -246,20 +267,12 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   const std::vector<TopoDS_Face> own =
       picked.empty() ? std::vector<TopoDS_Face>{} : picked_in(solid, picked);
   if (!picked.empty() && own.empty()) return;
-  // Only the faces developed are meshed finely, once the analysis has picked them.
-  Bnd_Box box;
-  BRepBndLib::Add(solid, box);
-  mesh_for_analysis(solid, box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent()));
-  const SheetSolid analysis = analyse_sheet_solid(solid);
+  const auto known = at.analysed->find(number);
+  const SheetSolid analysis =
+      known != at.analysed->end() ? known->second : cad_detail::analyse_body(solid);
   if (!analysis.sheet) {
     if (!picked.empty()) return;  // its faces are plain surfaces
-    if (!at.options.bodies.empty()) {
-      throw Error(at.name + ": body " + std::to_string(number) +
-                      " is not a sheet of constant thickness (" + analysis.note +
-                      "); --bodies names it, so leave it out there (blankflat info tells what "
-                      "each body is)",
-                  ErrorCode::not_a_sheet);
-    }
+    if (!at.options.bodies.empty()) refuse_named_body(at.name, number, analysis.note);
     // Hardware, machined and printed parts share files with the sheet metal: left out.
     at.not_sheets.push_back("solid " + std::to_string(number) + " (" + analysis.note + ")");
     return;
@@ -455,7 +468,7 @@ void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
 // Builds the sheet mesh of the shape read: sheet-metal solids developed, loose or picked faces
 // sewn and meshed.
 void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const CadOptions& options,
-                      CadSheet& sheet) {
+                      const AnalysedSolids& analysed, CadSheet& sheet) {
   const TopTools_IndexedMapOfShape all_faces = face_map(shape);
   TopTools_IndexedMapOfShape all_edges;
   TopExp::MapShapes(shape, TopAbs_EDGE, all_edges);
@@ -469,7 +482,8 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
           [&all_edges](const TopoDS_Edge& edge) {
             return all_edges.FindIndex(edge) - 1;  // -1 for an edge not in the file
           },
-      .sheet = sheet};
+      .sheet = sheet,
+      .analysed = &analysed};
   sheet.cad_faces = all_faces.Extent();
   const FaceChoice choice = choose_faces(shape, at);
   const double size =
@@ -563,23 +577,34 @@ void finish_sheet(const std::string& name, CadSheet& sheet) {
 
 }  // namespace
 
-CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
-  check_options(options);
-  OcctSession session(options.verbose);
-  const auto started = std::chrono::steady_clock::now();
-  ReadShape read = read_shape(path);
-  const auto was_read = std::chrono::steady_clock::now();
+SheetSolid cad_detail::analyse_body(const TopoDS_Shape& solid) {
+  // Only the faces developed are meshed finely, once the analysis has picked them.
+  Bnd_Box box;
+  BRepBndLib::Add(solid, box);
+  mesh_for_analysis(solid, box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent()));
+  return analyse_sheet_solid(solid);
+}
+
+CadSheet cad_detail::sheet_of_shape(const ReadShape& read, const fs::path& path,
+                                    const CadOptions& options, const AnalysedSolids& analysed) {
   const std::string name = path.string();
   CadSheet sheet;
-  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
-  sheet.warnings = read.warnings;
-  // A unit the file does not name may be wrong by a factor of 25.4: the user must know.
-  if (read.file_unit.find("assumed") != std::string::npos)
-    sheet.warnings.push_back("the length unit is " + read.file_unit + "; check the blank's size");
+  sheet.warnings = file_warnings(read);
   sheet.thickness = options.thickness;
   guarded(path, "building the sheet mesh",
-          [&] { build_sheet_mesh(read.shape, name, options, sheet); });
+          [&] { build_sheet_mesh(read.shape, name, options, analysed, sheet); });
   finish_sheet(name, sheet);
+  return sheet;
+}
+
+CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
+  check_cad_options(options);
+  OcctSession session(options.verbose);
+  const auto started = std::chrono::steady_clock::now();
+  const ReadShape read = read_shape(path);
+  const auto was_read = std::chrono::steady_clock::now();
+  CadSheet sheet = sheet_of_shape(read, path, options);
+  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
   sheet.tessellate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - was_read).count();
   return sheet;

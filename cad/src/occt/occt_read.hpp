@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "file_check.hpp"
+#include "occt_products.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -35,6 +36,7 @@ struct ReadShape {
   int roots = 0;
   int failed_roots = 0;
   std::vector<std::string> warnings;
+  ProductMap products;  ///< STEP: the product of each part's solids; IGES: none
 };
 
 /// Reads a STEP or IGES file (by content) into one shape in mm. Throws Error naming the file.

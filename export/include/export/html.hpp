@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "export/contours.hpp"
+#include "export/cut_list.hpp"
 
 namespace blankflat {
 
@@ -92,6 +93,8 @@ struct IndexRow {
   /// writer encodes it); empty when the part has no page.
   std::string link;
   double seconds = 0.0;
+  std::optional<int> quantity;  ///< pieces of it to cut (an assembly's instances)
+  std::optional<double> thickness_mm;
   std::optional<double> width_mm, height_mm, area_mm2, cut_length_mm;
   std::optional<double> strain_rms_percent, strain_max_percent, thinning_max_percent;
   std::optional<int> bends, warnings;
@@ -104,6 +107,10 @@ struct BatchFacts {
   double elapsed_seconds = 0.0;  ///< wall-clock time of the run (merged runs: their times added)
   int runs = 1;                  ///< summaries merged into this index
   std::string options;           ///< the options the parts were made with, as given
+  /// An assembly's cut list: the pieces, area and mass per thickness, and the bodies that got
+  /// no blank (name, reason); shown below the table when not empty.
+  std::vector<ThicknessTotal> totals;
+  std::vector<CutListSkipped> skipped;
 };
 
 struct IndexOptions {
@@ -121,11 +128,13 @@ struct IndexOptions {
 /// Writes the batch index: at the top the counts by status, the elapsed time, parts per minute
 /// (parts not up to date per minute of elapsed time) and the options; then a table with one
 /// row per part: thumbnail (outline, holes, bend lines; an inline SVG), name linking to its
-/// page, status (a failed part's reason and code beneath), blank size, area, cut length,
+/// page, status (a failed part's reason and code beneath), quantity, thickness, blank size,
+/// area, cut length,
 /// bends, strain rms and max, thinning, warnings, seconds. Numeric cells carry their value in
 /// data-v; a few lines of plain JavaScript sort by any column (a click on its head) and filter
 /// by status or text, and apply a sort given in the URL (index.html#sort=area, #sort=-area
 /// descending; the keys are the columns' data-key). Without JavaScript it is a static table.
+/// Then, when the facts have them, the cut list's totals per thickness and the skipped bodies.
 /// A 1,000-part batch of realistic parts stays under 5 MB (tests/test_html.cpp).
 void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
                        const BatchFacts& facts, const IndexOptions& options = {});

@@ -770,7 +770,9 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
          "message\"></label></div>\n";
   out << "<table id=\"parts\">\n<thead><tr><th>blank</th><th data-key=\"name\" "
          "data-type=\"text\">part</th>"
-         "<th data-key=\"status\" data-type=\"text\">status</th><th data-key=\"size\" "
+         "<th data-key=\"status\" data-type=\"text\">status</th>"
+         "<th data-key=\"quantity\" class=\"n\">qty</th>"
+         "<th data-key=\"thickness\" class=\"n\">t mm</th><th data-key=\"size\" "
          "class=\"n\">size mm</th>"
          "<th data-key=\"area\" class=\"n\">area mm\u00b2</th><th data-key=\"cut\" class=\"n\">cut "
          "mm</th>"
@@ -813,7 +815,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
       if (!row.code.empty()) out << "<code>" << escape_markup(row.code) << "</code> ";
       out << escape_markup(row.error) << "</div>";
     }
-    out << "</td>";
+    out << "</td>" << count(row.quantity) << number(row.thickness_mm, 2);
     if (row.width_mm && row.height_mm) {
       out << fmt::format("<td class=\"n\" data-v=\"{}\">{:.1f} \u00d7 {:.1f}</td>",
                          short_number(*row.width_mm * *row.height_mm, 3), *row.width_mm,
@@ -829,8 +831,27 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
   out << "</tbody>\n</table>\n"
       << "<p class=\"muted\">Click a column's head to sort, a row to open the part's page. "
          "Thumbnails are simplified; "
-         "the DXF is what to cut.</p>\n"
-      << kIndexScript << "</body>\n</html>\n";
+         "the DXF is what to cut.</p>\n";
+  if (!facts.totals.empty()) {
+    out << "<h2>Per thickness</h2>\n<table id=\"totals\">\n<thead><tr><th class=\"n\">t "
+           "mm</th><th class=\"n\">pieces</th><th class=\"n\">area mm\u00b2</th><th "
+           "class=\"n\">mass kg</th></tr></thead>\n<tbody>\n";
+    for (const ThicknessTotal& total : facts.totals) {
+      out << "<tr>" << number(total.thickness_mm, 2) << count(total.pieces)
+          << number(total.area_mm2, 1) << number(total.mass_kg, 3) << "</tr>\n";
+    }
+    out << "</tbody>\n</table>\n";
+  }
+  if (!facts.skipped.empty()) {
+    out << "<h2>No blank</h2>\n<table id=\"skipped\">\n<thead><tr><th>body</th><th "
+           "class=\"n\">qty</th><th>why</th></tr></thead>\n<tbody>\n";
+    for (const CutListSkipped& body : facts.skipped) {
+      out << "<tr><td>" << escape_markup(body.name) << "</td>" << count(body.quantity) << "<td>"
+          << escape_markup(body.reason) << "</td></tr>\n";
+    }
+    out << "</tbody>\n</table>\n";
+  }
+  out << kIndexScript << "</body>\n</html>\n";
 }
 
 void write_batch_index(const fs::path& path, const std::vector<IndexRow>& rows,

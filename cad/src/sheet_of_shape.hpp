@@ -1,0 +1,41 @@
+#pragma once
+// Internal to cad/: the sheet of a shape once read, shared by load_sheet() and load_parts().
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cad/load_sheet.hpp"
+#include "occt_read.hpp"
+#include "occt_sheet_solid.hpp"
+
+namespace blankflat::cad_detail {
+
+/// Sheet-metal analyses of solids done already, by body index (as describe() numbers bodies).
+using AnalysedSolids = std::map<int, SheetSolid>;
+
+/// Throws Error(bad_option) for a CadOptions value out of its range.
+void check_cad_options(const CadOptions& options);
+
+/// Throws Error(bad_option) when `options` names bodies and faces both, or a body that is not
+/// one of the file's `bodies` (counted as bodies_of() lists them); `name` is the file's.
+void check_bodies(const std::string& name, const CadOptions& options, int bodies);
+
+/// Throws Error(not_a_sheet): --bodies names body `body`, which is no sheet (`note` says why).
+[[noreturn]] void refuse_named_body(const std::string& name, int body, const std::string& note);
+
+/// The warnings of the file as read, for every sheet of it.
+std::vector<std::string> file_warnings(const ReadShape& read);
+
+/// Tessellates `solid` coarsely (enough to measure it) and analyses it as a sheet-metal solid.
+SheetSolid analyse_body(const TopoDS_Shape& solid);
+
+/// What load_sheet() gives for the shape `read` of the file at `path`, but the timings: the
+/// faces or bodies `options` picks, each sheet-metal solid developed through its side, the loose
+/// faces sewn. Solids in `analysed` are not analysed again. Throws Error as load_sheet().
+/// Call inside an OcctSession.
+CadSheet sheet_of_shape(const ReadShape& read, const std::filesystem::path& path,
+                        const CadOptions& options, const AnalysedSolids& analysed = {});
+
+}  // namespace blankflat::cad_detail
