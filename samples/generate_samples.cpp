@@ -31,14 +31,21 @@
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
+#include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
 #include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <TColgp_Array2OfPnt.hxx>
+#include <TCollection_HAsciiString.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_MaterialTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -252,6 +259,59 @@ json strip_flat_length(const std::vector<Piece>& pieces, double t) {
     if (!std::isnan(sum)) out[rule] = sum;
   }
   return out;
+}
+
+// A product of an assembly: its shape, name (none when empty), material and placements.
+struct Product {
+  TopoDS_Shape shape;
+  std::string name;
+  std::string material;
+  std::vector<gp_Trsf> placements;
+};
+
+// Writes an assembly of `products` through OpenCASCADE's XDE: each product once, an instance of
+// it per placement, as CAD systems write assemblies.
+void write_assembly(const std::string& name, const std::vector<Product>& products,
+                    const fs::path& path) {
+  Interface_Static::SetCVal("write.step.schema", "AP214IS");
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  Handle(TDocStd_Document) document = new TDocStd_Document("BinXCAF");
+  const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(document->Main());
+  const Handle(XCAFDoc_MaterialTool) materials =
+      XCAFDoc_DocumentTool::MaterialTool(document->Main());
+  const TDF_Label root = shapes->NewShape();
+  TDataStd_Name::Set(root, name.c_str());
+  for (const Product& product : products) {
+    const TDF_Label part = shapes->AddShape(product.shape, false);
+    // XDE names a shape it is given without a name; a product without one has its name removed.
+    if (product.name.empty())
+      part.ForgetAttribute(TDataStd_Name::GetID());
+    else
+      TDataStd_Name::Set(part, product.name.c_str());
+    if (!product.material.empty()) {
+      materials->SetMaterial(part, new TCollection_HAsciiString(product.material.c_str()),
+                             new TCollection_HAsciiString(""), 7.85,
+                             new TCollection_HAsciiString("density"),
+                             new TCollection_HAsciiString("POSITIVE_RATIO_MEASURE"));
+    }
+    for (const gp_Trsf& placement : product.placements)
+      shapes->AddComponent(root, part, TopLoc_Location(placement));
+  }
+  shapes->UpdateAssemblies();
+  STEPCAFControl_Writer writer;
+  writer.SetNameMode(true);
+  writer.SetMaterialMode(true);
+  if (!writer.Transfer(document, STEPControl_AsIs) ||
+      writer.Write(path.string().c_str()) != IFSelect_RetDone)
+    throw std::runtime_error("cannot write " + path.string());
+}
+
+// A placement: turned by `degrees` about z, then moved by (x, y, z).
+gp_Trsf placed(double degrees, double x, double y, double z) {
+  gp_Trsf turn, move;
+  turn.SetRotation(gp::OZ(), degrees * M_PI / 180.0);
+  move.SetTranslation(gp_Vec(x, y, z));
+  return move * turn;
 }
 
 }  // namespace
@@ -909,6 +969,136 @@ int main(int argc, char** argv) {
         {"kind", "surface"},
         {"faces", 3},
         {"flat", {{"shape", "rectangle"}, {"width", a}, {"height", arc + M_PI / 2 * r + h}}}};
+  }
+
+  // 13. Assemblies. A bracket set written as CAD systems write assemblies (XDE products and
+  //     instances): an angle bracket used four times, a channel, a cover strip of another
+  //     thickness, a motor and a standoff. The same parts as a plain list of solids, with the
+  //     bracket written twice (no instance: a copy turned and moved) and once mirrored (a
+  //     left-hand part). Odd names: two different products both named "plate" and one product
+  //     without a name. And a file of hardware only.
+  {
+    const double q = M_PI / 2;
+    const auto prism = [](const std::vector<Piece>& pieces, double t, double w) {
+      return BRepPrimAPI_MakePrism(strip_section(pieces, t), gp_Vec(0, w, 0)).Shape();
+    };
+    const std::vector<Piece> angle = {{40}, {0, q, 2}, {30}};
+    const std::vector<Piece> channel = {{25}, {0, q, 2}, {60}, {0, q, 2}, {25}};
+    const std::vector<Piece> cover = {{30}, {0, q, 1.5}, {20}, {0, -q, 1.5}, {30}};
+    // A hole off the middle of the angle's long flange: its mirror image is another part.
+    const TopoDS_Shape angle_solid = cut_holes_z(prism(angle, 2, 50), {{20, 15, 4}}, -5, 10);
+    const TopoDS_Shape motor = BRepPrimAPI_MakeBox(gp_Pnt(200, 0, 0), 40, 40, 60).Shape();
+    const TopoDS_Shape standoff =
+        BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(260, 20, 0), gp::DZ()), 4, 12).Shape();
+    const gp_Trsf here;
+    write_assembly("bracket set",
+                   {{angle_solid,
+                     "Angle bracket",
+                     "S235JR",
+                     {here, placed(90, 0, 150, 0), placed(180, 150, 150, 0), placed(0, 0, 300, 0)}},
+                    {prism(channel, 2, 80), "Channel", "S235JR", {placed(0, 300, 0, 0)}},
+                    {prism(cover, 1.5, 40), "Cover strip", "DC01", {placed(0, 300, 200, 0)}},
+                    {motor, "Motor", "", {here}},
+                    {standoff, "Standoff", "", {here}}},
+                   out / "assembly_brackets.step");
+    const json angle_length = strip_flat_length(angle, 2);
+    expected["assembly_brackets.step"] = {
+        {"what",
+         "a bracket set (XDE products): angle bracket t 2 R 2 40/30 x 50 with a hole Ø8 (x4), "
+         "channel t 2 R 2 25/60/25 x 80, cover strip t 1.5 R 1.5 30/20/30 x 40, a motor block and "
+         "a standoff"},
+        {"kind", "assembly"},
+        {"k_table", kTable},
+        {"parts",
+         {{{"name", "Angle_bracket"},
+           {"quantity", 4},
+           {"thickness", 2.0},
+           {"width", 50.0},
+           {"holes", 1},
+           {"material", "S235JR"},
+           {"flat_length", angle_length}},
+          {{"name", "Channel"},
+           {"quantity", 1},
+           {"thickness", 2.0},
+           {"width", 80.0},
+           {"holes", 0},
+           {"material", "S235JR"},
+           {"flat_length", strip_flat_length(channel, 2)}},
+          {{"name", "Cover_strip"},
+           {"quantity", 1},
+           {"thickness", 1.5},
+           {"width", 40.0},
+           {"holes", 0},
+           {"material", "DC01"},
+           {"flat_length", strip_flat_length(cover, 1.5)}}}},
+        {"skipped", {"Motor", "Standoff"}}};
+
+    // The same bracket as plain solids: one at the origin, a copy turned 90 degrees and moved
+    // (the same part), a mirror image (the opposite hand), and the cover strip.
+    gp_Trsf mirror;
+    mirror.SetMirror(gp_Ax2(gp_Pnt(0, -20, 0), gp::DY()));
+    BRep_Builder builder;
+    TopoDS_Compound copies;
+    builder.MakeCompound(copies);
+    builder.Add(copies, angle_solid);
+    builder.Add(copies, BRepBuilderAPI_Transform(angle_solid, placed(90, 0, 150, 0), true).Shape());
+    builder.Add(copies, BRepBuilderAPI_Transform(angle_solid, mirror, true).Shape());
+    builder.Add(
+        copies,
+        BRepBuilderAPI_Transform(prism(cover, 1.5, 40), placed(0, 300, 0, 0), true).Shape());
+    // One product of four solids, as a multi-body part is written, not an assembly of four.
+    const int assembly_mode = Interface_Static::IVal("write.step.assembly");
+    Interface_Static::SetIVal("write.step.assembly", 0);
+    write_step(copies, out / "assembly_copies.step");
+    Interface_Static::SetIVal("write.step.assembly", assembly_mode);
+    expected["assembly_copies.step"] = {
+        {"what",
+         "the angle bracket of assembly_brackets.step twice (a turned copy, no instance), once "
+         "mirrored, and the cover strip, as plain solids"},
+        {"kind", "assembly"},
+        {"k_table", kTable},
+        {"parts",
+         {{{"quantity", 2},
+           {"thickness", 2.0},
+           {"width", 50.0},
+           {"holes", 1},
+           {"flat_length", angle_length}},
+          {{"quantity", 1},
+           {"thickness", 2.0},
+           {"width", 50.0},
+           {"holes", 1},
+           {"flat_length", angle_length}},
+          {{"quantity", 1},
+           {"thickness", 1.5},
+           {"width", 40.0},
+           {"holes", 0},
+           {"flat_length", strip_flat_length(cover, 1.5)}}}}};
+
+    // Odd names: two different products named "plate" and a product without a name.
+    const std::vector<Piece> plate = {{50}, {0, q, 1}, {20}};
+    const std::vector<Piece> other = {{70}, {0, q, 1}, {15}};
+    write_assembly("odd names",
+                   {{prism(plate, 1, 30), "plate", "", {here}},
+                    {prism(other, 1, 30), "plate", "", {placed(0, 0, 100, 0)}},
+                    {prism(angle, 2, 50), "", "", {placed(0, 200, 0, 0)}}},
+                   out / "assembly_odd_names.step");
+    expected["assembly_odd_names.step"] = {
+        {"what",
+         "two products named plate (t 1 R 1, 50/20 and 70/15, x 30) and a product without a name "
+         "(t 2 R 2, 40/30 x 50)"},
+        {"kind", "assembly"},
+        {"k_table", kTable},
+        {"flat_length",
+         {{"plate", strip_flat_length(plate, 1)},
+          {"other", strip_flat_length(other, 1)},
+          {"nameless", angle_length}}}};
+
+    write_assembly("hardware", {{motor, "Motor", "", {here}}, {standoff, "Standoff", "", {here}}},
+                   out / "assembly_hardware.step");
+    expected["assembly_hardware.step"] = {
+        {"what", "an assembly of a motor block and a standoff, no sheet metal"},
+        {"kind", "block"},
+        {"solids", 2}};
   }
 
   std::ofstream(out / "expected.json") << expected.dump(2) << "\n";

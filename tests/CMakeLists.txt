@@ -69,3 +69,5 @@ blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankfl
   nlohmann_json::nlohmann_json)
 blankflat_test(test_html SOURCES test_html.cpp LIBS blankflat::export nlohmann_json::nlohmann_json)
 add_dependencies(test_html blankflat)
+blankflat_test(test_assembly SOURCES test_assembly.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_assembly blankflat)

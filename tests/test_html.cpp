@@ -441,7 +441,7 @@ TEST_CASE(
   std::vector<IndexRow> rows;
   for (int i = 0; i < 1000; ++i) rows.push_back(synthetic_row(i, blank));
   std::ostringstream index;
-  write_batch_index(index, rows, {"a batch", 1234.5, 1, "-j 8 --k-factor 0.42"});
+  write_batch_index(index, rows, {"a batch", 1234.5, 1, "-j 8 --k-factor 0.42", {}, {}});
   const size_t bytes = index.str().size();
   INFO("1000 rows: " << bytes << " bytes");
   CHECK(bytes < 5'000'000);

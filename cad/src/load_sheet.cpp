@@ -170,6 +170,7 @@ struct Loading {
   Development loose_development{};           // the picked faces' charts and crease strips
   std::vector<TopoDS_Face> developed{};      // picked faces a sheet solid's development covers
   const AnalysedSolids* analysed = nullptr;  // solids analysed already, by body index
+  const ProductMap* products = nullptr;      // the file's products, to name solids by
 };
 
 struct FaceChoice {
@@ -274,7 +275,12 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
     if (!picked.empty()) return;  // its faces are plain surfaces
     if (!at.options.bodies.empty()) refuse_named_body(at.name, number, analysis.note);
     // Hardware, machined and printed parts share files with the sheet metal: left out.
-    at.not_sheets.push_back("solid " + std::to_string(number) + " (" + analysis.note + ")");
+    const int product = at.products->find(solid).first;
+    const std::string named =
+        product < 0 || at.products->products[static_cast<size_t>(product)].name.empty()
+            ? ""
+            : " \"" + at.products->products[static_cast<size_t>(product)].name + "\"";
+    at.not_sheets.push_back("solid " + std::to_string(number) + named + " (" + analysis.note + ")");
     return;
   }
   CadSheet& sheet = at.sheet;
@@ -467,8 +473,9 @@ void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
 
 // Builds the sheet mesh of the shape read: sheet-metal solids developed, loose or picked faces
 // sewn and meshed.
-void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const CadOptions& options,
+void build_sheet_mesh(const ReadShape& read, const std::string& name, const CadOptions& options,
                       const AnalysedSolids& analysed, CadSheet& sheet) {
+  const TopoDS_Shape& shape = read.shape;
   const TopTools_IndexedMapOfShape all_faces = face_map(shape);
   TopTools_IndexedMapOfShape all_edges;
   TopExp::MapShapes(shape, TopAbs_EDGE, all_edges);
@@ -483,7 +490,8 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
             return all_edges.FindIndex(edge) - 1;  // -1 for an edge not in the file
           },
       .sheet = sheet,
-      .analysed = &analysed};
+      .analysed = &analysed,
+      .products = &read.products};
   sheet.cad_faces = all_faces.Extent();
   const FaceChoice choice = choose_faces(shape, at);
   const double size =
@@ -518,7 +526,7 @@ void build_sheet_mesh(const TopoDS_Shape& shape, const std::string& name, const 
     if (at.not_sheets.size() > kShown)
       which += "; and " + std::to_string(at.not_sheets.size() - kShown) + " more (blankflat info)";
     if (at.thicknesses.empty() && loose.empty()) {
-      std::string what = at.not_sheets.front();  // "solid 0 (why)"
+      std::string what = at.not_sheets.front();  // "solid 0 "name" (why)"
       if (at.not_sheets.size() == 1) {
         what.insert(what.find(" ("), " is not a sheet of constant thickness");
       } else {
@@ -592,7 +600,7 @@ CadSheet cad_detail::sheet_of_shape(const ReadShape& read, const fs::path& path,
   sheet.warnings = file_warnings(read);
   sheet.thickness = options.thickness;
   guarded(path, "building the sheet mesh",
-          [&] { build_sheet_mesh(read.shape, name, options, analysed, sheet); });
+          [&] { build_sheet_mesh(read, name, options, analysed, sheet); });
   finish_sheet(name, sheet);
   return sheet;
 }

@@ -1,0 +1,232 @@
+// Assemblies: every sheet-metal product of a file gets its own blank, named and counted, with
+// the cut list's totals per thickness; the bodies that are no sheet metal are listed with their
+// reasons. Ground truth: the analytic flat lengths samples/expected.json holds for each part.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+namespace test = blankflat::test;
+using Catch::Matchers::Contains;
+using nlohmann::json;
+
+namespace {
+
+json expected(const std::string& sample) {
+  std::ifstream in(test::samples_dir() / "expected.json");
+  return json::parse(in).at(sample);
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  INFO(path);
+  REQUIRE(in);
+  return json::parse(in);
+}
+
+// Runs `blankflat flatten` on `part` into `out`; returns the exit code, the output in `output`.
+int flatten(const fs::path& part, const fs::path& out, const std::string& options,
+            std::string* output) {
+  return test::run(test::quoted(test::blankflat_exe()) + " flatten " + test::quoted(part) + " -o " +
+                       test::quoted(out) + " " + options,
+                   output);
+}
+
+std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.emplace_back();
+      else
+        cells.back() += c;
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// The rows of `kind` in a cut list, by column name.
+std::vector<std::map<std::string, std::string>> cut_list(const fs::path& path,
+                                                         const std::string& kind) {
+  const auto rows = csv_rows(path);
+  REQUIRE(!rows.empty());
+  std::vector<std::map<std::string, std::string>> out;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    REQUIRE(rows[r].size() == rows[0].size());
+    if (rows[r][0] != kind) continue;
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < rows[0].size(); ++c) row[rows[0][c]] = rows[r][c];
+    out.push_back(row);
+  }
+  return out;
+}
+
+double number(const std::string& text) { return std::stod(text); }
+
+}  // namespace
+
+TEST_CASE(
+    "an assembly gets one blank per sheet-metal product, counted, each exact at its thickness, "
+    "and the cut list's totals per thickness add up",
+    "[assembly]") {
+  const json truth = expected("assembly_brackets.step");
+  const fs::path out = test::scratch_dir("assembly-brackets");
+  std::string output;
+  REQUIRE(flatten(test::samples_dir() / "assembly_brackets.step", out, "--k-factor 0.42 --html",
+                  &output) == 0);
+  INFO(output);
+  const fs::path folder = out / "assembly_brackets";
+  CHECK_FALSE(fs::exists(out / "assembly_brackets.dxf"));  // no blank of the whole file
+  const auto parts = cut_list(folder / "cutlist.csv", "part");
+  REQUIRE(parts.size() == truth["parts"].size());
+  std::map<double, double> area_of_thickness;
+  std::map<double, int> pieces_of_thickness;
+  for (const json& part : truth["parts"]) {
+    const std::string name = part["name"];
+    INFO(name);
+    const auto row = std::find_if(parts.begin(), parts.end(),
+                                  [&](const auto& r) { return r.at("name") == name; });
+    REQUIRE(row != parts.end());
+    CHECK(row->at("status") == "ok");
+    CHECK(std::stoi(row->at("quantity")) == part["quantity"].get<int>());
+    CHECK(number(row->at("thickness_mm")) == Approx(part["thickness"].get<double>()).margin(1e-6));
+    CHECK(row->at("material") == part["material"].get<std::string>());
+    CHECK(std::stoi(row->at("holes")) == part["holes"].get<int>());
+    // The part's own report and DXF: the blank is the analytic length by its width.
+    const json report = read_json(folder / (name + ".json"));
+    CHECK(report["part"]["quantity"] == part["quantity"]);
+    CHECK(report["sheet"]["thickness_mm"].get<double>() ==
+          Approx(part["thickness"].get<double>()).margin(1e-6));
+    const double length = part["flat_length"]["k0.42"].get<double>();
+    const double width = part["width"].get<double>();
+    const json& box = report["blank"]["bbox_mm"];
+    CHECK(std::max(box[0].get<double>(), box[1].get<double>()) ==
+          Approx(std::max(length, width)).margin(0.001));
+    CHECK(std::min(box[0].get<double>(), box[1].get<double>()) ==
+          Approx(std::min(length, width)).margin(0.001));
+    const json dxf = test::read_dxf(folder / (name + ".dxf"));
+    CHECK(dxf["outer"].size() == 1);
+    CHECK(fs::exists(folder / (name + ".svg")));
+    CHECK(fs::exists(folder / (name + ".html")));
+    const double area = report["blank"]["area_mm2"].get<double>();
+    CHECK(number(row->at("area_mm2")) == Approx(area).epsilon(1e-5));
+    const double t = part["thickness"].get<double>();
+    area_of_thickness[t] += part["quantity"].get<int>() * area;
+    pieces_of_thickness[t] += part["quantity"].get<int>();
+  }
+  const auto totals = cut_list(folder / "cutlist.csv", "total");
+  REQUIRE(totals.size() == 2);
+  for (const auto& total : totals) {
+    const double t = number(total.at("thickness_mm"));
+    INFO("t " << t);
+    REQUIRE(area_of_thickness.count(t) == 1);
+    CHECK(number(total.at("area_mm2")) == Approx(area_of_thickness[t]).epsilon(1e-5));
+    CHECK(std::stoi(total.at("quantity")) == pieces_of_thickness[t]);
+  }
+  // The motor and the standoff are listed with the reason each is no sheet.
+  const auto skipped = cut_list(folder / "cutlist.csv", "skipped");
+  REQUIRE(skipped.size() == 2);
+  for (size_t i = 0; i < 2; ++i) {
+    CHECK(skipped[i].at("name") == truth["skipped"][i].get<std::string>());
+    CHECK_FALSE(skipped[i].at("note").empty());
+  }
+  const json assembly = read_json(folder / "cutlist.json");
+  CHECK(assembly["assembly"]["parts"].size() == 3);
+  CHECK(assembly["assembly"]["skipped"].size() == 2);
+  CHECK(assembly["assembly"]["totals"].size() == 2);
+  std::ifstream page(folder / "cutlist.html");
+  std::stringstream html;
+  html << page.rdbuf();
+  for (const char* text : {"Angle_bracket.html", "Per thickness", "Motor", "too thick"})
+    CHECK_THAT(html.str(), Contains(text));
+}
+
+TEST_CASE(
+    "an assembly: the same solid written twice is one part of quantity 2, a mirror image is "
+    "another part",
+    "[assembly]") {
+  const json truth = expected("assembly_copies.step");
+  const fs::path out = test::scratch_dir("assembly-copies");
+  std::string output;
+  REQUIRE(flatten(test::samples_dir() / "assembly_copies.step", out, "--k-factor 0.42", &output) ==
+          0);
+  const auto parts = cut_list(out / "assembly_copies" / "cutlist.csv", "part");
+  REQUIRE(parts.size() == truth["parts"].size());
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const json& part = truth["parts"][i];
+    INFO(parts[i].at("name"));
+    CHECK(std::stoi(parts[i].at("quantity")) == part["quantity"].get<int>());
+    CHECK(number(parts[i].at("thickness_mm")) == Approx(part["thickness"].get<double>()));
+    const double length = part["flat_length"]["k0.42"].get<double>();
+    CHECK(number(parts[i].at("blank_w_mm")) == Approx(length).margin(0.001));
+    CHECK(number(parts[i].at("blank_h_mm")) == Approx(part["width"].get<double>()).margin(0.001));
+  }
+}
+
+TEST_CASE(
+    "an assembly: products that share a name are kept apart, a product without a name is named "
+    "after its body",
+    "[assembly][bad-input]") {
+  const fs::path out = test::scratch_dir("assembly-odd-names");
+  // The writer names every product; a product with no name at all is made by emptying one.
+  std::ifstream in(test::samples_dir() / "assembly_odd_names.step");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string step = text.str();
+  const std::string generated = "'Open CASCADE STEP translator 7.6 3.3'";
+  REQUIRE(step.find(generated) != std::string::npos);
+  for (size_t at; (at = step.find(generated)) != std::string::npos;)
+    step.replace(at, generated.size(), "''");
+  const fs::path part = out / "odd names.step";
+  std::ofstream(part) << step;
+  std::string output;
+  REQUIRE(flatten(part, out, "--k-factor 0.42", &output) == 0);
+  const json truth = expected("assembly_odd_names.step")["flat_length"];
+  const auto parts = cut_list(out / "odd names" / "cutlist.csv", "part");
+  REQUIRE(parts.size() == 3);
+  CHECK(parts[0].at("name") == "plate");
+  CHECK(parts[1].at("name") == "plate-2");
+  CHECK(parts[1].at("product") == "plate");
+  CHECK(parts[2].at("name") == "body-2");
+  CHECK(parts[2].at("product").empty());
+  CHECK(number(parts[0].at("blank_w_mm")) == Approx(truth["plate"]["k0.42"]).margin(0.001));
+  CHECK(number(parts[1].at("blank_w_mm")) == Approx(truth["other"]["k0.42"]).margin(0.001));
+  CHECK(number(parts[2].at("blank_w_mm")) == Approx(truth["nameless"]["k0.42"]).margin(0.001));
+  for (const char* name : {"plate", "plate-2", "body-2"})
+    CHECK(fs::exists(out / "odd names" / (std::string(name) + ".dxf")));
+}
+
+TEST_CASE("an assembly without sheet metal is refused in one line that names every body",
+          "[assembly][bad-input]") {
+  const fs::path out = test::scratch_dir("assembly-hardware");
+  std::string plain;
+  CHECK(flatten(test::samples_dir() / "assembly_hardware.step", out, "", &plain) == 1);
+  CHECK_THAT(plain, Contains("none of its 2 solids is a sheet of constant thickness") &&
+                        Contains("Motor") && Contains("Standoff") && Contains("too thick"));
+  CHECK(std::count(plain.begin(), plain.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(out / "assembly_hardware"));
+  // A batch records it with its code.
+  const fs::path batch = out / "batch";
+  std::string output;
+  CHECK(test::run(test::quoted(test::blankflat_exe()) + " -q batch " +
+                      test::quoted(test::samples_dir() / "assembly_hardware.step") + " -o " +
+                      test::quoted(batch),
+                  &output) == 1);
+  const json summary = read_json(batch / "summary.json");
+  REQUIRE(summary["parts"].size() == 1);
+  CHECK(summary["parts"][0]["code"] == "not-a-sheet");
+}
