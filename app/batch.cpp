@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "assembly.hpp"
 #include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
 #include "core/csv.hpp"
@@ -158,6 +159,29 @@ json key_figures(const json& report) {
   return figures;
 }
 
+// The rows of an assembly's parts: each developed part's key figures from its own report in
+// `folder`/<stem>/ (where flatten_assembly wrote it), or why it failed. Empty for a single part.
+json product_figures(const json& report, const fs::path& folder, const fs::path& input) {
+  json products = json::array();
+  if (!report.contains("assembly")) return products;
+  for (const json& part : report["assembly"].value("parts", json::array())) {
+    json row = {{"name", part.value("name", "")},     {"quantity", part.value("quantity", 1)},
+                {"status", part.value("status", "")}, {"error", part.value("error", "")},
+                {"code", part.value("code", "")},     {"figures", json::object()}};
+    if (part.value("status", "") == "ok") {
+      try {
+        std::ifstream in(folder / input.stem() / part.value("report", ""));
+        row["figures"] = key_figures(json::parse(in));
+      } catch (const json::exception&) {
+        row["status"] = "failed";
+        row["error"] = "its report cannot be read: run the batch again with --force";
+      }
+    }
+    products.push_back(row);
+  }
+  return products;
+}
+
 struct Record {
   std::string input;
   std::string output;
@@ -167,6 +191,9 @@ struct Record {
   bool refused = false;  // failed with an Error of the part's own: the same again on a rerun
   double seconds = 0.0;
   json figures = json::object();
+  /// An assembly's parts (flatten_assembly): {name, quantity, status, error, code, figures},
+  /// each a row of the summary and the index of its own.
+  json products = json::array();
   /// The part as a user names it: its output folder's parent and its file name (cad/a.step).
   std::string name() const {
     return (fs::path(output).parent_path() / fs::path(input).filename()).string();
@@ -174,9 +201,9 @@ struct Record {
 };
 
 json to_json(const Record& record) {
-  return {{"input", record.input},     {"output", record.output},  {"status", record.status},
-          {"error", record.error},     {"code", record.code},      {"refused", record.refused},
-          {"seconds", record.seconds}, {"figures", record.figures}};
+  return {{"input", record.input},     {"output", record.output},   {"status", record.status},
+          {"error", record.error},     {"code", record.code},       {"refused", record.refused},
+          {"seconds", record.seconds}, {"figures", record.figures}, {"products", record.products}};
 }
 
 Record record_from_json(const json& part) {
@@ -189,6 +216,7 @@ Record record_from_json(const json& part) {
   record.refused = part.value("refused", false);
   record.seconds = part.value("seconds", 0.0);
   record.figures = part.value("figures", json::object());
+  record.products = part.value("products", json::array());
   return record;
 }
 
@@ -272,14 +300,31 @@ void write_summary(const fs::path& outdir, const std::string& stem,
   write_file_atomically(outdir / (stem + ".json"),
                         [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
   write_file_atomically(outdir / (stem + ".csv"), [&](std::ostream& out) {
-    out << "input,output,status,seconds";
+    out << "input,output,part,quantity,status,seconds";
     for (const char* key : kCsvFigures) out << ',' << key;
     out << ",code,error\n";
+    const auto row = [&](const Record& record, const std::string& part, const std::string& quantity,
+                         const std::string& status, const json& figures, const std::string& code,
+                         const std::string& error) {
+      out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << csv_field(part)
+          << ',' << quantity << ',' << status << ',' << record.seconds;
+      for (const char* key : kCsvFigures) out << ',' << csv_field(figure_text(figures, key));
+      out << ',' << csv_field(code) << ',' << csv_field(error) << '\n';
+    };
     for (const Record& record : records) {
-      out << csv_field(record.input) << ',' << csv_field(record.output) << ',' << record.status
-          << ',' << record.seconds;
-      for (const char* key : kCsvFigures) out << ',' << csv_field(figure_text(record.figures, key));
-      out << ',' << csv_field(record.code) << ',' << csv_field(record.error) << '\n';
+      if (record.products.empty()) {
+        const bool made = record.status != "failed";
+        row(record, made ? fs::path(record.input).stem().string() : "", made ? "1" : "",
+            record.status, record.figures, record.code, record.error);
+        continue;
+      }
+      // One row per part of an assembly, with the file it came from.
+      for (const json& product : record.products) {
+        const std::string status = product.value("status", "") == "ok" ? record.status : "failed";
+        row(record, product.value("name", ""), std::to_string(product.value("quantity", 1)), status,
+            product.value("figures", json::object()), product.value("code", ""),
+            product.value("error", ""));
+      }
     }
   });
 }
@@ -298,13 +343,19 @@ void remove_temporaries(const fs::path& folder, pid_t pid) {
 
 bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOptions& options,
                 json* report) {
-  const fs::path report_path = folder / report_name(input);
+  fs::path report_path = folder / report_name(input);
   std::error_code ec;
-  if (!fs::exists(report_path, ec)) return false;
   const fs::path stem = input.stem();
-  for (const char* ext : {".dxf", ".svg", ".html"}) {
-    if (ext == std::string(".html") && !options.html) continue;
-    if (!fs::exists(folder / (stem.string() + ext), ec)) return false;
+  if (fs::exists(report_path, ec)) {
+    for (const char* ext : {".dxf", ".svg", ".html"}) {
+      if (ext == std::string(".html") && !options.html) continue;
+      if (!fs::exists(folder / (stem.string() + ext), ec)) return false;
+    }
+  } else {
+    // An assembly: its cut list beside its parts' files (their reports say which).
+    report_path = folder / stem / kAssemblyReport;
+    if (!fs::exists(report_path, ec) || !fs::exists(folder / stem / kCutListCsv, ec)) return false;
+    if (options.html && !fs::exists(folder / stem / kCutListPage, ec)) return false;
   }
   if (fs::last_write_time(report_path, ec) < fs::last_write_time(input, ec)) return false;
   try {
@@ -316,20 +367,15 @@ bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOption
   return report->value("options_fingerprint", "") == options.options_fingerprint;
 }
 
-// The index row of a part from its summary record: the record's JSON, so keys a record may
-// carry beyond Record's (an error code) show too. The thumbnail comes from the part's report
-// and the link from its page, both in `base`/<output>; a report that cannot be read leaves
-// the row without a thumbnail rather than the batch without an index.
-IndexRow index_row(const json& part, const fs::path& base, const fs::path& index_folder) {
-  const Record record = record_from_json(part);
+// An index row with a record's figures (or one of its assembly's parts') and status; its
+// thumbnail from the report at `report` and its link to `page` when they exist, the link
+// relative to `index_folder`. A report that cannot be read leaves the row without a thumbnail
+// rather than the batch without an index.
+IndexRow figures_row(const Record& record, const json& f, const std::string& status,
+                     const fs::path& report, const fs::path& page, const fs::path& index_folder) {
   IndexRow row;
-  row.name = record.name();
-  row.status = record.status;
-  row.error = error_of_part(record);
-  row.code =
-      part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
+  row.status = status;
   row.seconds = record.seconds;
-  const json& f = record.figures;
   const auto number = [&](const char* key) {
     return f.contains(key) && f[key].is_number() ? std::optional<double>(f[key].get<double>())
                                                  : std::nullopt;
@@ -338,6 +384,7 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
     row.width_mm = f["bbox_mm"][0].get<double>();
     row.height_mm = f["bbox_mm"][1].get<double>();
   }
+  row.thickness_mm = number("thickness_mm");
   row.area_mm2 = number("area_mm2");
   if (number("outer_cut_mm") && number("inner_cut_mm"))
     row.cut_length_mm = *number("outer_cut_mm") + *number("inner_cut_mm");
@@ -346,21 +393,53 @@ IndexRow index_row(const json& part, const fs::path& base, const fs::path& index
   row.thinning_max_percent = number("thinning_max_percent");
   if (number("bend_count")) row.bends = static_cast<int>(*number("bend_count"));
   if (number("warnings")) row.warnings = static_cast<int>(*number("warnings"));
-  if (record.status == "failed") return row;
-  const fs::path folder = base / record.output;
-  const std::string stem = fs::path(record.input).stem().string();
+  if (status == "failed") return row;
+  row.quantity = 1;
   try {
-    std::ifstream in(folder / report_name(record.input));
+    std::ifstream in(report);
     if (in) row.sketch = sketch_of_report(json::parse(in));
   } catch (const json::exception&) {
   } catch (const Error&) {
   }
   std::error_code ec;
-  const fs::path page = folder / (stem + ".html");
   // Both absolute: an index folder not made yet has no canonical form to be relative to.
   if (fs::exists(page, ec))
     row.link = fs::relative(fs::absolute(page), fs::absolute(index_folder), ec).generic_string();
   return row;
+}
+
+// The index rows of a part from its summary record (the record's JSON, so keys a record may
+// carry beyond Record's, an error code, show too): one, or one per part of an assembly. The
+// thumbnails come from the reports and the links from the pages in `base`/<output>.
+std::vector<IndexRow> index_rows(const json& part, const fs::path& base,
+                                 const fs::path& index_folder) {
+  const Record record = record_from_json(part);
+  const fs::path folder = base / record.output;
+  const std::string stem = fs::path(record.input).stem().string();
+  if (record.products.empty()) {
+    IndexRow row =
+        figures_row(record, record.figures, record.status, folder / report_name(record.input),
+                    folder / (stem + ".html"), index_folder);
+    row.name = record.name();
+    row.error = error_of_part(record);
+    row.code =
+        part.contains("code") && part["code"].is_string() ? part["code"].get<std::string>() : "";
+    return {row};
+  }
+  std::vector<IndexRow> rows;
+  for (const json& product : record.products) {
+    const std::string name = product.value("name", "");
+    const std::string status = product.value("status", "") == "ok" ? record.status : "failed";
+    IndexRow row = figures_row(record, product.value("figures", json::object()), status,
+                               folder / stem / (name + ".json"), folder / stem / (name + ".html"),
+                               index_folder);
+    row.name = record.name() + ": " + name;
+    row.error = product.value("error", "");
+    row.code = product.value("code", "");
+    if (status != "failed") row.quantity = product.value("quantity", 1);
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 // index.html beside summary.json; index.shard-K-of-N.html beside a shard's summary.
@@ -466,6 +545,7 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
   } else if (message.is_object() && message.value("ok", false)) {
     record.status = "ok";
     record.figures = key_figures(message["report"]);
+    record.products = product_figures(message["report"], folder, parts[worker.index].input);
   } else {
     record.status = "failed";
     record.error = message.is_object() ? message.value("error", "unknown error")
@@ -480,6 +560,7 @@ void finish_worker(Worker& worker, int status, const std::vector<BatchPart>& par
     // A worker that crashed or was stopped could not clear the part's earlier outputs.
     remove_temporaries(folder, pid);
     remove_part_outputs(folder, parts[worker.index].input.stem().string());
+    remove_assembly_outputs(folder / parts[worker.index].input.stem(), {});
   }
 }
 
@@ -636,6 +717,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
       if (!options.html) fs::remove(folder / (parts[i].input.stem().string() + ".html"), ec);
       records[i].status = "skipped";
       records[i].figures = key_figures(report);
+      records[i].products = product_figures(report, folder, parts[i].input);
       // The seconds of the run that made it, as the earlier summary has them.
       if (before != nullptr && before->status != "failed") records[i].seconds = before->seconds;
       progress.part_done(records[i].name(), records[i].status, "", records[i].seconds);
@@ -723,8 +805,10 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
   write_summary(options.outdir, options.summary_name, records, run);
   if (options.html) {
     std::vector<IndexRow> rows;
-    for (const Record& record : records)
-      rows.push_back(index_row(to_json(record), options.outdir, options.outdir));
+    for (const Record& record : records) {
+      for (IndexRow& row : index_rows(to_json(record), options.outdir, options.outdir))
+        rows.push_back(std::move(row));
+    }
     write_index(options.outdir, options.summary_name, rows, run);
   } else {
     std::error_code ec;  // an earlier run's index would link pages this run does not write
@@ -803,7 +887,9 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   std::vector<IndexRow> rows;
   for (const auto& [key, part] : merged) {
     records.push_back(record_from_json(part.first));
-    if (html) rows.push_back(index_row(part.first, part.second, outdir));
+    if (!html) continue;
+    for (IndexRow& row : index_rows(part.first, part.second, outdir))
+      rows.push_back(std::move(row));
   }
   write_summary(outdir, "summary", records, run);
   std::error_code ec;

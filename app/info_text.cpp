@@ -11,6 +11,31 @@ namespace {
 
 constexpr size_t kAllEdgesUpTo = 200;
 
+// The product tree: each product's instances (bodies), and what they are. Empty for a file
+// without product structure.
+std::string products_text(const CadInfo& info) {
+  std::vector<const CadBodyInfo*> firsts;
+  for (const CadBodyInfo& body : info.bodies) {
+    if (!body.product.empty() && body.instance_of < 0) firsts.push_back(&body);
+  }
+  if (firsts.empty()) return {};
+  std::string text = fmt::format("products ({}):\n", firsts.size());
+  for (const CadBodyInfo* first : firsts) {
+    std::vector<int> instances{first->index};
+    for (const CadBodyInfo& body : info.bodies) {
+      if (body.instance_of == first->index) instances.push_back(body.index);
+    }
+    text += fmt::format("  \"{}\" x{}: bod{} {}", first->product, instances.size(),
+                        instances.size() == 1 ? "y" : "ies", fmt::join(instances, ", "));
+    if (!first->material.empty()) text += ", " + first->material;
+    text += first->sheet             ? fmt::format(", sheet metal {:.4g} mm", first->thickness)
+            : first->kind == "solid" ? ", " + first->note
+                                     : ", " + first->kind;
+    text += '\n';
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string info_text(const CadInfo& info) {
@@ -31,10 +56,13 @@ std::string info_text(const CadInfo& info) {
         fmt::format("  #{:<3} {:<6} {:>4} faces {:>3} shells {:>5} free edges  area {:.2f} mm2{}",
                     body.index, body.kind, body.faces, body.shells, body.free_edges, body.area,
                     body.closed ? "  closed" : "");
+    if (!body.product.empty()) text += fmt::format("  \"{}\"", body.product);
+    if (body.instance_of >= 0) text += fmt::format("  (instance of #{})", body.instance_of);
     if (body.sheet) text += fmt::format("  sheet, thickness {:.4g} mm", body.thickness);
     if (!body.note.empty()) text += "  (" + body.note + ")";
     text += '\n';
   }
+  text += products_text(info);
   text += fmt::format("faces ({}):\n", info.faces.size());
   for (const CadFaceInfo& face : info.faces) {
     text += fmt::format("  #{:<4} body {:<3} {:<10} area {:>14.3f} mm2  holes {}  {}", face.index,

@@ -155,6 +155,28 @@ TEST_CASE(
     CHECK_THAT(html.str(), Contains(text));
 }
 
+TEST_CASE("info on an assembly shows its products, their instances and which are sheet metal",
+          "[assembly][info]") {
+  std::string text;
+  REQUIRE(test::run(test::quoted(test::blankflat_exe()) + " info " +
+                        test::quoted(test::samples_dir() / "assembly_brackets.step"),
+                    &text) == 0);
+  for (const char* line :
+       {"products (5):", "\"Angle bracket\" x4: bodies 0, 1, 2, 3, S235JR, sheet metal 2 mm",
+        "\"Channel\" x1: body 4, S235JR, sheet metal 2 mm",
+        "\"Cover strip\" x1: body 5, DC01, sheet metal 1.5 mm", "\"Motor\" x1: body 6, not a sheet",
+        "\"Standoff\" x1: body 7, not a sheet", "(instance of #0)"})
+    CHECK_THAT(text, Contains(line));
+  std::string json_text;
+  REQUIRE(test::run(test::quoted(test::blankflat_exe()) + " info --json " +
+                        test::quoted(test::samples_dir() / "assembly_brackets.step"),
+                    &json_text) == 0);
+  const json info = json::parse(json_text);
+  CHECK(info["bodies"][3]["product"] == "Angle bracket");
+  CHECK(info["bodies"][3]["instance_of"] == 0);
+  CHECK(info["bodies"][5]["material"] == "DC01");
+}
+
 TEST_CASE(
     "an assembly: the same solid written twice is one part of quantity 2, a mirror image is "
     "another part",
@@ -182,7 +204,8 @@ TEST_CASE(
     "after its body",
     "[assembly][bad-input]") {
   const fs::path out = test::scratch_dir("assembly-odd-names");
-  // The writer names every product; a product with no name at all is made by emptying one.
+  // The writer names every product (its own name where none was given, taken as none); a
+  // product with no name at all is made by emptying that one, in a file whose name has a space.
   std::ifstream in(test::samples_dir() / "assembly_odd_names.step");
   std::stringstream text;
   text << in.rdbuf();
@@ -193,6 +216,11 @@ TEST_CASE(
     step.replace(at, generated.size(), "''");
   const fs::path part = out / "odd names.step";
   std::ofstream(part) << step;
+  std::string generated_run;
+  REQUIRE(flatten(test::samples_dir() / "assembly_odd_names.step", out / "as written",
+                  "--k-factor 0.42", &generated_run) == 0);
+  CHECK(cut_list(out / "as written" / "assembly_odd_names" / "cutlist.csv", "part")[2].at("name") ==
+        "body-2");
   std::string output;
   REQUIRE(flatten(part, out, "--k-factor 0.42", &output) == 0);
   const json truth = expected("assembly_odd_names.step")["flat_length"];

@@ -64,6 +64,14 @@ bool refused_sample(const fs::path& part) {
   return expected.contains(name) && expected[name].value("kind", "") == "block";
 }
 
+// Samples of several sheet-metal parts: each gets its blank in OUT/<stem>/
+// (tests/test_assembly.cpp).
+bool assembly_sample(const fs::path& part) {
+  static const json expected = read_json(blankflat::test::samples_dir() / "expected.json");
+  const std::string name = part.filename().string();
+  return expected.contains(name) && expected[name].value("kind", "") == "assembly";
+}
+
 int count_lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -108,6 +116,10 @@ TEST_CASE("flatten writes DXF, SVG and a report for every sample", "[cli]") {
     }
     REQUIRE(code == 0);
     const std::string stem = part.stem().string();
+    if (assembly_sample(part)) {
+      CHECK(fs::file_size(out / stem / "cutlist.csv") > 0);
+      continue;
+    }
     for (const char* ext : {".dxf", ".svg", ".json", ".flat.obj", ".flat.ply", ".strain.svg"}) {
       CHECK(fs::file_size(out / (stem + ext)) > 0);
     }
@@ -336,7 +348,15 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
     CHECK(folder.filename() ==
           fs::path(key).stem().string() + "_" + fs::path(key).extension().string().substr(1));
     const std::string stem = fs::path(key).stem().string();
-    if (part["status"] == "ok") {
+    if (part["status"] == "ok" && assembly_sample(key)) {
+      // One row of figures per part of the assembly, each with its blank.
+      REQUIRE(!part["products"].empty());
+      for (const json& product : part["products"]) {
+        CHECK(product["status"] == "ok");
+        CHECK(fs::exists(folder / stem / (product["name"].get<std::string>() + ".dxf")));
+        CHECK(product["figures"]["flipped_triangles"] == 0);
+      }
+    } else if (part["status"] == "ok") {
       CHECK(fs::exists(folder / (stem + ".dxf")));
       CHECK(fs::exists(folder / (stem + ".svg")));
       CHECK(part["figures"]["flipped_triangles"] == 0);
@@ -440,7 +460,11 @@ TEST_CASE("batch over the samples and every real part survives the bad ones and 
         CHECK(digits.size() <= 4);
       }
     }
-    CHECK(rows == parts.size());
+    // One row per part, an assembly's parts each their own.
+    size_t expected_rows = 0;
+    for (const auto& [key, part] : parts)
+      expected_rows += std::max<size_t>(1, part.value("products", json::array()).size());
+    CHECK(rows == expected_rows);
   }
 
   // A second run redoes nothing that is complete.
@@ -488,7 +512,12 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
   auto reports = [&] {
     int n = 0;
     if (!fs::exists(out)) return 0;
-    for (const fs::path& file : files_under(out)) n += file.extension() == ".json" ? 1 : 0;
+    // A part's report, or an assembly's (its parts' reports come before it).
+    for (const fs::path& file : files_under(out)) {
+      const std::string folder = file.parent_path().filename().string();
+      n += file.filename() == "cutlist.json" ||
+           (file.extension() == ".json" && folder.rfind(file.stem().string() + "_", 0) == 0);
+    }
     return n;
   };
   while (reports() == 0 && std::chrono::steady_clock::now() < deadline) {
@@ -525,8 +554,13 @@ TEST_CASE("a batch killed half-way leaves only complete files and the rerun comp
     CHECK(part["status"] != "failed");
     skipped += part["status"] == "skipped" ? 1 : 0;
     const std::string stem = fs::path(key).stem().string();
-    CHECK(fs::exists(out / part["output"].get<std::string>() / (stem + ".json")));
-    CHECK(fs::exists(out / part["output"].get<std::string>() / (stem + ".dxf")));
+    const fs::path folder = out / part["output"].get<std::string>();
+    if (assembly_sample(key)) {
+      CHECK(fs::exists(folder / stem / "cutlist.json"));
+      continue;
+    }
+    CHECK(fs::exists(folder / (stem + ".json")));
+    CHECK(fs::exists(folder / (stem + ".dxf")));
   }
   CHECK(skipped >= 1);
 }

@@ -169,11 +169,19 @@ TEST_CASE(
   const std::string raw = slurp(out / "index.html");
   const std::vector<Row> as_written = index_rows(raw);
   const std::vector<Row> rows = index_rows(dump_dom(*chromium, out / "index.html"));
-  REQUIRE(rows.size() == sample_parts().size());
+  // One row per part; an assembly's parts have a row each (samples/expected.json lists them).
+  const json truths = read_json(blankflat::test::samples_dir() / "expected.json");
+  size_t expected_rows = 0;
+  for (const fs::path& sample : sample_parts()) {
+    const json& truth = truths.at(sample.filename().string());
+    expected_rows += truth.value("kind", "") != "assembly" ? 1
+                     : truth.contains("parts")             ? truth["parts"].size()
+                                                           : truth["flat_length"].size();
+  }
+  REQUIRE(rows.size() == expected_rows);
   REQUIRE(as_written.size() == rows.size());
   // The samples that are no sheet (samples/expected.json says) fail, each with its reason.
   std::set<std::string> refused;
-  const json truths = read_json(blankflat::test::samples_dir() / "expected.json");
   for (const auto& [name, truth] : truths.items())
     if (truth.value("kind", "") == "block") refused.insert("samples/<wbr>" + name + "<");
   REQUIRE(refused.size() >= 2);

@@ -192,6 +192,17 @@ CadInfo describe(const fs::path& path, bool verbose) {
       }
       body.free_edges = free_edge_count(bodies[b].shape);
       body.closed = body.free_edges == 0;
+      const int product = read.products.find(bodies[b].shape).first;
+      if (product >= 0) {
+        body.product = read.products.products[static_cast<size_t>(product)].name;
+        body.material = read.products.products[static_cast<size_t>(product)].material;
+      }
+      for (size_t earlier = 0; earlier < b && body.instance_of < 0; ++earlier) {
+        if (bodies[earlier].shape.TShape() == bodies[b].shape.TShape())
+          body.instance_of = info.bodies[earlier].instance_of >= 0
+                                 ? info.bodies[earlier].instance_of
+                                 : static_cast<int>(earlier);
+      }
       if (body.kind == "solid") {
         mesh_for_analysis(bodies[b].shape, diagonal);
         const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape);
@@ -238,7 +249,10 @@ void to_json(nlohmann::json& json, const CadInfo& info) {
                               {"area", b.area},
                               {"sheet", b.sheet},
                               {"thickness", b.thickness},
-                              {"note", b.note}});
+                              {"note", b.note},
+                              {"product", b.product},
+                              {"material", b.material},
+                              {"instance_of", b.instance_of}});
   }
   for (const CadFaceInfo& f : info.faces) {
     json["faces"].push_back({{"index", f.index},
@@ -287,6 +301,9 @@ void from_json(const nlohmann::json& json, CadInfo& info) {
     b.at("sheet").get_to(body.sheet);
     b.at("thickness").get_to(body.thickness);
     b.at("note").get_to(body.note);
+    b.at("product").get_to(body.product);
+    b.at("material").get_to(body.material);
+    b.at("instance_of").get_to(body.instance_of);
   }
   for (const nlohmann::json& f : json.at("faces")) {
     CadFaceInfo& face = info.faces.emplace_back();

@@ -61,6 +61,12 @@ struct CadBodyInfo {
   bool sheet = false;      ///< a solid of constant thickness (two opposite sides)
   double thickness = 0.0;  ///< mm, when sheet
   std::string note;        ///< why a solid is not a sheet, or other remarks
+  /// The product (STEP) the solid is of, as the file names it; empty when the file has none.
+  std::string product;
+  std::string material;  ///< the product's material, as the file names it; empty when none
+  /// The first body that is another instance of the same product's solid (the same shape
+  /// placed elsewhere); -1 when this is the first.
+  int instance_of = -1;
 };
 
 /// Everything `blankflat info` prints.

@@ -22,8 +22,9 @@ namespace {
 std::string name_of(const TDF_Label& label) {
   Handle(TDataStd_Name) name;
   if (!label.FindAttribute(TDataStd_Name::GetID(), name)) return {};
-  const TCollection_AsciiString text(name->Get());
-  return text.ToCString();
+  const std::string text = TCollection_AsciiString(name->Get()).ToCString();
+  // OpenCASCADE's writer names a product it was given no name for so; no designer did.
+  return text.rfind("Open CASCADE STEP translator ", 0) == 0 ? std::string() : text;
 }
 
 std::string material_of(const TDF_Label& label, const Handle(XCAFDoc_MaterialTool) & materials) {
