@@ -238,6 +238,38 @@ TEST_CASE(
     CHECK(fs::exists(out / "odd names" / (std::string(name) + ".dxf")));
 }
 
+TEST_CASE(
+    "an assembly: an instance placed mirrored is told, as OpenCASCADE reads it turned and its "
+    "blank is its product's",
+    "[assembly][bad-input]") {
+  // The second angle bracket placed by a left-handed operator (axis3 = -(axis1 x axis2)).
+  std::ifstream in(test::samples_dir() / "assembly_brackets.step");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string step = text.str();
+  const std::string marker = "ITEM_DEFINED_TRANSFORMATION('','',";
+  const size_t first = step.find(marker);
+  REQUIRE(first != std::string::npos);
+  const size_t second = step.find(marker, first + 1);
+  REQUIRE(second != std::string::npos);
+  const size_t end = step.find(';', second);
+  step.replace(second, end - second,
+               "CARTESIAN_TRANSFORMATION_OPERATOR_3D('','','',#99001,#99002,#99003,1.,#99004)");
+  step.insert(step.find("ENDSEC;", step.find("DATA;")),
+              "#99001 = DIRECTION('',(1.,0.,0.));\n#99002 = DIRECTION('',(0.,1.,0.));\n"
+              "#99003 = CARTESIAN_POINT('',(0.,150.,0.));\n#99004 = DIRECTION('',(0.,0.,-1.));\n");
+  const fs::path out = test::scratch_dir("assembly-mirrored");
+  const fs::path part = out / "mirrored.step";
+  std::ofstream(part) << step;
+  std::string output;
+  REQUIRE(flatten(part, out, "--k-factor 0.42", &output) == 0);
+  CHECK_THAT(output, Contains("1 placement of the file mirrors what they place") &&
+                         Contains("develop the opposite hand from a part of its own"));
+  const json report = read_json(out / "mirrored" / "cutlist.json");
+  REQUIRE(report["warnings"].size() == 1);
+  CHECK(report["assembly"]["parts"].size() == 3);  // nothing lost
+}
+
 TEST_CASE("an assembly without sheet metal is refused in one line that names every body",
           "[assembly][bad-input]") {
   const fs::path out = test::scratch_dir("assembly-hardware");

@@ -25,7 +25,11 @@ struct Group {
   bool mirrored = false;
 };
 
-bool mirrored(const TopoDS_Shape& solid) { return solid.Location().Transformation().IsNegative(); }
+// A placement that turns the solid inside out (a mirror): its linear part's determinant is
+// negative, whether OpenCASCADE keeps the sign in the scale or in the matrix.
+bool mirrored(const TopoDS_Shape& solid) {
+  return solid.Location().Transformation().VectorialPart().Determinant() < 0.0;
+}
 
 std::vector<Group> group_solids(const ReadShape& read, const std::vector<Body>& bodies,
                                 const std::vector<int>& chosen, double tolerance) {

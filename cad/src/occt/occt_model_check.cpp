@@ -15,12 +15,15 @@
 #include <IGESSolid_VertexList.hxx>
 #include <Interface_Check.hxx>
 #include <Standard_Type.hxx>
+#include <StepGeom_CartesianTransformationOperator3d.hxx>
 #include <StepGeom_Curve.hxx>
+#include <StepGeom_Direction.hxx>
 #include <StepGeom_Pcurve.hxx>
 #include <StepRepr_DefinitionalRepresentation.hxx>
 #include <StepRepr_HArray1OfRepresentationItem.hxx>
 #include <algorithm>
 #include <cstring>
+#include <gp_XYZ.hxx>
 #include <iterator>
 #include <optional>
 
@@ -130,6 +133,29 @@ struct PropertyAccess : IGESData_IGESEntity {
 };
 
 }  // namespace
+
+int count_mirroring_step_placements(const Handle(StepData_StepModel) & model) {
+  int mirroring = 0;
+  const auto vector_of = [](const Handle(StepGeom_Direction) & d) {
+    gp_XYZ v(0, 0, 0);
+    const int n = d.IsNull() || d->DirectionRatios().IsNull() ? 0 : d->NbDirectionRatios();
+    for (int k = 1; k <= std::min(n, 3); ++k) v.SetCoord(k, d->DirectionRatiosValue(k));
+    return v;
+  };
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const auto op = as<StepGeom_CartesianTransformationOperator3d>(model->Value(i));
+    if (!op) continue;
+    if (op->HasScale() && op->Scale() < 0.0) {
+      ++mirroring;
+      continue;
+    }
+    if (!op->HasAxis1() || !op->HasAxis2() || !op->HasAxis3()) continue;
+    const gp_XYZ a1 = vector_of(op->Axis1()), a2 = vector_of(op->Axis2()),
+                 a3 = vector_of(op->Axis3());
+    if (a1.Crossed(a2).Dot(a3) < 0.0) ++mirroring;
+  }
+  return mirroring;
+}
 
 std::string find_unread_step_reference(const Handle(StepData_StepModel) & model) {
   for (int i = 1; i <= model->NbEntities(); ++i) {

@@ -16,6 +16,11 @@ namespace blankflat::cad_detail {
 /// pcurve whose definitional representation does not start with a curve; or an empty string.
 std::string find_unread_step_reference(const Handle(StepData_StepModel) & model);
 
+/// How many placements of `model` (cartesian transformation operators in 3D) mirror what they
+/// place: a negative scale, or three axes given that make a left-handed frame. OpenCASCADE 7.6
+/// reads such a placement as a turn, so the instance comes out of its product's own hand.
+int count_mirroring_step_placements(const Handle(StepData_StepModel) & model);
+
 /// The first entity of an IGES file that OpenCASCADE could not read without a fault, or B-rep
 /// entity (types 186, 514, 510, 508 and 504) whose reference to the next one down is missing
 /// or of the wrong type, or whose index into a list lies outside it, described in one line;

@@ -177,6 +177,15 @@ ReadShape read_shape(const fs::path& path) {
             name + ": damaged STEP file: " + broken + "; export it again from the CAD system",
             ErrorCode::damaged_file);
       }
+      if (const int mirroring = count_mirroring_step_placements(reader.StepModel());
+          mirroring > 0) {
+        out.warnings.push_back(
+            std::to_string(mirroring) +
+            (mirroring == 1 ? " placement of the file mirrors" : " placements of the file mirror") +
+            " what they place (opposite-hand instances); they are read turned, "
+            "not mirrored, so those instances count as their product and get its blank: develop "
+            "the opposite hand from a part of its own");
+      }
       out.schema = step_schema(reader);
       out.file_unit = step_unit(reader);
       shape = transfer(products_reader, out);
