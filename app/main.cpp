@@ -138,8 +138,9 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
   add("--faces", raw.faces,
       "CAD faces to use, by the index 'blankflat info' lists (e.g. 0,2,5-7); default all");
   add("--bodies", raw.bodies,
-      "bodies to use, by the index 'blankflat info' lists (e.g. 1,3); default every sheet-metal "
-      "body and surface, the solids that are no sheet metal left out");
+      "bodies to use, by the index 'blankflat info' lists (e.g. 1,3,5-7) or by product name "
+      "(e.g. \"Angle bracket\",Channel); all-sheets (the default): every sheet-metal body and "
+      "surface, the solids that are no sheet metal left out");
   add("--deflection", o.cad.chordal_deflection, "chordal deflection of the tessellation, mm")
       ->check(kPositive);
   add("--angular-deflection", o.cad.angular_deflection,
@@ -274,7 +275,18 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     }
   }
   if (!raw.faces.empty()) o.cad.faces = parse_index_list(raw.faces, "--faces");
-  if (!raw.bodies.empty()) o.cad.bodies = parse_index_list(raw.bodies, "--bodies");
+  if (!raw.bodies.empty() && raw.bodies != "all-sheets") {
+    // Indices and ranges, or product names: whatever does not read as an index is a name.
+    std::stringstream in(raw.bodies);
+    for (std::string item; std::getline(in, item, ',');) {
+      if (!item.empty() && item.find_first_not_of("0123456789-") == std::string::npos) {
+        const std::vector<int> indices = parse_index_list(item, "--bodies");
+        o.cad.bodies.insert(o.cad.bodies.end(), indices.begin(), indices.end());
+      } else if (!item.empty()) {
+        o.cad.products.push_back(item);
+      }
+    }
+  }
   if (!raw.k_factor.empty() && !raw.k_factor_table.empty()) {
     throw Error("give --k-factor or --k-factor-table, not both", ErrorCode::bad_option);
   }
@@ -378,6 +390,7 @@ json resolved_options(const app::PartOptions& o) {
   return {{"cad",
            {{"faces", cad.faces},
             {"bodies", cad.bodies},
+            {"products", cad.products},
             {"sewing_tolerance", cad.sewing_tolerance},
             {"chordal_deflection", cad.chordal_deflection},
             {"relative_deflection", cad.relative_deflection},

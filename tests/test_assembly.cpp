@@ -238,6 +238,32 @@ TEST_CASE(
     CHECK(fs::exists(out / "odd names" / (std::string(name) + ".dxf")));
 }
 
+TEST_CASE("--bodies picks an assembly's products by name, and refuses a name it lacks",
+          "[assembly][cli]") {
+  const fs::path part = test::samples_dir() / "assembly_brackets.step";
+  const fs::path out = test::scratch_dir("assembly-bodies");
+  std::string output;
+  // Two products (one by its file name, one by the name as the file gives it): their blanks.
+  REQUIRE(flatten(part, out / "two", "--k-factor 0.42 --bodies \"Angle_bracket,cover strip\"",
+                  &output) == 0);
+  const auto parts = cut_list(out / "two" / "assembly_brackets" / "cutlist.csv", "part");
+  REQUIRE(parts.size() == 2);
+  CHECK(parts[0].at("name") == "Angle_bracket");
+  CHECK(parts[0].at("quantity") == "4");
+  CHECK(parts[1].at("name") == "Cover_strip");
+  // One product of one instance: one part, in today's layout.
+  REQUIRE(flatten(part, out / "one", "--k-factor 0.42 --bodies Channel", &output) == 0);
+  const json report = read_json(out / "one" / "assembly_brackets.json");
+  CHECK(report["part"]["product"] == "Channel");
+  CHECK(report["part"]["quantity"] == 1);
+  CHECK(flatten(part, out / "none", "--bodies Nope", &output) == 1);
+  CHECK_THAT(output,
+             Contains("there is no product named 'Nope'") &&
+                 Contains("'Angle bracket', 'Channel', 'Cover strip', 'Motor', 'Standoff'"));
+  CHECK(flatten(part, out / "motor", "--bodies Motor", &output) == 1);
+  CHECK_THAT(output, Contains("body 6 is not a sheet of constant thickness"));
+}
+
 TEST_CASE(
     "an assembly: an instance placed mirrored is told, as OpenCASCADE reads it turned and its "
     "blank is its product's",

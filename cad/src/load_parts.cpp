@@ -69,16 +69,6 @@ std::vector<Group> group_solids(const ReadShape& read, const std::vector<Body>& 
   return groups;
 }
 
-std::string safe_name(const std::string& text) {
-  std::string safe;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    safe += std::isalnum(u) || c == '-' || c == '_' || c == '.' ? c : '_';
-  }
-  safe.erase(0, safe.find_first_not_of('.'));  // no hidden files
-  return safe;
-}
-
 std::string lower(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
@@ -140,11 +130,55 @@ void develop(CadPart& part, const ReadShape& read, const fs::path& path, const C
 
 }  // namespace
 
-CadParts load_parts(const fs::path& path, const CadOptions& options) {
-  check_cad_options(options);
-  OcctSession session(options.verbose);
+std::string cad_detail::safe_name(const std::string& text) {
+  std::string safe;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    safe += std::isalnum(u) || c == '-' || c == '_' || c == '.' ? c : '_';
+  }
+  safe.erase(0, safe.find_first_not_of('.'));  // no hidden files
+  return safe;
+}
+
+CadOptions cad_detail::with_named_bodies(const ReadShape& read, const std::string& name,
+                                         const CadOptions& options) {
+  if (options.products.empty()) return options;
+  CadOptions out = options;
+  out.products.clear();
+  const std::vector<Body> bodies = bodies_of(read.shape);
+  for (const std::string& wanted : options.products) {
+    bool found = false;
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const int product = read.products.find(bodies[b].shape).first;
+      if (product < 0) continue;
+      const std::string& named = read.products.products[static_cast<size_t>(product)].name;
+      if (lower(named) != lower(wanted) && lower(safe_name(named)) != lower(wanted)) continue;
+      out.bodies.push_back(static_cast<int>(b));
+      found = true;
+    }
+    if (found) continue;
+    std::set<std::string> names;
+    for (const Product& product : read.products.products) {
+      if (!product.name.empty()) names.insert("'" + product.name + "'");
+    }
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw Error(name + ": there is no product named '" + wanted + "'; " +
+                    (list.empty() ? std::string("the file names no products")
+                                  : "the file's products are " + list) +
+                    " (see blankflat info)",
+                ErrorCode::bad_option);
+  }
+  return out;
+}
+
+CadParts load_parts(const fs::path& path, const CadOptions& given) {
+  check_cad_options(given);
+  OcctSession session(given.verbose);
   const auto started = std::chrono::steady_clock::now();
   const ReadShape read = read_shape(path);
+  const CadOptions options = guarded(path, "finding the products",
+                                     [&] { return with_named_bodies(read, path.string(), given); });
   CadParts out;
   out.read_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -611,7 +611,9 @@ CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const ReadShape read = read_shape(path);
   const auto was_read = std::chrono::steady_clock::now();
-  CadSheet sheet = sheet_of_shape(read, path, options);
+  CadSheet sheet = sheet_of_shape(read, path, guarded(path, "finding the products", [&] {
+                                    return with_named_bodies(read, path.string(), options);
+                                  }));
   sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
   sheet.tessellate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - was_read).count();

@@ -22,6 +22,16 @@ void check_cad_options(const CadOptions& options);
 /// one of the file's `bodies` (counted as bodies_of() lists them); `name` is the file's.
 void check_bodies(const std::string& name, const CadOptions& options, int bodies);
 
+/// `options` with the products it names (CadOptions::products) added to its bodies as the
+/// bodies of their instances, and no product names left. Throws Error(bad_option) naming the
+/// file's products when one is named that the file does not have.
+CadOptions with_named_bodies(const ReadShape& read, const std::string& name,
+                             const CadOptions& options);
+
+/// `text` safe as a file name: every character but letters, digits, '-', '_' and '.' made '_',
+/// no leading dot.
+std::string safe_name(const std::string& text);
+
 /// Throws Error(not_a_sheet): --bodies names body `body`, which is no sheet (`note` says why).
 [[noreturn]] void refuse_named_body(const std::string& name, int body, const std::string& note);
 

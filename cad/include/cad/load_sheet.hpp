@@ -37,6 +37,10 @@ struct CadOptions {
   /// Bodies to use, by the 0-based index describe() lists. Empty: every body, the solids that
   /// are no sheet metal left out (warned); a body named here that is no sheet is refused.
   std::vector<int> bodies;
+  /// Bodies to use by product name, as the file gives it or with every character but letters,
+  /// digits, '-', '_' and '.' made '_' (as CadPart::name), whatever the case of its letters:
+  /// every instance of each is used as if `bodies` listed it. A name no product has is refused.
+  std::vector<std::string> products;
   /// Sewing tolerance in mm: face boundaries closer than this are joined into one sheet.
   double sewing_tolerance = 0.01;
   /// Chordal deflection of the tessellation in mm. The one in effect is the larger of this and
