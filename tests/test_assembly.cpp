@@ -238,7 +238,7 @@ TEST_CASE(
     CHECK(fs::exists(out / "odd names" / (std::string(name) + ".dxf")));
 }
 
-TEST_CASE("--bodies picks an assembly's products by name, and refuses a name it lacks",
+TEST_CASE("the option --bodies picks an assembly's products by name, and refuses a name it lacks",
           "[assembly][cli]") {
   const fs::path part = test::samples_dir() / "assembly_brackets.step";
   const fs::path out = test::scratch_dir("assembly-bodies");
