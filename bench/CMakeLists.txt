@@ -18,3 +18,9 @@ target_link_libraries(bench_export PRIVATE blankflat::export fmt::fmt)
 
 add_executable(bench_cad bench_cad.cpp)
 target_link_libraries(bench_cad PRIVATE blankflat::cad)
+
+# Reads through the reader cad/ uses, against OpenCASCADE's plain STEP reader.
+add_executable(bench_step_read bench_step_read.cpp)
+target_include_directories(bench_step_read PRIVATE ${PROJECT_SOURCE_DIR}/cad/src ${PROJECT_SOURCE_DIR}/cad/src/occt)
+target_include_directories(bench_step_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(bench_step_read PRIVATE blankflat::cad TKSTEP TKXSBase TKernel)

@@ -22,6 +22,6 @@ blankflat_library(cad
 )
 target_include_directories(cad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/occt)
 target_link_libraries(cad PUBLIC blankflat::mesh nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL fmt::fmt
-  TKXDESTEP TKXCAF TKLCAF TKCAF TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
+  TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKXSBase TKBRep TKTopAlgo TKMesh TKShHealing
   TKOffset TKBO TKPrim TKG3d TKG2d TKGeomBase TKGeomAlgo TKMath TKernel)
 target_include_directories(cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -118,8 +118,13 @@ TEST_CASE(
           Approx(std::max(length, width)).margin(0.001));
     CHECK(std::min(box[0].get<double>(), box[1].get<double>()) ==
           Approx(std::min(length, width)).margin(0.001));
+    // Read back by ezdxf: one closed outline, a closed loop per hole, a line per bend.
     const json dxf = test::read_dxf(folder / (name + ".dxf"));
-    CHECK(dxf["outer"].size() == 1);
+    CHECK(dxf["audit_errors"] == 0);
+    std::map<std::string, int> on_layer;
+    for (const json& entity : dxf["entities"]) ++on_layer[entity["layer"].get<std::string>()];
+    CHECK(on_layer["OUTLINE"] == 1);
+    CHECK(on_layer["HOLES"] == part["holes"].get<int>());
     CHECK(fs::exists(folder / (name + ".svg")));
     CHECK(fs::exists(folder / (name + ".html")));
     const double area = report["blank"]["area_mm2"].get<double>();

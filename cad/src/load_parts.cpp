@@ -109,7 +109,6 @@ CadPart part_of(const ReadShape& read, const Group& group, const std::string& na
     const Product& product = read.products.products[static_cast<size_t>(group.product)];
     part.product = product.name;
     part.material = product.material;
-    part.colour = product.colour;
   }
   return part;
 }
@@ -193,12 +192,13 @@ CadParts load_parts(const fs::path& path, const CadOptions& given) {
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
 
+  AnalysedSolids analysed;
   const auto single = [&](const std::string& product) {
     CadPart part;
     part.name = path.stem().string();
     part.product = product;
     part.bodies = chosen;
-    develop(part, read, path, options, {});
+    develop(part, read, path, options, analysed);
     if (!part.error.empty()) throw Error(part.error, part.error_code);
     part.sheet.read_seconds = out.read_seconds;
     out.parts.push_back(std::move(part));
@@ -207,7 +207,6 @@ CadParts load_parts(const fs::path& path, const CadOptions& given) {
   if (!options.faces.empty()) return single("");
 
   std::vector<Group> groups;
-  AnalysedSolids analysed;
   guarded(path, "sorting the bodies", [&] {
     groups = group_solids(read, bodies, chosen, options.sewing_tolerance);
     for (const Group& group : groups) {

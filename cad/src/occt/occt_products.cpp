@@ -1,56 +1,71 @@
 #include "occt_products.hpp"
 
-#include <Quantity_Color.hxx>
-#include <TCollection_AsciiString.hxx>
+#include <Interface_InterfaceModel.hxx>
+#include <StepBasic_Product.hxx>
+#include <StepBasic_ProductDefinition.hxx>
+#include <StepBasic_ProductDefinitionFormation.hxx>
+#include <StepRepr_CharacterizedDefinition.hxx>
+#include <StepRepr_DescriptiveRepresentationItem.hxx>
+#include <StepRepr_MaterialDesignation.hxx>
+#include <StepRepr_ProductDefinitionShape.hxx>
+#include <StepRepr_PropertyDefinition.hxx>
+#include <StepRepr_PropertyDefinitionRepresentation.hxx>
+#include <StepRepr_Representation.hxx>
+#include <StepRepr_RepresentedDefinition.hxx>
 #include <TCollection_HAsciiString.hxx>
-#include <TDF_LabelSequence.hxx>
-#include <TDataStd_Name.hxx>
-#include <TDataStd_TreeNode.hxx>
-#include <TDocStd_Document.hxx>
 #include <TopExp_Explorer.hxx>
-#include <XCAFDoc.hxx>
-#include <XCAFDoc_ColorTool.hxx>
-#include <XCAFDoc_DocumentTool.hxx>
-#include <XCAFDoc_MaterialTool.hxx>
-#include <XCAFDoc_ShapeTool.hxx>
-#include <cstdio>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TransferBRep.hxx>
+#include <Transfer_TransientProcess.hxx>
+#include <XSControl_TransferReader.hxx>
+#include <XSControl_WorkSession.hxx>
+#include <algorithm>
+#include <map>
 
 namespace blankflat::cad_detail {
 
 namespace {
 
-std::string name_of(const TDF_Label& label) {
-  Handle(TDataStd_Name) name;
-  if (!label.FindAttribute(TDataStd_Name::GetID(), name)) return {};
-  const std::string text = TCollection_AsciiString(name->Get()).ToCString();
+std::string text_of(const Handle(TCollection_HAsciiString) & text) {
+  if (text.IsNull()) return {};
+  const std::string s = text->ToCString();
   // OpenCASCADE's writer names a product it was given no name for so; no designer did.
-  return text.rfind("Open CASCADE STEP translator ", 0) == 0 ? std::string() : text;
+  return s.rfind("Open CASCADE STEP translator ", 0) == 0 ? std::string() : s;
 }
 
-std::string material_of(const TDF_Label& label, const Handle(XCAFDoc_MaterialTool) & materials) {
-  Handle(TDataStd_TreeNode) node;
-  if (!label.FindAttribute(XCAFDoc::MaterialRefGUID(), node) || !node->HasFather()) return {};
-  Handle(TCollection_HAsciiString) name, description, density_name, density_type;
-  double density = 0.0;
-  if (!materials->GetMaterial(node->Father()->Label(), name, description, density, density_name,
-                              density_type) ||
-      name.IsNull())
-    return {};
-  return name->ToCString();
+// The product definition a characterized definition is of (itself, or the shape of one), or null.
+Handle(StepBasic_ProductDefinition) product_of(const StepRepr_CharacterizedDefinition& of) {
+  if (!of.ProductDefinition().IsNull()) return of.ProductDefinition();
+  const Handle(StepRepr_ProductDefinitionShape) shape = of.ProductDefinitionShape();
+  if (shape.IsNull()) return {};
+  return shape->Definition().ProductDefinition();
 }
 
-std::string colour_of(const TDF_Label& label, const Handle(XCAFDoc_ColorTool) & colours) {
-  Quantity_Color colour;
-  if (!colours->GetColor(label, XCAFDoc_ColorSurf, colour) &&
-      !colours->GetColor(label, XCAFDoc_ColorGen, colour))
-    return {};
-  // sRGB, as a drawing shows it
-  double r = 0, g = 0, b = 0;
-  colour.Values(r, g, b, Quantity_TOC_sRGB);
-  const auto byte = [](double x) { return static_cast<int>(x * 255.0 + 0.5); };
-  char text[8];
-  std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(r), byte(g), byte(b));
-  return text;
+// Each product definition's material: a material designation, or a property 'material name'
+// represented by a descriptive item (as OpenCASCADE's and some CAD systems' writers give it).
+std::map<const Standard_Transient*, std::string> materials_of(
+    const Handle(Interface_InterfaceModel) & model) {
+  std::map<const Standard_Transient*, std::string> materials;
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const Handle(Standard_Transient) entity = model->Value(i);
+    if (const auto designation = Handle(StepRepr_MaterialDesignation)::DownCast(entity)) {
+      const Handle(StepBasic_ProductDefinition) of = product_of(designation->OfDefinition());
+      if (!of.IsNull()) materials[of.get()] = text_of(designation->Name());
+      continue;
+    }
+    const auto property = Handle(StepRepr_PropertyDefinitionRepresentation)::DownCast(entity);
+    if (property.IsNull()) continue;
+    const Handle(StepRepr_PropertyDefinition) definition =
+        property->Definition().PropertyDefinition();
+    const Handle(StepRepr_Representation) used = property->UsedRepresentation();
+    if (definition.IsNull() || used.IsNull() || used->Name().IsNull() ||
+        std::string(used->Name()->ToCString()) != "material name" || used->NbItems() < 1)
+      continue;
+    const auto item = Handle(StepRepr_DescriptiveRepresentationItem)::DownCast(used->ItemsValue(1));
+    const Handle(StepBasic_ProductDefinition) of = product_of(definition->Definition());
+    if (!item.IsNull() && !of.IsNull()) materials[of.get()] = text_of(item->Name());
+  }
+  return materials;
 }
 
 }  // namespace
@@ -62,38 +77,51 @@ std::pair<int, int> ProductMap::find(const TopoDS_Shape& solid) const {
   return {packed / kSolidsPerProduct, packed % kSolidsPerProduct};
 }
 
-ProductMap transfer_products(STEPCAFControl_Reader& reader) {
+ProductMap read_products(STEPControl_Reader& reader) {
   ProductMap map;
-  reader.SetNameMode(true);
-  reader.SetColorMode(true);
-  reader.SetMatMode(true);
-  reader.SetLayerMode(false);
-  reader.SetPropsMode(false);
-  reader.SetGDTMode(false);
-  reader.SetSHUOMode(false);
-  reader.SetViewMode(false);
-  Handle(TDocStd_Document) document = new TDocStd_Document("BinXCAF");
-  // False when nothing translated: the caller finds no shape and says why.
-  if (!reader.Transfer(document)) return map;
-  const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(document->Main());
-  const Handle(XCAFDoc_MaterialTool) materials =
-      XCAFDoc_DocumentTool::MaterialTool(document->Main());
-  const Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(document->Main());
-  TDF_LabelSequence labels;
-  shapes->GetShapes(labels);
-  for (const TDF_Label& label : labels) {
-    if (XCAFDoc_ShapeTool::IsAssembly(label)) continue;
-    const TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(label);
+  const Handle(Interface_InterfaceModel) model = reader.Model();
+  const Handle(Transfer_TransientProcess) process =
+      reader.WS()->TransferReader()->TransientProcess();
+  if (model.IsNull() || process.IsNull()) return map;
+  const auto material_of = materials_of(model);
+  struct Definition {
+    Product product;
+    TopoDS_Shape shape;
+  };
+  std::vector<Definition> definitions;
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const Handle(StepBasic_ProductDefinition) definition =
+        Handle(StepBasic_ProductDefinition)::DownCast(model->Value(i));
+    if (definition.IsNull() || !process->IsBound(definition)) continue;
+    const TopoDS_Shape shape = TransferBRep::ShapeResult(process, process->Find(definition));
     if (shape.IsNull()) continue;
-    Product product{name_of(label), material_of(label, materials), colour_of(label, colours), 0};
+    Product product;
+    const Handle(StepBasic_ProductDefinitionFormation) formation = definition->Formation();
+    if (!formation.IsNull() && !formation->OfProduct().IsNull())
+      product.name = text_of(formation->OfProduct()->Name());
+    const auto material = material_of.find(definition.get());
+    if (material != material_of.end()) product.material = material->second;
+    TopTools_IndexedMapOfShape solids;
+    for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next())
+      solids.Add(ex.Current().Located(TopLoc_Location()));
+    product.solids = solids.Extent();
+    if (product.solids > 0) definitions.push_back({product, shape});
+  }
+  // An assembly's shape holds its parts' solids too: the part with the fewest solids owns one.
+  std::stable_sort(
+      definitions.begin(), definitions.end(),
+      [](const Definition& a, const Definition& b) { return a.product.solids < b.product.solids; });
+  for (Definition& definition : definitions) {
     const int index = static_cast<int>(map.products.size());
-    for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
+    int place = 0;
+    for (TopExp_Explorer ex(definition.shape, TopAbs_SOLID); ex.More(); ex.Next()) {
       const TopoDS_Shape key = ex.Current().Located(TopLoc_Location());
       if (map.solid_of.IsBound(key)) continue;
-      map.solid_of.Bind(key, index * ProductMap::kSolidsPerProduct + product.solids);
-      ++product.solids;
+      map.solid_of.Bind(key, index * ProductMap::kSolidsPerProduct + place++);
     }
-    if (product.solids > 0) map.products.push_back(product);
+    if (place == 0) continue;  // an assembly: every solid is a part's
+    definition.product.solids = place;
+    map.products.push_back(definition.product);
   }
   return map;
 }

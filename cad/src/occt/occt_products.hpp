@@ -1,8 +1,10 @@
 #pragma once
-// Internal to cad/: the product structure of a STEP file (OpenCASCADE's XDE), as names,
-// materials and colours of the solids a plain read gives.
+// Internal to cad/: the product structure of a STEP file, as the names and materials of the
+// solids its read gives. Read from the file's product definitions and the transfer's own
+// record of what each became, as OpenCASCADE's XDE reads them, without XDE's document and the
+// visualisation toolkits it loads (60 ms of every process's start).
 
-#include <STEPCAFControl_Reader.hxx>
+#include <STEPControl_Reader.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS_Shape.hxx>
 #include <string>
@@ -14,7 +16,6 @@ namespace blankflat::cad_detail {
 struct Product {
   std::string name;      ///< the product's name; empty when the file gives none
   std::string material;  ///< the material's name; empty when the file gives none
-  std::string colour;    ///< the surface colour as #rrggbb; empty when the file gives none
   int solids = 0;        ///< solids of the product's own shape
 };
 
@@ -31,9 +32,10 @@ struct ProductMap {
   std::pair<int, int> find(const TopoDS_Shape& solid) const;
 };
 
-/// Transfers the roots of the file `reader` has read into an XDE document, then maps the
-/// solids of its parts to their products. The shapes stay those of reader.ChangeReader() (the
-/// same as a plain read's), so the file's face and edge numbering is unchanged.
-ProductMap transfer_products(STEPCAFControl_Reader& reader);
+/// Maps the solids of the parts to their products once `reader` has transferred the file's
+/// roots: each product definition's shape, as the transfer bound it, and the part with the
+/// fewest solids (a leaf of the tree, not an assembly holding it) owns each solid. Names
+/// OpenCASCADE's own writer makes up ("Open CASCADE STEP translator ...") count as none.
+ProductMap read_products(STEPControl_Reader& reader);
 
 }  // namespace blankflat::cad_detail

@@ -11,7 +11,6 @@
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
-#include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
 #include <StepData_StepModel.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
@@ -19,7 +18,6 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
-#include <algorithm>
 #include <mutex>
 
 #include "occt_model_check.hpp"
@@ -109,25 +107,14 @@ TopoDS_Shape translated_shape(Reader& reader) {
 }
 
 // Counts the roots and transfers them one by one; returns translated_shape().
-TopoDS_Shape transfer(IGESControl_Reader& reader, ReadShape& out) {
+template <class Reader>
+TopoDS_Shape transfer(Reader& reader, ReadShape& out) {
   out.roots = reader.NbRootsForTransfer();
   int done = 0;
   for (int i = 1; i <= out.roots; ++i) {
     if (reader.TransferOneRoot(i)) ++done;
   }
   out.failed_roots = out.roots - done;
-  return translated_shape(reader);
-}
-
-// Transfers the roots through XDE, which also reads the product structure, and returns
-// translated_shape() of the same transfer. A root counts as translated when it gave a shape.
-TopoDS_Shape transfer(STEPCAFControl_Reader& products_reader, ReadShape& out) {
-  STEPControl_Reader& reader = products_reader.ChangeReader();
-  out.roots = reader.NbRootsForTransfer();
-  out.products = transfer_products(products_reader);
-  int done = 0;
-  for (int i = 1; i <= reader.NbShapes(); ++i) done += reader.Shape(i).IsNull() ? 0 : 1;
-  out.failed_roots = std::max(out.roots - done, 0);
   return translated_shape(reader);
 }
 }  // namespace
@@ -161,11 +148,10 @@ ReadShape read_shape(const fs::path& path) {
   TopoDS_Shape shape;
   if (out.format == CadFormat::step) {
     guarded(path, "reading the STEP file", [&] {
-      STEPCAFControl_Reader products_reader;
-      STEPControl_Reader& reader = products_reader.ChangeReader();
+      STEPControl_Reader reader;
       // Every length comes back in mm whatever unit the file uses.
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
-      if (products_reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
+      if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
         throw Error(name +
                         ": the STEP file could not be parsed (syntax errors); export it again "
                         "or check it with a STEP validator",
@@ -188,7 +174,8 @@ ReadShape read_shape(const fs::path& path) {
       }
       out.schema = step_schema(reader);
       out.file_unit = step_unit(reader);
-      shape = transfer(products_reader, out);
+      shape = transfer(reader, out);
+      out.products = read_products(reader);
     });
   } else {
     guarded(path, "reading the IGES file", [&] {
