@@ -123,8 +123,12 @@ json flatten_assembly(const fs::path& input, CadParts& parts, const fs::path& ou
   }
   json skipped = json::array();
   for (const SkippedBody& body : parts.skipped) {
-    skipped.push_back({{"name", body.name}, {"bodies", body.bodies}, {"reason", body.reason}});
-    list.skipped.push_back({body.name, static_cast<int>(body.bodies.size()), body.reason});
+    skipped.push_back({{"name", body.name},
+                       {"product", body.product.empty() ? json(nullptr) : json(body.product)},
+                       {"bodies", body.bodies},
+                       {"reason", body.reason}});
+    list.skipped.push_back(
+        {body.name, body.product, static_cast<int>(body.bodies.size()), body.reason});
   }
   json totals = json::array();
   BatchFacts facts{.title = "blankflat assembly: " + input.filename().string(),

@@ -24,7 +24,7 @@ inline constexpr const char* kAssemblyReport = "cutlist.json";
 /// linking their pages, and the totals per thickness) and, last, the assembly's report
 /// cutlist.json: `input`, `options_fingerprint`, `assembly` {parts: [part_json() with status
 /// ("ok" or "failed"), report (the part's report file) or error and code], skipped: [{name,
-/// bodies, reason}], totals: [{thickness_mm, pieces, area_mm2, mass_kg}]}, `warnings` (the
+/// product, bodies, reason}], totals: [{thickness_mm, pieces, area_mm2, mass_kg}]}, `warnings` (the
 /// file's) and `timings` {read_seconds}. Removes the outputs in that folder of parts an earlier
 /// run wrote and this one does not. Returns the assembly's report. Throws Error when an output
 /// cannot be written.

@@ -269,7 +269,7 @@ std::string encode(const CadParts& parts) {
   }
   out.put(parts.skipped.size());
   for (const SkippedBody& body : parts.skipped) {
-    put_strings(out, {body.name, body.reason});
+    put_strings(out, {body.name, body.product, body.reason});
     put_ints(out, body.bodies);
   }
   put_strings(out, parts.warnings);
@@ -298,9 +298,10 @@ CadParts decode(std::string_view bytes) {
   parts.skipped.resize(in.get<size_t>());
   for (SkippedBody& body : parts.skipped) {
     std::vector<std::string> texts = get_strings(in);
-    if (texts.size() != 2) throw std::length_error("skipped texts");
+    if (texts.size() != 3) throw std::length_error("skipped texts");
     body.name = texts[0];
-    body.reason = texts[1];
+    body.product = texts[1];
+    body.reason = texts[2];
     body.bodies = get_ints(in);
   }
   parts.warnings = get_strings(in);

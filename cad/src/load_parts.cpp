@@ -172,15 +172,12 @@ CadOptions cad_detail::with_named_bodies(const ReadShape& read, const std::strin
 }
 
 CadParts load_parts(const fs::path& path, const CadOptions& given) {
-  check_cad_options(given);
   OcctSession session(given.verbose);
-  const auto started = std::chrono::steady_clock::now();
-  const ReadShape read = read_shape(path);
-  const CadOptions options = guarded(path, "finding the products",
-                                     [&] { return with_named_bodies(read, path.string(), given); });
+  const ReadFile file = read_file(path, given);
+  const ReadShape& read = file.read;
+  const CadOptions& options = file.options;
   CadParts out;
-  out.read_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  out.read_seconds = file.seconds;
   out.warnings = file_warnings(read);
   const std::vector<Body> bodies =
       guarded(path, "sorting the bodies", [&] { return bodies_of(read.shape); });
@@ -226,7 +223,11 @@ CadParts load_parts(const fs::path& path, const CadOptions& given) {
     }
     if (!options.bodies.empty())
       refuse_named_body(path.string(), group.bodies.front(), analysis.note);
-    out.skipped.push_back({names.take(base_name(read, group)), group.bodies, analysis.note});
+    const std::string product =
+        group.product < 0 ? std::string()
+                          : read.products.products[static_cast<size_t>(group.product)].name;
+    out.skipped.push_back(
+        {names.take(base_name(read, group)), product, group.bodies, analysis.note});
   }
   if (sheet_instances <= 1) {
     // One blank of everything chosen, as load_sheet() gives it (it refuses a named non-sheet).

@@ -605,16 +605,23 @@ CadSheet cad_detail::sheet_of_shape(const ReadShape& read, const fs::path& path,
   return sheet;
 }
 
-CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
-  check_cad_options(options);
-  OcctSession session(options.verbose);
+ReadFile cad_detail::read_file(const fs::path& path, const CadOptions& given) {
+  check_cad_options(given);
   const auto started = std::chrono::steady_clock::now();
-  const ReadShape read = read_shape(path);
+  ReadFile file;
+  file.read = read_shape(path);
+  file.options = guarded(path, "finding the products",
+                         [&] { return with_named_bodies(file.read, path.string(), given); });
+  file.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return file;
+}
+
+CadSheet load_sheet(const fs::path& path, const CadOptions& options) {
+  OcctSession session(options.verbose);
+  const ReadFile file = read_file(path, options);
   const auto was_read = std::chrono::steady_clock::now();
-  CadSheet sheet = sheet_of_shape(read, path, guarded(path, "finding the products", [&] {
-                                    return with_named_bodies(read, path.string(), options);
-                                  }));
-  sheet.read_seconds = std::chrono::duration<double>(was_read - started).count();
+  CadSheet sheet = sheet_of_shape(file.read, path, file.options);
+  sheet.read_seconds = file.seconds;
   sheet.tessellate_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - was_read).count();
   return sheet;

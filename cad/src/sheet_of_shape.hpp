@@ -18,6 +18,18 @@ using AnalysedSolids = std::map<int, SheetSolid>;
 /// Throws Error(bad_option) for a CadOptions value out of its range.
 void check_cad_options(const CadOptions& options);
 
+/// A file as load_sheet() and load_parts() start from: its shape, and the options with the
+/// products they name resolved into bodies (with_named_bodies()).
+struct ReadFile {
+  ReadShape read;
+  CadOptions options;
+  double seconds = 0.0;  ///< reading and translating it
+};
+
+/// Checks `given` and reads the file at `path`. Throws Error as load_sheet(). Call inside an
+/// OcctSession.
+ReadFile read_file(const std::filesystem::path& path, const CadOptions& given);
+
 /// Throws Error(bad_option) when `options` names bodies and faces both, or a body that is not
 /// one of the file's `bodies` (counted as bodies_of() lists them); `name` is the file's.
 void check_bodies(const std::string& name, const CadOptions& options, int bodies);

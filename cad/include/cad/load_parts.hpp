@@ -38,6 +38,7 @@ struct CadPart {
 /// Bodies of the file that get no blank: hardware, machined or printed parts.
 struct SkippedBody {
   std::string name;         ///< as CadPart::name (a product's name, "body-N")
+  std::string product;      ///< the product's name as the file gives it; empty when none
   std::vector<int> bodies;  ///< its instances' body indices
   std::string reason;       ///< why it is no sheet, as describe() tells it
 };

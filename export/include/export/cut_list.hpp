@@ -23,6 +23,7 @@ struct CutListPart {
 /// A body that gets no blank, and why.
 struct CutListSkipped {
   std::string name;
+  std::string product;  ///< the product's name in the file; empty when none
   int quantity = 1;
   std::string reason;
 };

@@ -71,8 +71,8 @@ void write_cut_list_csv(const std::filesystem::path& path, const CutList& list) 
           << cell(std::optional<double>(t.area_mm2)) << ",,,," << cell(t.mass_kg) << ",,\n";
     }
     for (const CutListSkipped& s : list.skipped) {
-      out << "skipped," << csv_field(s.name) << ",," << s.quantity << ",,,,,,,,,,skipped,"
-          << csv_field(s.reason) << '\n';
+      out << "skipped," << csv_field(s.name) << ',' << csv_field(s.product) << ',' << s.quantity
+          << ",,,,,,,,,,skipped," << csv_field(s.reason) << '\n';
     }
   });
 }
