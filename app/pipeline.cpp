@@ -271,21 +271,24 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
 // Refuses to write over the outputs of another input of the same stem (a.igs after a.step):
 // one would silently replace the other.
 void refuse_other_part(const fs::path& input, const fs::path& outdir) {
-  const fs::path report_path = outdir / (input.stem().string() + ".json");
-  std::error_code ec;
-  if (!fs::exists(report_path, ec)) return;
-  std::string earlier;
-  try {
-    std::ifstream in(report_path);
-    earlier = json::parse(in).value("input", "");
-  } catch (const json::exception&) {
-    return;  // not a report of ours that can be read: nothing to keep apart
+  const std::string stem = input.stem().string();
+  // A single part's report, or an assembly's beside its parts' files.
+  for (const fs::path& report_path : {outdir / (stem + ".json"), outdir / stem / kAssemblyReport}) {
+    std::error_code ec;
+    if (!fs::exists(report_path, ec)) continue;
+    std::string earlier;
+    try {
+      std::ifstream in(report_path);
+      earlier = json::parse(in).value("input", "");
+    } catch (const json::exception&) {
+      continue;  // not a report of ours that can be read: nothing to keep apart
+    }
+    if (earlier.empty() || fs::path(earlier).filename() == input.filename()) continue;
+    throw Error("'" + outdir.string() + "' already holds the blank of '" + earlier +
+                    "', whose outputs have the same names as those of '" + input.string() +
+                    "': write it into another folder with -o, or remove those files",
+                ErrorCode::bad_option);
   }
-  if (earlier.empty() || fs::path(earlier).filename() == input.filename()) return;
-  throw Error("'" + outdir.string() + "' already holds the blank of '" + earlier +
-                  "', whose outputs have the same names as those of '" + input.string() +
-                  "': write it into another folder with -o, or remove those files",
-              ErrorCode::bad_option);
 }
 
 // Every stage after reading, on the part as read.

@@ -321,3 +321,33 @@ TEST_CASE("an assembly without sheet metal is refused in one line that names eve
   REQUIRE(summary["parts"].size() == 1);
   CHECK(summary["parts"][0]["code"] == "not-a-sheet");
 }
+
+TEST_CASE(
+    "an assembly's outputs are kept from another file of the same stem, and a rerun leaves only "
+    "its own parts' files",
+    "[assembly][cli]") {
+  const fs::path out = test::scratch_dir("assembly-same-stem");
+  const fs::path assembly = out / "a.step";
+  const fs::path other = out / "a.stp";
+  fs::copy_file(test::samples_dir() / "assembly_brackets.step", assembly);
+  fs::copy_file(test::samples_dir() / "bracket_z.step", other);
+  std::string output;
+  REQUIRE(flatten(assembly, out / "run", "", &output) == 0);
+  CHECK(flatten(other, out / "run", "", &output) == 1);
+  CHECK_THAT(output, Contains("already holds the blank of") && Contains("a.step"));
+  CHECK(fs::exists(out / "run" / "a" / "Channel.dxf"));
+  CHECK_FALSE(fs::exists(out / "run" / "a.dxf"));
+  // A rerun with fewer parts (one product picked) leaves none of the others' files, and a user's
+  // own file in the folder alone.
+  std::ofstream(out / "run" / "a" / "notes.txt") << "mine";
+  REQUIRE(flatten(assembly, out / "run", "--bodies Angle_bracket", &output) == 0);
+  CHECK(fs::exists(out / "run" / "a" / "Angle_bracket.dxf"));
+  CHECK_FALSE(fs::exists(out / "run" / "a" / "Channel.dxf"));
+  CHECK_FALSE(fs::exists(out / "run" / "a" / "Channel.json"));
+  CHECK(fs::exists(out / "run" / "a" / "notes.txt"));
+  // One part of one instance: today's layout, the assembly's folder cleared of ours.
+  REQUIRE(flatten(assembly, out / "run", "--bodies Channel", &output) == 0);
+  CHECK(fs::exists(out / "run" / "a.dxf"));
+  CHECK_FALSE(fs::exists(out / "run" / "a" / "cutlist.csv"));
+  CHECK_FALSE(fs::exists(out / "run" / "a" / "Angle_bracket.dxf"));
+}
