@@ -61,6 +61,7 @@ IndexRow index_row(const CutListPart& part, const json& report, double seconds) 
   row.area_mm2 = part.area_mm2;
   row.cut_length_mm = part.cut_length_mm;
   row.bends = part.bends;
+  row.material = part.material;
   if (report.is_null()) return row;
   row.strain_rms_percent = number_at(report, "distortion", "strain_rms_percent");
   row.strain_max_percent = number_at(report, "distortion", "strain_max_percent");
@@ -135,6 +136,7 @@ json flatten_assembly(const fs::path& input, CadParts& parts, const fs::path& ou
                    .elapsed_seconds = 0.0,
                    .runs = 1,
                    .options = {},
+                   .run_figures = false,
                    .totals = thickness_totals(list),
                    .skipped = list.skipped};
   for (const ThicknessTotal& total : facts.totals) {
@@ -143,7 +145,6 @@ json flatten_assembly(const fs::path& input, CadParts& parts, const fs::path& ou
                       {"area_mm2", total.area_mm2},
                       {"mass_kg", total.mass_kg ? json(*total.mass_kg) : json(nullptr)}});
   }
-  for (const IndexRow& row : rows) facts.elapsed_seconds += row.seconds;
   const json report = {
       {"input", input.string()},
       {"options_fingerprint", options.options_fingerprint},

@@ -142,6 +142,7 @@ json key_figures(const json& report) {
   }
   copy("settings", "k_factor");
   copy("settings", "k_factor_source");
+  copy("part", "material");
   copy("flatten", "iterations");
   copy("flatten", "converged");
   if (report.contains("cut_list")) {
@@ -385,6 +386,7 @@ IndexRow figures_row(const Record& record, const json& f, const std::string& sta
     row.height_mm = f["bbox_mm"][1].get<double>();
   }
   row.thickness_mm = number("thickness_mm");
+  if (f.contains("material") && f["material"].is_string()) row.material = f["material"];
   row.area_mm2 = number("area_mm2");
   if (number("outer_cut_mm") && number("inner_cut_mm"))
     row.cut_length_mm = *number("outer_cut_mm") + *number("inner_cut_mm");

@@ -96,8 +96,8 @@ std::vector<Row> index_rows(const std::string& html) {
   for (const std::string& tr : elements(html, "<tr class=\"part\"", "</tr>")) {
     Row row{attribute(tr, "data-status").value_or(""), std::nullopt, tr};
     const std::vector<std::string> cells = elements(tr, "<td", "</td>");
-    REQUIRE(cells.size() == 14);
-    const std::string v = attribute(cells[6], "data-v").value_or("");  // the area column
+    REQUIRE(cells.size() == 15);
+    const std::string v = attribute(cells[7], "data-v").value_or("");  // the area column
     if (!v.empty()) row.area = std::stod(v);
     rows.push_back(row);
   }
@@ -449,7 +449,7 @@ TEST_CASE(
   std::vector<IndexRow> rows;
   for (int i = 0; i < 1000; ++i) rows.push_back(synthetic_row(i, blank));
   std::ostringstream index;
-  write_batch_index(index, rows, {"a batch", 1234.5, 1, "-j 8 --k-factor 0.42", {}, {}});
+  write_batch_index(index, rows, {"a batch", 1234.5, 1, "-j 8 --k-factor 0.42", true, {}, {}});
   const size_t bytes = index.str().size();
   INFO("1000 rows: " << bytes << " bytes");
   CHECK(bytes < 5'000'000);

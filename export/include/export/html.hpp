@@ -95,6 +95,7 @@ struct IndexRow {
   double seconds = 0.0;
   std::optional<int> quantity;  ///< pieces of it to cut (an assembly's instances)
   std::optional<double> thickness_mm;
+  std::string material;  ///< as the file names it; empty when unknown
   std::optional<double> width_mm, height_mm, area_mm2, cut_length_mm;
   std::optional<double> strain_rms_percent, strain_max_percent, thinning_max_percent;
   std::optional<int> bends, warnings;
@@ -107,6 +108,9 @@ struct BatchFacts {
   double elapsed_seconds = 0.0;  ///< wall-clock time of the run (merged runs: their times added)
   int runs = 1;                  ///< summaries merged into this index
   std::string options;           ///< the options the parts were made with, as given
+  /// False for an assembly's page, one run of one file: the elapsed time, the rate and the
+  /// options are left out.
+  bool run_figures = true;
   /// An assembly's cut list: the pieces, area and mass per thickness, and the bodies that got
   /// no blank (name, reason); shown below the table when not empty.
   std::vector<ThicknessTotal> totals;
@@ -128,8 +132,8 @@ struct IndexOptions {
 /// Writes the batch index: at the top the counts by status, the elapsed time, parts per minute
 /// (parts not up to date per minute of elapsed time) and the options; then a table with one
 /// row per part: thumbnail (outline, holes, bend lines; an inline SVG), name linking to its
-/// page, status (a failed part's reason and code beneath), quantity, thickness, blank size,
-/// area, cut length,
+/// page, status (a failed part's reason and code beneath), quantity, thickness, material,
+/// blank size, area, cut length,
 /// bends, strain rms and max, thinning, warnings, seconds. Numeric cells carry their value in
 /// data-v; a few lines of plain JavaScript sort by any column (a click on its head) and filter
 /// by status or text, and apply a sort given in the URL (index.html#sort=area, #sort=-area

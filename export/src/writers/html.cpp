@@ -750,18 +750,22 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
       << ok << " ok</span><span class=\"st skipped\">" << skipped
       << " skipped</span><span class=\"st failed\">" << failed
       << " failed</span></p>\n<dl class=\"facts\">\n";
-  out << "<dt>elapsed</dt><dd id=\"elapsed\">" << duration(facts.elapsed_seconds)
-      << (facts.runs > 1 ? fmt::format(" ({} runs, their times added)", facts.runs) : std::string())
-      << "</dd>\n";
-  out << "<dt>parts per minute</dt><dd id=\"rate\">"
-      << (facts.elapsed_seconds > 0.0 && ran > 0
-              ? fmt::format("{:.1f}", ran * 60.0 / facts.elapsed_seconds)
-              : "\u2014")
-      << (ran > 0 ? fmt::format(" ({} parts run, {} of work)", ran, duration(work)) : std::string())
-      << "</dd>\n";
-  out << "<dt>options</dt><dd id=\"options\"><code>"
-      << escape_markup(facts.options.empty() ? "defaults" : facts.options)
-      << "</code></dd>\n</dl>\n";
+  if (facts.run_figures) {
+    out << "<dt>elapsed</dt><dd id=\"elapsed\">" << duration(facts.elapsed_seconds)
+        << (facts.runs > 1 ? fmt::format(" ({} runs, their times added)", facts.runs)
+                           : std::string())
+        << "</dd>\n";
+    out << "<dt>parts per minute</dt><dd id=\"rate\">"
+        << (facts.elapsed_seconds > 0.0 && ran > 0
+                ? fmt::format("{:.1f}", ran * 60.0 / facts.elapsed_seconds)
+                : "\u2014")
+        << (ran > 0 ? fmt::format(" ({} parts run, {} of work)", ran, duration(work))
+                    : std::string())
+        << "</dd>\n";
+    out << "<dt>options</dt><dd id=\"options\"><code>"
+        << escape_markup(facts.options.empty() ? "defaults" : facts.options) << "</code></dd>\n";
+  }
+  out << "</dl>\n";
   out << "<div id=\"controls\" hidden><label>status <select id=\"status\"><option "
          "value=\"\">all</option>"
          "<option value=\"ok\">ok</option><option value=\"skipped\">skipped</option>"
@@ -772,7 +776,8 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
          "data-type=\"text\">part</th>"
          "<th data-key=\"status\" data-type=\"text\">status</th>"
          "<th data-key=\"quantity\" class=\"n\">qty</th>"
-         "<th data-key=\"thickness\" class=\"n\">t mm</th><th data-key=\"size\" "
+         "<th data-key=\"thickness\" class=\"n\">t mm</th>"
+         "<th data-key=\"material\" data-type=\"text\">material</th><th data-key=\"size\" "
          "class=\"n\">size mm</th>"
          "<th data-key=\"area\" class=\"n\">area mm\u00b2</th><th data-key=\"cut\" class=\"n\">cut "
          "mm</th>"
@@ -815,7 +820,8 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
       if (!row.code.empty()) out << "<code>" << escape_markup(row.code) << "</code> ";
       out << escape_markup(row.error) << "</div>";
     }
-    out << "</td>" << count(row.quantity) << number(row.thickness_mm, 2);
+    out << "</td>" << count(row.quantity) << number(row.thickness_mm, 2) << "<td data-v=\""
+        << escape_markup(row.material) << "\">" << escape_markup(row.material) << "</td>";
     if (row.width_mm && row.height_mm) {
       out << fmt::format("<td class=\"n\" data-v=\"{}\">{:.1f} \u00d7 {:.1f}</td>",
                          short_number(*row.width_mm * *row.height_mm, 3), *row.width_mm,
