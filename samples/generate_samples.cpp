@@ -1093,6 +1093,30 @@ int main(int argc, char** argv) {
           {"other", strip_flat_length(other, 1)},
           {"nameless", angle_length}}}};
 
+    // Sheet metal beside a surface: two cover strips and a 100 x 50 shield given as a face.
+    const TopoDS_Shape shield =
+        BRepBuilderAPI_MakeFace(BRepBuilderAPI_MakePolygon(gp_Pnt(0, 100, 50), gp_Pnt(100, 100, 50),
+                                                           gp_Pnt(100, 150, 50), gp_Pnt(0, 150, 50),
+                                                           true)
+                                    .Wire())
+            .Face();
+    write_assembly("strips and a shield",
+                   {{prism(cover, 1.5, 40), "Cover strip", "", {here, placed(0, 0, 200, 0)}},
+                    {shield, "Shield", "", {here}}},
+                   out / "assembly_with_surface.step");
+    expected["assembly_with_surface.step"] = {
+        {"what", "two cover strips (t 1.5) as solids and a 100 x 50 shield as a surface"},
+        {"kind", "assembly"},
+        {"k_table", kTable},
+        {"parts",
+         {{{"name", "Cover_strip"},
+           {"quantity", 2},
+           {"thickness", 1.5},
+           {"width", 40.0},
+           {"holes", 0},
+           {"flat_length", strip_flat_length(cover, 1.5)}},
+          {{"name", "surfaces"}, {"quantity", 1}, {"width", 50.0}, {"length", 100.0}}}}};
+
     write_assembly("hardware", {{motor, "Motor", "", {here}}, {standoff, "Standoff", "", {here}}},
                    out / "assembly_hardware.step");
     expected["assembly_hardware.step"] = {

@@ -351,3 +351,29 @@ TEST_CASE(
   CHECK_FALSE(fs::exists(out / "run" / "a" / "cutlist.csv"));
   CHECK_FALSE(fs::exists(out / "run" / "a" / "Angle_bracket.dxf"));
 }
+
+TEST_CASE("an assembly: a surface beside the sheet-metal solids develops as a part of its own",
+          "[assembly]") {
+  const json truth = expected("assembly_with_surface.step");
+  const fs::path out = test::scratch_dir("assembly-surface");
+  std::string output;
+  REQUIRE(flatten(test::samples_dir() / "assembly_with_surface.step", out, "--k-factor 0.42",
+                  &output) == 0);
+  const auto parts = cut_list(out / "assembly_with_surface" / "cutlist.csv", "part");
+  REQUIRE(parts.size() == 2);
+  const json& strip = truth["parts"][0];
+  CHECK(parts[0].at("name") == strip["name"].get<std::string>());
+  CHECK(std::stoi(parts[0].at("quantity")) == 2);
+  CHECK(number(parts[0].at("thickness_mm")) == Approx(1.5));
+  CHECK(number(parts[0].at("blank_w_mm")) ==
+        Approx(strip["flat_length"]["k0.42"].get<double>()).margin(0.001));
+  const json& shield = truth["parts"][1];
+  CHECK(parts[1].at("name") == "surfaces");
+  CHECK(parts[1].at("thickness_mm").empty());  // a surface given no thickness has none
+  CHECK(number(parts[1].at("blank_w_mm")) == Approx(shield["length"].get<double>()).margin(0.001));
+  CHECK(number(parts[1].at("blank_h_mm")) == Approx(shield["width"].get<double>()).margin(0.001));
+  // The totals count the thickness known, 1.5 mm, alone.
+  const auto totals = cut_list(out / "assembly_with_surface" / "cutlist.csv", "total");
+  REQUIRE(totals.size() == 1);
+  CHECK(std::stoi(totals[0].at("quantity")) == 2);
+}

@@ -4,6 +4,7 @@
 #include <StepBasic_Product.hxx>
 #include <StepBasic_ProductDefinition.hxx>
 #include <StepBasic_ProductDefinitionFormation.hxx>
+#include <StepBasic_ProductDefinitionRelationship.hxx>
 #include <StepRepr_CharacterizedDefinition.hxx>
 #include <StepRepr_DescriptiveRepresentationItem.hxx>
 #include <StepRepr_MaterialDesignation.hxx>
@@ -21,6 +22,8 @@
 #include <XSControl_WorkSession.hxx>
 #include <algorithm>
 #include <map>
+#include <set>
+#include <utility>
 
 namespace blankflat::cad_detail {
 
@@ -87,12 +90,20 @@ ProductMap read_products(STEPControl_Reader& reader) {
   struct Definition {
     Product product;
     TopoDS_Shape shape;
+    bool assembly = false;  // it uses other products: their solids are theirs, not its own
   };
+  std::set<const Standard_Transient*> assemblies;
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const auto usage = Handle(StepBasic_ProductDefinitionRelationship)::DownCast(model->Value(i));
+    if (!usage.IsNull() && !usage->RelatingProductDefinition().IsNull())
+      assemblies.insert(usage->RelatingProductDefinition().get());
+  }
   std::vector<Definition> definitions;
   for (int i = 1; i <= model->NbEntities(); ++i) {
     const Handle(StepBasic_ProductDefinition) definition =
         Handle(StepBasic_ProductDefinition)::DownCast(model->Value(i));
-    if (definition.IsNull() || !process->IsBound(definition)) continue;
+    if (definition.IsNull()) continue;
+    if (!process->IsBound(definition)) continue;
     const TopoDS_Shape shape = TransferBRep::ShapeResult(process, process->Find(definition));
     if (shape.IsNull()) continue;
     Product product;
@@ -105,12 +116,15 @@ ProductMap read_products(STEPControl_Reader& reader) {
     for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next())
       solids.Add(ex.Current().Located(TopLoc_Location()));
     product.solids = solids.Extent();
-    if (product.solids > 0) definitions.push_back({product, shape});
+    if (product.solids > 0)
+      definitions.push_back({product, shape, assemblies.count(definition.get()) > 0});
   }
-  // An assembly's shape holds its parts' solids too: the part with the fewest solids owns one.
+  // An assembly's shape holds its parts' solids too: a part owns a solid before an assembly,
+  // and the part with the fewest solids before another.
   std::stable_sort(
-      definitions.begin(), definitions.end(),
-      [](const Definition& a, const Definition& b) { return a.product.solids < b.product.solids; });
+      definitions.begin(), definitions.end(), [](const Definition& a, const Definition& b) {
+        return std::pair(a.assembly, a.product.solids) < std::pair(b.assembly, b.product.solids);
+      });
   for (Definition& definition : definitions) {
     const int index = static_cast<int>(map.products.size());
     int place = 0;

@@ -33,8 +33,9 @@ struct ProductMap {
 };
 
 /// Maps the solids of the parts to their products once `reader` has transferred the file's
-/// roots: each product definition's shape, as the transfer bound it, and the part with the
-/// fewest solids (a leaf of the tree, not an assembly holding it) owns each solid. Names
+/// roots: each product definition's shape, as the transfer bound it. A part owns a solid
+/// before an assembly that uses it (through a next_assembly_usage_occurrence or another
+/// product definition relationship), and of two, the one with fewer solids. Names
 /// OpenCASCADE's own writer makes up ("Open CASCADE STEP translator ...") count as none.
 ProductMap read_products(STEPControl_Reader& reader);
 
