@@ -221,6 +221,13 @@ Record record_from_json(const json& part) {
   return record;
 }
 
+// The part failed, or one of its assembly's parts did (whose blank the others' do not replace).
+bool failed_in(const Record& record) {
+  return record.status == "failed" ||
+         std::any_of(record.products.begin(), record.products.end(),
+                     [](const json& product) { return product.value("status", "") == "failed"; });
+}
+
 // "5 parts: 2 ok, 2 skipped, 1 failed": the statuses as the files write them.
 std::string counts_line(const std::vector<Record>& records) {
   int ok = 0, skipped = 0, failed = 0;
@@ -827,10 +834,7 @@ int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options,
     std::fprintf(stderr, "%s; see %s\n", counts_line(records).c_str(),
                  (options.outdir / (options.summary_name + ".csv")).string().c_str());
   }
-  return std::any_of(records.begin(), records.end(),
-                     [](const Record& r) { return r.status == "failed"; })
-             ? 1
-             : 0;
+  return std::any_of(records.begin(), records.end(), failed_in) ? 1 : 0;
 }
 
 int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir,
@@ -918,10 +922,7 @@ int merge_summaries(const std::vector<fs::path>& folders, const fs::path& outdir
   });
   merged_files->insert(merged_files->end(), read.begin(), read.end());
   *counts = counts_line(records);
-  return std::any_of(records.begin(), records.end(),
-                     [](const Record& r) { return r.status == "failed"; })
-             ? 1
-             : 0;
+  return std::any_of(records.begin(), records.end(), failed_in) ? 1 : 0;
 }
 
 }  // namespace blankflat::app

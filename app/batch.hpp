@@ -61,9 +61,9 @@ struct BatchOptions {
 /// the record of parts an earlier summary in outdir (this run's, or summary.json) shows refused
 /// by `job` (an Error) with the same options, unless the part changed since. The summary keeps
 /// the run's elapsed seconds and options; with `html` the index page is written beside it.
-/// Returns 0 when no part failed, 1 otherwise. Throws Error when another batch is writing the
-/// same summary into outdir (it holds the lock file .<summary name>.lock there; shards have
-/// summaries of their own).
+/// Returns 0 when no part (nor any part of an assembly) failed, 1 otherwise. Throws Error when
+/// another batch is writing the same summary into outdir (it holds the lock file
+/// .<summary name>.lock there; shards have summaries of their own).
 int run_batch(const std::vector<BatchPart>& parts, const BatchOptions& options, const PartJob& job);
 
 /// Merges the summary files (summary*.json) found in `folders` into one summary.json,
