@@ -424,6 +424,7 @@ json part_json(const CadPart& part) {
   };
   add("product", part.product);
   add("material", part.material);
+  add("colour", part.colour);
   out["mirrored"] = part.mirrored;
   return out;
 }

@@ -56,8 +56,8 @@ inline constexpr std::array<const char*, 7> kPartOutputs = {
 void remove_part_outputs(const std::filesystem::path& outdir, const std::string& stem,
                          const std::vector<std::filesystem::path>& keep = {});
 
-/// The `part` key of a report: name, quantity, bodies, product, material (null where the file
-/// gives none) and mirrored.
+/// The `part` key of a report: name, quantity, bodies, product, material, colour (null where
+/// the file gives none) and mirrored.
 nlohmann::json part_json(const CadPart& part);
 
 /// Every stage after reading for `sheet`, read from `input`: writes <stem>.* into `outdir` as

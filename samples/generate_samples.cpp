@@ -31,6 +31,7 @@
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
+#include <Quantity_Color.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
@@ -43,6 +44,7 @@
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_MaterialTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
@@ -261,12 +263,14 @@ json strip_flat_length(const std::vector<Piece>& pieces, double t) {
   return out;
 }
 
-// A product of an assembly: its shape, name (none when empty), material and placements.
+// A product of an assembly: its shape, name (none when empty), material, placements and colour
+// (none when negative).
 struct Product {
   TopoDS_Shape shape;
   std::string name;
   std::string material;
   std::vector<gp_Trsf> placements;
+  std::array<double, 3> rgb = {-1, -1, -1};
 };
 
 // Writes an assembly of `products` through OpenCASCADE's XDE: each product once, an instance of
@@ -293,6 +297,13 @@ void write_assembly(const std::string& name, const std::vector<Product>& product
                              new TCollection_HAsciiString(""), 7.85,
                              new TCollection_HAsciiString("density"),
                              new TCollection_HAsciiString("POSITIVE_RATIO_MEASURE"));
+    }
+    if (product.rgb[0] >= 0) {
+      XCAFDoc_DocumentTool::ColorTool(document->Main())
+          ->SetColor(
+              part,
+              Quantity_Color(product.rgb[0], product.rgb[1], product.rgb[2], Quantity_TOC_sRGB),
+              XCAFDoc_ColorSurf);
     }
     for (const gp_Trsf& placement : product.placements)
       shapes->AddComponent(root, part, TopLoc_Location(placement));
@@ -991,16 +1002,17 @@ int main(int argc, char** argv) {
     const TopoDS_Shape standoff =
         BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(260, 20, 0), gp::DZ()), 4, 12).Shape();
     const gp_Trsf here;
-    write_assembly("bracket set",
-                   {{angle_solid,
-                     "Angle bracket",
-                     "S235JR",
-                     {here, placed(90, 0, 150, 0), placed(180, 150, 150, 0), placed(0, 0, 300, 0)}},
-                    {prism(channel, 2, 80), "Channel", "S235JR", {placed(0, 300, 0, 0)}},
-                    {prism(cover, 1.5, 40), "Cover strip", "DC01", {placed(0, 300, 200, 0)}},
-                    {motor, "Motor", "", {here}},
-                    {standoff, "Standoff", "", {here}}},
-                   out / "assembly_brackets.step");
+    write_assembly(
+        "bracket set",
+        {{angle_solid,
+          "Angle bracket",
+          "S235JR",
+          {here, placed(90, 0, 150, 0), placed(180, 150, 150, 0), placed(0, 0, 300, 0)}},
+         {prism(channel, 2, 80), "Channel", "S235JR", {placed(0, 300, 0, 0)}, {0.8, 0.2, 0.0}},
+         {prism(cover, 1.5, 40), "Cover strip", "DC01", {placed(0, 300, 200, 0)}},
+         {motor, "Motor", "", {here}},
+         {standoff, "Standoff", "", {here}}},
+        out / "assembly_brackets.step");
     const json angle_length = strip_flat_length(angle, 2);
     expected["assembly_brackets.step"] = {
         {"what",
@@ -1023,6 +1035,7 @@ int main(int argc, char** argv) {
            {"width", 80.0},
            {"holes", 0},
            {"material", "S235JR"},
+           {"colour", "#cc3300"},
            {"flat_length", strip_flat_length(channel, 2)}},
           {{"name", "Cover_strip"},
            {"quantity", 1},

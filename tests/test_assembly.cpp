@@ -109,6 +109,9 @@ TEST_CASE(
     // The part's own report and DXF: the blank is the analytic length by its width.
     const json report = read_json(folder / (name + ".json"));
     CHECK(report["part"]["quantity"] == part["quantity"]);
+    CHECK(report["part"]["material"] == part["material"]);
+    // The surface colour the file gives the product's solid, where it gives one.
+    CHECK(report["part"]["colour"] == (part.contains("colour") ? part["colour"] : json(nullptr)));
     CHECK(report["sheet"]["thickness_mm"].get<double>() ==
           Approx(part["thickness"].get<double>()).margin(1e-6));
     const double length = part["flat_length"]["k0.42"].get<double>();

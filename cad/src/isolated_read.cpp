@@ -260,7 +260,7 @@ std::string encode(const CadParts& parts) {
   out.put(static_cast<char>(parts.assembly));
   out.put(parts.parts.size());
   for (const CadPart& part : parts.parts) {
-    put_strings(out, {part.name, part.product, part.material, part.error});
+    put_strings(out, {part.name, part.product, part.material, part.colour, part.error});
     out.put(part.quantity);
     put_ints(out, part.bodies);
     out.put(static_cast<char>(part.mirrored));
@@ -284,11 +284,12 @@ CadParts decode(std::string_view bytes) {
   parts.parts.resize(in.get<size_t>());
   for (CadPart& part : parts.parts) {
     std::vector<std::string> texts = get_strings(in);
-    if (texts.size() != 4) throw std::length_error("part texts");
+    if (texts.size() != 5) throw std::length_error("part texts");
     part.name = texts[0];
     part.product = texts[1];
     part.material = texts[2];
-    part.error = texts[3];
+    part.colour = texts[3];
+    part.error = texts[4];
     part.quantity = in.get<int>();
     part.bodies = get_ints(in);
     part.mirrored = in.get<char>() != 0;

@@ -109,6 +109,7 @@ CadPart part_of(const ReadShape& read, const Group& group, const std::string& na
     const Product& product = read.products.products[static_cast<size_t>(group.product)];
     part.product = product.name;
     part.material = product.material;
+    part.colour = product.colour;
   }
   return part;
 }

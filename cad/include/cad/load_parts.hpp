@@ -20,6 +20,7 @@ struct CadPart {
   std::string name;
   std::string product;   ///< the product's name as the file gives it; empty when none
   std::string material;  ///< the material the file names for it; empty when none
+  std::string colour;    ///< its solid's surface colour as #rrggbb; empty when the file gives none
   /// How many the file holds: its instances in the product tree and the bodies the same up to a
   /// rigid motion (congruent within the sewing tolerance) that it writes apart.
   int quantity = 1;

@@ -1,6 +1,8 @@
 #include "occt_products.hpp"
 
 #include <Interface_InterfaceModel.hxx>
+#include <Quantity_Color.hxx>
+#include <STEPConstruct_Styles.hxx>
 #include <StepBasic_Product.hxx>
 #include <StepBasic_ProductDefinition.hxx>
 #include <StepBasic_ProductDefinitionFormation.hxx>
@@ -13,6 +15,8 @@
 #include <StepRepr_PropertyDefinitionRepresentation.hxx>
 #include <StepRepr_Representation.hxx>
 #include <StepRepr_RepresentedDefinition.hxx>
+#include <StepVisual_Colour.hxx>
+#include <StepVisual_StyledItem.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
@@ -21,6 +25,7 @@
 #include <XSControl_TransferReader.hxx>
 #include <XSControl_WorkSession.hxx>
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <utility>
@@ -71,7 +76,44 @@ std::map<const Standard_Transient*, std::string> materials_of(
   return materials;
 }
 
+// "#rrggbb" of a colour, in sRGB as a drawing shows it.
+std::string hex_of(const Quantity_Color& colour) {
+  double r = 0, g = 0, b = 0;
+  colour.Values(r, g, b, Quantity_TOC_sRGB);
+  const auto byte = [](double x) { return std::clamp(static_cast<int>(x * 255.0 + 0.5), 0, 255); };
+  char text[8];
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", byte(r), byte(g), byte(b));
+  return text;
+}
+
 }  // namespace
+
+void colour_products(STEPControl_Reader& reader, const Handle(Transfer_TransientProcess) & process,
+                     ProductMap& map) {
+  STEPConstruct_Styles styles(reader.WS());
+  if (!styles.LoadStyles()) return;
+  for (int i = 1; i <= styles.NbStyles(); ++i) {
+    const Handle(StepVisual_StyledItem) style = styles.Style(i);
+    Handle(StepVisual_Colour) surface, boundary, curve, render;
+    double transparency = 0.0;
+    bool component = false;
+    Quantity_Color colour;
+    if (style.IsNull() ||
+        !styles.GetColors(style, surface, boundary, curve, render, transparency, component) ||
+        surface.IsNull() || !STEPConstruct_Styles::DecodeColor(surface, colour))
+      continue;
+    const Handle(Standard_Transient) item = style->ItemAP242().Value();
+    if (item.IsNull() || !process->IsBound(item)) continue;
+    const TopoDS_Shape shape = TransferBRep::ShapeResult(process, process->Find(item));
+    if (shape.IsNull()) continue;
+    for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
+      const int product = map.find(ex.Current()).first;
+      if (product < 0) continue;
+      std::string& known = map.products[static_cast<size_t>(product)].colour;
+      if (known.empty()) known = hex_of(colour);
+    }
+  }
+}
 
 std::pair<int, int> ProductMap::find(const TopoDS_Shape& solid) const {
   const TopoDS_Shape key = solid.Located(TopLoc_Location());
@@ -137,6 +179,7 @@ ProductMap read_products(STEPControl_Reader& reader) {
     definition.product.solids = place;
     map.products.push_back(definition.product);
   }
+  colour_products(reader, process, map);
   return map;
 }
 

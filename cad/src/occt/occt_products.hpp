@@ -1,12 +1,13 @@
 #pragma once
-// Internal to cad/: the product structure of a STEP file, as the names and materials of the
-// solids its read gives. Read from the file's product definitions and the transfer's own
+// Internal to cad/: the product structure of a STEP file, as the names, materials and colours
+// of the solids its read gives. Read from the file's product definitions and the transfer's own
 // record of what each became, as OpenCASCADE's XDE reads them, without XDE's document and the
 // visualisation toolkits it loads (60 ms of every process's start).
 
 #include <STEPControl_Reader.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS_Shape.hxx>
+#include <Transfer_TransientProcess.hxx>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace blankflat::cad_detail {
 struct Product {
   std::string name;      ///< the product's name; empty when the file gives none
   std::string material;  ///< the material's name; empty when the file gives none
+  std::string colour;    ///< the surface colour of its solid as #rrggbb; empty when none
   int solids = 0;        ///< solids of the product's own shape
 };
 
@@ -38,5 +40,10 @@ struct ProductMap {
 /// product definition relationship), and of two, the one with fewer solids. Names
 /// OpenCASCADE's own writer makes up ("Open CASCADE STEP translator ...") count as none.
 ProductMap read_products(STEPControl_Reader& reader);
+
+/// Gives each product of `map` the surface colour of the first styled item of the file that
+/// colours one of its solids (STEP's presentation styles, as `reader` transferred them).
+void colour_products(STEPControl_Reader& reader, const Handle(Transfer_TransientProcess) & process,
+                     ProductMap& map);
 
 }  // namespace blankflat::cad_detail
