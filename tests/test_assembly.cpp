@@ -77,6 +77,17 @@ std::vector<std::map<std::string, std::string>> cut_list(const fs::path& path,
 
 double number(const std::string& text) { return std::stod(text); }
 
+// Flattens the sample `name` into a scratch folder of its own and returns that folder; the
+// assembly's outputs are in its subfolder of the sample's stem.
+fs::path flatten_sample(const std::string& name, const std::string& options) {
+  const fs::path out = test::scratch_dir("assembly-" + fs::path(name).stem().string());
+  std::string output;
+  const int code = flatten(test::samples_dir() / name, out, options, &output);
+  INFO(output);
+  REQUIRE(code == 0);
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -84,11 +95,7 @@ TEST_CASE(
     "and the cut list's totals per thickness add up",
     "[assembly]") {
   const json truth = expected("assembly_brackets.step");
-  const fs::path out = test::scratch_dir("assembly-brackets");
-  std::string output;
-  REQUIRE(flatten(test::samples_dir() / "assembly_brackets.step", out, "--k-factor 0.42 --html",
-                  &output) == 0);
-  INFO(output);
+  const fs::path out = flatten_sample("assembly_brackets.step", "--k-factor 0.42 --html");
   const fs::path folder = out / "assembly_brackets";
   CHECK_FALSE(fs::exists(out / "assembly_brackets.dxf"));  // no blank of the whole file
   const auto parts = cut_list(folder / "cutlist.csv", "part");
@@ -190,10 +197,7 @@ TEST_CASE(
     "another part",
     "[assembly]") {
   const json truth = expected("assembly_copies.step");
-  const fs::path out = test::scratch_dir("assembly-copies");
-  std::string output;
-  REQUIRE(flatten(test::samples_dir() / "assembly_copies.step", out, "--k-factor 0.42", &output) ==
-          0);
+  const fs::path out = flatten_sample("assembly_copies.step", "--k-factor 0.42");
   const auto parts = cut_list(out / "assembly_copies" / "cutlist.csv", "part");
   REQUIRE(parts.size() == truth["parts"].size());
   for (size_t i = 0; i < parts.size(); ++i) {
@@ -358,10 +362,7 @@ TEST_CASE(
 TEST_CASE("an assembly: a surface beside the sheet-metal solids develops as a part of its own",
           "[assembly]") {
   const json truth = expected("assembly_with_surface.step");
-  const fs::path out = test::scratch_dir("assembly-surface");
-  std::string output;
-  REQUIRE(flatten(test::samples_dir() / "assembly_with_surface.step", out, "--k-factor 0.42",
-                  &output) == 0);
+  const fs::path out = flatten_sample("assembly_with_surface.step", "--k-factor 0.42");
   const auto parts = cut_list(out / "assembly_with_surface" / "cutlist.csv", "part");
   REQUIRE(parts.size() == 2);
   const json& strip = truth["parts"][0];
