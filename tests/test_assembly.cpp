@@ -95,12 +95,14 @@ TEST_CASE(
     "and the cut list's totals per thickness add up",
     "[assembly]") {
   const json truth = expected("assembly_brackets.step");
-  const fs::path out = flatten_sample("assembly_brackets.step", "--k-factor 0.42 --html");
+  constexpr double kDensity = 7850.0;  // kg/m^3
+  const fs::path out =
+      flatten_sample("assembly_brackets.step", "--k-factor 0.42 --html --density 7850");
   const fs::path folder = out / "assembly_brackets";
   CHECK_FALSE(fs::exists(out / "assembly_brackets.dxf"));  // no blank of the whole file
   const auto parts = cut_list(folder / "cutlist.csv", "part");
   REQUIRE(parts.size() == truth["parts"].size());
-  std::map<double, double> area_of_thickness;
+  std::map<double, double> area_of_thickness, mass_of_thickness;
   std::map<double, int> pieces_of_thickness;
   for (const json& part : truth["parts"]) {
     const std::string name = part["name"];
@@ -140,7 +142,11 @@ TEST_CASE(
     const double area = report["blank"]["area_mm2"].get<double>();
     CHECK(number(row->at("area_mm2")) == Approx(area).epsilon(1e-5));
     const double t = part["thickness"].get<double>();
+    // The mass of one piece: its blank's area times the thickness and the density.
+    const double mass = area * t * 1e-9 * kDensity;
+    CHECK(number(row->at("mass_kg")) == Approx(mass).epsilon(1e-5));
     area_of_thickness[t] += part["quantity"].get<int>() * area;
+    mass_of_thickness[t] += part["quantity"].get<int>() * mass;
     pieces_of_thickness[t] += part["quantity"].get<int>();
   }
   const auto totals = cut_list(folder / "cutlist.csv", "total");
@@ -151,6 +157,7 @@ TEST_CASE(
     REQUIRE(area_of_thickness.count(t) == 1);
     CHECK(number(total.at("area_mm2")) == Approx(area_of_thickness[t]).epsilon(1e-5));
     CHECK(std::stoi(total.at("quantity")) == pieces_of_thickness[t]);
+    CHECK(number(total.at("mass_kg")) == Approx(mass_of_thickness[t]).epsilon(1e-5));
   }
   // The motor and the standoff are listed with the reason each is no sheet.
   const auto skipped = cut_list(folder / "cutlist.csv", "skipped");
