@@ -555,7 +555,9 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  blankflat flatten part.step -o out/                 out/part.dxf, part.svg, part.json\n"
       "  blankflat flatten bracket.step -o out/ --k-factor 0.44 --notes\n"
-      "  blankflat info part.step                            bodies, faces, edges, thickness\n"
+      "  blankflat flatten frame.step -o out/                an assembly: out/frame/<product>.*,\n"
+      "                                                      out/frame/cutlist.csv\n"
+      "  blankflat info part.step                            products, bodies, faces, thickness\n"
       "  blankflat batch parts/ @list.txt -o out/ -j 4       every part, with a summary\n"
       "  blankflat summary out/                              merge the shards' summaries\n"
       "Each command's options: blankflat COMMAND --help");
@@ -573,7 +575,9 @@ int main(int argc, char** argv) {
   RawPartOptions raw;
 
   CLI::App* flatten_cmd =
-      cli.add_subcommand("flatten", "flatten one part into OUTDIR/<stem>.dxf, .svg, .json");
+      cli.add_subcommand("flatten",
+                         "flatten one part into OUTDIR/<stem>.dxf, .svg, .json (an assembly: a "
+                         "blank per product in OUTDIR/<stem>/)");
   std::string input;
   fs::path outdir = "out";
   flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
