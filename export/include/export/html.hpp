@@ -108,8 +108,8 @@ struct BatchFacts {
   double elapsed_seconds = 0.0;  ///< wall-clock time of the run (merged runs: their times added)
   int runs = 1;                  ///< summaries merged into this index
   std::string options;           ///< the options the parts were made with, as given
-  /// False for an assembly's page, one run of one file: the elapsed time, the rate and the
-  /// options are left out.
+  /// False for an assembly's page, one run of one file: the elapsed time, the rate, the
+  /// options and the count of skipped parts are left out.
   bool run_figures = true;
   /// An assembly's cut list: the pieces, area and mass per thickness, and the bodies that got
   /// no blank (name, reason); shown below the table when not empty.

@@ -746,10 +746,12 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
          "0}dl.facts dt{color:#57606a}"
          "dl.facts dd{margin:0}\n</style>\n</head>\n<body>\n";
   out << "<h1>" << escape_markup(facts.title) << "</h1>\n";
+  // Skipped (up to date) is a batch's rerun; an assembly's page is of one run.
   out << "<p class=\"counts\"><strong>" << rows.size() << " parts:</strong> <span class=\"st ok\">"
-      << ok << " ok</span><span class=\"st skipped\">" << skipped
-      << " skipped</span><span class=\"st failed\">" << failed
-      << " failed</span></p>\n<dl class=\"facts\">\n";
+      << ok << " ok</span>"
+      << (facts.run_figures ? fmt::format("<span class=\"st skipped\">{} skipped</span>", skipped)
+                            : std::string())
+      << "<span class=\"st failed\">" << failed << " failed</span></p>\n<dl class=\"facts\">\n";
   if (facts.run_figures) {
     out << "<dt>elapsed</dt><dd id=\"elapsed\">" << duration(facts.elapsed_seconds)
         << (facts.runs > 1 ? fmt::format(" ({} runs, their times added)", facts.runs)
