@@ -86,8 +86,8 @@ std::string hex_of(const Quantity_Color& colour) {
   return text;
 }
 
-}  // namespace
-
+// Gives each product of `map` the surface colour of the first styled item of the file that
+// colours one of its solids (STEP's presentation styles, as `reader` transferred them).
 void colour_products(STEPControl_Reader& reader, const Handle(Transfer_TransientProcess) & process,
                      ProductMap& map) {
   STEPConstruct_Styles styles(reader.WS());
@@ -114,6 +114,8 @@ void colour_products(STEPControl_Reader& reader, const Handle(Transfer_Transient
     }
   }
 }
+
+}  // namespace
 
 std::pair<int, int> ProductMap::find(const TopoDS_Shape& solid) const {
   const TopoDS_Shape key = solid.Located(TopLoc_Location());

@@ -7,7 +7,6 @@
 #include <STEPControl_Reader.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopoDS_Shape.hxx>
-#include <Transfer_TransientProcess.hxx>
 #include <string>
 #include <vector>
 
@@ -40,10 +39,5 @@ struct ProductMap {
 /// product definition relationship), and of two, the one with fewer solids. Names
 /// OpenCASCADE's own writer makes up ("Open CASCADE STEP translator ...") count as none.
 ProductMap read_products(STEPControl_Reader& reader);
-
-/// Gives each product of `map` the surface colour of the first styled item of the file that
-/// colours one of its solids (STEP's presentation styles, as `reader` transferred them).
-void colour_products(STEPControl_Reader& reader, const Handle(Transfer_TransientProcess) & process,
-                     ProductMap& map);
 
 }  // namespace blankflat::cad_detail
