@@ -9,9 +9,12 @@
 namespace blankflat {
 
 enum class Orientation {
-  min_rectangle,  ///< the minimum-area bounding rectangle axis-aligned, its long side on X
-  keep,           ///< the solver's rotation (a single blank is not moved at all)
-  direction,      ///< a given 3D direction (rolling direction) along +X
+  /// The minimum-area bounding rectangle axis-aligned, its long side on X, in the sense that
+  /// puts the blank's area centroid left of the rectangle's centre (on it: below), so the
+  /// drawing depends on the flat shape only, not on the mesh or the solver.
+  min_rectangle,
+  keep,       ///< the solver's rotation (a single blank is not moved at all)
+  direction,  ///< a given 3D direction (rolling direction) along +X
 };
 
 struct OrientOptions {

@@ -33,6 +33,39 @@ Vector2d map_direction(const TriMesh& mesh, const UV& uv, int t, const Eigen::Ve
   return h * gram.inverse() * (g.transpose() * d);
 }
 
+// True when the area centroid of the sheet's triangles lies ahead of its bounding box's centre
+// along `axis`, or on it and to the left of the axis: turning the sheet half a turn then puts the
+// centroid behind (or below). The minimum rectangle gives its long side's direction up to its
+// sense, and the solver's rotation would decide that from the mesh; this decides it from the flat
+// shape alone, so a finer or coarser mesh of one part gives one drawing.
+bool centroid_ahead(const TriMesh& mesh, const UV& uv, const std::vector<int>& triangles,
+                    const std::vector<int>& vertices, const Vector2d& axis) {
+  const Vector2d across(-axis.y(), axis.x());
+  Vector2d lo = Vector2d::Constant(INFINITY), hi = Vector2d::Constant(-INFINITY);
+  for (int v : vertices) {
+    const Vector2d q(axis.dot(uv.row(v)), across.dot(uv.row(v)));
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  Vector2d moment = Vector2d::Zero();
+  double area = 0.0;
+  for (int t : triangles) {
+    if (is_filler(mesh, t)) continue;
+    const auto f = mesh.F.row(t);
+    const double a =
+        0.5 * std::abs(cross2(uv.row(f(1)) - uv.row(f(0)), uv.row(f(2)) - uv.row(f(0))));
+    const Vector2d middle = (uv.row(f(0)) + uv.row(f(1)) + uv.row(f(2))).transpose() / 3.0;
+    moment += a * Vector2d(axis.dot(middle), across.dot(middle));
+    area += a;
+  }
+  if (!(area > 0.0)) return false;
+  const Vector2d offset = moment / area - 0.5 * (lo + hi);
+  // Solver noise is some 1e-9 of the size; a shape that is the same both ways is either.
+  const double tie = 1e-6 * (hi - lo).norm();
+  if (std::abs(offset.x()) > tie) return offset.x() > 0.0;
+  return offset.y() > tie;
+}
+
 }  // namespace
 
 std::vector<Vector2d> convex_hull(std::vector<Vector2d> points) {
@@ -141,6 +174,7 @@ UV orient_blanks(const TriMesh& mesh, const UV& uv, const OrientOptions& options
       std::vector<Vector2d> points;
       for (int v : vertices[c]) points.push_back(out.row(v).transpose());
       axis = min_area_rectangle(points).axis;
+      if (centroid_ahead(mesh, out, triangles[c], vertices[c], axis)) axis = -axis;
     } else if (options.orientation == Orientation::direction) {
       const Eigen::Vector3d d = options.direction.normalized();
       Vector2d sum = Vector2d::Zero();
