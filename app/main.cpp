@@ -147,7 +147,8 @@ void add_part_options(CLI::App* command, app::PartOptions& o, RawPartOptions& ra
       "angular deflection of the tessellation, radians")
       ->check(kPositive);
   add("--max-edge", o.cad.max_edge_length,
-      "longest triangle edge, mm (0: 1/40 of the part's size, <0: off)");
+      "longest triangle edge, mm (0: 1/40 of the part's size, and no points inside faces that "
+      "develop exactly; <0: off)");
   add("--sewing-tolerance", o.cad.sewing_tolerance,
       "faces closer than this are sewn into one sheet, mm")
       ->check(kPositive);
@@ -544,7 +545,7 @@ bool print_assembly_lines(const fs::path& input, const fs::path& outdir, const j
 }  // namespace
 
 int main(int argc, char** argv) {
-  blankflat::use_transparent_huge_pages(argv);
+  if (blankflat::names_large_input(argc, argv)) blankflat::use_transparent_huge_pages(argv);
   blankflat::keep_freed_memory();
   CLI::App cli{
       "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"

@@ -4,5 +4,6 @@ blankflat_library(core
   src/atomic_file.cpp
   src/child_process.cpp
   src/trimesh.cpp
+  src/rest_shape.cpp
 )
 target_link_libraries(core PUBLIC Eigen3::Eigen)

@@ -117,10 +117,20 @@ TEST_CASE("cylinder patch: tagged circle edges, edge length limit, flat width fr
   const auto loops = boundary_loops(m);
   REQUIRE(loops.size() == 1);
   CHECK(m.edge_tags.size() == loops[0].size());  // every boundary edge lies on a CAD edge
-  // Boundary segments are never split by the parameter-plane mesher, so triangles on them
-  // may keep edges somewhat longer than the limit.
-  CHECK(longest_edge(m) <= sheet.max_edge_length * 1.25);
-  CHECK(m.triangle_count() > 2000);
+  // A cylinder develops exactly: by default only its edges are split to the limit, and its
+  // triangles span the patch. Given the limit, the faces are refined to it; boundary segments
+  // are never split by the parameter-plane mesher, so triangles on them may keep edges
+  // somewhat longer than the limit.
+  double longest_boundary = 0.0;
+  for (const EdgeTag& e : m.edge_tags)
+    longest_boundary = std::max(longest_boundary, (m.V.row(e.a) - m.V.row(e.b)).norm());
+  CHECK(longest_boundary <= sheet.max_edge_length * 1.01);
+  CHECK(m.triangle_count() < 500);
+  CadOptions limited;
+  limited.max_edge_length = sheet.max_edge_length;
+  const CadSheet refined = load_sheet(test::samples_dir() / "cylinder_patch.step", limited);
+  CHECK(longest_edge(refined.mesh) <= sheet.max_edge_length * 1.25);
+  CHECK(refined.mesh.triangle_count() > 2000);
   // Arc length along the z = 0 boundary: 25 pi within the chordal bound.
   double arc = 0.0;
   const auto& loop = loops[0];

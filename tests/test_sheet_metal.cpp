@@ -8,8 +8,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "cad/describe.hpp"
 #include "cad/k_factor.hpp"
@@ -52,7 +54,10 @@ struct Developed {
 Developed develop(const fs::path& path, const CadOptions& cad = {}) {
   Developed d;
   d.part = load_sheet(path, cad);
-  const std::vector<Sheet> sheets = prepare_sheets(d.part.mesh);
+  // As the program does (HoleHandling::automatic): a solid's holes stay open.
+  SheetOptions sheet_options;
+  if (d.part.solids > 0) sheet_options.holes = HoleHandling::keep;
+  const std::vector<Sheet> sheets = prepare_sheets(d.part.mesh, sheet_options);
   REQUIRE(sheets.size() == 1);
   const TriMesh& mesh = sheets[0].mesh;
   const FlatResult flat = flatten(mesh);
@@ -1382,4 +1387,67 @@ TEST_CASE("solids that are no sheet metal are left out and named, never the whol
   none.bodies = {3};
   CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "strip_and_hardware.step", none),
                     Contains("there is no body 3; the file has bodies 0 to 2"));
+}
+
+TEST_CASE(
+    "real sheet metal: every real part's blank keeps the figures it had before exact faces were "
+    "meshed coarsely, to 0.001 mm",
+    "[sheet-metal][real]") {
+  const auto cad = test::cad_data_dir();
+  if (!cad) return;
+  // Outline area, perimeter, cut length, contours and circles, and every bend's length, angle
+  // and inner radius, as the program gave them when every face was refined to 1/40 of the
+  // part's size (tests/real_blank_figures.json says which commit).
+  std::ifstream in(test::samples_dir().parent_path() / "tests" / "real_blank_figures.json");
+  const nlohmann::json figures = nlohmann::json::parse(in)["parts"];
+  REQUIRE(figures.size() >= 20);
+  std::map<std::string, fs::path> folder_of;  // each file flattened once, into its own folder
+  for (const auto& [key, before] : figures.items()) {
+    INFO(key);
+    const std::string file = key.substr(0, key.find(':'));
+    const fs::path part = cad->parent_path() / file;
+    auto [slot, first] = folder_of.try_emplace(file);
+    if (first) {
+      slot->second = test::scratch_dir("before-coarse-" + part.stem().string());
+      std::string output;
+      const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " +
+                                     test::quoted(part) + " -o " + test::quoted(slot->second),
+                                 &output);
+      INFO(output);
+      REQUIRE(code == 0);
+    }
+    const fs::path report_path =
+        key.find(':') == std::string::npos
+            ? slot->second / (part.stem().string() + ".json")
+            : slot->second / part.stem() / (key.substr(key.find(':') + 1) + ".json");
+    std::ifstream report_in(report_path);
+    const nlohmann::json report = nlohmann::json::parse(report_in);
+    const nlohmann::json& blank = report["blank"];
+    const double perimeter = before["perimeter_mm"].get<double>();
+    // An outline moved by 0.001 mm moves the area by its length times that.
+    CHECK(blank["area_mm2"].get<double>() ==
+          Approx(before["area_mm2"].get<double>()).margin(0.001 * perimeter));
+    CHECK(blank["perimeter_mm"].get<double>() == Approx(perimeter).margin(0.001));
+    CHECK(blank["cut_length_mm"].get<double>() ==
+          Approx(before["cut_length_mm"].get<double>()).margin(0.001));
+    for (const char* count : {"inner_contours", "outer_contours", "circles"})
+      CHECK(blank[count] == before[count]);
+    std::vector<std::array<double, 3>> bends;
+    for (const nlohmann::json& bend : report["bends"]) {
+      bends.push_back({bend["length_mm"].get<double>(), bend["angle_deg"].get<double>(),
+                       bend["inner_radius_mm"].get<double>()});
+    }
+    // In the file's order: by length to the micrometre, then angle and radius.
+    std::sort(bends.begin(), bends.end(), [](const auto& a, const auto& b) {
+      return std::tuple(std::round(a[0] * 1e3), a[1], a[2]) <
+             std::tuple(std::round(b[0] * 1e3), b[1], b[2]);
+    });
+    REQUIRE(bends.size() == before["bends"].size());
+    for (size_t i = 0; i < bends.size(); ++i) {
+      const nlohmann::json& was = before["bends"][i];
+      CHECK(bends[i][0] == Approx(was[0].get<double>()).margin(0.001));
+      CHECK(bends[i][1] == Approx(was[1].get<double>()).margin(1e-6));
+      CHECK(bends[i][2] == Approx(was[2].get<double>()).margin(0.001));
+    }
+  }
 }

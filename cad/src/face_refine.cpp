@@ -99,10 +99,12 @@ RefinedFace refine_in_parameters(const FaceInParameters& face, double max_edge) 
     return out;
   }
 
-  Mesher mesher(cdt, Criteria(0.125, max_edge));
-  mesher.init(true);
-  for (size_t step = 0; step < face.max_added && !mesher.is_refinement_done(); ++step)
-    mesher.step_by_step_refine_mesh();
+  if (face.max_added > 0) {
+    Mesher mesher(cdt, Criteria(0.125, max_edge));
+    mesher.init(true);
+    for (size_t step = 0; step < face.max_added && !mesher.is_refinement_done(); ++step)
+      mesher.step_by_step_refine_mesh();
+  }
 
   const int n = static_cast<int>(face.nodes.size());
   for (size_t i = 0; i < face.nodes.size(); ++i) {

@@ -1,5 +1,6 @@
 #include "cad/load_sheet.hpp"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <Bnd_Box.hxx>
@@ -219,6 +220,47 @@ bool contains(const std::vector<TopoDS_Face>& faces, const TopoDS_Face& face) {
                      [&](const TopoDS_Face& f) { return f.IsSame(face); });
 }
 
+// True when every face rests in its exact development, a plane or a face that `charts` develops
+// as a cylinder or cone: the flat shape of their triangles is then exact whatever their size, so
+// the blank comes from the nodes on the CAD edges alone and interior points only cost time.
+bool rests_exactly(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
+                   const std::vector<FaceChart>& charts) {
+  std::set<int> developed;
+  for (const FaceChart& chart : charts) {
+    if (chart.kind == FaceChart::Kind::cylinder || chart.kind == FaceChart::Kind::cone)
+      developed.insert(chart.face);
+  }
+  for (size_t i = 0; i < faces.size(); ++i) {
+    if (!developed.count(tags[i]) && BRepAdaptor_Surface(faces[i]).GetType() != GeomAbs_Plane)
+      return false;
+  }
+  return true;
+}
+
+// The faces welded into one mesh, its creases opened and its charts in: with only their edges'
+// nodes when the part leaves the edge length to blankflat and every face rests exactly, unless
+// the mesh then does not rest flat (the faces close round a vertex, as an unrelieved corner) or
+// has pieces to stitch; refined otherwise, as the strain spreads over the triangles.
+TriMesh weld_sheet(const Loading& at, const std::vector<TopoDS_Face>& faces,
+                   const std::vector<int>& tags, const EdgeNumber& number_of,
+                   const Development& development, double thickness, std::vector<int>& skipped) {
+  Refinement refinement = at.refinement;
+  refinement.interior =
+      at.options.max_edge_length != 0.0 || !rests_exactly(faces, tags, development.charts);
+  while (true) {
+    std::vector<std::string> said;
+    TriMesh part = weld_faces(faces, tags, number_of, refinement, &skipped, said);
+    open_creases(part, development.strips, thickness);
+    part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
+    if (refinement.interior ||
+        (rests_flat(part) && !boundaries_touch(part, at.options.sewing_tolerance))) {
+      at.sheet.warnings.insert(at.sheet.warnings.end(), said.begin(), said.end());
+      return part;
+    }
+    refinement.interior = true;
+  }
+}
+
 // The picked faces of `solid`, as oriented in it, each once.
 std::vector<TopoDS_Face> picked_in(const TopoDS_Shape& solid,
                                    const std::vector<TopoDS_Face>& picked) {
@@ -321,15 +363,12 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   sheet.warnings.insert(sheet.warnings.end(), narrowed.warnings.begin(), narrowed.warnings.end());
   mesh_shape(compound_of(narrowed.faces), at.deflection, at.options.angular_deflection);
   std::vector<int> skipped;
-  TriMesh part =
-      weld_faces(narrowed.faces, tags, at.file_number, at.refinement, &skipped, sheet.warnings);
-  open_creases(part, development.strips, t);
+  TriMesh part = weld_sheet(at, narrowed.faces, tags, at.file_number, development, t, skipped);
   // The faces come with the solid's outward normals. A drawing shows the mesh's front, and
   // it shows every solid from its inner side (the inside of a tray: its flanges bend up).
   if (!faces.empty() && contains(analysis.side_a, faces.front())) {
     part.F.col(1).swap(part.F.col(2));
   }
-  part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
   at.skipped += static_cast<int>(skipped.size());
   append_mesh(sheet.mesh, part);
   sheet.faces_used += static_cast<int>(faces.size() - skipped.size());
@@ -455,7 +494,7 @@ void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
   CadSheet& sheet = at.sheet;
   std::vector<int> skipped;
   TriMesh part =
-      weld_faces(pieces.faces, pieces.tags, number_of, at.refinement, &skipped, sheet.warnings);
+      weld_sheet(at, pieces.faces, pieces.tags, number_of, development, sheet.thickness, skipped);
   // Counted by sewn faces: one is left out when none of its pieces has triangles.
   std::vector<char> piece_meshed(pieces.faces.size(), 1);
   for (const int i : skipped) piece_meshed[static_cast<size_t>(i)] = 0;
@@ -463,8 +502,6 @@ void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
   for (size_t i = 0; i < pieces.faces.size(); ++i) {
     if (piece_meshed[i]) meshed.insert(pieces.owner[i]);
   }
-  open_creases(part, development.strips, sheet.thickness);
-  part.charts.insert(part.charts.end(), development.charts.begin(), development.charts.end());
   meshed.erase(-1);
   at.skipped += pieces.sewn_faces - static_cast<int>(meshed.size());
   append_mesh(sheet.mesh, part);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/edge_key.hpp"
+#include "core/rest_shape.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -121,6 +123,133 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
     mesh.charts.push_back(strip);
   }
   return opened;
+}
+
+bool rests_flat(const TriMesh& mesh) {
+  const std::vector<std::array<Eigen::Vector3d, 3>> corners = rest_corners(mesh);
+  const Eigen::Index n = mesh.F.rows();
+  if (n == 0) return true;
+  // Rounding leaves some 1e-12 of the size; a misfit that matters to a blank is far above.
+  const double tolerance =
+      1e-7 * (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
+  // Each triangle's rest shape in its own plane, counter-clockwise.
+  std::vector<std::array<Eigen::Vector2d, 3>> shape(static_cast<size_t>(n));
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const auto& p = corners[static_cast<size_t>(t)];
+    const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double length = e1.norm();
+    if (!(length > 0.0)) return false;
+    const Eigen::Vector3d ex = e1 / length;
+    const double along = e2.dot(ex);
+    shape[static_cast<size_t>(t)] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(length, 0.0),
+                                     Eigen::Vector2d(along, (e2 - along * ex).norm())};
+  }
+  std::map<EdgeKey, std::vector<int>> triangles_on;
+  for (Eigen::Index t = 0; t < n; ++t) {
+    for (int j = 0; j < 3; ++j)
+      triangles_on[edge_key(mesh.F(t, j), mesh.F(t, (j + 1) % 3))].push_back(static_cast<int>(t));
+  }
+  // Lays the triangles into the plane one from the next across their edges, as a paper model
+  // is unfolded: a vertex placed twice at two places (a corner that closes, a ring of faces
+  // round a hole that does not meet up) means the rest shapes do not fit flat.
+  std::vector<Eigen::Vector2d> at(static_cast<size_t>(mesh.V.rows()));
+  std::vector<char> placed(at.size(), 0), laid(static_cast<size_t>(n), 0);
+  const auto lay = [&](int t, int from) {
+    const auto& q = shape[static_cast<size_t>(t)];
+    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+    if (from >= 0) {
+      const int a = mesh.F(t, from), b = mesh.F(t, (from + 1) % 3);
+      const Eigen::Vector2d want = at[static_cast<size_t>(b)] - at[static_cast<size_t>(a)];
+      const Eigen::Vector2d have = q[(from + 1) % 3] - q[from];
+      const double turn = std::atan2(want.y(), want.x()) - std::atan2(have.y(), have.x());
+      rotation << std::cos(turn), -std::sin(turn), std::sin(turn), std::cos(turn);
+      origin = at[static_cast<size_t>(a)] - rotation * q[from];
+    }
+    laid[static_cast<size_t>(t)] = 1;
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<size_t>(mesh.F(t, k));
+      const Eigen::Vector2d p = origin + rotation * q[k];
+      if (!placed[v]) {
+        at[v] = p;
+        placed[v] = 1;
+      } else if ((at[v] - p).norm() > tolerance) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (Eigen::Index seed = 0; seed < n; ++seed) {
+    if (laid[static_cast<size_t>(seed)]) continue;
+    std::vector<int> next{static_cast<int>(seed)};
+    // A seed of a new component starts from its own corners: none of them is placed yet,
+    // unless two components share a vertex, and then they need not fit each other.
+    for (int k = 0; k < 3; ++k) placed[static_cast<size_t>(mesh.F(seed, k))] = 0;
+    if (!lay(static_cast<int>(seed), -1)) return false;
+    while (!next.empty()) {
+      const int t = next.back();
+      next.pop_back();
+      for (int j = 0; j < 3; ++j) {
+        for (const int u : triangles_on[edge_key(mesh.F(t, j), mesh.F(t, (j + 1) % 3))]) {
+          if (laid[static_cast<size_t>(u)]) continue;
+          int from = 0;  // the edge in u's own order: it runs b -> a there
+          while (mesh.F(u, from) != mesh.F(t, (j + 1) % 3)) ++from;
+          if (mesh.F(u, (from + 1) % 3) != mesh.F(t, j)) return false;  // turned over
+          if (!lay(u, from)) return false;
+          next.push_back(u);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+bool boundaries_touch(const TriMesh& mesh, double tolerance) {
+  std::map<EdgeKey, int> uses;
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    for (int j = 0; j < 3; ++j) ++uses[edge_key(mesh.F(t, j), mesh.F(t, (j + 1) % 3))];
+  }
+  std::vector<EdgeKey> edges;
+  double mean = 0.0;
+  for (const auto& [edge, count] : uses) {
+    if (count != 1) continue;
+    edges.push_back(edge);
+    mean += (mesh.V.row(key_lo(edge)) - mesh.V.row(key_hi(edge))).norm();
+  }
+  if (edges.empty()) return false;
+  // Edges binned in cubes of about their mean length, each vertex looked up in its own cube.
+  const double cell = std::max(tolerance, mean / static_cast<double>(edges.size()));
+  using Cell = std::array<long long, 3>;
+  const auto cell_of = [cell](const Eigen::Vector3d& p) {
+    return Cell{static_cast<long long>(std::floor(p.x() / cell)),
+                static_cast<long long>(std::floor(p.y() / cell)),
+                static_cast<long long>(std::floor(p.z() / cell))};
+  };
+  std::map<Cell, std::vector<size_t>> grid;
+  std::set<int> ends;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const Eigen::Vector3d p = mesh.V.row(key_lo(edges[i])), q = mesh.V.row(key_hi(edges[i]));
+    const Cell lo = cell_of(p.cwiseMin(q).array() - tolerance);
+    const Cell hi = cell_of(p.cwiseMax(q).array() + tolerance);
+    for (long long x = lo[0]; x <= hi[0]; ++x)
+      for (long long y = lo[1]; y <= hi[1]; ++y)
+        for (long long z = lo[2]; z <= hi[2]; ++z) grid[{x, y, z}].push_back(i);
+    ends.insert(key_lo(edges[i]));
+    ends.insert(key_hi(edges[i]));
+  }
+  for (const int v : ends) {
+    const Eigen::Vector3d p = mesh.V.row(v);
+    const auto it = grid.find(cell_of(p));
+    if (it == grid.end()) continue;
+    for (const size_t i : it->second) {
+      const int a = key_lo(edges[i]), b = key_hi(edges[i]);
+      if (a == v || b == v) continue;
+      const Eigen::Vector3d pa = mesh.V.row(a), ab = Eigen::Vector3d(mesh.V.row(b)) - pa;
+      const double along = std::clamp((p - pa).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      if ((pa + along * ab - p).norm() <= tolerance) return true;
+    }
+  }
+  return false;
 }
 
 int strongly_curved_vertices(const TriMesh& mesh) {

@@ -28,4 +28,16 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
 /// below 1), which curve both ways, are left out.
 int strongly_curved_vertices(const TriMesh& mesh);
 
+/// True when the rest shapes of the mesh's triangles (rest_corners) fit together flat: laid into
+/// the plane one from the next across their edges, every vertex comes to one place (within 1e-7
+/// of the mesh's size). The blank is then exact however coarse the triangles; otherwise its
+/// strain spreads over them, and their size matters. False where neighbours disagree on their
+/// orientation.
+bool rests_flat(const TriMesh& mesh);
+
+/// True when a boundary vertex lies within `tolerance` of a boundary edge it is not on: pieces
+/// that the weld left apart and the sheet's preparation will stitch (faces whose edges do not
+/// match, a T-junction), so the mesh as it stands says nothing of the stitched one's fit.
+bool boundaries_touch(const TriMesh& mesh, double tolerance);
+
 }  // namespace blankflat::cad_detail

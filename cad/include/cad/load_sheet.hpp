@@ -57,8 +57,11 @@ struct CadOptions {
   /// Delaunay in their parameter plane) so flat regions still get enough elements for the
   /// FEM; curved faces also get the chord length the deflections allow at their sharpest
   /// curvature. Triangles on the boundary may keep edges up to about 1.2 times the limit.
-  /// 0 picks 1/40 of the part's size (some thousands of triangles on a compact sheet); a
-  /// negative value keeps BRepMesh's triangles as they are.
+  /// 0 picks 1/40 of the part's size (some thousands of triangles on a compact sheet), and
+  /// where every face rests in an exact development (planes, and the cylinders and cones of
+  /// bends) and those developments fit together flat, splits only the edges: the blank is then
+  /// exact whatever the triangles' size, so interior points would only cost time. A negative
+  /// value keeps BRepMesh's triangles as they are.
   double max_edge_length = 0.0;
   /// K-factor of each bend of a sheet-metal solid: its neutral layer lies K t from its inner
   /// side. Surfaces develop as they are, so it changes nothing there (a warning says so).

@@ -490,7 +490,9 @@ void refine_face(Weld& weld, FaceWork& work, const Refinement& refinement) {
   // About six times the points an isometric plane would need (an equilateral triangle
   // of side `size` covers 0.43 size^2; two triangles per point).
   const size_t max_added =
-      static_cast<size_t>(3.0 * area_3d(work.nodes, work.local) / (0.43 * size * size)) + 100;
+      refinement.interior
+          ? static_cast<size_t>(3.0 * area_3d(work.nodes, work.local) / (0.43 * size * size)) + 100
+          : 0;
   if (!refine_in_plane(work, metric, size, max_added))
     refine_on_surface(weld, work, size, max_added);
 }

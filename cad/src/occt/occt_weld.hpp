@@ -21,12 +21,14 @@ namespace blankflat::cad_detail {
 /// With max_edge > 0, edge polygons are first subdivided (at curve parameters, identically
 /// for every face on the edge) and each face is re-triangulated in its parameter plane with
 /// interior points so that no triangle edge is much longer than max_edge, nor than the
-/// chord that the deflections allow at the face's sharpest curvature.
+/// chord that the deflections allow at the face's sharpest curvature; without `interior`, the
+/// edges' nodes are taken in with no point added inside.
 /// Faces with no triangulation are skipped; *skipped gets their positions in `faces`.
 struct Refinement {
   double max_edge = 0.0;    ///< mm; 0 keeps BRepMesh's triangles
   double deflection = 0.0;  ///< chordal deflection, mm
   double angle = 0.0;       ///< angular deflection, rad
+  bool interior = true;     ///< add interior points (with max_edge > 0)
 };
 using EdgeNumber = std::function<int(const TopoDS_Edge&)>;
 TriMesh weld_faces(const std::vector<TopoDS_Face>& faces, const std::vector<int>& tags,
