@@ -24,3 +24,7 @@ add_executable(bench_step_read bench_step_read.cpp)
 target_include_directories(bench_step_read PRIVATE ${PROJECT_SOURCE_DIR}/cad/src ${PROJECT_SOURCE_DIR}/cad/src/occt)
 target_include_directories(bench_step_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(bench_step_read PRIVATE blankflat::cad TKSTEP TKXSBase TKernel)
+
+# The whole program, process start to outputs, as a user runs it.
+add_executable(bench_process bench_process.cpp)
+target_link_libraries(bench_process PRIVATE nlohmann_json::nlohmann_json)

@@ -92,8 +92,7 @@ int count_inputs(const fs::path& folder) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr,
-                 "usage: bench_process BLANKFLAT [--runs N] PART... | --batch FOLDER\n");
+    std::fprintf(stderr, "usage: bench_process BLANKFLAT [--runs N] PART... | --batch FOLDER\n");
     return 2;
   }
   const std::string exe = fs::absolute(argv[1]).string();
@@ -110,7 +109,8 @@ int main(int argc, char** argv) {
       parts.push_back(a);
     }
   }
-  const fs::path scratch = fs::temp_directory_path() / ("bench_process." + std::to_string(getpid()));
+  const fs::path scratch =
+      fs::temp_directory_path() / ("bench_process." + std::to_string(getpid()));
   const auto measure = [&](const std::vector<std::string>& command_without_output) {
     std::vector<double> seconds, peaks;
     int code = 0;
@@ -131,22 +131,22 @@ int main(int argc, char** argv) {
     const auto [seconds, peak, code] = measure({exe, "-q", "batch", batch, "-j", "2", "--force"});
     const int inputs = count_inputs(batch);
     std::printf("%s\n", nlohmann::json{{"batch", batch},
-                                        {"parts", inputs},
-                                        {"seconds", seconds},
-                                        {"parts_per_minute", 60.0 * inputs / seconds},
-                                        {"peak_mb", peak},
-                                        {"exit_code", code},
-                                        {"runs", runs}}
+                                       {"parts", inputs},
+                                       {"seconds", seconds},
+                                       {"parts_per_minute", 60.0 * inputs / seconds},
+                                       {"peak_mb", peak},
+                                       {"exit_code", code},
+                                       {"runs", runs}}
                             .dump()
                             .c_str());
   }
   for (const std::string& part : parts) {
     const auto [seconds, peak, code] = measure({exe, "-q", "flatten", part});
     std::printf("%s\n", nlohmann::json{{"part", fs::path(part).filename().string()},
-                                        {"seconds", seconds},
-                                        {"peak_mb", peak},
-                                        {"exit_code", code},
-                                        {"runs", runs}}
+                                       {"seconds", seconds},
+                                       {"peak_mb", peak},
+                                       {"exit_code", code},
+                                       {"runs", runs}}
                             .dump()
                             .c_str());
   }
