@@ -1,5 +1,6 @@
 # The pieces every stage shares: Error with its ErrorCode, TriMesh and its tags, finiteness
-# checks, atomic files, child processes, union-find, edge keys, 2-D geometry and tolerances.
+# checks, rest shapes through the face charts, atomic files, child processes, union-find, edge
+# keys, 2-D geometry and tolerances.
 blankflat_library(core
   src/atomic_file.cpp
   src/child_process.cpp
