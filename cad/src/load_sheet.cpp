@@ -231,7 +231,8 @@ bool rests_exactly(const std::vector<TopoDS_Face>& faces, const std::vector<int>
       developed.insert(chart.face);
   }
   for (size_t i = 0; i < faces.size(); ++i) {
-    if (!developed.count(tags[i]) && BRepAdaptor_Surface(faces[i]).GetType() != GeomAbs_Plane)
+    if (!developed.count(tags[i]) &&
+        BRepAdaptor_Surface(faces[i], false).GetType() != GeomAbs_Plane)
       return false;
   }
   return true;

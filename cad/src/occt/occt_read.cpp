@@ -21,6 +21,7 @@
 #include <mutex>
 
 #include "occt_model_check.hpp"
+#include "occt_shapes.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -227,6 +228,7 @@ ReadShape read_shape(const fs::path& path) {
                 ErrorCode::unreadable);
   }
   if (out.failed_roots > 0) out.warnings.push_back("partly translated: " + failed_text());
+  guarded(path, "completing the plane faces' edge curves", [&] { store_plane_pcurves(shape); });
   out.shape = shape;
   return out;
 }

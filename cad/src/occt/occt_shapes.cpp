@@ -2,7 +2,12 @@
 
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepGProp.hxx>
+#include <BRepLib.hxx>
+#include <BRepMesh_Context.hxx>
+#include <BRepMesh_DelabellaMeshAlgoFactory.hxx>
+#include <BRepMesh_FaceDiscret.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepMesh_MeshAlgoFactory.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
@@ -122,7 +127,7 @@ std::vector<TopoDS_Shape> pieces_of(const SmoothPieces& smooth, const TopoDS_Sha
 
 bool surface_folds(const TopoDS_Face& face) {
   constexpr int n = 40;
-  const BRepAdaptor_Surface surface(face);
+  const BRepAdaptor_Surface surface(face, false);
   BRepTopAdaptor_FClass2d inside(face, 1e-9);
   double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
   BRepTools::UVBounds(face, u0, u1, v0, v1);
@@ -159,6 +164,40 @@ TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces) {
   return compound;
 }
 
+void store_plane_pcurves(const TopoDS_Shape& shape) {
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(shape, TopAbs_FACE, faces);
+  for (int i = 1; i <= faces.Extent(); ++i) {
+    const TopoDS_Face& face = TopoDS::Face(faces.FindKey(i));
+    if (BRepAdaptor_Surface(face, false).GetType() != GeomAbs_Plane) continue;
+    TopTools_ListOfShape edges;
+    for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next()) edges.Append(ex.Current());
+    BRepLib::BuildPCurveForEdgesOnPlane(edges, face);  // stores only those it had to project
+  }
+}
+
+namespace {
+
+// Planes by Delabella's Delaunay triangulation, every other surface by BRepMesh's own. On a
+// plane both only triangulate the edges' nodes (no point is added inside), and Delabella does
+// so some three times faster where a face has many holes; weld_faces re-triangulates plane faces
+// from their nodes anyway. On curved faces the classic algorithm places the inner nodes, and
+// the blank of a freeform face follows them.
+class PlanesByDelabella : public IMeshTools_MeshAlgoFactory {
+ public:
+  Handle(IMeshTools_MeshAlgo)
+      GetAlgo(GeomAbs_SurfaceType type, const IMeshTools_Parameters& parameters) const override {
+    return type == GeomAbs_Plane ? planes_->GetAlgo(type, parameters)
+                                 : others_->GetAlgo(type, parameters);
+  }
+
+ private:
+  Handle(IMeshTools_MeshAlgoFactory) planes_ = new BRepMesh_DelabellaMeshAlgoFactory();
+  Handle(IMeshTools_MeshAlgoFactory) others_ = new BRepMesh_MeshAlgoFactory();
+};
+
+}  // namespace
+
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {
   BRepTools::Clean(shape);
   IMeshTools_Parameters params;
@@ -166,7 +205,12 @@ void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle) {
   params.Angle = angle;
   params.Relative = false;
   params.InParallel = false;  // deterministic, and kind to machines shared by batch workers
-  BRepMesh_IncrementalMesh mesher(shape, params);
+  Handle(IMeshTools_Context) context = new BRepMesh_Context();
+  context->SetFaceDiscret(new BRepMesh_FaceDiscret(new PlanesByDelabella()));
+  BRepMesh_IncrementalMesh mesher;
+  mesher.SetShape(shape);
+  mesher.ChangeParameters() = params;
+  mesher.Perform(context);
 }
 
 void mesh_for_analysis(const TopoDS_Shape& shape, double size) {

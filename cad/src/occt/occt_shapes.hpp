@@ -55,6 +55,14 @@ bool surface_folds(const TopoDS_Face& face);
 /// The faces as one compound (the same shapes, not copies).
 TopoDS_Compound compound_of(const std::vector<TopoDS_Face>& faces);
 
+/// Stores on every edge of a plane face the curve in the plane's parameters that OpenCASCADE
+/// otherwise projects anew on every query (files seldom carry them for planes). Each query of a
+/// face's parameter bounds, as every BRepAdaptor_Surface of it and every point classification
+/// makes, projects all the face's edges: on a panel of a hundred holes, that was a third of the
+/// time from file to mesh. The curves are the projections the queries made, so nothing else
+/// changes.
+void store_plane_pcurves(const TopoDS_Shape& shape);
+
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);
 

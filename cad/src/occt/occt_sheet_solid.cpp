@@ -59,7 +59,7 @@ bool normal_on_edge(const TopoDS_Edge& edge, const TopoDS_Face& face, gp_Vec& no
   if (pcurve.IsNull()) return false;
   const gp_Pnt2d uv = pcurve->Value(0.5 * (first + last));
   gp_Pnt point;
-  return oriented_normal(BRepAdaptor_Surface(face), face, uv.X(), uv.Y(), point, normal);
+  return oriented_normal(BRepAdaptor_Surface(face, false), face, uv.X(), uv.Y(), point, normal);
 }
 
 // Whether the material angle at the edge between f1 and f2 exceeds 180 degrees (an inner
@@ -77,7 +77,7 @@ bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_F
   double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
   BRepTools::UVBounds(f1, u0, u1, v0, v1);
   const double step = 1e-3 * std::hypot(u1 - u0, v1 - v0);
-  const BRepAdaptor_Surface surface(f1);
+  const BRepAdaptor_Surface surface(f1, false);
   const gp_Pnt p = surface.Value(uv.X(), uv.Y());
   for (const double side : {1.0, -1.0}) {
     const gp_Pnt2d inside(uv.X() - side * step * d.Y(), uv.Y() + side * step * d.X());
@@ -94,7 +94,7 @@ std::vector<gp_Pnt> sample_points(const TopoDS_Face& face, int wanted) {
   TopLoc_Location location;
   const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
   if (tri.IsNull() || !tri->HasUVNodes() || tri->NbTriangles() == 0) return points;
-  const BRepAdaptor_Surface surface(face);
+  const BRepAdaptor_Surface surface(face, false);
   const int count = std::min(wanted, tri->NbTriangles());
   for (int i = 0; i < count; ++i) {
     int a = 0, b = 0, c = 0;
@@ -376,7 +376,7 @@ struct Curved {
 };
 
 std::optional<Curved> curved_face(const TopoDS_Face& face) {
-  const BRepAdaptor_Surface s(face);
+  const BRepAdaptor_Surface s(face, false);
   if (s.GetType() != GeomAbs_Cylinder && s.GetType() != GeomAbs_Cone) return std::nullopt;
   double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
   BRepTools::UVBounds(face, u0, u1, v0, v1);
@@ -499,7 +499,7 @@ std::string describe_feature(const TopoDS_Face& face, int tag) {
 // flat shape fits it. Its principal curvatures are sampled over its parameter box; the smaller
 // one below 1 / (10 m) is none.
 bool doubly_curved(const TopoDS_Face& face) {
-  const BRepAdaptor_Surface surface(face);
+  const BRepAdaptor_Surface surface(face, false);
   const GeomAbs_SurfaceType type = surface.GetType();
   if (type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone) return false;
   if (type == GeomAbs_Sphere || type == GeomAbs_Torus) return true;
@@ -523,7 +523,7 @@ bool doubly_curved(const TopoDS_Face& face) {
 // sphere: about any line through its centre): a drawn corner's torus and its wall, an emboss's
 // fillet and its side, are one revolved profile.
 bool coaxial(const TopoDS_Face& face, const Curved& curved) {
-  const BRepAdaptor_Surface surface(face);
+  const BRepAdaptor_Surface surface(face, false);
   const gp_Lin axis(curved.axis);
   constexpr double kAngle = 1e-6, kDistance = 1e-4;  // rad, mm
   switch (surface.GetType()) {
@@ -594,7 +594,7 @@ FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS
   // and joined to nothing but each other and it (no wall, no free edge: no hole, no lance), as
   // a form tool leaves them; one of them at least formed.
   for (size_t p = 0; p < faces.size(); ++p) {
-    if (formed[p] || BRepAdaptor_Surface(faces[p]).GetType() != GeomAbs_Plane) continue;
+    if (formed[p] || BRepAdaptor_Surface(faces[p], false).GetType() != GeomAbs_Plane) continue;
     const TopoDS_Wire outer = BRepTools::OuterWire(faces[p]);
     for (TopExp_Explorer wire(faces[p], TopAbs_WIRE); wire.More(); wire.Next()) {
       if (wire.Current().IsSame(outer)) continue;
@@ -646,7 +646,7 @@ FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS
       Bnd_Box foot;
       for (const TopoDS_Edge& edge : island.foot) BRepBndLib::Add(edge, foot);
       island.centre = foot.CornerMin().Translated(0.5 * gp_Vec(foot.CornerMin(), foot.CornerMax()));
-      const gp_Pln plane = BRepAdaptor_Surface(island.base).Plane();
+      const gp_Pln plane = BRepAdaptor_Surface(island.base, false).Plane();
       gp_Vec normal(plane.Axis().Direction());
       if (island.base.Orientation() == TopAbs_REVERSED) normal.Reverse();
       double out_most = 0.0, in_most = 0.0;
@@ -693,7 +693,7 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
     }
     const std::optional<Curved> c = curved_face(face);
     if (!c) {
-      if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) ++out.freeform;
+      if (BRepAdaptor_Surface(face, false).GetType() != GeomAbs_Plane) ++out.freeform;
       continue;
     }
     const double inner_radius = inner_radius_of(*c, t);
@@ -738,7 +738,7 @@ Development develop_surfaces(const std::vector<TopoDS_Face>& faces, const TagOf&
   for (const TopoDS_Face& face : faces) {
     if (const std::optional<Curved> c = curved_face(face)) {
       out.charts.push_back(chart_of(*c, tag_of(face), 0.0));
-    } else if (BRepAdaptor_Surface(face).GetType() != GeomAbs_Plane) {
+    } else if (BRepAdaptor_Surface(face, false).GetType() != GeomAbs_Plane) {
       ++out.freeform;
     }
   }
