@@ -5,7 +5,8 @@
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepClass_FaceClassifier.hxx>
-#include <BRepExtrema_DistShapeShape.hxx>
+#include <BRepExtrema_ExtPC.hxx>
+#include <BRepExtrema_ExtPF.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -25,11 +26,13 @@
 #include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <gp_Cone.hxx>
 #include <gp_Cylinder.hxx>
 #include <gp_Lin.hxx>
 #include <gp_Pln.hxx>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <optional>
 
@@ -112,28 +115,75 @@ struct SideSample {
   int face = 0;  // index into the side's faces
 };
 
+// The distance from a point to a face, as BRepExtrema_DistShapeShape measures it (the nearest
+// of the extrema to the face's surface inside it, to its edges' curves and to its vertices), with
+// the extrema set up once for the face instead of once for every point: the set-up samples the
+// surface on a grid, most of the time a freeform face's distance took.
+class DistanceToFace {
+ public:
+  explicit DistanceToFace(const TopoDS_Face& face) : face_(face) {
+    to_surface_.Initialize(face);
+    TopTools_IndexedMapOfShape edges, vertices;
+    TopExp::MapShapes(face, TopAbs_EDGE, edges);
+    TopExp::MapShapes(face, TopAbs_VERTEX, vertices);
+    for (int i = 1; i <= edges.Extent(); ++i) {
+      const TopoDS_Edge& edge = TopoDS::Edge(edges.FindKey(i));
+      if (BRep_Tool::Degenerated(edge)) continue;
+      to_edges_.emplace_back(std::make_unique<BRepExtrema_ExtPC>());
+      to_edges_.back()->Initialize(edge);
+    }
+    for (int i = 1; i <= vertices.Extent(); ++i)
+      corners_.push_back(BRep_Tool::Pnt(TopoDS::Vertex(vertices.FindKey(i))));
+  }
+
+  double operator()(const gp_Pnt& p) {
+    const TopoDS_Vertex vertex = BRepBuilderAPI_MakeVertex(p).Vertex();
+    double best = std::numeric_limits<double>::infinity();
+    to_surface_.Perform(vertex, face_);
+    if (to_surface_.IsDone()) {
+      for (int i = 1; i <= to_surface_.NbExt(); ++i)
+        best = std::min(best, std::sqrt(to_surface_.SquareDistance(i)));
+    }
+    for (const auto& to_edge : to_edges_) {
+      to_edge->Perform(vertex);
+      if (!to_edge->IsDone()) continue;
+      for (int i = 1; i <= to_edge->NbExt(); ++i)
+        best = std::min(best, std::sqrt(to_edge->SquareDistance(i)));
+    }
+    for (const gp_Pnt& corner : corners_) best = std::min(best, p.Distance(corner));
+    return best;
+  }
+
+ private:
+  TopoDS_Face face_;
+  BRepExtrema_ExtPF to_surface_;
+  std::vector<std::unique_ptr<BRepExtrema_ExtPC>> to_edges_;
+  std::vector<gp_Pnt> corners_;
+};
+
 void distances_to(const std::vector<TopoDS_Face>& from, const std::vector<TopoDS_Face>& to,
+                  const std::function<double(const TopoDS_Face&)>& area_of,
                   std::vector<SideSample>& out) {
   // The exact distance to the nearest face, found nearest box first: a face whose box lies
   // farther than the best distance so far cannot be nearer. Measuring against the whole side at
   // once made OpenCASCADE box every face of it again for every sample.
   std::vector<Bnd_Box> boxes(to.size());
   for (size_t g = 0; g < to.size(); ++g) BRepBndLib::Add(to[g], boxes[g]);
+  std::vector<std::unique_ptr<DistanceToFace>> distance_to(to.size());  // set up when first met
   std::vector<std::pair<double, size_t>> order(to.size());
   for (size_t f = 0; f < from.size(); ++f) {
     const std::vector<gp_Pnt> points = sample_points(from[f], 6);
     const double weight =
-        face_area(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
+        area_of(from[f]) / static_cast<double>(std::max<size_t>(points.size(), 1));
     for (const gp_Pnt& p : points) {
       for (size_t g = 0; g < to.size(); ++g)
         order[g] = {boxes[g].IsVoid() ? 0.0 : boxes[g].Distance(Bnd_Box(p, p)), g};
       std::sort(order.begin(), order.end());
-      const TopoDS_Vertex vertex = BRepBuilderAPI_MakeVertex(p).Vertex();
       double best = std::numeric_limits<double>::infinity();
       for (const auto& [box_distance, g] : order) {
         if (box_distance > best) break;
-        BRepExtrema_DistShapeShape distance(vertex, to[g]);
-        if (distance.IsDone()) best = std::min(best, distance.Value());
+        if (!distance_to[g]) distance_to[g] = std::make_unique<DistanceToFace>(to[g]);
+        best = std::min(best, (*distance_to[g])(p));
       }
       if (std::isfinite(best)) out.push_back({best, weight, static_cast<int>(f)});
     }
@@ -281,8 +331,9 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   std::vector<char> off(n, 0);
   const auto measure = [&] {
     std::vector<SideSample> a_to_b, b_to_a;
-    distances_to(out.side_a, out.side_b, a_to_b);
-    distances_to(out.side_b, out.side_a, b_to_a);
+    const auto area_of = [&](const TopoDS_Face& face) { return area[faces.FindIndex(face) - 1]; };
+    distances_to(out.side_a, out.side_b, area_of, a_to_b);
+    distances_to(out.side_b, out.side_a, area_of, b_to_a);
     std::vector<SideSample> all = a_to_b;
     all.insert(all.end(), b_to_a.begin(), b_to_a.end());
     if (all.empty()) return false;
