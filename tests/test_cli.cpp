@@ -966,8 +966,11 @@ TEST_CASE("a batch short of memory ends its parts as out-of-memory, never as a v
   if (!cad) return;
   const fs::path dir = blankflat::test::scratch_dir("cli-out-of-memory");
   // Its sides' sampling once failed unseen under these limits, and it was called no sheet.
+  // Exact faces are meshed coarsely now, so it fits in them by default: edges of 0.2 mm make
+  // it need some 300 MB again.
   const fs::path part = *cad / "mightyzap_ir-mb03-b_bracket.step";
-  const std::string batch = exe() + " -q batch " + quoted(part) + " -o " + quoted(dir / "out");
+  const std::string batch =
+      exe() + " -q batch " + quoted(part) + " -o " + quoted(dir / "out") + " --max-edge 0.2";
   std::string output;
   int short_of_memory = 0;
   for (const int megabytes : {50, 80, 120}) {
@@ -987,6 +990,15 @@ TEST_CASE("a batch short of memory ends its parts as out-of-memory, never as a v
     }
   }
   if (blankflat::kAddressSpaceCanBeLimited) CHECK(short_of_memory > 0);
+  // Under a limit that leaves no room for a thread's stack, the flattening's second thread is
+  // not to be had: the part is developed in turn (it was reported crashed, "Resource
+  // temporarily unavailable"), or at worst runs out of memory.
+  run(exe() + " -q batch " + quoted(part) + " -o " + quoted(dir / "threads") +
+          " --max-edge 0.5 --max-memory 80",
+      &output);
+  const json threads = read_json(dir / "threads" / "summary.json")["parts"][0];
+  INFO(threads.dump());
+  CHECK(threads["code"] != "crashed");
   // Without the limit the part is tried again, not refused from the record.
   REQUIRE(run(batch, &output) == 0);
   CHECK(read_json(dir / "out" / "summary.json")["parts"][0]["status"] != "failed");

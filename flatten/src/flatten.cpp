@@ -9,6 +9,7 @@
 #include <future>
 #include <memory>
 #include <string>
+#include <system_error>
 
 #include "core/error.hpp"
 #include "element.hpp"
@@ -72,10 +73,16 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
     const bool parallel = options.parallel && s.n() >= kParallelVertices;
     std::fenv_t caller;
     std::fegetenv(&caller);
-    metric = std::async(parallel ? std::launch::async : std::launch::deferred, [&, caller] {
+    const auto factorize = [&, caller] {
       std::fesetenv(&caller);
       return factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
-    });
+    };
+    try {
+      metric = std::async(parallel ? std::launch::async : std::launch::deferred, factorize);
+    } catch (const std::system_error&) {
+      // No thread to be had (under an address-space limit, its stack may not fit): in turn.
+      metric = std::async(std::launch::deferred, factorize);
+    }
   }
   Layout X;
   {
