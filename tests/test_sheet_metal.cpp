@@ -122,15 +122,20 @@ std::optional<fs::path> sheet_metal_dir() {
 double hat_flats(const Hat& hat) { return 20.0 + hat.top + 2.0 * hat.height - 6.0 * kBracketT; }
 constexpr double kSumThetaT = 4 * (M_PI / 2) * kBracketT;
 
-// Runs the program on `part` into `out` and returns its report; fails the test when it fails.
-nlohmann::json flatten_report(const fs::path& part, const fs::path& out,
-                              const std::string& options) {
+// Runs the program on `part` into `out`; fails the test when it fails.
+void flatten_into(const fs::path& part, const fs::path& out, const std::string& options) {
   std::string output;
   const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " +
                                  test::quoted(part) + " -o " + test::quoted(out) + " " + options,
                              &output);
   INFO(output);
   REQUIRE(code == 0);
+}
+
+// flatten_into, then the part's report.
+nlohmann::json flatten_report(const fs::path& part, const fs::path& out,
+                              const std::string& options) {
+  flatten_into(part, out, options);
   std::ifstream in(out / (part.stem().string() + ".json"));
   return nlohmann::json::parse(in);
 }
@@ -1409,12 +1414,7 @@ TEST_CASE(
     auto [slot, first] = folder_of.try_emplace(file);
     if (first) {
       slot->second = test::scratch_dir("before-coarse-" + part.stem().string());
-      std::string output;
-      const int code = test::run(test::quoted(test::blankflat_exe()) + " -q flatten " +
-                                     test::quoted(part) + " -o " + test::quoted(slot->second),
-                                 &output);
-      INFO(output);
-      REQUIRE(code == 0);
+      flatten_into(part, slot->second, "");
     }
     const fs::path report_path =
         key.find(':') == std::string::npos
