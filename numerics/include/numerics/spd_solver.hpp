@@ -31,8 +31,9 @@ class SpdSolver {
   using Columns = Eigen::Matrix<Scalar, Eigen::Dynamic, 2>;
 
   /// Uses CHOLMOD when `want_cholmod` and the library has it, else SimplicialLDLT (which
-  /// ignores `solves`).
-  SpdSolver(bool want_cholmod, Solves solves);
+  /// ignores `solves`). With `two_threads`, solve_into solves a large real system's two columns
+  /// at once on two threads (with CHOLMOD; the results are the same to the bit).
+  SpdSolver(bool want_cholmod, Solves solves, bool two_threads = false);
   ~SpdSolver();
   SpdSolver(const SpdSolver&) = delete;
   SpdSolver& operator=(const SpdSolver&) = delete;
