@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/memory_policy.hpp"
 #include "info_text.hpp"
+#include "numerics/openmp_regions.hpp"
 #include "pipeline.hpp"
 
 namespace {
@@ -547,6 +548,7 @@ bool print_assembly_lines(const fs::path& input, const fs::path& outdir, const j
 int main(int argc, char** argv) {
   if (blankflat::names_large_input(argc, argv)) blankflat::use_transparent_huge_pages(argv);
   blankflat::keep_freed_memory();
+  blankflat::numerics::run_openmp_regions_serially();
   CLI::App cli{
       "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
       "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line, 130 "

@@ -7,7 +7,7 @@ if(NOT TARGET CGAL::Eigen3_support)
   include(CGAL_Eigen3_support)
 endif()
 add_executable(bench_flatten bench_flatten.cpp)
-target_link_libraries(bench_flatten PRIVATE blankflat::flatten blankflat::testing CGAL::CGAL
+target_link_libraries(bench_flatten PRIVATE blankflat::flatten blankflat::numerics blankflat::testing CGAL::CGAL
                       CGAL::Eigen3_support)
 
 add_executable(bench_sheet bench_sheet.cpp)

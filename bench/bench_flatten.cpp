@@ -25,6 +25,7 @@
 
 #include "core/memory_policy.hpp"
 #include "flatten/flatten.hpp"
+#include "numerics/openmp_regions.hpp"
 #include "testing/reference_flatteners.hpp"
 
 using namespace blankflat;
@@ -205,6 +206,7 @@ void print(const char* who, const Sample& s, const Sample* ours) {
 int main(int argc, char** argv) {
   use_transparent_huge_pages(argv);  // as the blankflat program does
   keep_freed_memory();
+  numerics::run_openmp_regions_serially();  // as the blankflat program does
   int runs = 5, peer_runs = -1;
   long arap_max = 300000, max_tris = 2000000;
   bool paper = false, serial = false;

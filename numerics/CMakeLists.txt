@@ -4,7 +4,7 @@ blankflat_library(numerics
   src/spd_solver.cpp
 )
 find_package(Threads REQUIRED)
-target_link_libraries(numerics PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+target_link_libraries(numerics PUBLIC Eigen3::Eigen PRIVATE blankflat::core Threads::Threads)
 # CHOLMOD stays behind spd_solver.cpp: the header names no CHOLMOD type.
 if(BLANKFLAT_HAVE_CHOLMOD)
   target_compile_definitions(numerics PRIVATE BLANKFLAT_HAVE_CHOLMOD=1)

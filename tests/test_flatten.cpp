@@ -292,7 +292,10 @@ TEST_CASE("flatten: the vertex numbering of the input does not change the blank"
   CHECK(rigid_misfit(back, a.uv) < 1e-8 * extent(a.uv));
 }
 
-TEST_CASE("flatten: factorizing on a second thread gives the very same blank", "[flatten]") {
+TEST_CASE(
+    "flatten: a second thread (the metric, the element loops, the solves) gives the very same "
+    "blank",
+    "[flatten]") {
   TrapFloatingPoint trap;
   const TriMesh m = saddle(230);  // 52 900 vertices: large enough for the second thread
   FlattenOptions serial;

@@ -23,11 +23,13 @@ struct Elements {
   std::vector<Eigen::Vector4d> stress;            // h A R sigma of the current step (column-major)
   std::vector<double> energy;                     // per element, summed in a fixed order
   std::vector<int> first, corner;                 // vertex -> (triangle * 3 + corner) incidence
+  bool two_threads = false;                       // the kernels below split their loops in two
 };
 
 /// Shape-function gradients, weights and the vertex-to-corner incidence of the sheet's
-/// current rest shapes; the per-step fields sized, unset.
-Elements make_elements(const ElementMesh& s);
+/// current rest shapes; the per-step fields sized, unset. With `parallel`, a large sheet's
+/// kernels run on two threads (the results are the same to the bit).
+Elements make_elements(const ElementMesh& s, bool parallel);
 
 /// Internal forces at X (gradient of the co-rotated CST energy with the rotations frozen) and
 /// the elastic energy. `edge_frames` takes each element's rotation from its first edge, as the
@@ -45,7 +47,8 @@ void assemble_stiffness(const ElementMesh& s, const Elements& el, const Material
 
 /// Largest step in (0, limit] along D that keeps every counter-clockwise triangle
 /// counter-clockwise, with a margin: the first root of its signed area, a quadratic in the step.
-double safe_step(const ElementMesh& s, const Layout& X, const Layout& D, double limit);
+double safe_step(const ElementMesh& s, const Elements& el, const Layout& X, const Layout& D,
+                 double limit);
 
 /// Number of triangles of X that are clockwise or collapsed.
 int flipped(const ElementMesh& s, const Layout& X);

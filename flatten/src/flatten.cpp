@@ -59,14 +59,16 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
   const double nu = options.poisson, h = options.thickness, E = options.youngs_modulus;
   const double d = E * h / (1.0 - nu * nu);
   const Material mat{d, nu * d, 0.5 * (1.0 - nu) * d};
-  Elements el = make_elements(s);
+  Elements el = make_elements(s, options.parallel);
   ReleaseSettings set;
   set.anchors = far_pair(s);
 
   // The metric does not depend on the initial graph: factorize both at once, except on small
   // sheets, where starting a thread costs about what it saves (measured: 10 % faster at 6 000
   // and 15 000 vertices). The second thread takes the caller's floating-point environment, so
-  // traps the caller enabled hold there too.
+  // traps the caller enabled hold there too. The metric's factor is simplicial, so no BLAS:
+  // Debian's serial OpenBLAS is not safe from two threads at once (a supernodal metric beside
+  // the supernodal initial graph was measured to fail the latter as not positive definite).
   std::future<std::unique_ptr<SpdSolver<double>>> metric;
   if (!paper) {
     constexpr int kParallelVertices = 5000;
@@ -140,7 +142,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
       const detail::LocalTriangle flat = detail::local_triangle(corner(0), corner(1), corner(2));
       if (!flat.too_thin()) s.ref[t] = flat;
     }
-    el = make_elements(s);
+    el = make_elements(s, options.parallel);
     if (!paper)
       metric_solver = factorize_metric(s, el, mat, set.anchors.first, options.use_cholmod);
     const int before = r.iterations;

@@ -21,7 +21,7 @@ std::unique_ptr<SpdSolver<double>> factorize_metric(const ElementMesh& s, const 
     pattern.add_element(t, s.F[t], M);
   }
   pattern.add_diagonal(anchor, pattern.mean_diagonal());
-  auto solver = std::make_unique<SpdSolver<double>>(cholmod, Solves::many);
+  auto solver = std::make_unique<SpdSolver<double>>(cholmod, Solves::many, el.two_threads);
   if (!solver->factorize(pattern.matrix)) return nullptr;
   return solver;
 }
@@ -66,7 +66,7 @@ Release lbfgs_release(const ElementMesh& s, Elements& el, const SpdSolver<double
       d = -d;
       slope = dot(f, d);
     }
-    double step = safe_step(s, X, d, set.relaxation);
+    double step = safe_step(s, el, X, d, set.relaxation);
     trial = X + step * d;
     double e_new = internal_forces(s, el, mat, false, trial, f_new);
     for (int cut = 0; cut < 30 && !(e_new <= energy + 1e-4 * step * slope); ++cut) {

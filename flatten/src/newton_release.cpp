@@ -33,7 +33,7 @@ Release newton_release(const ElementMesh& s, Elements& el, bool cholmod, const M
     if (!solver.factorize(pattern.matrix)) break;
     const Layout D = from_dofs(-solver.solve(to_dofs(f)));
     if (!all_finite(D)) break;
-    const double step = safe_step(s, X, D, set.relaxation);
+    const double step = safe_step(s, el, X, D, set.relaxation);
     X += step * D;
     internal_forces(s, el, mat, true, X, f);
     out.iterations = it;

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cfenv>
 #include <memory>
-#include <system_error>
-#include <thread>
 #include <type_traits>
+
+#include "core/two_threads.hpp"
 
 #ifdef BLANKFLAT_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -35,11 +35,12 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
   }
   /// Both columns in one pass over the factor, or, with `two_threads` on a large system, one
   /// column on each of two threads: each solve reads the whole factor, and one core alone
-  /// cannot read it as fast as two (measured on the 1M-triangle fender's metric, 19 million
-  /// factor entries: 1.06 s for the release's solves in one pass, 0.85 s on two threads).
+  /// cannot read it as fast as two. Measured with bench_flatten, the release's solves: 1.04 to
+  /// 1.08 s in one pass and 0.93 to 0.99 s on two threads on the 1M-triangle fender (19 million
+  /// factor entries), 0.16 to 0.17 s and 0.145 to 0.15 s on the 250 000-triangle floor.
   bool solve_into(const Eigen::Matrix<double, Eigen::Dynamic, 2>& b,
                   Eigen::Matrix<double, Eigen::Dynamic, 2>& x, bool two_threads) const {
-    constexpr Eigen::Index kTwoThreadRows = 20000;
+    constexpr Eigen::Index kTwoThreadRows = 20000;  // below, a solve takes about a millisecond
     x.resize(b.rows(), 2);
     cholmod_common& common = const_cast<Cholmod*>(this)->cholmod();
     if (!two_threads || b.rows() < kTwoThreadRows) return solve_columns(b, 0, 2, x, main_, common);
@@ -47,20 +48,10 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
       second_ = std::make_unique<Workspace>();
       cholmod_start(&second_->common);
     }
-    bool second_solved = false;
-    std::fenv_t caller;
-    std::fegetenv(&caller);
-    std::thread other;
-    try {
-      other = std::thread([&, caller] {
-        std::fesetenv(&caller);
-        second_solved = solve_columns(b, 1, 1, x, *second_, second_->common);
-      });
-    } catch (const std::system_error&) {  // no thread to be had: both columns here
-      return solve_columns(b, 0, 2, x, main_, common);
-    }
-    const bool first_solved = solve_columns(b, 0, 1, x, main_, common);
-    other.join();
+    bool first_solved = false, second_solved = false;
+    run_beside(
+        true, [&] { first_solved = solve_columns(b, 0, 1, x, main_, common); },
+        [&] { second_solved = solve_columns(b, 1, 1, x, *second_, second_->common); });
     return first_solved && second_solved;
   }
 

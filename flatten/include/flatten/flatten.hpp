@@ -62,8 +62,10 @@ struct FlattenOptions {
   double force_tolerance = -1.0;  ///< gamma of paper eq. 18, N (norm: sqrt(sum |F_k|^2) / n)
   int max_iterations = 100;  ///< cap on release iterations; reaching it is reported, not thrown
   bool use_cholmod = true;   ///< use CHOLMOD when built with it; else Eigen's SimplicialLDLT
-  /// Factorize the standard release's metric on a second thread while the initial planar graph
-  /// is solved, on sheets of 5 000 vertices or more. The result does not depend on it.
+  /// Use a second thread: to factorize the standard release's metric while the initial planar
+  /// graph is solved, on sheets of 5 000 vertices or more; and for half of the release's element
+  /// loops and of each of its solves' two columns, on larger sheets. The result does not depend
+  /// on it, to the bit.
   bool parallel = true;
   std::function<void(const IterationInfo&)> progress;  ///< called after every iteration
 };
