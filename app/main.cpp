@@ -312,6 +312,7 @@ void finish_part_options(app::PartOptions& o, const RawPartOptions& raw) {
     o.cad.k_factor.table = read_k_factor_table(raw.k_factor_table);
   }
   if (!raw.cut_edges.empty()) o.sheet.cut_edges = parse_index_list(raw.cut_edges, "--cut-edges");
+  o.cad.refuse_closed_surfaces = o.sheet.cut_edges.empty();  // nothing will cut one open
   o.cad.side = raw.side == "inner"   ? SolidSide::inner
                : raw.side == "outer" ? SolidSide::outer
                                      : SolidSide::neutral;
@@ -384,7 +385,8 @@ json resolved_options(const app::PartOptions& o) {
   json layers = json::array();
   for (const Layer& layer : o.dxf.layers.layers)
     layers.push_back({{"name", layer.name}, {"colour", layer.colour}});
-  // Left out: cad.verbose (OpenCASCADE's messages only); o.reading, a time and memory limit
+  // Left out: cad.verbose (OpenCASCADE's messages only); cad.refuse_closed_surfaces (follows
+  // sheet.cut_edges); o.reading, a time and memory limit
   // (a part within it comes out the same, one stopped by it is always redone); flatten.parallel
   // (the result does not depend on it) and flatten.progress (a callback); dxf.part_name and
   // dxf.thickness (each part's own, set as it is written); html_page (a batch looks for the page

@@ -313,6 +313,35 @@ TEST_CASE("a closed tube opens along the seam edge that info lists as --cut-edge
   CHECK_THROWS_AS(prepare_sheets(sheet.mesh, wrong), Error);
 }
 
+TEST_CASE(
+    "faces that sew into a closed surface are refused before meshing when nothing will cut "
+    "them open, and the mesh agrees that it is closed",
+    "[cad][real]") {
+  const auto dir = test::cad_data_dir();
+  REQUIRE(dir);
+  // A whole cylinder of loose faces, its two caps sewn on: closed.
+  const fs::path cylinder = *dir / "occt_cylinder_catia.igs";
+  CadOptions refuse;
+  refuse.refuse_closed_surfaces = true;
+  try {
+    load_sheet(cylinder, refuse);
+    FAIL("a closed surface was loaded");
+  } catch (const Error& e) {
+    CHECK(e.code() == ErrorCode::closed_surface);
+    CHECK_THAT(e.what(),
+               Catch::Contains("its 4 faces sew into a closed surface with no boundary") &&
+                   Catch::Contains("--cut-edges"));
+  }
+  // Meshed, as for a caller that cuts: its mesh has no boundary, and the sheet stage refuses it.
+  const CadSheet meshed = load_sheet(cylinder);
+  CHECK(boundary_loops(meshed.mesh).empty());
+  CHECK_THROWS_WITH(prepare_sheets(meshed.mesh),
+                    Catch::Contains("closed surface with no boundary"));
+  // A tube open at both ends is no closed surface: it loads.
+  const CadSheet tube = load_sheet(test::samples_dir() / "closed_tube.step", refuse);
+  CHECK(boundary_loops(tube.mesh).size() == 2);
+}
+
 TEST_CASE("a block is refused, named faces are used as surfaces", "[cad]") {
   const std::string message = refusal(test::samples_dir() / "block.step");
   CHECK(message.find("block.step") != std::string::npos);

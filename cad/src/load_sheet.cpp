@@ -487,7 +487,15 @@ void mesh_loose_faces(Loading& at, const std::vector<TopoDS_Face>& loose) {
   const Development own = develop_surfaces(surfaces, at.tag_of);
   Development& development = at.loose_development;
   development.charts.insert(development.charts.end(), own.charts.begin(), own.charts.end());
-  const Pieces pieces = pieces_of_sewn(sew(loose, at));
+  const Sewn sewn = sew(loose, at);
+  if (at.options.refuse_closed_surfaces && free_edge_count(sewn.shape) == 0)
+    throw Error(at.name + ": its " + plural(static_cast<int>(loose.size()), "face") +
+                    " sew into a closed surface with no boundary, so it has no flat blank: "
+                    "select only the faces to develop (one side of the sheet) with --faces, or "
+                    "give CAD edges to cut it open along with --cut-edges ('blankflat info' "
+                    "lists the edges by index)",
+                ErrorCode::closed_surface);
+  const Pieces pieces = pieces_of_sewn(sewn);
   const EdgeNumber number_of = [&pieces](const TopoDS_Edge& edge) {
     return pieces.number_of.IsBound(edge) ? pieces.number_of.Find(edge) : -1;
   };

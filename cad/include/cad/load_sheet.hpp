@@ -73,6 +73,11 @@ struct CadOptions {
   SolidSide side = SolidSide::neutral;
   /// What becomes of the formed features standing inside one flat face.
   FormHandling forms = FormHandling::stretch;
+  /// Refuse loose (or picked) faces that sew into a closed surface, one with no free edge, at
+  /// once: a closed surface has no flat blank unless edges are cut open in the sheet stage
+  /// (SheetOptions::cut_edges), and meshing it first took seconds on a fuselage skin. False
+  /// meshes it, for a caller that cuts.
+  bool refuse_closed_surfaces = false;
   /// Let OpenCASCADE print its own messages to the console (silenced otherwise).
   bool verbose = false;
 };
