@@ -4,15 +4,10 @@ blankflat_library(numerics
   src/spd_solver.cpp
 )
 find_package(Threads REQUIRED)
-target_link_libraries(numerics PUBLIC Eigen3::Eigen PRIVATE blankflat::core Threads::Threads)
+target_link_libraries(numerics PUBLIC Eigen3::Eigen PRIVATE blankflat::core Threads::Threads ${CMAKE_DL_LIBS})
 # CHOLMOD stays behind spd_solver.cpp: the header names no CHOLMOD type.
 if(BLANKFLAT_HAVE_CHOLMOD)
   target_compile_definitions(numerics PRIVATE BLANKFLAT_HAVE_CHOLMOD=1)
   target_include_directories(numerics PRIVATE ${CHOLMOD_INCLUDE_DIR})
   target_link_libraries(numerics PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
-  # CHOLMOD's OpenMP runtime, for the process's policy (openmp_regions.hpp) only: no other
-  # source is compiled for OpenMP, so Eigen stays serial as everywhere else.
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
-  set_source_files_properties(src/openmp_regions.cpp PROPERTIES COMPILE_OPTIONS "${OpenMP_CXX_FLAGS}")
-  target_link_libraries(numerics PRIVATE ${OpenMP_CXX_LIBRARIES})
 endif()

@@ -9,7 +9,7 @@ namespace blankflat::numerics {
 /// it, those threads mostly wait for each other. Measured with bench_flatten: the 250 000-
 /// triangle floor 0.83 s instead of 0.95 to 1.17 s, the 1M-triangle fender 4.6 s instead of 5.0
 /// to 5.4 s. The results do not change: those regions copy and clear, each index by itself.
-/// Does nothing in a build without CHOLMOD.
+/// Does nothing where no OpenMP runtime is loaded (a CHOLMOD built without it, or none).
 void run_openmp_regions_serially();
 
 }  // namespace blankflat::numerics
