@@ -6,7 +6,6 @@ blankflat_library(flatten
   src/lbfgs_release.cpp
   src/metrics.cpp
   src/newton_release.cpp
-  src/rest.cpp
   src/sheet_system.cpp
 )
 find_package(Threads REQUIRED)

@@ -126,7 +126,6 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
 }
 
 bool rests_flat(const TriMesh& mesh) {
-  const std::vector<std::array<Eigen::Vector3d, 3>> corners = rest_corners(mesh);
   const Eigen::Index n = mesh.F.rows();
   if (n == 0) return true;
   // Rounding leaves some 1e-12 of the size; a misfit that matters to a blank is far above.
@@ -134,15 +133,12 @@ bool rests_flat(const TriMesh& mesh) {
       1e-7 * (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
   // Each triangle's rest shape in its own plane, counter-clockwise.
   std::vector<std::array<Eigen::Vector2d, 3>> shape(static_cast<size_t>(n));
+  const std::vector<LocalTriangle> rest = rest_triangles(mesh);
   for (Eigen::Index t = 0; t < n; ++t) {
-    const auto& p = corners[static_cast<size_t>(t)];
-    const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
-    const double length = e1.norm();
-    if (!(length > 0.0)) return false;
-    const Eigen::Vector3d ex = e1 / length;
-    const double along = e2.dot(ex);
-    shape[static_cast<size_t>(t)] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(length, 0.0),
-                                     Eigen::Vector2d(along, (e2 - along * ex).norm())};
+    const LocalTriangle& r = rest[static_cast<size_t>(t)];
+    if (!(r.a > 0.0)) return false;
+    shape[static_cast<size_t>(t)] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(r.a, 0.0),
+                                     Eigen::Vector2d(r.b, r.c)};
   }
   std::map<EdgeKey, std::vector<int>> triangles_on;
   for (Eigen::Index t = 0; t < n; ++t) {

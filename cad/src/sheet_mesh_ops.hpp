@@ -28,7 +28,7 @@ int open_creases(TriMesh& mesh, const std::vector<CreaseStrip>& creases, double 
 /// below 1), which curve both ways, are left out.
 int strongly_curved_vertices(const TriMesh& mesh);
 
-/// True when the rest shapes of the mesh's triangles (rest_corners) fit together flat: laid into
+/// True when the rest shapes of the mesh's triangles (rest_triangles) fit together flat: laid into
 /// the plane one from the next across their edges, every vertex comes to one place (within 1e-7
 /// of the mesh's size). The blank is then exact however coarse the triangles; otherwise its
 /// strain spreads over them, and their size matters. False where neighbours disagree on their

@@ -9,43 +9,9 @@
 #include <vector>
 
 #include "core/geometry.hpp"
-#include "core/trimesh.hpp"
+#include "core/rest_shape.hpp"
 
 namespace blankflat::detail {
-
-/// A 3D triangle in its own plane: p1 = (0, 0), p2 = (a, 0), p3 = (b, c) with c >= 0
-/// (the paper's edge-aligned local frame, Fig. 1).
-struct LocalTriangle {
-  double a = 0.0, b = 0.0, c = 0.0;
-  double area() const { return 0.5 * a * c; }
-  /// True when the triangle is too thin to have usable angles (kThinTriangle), or it is NaN:
-  /// that catches needles (one tiny edge) as well as caps (a corner on the opposite edge).
-  bool too_thin() const {
-    return is_thin(a * c, std::max({a, std::hypot(b, c), std::hypot(a - b, c)}), kThinTriangle);
-  }
-  /// Gradients of the linear shape functions N1, N2, N3 (the columns of the paper's B, eq. 11).
-  Eigen::Matrix<double, 2, 3> gradients() const {
-    Eigen::Matrix<double, 2, 3> g;
-    g << -1.0 / a, 1.0 / a, 0.0, (b - a) / (a * c), -b / (a * c), 1.0 / c;
-    return g;
-  }
-};
-
-inline LocalTriangle local_triangle(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
-                                    const Eigen::Vector3d& p3) {
-  LocalTriangle t;
-  const Eigen::Vector3d e1 = p2 - p1, e2 = p3 - p1;
-  t.a = e1.norm();
-  if (!(t.a > 0)) return t;
-  const Eigen::Vector3d ex = e1 / t.a;
-  t.b = e2.dot(ex);
-  t.c = (e2 - t.b * ex).norm();
-  return t;
-}
-
-/// Every triangle's rest shape in the paper's local frame: from the chart of its face tag
-/// (mesh.charts) where there is one, else its 3D triangle.
-std::vector<LocalTriangle> rest_triangles(const TriMesh& mesh);
 
 /// Deformation gradient of the map from the triangle's local frame to flat positions x1..x3.
 inline Eigen::Matrix2d deformation_gradient(const LocalTriangle& t, const Eigen::Vector2d& x1,

@@ -139,7 +139,7 @@ FlatResult flatten(const TriMesh& mesh, const FlattenOptions& options) {
       const auto corner = [&](int k) {
         return Eigen::Vector3d(X(s.F[t][k], 0), X(s.F[t][k], 1), 0.0);
       };
-      const detail::LocalTriangle flat = detail::local_triangle(corner(0), corner(1), corner(2));
+      const LocalTriangle flat = local_triangle(corner(0), corner(1), corner(2));
       if (!flat.too_thin()) s.ref[t] = flat;
     }
     el = make_elements(s, options.parallel);

@@ -73,7 +73,7 @@ std::vector<std::pair<int, Eigen::Vector2d>> unfold_region(const ElementMesh& s)
 /// positions that residual is z3 - z1 - w (z2 - z1) with w = lambda e^(i alpha).
 Eigen::Matrix3cd intrinsic_block(const ElementMesh& s, int t) {
   Eigen::Matrix3cd k = Eigen::Matrix3cd::Zero();
-  const detail::LocalTriangle& r = s.ref[t];
+  const LocalTriangle& r = s.ref[t];
   const Eigen::Vector2d q[3] = {{0.0, 0.0}, {r.a, 0.0}, {r.b, r.c}};  // counter-clockwise
   for (int c = 0; c < 3; ++c) {
     const Eigen::Vector2d e2 = q[(c + 1) % 3] - q[c], e3 = q[(c + 2) % 3] - q[c];

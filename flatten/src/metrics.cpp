@@ -33,13 +33,13 @@ Distortion measure_distortion(const TriMesh& mesh,
   }
   const double sign = negative > positive ? -1.0 : 1.0;
 
-  const std::vector<detail::LocalTriangle> rest = detail::rest_triangles(mesh);
+  const std::vector<LocalTriangle> rest = rest_triangles(mesh);
   double area3 = 0.0, area2 = 0.0, abs_area_diff = 0.0, strain2 = 0.0, angle_sum = 0.0;
   int counted = 0;
   d.thinning_max_percent = -std::numeric_limits<double>::infinity();
   for (int t = 0; t < nf; ++t) {
     if (is_filler(mesh, t)) continue;
-    const detail::LocalTriangle& ref = rest[t];
+    const LocalTriangle& ref = rest[t];
     if (ref.too_thin()) continue;  // a degenerate 3D triangle has no angles or strain to compare
     const double a3 = ref.area();
     ++counted;

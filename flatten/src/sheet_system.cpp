@@ -132,7 +132,7 @@ ElementMesh prepare(const TriMesh& mesh, const FlattenOptions& o) {
   s.F.resize(nf);
   s.weight.resize(nf);
   s.real.resize(nf);
-  s.ref = detail::rest_triangles(mesh);
+  s.ref = rest_triangles(mesh);
   std::unordered_map<int, double> stiffness_of;
   for (const FaceChart& c : mesh.charts) stiffness_of.emplace(c.face, c.stiffness);
   const bool tagged = mesh.face_tags.size() == nf;
@@ -143,7 +143,7 @@ ElementMesh prepare(const TriMesh& mesh, const FlattenOptions& o) {
     s.real[t] = !filler;
     const auto chart = tagged ? stiffness_of.find(mesh.face_tags(t)) : stiffness_of.end();
     s.weight[t] = filler ? o.filler_stiffness : chart != stiffness_of.end() ? chart->second : 1.0;
-    const detail::LocalTriangle& r = s.ref[t];
+    const LocalTriangle& r = s.ref[t];
     if (r.too_thin())
       throw Error("flatten: triangle " + std::to_string(t) +
                       " is degenerate (zero area, a repeated vertex or a needle); remove "

@@ -43,7 +43,7 @@ struct ElementMesh {
       weight;  // the face chart's stiffness (1 without), filler_stiffness for filler
   std::vector<char> real;
   std::vector<int> original;  // sheet vertex -> mesh vertex
-  std::vector<detail::LocalTriangle> ref;
+  std::vector<LocalTriangle> ref;
   Edges edges;
   double mean_edge = 0.0;
   int n() const { return static_cast<int>(V.rows()); }

@@ -27,9 +27,9 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
   Cholmod(const Cholmod&) = delete;
   Cholmod& operator=(const Cholmod&) = delete;
   ~Cholmod() {
-    drop(main_);
+    drop(main_, this->cholmod());
     if (second_) {
-      drop(*second_);
+      drop(*second_, second_->common);
       cholmod_finish(&second_->common);
     }
   }
@@ -67,8 +67,6 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
     for (cholmod_dense** d : {&b.x, &b.y, &b.e})
       if (*d) cholmod_free_dense(d, &common);
   }
-  void drop(Buffers& b) { drop(b, this->cholmod()); }
-  void drop(Workspace& w) { drop(w, w.common); }
 
   /// Solves columns first .. first + count - 1 of b into the same columns of x (sized).
   bool solve_columns(const Eigen::Matrix<double, Eigen::Dynamic, 2>& b, int first, int count,
