@@ -200,6 +200,56 @@ TEST_CASE("nest: options out of range and a part wider than the strip are refuse
   CHECK(strip_nest_faults(p, nest_strip(p, quick())).empty());
 }
 
+TEST_CASE("nest: small parts go into a part's hole, clear of its contour by the spacing",
+          "[nest][holes]") {
+  // A 10 x 10 frame with a 6 x 6 hole and nine 2 x 2 squares: exactly the hole's fill.
+  StripProblem p;
+  p.width = 10.0;
+  StripItem frame = item(0, rectangle(10, 10), 1);
+  frame.shape.holes = {rectangle(6, 6, 2, 2)};
+  p.items = {frame, item(1, rectangle(2, 2), 9, {0.0, 90.0})};
+  const auto in_hole = [](const StripNest& nest) {
+    int inside = 0;
+    for (const Placement& c : nest.placements) {
+      if (c.item != 1) continue;
+      const Box2 box =
+          bounding_box(placed(item(1, rectangle(2, 2), 1).shape, c.rotation_deg, c.offset).outer);
+      inside += box.lo.x() >= 2 && box.hi.x() <= 8 && box.lo.y() >= 2 && box.hi.y() <= 8;
+    }
+    return inside;
+  };
+  StripNest nest = nest_strip(p, quick());
+  INFO(lines(strip_nest_faults(p, nest)));
+  CHECK(strip_nest_faults(p, nest).empty());
+  CHECK(in_hole(nest) == 9);
+  CHECK(nest.length == Approx(10.0).margin(1e-5));
+  // With a spacing of 0.5 two rows of two fit: 0.5 + 2 + 0.5 + 2 + 0.5 <= 6.
+  StripNestOptions spaced = quick(0.5, 0.5);
+  nest = nest_strip(p, spaced);
+  CHECK(strip_nest_faults(p, nest, 0.5).empty());
+  CHECK(in_hole(nest) == 4);
+  // Without parts in holes every square lies beside the frame.
+  StripNestOptions outside = quick();
+  outside.in_holes = false;
+  nest = nest_strip(p, outside);
+  CHECK(strip_nest_faults(p, nest).empty());
+  CHECK(in_hole(nest) == 0);
+  CHECK(nest.length > 10.0);
+}
+
+TEST_CASE("nest: on a sheet the hole is used before a second sheet is opened",
+          "[nest][sheets][holes]") {
+  SheetProblem p;
+  StripItem frame = item(0, rectangle(10, 10), 2);
+  frame.shape.holes = {rectangle(6, 6, 2, 2)};
+  p.items = {frame, item(1, rectangle(3, 3), 8)};
+  p.stock = {{10.0, 10.0}};
+  const SheetNest nest = nest_sheets(p, quick());
+  CHECK(sheet_nest_faults(p, nest).empty());
+  CHECK(nest.sheets.size() == 2);  // four squares in each frame's hole
+  CHECK(nest.unplaced.empty());
+}
+
 TEST_CASE("nest: squares fill whole sheets, a new sheet only when one is full", "[nest][sheets]") {
   SheetProblem p;
   p.items = {item(0, rectangle(1, 1), 5)};

@@ -56,7 +56,7 @@ SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& optio
   // Per item, the first size it fits alone; -1 for none.
   std::vector<int> first_stock(problem.items.size(), -1);
   {
-    const Packer check(problem.items, scale, spacing);
+    const Packer check(problem.items, scale, spacing, options.in_holes);
     for (size_t i = 0; i < problem.items.size(); ++i)
       for (size_t k = 0; k < frames.size() && first_stock[i] < 0; ++k)
         if (check.fits(static_cast<int>(i), frames[k])) first_stock[i] = static_cast<int>(k);
@@ -68,7 +68,7 @@ SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& optio
   Cost best_cost{std::numeric_limits<int>::max(), 0};
   long evaluations = 0;
   const auto search = [&](unsigned seed) {
-    Packer packer(problem.items, scale, spacing);
+    Packer packer(problem.items, scale, spacing, options.in_holes);
     std::vector<std::vector<Spot>> on;  // per sheet, its spots
     std::vector<int> size_of;           // per sheet, its stock index
     const auto place = [&](const std::vector<int>& order, std::vector<Record>& records,

@@ -35,7 +35,7 @@ StripNest nest_strip(const StripProblem& problem, const StripNestOptions& option
   const double spacing = options.spacing * scale;
   const Frame strip{0, kFar, 0, static_cast<cInt>(std::floor(problem.width * scale))};
   {
-    const Packer check(problem.items, scale, spacing);
+    const Packer check(problem.items, scale, spacing, options.in_holes);
     for (size_t i = 0; i < problem.items.size(); ++i)
       if (!check.fits(static_cast<int>(i), strip))
         throw Error("item " + std::to_string(problem.items[i].id) +
@@ -48,7 +48,7 @@ StripNest nest_strip(const StripProblem& problem, const StripNestOptions& option
   cInt best_length = std::numeric_limits<cInt>::max();
   long evaluations = 0;
   const auto search = [&](unsigned seed) {
-    Packer packer(problem.items, scale, spacing);
+    Packer packer(problem.items, scale, spacing, options.in_holes);
     const auto place = [&](const std::vector<int>& order, std::vector<Spot>& placed, size_t from) {
       placed.resize(from);
       for (size_t k = from; k < order.size(); ++k) {

@@ -62,28 +62,52 @@ std::vector<Point2> doubled(const Path& path, const IntPoint& at) {
   return out;
 }
 
-// Whether the interiors of two simple polygons, moved by `da` and `db`, meet: an edge of one
-// properly crossing an edge of the other, or a corner or an edge's midpoint of one strictly
-// inside the other. (Touching polygons have none of these; overlapping ones have one, unless
-// they are the same polygon in the same place, which the no-fit polygons never propose.)
-bool interiors_overlap(const Path& a, const IntPoint& da, const Path& b, const IntPoint& db) {
-  const std::vector<Point2> p = doubled(a, da), q = doubled(b, db);
-  const size_t n = p.size(), m = q.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Point2 &a1 = p[i], &a2 = p[(i + 1) % n];
-    for (size_t j = 0; j < m; ++j) {
-      const Point2 &b1 = q[j], &b2 = q[(j + 1) % m];
-      if (orientation(a1, a2, b1) * orientation(a1, a2, b2) < 0 &&
-          orientation(b1, b2, a1) * orientation(b1, b2, a2) < 0)
-        return true;
-    }
+// 1 strictly inside the form's material (inside its outer ring, outside its holes), 0
+// outside, -1 on a ring.
+int locate_in(const Point2& p, const std::vector<std::vector<Point2>>& rings) {
+  const int in_outer = locate(p, rings.front());
+  if (in_outer != 1) return in_outer;
+  for (size_t h = 1; h < rings.size(); ++h) {
+    const int in_hole = locate(p, rings[h]);
+    if (in_hole != 0) return in_hole == 1 ? 0 : -1;
   }
-  const auto any_inside = [](const std::vector<Point2>& u, const std::vector<Point2>& v) {
-    for (size_t i = 0; i < u.size(); ++i) {
-      const Point2& c = u[i];
-      const Point2& d = u[(i + 1) % u.size()];
-      if (locate(c, v) == 1 || locate({(c.x + d.x) / 2, (c.y + d.y) / 2}, v) == 1) return true;
-    }
+  return 1;
+}
+
+std::vector<std::vector<Point2>> rings_of(const Form& f, const IntPoint& at) {
+  std::vector<std::vector<Point2>> rings{doubled(f.outer, at)};
+  for (const Path& hole : f.holes) rings.push_back(doubled(hole, at));
+  return rings;
+}
+
+// Whether the materials of two forms, moved by `da` and `db`, meet: an edge of one properly
+// crossing an edge of the other, or a corner or an edge's midpoint of one (on any of its rings:
+// a point of its boundary has its material next to it) strictly inside the other's material.
+// (Touching forms, and a form inside the other's hole, have none of these; overlapping ones
+// have one, unless they are the same polygon in the same place, which the no-fit polygons never
+// propose.)
+bool interiors_overlap(const Form& a, const IntPoint& da, const Form& b, const IntPoint& db) {
+  const auto p = rings_of(a, da), q = rings_of(b, db);
+  for (const auto& u : p)
+    for (const auto& v : q)
+      for (size_t i = 0, n = u.size(); i < n; ++i) {
+        const Point2 &a1 = u[i], &a2 = u[(i + 1) % n];
+        for (size_t j = 0, m = v.size(); j < m; ++j) {
+          const Point2 &b1 = v[j], &b2 = v[(j + 1) % m];
+          if (orientation(a1, a2, b1) * orientation(a1, a2, b2) < 0 &&
+              orientation(b1, b2, a1) * orientation(b1, b2, a2) < 0)
+            return true;
+        }
+      }
+  const auto any_inside = [](const std::vector<std::vector<Point2>>& u,
+                             const std::vector<std::vector<Point2>>& v) {
+    for (const auto& ring : u)
+      for (size_t i = 0; i < ring.size(); ++i) {
+        const Point2& c = ring[i];
+        const Point2& d = ring[(i + 1) % ring.size()];
+        if (locate_in(c, v) == 1 || locate_in({(c.x + d.x) / 2, (c.y + d.y) / 2}, v) == 1)
+          return true;
+      }
     return false;
   };
   return any_inside(p, q) || any_inside(q, p);
@@ -120,48 +144,87 @@ double choose_scale(const std::vector<StripItem>& items, double most) {
   return std::exp2(std::floor(std::log2(std::exp2(28) / most)));
 }
 
-Packer::Packer(const std::vector<StripItem>& items, double scale, double spacing) {
+namespace {
+
+void set_box(Form& form) {
+  form.lo_x = form.lo_y = std::numeric_limits<cInt>::max();
+  form.hi_x = form.hi_y = std::numeric_limits<cInt>::min();
+  for (const IntPoint& q : form.outer) {
+    form.lo_x = std::min(form.lo_x, q.X), form.hi_x = std::max(form.hi_x, q.X);
+    form.lo_y = std::min(form.lo_y, q.Y), form.hi_y = std::max(form.hi_y, q.Y);
+  }
+}
+
+// The width and height of the ring's box, in units.
+IntPoint extent(const Path& ring) {
+  cInt lo_x = std::numeric_limits<cInt>::max(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
+  for (const IntPoint& q : ring) {
+    lo_x = std::min(lo_x, q.X), hi_x = std::max(hi_x, q.X);
+    lo_y = std::min(lo_y, q.Y), hi_y = std::max(hi_y, q.Y);
+  }
+  return {hi_x - lo_x, hi_y - lo_y};
+}
+
+}  // namespace
+
+Packer::Packer(const std::vector<StripItem>& items, double scale, double spacing, bool in_holes) {
   forms_.resize(items.size());
   for (size_t i = 0; i < items.size(); ++i) {
     for (double degrees : items[i].rotations_deg) {
-      Path path;
       Form form;
       form.whole = true;
       form.part_lo_x = form.part_lo_y = INFINITY;
       form.part_hi_x = form.part_hi_y = -INFINITY;
+      const auto units = [&](const Ring& ring, bool counter_clockwise) {
+        Path path;
+        for (const Eigen::Vector2d& q : ring) {
+          const Eigen::Vector2d t = turned(q, degrees) * scale;
+          path.emplace_back(std::llround(t.x()), std::llround(t.y()));
+          form.whole = form.whole && t.x() == std::round(t.x()) && t.y() == std::round(t.y());
+        }
+        if (ClipperLib::Orientation(path) != counter_clockwise) ClipperLib::ReversePath(path);
+        return path;
+      };
       for (const Eigen::Vector2d& q : items[i].shape.outer) {
         const Eigen::Vector2d t = turned(q, degrees) * scale;
-        path.emplace_back(std::llround(t.x()), std::llround(t.y()));
-        form.whole = form.whole && t.x() == std::round(t.x()) && t.y() == std::round(t.y());
         form.part_lo_x = std::min(form.part_lo_x, t.x());
         form.part_hi_x = std::max(form.part_hi_x, t.x());
         form.part_lo_y = std::min(form.part_lo_y, t.y());
         form.part_hi_y = std::max(form.part_hi_y, t.y());
       }
-      if (!ClipperLib::Orientation(path)) ClipperLib::ReversePath(path);
+      Paths rings{units(items[i].shape.outer, true)};
+      if (in_holes)
+        for (const Ring& hole : items[i].shape.holes) rings.push_back(units(hole, false));
       // A grown polygon's points are rounded too: a unit more keeps the spacing whole.
       const double grow = 0.5 * spacing + (form.whole && spacing == 0 ? 0.0 : 1.0);
       if (grow > 0) {
         ClipperLib::ClipperOffset offset(2.0);
-        offset.AddPath(path, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-        Paths grown;
-        offset.Execute(grown, std::ceil(grow));
-        for (const Path& g : grown)
-          if (ClipperLib::Orientation(g) &&
-              (form.outer.empty() || ClipperLib::Area(g) > ClipperLib::Area(form.outer)))
-            form.outer = g;
-      } else {
-        form.outer = path;
+        offset.AddPaths(rings, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+        offset.Execute(rings, std::ceil(grow));
       }
-      form.lo_x = form.lo_y = std::numeric_limits<cInt>::max();
-      form.hi_x = form.hi_y = std::numeric_limits<cInt>::min();
-      for (const IntPoint& q : form.outer) {
-        form.lo_x = std::min(form.lo_x, q.X), form.hi_x = std::max(form.hi_x, q.X);
-        form.lo_y = std::min(form.lo_y, q.Y), form.hi_y = std::max(form.hi_y, q.Y);
+      for (Path& ring : rings) {
+        if (!ClipperLib::Orientation(ring)) {
+          form.holes.push_back(std::move(ring));
+        } else if (form.outer.empty() || ClipperLib::Area(ring) > ClipperLib::Area(form.outer)) {
+          form.outer = std::move(ring);
+        }
       }
+      set_box(form);
       forms_[i].push_back(std::move(form));
     }
   }
+  // A hole no copy's box fits in takes nothing: dropped, it costs no no-fit polygons.
+  std::vector<IntPoint> sizes;
+  for (const auto& rotations : forms_)
+    for (const Form& f : rotations) sizes.push_back({f.hi_x - f.lo_x, f.hi_y - f.lo_y});
+  for (auto& rotations : forms_)
+    for (Form& f : rotations)
+      std::erase_if(f.holes, [&](const Path& hole) {
+        const IntPoint room = extent(hole);
+        return std::none_of(sizes.begin(), sizes.end(), [&](const IntPoint& size) {
+          return size.X <= room.X && size.Y <= room.Y;
+        });
+      });
 }
 
 // The offsets that keep the part itself in the frame, a unit to spare where its points are not
@@ -195,7 +258,7 @@ bool Packer::is_free(const IntPoint& q, const Form& f, const InnerFit& fit,
     if (q.X + f.hi_x <= s.at.X + g.lo_x || s.at.X + g.hi_x <= q.X + f.lo_x ||
         q.Y + f.hi_y <= s.at.Y + g.lo_y || s.at.Y + g.hi_y <= q.Y + f.lo_y)
       continue;
-    if (interiors_overlap(f.outer, q, g.outer, s.at)) return false;
+    if (interiors_overlap(f, q, g, s.at)) return false;
   }
   return true;
 }
@@ -278,7 +341,38 @@ const Paths& Packer::no_fit(int a, int ra, int b, int rb) {
     if (ClipperLib::Orientation(path) ||
         2.0 * std::abs(ClipperLib::Area(path)) > kThinnestHole * perimeter(path))
       nfp.push_back(path);
+  // Where b fits inside one of a's holes it does not overlap a: those offsets are taken out.
+  const IntPoint size(forms_[b][rb].hi_x - forms_[b][rb].lo_x,
+                      forms_[b][rb].hi_y - forms_[b][rb].lo_y);
+  ClipperLib::Clipper pockets;
+  bool any = false;
+  for (const Path& hole : forms_[a][ra].holes) {
+    const IntPoint room = extent(hole);
+    if (size.X > room.X || size.Y > room.Y) continue;
+    const Paths fit = inner_fit_of_hole(hole, minus_b);
+    pockets.AddPaths(fit, ClipperLib::ptClip, true);
+    any = any || !fit.empty();
+  }
+  if (any) {
+    pockets.AddPaths(nfp, ClipperLib::ptSubject, true);
+    pockets.Execute(ClipperLib::ctDifference, nfp, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  }
   return no_fit_.emplace(key, std::move(nfp)).first->second;
+}
+
+// The offsets of b (given as -B) that put it inside `hole` (clockwise): those that put B's
+// first point inside the hole, less those where B meets the hole's boundary (the boundary's sum
+// with -B). B is connected, so the rest keep all of it inside.
+Paths Packer::inner_fit_of_hole(const Path& hole, const Path& minus_b) const {
+  Path region = translated(hole, minus_b.front());
+  ClipperLib::ReversePath(region);
+  Paths sweep, fit;
+  ClipperLib::MinkowskiSum(minus_b, hole, sweep, true);
+  ClipperLib::Clipper clipper;
+  clipper.AddPath(region, ClipperLib::ptSubject, true);
+  clipper.AddPaths(sweep, ClipperLib::ptClip, true);
+  clipper.Execute(ClipperLib::ctDifference, fit, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return fit;
 }
 
 // The no-fit polygon shrunk by a unit (its pockets grown by one), to find free regions by.

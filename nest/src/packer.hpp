@@ -25,7 +25,9 @@ using Clock = std::chrono::steady_clock;
 /// One item at one of its rotations in integer units: the polygon the search places (the part
 /// itself when its points are whole units, else grown to hold it) and the part's own extent.
 struct Form {
-  Path outer;                                                         ///< counter-clockwise
+  Path outer;  ///< counter-clockwise
+  /// clockwise, each shrunk as `outer` is grown; only holes a copy of some item could fit in
+  Paths holes;
   cInt lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;                        ///< the box of `outer`
   double part_lo_x = 0, part_lo_y = 0, part_hi_x = 0, part_hi_y = 0;  ///< the part's, in units
   bool whole = false;  ///< the part's turned points are whole units: `outer` is the part
@@ -58,8 +60,9 @@ class Packer {
  public:
   /// `spacing` in units. Without spacing a part whose turned points are all whole units is
   /// placed as it is, so parts can touch exactly; any other part is grown by half the spacing
-  /// and one unit more (for the rounding), with mitred corners (limit 2) that hold it whole.
-  Packer(const std::vector<StripItem>& items, double scale, double spacing);
+  /// and one unit more (for the rounding), with mitred corners (limit 2) that hold it whole,
+  /// its holes shrunk by as much. With `in_holes` the parts' holes take other parts.
+  Packer(const std::vector<StripItem>& items, double scale, double spacing, bool in_holes);
 
   const Form& form(int item, int rotation) const { return forms_[item][rotation]; }
   int rotations(int item) const { return static_cast<int>(forms_[item].size()); }
@@ -84,6 +87,7 @@ class Packer {
   bool is_free(const IntPoint& q, const Form& f, const InnerFit& fit,
                const std::vector<Spot>& placed) const;
   const Paths& no_fit(int a, int ra, int b, int rb);
+  Paths inner_fit_of_hole(const Path& hole, const Path& minus_b) const;
   const Paths& shrunk_no_fit(int a, int ra, int b, int rb);
 
   std::vector<std::vector<Form>> forms_;

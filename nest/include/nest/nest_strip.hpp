@@ -38,6 +38,8 @@ struct StripNestOptions {
   double time_limit_seconds = 60.0;
   /// Least gap between two parts, in the problem's units.
   double spacing = 0.0;
+  /// Parts placed inside other parts' holes (keeping the spacing to the hole's contour too).
+  bool in_holes = true;
   /// Two searches side by side from different seeds (both cores), the better nest kept.
   bool two_threads = true;
   unsigned seed = 1;
@@ -54,10 +56,11 @@ struct StripNestOptions {
 /// Geometry is in integer units (the problem's times a power of two, so that every offset is
 /// an exact double). Without spacing a part whose turned points are whole units is placed as
 /// it is, touching others exactly; any other part is grown by half the spacing and a unit, so
-/// the parts as placed in doubles keep the spacing (the strip's edges keep none). Items'
-/// holes are not used: nothing is placed inside another item. Throws Error (bad_option) for a
-/// negative or non-finite time limit or spacing, a spacing not below the width, or an item
-/// that fits the width at none of its rotations.
+/// the parts as placed in doubles keep the spacing (the strip's edges keep none). With
+/// in_holes, an item's holes are pockets of its no-fit polygons (where the other part lies
+/// inside the hole), so parts go into holes wherever bottom-left finds them. Throws Error
+/// (bad_option) for a negative or non-finite time limit or spacing, a spacing not below the width,
+/// or an item that fits the width at none of its rotations.
 StripNest nest_strip(const StripProblem& problem, const StripNestOptions& options = {});
 
 /// Throws Error (bad_option) for a negative or non-finite time limit or spacing.
