@@ -254,9 +254,14 @@ TEST_CASE("nest: squares fill whole sheets, a new sheet only when one is full", 
   SheetProblem p;
   p.items = {item(0, rectangle(1, 1), 5)};
   p.stock = {{2.0, 2.0}};
-  const SheetNest nest = nest_sheets(p, quick());
+  StripNestOptions o = quick();
+  StripProgress last;
+  o.progress = [&](const StripProgress& progress) { last = progress; };
+  const SheetNest nest = nest_sheets(p, o);
   CHECK(sheet_nest_faults(p, nest).empty());
   REQUIRE(nest.sheets.size() == 2);
+  CHECK(last.sheets == 2);
+  CHECK(last.density == Approx(5.0 / 8.0));
   CHECK(nest.utilisation[0] == Approx(1.0));
   CHECK(nest.utilisation[1] == Approx(0.25));
   CHECK(nest.unplaced.empty());

@@ -62,6 +62,8 @@ SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& optio
         if (check.fits(static_cast<int>(i), frames[k])) first_stock[i] = static_cast<int>(k);
   }
 
+  std::vector<double> area;
+  for (const StripItem& item : problem.items) area.push_back(shape_area(item.shape));
   const auto deadline = deadline_after(t0, options.time_limit_seconds);
   std::mutex mutex;
   std::vector<Record> best;
@@ -115,6 +117,24 @@ SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& optio
       if (!(cost < best_cost)) return;
       best_cost = cost;
       best = found;
+      if (!options.progress) return;
+      StripProgress progress;
+      progress.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      progress.sheets = cost.first;
+      progress.length = static_cast<double>(cost.second) / scale;
+      double placed = 0.0, stock = 0.0;
+      std::vector<bool> counted(static_cast<size_t>(cost.first), false);
+      for (const Record& r : found) {
+        if (r.sheet < 0) continue;
+        placed += area[static_cast<size_t>(r.spot.item)];
+        if (counted[static_cast<size_t>(r.sheet)]) continue;
+        counted[static_cast<size_t>(r.sheet)] = true;
+        stock += problem.stock[static_cast<size_t>(r.stock)].length *
+                 problem.stock[static_cast<size_t>(r.stock)].width;
+      }
+      progress.density = stock > 0 ? placed / stock : 0.0;
+      progress.evaluations = evaluations;
+      options.progress(progress);
     };
     improve_order<Record>(largest_first(problem.items), deadline, seed, place, offer);
   };
@@ -140,7 +160,7 @@ SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& optio
     nest.placements.push_back(p);
     const StockSheet& sheet = problem.stock[static_cast<size_t>(r.stock)];
     nest.utilisation[static_cast<size_t>(r.sheet)] +=
-        shape_area(problem.items[r.spot.item].shape) / (sheet.length * sheet.width);
+        area[static_cast<size_t>(r.spot.item)] / (sheet.length * sheet.width);
   }
   nest.evaluations = evaluations;
   nest.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

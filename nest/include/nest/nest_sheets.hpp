@@ -45,7 +45,8 @@ struct SheetNest {
 /// Nests the copies onto sheets: each copy placed bottom-left (as nest_strip does) on the
 /// first sheet it fits, in the order the sheets were opened, or on a new one; the order of the
 /// copies searched (as nest_strip does) for the fewest sheets, then the least length used of
-/// the last. A copy that fits no size at any of its rotations is left out and listed. Throws
+/// the last. A copy that fits no size at any of its rotations is left out and listed.
+/// options.progress hears each better nest (see StripProgress). Throws
 /// Error (bad_option) for no stock, a size not above 0 or not finite, a negative or
 /// non-finite margin, margins that leave a sheet no room, and the options nest_strip refuses.
 SheetNest nest_sheets(const SheetProblem& problem, const StripNestOptions& options = {});

@@ -27,9 +27,12 @@ struct StripNest {
   long evaluations = 0;               ///< placement orders tried, over both searches
 };
 
+/// The best nest so far. On sheets: `sheets` used, `length` used of the last, and `density` the
+/// placed parts' area over the sheets' area.
 struct StripProgress {
   double seconds = 0.0, length = 0.0, density = 0.0;
   long evaluations = 0;
+  int sheets = 0;
 };
 
 struct StripNestOptions {
