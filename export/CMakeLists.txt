@@ -1,5 +1,6 @@
-# From a flat pattern to files. src/geometry/: contours, arc fitting, orientation, bend lines;
-# src/writers/: DXF, SVG, flat mesh, JSON report, HTML pages, DXF layer presets.
+# From a flat pattern to files. src/geometry/: contours, arc fitting, orientation, bend lines,
+# the drawing model; src/writers/: DXF, SVG, flat mesh, JSON report, HTML pages, DXF layer
+# presets; src/readers/: DXF.
 blankflat_library(export
   src/geometry/contour.cpp
   src/geometry/fit.cpp
@@ -9,8 +10,10 @@ blankflat_library(export
   src/geometry/countersinks.cpp
   src/geometry/forms.cpp
   src/geometry/orient.cpp
+  src/geometry/drawing.cpp
   src/writers/layers.cpp
   src/writers/dxf.cpp
+  src/writers/blank_drawing.cpp
   src/writers/fld.cpp
   src/writers/svg.cpp
   src/writers/flat_mesh.cpp

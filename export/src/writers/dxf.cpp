@@ -10,8 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/trimesh.hpp"
-#include "export/countersinks.hpp"
-#include "export/forms.hpp"
+#include "dxf_writer.hpp"
 
 namespace blankflat {
 
@@ -36,79 +35,20 @@ const char* linetype_suffix(double period) {
   return period < 14.1 ? "TINY" : period < 35.4 ? "2" : "";
 }
 
-// Non-ASCII characters as the \U+XXXX escapes DXF text understands, so the file stays
-// plain ASCII whatever code page the reader assumes.
-std::string dxf_text(const std::string& utf8) {
-  std::string out;
-  for (size_t i = 0; i < utf8.size();) {
-    const auto c = static_cast<unsigned char>(utf8[i]);
-    if (c < 0x80) {
-      out += c >= 0x20 ? static_cast<char>(c) : ' ';
-      ++i;
-      continue;
-    }
-    const int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
-    unsigned code = c & (0x3F >> extra);
-    size_t k = 1;
-    for (; k <= static_cast<size_t>(extra) && i + k < utf8.size(); ++k) {
-      code = (code << 6) | (static_cast<unsigned char>(utf8[i + k]) & 0x3F);
-    }
-    out += code > 0xFFFF || extra == 0 ? std::string("?") : fmt::format("\\U+{:04X}", code);
-    i += k;
-  }
-  return out;
-}
-
-struct Note {
-  Vector2d at;  // insertion point: left end of the baseline
-  double height;
-  std::string text;
-};
-
-// Name, thickness and area in lines below the blank, sized to it.
-std::vector<Note> notes_of(const Blank& blank, const std::string& suffix,
-                           const DxfOptions& options) {
-  const auto [lo, hi] = bounding_box(blank.outer);
-  const double height = std::clamp(0.03 * std::max(hi.x() - lo.x(), hi.y() - lo.y()), 1.0, 20.0);
-  double area = signed_area(blank.outer);
-  for (const Contour& h : blank.holes) area += signed_area(h);
-  std::vector<std::string> lines;
-  lines.push_back(dxf_text(options.part_name.empty() ? "blank" : options.part_name) + suffix);
-  if (options.thickness > 0.0)
-    lines.push_back(fmt::format("thickness {:.4g} mm", options.thickness));
-  lines.push_back(fmt::format("area {:.1f} mm2", area));
-  std::vector<Note> notes;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    notes.push_back({Vector2d(lo.x(), lo.y() - (1.6 * static_cast<double>(i) + 2.0) * height),
-                     height, lines[i]});
-  }
-  return notes;
-}
-
 class DxfWriter {
  public:
-  explicit DxfWriter(const DxfOptions& options)
-      : r2000_(options.version == DxfVersion::r2000), options_(options) {
-    // Layer 0 must exist in every drawing; the cut geometry never goes there. Roles may share a
-    // layer; the first role's colour wins.
-    layers_.push_back({"0", 7});
-    for (const Layer& layer : options.layers.layers) {
-      if (std::none_of(layers_.begin(), layers_.end(),
-                       [&](const Layer& l) { return l.name == layer.name; })) {
-        layers_.push_back(layer);
-      }
-    }
+  DxfWriter(const Drawing& drawing, DxfVersion version,
+            const std::pair<Vector2d, Vector2d>& extents)
+      : r2000_(version == DxfVersion::r2000), drawing_(drawing) {
+    // Layer 0 must exist in every drawing.
+    if (find_layer(drawing, "0") < 0) layers_.push_back({"0", 7, LineStyle::continuous});
+    layers_.insert(layers_.end(), drawing.layers.begin(), drawing.layers.end());
+    lo_ = extents.first;
+    hi_ = extents.second;
+    if (!all_finite(lo_) || !all_finite(hi_)) lo_ = hi_ = Vector2d::Zero();
   }
 
-  void write(std::ostream& out, const std::vector<Blank>& blanks) {
-    const DxfOptions& options = options_;
-    std::vector<std::vector<Note>> notes(blanks.size());
-    if (options.notes) {
-      for (size_t b = 0; b < blanks.size(); ++b) {
-        notes[b] = notes_of(blanks[b], blanks.size() > 1 ? fmt::format(" ({})", b) : "", options);
-      }
-    }
-    extents(blanks, notes);
+  void write(std::ostream& out) {
     // One period of the dashed linetypes: a few per bend line on a bracket, not hundreds on a
     // panel.
     period_ = std::clamp((hi_ - lo_).maxCoeff() / 30.0, 2.0, 50.0);
@@ -125,70 +65,7 @@ class DxfWriter {
     tables();
     blocks();
     section("ENTITIES");
-    const DrawingContent& content = options.content;
-    const bool centres = draws_centre_lines(content.bend_lines);
-    const bool tangents = draws_tangent_lines(content.bend_lines);
-    for (size_t b = 0; b < blanks.size(); ++b) {
-      const Blank& blank = blanks[b];
-      contour(blank.outer, layer(LayerRole::outline));
-      for (const Contour& hole : blank.holes) contour(hole, layer(LayerRole::holes));
-      for (const FaceLine& line : blank.face_lines) {
-        if (is_bend_tangent(blank, line)) {
-          if (tangents) contour(line.curve, layer(LayerRole::bend_tangent), dashed_.c_str());
-        } else if (content.face_lines) {
-          contour(line.curve, layer(LayerRole::face_lines));
-        }
-      }
-      const auto places =
-          content.bend_labels ? place_bend_labels(blank) : std::vector<std::optional<LabelPlace>>{};
-      for (size_t i = 0; i < blank.bend_lines.size(); ++i) {
-        const BendLine& bend = blank.bend_lines[i];
-        if (centres) {
-          for (const auto& [from, to] : drawn_pieces(bend)) {
-            segment(from, to, layer(bend.up ? LayerRole::bend_up : LayerRole::bend_down),
-                    center_.c_str());
-          }
-        }
-        if (!content.bend_labels) continue;
-        if (const auto& place = places[i]) {
-          // In its bend line's colour, as the SVG draws it: up and down apart at a glance.
-          const LayerRole role = bend.up ? LayerRole::bend_up : LayerRole::bend_down;
-          text({place->at, place->height, dxf_text(bend.label)}, layer(LayerRole::bend_notes),
-               place->angle_deg, true, options.layers[role].colour);
-        }
-      }
-      if (content.center_marks) {
-        for (const Contour& hole : blank.holes) {
-          if (!hole.is_circle) continue;
-          const double arm = 0.5 * hole.radius;
-          segment(hole.centre - Vector2d(arm, 0.0), hole.centre + Vector2d(arm, 0.0),
-                  layer(LayerRole::center_marks));
-          segment(hole.centre - Vector2d(0.0, arm), hole.centre + Vector2d(0.0, arm),
-                  layer(LayerRole::center_marks));
-        }
-      }
-      for (const CountersinkMark& mark : blank.countersinks) {
-        // Dashed, so that no one takes it for a contour to cut.
-        const double radius = 0.5 * mark.diameter;
-        contour(circle_contour(mark.centre, radius, true), layer(LayerRole::countersinks),
-                dashed_.c_str());
-        if (!content.bend_labels) continue;
-        const double height = countersink_label_height(mark);
-        text({mark.centre + Vector2d(radius, radius) + Vector2d::Constant(0.3 * height), height,
-              dxf_text(mark.label)},
-             layer(LayerRole::countersinks));
-      }
-      for (const FormMark& mark : blank.forms) {
-        // Dashed too: a form tool's outline, not a cut.
-        for (const Contour& piece : mark.outline)
-          contour(piece, layer(LayerRole::forms), dashed_.c_str());
-        if (!content.bend_labels) continue;
-        const double height = form_label_height(mark);
-        text({mark.centre - Vector2d(0.0, 0.5 * height), height, dxf_text(mark.label)},
-             layer(LayerRole::forms), 0.0, true);
-      }
-      for (const Note& note : notes[b]) text(note, layer(LayerRole::notes));
-    }
+    for (const DrawingEntity& e : drawing_.entities) entity(e);
     end_section();
     if (r2000_) objects();
     group(0, "EOF");
@@ -224,25 +101,6 @@ class DxfWriter {
   }
 
   // --- layout of the drawing -----------------------------------------------------------------
-  void extents(const std::vector<Blank>& blanks, const std::vector<std::vector<Note>>& notes) {
-    lo_ = Vector2d::Constant(INFINITY);
-    hi_ = Vector2d::Constant(-INFINITY);
-    for (const Blank& b : blanks) {
-      const auto [l, h] = bounding_box(b.outer);  // holes and features lie inside it
-      lo_ = lo_.cwiseMin(l);
-      hi_ = hi_.cwiseMax(h);
-    }
-    for (const auto& list : notes) {
-      for (const Note& n : list) {
-        // Text width estimated at 0.7 of the height per character: good enough for a zoom.
-        lo_ = lo_.cwiseMin(n.at);
-        hi_ = hi_.cwiseMax(n.at +
-                           Vector2d(0.7 * n.height * static_cast<double>(n.text.size()), n.height));
-      }
-    }
-    if (!all_finite(lo_)) lo_ = hi_ = Vector2d::Zero();
-  }
-
   struct Handles {
     unsigned root, groups, layouts, plot_styles, normal_style, model_layout, paper_layout;
     unsigned vport_table, ltype_table, layer_table, style_table, view_table, ucs_table, appid_table,
@@ -396,10 +254,11 @@ class DxfWriter {
     table("LAYER", h_.layer_table, static_cast<int>(layers_.size()));
     for (size_t i = 0; i < layers_.size(); ++i) {
       record("LAYER", h_.layers[i], h_.layer_table, "AcDbLayerTableRecord");
-      group(2, dxf_text(layers_[i].name));
+      group(2, layers_[i].name);
       group(70, 0);
       group(62, layers_[i].colour);
-      group(6, linetype_of(layers_[i].name));
+      group(6, linetype(layers_[i].style == LineStyle::by_layer ? LineStyle::continuous
+                                                                : layers_[i].style));
       if (r2000_) {
         group(370, -3);
         handle(390, h_.normal_style);
@@ -481,34 +340,20 @@ class DxfWriter {
   }
 
   // --- entities ------------------------------------------------------------------------------
-  // --- layers --------------------------------------------------------------------------------
-  std::string layer(LayerRole role) const { return dxf_text(options_.layers[role].name); }
-
-  // Centre lines draw in CENTER and tangent lines in DASHED by their layer too, for readers
-  // that ignore an entity's own linetype; a layer shared with other roles stays continuous.
-  std::string linetype_of(const std::string& name) const {
-    const LayerSet& set = options_.layers;
-    auto only = [&](std::initializer_list<LayerRole> roles) {
-      bool used = false;
-      for (int r = 0; r < kLayerRoles; ++r) {
-        if (set.layers[r].name != name) continue;
-        if (std::find(roles.begin(), roles.end(), static_cast<LayerRole>(r)) == roles.end())
-          return false;
-        used = true;
-      }
-      return used;
-    };
-    if (only({LayerRole::bend_up, LayerRole::bend_down})) return center_;
-    if (only({LayerRole::bend_tangent}) || only({LayerRole::countersinks}) ||
-        only({LayerRole::forms}))
-      return dashed_;
-    return r2000_ ? "Continuous" : "CONTINUOUS";
+  std::string linetype(LineStyle style) const {
+    switch (style) {
+      case LineStyle::center:
+        return center_;
+      case LineStyle::dashed:
+        return dashed_;
+      default:
+        return r2000_ ? "Continuous" : "CONTINUOUS";
+    }
   }
 
-  // --- entities ------------------------------------------------------------------------------
-  // `colour` (an ACI, 0: the layer's) overrides the layer's colour.
-  void entity(const char* type, const std::string& layer, const char* linetype = nullptr,
-              int colour = 0) {
+  // The groups every entity starts with; `colour` 0 and style by_layer are the layer's.
+  void head(const char* type, const std::string& layer, LineStyle style = LineStyle::by_layer,
+            int colour = 0) {
     group(0, type);
     if (r2000_) {
       handle(5, entity_handle());
@@ -516,30 +361,37 @@ class DxfWriter {
       group(100, "AcDbEntity");
     }
     group(8, layer);
-    if (linetype != nullptr) group(6, linetype);
+    if (style != LineStyle::by_layer) group(6, linetype(style));
     if (colour > 0) group(62, colour);
   }
 
-  void segment(const Vector2d& a, const Vector2d& b, const std::string& layer,
-               const char* linetype = nullptr) {
-    entity("LINE", layer, linetype);
-    subclass("AcDbLine");
-    point(10, a);
-    point(11, b);
-  }
-
-  void contour(const Contour& c, const std::string& layer, const char* linetype = nullptr) {
-    if (c.is_circle) {
-      entity("CIRCLE", layer, linetype);
+  void entity(const DrawingEntity& e) {
+    const std::string& layer = drawing_.layers.at(static_cast<size_t>(e.layer)).name;
+    const Contour& c = e.curve;
+    if (e.kind == DrawingEntity::Kind::text) {
+      text(e, layer);
+    } else if (c.points.empty()) {
+      return;  // nothing to draw
+    } else if (e.kind == DrawingEntity::Kind::line) {
+      head("LINE", layer, e.style, e.colour);
+      subclass("AcDbLine");
+      point(10, c.points.front());
+      point(11, c.points.back());
+    } else if (c.is_circle) {
+      head("CIRCLE", layer, e.style, e.colour);
       subclass("AcDbCircle");
       point(10, c.centre);
       group(40, c.radius);
-      return;
+    } else {
+      polyline(c, layer, e.style, e.colour);
     }
+  }
+
+  void polyline(const Contour& c, const std::string& layer, LineStyle style, int colour) {
     const int n = static_cast<int>(c.points.size());
     auto bulge = [&](int i) { return i < c.segment_count() ? c.bulges[i] : 0.0; };
     if (r2000_) {
-      entity("LWPOLYLINE", layer, linetype);
+      head("LWPOLYLINE", layer, style, colour);
       subclass("AcDbPolyline");
       group(90, n);
       group(70, c.closed ? 1 : 0);
@@ -550,31 +402,29 @@ class DxfWriter {
       }
       return;
     }
-    entity("POLYLINE", layer, linetype);
+    head("POLYLINE", layer, style, colour);
     group(66, 1);
     point(10, Vector2d::Zero());
     group(70, c.closed ? 1 : 0);
     for (int i = 0; i < n; ++i) {
-      entity("VERTEX", layer);
+      head("VERTEX", layer);
       point(10, c.points[i]);
       if (bulge(i) != 0.0) group(42, bulge(i));
       group(70, 0);
     }
-    entity("SEQEND", layer);
+    head("SEQEND", layer);
   }
 
-  // A note, or with `centred` a label whose baseline is centred on note.at.
-  void text(const Note& note, const std::string& layer, double angle_deg = 0.0,
-            bool centred = false, int colour = 0) {
-    entity("TEXT", layer, nullptr, colour);
+  void text(const DrawingEntity& e, const std::string& layer) {
+    head("TEXT", layer, e.style, e.colour);
     subclass("AcDbText");
-    point(10, note.at);
-    group(40, note.height);
-    group(1, note.text);
-    if (angle_deg != 0.0) group(50, angle_deg);
-    if (centred) {
+    point(10, e.at);
+    group(40, e.height);
+    group(1, e.text);
+    if (e.angle_deg != 0.0) group(50, e.angle_deg);
+    if (e.centred) {
       group(72, 1);
-      point(11, note.at);
+      point(11, e.at);
     }
     subclass("AcDbText");
   }
@@ -665,8 +515,8 @@ class DxfWriter {
  private:
   std::ostream* out_ = nullptr;
   bool r2000_;
-  const DxfOptions& options_;
-  std::vector<Layer> layers_;
+  const Drawing& drawing_;
+  std::vector<DrawingLayer> layers_;  // the drawing's, after layer 0 where it has none
   double period_ = 10.0;
   std::string center_ = kCenter.name, dashed_ = kDashed.name;  // with the period's suffix
   Vector2d lo_, hi_;
@@ -676,13 +526,17 @@ class DxfWriter {
 
 }  // namespace
 
-void write_dxf(std::ostream& out, const std::vector<Blank>& blanks, const DxfOptions& options) {
-  DxfWriter(options).write(out, blanks);
+void write_dxf(std::ostream& out, const Drawing& drawing, DxfVersion version,
+               const std::pair<Vector2d, Vector2d>& extents) {
+  DxfWriter(drawing, version, extents).write(out);
 }
 
-void write_dxf(const std::filesystem::path& path, const std::vector<Blank>& blanks,
-               const DxfOptions& options) {
-  write_file_atomically(path, [&](std::ostream& out) { write_dxf(out, blanks, options); });
+void write_dxf(std::ostream& out, const Drawing& drawing, DxfVersion version) {
+  write_dxf(out, drawing, version, bounding_box(drawing));
+}
+
+void write_dxf(const std::filesystem::path& path, const Drawing& drawing, DxfVersion version) {
+  write_file_atomically(path, [&](std::ostream& out) { write_dxf(out, drawing, version); });
 }
 
 }  // namespace blankflat
