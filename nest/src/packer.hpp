@@ -4,6 +4,7 @@
 // rectangle among copies placed before, decided by exact predicates; and the search over the
 // order the copies are placed in.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -96,10 +97,10 @@ class Packer {
 
 /// Improves the order copies are placed in by swapping two copies of different items, a swap
 /// kept when the cost does not rise (costs compare with <), until `deadline` (at least one
-/// placement is made). `place(order, state, from)` places the copies from position `from` on,
-/// `state` holding those before it, and returns the cost; `offer(cost, state, tried)` hears
-/// every cost that fell, with the placements tried since its last call. State is a vector of
-/// per-copy records.
+/// placement is made; only that one when all copies are of one item). `place(order, state, from)`
+/// places the copies from position `from` on, `state` holding those before it, and returns the
+/// cost; `offer(cost, state, tried)` hears every cost that fell, with the placements tried since
+/// its last call. State is a vector of per-copy records.
 template <class Record, class Place, class Offer>
 void improve_order(std::vector<int> order, Clock::time_point deadline, unsigned seed,
                    const Place& place, const Offer& offer) {
@@ -111,7 +112,10 @@ void improve_order(std::vector<int> order, Clock::time_point deadline, unsigned 
   tried = 0;
   const int n = static_cast<int>(order.size());
   std::uniform_int_distribution<int> pick(0, std::max(n - 1, 0));
-  while (n > 1 && Clock::now() < deadline) {
+  // Copies of one item only: every order is the same, so the first is the answer.
+  const bool one_item =
+      std::all_of(order.begin(), order.end(), [&](int i) { return i == order[0]; });
+  while (n > 1 && !one_item && Clock::now() < deadline) {
     int i = pick(random), j = pick(random);
     if (order[i] == order[j]) continue;
     if (i > j) std::swap(i, j);
