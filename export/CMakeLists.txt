@@ -11,6 +11,7 @@ blankflat_library(export
   src/geometry/forms.cpp
   src/geometry/orient.cpp
   src/geometry/drawing.cpp
+  src/geometry/cut_loops.cpp
   src/writers/layers.cpp
   src/writers/dxf.cpp
   src/writers/blank_drawing.cpp
