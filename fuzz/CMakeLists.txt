@@ -32,5 +32,6 @@ foreach(format step igs)
   blankflat_fuzzer(fuzz_cad_${format} SOURCE cad_fuzzer.cpp LIBS blankflat::cad blankflat::sheet
                    DEFINITIONS BLANKFLAT_FUZZ_EXTENSION=".${format}")
 endforeach()
+blankflat_fuzzer(fuzz_read_dxf SOURCE read_dxf_fuzzer.cpp LIBS blankflat::export)
 blankflat_fuzzer(fuzz_contours SOURCE contours_fuzzer.cpp LIBS blankflat::export blankflat::testing)
 blankflat_fuzzer(fuzz_flatten SOURCE flatten_fuzzer.cpp LIBS blankflat::flatten blankflat::testing)

@@ -68,6 +68,8 @@ blankflat_test(test_sheet_metal SOURCES test_sheet_metal.cpp LIBS blankflat::cad
 add_dependencies(test_sheet_metal blankflat)
 blankflat_test(test_library SOURCES test_library.cpp LIBS blankflat::cad blankflat::sheet blankflat::export
   nlohmann_json::nlohmann_json)
+blankflat_test(test_dxf_read SOURCES test_dxf_read.cpp LIBS blankflat::cad blankflat::sheet blankflat::export
+  nlohmann_json::nlohmann_json)
 blankflat_test(test_html SOURCES test_html.cpp LIBS blankflat::export nlohmann_json::nlohmann_json)
 add_dependencies(test_html blankflat)
 blankflat_test(test_assembly SOURCES test_assembly.cpp LIBS nlohmann_json::nlohmann_json)
