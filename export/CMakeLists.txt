@@ -22,6 +22,7 @@ blankflat_library(export
   src/writers/cut_list.cpp
   src/writers/html.cpp
   src/readers/dxf_read.cpp
+  src/writers/nest_view.cpp
 )
 target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten blankflat::forming nlohmann_json::nlohmann_json
                       PRIVATE CGAL::CGAL fmt::fmt)

@@ -55,6 +55,11 @@ struct Drawing {
   std::vector<DrawingEntity> entities;
 };
 
+/// `utf8` as DXF text and layer names take it: ASCII, other characters as \U+XXXX escapes (so
+/// the file stays plain ASCII whatever code page the reader assumes), control characters as
+/// spaces, characters beyond U+FFFF as '?'.
+std::string dxf_text(const std::string& utf8);
+
 /// The index of the layer named `name` (ASCII case ignored), -1 when there is none.
 int find_layer(const Drawing& drawing, std::string_view name);
 

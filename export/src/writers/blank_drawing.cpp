@@ -19,29 +19,6 @@ using Eigen::Vector2d;
 
 namespace {
 
-// Non-ASCII characters as the \U+XXXX escapes DXF text understands, so the file stays
-// plain ASCII whatever code page the reader assumes.
-std::string dxf_text(const std::string& utf8) {
-  std::string out;
-  for (size_t i = 0; i < utf8.size();) {
-    const auto c = static_cast<unsigned char>(utf8[i]);
-    if (c < 0x80) {
-      out += c >= 0x20 ? static_cast<char>(c) : ' ';
-      ++i;
-      continue;
-    }
-    const int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
-    unsigned code = c & (0x3F >> extra);
-    size_t k = 1;
-    for (; k <= static_cast<size_t>(extra) && i + k < utf8.size(); ++k) {
-      code = (code << 6) | (static_cast<unsigned char>(utf8[i + k]) & 0x3F);
-    }
-    out += code > 0xFFFF || extra == 0 ? std::string("?") : fmt::format("\\U+{:04X}", code);
-    i += k;
-  }
-  return out;
-}
-
 // Centre lines draw in CENTER and tangent lines in DASHED by their layer too, for readers
 // that ignore an entity's own linetype; a layer shared with other roles stays continuous.
 LineStyle style_of(const LayerSet& set, const std::string& name) {

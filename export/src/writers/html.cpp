@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "forming/limits.hpp"
+#include "page_style.hpp"
 
 namespace blankflat {
 
@@ -225,17 +226,6 @@ double round_length(double most) {
   return power;
 }
 
-// Styles shared by both pages: system fonts only, nothing fetched.
-constexpr const char* kStyle =
-    R"(body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:1.5em;color:#1d1d1f;background:#fff}
-h1{font-size:1.5em;margin:0 0 .3em}h2{font-size:1.15em;margin:1.6em 0 .5em}
-table{border-collapse:collapse;font-size:.88em}th,td{padding:.25em .45em;border-bottom:1px solid #ddd;text-align:left;vertical-align:middle}
-td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}td.n{white-space:nowrap}th{background:#f3f4f6}
-.st{font-weight:600}.st.ok{color:#1a7f37}.st.skipped{color:#57606a}.st.failed{color:#c62828}
-.reason{color:#c62828;font-size:.85em;min-width:12em;max-width:36em}code{background:#f3f4f6;padding:0 .2em}
-.muted{color:#57606a}
-)";
-
 }  // namespace
 
 Sketch sketch_blanks(const std::vector<Blank>& blanks, const SketchOptions& options) {
@@ -392,7 +382,7 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
       << "<title>" << escape_markup(name) << " \u2014 blankflat</title>\n<style>\n"
-      << kStyle
+      << export_detail::kPageStyle
       << "#drawing{display:block;max-width:100%;height:auto;border:1px solid "
          "#ddd;background:#fafafa}\n"
          "#drawing .outline{fill:#e3ebf5;stroke:#000}#drawing .holes{fill:none;stroke:#d01c1c}\n"
@@ -774,7 +764,7 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
       << "<title>" << escape_markup(facts.title) << "</title>\n<style>\n"
-      << kStyle
+      << export_detail::kPageStyle
       << "#parts th[data-key]{cursor:pointer;user-select:none}#parts "
          "th[aria-sort=ascending]::after{content:\" \\25B2\"}"
          "#parts th[aria-sort=descending]::after{content:\" \\25BC\"}\n"
