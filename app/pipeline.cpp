@@ -125,28 +125,37 @@ json settings_json(const PartOptions& options, const LoadedPart& part, HoleHandl
                            : "none";
   const BendLineStyle lines = options.dxf.content.bend_lines;
   const FlattenMethod method = options.flatten.method;
-  return {{"method", method == FlattenMethod::paper     ? "paper"
-                     : method == FlattenMethod::onestep ? "onestep"
-                                                        : "default"},
-          {"material",
-           method == FlattenMethod::onestep ? json(options.flatten.material.name) : json(nullptr)},
-          {"k_factor_source", source},
-          {"k_factor", rule.source == KFactorRule::Source::value  ? json(rule.value)
-                       : rule.source == KFactorRule::Source::none ? json(0.5)
-                                                                  : json(nullptr)},
-          {"side", side == SolidSide::inner   ? "inner"
-                   : side == SolidSide::outer ? "outer"
-                                              : "neutral"},
-          {"forms", options.cad.forms == FormHandling::outline ? "outline" : "stretch"},
-          {"thickness_source", thickness},
-          {"holes", holes == HoleHandling::keep ? "kept" : "filled"},
-          {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
-          {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
-                         : lines == BendLineStyle::both  ? "both"
-                         : lines == BendLineStyle::none  ? "none"
-                                                         : "center"},
-          {"outline_layer", options.dxf.layers[LayerRole::outline].name},
-          {"tolerance_mm", options.contours.tolerance}};
+  const Orientation orientation = options.orient.orientation;
+  return {
+      {"method", method == FlattenMethod::paper     ? "paper"
+                 : method == FlattenMethod::onestep ? "onestep"
+                                                    : "default"},
+      {"material",
+       method == FlattenMethod::onestep ? json(options.flatten.material.name) : json(nullptr)},
+      {"k_factor_source", source},
+      {"k_factor", rule.source == KFactorRule::Source::value  ? json(rule.value)
+                   : rule.source == KFactorRule::Source::none ? json(0.5)
+                                                              : json(nullptr)},
+      {"side", side == SolidSide::inner   ? "inner"
+               : side == SolidSide::outer ? "outer"
+                                          : "neutral"},
+      {"forms", options.cad.forms == FormHandling::outline ? "outline" : "stretch"},
+      {"thickness_source", thickness},
+      {"holes", holes == HoleHandling::keep ? "kept" : "filled"},
+      {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
+      {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
+                     : lines == BendLineStyle::both  ? "both"
+                     : lines == BendLineStyle::none  ? "none"
+                                                     : "center"},
+      {"outline_layer", options.dxf.layers[LayerRole::outline].name},
+      {"orientation", orientation == Orientation::keep        ? "keep"
+                      : orientation == Orientation::direction ? "direction"
+                                                              : "min-rect"},
+      {"rolling_direction", orientation == Orientation::direction
+                                ? json{options.orient.direction.x(), options.orient.direction.y(),
+                                       options.orient.direction.z()}
+                                : json(nullptr)},
+      {"tolerance_mm", options.contours.tolerance}};
 }
 
 }  // namespace
