@@ -20,6 +20,7 @@
 #include "core/memory_policy.hpp"
 #include "forming/material.hpp"
 #include "info_text.hpp"
+#include "nest_command.hpp"
 #include "numerics/openmp_regions.hpp"
 #include "pipeline.hpp"
 
@@ -617,6 +618,7 @@ int main(int argc, char** argv) {
       "  blankflat info part.step                            products, bodies, faces, thickness\n"
       "  blankflat batch parts/ @list.txt -o out/ -j 4       every part, with a summary\n"
       "  blankflat summary out/                              merge the shards' summaries\n"
+      "  blankflat nest out/ -o sheets/ --sheet 3000x1500    the blanks nested onto sheets\n"
       "Each command's options: blankflat COMMAND --help");
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
@@ -698,6 +700,9 @@ int main(int argc, char** argv) {
       ->check(kOutputFolder);
   summary_cmd->add_flag("--no-html", no_html, "write no index.html");
 
+  app::NestCommand nest;
+  CLI::App* nest_cmd = app::add_nest_command(cli, nest);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -725,6 +730,15 @@ int main(int argc, char** argv) {
         std::cout << app::info_text(info);
       }
       return kExitOk;
+    }
+    if (*nest_cmd) {
+      try {
+        return app::run_nest_command(nest, quiet);
+      } catch (const Error& e) {
+        if (e.code() != ErrorCode::bad_option) throw;
+        fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
+        return kExitUsage;  // an option's value is wrong
+      }
     }
     if (*summary_cmd) {
       const fs::path where = summary_out.empty() ? folders.front() : summary_out;
