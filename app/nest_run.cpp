@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/geometry.hpp"
 #include "export/dxf.hpp"
 #include "export/layers.hpp"
 #include "export/nest_view.hpp"
@@ -112,12 +113,8 @@ std::vector<double> turns_of(const NestBlank& blank, const NestRunOptions& optio
 double distance_to_rings(const Vector2d& p, const Shape& shape) {
   double least = INFINITY;
   const auto ring_distance = [&](const Ring& ring) {
-    for (size_t k = 0; k < ring.size(); ++k) {
-      const Vector2d a = ring[k], d = ring[(k + 1) % ring.size()] - a;
-      const double t =
-          d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-      least = std::min(least, (a + t * d - p).norm());
-    }
+    for (size_t k = 0; k < ring.size(); ++k)
+      least = std::min(least, distance_to_segment(p, ring[k], ring[(k + 1) % ring.size()]));
   };
   ring_distance(shape.outer);
   for (const Ring& hole : shape.holes) ring_distance(hole);
@@ -209,6 +206,229 @@ std::set<std::string> earlier_files(const fs::path& outdir) {
   return files;
 }
 
+// The group nested, each copy's transform of its blank's own DXF, checked exactly: its items
+// are the blanks' shapes moved to their boxes' corners, so every item sits near its origin.
+GroupNest nest_group(const Group& g, const NestInputs& inputs, const NestRunOptions& options,
+                     double seconds, std::vector<std::string>& warnings) {
+  // The arcs' chords lie up to `tolerance` inside a convex arc: the spacing and the margin grow
+  // by it, so the true contours keep them.
+  const double spacing = options.spacing + 2.0 * options.tolerance;
+  const double margin = options.margin + options.tolerance;
+  // Each blank's shape moved to its box's corner, so every item sits near its origin.
+  std::vector<StripItem> items;
+  std::vector<Vector2d> corner;
+  for (int b : g.blanks) {
+    const NestBlank& blank = inputs.blanks[static_cast<size_t>(b)];
+    const Box2 box = bounding_box(blank.shape.outer);
+    StripItem item;
+    item.id = b;
+    item.shape = placed(blank.shape, 0.0, -box.lo);
+    item.demand = blank.quantity;
+    item.rotations_deg = turns_of(blank, options, warnings);
+    items.push_back(std::move(item));
+    corner.push_back(box.lo);
+  }
+  StripNestOptions search;
+  search.time_limit_seconds = seconds;
+  search.spacing = spacing;
+  search.in_holes = options.in_holes;
+  search.two_threads = options.two_threads;
+  if (options.progress)
+    search.progress = [&](const StripProgress& p) {
+      options.progress(options.strip_width > 0
+                           ? fmt::format("{}: strip {:.0f} mm long, {:.1f} % ({:.0f} s)", g.title,
+                                         p.length, 100.0 * p.density, p.seconds)
+                           : fmt::format("{}: {} sheet{}, {:.1f} % ({:.0f} s)", g.title, p.sheets,
+                                         p.sheets == 1 ? "" : "s", 100.0 * p.density, p.seconds));
+    };
+  GroupNest out;
+  std::vector<std::string> faults;
+  std::vector<std::pair<int, Vector2d>> where;  // per placement: sheet, offset of the item
+  std::vector<std::pair<int, double>> what;     // per placement: item, rotation
+  if (options.strip_width > 0) {
+    // A copy the strip cannot take at any turn is left out, as on sheets.
+    StripProblem strip;
+    strip.width = options.strip_width - 2.0 * margin;
+    std::vector<int> item_of;
+    for (size_t i = 0; i < items.size(); ++i) {
+      const bool fits =
+          std::any_of(items[i].rotations_deg.begin(), items[i].rotations_deg.end(), [&](double r) {
+            const Box2 box = bounding_box(placed(items[i].shape, r, Vector2d::Zero()).outer);
+            return box.hi.y() - box.lo.y() <= strip.width;
+          });
+      if (!fits) {
+        out.unplaced[items[i].id] += items[i].demand;
+        continue;
+      }
+      item_of.push_back(static_cast<int>(i));
+      strip.items.push_back(items[i]);
+    }
+    const StripNest nest = nest_strip(strip, search);
+    faults = strip_nest_faults(strip, nest, options.spacing);
+    out.sheets.push_back({nest.length + 2.0 * margin, options.strip_width});
+    for (const Placement& p : nest.placements) {
+      what.emplace_back(item_of[static_cast<size_t>(p.item)], p.rotation_deg);
+      where.emplace_back(0, p.offset + Vector2d(margin, margin));
+    }
+  } else {
+    SheetProblem problem{items, options.sheets, margin};
+    const SheetNest nest = nest_sheets(problem, search);
+    faults = sheet_nest_faults(problem, nest, options.spacing);
+    for (int s : nest.sheets) out.sheets.push_back(options.sheets[static_cast<size_t>(s)]);
+    for (const SheetPlacement& p : nest.placements) {
+      what.emplace_back(p.item, p.rotation_deg);
+      where.emplace_back(p.sheet, p.offset);
+    }
+    for (int item : nest.unplaced) ++out.unplaced[items[static_cast<size_t>(item)].id];
+  }
+  if (!faults.empty())
+    throw Error(
+        fmt::format("the nest of {} failed its exact check ({}); nothing was written: "
+                    "please report it with the inputs",
+                    g.title, faults.front()));
+  std::map<int, int> instances;
+  for (size_t k = 0; k < what.size(); ++k) {
+    const auto [item, turn] = what[k];
+    const int blank = items[static_cast<size_t>(item)].id;
+    // Placed: turned(p - corner, r) + t = turned(p, r) + (t - turned(corner, r)).
+    const Vector2d offset = where[k].second - turned(corner[static_cast<size_t>(item)], turn);
+    out.copies.push_back({blank, ++instances[blank], where[k].first, turn, offset});
+  }
+  return out;
+}
+
+// Writes sheet `s` of the nest to `outdir`/`file` (its outline, its copies' contours on their
+// own layers, with `bend_lines` their other entities, their names) and adds its copies to
+// `placements`, as nest.json lists them. Returns its picture.
+NestViewSheet write_sheet(const fs::path& outdir, const std::string& file, int s,
+                          const GroupNest& nest, const NestInputs& inputs, bool bend_lines,
+                          json& placements) {
+  const StockSheet& size = nest.sheets[static_cast<size_t>(s)];
+  const Layer notes = blankflat_layers()[LayerRole::notes];
+  Drawing sheet;
+  sheet.layers.push_back({kSheetLayer, kSheetColour, LineStyle::continuous});
+  sheet.layers.push_back({notes.name, notes.colour, LineStyle::continuous});
+  DrawingEntity outline;
+  outline.curve = rectangle(size.length, size.width);
+  sheet.entities.push_back(outline);
+  NestViewSheet picture;
+  picture.length = size.length;
+  picture.width = size.width;
+  double area = 0.0;
+  for (const Copy& c : nest.copies) {
+    if (c.sheet != s) continue;
+    const NestBlank& blank = inputs.blanks[static_cast<size_t>(c.blank)];
+    append(sheet, moved(blank.cut, c.rotation_deg, c.offset));
+    if (bend_lines) append(sheet, moved(blank.marks, c.rotation_deg, c.offset));
+    const Shape shape = placed(blank.shape, c.rotation_deg, c.offset);
+    const auto [at, height] = label_of(shape, blank.part);
+    if (height > 0) {
+      DrawingEntity name;
+      name.kind = DrawingEntity::Kind::text;
+      name.layer = find_layer(sheet, notes.name);
+      name.at = at - Vector2d(0.0, 0.35 * height);
+      name.height = height;
+      name.centred = true;
+      name.text = dxf_text(blank.part);
+      sheet.entities.push_back(std::move(name));
+    }
+    area += shape_area(shape);
+    picture.used_length = std::max(picture.used_length, right_of(shape));
+    NestViewPart part{{shape.outer}, blank.part, at, height};
+    for (const Ring& hole : shape.holes) part.rings.push_back(hole);
+    picture.parts.push_back(std::move(part));
+    placements.push_back({{"part", blank.part},
+                          {"piece", blank.piece},
+                          {"instance", c.instance},
+                          {"dxf", blank.dxf.string()},
+                          {"sheet", c.sheet + 1},
+                          {"rotation_deg", c.rotation_deg},
+                          {"x", c.offset.x()},
+                          {"y", c.offset.y()}});
+  }
+  write_dxf(outdir / file, sheet, DxfVersion::r2000);
+  picture.file = file;
+  picture.utilisation = area / (size.length * size.width);
+  return picture;
+}
+
+// Writes the group's sheets and picture under `outdir`, adding them to `written`, its line and
+// its blanks left out to `result`, its picture to `view`. Returns its object in nest.json.
+json write_group(const Group& g, const GroupNest& nest, const NestInputs& inputs,
+                 const NestRunOptions& options, const fs::path& outdir, NestRunResult& result,
+                 std::set<std::string>& written, NestViewGroup& view) {
+  const fs::path folder = outdir / g.folder;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw Error(fmt::format("cannot make the folder {}: {}", folder.string(), ec.message()),
+                ErrorCode::write_failed);
+  view.title = g.title;
+  view.folder = g.folder;
+  json sheets = json::array(), placements = json::array(), unplaced = json::array();
+  for (size_t s = 0; s < nest.sheets.size(); ++s) {
+    const std::string file = fmt::format("{}/sheet-{}.dxf", g.folder, s + 1);
+    NestViewSheet picture = write_sheet(outdir, file, static_cast<int>(s), nest, inputs,
+                                        options.bend_lines, placements);
+    written.insert(file);
+    view.part_area += picture.utilisation * picture.length * picture.width;
+    view.sheet_area += picture.length * picture.width;
+    view.copies += static_cast<int>(picture.parts.size());
+    sheets.push_back({{"file", file},
+                      {"length_mm", picture.length},
+                      {"width_mm", picture.width},
+                      {"used_length_mm", picture.used_length},
+                      {"utilisation_percent", 100.0 * picture.utilisation},
+                      {"copies", picture.parts.size()}});
+    view.sheets.push_back(std::move(picture));
+  }
+  for (const auto& [b, count] : nest.unplaced) {
+    const NestBlank& blank = inputs.blanks[static_cast<size_t>(b)];
+    const std::string reason = options.strip_width > 0
+                                   ? "wider than the strip at every allowed turn"
+                                   : "larger than every sheet at every allowed turn";
+    unplaced.push_back(
+        {{"part", blank.part}, {"piece", blank.piece}, {"copies", count}, {"reason", reason}});
+    result.unplaced.push_back(fmt::format("{} ({}, piece {}) x{}: {}: not nested", blank.part,
+                                          blank.dxf.string(), blank.piece, count, reason));
+    view.unplaced += count;
+  }
+  std::map<std::pair<double, double>, int> bill;
+  for (const StockSheet& s : nest.sheets) ++bill[{s.length, s.width}];
+  json bill_json = json::array();
+  std::string bill_text;
+  for (const auto& [size, count] : bill) {
+    bill_json.push_back({{"length_mm", size.first}, {"width_mm", size.second}, {"count", count}});
+    bill_text += fmt::format("{}{} x {:g}x{:g}", bill_text.empty() ? "" : ", ", count, size.first,
+                             size.second);
+  }
+  const std::string picture = g.folder + "/" + kGroupPicture;
+  write_nest_svg(outdir / picture, view);
+  written.insert(picture);
+  const double utilisation = view.sheet_area > 0 ? 100.0 * view.part_area / view.sheet_area : 0;
+  json stock = options.strip_width > 0 ? json{{"strip_width_mm", options.strip_width}}
+                                       : json{{"sheets", json::array()}};
+  if (options.strip_width <= 0)
+    for (const StockSheet& s : options.sheets)
+      stock["sheets"].push_back({{"length_mm", s.length}, {"width_mm", s.width}});
+  json group = {{"folder", g.folder},
+                {"thickness_mm", g.thickness > 0 ? json(g.thickness) : json(nullptr)},
+                {"material", g.material.empty() ? json(nullptr) : json(g.material)},
+                {"stock", stock},
+                {"picture", picture},
+                {"sheets", sheets},
+                {"bill", bill_json},
+                {"placements", placements},
+                {"unplaced", unplaced},
+                {"part_area_mm2", view.part_area},
+                {"sheet_area_mm2", view.sheet_area},
+                {"utilisation_percent", utilisation}};
+  result.lines.push_back(fmt::format("{}: {} copies on {} ({:.1f} %) -> {}", g.title, view.copies,
+                                     bill_text.empty() ? "no sheet" : bill_text, utilisation,
+                                     folder.string()));
+  return group;
+}
+
 }  // namespace
 
 void check_nest_run_options(const NestRunOptions& o) {
@@ -259,221 +479,21 @@ NestRunResult run_nest(const NestInputs& inputs, const fs::path& outdir,
   const std::vector<Group> groups = groups_of(inputs);
   int all_copies = 0;
   for (const Group& g : groups) all_copies += g.copies;
-  // The arcs' chords lie up to `tolerance` inside a convex arc: the spacing and the margin grow
-  // by it, so the true contours keep them.
-  const double spacing = options.spacing + 2.0 * options.tolerance;
-  const double margin = options.margin + options.tolerance;
-
   std::vector<GroupNest> nests;
-  std::vector<std::vector<Vector2d>> shift(inputs.blanks.size());
-  for (const Group& g : groups) {
-    // Each blank's shape moved to its box's corner, so every item sits near its origin.
-    std::vector<StripItem> items;
-    std::vector<Vector2d> corner;
-    for (int b : g.blanks) {
-      const NestBlank& blank = inputs.blanks[static_cast<size_t>(b)];
-      const Box2 box = bounding_box(blank.shape.outer);
-      StripItem item;
-      item.id = b;
-      item.shape = placed(blank.shape, 0.0, -box.lo);
-      item.demand = blank.quantity;
-      item.rotations_deg = turns_of(blank, options, warnings);
-      items.push_back(std::move(item));
-      corner.push_back(box.lo);
-    }
-    StripNestOptions search;
-    search.time_limit_seconds = options.time_limit_seconds * g.copies / std::max(all_copies, 1);
-    search.spacing = spacing;
-    search.in_holes = options.in_holes;
-    search.two_threads = options.two_threads;
-    if (options.progress)
-      search.progress = [&](const StripProgress& p) {
-        options.progress(options.strip_width > 0
-                             ? fmt::format("{}: strip {:.0f} mm long, {:.1f} % ({:.0f} s)", g.title,
-                                           p.length, 100.0 * p.density, p.seconds)
-                             : fmt::format("{}: {} sheet{}, {:.1f} % ({:.0f} s)", g.title, p.sheets,
-                                           p.sheets == 1 ? "" : "s", 100.0 * p.density, p.seconds));
-      };
-    GroupNest out;
-    std::vector<std::string> faults;
-    std::vector<std::pair<int, Vector2d>> where;  // per placement: sheet, offset of the item
-    std::vector<std::pair<int, double>> what;     // per placement: item, rotation
-    if (options.strip_width > 0) {
-      // A copy the strip cannot take at any turn is left out, as on sheets.
-      StripProblem strip;
-      strip.width = options.strip_width - 2.0 * margin;
-      std::vector<int> item_of;
-      for (size_t i = 0; i < items.size(); ++i) {
-        const bool fits = std::any_of(
-            items[i].rotations_deg.begin(), items[i].rotations_deg.end(), [&](double r) {
-              const Box2 box = bounding_box(placed(items[i].shape, r, Vector2d::Zero()).outer);
-              return box.hi.y() - box.lo.y() <= strip.width;
-            });
-        if (!fits) {
-          out.unplaced[items[i].id] += items[i].demand;
-          continue;
-        }
-        item_of.push_back(static_cast<int>(i));
-        strip.items.push_back(items[i]);
-      }
-      const StripNest nest = nest_strip(strip, search);
-      faults = strip_nest_faults(strip, nest, options.spacing);
-      out.sheets.push_back({nest.length + 2.0 * margin, options.strip_width});
-      for (const Placement& p : nest.placements) {
-        what.emplace_back(item_of[static_cast<size_t>(p.item)], p.rotation_deg);
-        where.emplace_back(0, p.offset + Vector2d(margin, margin));
-      }
-    } else {
-      SheetProblem problem{items, options.sheets, margin};
-      const SheetNest nest = nest_sheets(problem, search);
-      faults = sheet_nest_faults(problem, nest, options.spacing);
-      for (int s : nest.sheets) out.sheets.push_back(options.sheets[static_cast<size_t>(s)]);
-      for (const SheetPlacement& p : nest.placements) {
-        what.emplace_back(p.item, p.rotation_deg);
-        where.emplace_back(p.sheet, p.offset);
-      }
-      for (int item : nest.unplaced) ++out.unplaced[items[static_cast<size_t>(item)].id];
-    }
-    if (!faults.empty())
-      throw Error(
-          fmt::format("the nest of {} failed its exact check ({}); nothing was written: "
-                      "please report it with the inputs",
-                      g.title, faults.front()));
-    std::map<int, int> instances;
-    for (size_t k = 0; k < what.size(); ++k) {
-      const auto [item, turn] = what[k];
-      const int blank = items[static_cast<size_t>(item)].id;
-      // Placed: turned(p - corner, r) + t = turned(p, r) + (t - turned(corner, r)).
-      const Vector2d offset = where[k].second - turned(corner[static_cast<size_t>(item)], turn);
-      out.copies.push_back({blank, ++instances[blank], where[k].first, turn, offset});
-    }
-    nests.push_back(std::move(out));
-  }
+  for (const Group& g : groups)
+    nests.push_back(nest_group(g, inputs, options,
+                               options.time_limit_seconds * g.copies / std::max(all_copies, 1),
+                               warnings));
 
   // Everything is nested and checked: now the files.
   const std::set<std::string> earlier = earlier_files(outdir);
   std::set<std::string> written;
-  const LayerSet ours = blankflat_layers();
-  const Layer& notes = ours[LayerRole::notes];
   json report_groups = json::array();
   std::vector<NestViewGroup> views;
-  for (size_t gi = 0; gi < groups.size(); ++gi) {
-    const Group& g = groups[gi];
-    const GroupNest& nest = nests[gi];
-    const fs::path folder = outdir / g.folder;
-    std::error_code ec;
-    fs::create_directories(folder, ec);
-    if (ec)
-      throw Error(fmt::format("cannot make the folder {}: {}", folder.string(), ec.message()),
-                  ErrorCode::write_failed);
-    NestViewGroup view;
-    view.title = g.title;
-    view.folder = g.folder;
-    json sheets = json::array(), placements = json::array(), unplaced = json::array();
-    for (size_t s = 0; s < nest.sheets.size(); ++s) {
-      const StockSheet& size = nest.sheets[s];
-      Drawing sheet;
-      sheet.layers.push_back({kSheetLayer, kSheetColour, LineStyle::continuous});
-      sheet.layers.push_back({notes.name, notes.colour, LineStyle::continuous});
-      DrawingEntity outline;
-      outline.curve = rectangle(size.length, size.width);
-      sheet.entities.push_back(outline);
-      NestViewSheet picture;
-      picture.length = size.length;
-      picture.width = size.width;
-      double area = 0.0;
-      for (const Copy& c : nest.copies) {
-        if (c.sheet != static_cast<int>(s)) continue;
-        const NestBlank& blank = inputs.blanks[static_cast<size_t>(c.blank)];
-        append(sheet, moved(blank.cut, c.rotation_deg, c.offset));
-        if (options.bend_lines) append(sheet, moved(blank.marks, c.rotation_deg, c.offset));
-        const Shape shape = placed(blank.shape, c.rotation_deg, c.offset);
-        const auto [at, height] = label_of(shape, blank.part);
-        if (height > 0) {
-          DrawingEntity name;
-          name.kind = DrawingEntity::Kind::text;
-          name.layer = find_layer(sheet, notes.name);
-          name.at = at - Vector2d(0.0, 0.35 * height);
-          name.height = height;
-          name.centred = true;
-          name.text = dxf_text(blank.part);
-          sheet.entities.push_back(std::move(name));
-        }
-        area += shape_area(shape);
-        picture.used_length = std::max(picture.used_length, right_of(shape));
-        NestViewPart part{{shape.outer}, blank.part, at, height};
-        for (const Ring& hole : shape.holes) part.rings.push_back(hole);
-        picture.parts.push_back(std::move(part));
-        placements.push_back({{"part", blank.part},
-                              {"piece", blank.piece},
-                              {"instance", c.instance},
-                              {"dxf", blank.dxf.string()},
-                              {"sheet", c.sheet + 1},
-                              {"rotation_deg", c.rotation_deg},
-                              {"x", c.offset.x()},
-                              {"y", c.offset.y()}});
-      }
-      const std::string file = fmt::format("{}/sheet-{}.dxf", g.folder, s + 1);
-      write_dxf(outdir / file, sheet, DxfVersion::r2000);
-      written.insert(file);
-      picture.file = file;
-      picture.utilisation = area / (size.length * size.width);
-      view.part_area += area;
-      view.sheet_area += size.length * size.width;
-      view.copies += static_cast<int>(picture.parts.size());
-      sheets.push_back({{"file", file},
-                        {"length_mm", size.length},
-                        {"width_mm", size.width},
-                        {"used_length_mm", picture.used_length},
-                        {"utilisation_percent", 100.0 * picture.utilisation},
-                        {"copies", picture.parts.size()}});
-      view.sheets.push_back(std::move(picture));
-    }
-    for (const auto& [b, count] : nest.unplaced) {
-      const NestBlank& blank = inputs.blanks[static_cast<size_t>(b)];
-      const std::string reason = options.strip_width > 0
-                                     ? "wider than the strip at every allowed turn"
-                                     : "larger than every sheet at every allowed turn";
-      unplaced.push_back(
-          {{"part", blank.part}, {"piece", blank.piece}, {"copies", count}, {"reason", reason}});
-      result.unplaced.push_back(fmt::format("{} ({}, piece {}) x{}: {}: not nested", blank.part,
-                                            blank.dxf.string(), blank.piece, count, reason));
-      view.unplaced += count;
-    }
-    std::map<std::pair<double, double>, int> bill;
-    for (const StockSheet& s : nest.sheets) ++bill[{s.length, s.width}];
-    json bill_json = json::array();
-    std::string bill_text;
-    for (const auto& [size, count] : bill) {
-      bill_json.push_back({{"length_mm", size.first}, {"width_mm", size.second}, {"count", count}});
-      bill_text += fmt::format("{}{} x {:g}x{:g}", bill_text.empty() ? "" : ", ", count, size.first,
-                               size.second);
-    }
-    const std::string picture = g.folder + "/" + kGroupPicture;
-    write_nest_svg(outdir / picture, view);
-    written.insert(picture);
-    const double utilisation = view.sheet_area > 0 ? 100.0 * view.part_area / view.sheet_area : 0;
-    json stock = options.strip_width > 0 ? json{{"strip_width_mm", options.strip_width}}
-                                         : json{{"sheets", json::array()}};
-    if (options.strip_width <= 0)
-      for (const StockSheet& s : options.sheets)
-        stock["sheets"].push_back({{"length_mm", s.length}, {"width_mm", s.width}});
-    report_groups.push_back({{"folder", g.folder},
-                             {"thickness_mm", g.thickness > 0 ? json(g.thickness) : json(nullptr)},
-                             {"material", g.material.empty() ? json(nullptr) : json(g.material)},
-                             {"stock", stock},
-                             {"picture", picture},
-                             {"sheets", sheets},
-                             {"bill", bill_json},
-                             {"placements", placements},
-                             {"unplaced", unplaced},
-                             {"part_area_mm2", view.part_area},
-                             {"sheet_area_mm2", view.sheet_area},
-                             {"utilisation_percent", utilisation}});
-    result.lines.push_back(fmt::format("{}: {} copies on {} ({:.1f} %) -> {}", g.title, view.copies,
-                                       bill_text.empty() ? "no sheet" : bill_text, utilisation,
-                                       folder.string()));
-    views.push_back(std::move(view));
+  for (size_t g = 0; g < groups.size(); ++g) {
+    views.emplace_back();
+    report_groups.push_back(
+        write_group(groups[g], nests[g], inputs, options, outdir, result, written, views.back()));
   }
   write_nest_page(outdir / kNestPage, views, warnings);
   json rotations = json::array();

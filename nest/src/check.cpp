@@ -9,6 +9,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/geometry.hpp"
+
 namespace blankflat {
 
 namespace {
@@ -30,14 +32,6 @@ PolygonWithHoles exact(const Shape& shape) {
   return p;
 }
 
-double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                        const Eigen::Vector2d& p) {
-  const Eigen::Vector2d d = b - a;
-  const double t =
-      d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
-}
-
 // The least distance between two rings (each one's points against the other's segments: for
 // segments that do not cross, the least distance is at an end of one).
 double ring_distance(const Ring& a, const Ring& b) {
@@ -47,7 +41,7 @@ double ring_distance(const Ring& a, const Ring& b) {
     const Ring& v = pass ? a : b;
     for (const Eigen::Vector2d& p : u)
       for (size_t k = 0; k < v.size(); ++k)
-        least = std::min(least, segment_distance(v[k], v[(k + 1) % v.size()], p));
+        least = std::min(least, distance_to_segment(p, v[k], v[(k + 1) % v.size()]));
   }
   return least;
 }

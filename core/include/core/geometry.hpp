@@ -3,6 +3,7 @@
 // and the tolerances that decide when a triangle or a pair of points is degenerate.
 
 #include <Eigen/Core>
+#include <algorithm>
 
 namespace blankflat {
 
@@ -31,6 +32,15 @@ inline double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
 inline double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                        const Eigen::Vector2d& c) {
   return cross2(b - a, c - a);
+}
+
+/// The distance from p to the segment from a to b (to a when the segment has no length).
+inline double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                  const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
 }
 
 /// True when a triangle of twice the area `twice_area` and longest edge `longest` is thinner

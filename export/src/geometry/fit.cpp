@@ -15,13 +15,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double distance_to_segment(const Vector2d& p, const Vector2d& a, const Vector2d& b) {
-  const Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
 // Angle (radians, in [0, 2 pi)) from u to v, measured counter-clockwise.
 double ccw_angle(const Vector2d& u, const Vector2d& v) {
   double a = std::atan2(cross2(u, v), u.dot(v));

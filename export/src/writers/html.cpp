@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/geometry.hpp"
 #include "forming/limits.hpp"
 #include "page_style.hpp"
 
@@ -74,13 +75,6 @@ std::string url_path(const std::string& path) {
     }
   }
   return out;
-}
-
-double distance_to_segment(const Vector2d& p, const Vector2d& a, const Vector2d& b) {
-  const Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
 }
 
 // Douglas-Peucker on points[first..last] (indices modulo the size), keeping both ends; the
