@@ -284,3 +284,20 @@ TEST_CASE("nest: bad input gets one clear line and writes nothing", "[cli][nest]
   CHECK(placements(nest) == 1);
   CHECK(nest["groups"][0]["unplaced"].size() == 1);
 }
+
+TEST_CASE("nest: a terminal sees the sheets and the utilisation as the nest improves",
+          "[cli][nest]") {
+  const fs::path dir = blankflat::test::scratch_dir("nest_terminal");
+  const fs::path a = rectangles_dxf(dir, "a.dxf", {{0, 0, 120, 70}});
+  const fs::path b = rectangles_dxf(dir, "b.dxf", {{0, 0, 50, 30}});
+  // script(1) gives the program a terminal; what it draws there comes back in the output.
+  const std::string command = exe() + " nest " + quoted(a) + " " + quoted(b) + " -o " +
+                              quoted(dir / "out") + " --sheet 300x200 --quantity 6 --time-limit 1";
+  std::string output;
+  REQUIRE(run("script -qec \"" + command + "\" /dev/null", &output) == 0);
+  INFO(output);
+  CHECK_THAT(output, Catch::Contains("\r") && Catch::Contains("sheet") && Catch::Contains(" %"));
+  // Without a terminal the progress is not drawn.
+  REQUIRE(run(command + " 2>&1", &output) == 0);
+  CHECK(output.find('\r') == std::string::npos);
+}
