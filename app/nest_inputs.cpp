@@ -77,13 +77,13 @@ Vector2d anchor_of(const DrawingEntity& entity) {
 
 // The blanks one DXF draws.
 std::vector<NestBlank> blanks_of(const Drawing& drawing, const fs::path& dxf,
-                                 const PartFacts& facts, double tolerance) {
-  const std::vector<CutLoop> loops = cut_loops(drawing, tolerance);
+                                 const PartFacts& facts, const NestInputOptions& options) {
+  const std::vector<CutLoop> loops = cut_loops(drawing, options.join_tolerance);
   const size_t n = loops.size();
   std::vector<Ring> rings(n);
   std::vector<double> area(n);
   for (size_t i = 0; i < n; ++i) {
-    rings[i] = tessellate(loops[i].contour, tolerance);
+    rings[i] = tessellate(loops[i].contour, options.chord_tolerance);
     area[i] = std::abs(ring_area(rings[i]));
   }
   // Each contour's parent: the smallest contour around it.
@@ -175,11 +175,11 @@ void read_dxf_blanks(const fs::path& dxf, const PartFacts& facts, const NestInpu
   for (const std::string& skipped : read.skipped)
     out.warnings.push_back(
         fmt::format("{}: {} skipped (not nested, not drawn)", dxf.string(), skipped));
-  std::vector<NestBlank> blanks = blanks_of(read.drawing, dxf, facts, options.tolerance);
+  std::vector<NestBlank> blanks = blanks_of(read.drawing, dxf, facts, options);
   if (blanks.empty())
     throw Error(fmt::format("{}: no closed outline: its continuous lines, arcs and polylines "
                             "close no contour within {} mm; draw the blank's outline closed",
-                            dxf.string(), options.tolerance),
+                            dxf.string(), options.join_tolerance),
                 ErrorCode::unreadable);
   for (NestBlank& blank : blanks) out.blanks.push_back(std::move(blank));
 }
@@ -190,7 +190,10 @@ NestInputs read_nest_inputs(const std::vector<fs::path>& inputs, const NestInput
   if (options.quantity < 1) throw Error("the quantity must be 1 or more", ErrorCode::bad_option);
   if (!(options.thickness >= 0) || !std::isfinite(options.thickness))
     throw Error("the thickness must be 0 (not known) or more", ErrorCode::bad_option);
+  if (!(options.join_tolerance > 0) || !(options.chord_tolerance > 0))
+    throw Error("the nest's tolerances must be above 0", ErrorCode::bad_option);
   NestInputs out;
+  out.chord_tolerance = options.chord_tolerance;
   for (const fs::path& input : inputs) {
     std::error_code ec;
     if (fs::is_directory(input, ec)) {

@@ -29,14 +29,18 @@ struct NestBlank {
 };
 
 struct NestInputOptions {
-  int quantity = 1;         ///< copies of each DXF file; of each part of a folder, times its count
-  double thickness = 0.0;   ///< for DXF files, mm; 0: not known
-  double tolerance = 0.01;  ///< mm: ends that meet, and the chords of arcs in `shape`
+  int quantity = 1;        ///< copies of each DXF file; of each part of a folder, times its count
+  double thickness = 0.0;  ///< for DXF files, mm; 0: not known
+  double join_tolerance = 0.01;  ///< mm: ends nearer than this meet, chaining lines and arcs
+  /// mm: arcs become chords this near them in `shape`. Coarser than the drawing: the nester's
+  /// time grows with the points, and the spacing grows by it (run_nest) to keep the arcs clear.
+  double chord_tolerance = 0.1;
 };
 
 struct NestInputs {
   std::vector<NestBlank> blanks;
-  std::vector<std::string> warnings;  ///< entities skipped, parts without a rolling direction
+  std::vector<std::string> warnings;  ///< entities skipped
+  double chord_tolerance = 0.1;       ///< how near the shapes' chords are to their arcs, mm
 };
 
 /// The blanks of `inputs`: DXF files, and folders searched (recursively) for part reports

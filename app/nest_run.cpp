@@ -210,10 +210,10 @@ std::set<std::string> earlier_files(const fs::path& outdir) {
 // are the blanks' shapes moved to their boxes' corners, so every item sits near its origin.
 GroupNest nest_group(const Group& g, const NestInputs& inputs, const NestRunOptions& options,
                      double seconds, std::vector<std::string>& warnings) {
-  // The arcs' chords lie up to `tolerance` inside a convex arc: the spacing and the margin grow
-  // by it, so the true contours keep them.
-  const double spacing = options.spacing + 2.0 * options.tolerance;
-  const double margin = options.margin + options.tolerance;
+  // The arcs' chords lie up to the chord tolerance inside a convex arc: the spacing and the
+  // margin grow by it, so the true contours keep them.
+  const double spacing = options.spacing + 2.0 * inputs.chord_tolerance;
+  const double margin = options.margin + inputs.chord_tolerance;
   // Each blank's shape moved to its box's corner, so every item sits near its origin.
   std::vector<StripItem> items;
   std::vector<Vector2d> corner;
@@ -509,7 +509,7 @@ NestRunResult run_nest(const NestInputs& inputs, const fs::path& outdir,
                      {"in_holes", options.in_holes},
                      {"bend_lines", options.bend_lines},
                      {"time_limit_seconds", options.time_limit_seconds},
-                     {"tolerance_mm", options.tolerance}}},
+                     {"chord_tolerance_mm", inputs.chord_tolerance}}},
                    {"groups", report_groups},
                    {"warnings", warnings}};
   write_file_atomically(outdir / kNestReport,

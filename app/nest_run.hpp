@@ -27,7 +27,6 @@ struct NestRunOptions {
   bool in_holes = true;     ///< small blanks may go into large blanks' holes
   bool bend_lines = false;  ///< the sheets also carry each blank's bend lines, labels and marks
   double time_limit_seconds = 60.0;  ///< for the whole run, shared among the groups by copies
-  double tolerance = 0.01;           ///< mm: arcs' chords in the nest (the spacing grows by it)
   bool two_threads = true;
   /// Hears a line to show whenever a group's nest improves: the group, sheets and utilisation.
   std::function<void(const std::string&)> progress;
