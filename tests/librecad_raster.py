@@ -8,13 +8,16 @@ fitted to an A4 page inside 5 mm margins (`dxf2pdf -a -f 5,5,5,5`), and pdftoppm
 at 100 dpi. The reference draws every entity ezdxf reads, but text, on the same frame. Prints
 JSON: "recall", the share of the reference's continuous lines that LibreCAD inked (a missing arc
 lowers it), "precision", the share of LibreCAD's ink that lies on the reference (a stray arc
-lowers it), both within 2 pixels, and "ok" when both reach 0.99. WORKDIR gets the PDF, the PNG
+lowers it), both within 2 pixels, and "ok" when both reach 0.99. Text is not compared: LibreCAD's
+ink inside a TEXT's box (a character as wide as the text is high, from a third of the height
+below the baseline to a fifth above the letters) is not judged, nor are the lines there. WORKDIR gets the PDF, the PNG
 and <stem>-diff.png (red: missing, blue: stray).
 
 Without margins LibreCAD's arc clipping drops or completes arcs that touch the page's edge (an
 arc ending on the view's border gets a crossing at its own end), so the comparison keeps them.
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -51,13 +54,30 @@ def librecad_ink(dxf, workdir):
     return np.asarray(Image.open(png + ".png").convert("L")) < 200
 
 
+def text_box(e):
+    """The corners of the box a TEXT's letters stay in, in drawing units."""
+    height = e.dxf.height
+    width = max(len(e.dxf.text), 1) * height
+    centred = e.dxf.get("halign", 0) == 1
+    at = e.dxf.align_point if centred and e.dxf.hasattr("align_point") else e.dxf.insert
+    x0 = -width / 2 if centred else 0.0
+    r = math.radians(e.dxf.get("rotation", 0.0))
+    c, s = math.cos(r), math.sin(r)
+    corners = [(x0, -height / 3), (x0 + width, -height / 3), (x0 + width, 1.2 * height),
+               (x0, 1.2 * height)]
+    return [(at[0] + c * x - s * y, at[1] + s * x + c * y) for x, y in corners]
+
+
 def reference(dxf, shape):
     """The entities ezdxf reads, drawn as LibreCAD fits them to the page: all of them, and the
     continuous ones alone (a dashed line's gaps are no missing ink)."""
     doc = ezdxf.readfile(dxf)
-    lines = []
+    lines, boxes = [], []
     for e in doc.modelspace():
-        if e.dxftype() in ("TEXT", "MTEXT"):
+        if e.dxftype() == "TEXT":
+            boxes.append(text_box(e))
+            continue
+        if e.dxftype() == "MTEXT":
             continue
         try:
             path = dxfpath.make_path(e)
@@ -83,21 +103,25 @@ def reference(dxf, shape):
                 (page[1] / 2 - (p[1] - centre[1]) * scale) * to_pixel)
 
     drawn_all, drawn_solid = Image.new("1", (w, h), 0), Image.new("1", (w, h), 0)
+    texts = Image.new("1", (w, h), 0)
+    for box in boxes:
+        ImageDraw.Draw(texts).polygon([pixel(p) for p in box], fill=1)
     for points, solid in lines:
         xy = [pixel(p) for p in points]
         for image in (drawn_all, drawn_solid) if solid else (drawn_all,):
             ImageDraw.Draw(image).line(xy, fill=1, width=1)
-    return np.asarray(drawn_all, bool), np.asarray(drawn_solid, bool)
+    return np.asarray(drawn_all, bool), np.asarray(drawn_solid, bool), np.asarray(texts, bool)
 
 
 def main():
     dxf, workdir = sys.argv[1], sys.argv[2]
     os.makedirs(workdir, exist_ok=True)
     ink = librecad_ink(dxf, workdir)
-    every, solid = reference(dxf, ink.shape)
+    every, solid, texts = reference(dxf, ink.shape)
     near_ink, near_reference = dilate(ink, NEAR), dilate(every, NEAR)
-    recall = float((solid & near_ink).sum() / max(solid.sum(), 1))
-    precision = float((ink & near_reference).sum() / max(ink.sum(), 1))
+    judged_ink, judged_solid = ink & ~texts, solid & ~texts
+    recall = float((judged_solid & near_ink).sum() / max(judged_solid.sum(), 1))
+    precision = float((judged_ink & near_reference).sum() / max(judged_ink.sum(), 1))
     diff = np.full(ink.shape + (3,), 255, np.uint8)
     diff[every] = (200, 200, 200)
     diff[ink & near_reference] = (0, 0, 0)

@@ -118,6 +118,19 @@ TEST_CASE("nest: real blanks on sheets keep every layer, each contour where nest
     }
   }
   CHECK(fs::exists(dir / "sheets" / "nest.html"));
+  // LibreCAD, a second reader, draws each sheet as ezdxf reads it.
+  const fs::path raster =
+      blankflat::test::samples_dir().parent_path() / "tests" / "librecad_raster.py";
+  for (const json& g : nest["groups"])
+    for (const json& s : g["sheets"]) {
+      const fs::path sheet = dir / "sheets" / s["file"].get<std::string>();
+      std::string said;
+      REQUIRE(run(blankflat::test::python() + " " + quoted(raster) + " " + quoted(sheet) + " " +
+                      quoted(dir / "raster"),
+                  &said) == 0);
+      INFO(sheet << "\n" << said);
+      CHECK(json::parse(said)["ok"] == true);
+    }
 }
 
 TEST_CASE(
