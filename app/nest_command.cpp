@@ -111,6 +111,10 @@ int run_nest_command(NestCommand c, bool quiet) {
   }
   // Every option is checked before a file is read, and every input read before one is written.
   check_nest_run_options(c.run);
+  std::error_code ec;
+  if (std::filesystem::exists(c.outdir, ec) && !std::filesystem::is_directory(c.outdir, ec))
+    throw Error("'" + c.outdir.string() + "' is a file, not a folder: give a folder for the nest",
+                ErrorCode::bad_option);
   const NestInputs inputs = read_nest_inputs(c.inputs, c.input);
   const bool terminal = !quiet && isatty(STDERR_FILENO) != 0;
   if (terminal)

@@ -284,6 +284,12 @@ TEST_CASE("nest: bad input gets one clear line and writes nothing", "[cli][nest]
     CHECK(std::count(output.begin(), output.end(), '\n') == 1);
     CHECK_FALSE(fs::exists(out));
   }
+  // An output "folder" that is a file is refused before anything is read.
+  {
+    std::string output;
+    CHECK(run(exe() + " nest " + quoted(square) + " -o " + quoted(square) + " 2>&1", &output) == 2);
+    CHECK_THAT(output, Catch::Contains("is a file, not a folder"));
+  }
   // A blank larger than every sheet is named on one line; the rest is nested.
   std::string output;
   const int code = run(exe() + " -q nest " + quoted(square) + " " + quoted(long_one) + " -o " +
