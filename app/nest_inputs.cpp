@@ -61,10 +61,6 @@ PartFacts facts_of(const json& report, const fs::path& dxf) {
   return facts;
 }
 
-LineStyle style_of(const Drawing& drawing, const DrawingEntity& entity) {
-  return entity.style == LineStyle::by_layer ? drawing.layers[entity.layer].style : entity.style;
-}
-
 // A point standing for where the entity lies: a line's middle, a circle's centre, a text's
 // insertion point, a curve's first point.
 Vector2d anchor_of(const DrawingEntity& entity) {

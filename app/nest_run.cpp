@@ -127,9 +127,16 @@ bool in_material(const Vector2d& p, const Shape& shape) {
                       [&](const Ring& h) { return inside(p, h); });
 }
 
+// A part's name on the sheet: where its centre goes (in the part's DXF frame, moved with it)
+// and how high; height 0 for none.
+struct Label {
+  Vector2d at = Vector2d::Zero();
+  double height = 0.0;
+};
+
 // Where the part's name goes: the point of a grid over the part farthest inside its material,
 // and a height that keeps the name there.
-std::pair<Vector2d, double> label_of(const Shape& shape, const std::string& name) {
+Label label_of(const Shape& shape, const std::string& name) {
   const Box2 box = bounding_box(shape.outer);
   constexpr int kSteps = 24;
   Vector2d best = 0.5 * (box.lo + box.hi);
@@ -144,13 +151,6 @@ std::pair<Vector2d, double> label_of(const Shape& shape, const std::string& name
   const double chars = std::max<double>(1.0, static_cast<double>(name.size()));
   const double height = std::clamp(std::min(room, 2.0 * room / (0.7 * chars)), 0.0, 25.0);
   return {best, height};
-}
-
-// The rightmost x of the shape as placed.
-double right_of(const Shape& shape) {
-  double most = -INFINITY;
-  for (const Vector2d& p : shape.outer) most = std::max(most, p.x());
-  return most;
 }
 
 Contour rectangle(double length, double width) {
@@ -301,8 +301,8 @@ GroupNest nest_group(const Group& g, const NestInputs& inputs, const NestRunOpti
 // own layers, with `bend_lines` their other entities, their names) and adds its copies to
 // `placements`, as nest.json lists them. Returns its picture.
 NestViewSheet write_sheet(const fs::path& outdir, const std::string& file, int s,
-                          const GroupNest& nest, const NestInputs& inputs, bool bend_lines,
-                          json& placements) {
+                          const GroupNest& nest, const NestInputs& inputs,
+                          const std::vector<Label>& labels, bool bend_lines, json& placements) {
   const StockSheet& size = nest.sheets[static_cast<size_t>(s)];
   const Layer notes = blankflat_layers()[LayerRole::notes];
   Drawing sheet;
@@ -321,7 +321,8 @@ NestViewSheet write_sheet(const fs::path& outdir, const std::string& file, int s
     append(sheet, moved(blank.cut, c.rotation_deg, c.offset));
     if (bend_lines) append(sheet, moved(blank.marks, c.rotation_deg, c.offset));
     const Shape shape = placed(blank.shape, c.rotation_deg, c.offset);
-    const auto [at, height] = label_of(shape, blank.part);
+    const double height = labels[static_cast<size_t>(c.blank)].height;
+    const Vector2d at = turned(labels[static_cast<size_t>(c.blank)].at, c.rotation_deg) + c.offset;
     if (height > 0) {
       DrawingEntity name;
       name.kind = DrawingEntity::Kind::text;
@@ -333,7 +334,7 @@ NestViewSheet write_sheet(const fs::path& outdir, const std::string& file, int s
       sheet.entities.push_back(std::move(name));
     }
     area += shape_area(shape);
-    picture.used_length = std::max(picture.used_length, right_of(shape));
+    picture.used_length = std::max(picture.used_length, bounding_box(shape.outer).hi.x());
     NestViewPart part{{shape.outer}, blank.part, at, height};
     for (const Ring& hole : shape.holes) part.rings.push_back(hole);
     picture.parts.push_back(std::move(part));
@@ -355,8 +356,9 @@ NestViewSheet write_sheet(const fs::path& outdir, const std::string& file, int s
 // Writes the group's sheets and picture under `outdir`, adding them to `written`, its line and
 // its blanks left out to `result`, its picture to `view`. Returns its object in nest.json.
 json write_group(const Group& g, const GroupNest& nest, const NestInputs& inputs,
-                 const NestRunOptions& options, const fs::path& outdir, NestRunResult& result,
-                 std::set<std::string>& written, NestViewGroup& view) {
+                 const std::vector<Label>& labels, const NestRunOptions& options,
+                 const fs::path& outdir, NestRunResult& result, std::set<std::string>& written,
+                 NestViewGroup& view) {
   const fs::path folder = outdir / g.folder;
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -368,7 +370,7 @@ json write_group(const Group& g, const GroupNest& nest, const NestInputs& inputs
   json sheets = json::array(), placements = json::array(), unplaced = json::array();
   for (size_t s = 0; s < nest.sheets.size(); ++s) {
     const std::string file = fmt::format("{}/sheet-{}.dxf", g.folder, s + 1);
-    NestViewSheet picture = write_sheet(outdir, file, static_cast<int>(s), nest, inputs,
+    NestViewSheet picture = write_sheet(outdir, file, static_cast<int>(s), nest, inputs, labels,
                                         options.bend_lines, placements);
     written.insert(file);
     view.part_area += picture.utilisation * picture.length * picture.width;
@@ -490,10 +492,13 @@ NestRunResult run_nest(const NestInputs& inputs, const fs::path& outdir,
   std::set<std::string> written;
   json report_groups = json::array();
   std::vector<NestViewGroup> views;
+  // Each blank's name placed once; its copies move it with them.
+  std::vector<Label> labels;
+  for (const NestBlank& blank : inputs.blanks) labels.push_back(label_of(blank.shape, blank.part));
   for (size_t g = 0; g < groups.size(); ++g) {
     views.emplace_back();
-    report_groups.push_back(
-        write_group(groups[g], nests[g], inputs, options, outdir, result, written, views.back()));
+    report_groups.push_back(write_group(groups[g], nests[g], inputs, labels, options, outdir,
+                                        result, written, views.back()));
   }
   write_nest_page(outdir / kNestPage, views, warnings);
   json rotations = json::array();

@@ -1,6 +1,7 @@
 #include "packer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -146,23 +147,26 @@ double choose_scale(const std::vector<StripItem>& items, double most) {
 
 namespace {
 
-void set_box(Form& form) {
-  form.lo_x = form.lo_y = std::numeric_limits<cInt>::max();
-  form.hi_x = form.hi_y = std::numeric_limits<cInt>::min();
-  for (const IntPoint& q : form.outer) {
-    form.lo_x = std::min(form.lo_x, q.X), form.hi_x = std::max(form.hi_x, q.X);
-    form.lo_y = std::min(form.lo_y, q.Y), form.hi_y = std::max(form.hi_y, q.Y);
+// The ring's box in units: lo x, lo y, hi x, hi y.
+std::array<cInt, 4> box_of(const Path& ring) {
+  std::array<cInt, 4> box = {std::numeric_limits<cInt>::max(), std::numeric_limits<cInt>::max(),
+                             std::numeric_limits<cInt>::min(), std::numeric_limits<cInt>::min()};
+  for (const IntPoint& q : ring) {
+    box[0] = std::min(box[0], q.X), box[1] = std::min(box[1], q.Y);
+    box[2] = std::max(box[2], q.X), box[3] = std::max(box[3], q.Y);
   }
+  return box;
+}
+
+void set_box(Form& form) {
+  const std::array<cInt, 4> box = box_of(form.outer);
+  form.lo_x = box[0], form.lo_y = box[1], form.hi_x = box[2], form.hi_y = box[3];
 }
 
 // The width and height of the ring's box, in units.
 IntPoint extent(const Path& ring) {
-  cInt lo_x = std::numeric_limits<cInt>::max(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
-  for (const IntPoint& q : ring) {
-    lo_x = std::min(lo_x, q.X), hi_x = std::max(hi_x, q.X);
-    lo_y = std::min(lo_y, q.Y), hi_y = std::max(hi_y, q.Y);
-  }
-  return {hi_x - lo_x, hi_y - lo_y};
+  const std::array<cInt, 4> box = box_of(ring);
+  return {box[2] - box[0], box[3] - box[1]};
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "nest/shape.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace blankflat {
 
@@ -30,24 +29,6 @@ Box2 bounding_box(const Ring& ring) {
     box.hi = box.hi.cwiseMax(p);
   }
   return box;
-}
-
-Eigen::Vector2d turned(const Eigen::Vector2d& p, double degrees) {
-  const double quarters = degrees / 90.0;
-  if (quarters == std::round(quarters)) {
-    switch (((static_cast<long>(std::round(quarters)) % 4) + 4) % 4) {
-      case 0:
-        return p;
-      case 1:
-        return {-p.y(), p.x()};
-      case 2:
-        return {-p.x(), -p.y()};
-      default:
-        return {p.y(), -p.x()};
-    }
-  }
-  const double a = degrees * std::numbers::pi / 180.0, c = std::cos(a), s = std::sin(a);
-  return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
 }
 
 Shape placed(const Shape& shape, double degrees, const Eigen::Vector2d& offset) {

@@ -60,6 +60,10 @@ struct Drawing {
 /// spaces, characters beyond U+FFFF as '?'.
 std::string dxf_text(const std::string& utf8);
 
+/// How the entity is drawn: its own style, else its layer's (never by_layer; a layer index out
+/// of range throws std::out_of_range).
+LineStyle style_of(const Drawing& drawing, const DrawingEntity& entity);
+
 /// The index of the layer named `name` (ASCII case ignored), -1 when there is none.
 int find_layer(const Drawing& drawing, std::string_view name);
 

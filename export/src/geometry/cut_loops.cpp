@@ -16,9 +16,7 @@ using Eigen::Vector2d;
 namespace {
 
 bool continuous(const Drawing& drawing, const DrawingEntity& e) {
-  const LineStyle style = e.style != LineStyle::by_layer
-                              ? e.style
-                              : drawing.layers.at(static_cast<size_t>(e.layer)).style;
+  const LineStyle style = style_of(drawing, e);
   return style == LineStyle::continuous || style == LineStyle::by_layer;
 }
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "degrees.hpp"
+#include "core/geometry.hpp"
 
 namespace blankflat {
 
@@ -17,13 +17,6 @@ bool same_name(std::string_view a, std::string_view b) {
   auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(),
                                             [&](char x, char y) { return lower(x) == lower(y); });
-}
-
-// p turned by the unit vector `turn` (its cos and sin), then shifted: with a turn from unit_deg a
-// quarter turn only swaps and negates coordinates.
-Vector2d turned(const Vector2d& p, const Vector2d& turn, const Vector2d& offset) {
-  return Vector2d(turn.x() * p.x() - turn.y() * p.y(), turn.y() * p.x() + turn.x() * p.y()) +
-         offset;
 }
 
 }  // namespace
@@ -49,6 +42,12 @@ std::string dxf_text(const std::string& utf8) {
   return out;
 }
 
+LineStyle style_of(const Drawing& drawing, const DrawingEntity& entity) {
+  return entity.style != LineStyle::by_layer
+             ? entity.style
+             : drawing.layers.at(static_cast<size_t>(entity.layer)).style;
+}
+
 int find_layer(const Drawing& drawing, std::string_view name) {
   for (size_t i = 0; i < drawing.layers.size(); ++i) {
     if (same_name(drawing.layers[i].name, name)) return static_cast<int>(i);
@@ -60,10 +59,10 @@ Drawing moved(const Drawing& drawing, double rotation_deg, const Vector2d& offse
   const Vector2d turn = unit_deg(rotation_deg);
   Drawing out = drawing;
   for (DrawingEntity& e : out.entities) {
-    for (Vector2d& p : e.curve.points) p = turned(p, turn, offset);
-    if (e.curve.is_circle) e.curve.centre = turned(e.curve.centre, turn, offset);
+    for (Vector2d& p : e.curve.points) p = turned(p, turn) + offset;
+    if (e.curve.is_circle) e.curve.centre = turned(e.curve.centre, turn) + offset;
     if (e.kind == DrawingEntity::Kind::text) {
-      e.at = turned(e.at, turn, offset);
+      e.at = turned(e.at, turn) + offset;
       e.angle_deg = std::fmod(e.angle_deg + rotation_deg, 360.0);
       if (e.angle_deg < 0.0) e.angle_deg += 360.0;
     }
@@ -97,7 +96,7 @@ std::pair<Vector2d, Vector2d> bounding_box(const DrawingEntity& entity) {
   for (const Vector2d& corner :
        {Vector2d(left, 0.0), Vector2d(left + width, 0.0), Vector2d(left, entity.height),
         Vector2d(left + width, entity.height)}) {
-    const Vector2d p = turned(corner, turn, entity.at);
+    const Vector2d p = turned(corner, turn) + entity.at;
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }

@@ -12,10 +12,11 @@
 #include <numbers>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 
 #include "core/error.hpp"
+#include "core/geometry.hpp"
 #include "core/trimesh.hpp"
-#include "geometry/degrees.hpp"
 
 namespace blankflat {
 
@@ -213,25 +214,22 @@ class DxfReader {
     return true;
   }
 
-  double number(const Group& g) const {
+  // The group's value as a T (an optional '+' and spaces around allowed; a double finite), or
+  // the reader fails naming `what` it needed.
+  template <class T>
+  T parsed(const Group& g, const char* what) const {
     std::string_view v = trimmed(g.value);
     if (!v.empty() && v.front() == '+') v.remove_prefix(1);
-    double x = 0.0;
+    T x{};
     const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (error != std::errc() || end != v.data() + v.size() || v.empty() || !is_finite(x))
-      fail(g.line, fmt::format("group {} needs a number, not '{}'", g.code, shown(g.value)));
+    bool ok = error == std::errc() && end == v.data() + v.size() && !v.empty();
+    if constexpr (std::is_floating_point_v<T>) ok = ok && is_finite(x);
+    if (!ok) fail(g.line, fmt::format("group {} needs {}, not '{}'", g.code, what, shown(g.value)));
     return x;
   }
 
-  int integer(const Group& g) const {
-    std::string_view v = trimmed(g.value);
-    if (!v.empty() && v.front() == '+') v.remove_prefix(1);
-    int x = 0;
-    const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (error != std::errc() || end != v.data() + v.size() || v.empty())
-      fail(g.line, fmt::format("group {} needs a whole number, not '{}'", g.code, shown(g.value)));
-    return x;
-  }
+  double number(const Group& g) const { return parsed<double>(g, "a number"); }
+  int integer(const Group& g) const { return parsed<int>(g, "a whole number"); }
 
   static std::string_view value_of(const Item& item, int code) {
     for (const Group& g : item.groups) {

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/geometry.hpp"  // turned, the turn placements make
+
 namespace blankflat {
 
 /// A closed ring of points, the first not repeated at the end.
@@ -28,12 +30,9 @@ double shape_area(const Shape& shape);
 /// The smallest box holding the ring's points.
 Box2 bounding_box(const Ring& ring);
 
-/// The point p turned by `degrees` counter-clockwise about the origin: by a multiple of 90
-/// degrees exactly (no sine or cosine rounding), else by the rounded sine and cosine.
-Eigen::Vector2d turned(const Eigen::Vector2d& p, double degrees);
-
 /// `shape` turned by `degrees` about its own origin, then moved by `offset`: where a
-/// placement puts it. Each point is turned(p, degrees) + offset, in that order.
+/// placement puts it. Each point is turned(p, degrees) (core/geometry.hpp) + offset, in that
+/// order.
 Shape placed(const Shape& shape, double degrees, const Eigen::Vector2d& offset);
 
 }  // namespace blankflat
