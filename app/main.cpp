@@ -601,7 +601,6 @@ bool print_assembly_lines(const fs::path& input, const fs::path& outdir, const j
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (blankflat::names_large_input(argc, argv)) blankflat::use_transparent_huge_pages(argv);
   blankflat::keep_freed_memory();
   blankflat::numerics::run_openmp_regions_serially();
   CLI::App cli{
@@ -710,6 +709,10 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "blankflat: {} (see --help)\n", one_line(e.what()));
     return kExitUsage;
   }
+
+  // A batch restarts once for all its workers, which inherit the setting.
+  if (*batch_cmd || (*flatten_cmd && blankflat::is_large_file(input)))
+    blankflat::use_transparent_huge_pages(argv);
 
   try {
     // batch handles these itself: it stops its workers and writes the summary of what finished.

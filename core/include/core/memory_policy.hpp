@@ -45,22 +45,16 @@ inline void use_transparent_huge_pages(char** argv) {
   execv("/proc/self/exe", argv);
 }
 
-/// True when an argument names a folder (a batch, whose workers share the restart) or a file of
-/// at least 4 MB (a mesh of some 100 000 triangles and up, or a large CAD model). The restart
-/// loads the program a second time, some 50 ms, which is half the time a sheet-metal part takes
-/// from STEP to DXF; huge pages pay only where the sheet's factors run to tens of megabytes.
-inline bool names_large_input(int argc, char** argv) {
+/// True for a file of at least 4 MB: a mesh of some 100 000 triangles and up, or a large CAD
+/// model. The restart loads the program a second time, some 50 ms, which is half the time a
+/// sheet-metal part takes from STEP to DXF; huge pages pay only where the sheet's factors run
+/// to tens of megabytes. Only the command's inputs are to be asked about: an output folder, or a
+/// word that happens to name a folder of the working directory, says nothing of the sheet.
+inline bool is_large_file(const std::filesystem::path& path) {
   constexpr std::uintmax_t kLarge = 4u << 20;
-  for (int i = 1; i < argc; ++i) {
-    std::error_code ec;
-    const std::filesystem::file_status status = std::filesystem::status(argv[i], ec);
-    if (ec) continue;
-    if (std::filesystem::is_directory(status)) return true;
-    if (std::filesystem::is_regular_file(status) &&
-        std::filesystem::file_size(argv[i], ec) >= kLarge && !ec)
-      return true;
-  }
-  return false;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  return !ec && size >= kLarge;
 }
 
 }  // namespace blankflat
