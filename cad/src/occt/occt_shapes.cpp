@@ -75,7 +75,16 @@ std::string surface_name(const TopoDS_Face& face) {
 
 double face_area(const TopoDS_Face& face) {
   // Integrated piece by piece: one Gauss rule over a parameter speed that jumps at a crease
-  // misses (0.3 % on the vz387 panel).
+  // misses (0.3 % on the vz387 panel). An elementary surface has no crease, and its
+  // boundary's pcurves are integrated span by span anyway, so it needs no split (which cost a
+  // threaded screw's analysis a fifth of its time).
+  const GeomAbs_SurfaceType type = BRepAdaptor_Surface(face, false).GetType();
+  if (type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
+      type == GeomAbs_Sphere || type == GeomAbs_Torus) {
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(face, props);
+    return std::abs(props.Mass());
+  }
   double area = 0.0;
   for (TopExp_Explorer ex(split_at_creases(face).shape, TopAbs_FACE); ex.More(); ex.Next()) {
     GProp_GProps props;

@@ -6,7 +6,8 @@
 #include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_ExtPC.hxx>
-#include <BRepExtrema_ExtPF.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <Extrema_ExtPS.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -117,12 +118,23 @@ struct SideSample {
 
 // The distance from a point to a face, as BRepExtrema_DistShapeShape measures it (the nearest
 // of the extrema to the face's surface inside it, to its edges' curves and to its vertices), with
-// the extrema set up once for the face instead of once for every point: the set-up samples the
-// surface on a grid, most of the time a freeform face's distance took.
+// everything set up once for the face instead of once for every point: the extrema's grid over
+// the surface, and a classifier of the face's domain. BRepExtrema_ExtPF classifies each extremum
+// by intersecting its boundary's pcurves anew, most of the time a threaded screw's analysis took.
 class DistanceToFace {
  public:
-  explicit DistanceToFace(const TopoDS_Face& face) : face_(face) {
-    to_surface_.Initialize(face);
+  explicit DistanceToFace(const TopoDS_Face& face)
+      : surface_(face, false), inside_(face, BRep_Tool::Tolerance(face)) {
+    if (surface_.GetType() != GeomAbs_OtherSurface) {
+      double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+      BRepTools::UVBounds(face, u0, u1, v0, v1);
+      const double tolerance = BRep_Tool::Tolerance(face);
+      // Minima only: the nearest point inside the face is a minimum of the distance to its
+      // surface or lies on its boundary, which the edges and corners below measure.
+      to_surface_.SetFlag(Extrema_ExtFlag_MIN);
+      to_surface_.Initialize(surface_, u0, u1, v0, v1, tolerance, tolerance);
+      has_surface_ = true;
+    }
     TopTools_IndexedMapOfShape edges, vertices;
     TopExp::MapShapes(face, TopAbs_EDGE, edges);
     TopExp::MapShapes(face, TopAbs_VERTEX, vertices);
@@ -137,13 +149,18 @@ class DistanceToFace {
   }
 
   double operator()(const gp_Pnt& p) {
-    const TopoDS_Vertex vertex = BRepBuilderAPI_MakeVertex(p).Vertex();
     double best = std::numeric_limits<double>::infinity();
-    to_surface_.Perform(vertex, face_);
-    if (to_surface_.IsDone()) {
-      for (int i = 1; i <= to_surface_.NbExt(); ++i)
-        best = std::min(best, std::sqrt(to_surface_.SquareDistance(i)));
+    if (has_surface_) {
+      to_surface_.Perform(p);
+      for (int i = 1; to_surface_.IsDone() && i <= to_surface_.NbExt(); ++i) {
+        double u = 0, v = 0;
+        to_surface_.Point(i).Parameter(u, v);
+        const TopAbs_State state = inside_.Perform(gp_Pnt2d(u, v));
+        if (state == TopAbs_IN || state == TopAbs_ON)
+          best = std::min(best, std::sqrt(to_surface_.SquareDistance(i)));
+      }
     }
+    const TopoDS_Vertex vertex = BRepBuilderAPI_MakeVertex(p).Vertex();
     for (const auto& to_edge : to_edges_) {
       to_edge->Perform(vertex);
       if (!to_edge->IsDone()) continue;
@@ -155,8 +172,10 @@ class DistanceToFace {
   }
 
  private:
-  TopoDS_Face face_;
-  BRepExtrema_ExtPF to_surface_;
+  BRepAdaptor_Surface surface_;  // to_surface_ keeps a pointer to it
+  BRepTopAdaptor_FClass2d inside_;
+  Extrema_ExtPS to_surface_;
+  bool has_surface_ = false;
   std::vector<std::unique_ptr<BRepExtrema_ExtPC>> to_edges_;
   std::vector<gp_Pnt> corners_;
 };
