@@ -95,17 +95,6 @@ double checked_thickness(const std::string& name, int index, double measured, do
   return given;
 }
 
-// A length of the part that bad bounding boxes (untrimmed surfaces) cannot inflate.
-double size_of(const std::vector<TopoDS_Face>& faces, const std::vector<TopoDS_Shape>& solids) {
-  double area = 0.0;
-  for (const TopoDS_Face& face : faces) area += face_area(face);
-  for (const TopoDS_Shape& solid : solids) {
-    for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next())
-      area += 0.5 * face_area(TopoDS::Face(ex.Current()));
-  }
-  return std::sqrt(area);
-}
-
 std::string plural(int n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
@@ -180,6 +169,24 @@ struct FaceChoice {
   std::vector<TopoDS_Shape> solids;  // developed as sheet metal, or searched for picked faces
   std::vector<int> solid_bodies;     // each solid's body index, as info lists the bodies
 };
+
+// A length of the part that bad bounding boxes (untrimmed surfaces) cannot inflate. A solid's
+// area is its analysis's, when it has one: a panel's many-holed planes take long to integrate.
+double size_of(const std::vector<TopoDS_Face>& faces, const FaceChoice& choice,
+               const AnalysedSolids& analysed) {
+  double area = 0.0;
+  for (const TopoDS_Face& face : faces) area += face_area(face);
+  for (size_t s = 0; s < choice.solids.size(); ++s) {
+    const auto known = analysed.find(choice.solid_bodies[s]);
+    if (known != analysed.end()) {
+      area += 0.5 * known->second.area_total;
+      continue;
+    }
+    for (TopExp_Explorer ex(choice.solids[s], TopAbs_FACE); ex.More(); ex.Next())
+      area += 0.5 * face_area(TopoDS::Face(ex.Current()));
+  }
+  return std::sqrt(area);
+}
 
 FaceChoice choose_faces(const TopoDS_Shape& shape, const Loading& at) {
   FaceChoice choice;
@@ -540,8 +547,8 @@ void build_sheet_mesh(const ReadShape& read, const std::string& name, const CadO
       .products = &read.products};
   sheet.cad_faces = all_faces.Extent();
   const FaceChoice choice = choose_faces(shape, at);
-  const double size =
-      choice.picked.empty() ? size_of(choice.loose, choice.solids) : size_of(choice.picked, {});
+  const double size = choice.picked.empty() ? size_of(choice.loose, choice, analysed)
+                                            : size_of(choice.picked, {}, analysed);
   at.deflection = std::max(options.chordal_deflection, options.relative_deflection * size);
   sheet.chordal_deflection = at.deflection;
   sheet.max_edge_length =
