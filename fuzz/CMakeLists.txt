@@ -8,7 +8,7 @@ endif()
 
 set(BLANKFLAT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
-foreach(lib core mesh sheet cad numerics flatten export)
+foreach(lib core mesh sheet cad cad_iges numerics flatten export)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
 endforeach()
 

@@ -1,11 +1,10 @@
 #include "occt_read.hpp"
 
+#include <dlfcn.h>
+
 #include <APIHeaderSection_MakeHeader.hxx>
 #include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
-#include <IGESControl_Reader.hxx>
-#include <IGESData_GlobalSection.hxx>
-#include <IGESData_IGESModel.hxx>
 #include <Interface_HArray1OfHAsciiString.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
@@ -18,8 +17,10 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <memory>
 #include <mutex>
 
+#include "occt_iges.hpp"
 #include "occt_model_check.hpp"
 #include "occt_shapes.hpp"
 
@@ -62,29 +63,6 @@ std::string step_unit(STEPControl_Reader& reader) {
     if (units.find(unit) == std::string::npos) units += (units.empty() ? "" : ", ") + unit;
   }
   return units;
-}
-
-// The IGES version a global section's version flag names (IGES 5.3, global parameter 23).
-std::string iges_version(int flag) {
-  static const char* const names[] = {
-      "1.0", "ANSI Y14.26M-1981", "2.0", "3.0", "ASME/ANSI Y14.26M-1987",
-      "4.0", "ASME Y14.26M-1989", "5.0", "5.1", "5.2",
-      "5.3"};
-  const std::string number = "version flag " + std::to_string(flag);
-  return flag >= 1 && flag <= 11 ? std::string(names[flag - 1]) + " (" + number + ")" : number;
-}
-
-// The length unit of an IGES file: its unit name, else the one its unit flag stands for
-// (global parameters 15 and 14), said to be assumed when the file names none.
-std::string iges_unit(const IGESData_GlobalSection& global) {
-  if (!global.UnitName().IsNull() && global.UnitName()->Length() > 0)
-    return global.UnitName()->ToCString();
-  static const char* const names[] = {"IN", "MM",  "",   "FT", "MI", "M",
-                                      "KM", "MIL", "UM", "CM", "UIN"};
-  const int flag = global.UnitFlag();
-  const std::string unit = flag >= 1 && flag <= 11 ? names[flag - 1] : "";
-  return (unit.empty() ? "an unknown unit" : unit) +
-         " (assumed: the file names no unit, its unit flag is " + std::to_string(flag) + ")";
 }
 
 // The translated shape of the roots transferred: the one shape, or a compound of them all.
@@ -141,6 +119,23 @@ OcctSession::~OcctSession() {
   delete state_;
 }
 
+const IgesModule& iges_module() {
+  static const IgesModule* const module = [] {
+    void* handle = dlopen(BLANKFLAT_IGES_MODULE, RTLD_NOW | RTLD_LOCAL);
+    const auto entry =
+        handle == nullptr
+            ? nullptr
+            : reinterpret_cast<const IgesModule* (*)()>(dlsym(handle, "blankflat_iges_module"));
+    return entry == nullptr ? nullptr : entry();
+  }();
+  if (module == nullptr) {
+    throw Error(std::string("the IGES reader (") + BLANKFLAT_IGES_MODULE +
+                    ") could not be loaded; build blankflat again, or convert the part to STEP",
+                ErrorCode::unreadable);
+  }
+  return *module;
+}
+
 ReadShape read_shape(const fs::path& path) {
   ReadShape out;
   const std::string name = path.string();
@@ -179,30 +174,29 @@ ReadShape read_shape(const fs::path& path) {
       out.products = read_products(reader);
     });
   } else {
+    const IgesModule& iges = iges_module();
     guarded(path, "reading the IGES file", [&] {
-      IGESControl_Reader reader;
+      const std::unique_ptr<XSControl_Reader> reader(iges.make_reader());
       // Frees the entities however this block is left (they may refer to each other in cycles).
       struct Release {
-        IGESControl_Reader& reader;
-        ~Release() {
-          if (!reader.IGESModel().IsNull()) release_iges_references(reader.IGESModel());
-        }
-      } release{reader};
+        const IgesModule& iges;
+        XSControl_Reader& reader;
+        ~Release() { iges.release_references(reader); }
+      } release{iges, *reader};
       Interface_Static::SetCVal("xstep.cascade.unit", "MM");
-      if (reader.ReadFile(name.c_str()) != IFSelect_RetDone) {
+      if (reader->ReadFile(name.c_str()) != IFSelect_RetDone) {
         throw Error(name + ": the IGES file could not be parsed; export it again",
                     ErrorCode::damaged_file);
       }
-      const std::string broken = find_broken_iges_topology(reader.IGESModel());
+      const std::string broken = iges.find_broken_topology(*reader);
       if (!broken.empty()) {
         throw Error(
             name + ": damaged IGES file: " + broken + "; export it again from the CAD system",
             ErrorCode::damaged_file);
       }
-      const IGESData_GlobalSection& global = reader.IGESModel()->GlobalSection();
-      out.schema = iges_version(global.IGESVersion());
-      out.file_unit = iges_unit(global);
-      shape = transfer(reader, out);
+      out.schema = iges.version(*reader);
+      out.file_unit = iges.unit(*reader);
+      shape = transfer(*reader, out);
     });
   }
 
