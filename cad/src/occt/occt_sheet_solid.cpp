@@ -66,9 +66,19 @@ bool normal_on_edge(const TopoDS_Edge& edge, const TopoDS_Face& face, gp_Vec& no
   return oriented_normal(BRepAdaptor_Surface(face, false), face, uv.X(), uv.Y(), point, normal);
 }
 
+// The step off an edge into `face` that concave_edge() takes, in the face's parameters: a
+// thousandth of the diagonal of its parameter bounds.
+double step_into(const TopoDS_Face& face) {
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  return 1e-3 * std::hypot(u1 - u0, v1 - v0);
+}
+
 // Whether the material angle at the edge between f1 and f2 exceeds 180 degrees (an inner
-// corner): a point just inside f1 lies above f2's tangent plane.
-bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_Face& f2) {
+// corner): a point just inside f1 (`step` off the edge, step_into(f1)) lies above f2's
+// tangent plane.
+bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_Face& f2,
+                  double step) {
   double first = 0.0, last = 0.0;
   const Handle(Geom2d_Curve) pcurve = BRep_Tool::CurveOnSurface(edge, f1, first, last);
   gp_Vec n2;
@@ -78,9 +88,6 @@ bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_F
   pcurve->D1(0.5 * (first + last), uv, d);
   if (d.Magnitude() < 1e-12) return false;
   d.Normalize();
-  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-  BRepTools::UVBounds(f1, u0, u1, v0, v1);
-  const double step = 1e-3 * std::hypot(u1 - u0, v1 - v0);
   const BRepAdaptor_Surface surface(f1, false);
   const gp_Pnt p = surface.Value(uv.X(), uv.Y());
   for (const double side : {1.0, -1.0}) {
@@ -289,6 +296,13 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     bool tangent, concave;
   };
   std::vector<Join> joins;
+  // Each face's step is found once: its bounds take every one of its edges (a panel's plane
+  // with a hundred holes asked them at each of its edges).
+  std::vector<double> step(n, -1.0);
+  const auto step_of = [&](int i) {
+    if (step[i] < 0.0) step[i] = step_into(oriented[i]);
+    return step[i];
+  };
   for (int e = 1; e <= edge_faces.Extent(); ++e) {
     const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(e));
     const TopTools_ListOfShape& around = edge_faces.FindFromIndex(e);
@@ -298,8 +312,8 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     gp_Vec n1, n2;
     if (!normal_on_edge(edge, f1, n1) || !normal_on_edge(edge, f2, n2)) continue;
     const bool tangent = n1.Dot(n2) > smooth;
-    joins.push_back({edge, faces.FindIndex(f1) - 1, faces.FindIndex(f2) - 1, tangent,
-                     !tangent && concave_edge(edge, f1, f2)});
+    const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
+    joins.push_back({edge, i1, i2, tangent, !tangent && concave_edge(edge, f1, f2, step_of(i1))});
   }
 
   // Smooth regions: faces joined across tangent edges, and across concave ones except at the
@@ -786,7 +800,7 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
   for (const Crease& crease : solid.creases) {
     if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
     const TopoDS_Face* outer =
-        concave_edge(crease.edge, crease.f1, crease.f2)
+        concave_edge(crease.edge, crease.f1, crease.f2, step_into(crease.f1))
             ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
             : nullptr;
     gp_Vec n1, n2;
