@@ -26,6 +26,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "export/html.hpp"
+#include "mesh/file_kinds.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
 
@@ -36,17 +37,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return text;
-}
-
-bool is_cad_file(const fs::path& path) {
-  const std::string ext = lower(path.extension().string());
-  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
-}
 
 // The name a folder input contributes to its parts' keys; "." and "dir/" have no filename().
 fs::path folder_name(const fs::path& folder) {

@@ -20,6 +20,7 @@
 #include "core/memory_policy.hpp"
 #include "forming/material.hpp"
 #include "info_text.hpp"
+#include "mesh/file_kinds.hpp"
 #include "nest_command.hpp"
 #include "numerics/openmp_regions.hpp"
 #include "pipeline.hpp"
@@ -718,7 +719,7 @@ int main(int argc, char** argv) {
     // batch handles these itself: it stops its workers and writes the summary of what finished.
     if (!*batch_cmd) stop_at_once_on_interrupt();
     if (*info_cmd) {
-      if (app::is_mesh_file(input)) {
+      if (is_mesh_file(input)) {
         fmt::print(stderr,
                    "blankflat: info describes STEP and IGES files, and '{}' is a mesh: flatten it "
                    "directly\n",

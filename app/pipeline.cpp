@@ -19,6 +19,7 @@
 #include "export/html.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"
+#include "mesh/file_kinds.hpp"
 #include "mesh/io.hpp"
 
 namespace blankflat::app {
@@ -159,13 +160,6 @@ json settings_json(const PartOptions& options, const LoadedPart& part, HoleHandl
 }
 
 }  // namespace
-
-bool is_mesh_file(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply";
-}
 
 namespace {
 

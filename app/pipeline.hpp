@@ -46,10 +46,6 @@ struct PartOptions {
   std::string options_fingerprint;  ///< stored in the report so batch can tell stale outputs
 };
 
-/// True for the mesh formats read_mesh() takes (.obj .off .stl .ply); everything else is read
-/// as STEP/IGES.
-bool is_mesh_file(const std::filesystem::path& path);
-
 /// The suffixes, after the input's stem, of every file flatten_part may write: the one list a
 /// run clears its part's stale files by.
 inline constexpr std::array<const char*, 9> kPartOutputs = {

@@ -27,7 +27,7 @@ target_link_libraries(bench_step_read PRIVATE blankflat::cad TKSTEP TKXSBase TKe
 
 # The whole program, process start to outputs, as a user runs it.
 add_executable(bench_process bench_process.cpp)
-target_link_libraries(bench_process PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(bench_process PRIVATE blankflat::mesh nlohmann_json::nlohmann_json)
 
 # The nester on ESICUP strip-packing instances, beside sparrow's published medians.
 add_executable(bench_nest bench_nest.cpp)

@@ -20,6 +20,8 @@
 #include <tuple>
 #include <vector>
 
+#include "mesh/file_kinds.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -80,11 +82,7 @@ double median(std::vector<double> v) {
 
 int count_inputs(const fs::path& folder) {
   int n = 0;
-  for (const auto& e : fs::directory_iterator(folder)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges") ++n;
-  }
+  for (const auto& e : fs::directory_iterator(folder)) n += blankflat::is_cad_file(e.path());
   return n;
 }
 

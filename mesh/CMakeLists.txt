@@ -2,6 +2,7 @@
 # topology.
 blankflat_library(mesh
   src/clean.cpp
+  src/file_kinds.cpp
   src/io.cpp
   src/io_obj.cpp
   src/io_off.cpp

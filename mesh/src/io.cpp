@@ -18,6 +18,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io_format.hpp"
+#include "mesh/file_kinds.hpp"
 
 namespace blankflat {
 
@@ -28,13 +29,6 @@ using namespace mesh_io;
 static_assert(std::endian::native == std::endian::little, "mesh I/O assumes a little-endian host");
 
 namespace {
-
-std::string lower_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 void check_readable(const fs::path& path) {
   std::error_code ec;
@@ -114,8 +108,9 @@ MeshFormat format_of(const fs::path& path, std::string_view head, std::uintmax_t
     if (has_nul) fail(path, "the file holds binary data, not " + ext.substr(1) + " text");
     return ext == ".obj" ? MeshFormat::obj : MeshFormat::off;
   }
-  throw Error(quoted(path) + ": unknown mesh format '" + ext + "'; use .obj, .off, .stl or .ply",
-              ErrorCode::unreadable);
+  throw Error(
+      quoted(path) + ": unknown mesh format '" + ext + "'; use " + extension_list(kMeshExtensions),
+      ErrorCode::unreadable);
 }
 
 }  // namespace
@@ -172,9 +167,9 @@ void write_any(const fs::path& path, const TriMesh& mesh, const VertexUV* uv,
     } else if (ext == ".ply") {
       format = options.binary ? MeshFormat::ply_binary : MeshFormat::ply_ascii;
     } else {
-      throw Error(
-          quoted(path) + ": cannot write mesh format '" + ext + "'; use .obj, .off, .stl or .ply",
-          ErrorCode::bad_option);
+      throw Error(quoted(path) + ": cannot write mesh format '" + ext + "'; use " +
+                      extension_list(kMeshExtensions),
+                  ErrorCode::bad_option);
     }
   }
   if (uv != nullptr && !(format == MeshFormat::obj || format == MeshFormat::ply_ascii ||
