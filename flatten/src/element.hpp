@@ -11,7 +11,7 @@
 #include "core/geometry.hpp"
 #include "core/rest_shape.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::flatten_detail {
 
 /// Deformation gradient of the map from the triangle's local frame to flat positions x1..x3.
 inline Eigen::Matrix2d deformation_gradient(const LocalTriangle& t, const Eigen::Vector2d& x1,
@@ -44,4 +44,4 @@ double corner_angle(const V& p, const V& q, const V& r) {
   return std::atan2(s, u.dot(v));
 }
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::flatten_detail

@@ -52,8 +52,8 @@ Distortion measure_distortion(const TriMesh& mesh,
     for (int k = 0; k < 3; ++k) p[k] = uv.row(mesh.F(t, k)).transpose();
     if (sign < 0)
       for (auto& q : p) q.y() = -q.y();
-    const Eigen::Matrix2d F = detail::deformation_gradient(ref, p[0], p[1], p[2]);
-    const auto [s1, s2] = detail::signed_singular_values(F);
+    const Eigen::Matrix2d F = flatten_detail::deformation_gradient(ref, p[0], p[1], p[2]);
+    const auto [s1, s2] = flatten_detail::signed_singular_values(F);
     d.eps1(t) = s1 - 1.0;
     d.eps2(t) = s2 - 1.0;
     const double worst = std::max(std::abs(d.eps1(t)), std::abs(d.eps2(t)));
@@ -64,8 +64,8 @@ Distortion measure_distortion(const TriMesh& mesh,
     const Eigen::Vector2d q3[3] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(ref.a, 0.0),
                                    Eigen::Vector2d(ref.b, ref.c)};
     for (int k = 0; k < 3; ++k) {
-      const double beta = detail::corner_angle(q3[k], q3[(k + 1) % 3], q3[(k + 2) % 3]);
-      const double alpha = detail::corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+      const double beta = flatten_detail::corner_angle(q3[k], q3[(k + 1) % 3], q3[(k + 2) % 3]);
+      const double alpha = flatten_detail::corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
       const double r = (alpha - beta) / beta;
       angle_sum += r * r;
     }

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -100,4 +100,4 @@ int fill_holes(SheetWork& w, const std::vector<std::vector<int>>& loops) {
   return added;
 }
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail

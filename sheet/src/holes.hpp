@@ -6,7 +6,7 @@
 
 #include "sheet_work.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 /// Total Gaussian curvature of the disk that would close `loop`, by Gauss-Bonnet: 2 pi plus the
 /// loop's geodesic turning seen from the sheet, sum over its vertices of (pi - theta_v), where
@@ -31,4 +31,4 @@ int close_short_loops(SheetWork& w, const std::vector<std::vector<int>>& loops, 
 /// `w` must be manifold (split_vertices). Returns how many triangles were added.
 int fill_holes(SheetWork& w, const std::vector<std::vector<int>>& loops);
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail

@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 namespace {
 
@@ -296,4 +296,4 @@ SeamSource cut_seam(SheetWork& w, const std::vector<int>& from, const std::vecto
   return kind;
 }
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail

@@ -7,7 +7,7 @@
 #include "sheet/sheet.hpp"
 #include "sheet_work.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 /// Cuts `w` open along a seam from loop `from` to loop `to` (vertex loops of w's boundary);
 /// the two loops become one. The seam avoids every other boundary loop. A straight seam is the
@@ -20,4 +20,4 @@ namespace blankflat::detail {
 SeamSource cut_seam(SheetWork& w, const std::vector<int>& from, const std::vector<int>& to,
                     std::vector<int>* path = nullptr);
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail

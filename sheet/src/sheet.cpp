@@ -16,7 +16,7 @@ namespace blankflat {
 
 namespace {
 
-using detail::SheetWork;
+using sheet_detail::SheetWork;
 
 void check_options(const SheetOptions& o) {
   if (!std::isfinite(o.gap_tolerance))
@@ -43,8 +43,8 @@ void check_indices(const TriMesh& mesh) {
         ErrorCode::bad_mesh);
 }
 
-detail::EdgeSet user_cut(const SheetWork& w, const std::vector<int>& cad_edges) {
-  detail::EdgeSet cut;
+sheet_detail::EdgeSet user_cut(const SheetWork& w, const std::vector<int>& cad_edges) {
+  sheet_detail::EdgeSet cut;
   for (int cad_edge : cad_edges) {
     bool found = false;
     for (const auto& [key, curve] : w.edge_curve)
@@ -72,9 +72,10 @@ struct LoopClasses {
 
 LoopClasses classify(const SheetWork& w, const std::vector<std::vector<int>>& loops,
                      double hole_curvature) {
-  const auto angles = detail::angle_sums(w);
+  const auto angles = sheet_detail::angle_sums(w);
   std::vector<double> k(loops.size());
-  for (size_t i = 0; i < loops.size(); ++i) k[i] = detail::enclosed_curvature(angles, loops[i]);
+  for (size_t i = 0; i < loops.size(); ++i)
+    k[i] = sheet_detail::enclosed_curvature(angles, loops[i]);
   LoopClasses c;
   for (size_t i = 0; i < loops.size(); ++i)
     if (std::abs(k[i]) > hole_curvature && (c.outer < 0 || k[i] > k[c.outer]))
@@ -105,11 +106,12 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
   if (!short_loops.empty()) {
     const auto longest =
         std::max_element(short_loops.begin(), short_loops.end(), [&](const auto& x, const auto& y) {
-          return detail::loop_length(s, x) < detail::loop_length(s, y);
+          return sheet_detail::loop_length(s, x) < sheet_detail::loop_length(s, y);
         });
     short_loops.erase(longest);
   }
-  if (const int closed = detail::close_short_loops(s, short_loops, o.min_loop_length); closed > 0) {
+  if (const int closed = sheet_detail::close_short_loops(s, short_loops, o.min_loop_length);
+      closed > 0) {
     r.gaps_closed += closed;
     loops = boundary_loops(s.to_mesh());
     if (loops.empty())
@@ -121,14 +123,14 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
   // Every cut joins two loops, so this ends after at most one cut per loop.
   while (!c.ends.empty()) {
     Seam seam;
-    seam.source = detail::cut_seam(s, loops[c.outer], loops[c.ends.front()], &seam.vertices);
+    seam.source = sheet_detail::cut_seam(s, loops[c.outer], loops[c.ends.front()], &seam.vertices);
     sheet.seams.push_back(std::move(seam));
     loops = boundary_loops(s.to_mesh());
     c = classify(s, loops, o.hole_curvature);
   }
 
   // A disk with h holes has Euler characteristic 1 - h; anything lower has handles.
-  const long long edges = static_cast<long long>(detail::edge_faces(s).size());
+  const long long edges = static_cast<long long>(sheet_detail::edge_faces(s).size());
   const long long euler = s.vertex_count() - edges + s.face_count();
   const long long holes = static_cast<long long>(c.holes.size());
   if (euler != 1 - holes)
@@ -143,7 +145,7 @@ Sheet prepare_one(SheetWork s, int index, const SheetOptions& o, SheetReport& r)
   sheet.outer = loops[c.outer];
   for (int h : c.holes) sheet.holes.push_back(loops[h]);
   if (o.holes != HoleHandling::keep && !sheet.holes.empty()) {
-    sheet.filler_triangles = detail::fill_holes(s, sheet.holes);
+    sheet.filler_triangles = sheet_detail::fill_holes(s, sheet.holes);
     sheet.holes_filled = true;
     r.holes_filled += static_cast<int>(sheet.holes.size());
   }
@@ -163,15 +165,15 @@ std::vector<Sheet> prepare_sheets(const TriMesh& mesh, const SheetOptions& optio
   check_indices(mesh);
   SheetReport r;
   SheetWork w = SheetWork::from_mesh(mesh);
-  r.degenerate_triangles = detail::drop_degenerate(w);
-  r.stitched_vertices = detail::stitch_gaps(w, options.gap_tolerance);
+  r.degenerate_triangles = sheet_detail::drop_degenerate(w);
+  r.stitched_vertices = sheet_detail::stitch_gaps(w, options.gap_tolerance);
   if (w.F.empty())
     throw Error(
         "every triangle of the mesh is degenerate (zero area): check the mesh's units and export",
         ErrorCode::bad_mesh);
-  const detail::EdgeSet cut = user_cut(w, options.cut_edges);
+  const sheet_detail::EdgeSet cut = user_cut(w, options.cut_edges);
   r.cut_edges = static_cast<int>(cut.size());
-  r.split_vertices = detail::split_vertices(w, cut);
+  r.split_vertices = sheet_detail::split_vertices(w, cut);
 
   int count = 0;
   const Eigen::VectorXi component = triangle_components(w.to_mesh(), &count);

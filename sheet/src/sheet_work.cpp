@@ -9,7 +9,7 @@
 #include "core/geometry.hpp"
 #include "core/union_find.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 namespace {
 
@@ -374,4 +374,4 @@ int stitch_gaps(SheetWork& w, double tolerance) {
   return count;
 }
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail

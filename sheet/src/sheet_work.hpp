@@ -13,7 +13,7 @@
 #include "core/edge_key.hpp"
 #include "core/trimesh.hpp"
 
-namespace blankflat::detail {
+namespace blankflat::sheet_detail {
 
 using EdgeSet = std::unordered_set<EdgeKey>;
 
@@ -85,4 +85,4 @@ int split_vertices(SheetWork& w, const EdgeSet& cut);
 /// merged or stitched.
 int stitch_gaps(SheetWork& w, double tolerance);
 
-}  // namespace blankflat::detail
+}  // namespace blankflat::sheet_detail
