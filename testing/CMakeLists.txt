@@ -4,4 +4,4 @@
 add_library(testing INTERFACE)
 add_library(blankflat::testing ALIAS testing)
 target_include_directories(testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(testing INTERFACE blankflat::core)
+target_link_libraries(testing INTERFACE blankflat::core blankflat::flatten CGAL::CGAL)
