@@ -85,3 +85,22 @@ if(BLANKFLAT_HAVE_CHOLMOD)
   target_compile_definitions(test_numerics PRIVATE BLANKFLAT_HAVE_CHOLMOD=1)
 endif()
 blankflat_test(test_core_keys SOURCES test_core_keys.cpp LIBS blankflat::core)
+
+# The layering rules (tests/check_layering.py): each target's folder, and the links it was given,
+# as CMake holds them once every target is defined; the checker reads them back.
+set(layering_links "")
+foreach(target_and_folder core:core forming:forming mesh:mesh sheet:sheet numerics:numerics
+        flatten:flatten cad:cad export:export nest:nest testing:testing blankflat:app)
+  string(REPLACE ":" ";" pair ${target_and_folder})
+  list(GET pair 0 target)
+  list(GET pair 1 folder)
+  get_target_property(links ${target} LINK_LIBRARIES)
+  get_target_property(interface ${target} INTERFACE_LINK_LIBRARIES)
+  string(APPEND layering_links "${target}\t${folder}\t${links}\t${interface}\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/layering_links.txt "${layering_links}")
+add_test(NAME "layering: each library includes only what it links and OpenCASCADE stays in cad/src"
+         COMMAND ${BLANKFLAT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/layering_links.txt ${PROJECT_SOURCE_DIR})
+add_test(NAME "layering: the checker finds an unlinked library and CGAL and OpenCASCADE out of place"
+         COMMAND ${BLANKFLAT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --self-test)

@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cfenv>
+#include <cmath>
 #include <memory>
 #include <type_traits>
 
@@ -53,6 +54,23 @@ class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
         true, [&] { first_solved = solve_columns(b, 0, 1, x, main_, common); },
         [&] { second_solved = solve_columns(b, 1, 1, x, *second_, second_->common); });
     return first_solved && second_solved;
+  }
+
+  /// Whether every pivot of a simplicial LDL' factor is positive. There CHOLMOD refuses only a
+  /// zero pivot (its LL' and supernodal factors refuse any that is not positive), so an
+  /// indefinite or negative definite matrix would pass as positive definite. Quiet comparisons:
+  /// a NaN pivot raises nothing.
+  bool pivots_positive() const {
+    const cholmod_factor* factor = this->m_cholmodFactor;
+    if (factor == nullptr || factor->is_super || factor->is_ll) return true;
+    const auto* column_start = static_cast<const int*>(factor->p);
+    const auto* values = static_cast<const double*>(factor->x);
+    const int stride = factor->xtype == CHOLMOD_COMPLEX ? 2 : 1;  // the real part of (re, im)
+    for (std::size_t j = 0; j < factor->n; ++j) {
+      // A column's diagonal entry, the pivot, comes first.
+      if (!std::isgreater(values[stride * column_start[j]], 0.0)) return false;
+    }
+    return true;
   }
 
  private:
@@ -146,8 +164,9 @@ bool SpdSolver<Scalar>::factorize(const Matrix& a) {
     std::fenv_t caller;
     std::feholdexcept(&caller);
     m.cholmod->factorize(a);
+    const bool positive = m.cholmod->info() == Eigen::Success && m.cholmod->pivots_positive();
     std::fesetenv(&caller);
-    return m.cholmod->info() == Eigen::Success;
+    return positive;
   }
   if (!m.analysed) m.ldlt->analyzePattern(a);
   m.analysed = true;
