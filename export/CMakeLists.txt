@@ -12,6 +12,7 @@ blankflat_library(export
   src/geometry/orient.cpp
   src/geometry/drawing.cpp
   src/geometry/cut_loops.cpp
+  src/geometry/sketch.cpp
   src/writers/layers.cpp
   src/writers/dxf.cpp
   src/writers/blank_drawing.cpp
@@ -20,7 +21,9 @@ blankflat_library(export
   src/writers/flat_mesh.cpp
   src/writers/report.cpp
   src/writers/cut_list.cpp
-  src/writers/html.cpp
+  src/writers/html_text.cpp
+  src/writers/part_page.cpp
+  src/writers/batch_index.cpp
   src/readers/dxf_read.cpp
   src/writers/nest_view.cpp
 )
