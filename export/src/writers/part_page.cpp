@@ -110,13 +110,13 @@ std::string inline_svg(const std::string& text) {
   return start == std::string::npos ? std::string() : text.substr(start);
 }
 
-}  // namespace
+// One row of a figures table: a label and its value (HTML already).
+void row(std::ostream& out, const std::string& label, const std::string& value) {
+  out << "<tr><th>" << label << "</th><td class=\"n\">" << value << "</td></tr>\n";
+}
 
-void write_part_page(std::ostream& out, const json& report, const PartFiles& files,
-                     const std::string& strain_svg, const PartPageOptions& options) {
-  const std::string input = text_at(report, "input");
-  const std::string name = input.empty() ? "part" : fs::path(input).filename().string();
-  const Sketch sketch = sketch_of_report(report);
+// The page's head and title, up to its body's heading and the input's path.
+void write_head(std::ostream& out, const std::string& name, const std::string& input) {
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
       << "<title>" << escape_markup(name) << " \u2014 blankflat</title>\n<style>\n"
@@ -134,7 +134,10 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
          "ul.warnings li{margin:.3em 0}\n</style>\n</head>\n<body>\n";
   out << "<h1>" << escape_markup(name) << "</h1>\n";
   if (!input.empty()) out << "<p class=\"muted\">" << escape_markup(input) << "</p>\n";
+}
 
+// The key figures: size, area, cut length, thickness, bends, strain and the time taken.
+void write_figures(std::ostream& out, const json& report) {
   const auto box_side = [&](int i) -> std::optional<double> {
     if (!report.contains("blank") || !report["blank"].contains("bbox_mm")) return std::nullopt;
     const json& box = report["blank"]["bbox_mm"];
@@ -142,40 +145,44 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
                ? std::optional(box[i].get<double>())
                : std::nullopt;
   };
-  const auto row = [&](const std::string& label, const std::string& value) {
-    out << "<tr><th>" << label << "</th><td class=\"n\">" << value << "</td></tr>\n";
-  };
   out << "<table id=\"figures\">\n";
-  row("blank size", fixed(box_side(0), 2) + " \u00d7 " + fixed(box_side(1), 2) + " mm");
+  row(out, "blank size", fixed(box_side(0), 2) + " \u00d7 " + fixed(box_side(1), 2) + " mm");
   const json min_rect =
       report.contains("blank") ? report["blank"].value("min_rect_mm", json()) : json();
   if (min_rect.is_array() && min_rect.size() == 2 && min_rect[0].is_number() &&
       min_rect[1].is_number()) {
-    row("smallest sheet", fixed(min_rect[0].get<double>(), 2) + " \u00d7 " +
-                              fixed(min_rect[1].get<double>(), 2) + " mm");
+    row(out, "smallest sheet",
+        fixed(min_rect[0].get<double>(), 2) + " \u00d7 " + fixed(min_rect[1].get<double>(), 2) +
+            " mm");
   }
-  row("area", fixed(number_at(report, {"blank", "area_mm2"}), 1, " mm\u00b2"));
-  row("cut length", fixed(number_at(report, {"blank", "cut_length_mm"}), 1, " mm"));
-  row("thickness", fixed(number_at(report, {"sheet", "thickness_mm"}), 3, " mm"));
-  row("bends", fixed(number_at(report, {"blank", "bend_count"}), 0));
+  row(out, "area", fixed(number_at(report, {"blank", "area_mm2"}), 1, " mm\u00b2"));
+  row(out, "cut length", fixed(number_at(report, {"blank", "cut_length_mm"}), 1, " mm"));
+  row(out, "thickness", fixed(number_at(report, {"sheet", "thickness_mm"}), 3, " mm"));
+  row(out, "bends", fixed(number_at(report, {"blank", "bend_count"}), 0));
   // A drawn blank's strain is the forming's, by design; its thinning is in the forming table
   // (the flat pattern's own "thinning" would name the wall's thickening so).
   const bool formed = report.contains("forming");
-  row(formed ? "forming strain rms / max" : "strain rms / max",
+  row(out, formed ? "forming strain rms / max" : "strain rms / max",
       fixed(number_at(report, {"distortion", "strain_rms_percent"}), 4) + " / " +
           fixed(number_at(report, {"distortion", "strain_max_percent"}), 4, " %"));
   if (!formed) {
-    row("thinning max", fixed(number_at(report, {"distortion", "thinning_max_percent"}), 4, " %"));
-    row("area change", fixed(number_at(report, {"distortion", "area_change_percent"}), 4, " %"));
+    row(out, "thinning max",
+        fixed(number_at(report, {"distortion", "thinning_max_percent"}), 4, " %"));
+    row(out, "area change",
+        fixed(number_at(report, {"distortion", "area_change_percent"}), 4, " %"));
   }
   if (report.contains("timings") && report["timings"].is_object()) {
     double total = 0.0;
     for (const auto& [key, value] : report["timings"].items())
       total += value.is_number() ? value.get<double>() : 0.0;
-    row("time", fmt::format("{:.2f} s", total));
+    row(out, "time", fmt::format("{:.2f} s", total));
   }
   out << "</table>\n";
+}
 
+// The blank's drawing from the sketch, or where to find it.
+void write_blank(std::ostream& out, const Sketch& sketch, const PartFiles& files,
+                 const PartPageOptions& options) {
   out << "<h2>Blank</h2>\n";
   if (sketch.empty()) {
     out << "<p class=\"muted\">No drawing: the report has no sketch"
@@ -189,7 +196,11 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
            "(down), numbered as in "
            "the table below. Simplified for viewing; cut from the DXF.</p>\n";
   }
+}
 
+// The strain map, inline when small enough, else linked.
+void write_strain(std::ostream& out, const std::string& strain_svg, const PartFiles& files,
+                  const PartPageOptions& options) {
   out << "<h2>Strain</h2>\n<div class=\"strain\">\n";
   if (!strain_svg.empty() && strain_svg.size() <= options.inline_strain_bytes &&
       !inline_svg(strain_svg).empty()) {
@@ -201,41 +212,44 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
     out << "<p class=\"muted\">No strain map was written (--strain-map writes one).</p>\n";
   }
   out << "</div>\n";
+}
 
-  // A one-step blank's forming figures, its forming limit diagram beside them when written.
-  if (report.contains("forming") && report["forming"].is_object()) {
-    const json& forming = report["forming"];
-    const auto figure = [&](const char* key, int digits, const char* unit) {
-      return fixed(number_at(report, {"forming", key}), digits, unit);
-    };
-    out << "<h2>Forming</h2>\n<table id=\"forming\">\n";
-    row("material", escape_markup(text_at(forming, "material")));
-    row("thickness before forming", figure("thickness_mm", 3, " mm"));
-    row("thickness min / max",
-        figure("thickness_min_mm", 3, "") + " / " + figure("thickness_max_mm", 3, " mm"));
-    row("thinning max / thickening max",
-        figure("thinning_max_percent", 1, "") + " / " + figure("thickening_max_percent", 1, " %"));
-    row("major strain max (minor there)", figure("major_strain_max", 3, "") + " (" +
-                                              figure("minor_strain_at_major_max", 3, "") + ")");
-    row("FLC0 (engineering)", figure("flc0_percent", 1, " %"));
-    row("draw-in restraint", figure("restraint_n_per_mm", 0, " N/mm"));
-    for (int z = 0; z < kFormingZoneCount; ++z) {
-      const std::string zone(zone_name(static_cast<FormingZone>(z)));
-      std::string label = "zone: " + zone;
-      std::replace(label.begin(), label.end(), '_', ' ');
-      std::optional<double> share = number_at(report, {"forming", "zones", zone.c_str()});
-      if (share) *share *= 100.0;
-      row(label, fixed(share, 1, " % of the area"));
-    }
-    out << "</table>\n";
-    if (!files.fld_svg.empty())
-      out << "<p><img class=\"fld\" src=\"" << escape_markup(url_path(files.fld_svg))
-          << "\" alt=\"the forming limit diagram\"></p>\n";
-    if (!files.zones_svg.empty())
-      out << "<p><img class=\"fld\" src=\"" << escape_markup(url_path(files.zones_svg))
-          << "\" alt=\"the part coloured by forming zone\"></p>\n";
+// A one-step blank's forming figures, its forming limit diagram beside them when written.
+void write_forming(std::ostream& out, const json& report, const PartFiles& files) {
+  const json& forming = report["forming"];
+  const auto figure = [&](const char* key, int digits, const char* unit) {
+    return fixed(number_at(report, {"forming", key}), digits, unit);
+  };
+  out << "<h2>Forming</h2>\n<table id=\"forming\">\n";
+  row(out, "material", escape_markup(text_at(forming, "material")));
+  row(out, "thickness before forming", figure("thickness_mm", 3, " mm"));
+  row(out, "thickness min / max",
+      figure("thickness_min_mm", 3, "") + " / " + figure("thickness_max_mm", 3, " mm"));
+  row(out, "thinning max / thickening max",
+      figure("thinning_max_percent", 1, "") + " / " + figure("thickening_max_percent", 1, " %"));
+  row(out, "major strain max (minor there)",
+      figure("major_strain_max", 3, "") + " (" + figure("minor_strain_at_major_max", 3, "") + ")");
+  row(out, "FLC0 (engineering)", figure("flc0_percent", 1, " %"));
+  row(out, "draw-in restraint", figure("restraint_n_per_mm", 0, " N/mm"));
+  for (int z = 0; z < kFormingZoneCount; ++z) {
+    const std::string zone(zone_name(static_cast<FormingZone>(z)));
+    std::string label = "zone: " + zone;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    std::optional<double> share = number_at(report, {"forming", "zones", zone.c_str()});
+    if (share) *share *= 100.0;
+    row(out, label, fixed(share, 1, " % of the area"));
   }
+  out << "</table>\n";
+  if (!files.fld_svg.empty())
+    out << "<p><img class=\"fld\" src=\"" << escape_markup(url_path(files.fld_svg))
+        << "\" alt=\"the forming limit diagram\"></p>\n";
+  if (!files.zones_svg.empty())
+    out << "<p><img class=\"fld\" src=\"" << escape_markup(url_path(files.zones_svg))
+        << "\" alt=\"the part coloured by forming zone\"></p>\n";
+}
 
+// The bend table, numbered from 0 as the report's bends and the sketch number them.
+void write_bends(std::ostream& out, const json& report) {
   const json bends = report.value("bends", json::array());
   out << "<h2>Bends (" << bends.size() << ")</h2>\n";
   if (bends.empty()) {
@@ -246,7 +260,7 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
            "<th class=\"n\">inner radius mm</th><th>direction</th><th class=\"n\">K</th>"
            "<th class=\"n\">allowance mm</th><th class=\"n\">deduction mm</th><th "
            "class=\"n\">length mm</th></tr>\n";
-    int index = 0;  // from 0, as the report's bends and the sketch number them
+    int index = 0;
     for (const json& bend : bends) {
       const auto cell = [&](const char* key, int decimals) {
         return "<td class=\"n\">" + fixed(number_at(bend, {key}), decimals) + "</td>";
@@ -259,10 +273,12 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
     }
     out << "</table>\n";
   }
+}
 
+// The cut list in the order a shop reads it, then any key a newer report adds.
+void write_cut_list(std::ostream& out, const json& report) {
   out << "<h2>Cut list</h2>\n<table id=\"cut-list\">\n";
   const json cut = report.value("cut_list", json::object());
-  // The cut list in the order a shop reads it, then any key a newer report adds.
   std::vector<std::string> keys = {"bends",        "holes",       "cutouts",  "outer_cut_mm",
                                    "inner_cut_mm", "min_rect_mm", "area_mm2", "thickness_mm",
                                    "mass_kg",      "warnings"};
@@ -290,7 +306,10 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
         << "</td></tr>\n";
   }
   out << "</table>\n";
+}
 
+// Every warning in full.
+void write_warnings(std::ostream& out, const json& report) {
   const json warnings = report.value("warnings", json::array());
   out << "<h2>Warnings (" << warnings.size() << ")</h2>\n";
   if (warnings.empty()) {
@@ -301,7 +320,10 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
       out << "<li>" << escape_markup(w.is_string() ? w.get<std::string>() : w.dump()) << "</li>\n";
     out << "</ul>\n";
   }
+}
 
+// Links to the files that exist, and the page's end.
+void write_files(std::ostream& out, const PartFiles& files) {
   out << "<h2>Files</h2>\n<ul id=\"files\">\n";
   for (const auto& [file, what] :
        {std::pair(files.dxf, "the drawing for cutting (DXF, mm)"),
@@ -317,6 +339,25 @@ void write_part_page(std::ostream& out, const json& report, const PartFiles& fil
         << "</a> " << what << "</li>\n";
   }
   out << "</ul>\n</body>\n</html>\n";
+}
+
+}  // namespace
+
+void write_part_page(std::ostream& out, const json& report, const PartFiles& files,
+                     const std::string& strain_svg, const PartPageOptions& options) {
+  const std::string input = text_at(report, "input");
+  const std::string name = input.empty() ? "part" : fs::path(input).filename().string();
+  const Sketch sketch = sketch_of_report(report);
+  write_head(out, name, input);
+  write_figures(out, report);
+  write_blank(out, sketch, files, options);
+  write_strain(out, strain_svg, files, options);
+  if (report.contains("forming") && report["forming"].is_object())
+    write_forming(out, report, files);
+  write_bends(out, report);
+  write_cut_list(out, report);
+  write_warnings(out, report);
+  write_files(out, files);
 }
 
 void write_part_page(const fs::path& path, const json& report, const PartFiles& files,
