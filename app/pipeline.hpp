@@ -10,7 +10,7 @@
 
 #include "cad/isolated_read.hpp"
 #include "cad/load_parts.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/dxf.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"

@@ -12,7 +12,7 @@
 #include <iostream>
 #include <numbers>
 
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/dxf.hpp"
 #include "export/report.hpp"
 #include "export/svg.hpp"

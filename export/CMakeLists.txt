@@ -4,7 +4,7 @@
 blankflat_library(export
   src/geometry/contour.cpp
   src/geometry/fit.cpp
-  src/geometry/contours.cpp
+  src/geometry/blanks.cpp
   src/geometry/bend_lines.cpp
   src/geometry/bend_corners.cpp
   src/geometry/countersinks.cpp

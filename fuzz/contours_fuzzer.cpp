@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/dxf.hpp"
 #include "export/svg.hpp"
 #include "testing/fuzz_input.hpp"

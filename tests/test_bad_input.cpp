@@ -22,7 +22,7 @@
 #include "cad/describe.hpp"
 #include "cad/load_sheet.hpp"
 #include "core/error.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "flatten/flatten.hpp"
 #include "mesh/clean.hpp"
 #include "mesh/io.hpp"

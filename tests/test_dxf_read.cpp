@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "cad/load_sheet.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/countersinks.hpp"
 #include "export/cut_loops.hpp"
 #include "export/dxf.hpp"

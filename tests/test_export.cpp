@@ -9,7 +9,7 @@
 #include "core/error.hpp"
 #include "export/bend_corners.hpp"
 #include "export/bend_lines.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/dxf.hpp"
 #include "export/fit.hpp"
 #include "export/orient.hpp"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/dxf.hpp"
 #include "export/orient.hpp"
 #include "export/report.hpp"

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/flat_mesh.hpp"
 #include "export/fld.hpp"
 #include "export/report.hpp"

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cad/load_sheet.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
 #include "sheet/sheet.hpp"

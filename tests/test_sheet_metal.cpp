@@ -17,7 +17,7 @@
 #include "cad/k_factor.hpp"
 #include "cad/load_sheet.hpp"
 #include "core/error.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
 #include "sheet/sheet.hpp"

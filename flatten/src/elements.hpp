@@ -2,7 +2,7 @@
 // The release's element kernels over the whole sheet (co-rotated constant-strain triangles,
 // paper eq. 9-15): internal forces and energy, the stiffness of eq. 16, the flip-free step and
 // the flip count; and the layout arithmetic the releases share. One triangle's geometry is in
-// element.hpp.
+// triangle_geometry.hpp.
 
 #include <Eigen/Core>
 #include <vector>

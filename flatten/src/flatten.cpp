@@ -12,7 +12,6 @@
 #include <system_error>
 
 #include "core/error.hpp"
-#include "element.hpp"
 #include "elements.hpp"
 #include "forming/hill_swift.hpp"
 #include "layouts.hpp"
@@ -21,6 +20,7 @@
 #include "patterns.hpp"
 #include "release.hpp"
 #include "sheet_system.hpp"
+#include "triangle_geometry.hpp"
 
 namespace blankflat {
 

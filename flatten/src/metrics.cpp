@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "element.hpp"
+#include "triangle_geometry.hpp"
 
 namespace blankflat {
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "core/trimesh.hpp"
-#include "element.hpp"
 #include "flatten/flatten.hpp"
 #include "numerics/sparse_pattern.hpp"
+#include "triangle_geometry.hpp"
 
 namespace blankflat::flatten_detail {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Closed corners of a blank: where two bends meet without a relief cut.
 
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 
 namespace blankflat {
 

@@ -9,7 +9,7 @@
 
 #include "core/bend.hpp"
 #include "core/trimesh.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 
 namespace blankflat {
 

@@ -8,7 +8,7 @@
 
 #include "core/countersink.hpp"
 #include "core/trimesh.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 
 namespace blankflat {
 

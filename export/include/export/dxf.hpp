@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "export/bend_lines.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/drawing.hpp"
 #include "export/layers.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "core/form.hpp"
 #include "core/trimesh.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 
 namespace blankflat {
 

@@ -12,7 +12,7 @@
 #include "core/countersink.hpp"
 #include "core/form.hpp"
 #include "core/trimesh.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "export/orient.hpp"
 #include "flatten/flatten.hpp"
 #include "forming/limits.hpp"

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 
 namespace blankflat {
 

@@ -9,7 +9,7 @@
 
 #include "core/trimesh.hpp"
 #include "export/bend_lines.hpp"
-#include "export/contours.hpp"
+#include "export/blanks.hpp"
 #include "flatten/metrics.hpp"
 
 namespace blankflat {
