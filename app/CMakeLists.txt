@@ -3,6 +3,7 @@ add_executable(blankflat
   assembly.cpp
   batch.cpp
   info_text.cpp
+  part_options.cpp
   pipeline.cpp
   progress.cpp
   nest_command.cpp

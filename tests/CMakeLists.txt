@@ -104,3 +104,8 @@ add_test(NAME "layering: each library includes only what it links and OpenCASCAD
                  ${CMAKE_CURRENT_BINARY_DIR}/layering_links.txt ${PROJECT_SOURCE_DIR})
 add_test(NAME "layering: the checker finds an unlinked library and CGAL and OpenCASCADE out of place"
          COMMAND ${BLANKFLAT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --self-test)
+# The command line's part options, compiled from app/ for their fingerprint's test.
+blankflat_test(test_part_options SOURCES test_part_options.cpp ${PROJECT_SOURCE_DIR}/app/part_options.cpp
+  LIBS blankflat::cad blankflat::sheet blankflat::flatten blankflat::export blankflat::forming
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(test_part_options PRIVATE ${PROJECT_SOURCE_DIR}/app)
