@@ -2,6 +2,8 @@ add_executable(blankflat
   main.cpp
   assembly.cpp
   batch.cpp
+  batch_inputs.cpp
+  batch_summary.cpp
   info_text.cpp
   part_options.cpp
   pipeline.cpp
