@@ -154,16 +154,95 @@ bool print_assembly_lines(const fs::path& input, const fs::path& outdir, const j
   return all;
 }
 
-}  // namespace
+// Every command's options as the command line fills them, and its subcommands.
+struct Commands {
+  bool quiet = false;
+  bool verbose = false;
+  app::PartOptions part;
+  app::RawPartOptions raw;
+  CLI::App* flatten = nullptr;
+  CLI::App* info = nullptr;
+  CLI::App* batch = nullptr;
+  CLI::App* summary = nullptr;
+  CLI::App* nest = nullptr;
+  std::string input;  // flatten, info
+  fs::path outdir = "out";
+  bool info_json = false;
+  std::vector<std::string> inputs;  // batch
+  app::BatchOptions batch_options;
+  std::string shard;
+  bool no_html = false;           // batch, summary
+  std::vector<fs::path> folders;  // summary
+  fs::path summary_out;
+  app::NestCommand nest_options;
+};
 
-int main(int argc, char** argv) {
-  blankflat::keep_freed_memory();
-  blankflat::numerics::run_openmp_regions_serially();
-  CLI::App cli{
-      "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
-      "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line, 130 "
-      "interrupted (Ctrl-C).",
-      "blankflat"};
+void declare_flatten(CLI::App& cli, Commands& c) {
+  c.flatten = cli.add_subcommand("flatten",
+                                 "flatten one part into OUTDIR/<stem>.dxf, .svg, .json (an "
+                                 "assembly: a blank per product in OUTDIR/<stem>/)");
+  c.flatten->add_option("INPUT", c.input, "STEP, IGES or mesh file")->required();
+  c.flatten->add_option("-o,--output", c.outdir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
+  c.flatten->add_flag("--html", c.part.html_page,
+                      "also write <stem>.html, a page with the drawing, strains, bends, "
+                      "cut list, warnings and links to the files");
+  add_part_options(c.flatten, c.part, c.raw);
+}
+
+void declare_info(CLI::App& cli, Commands& c) {
+  c.info = cli.add_subcommand("info", "describe what a STEP or IGES file holds");
+  c.info->add_option("INPUT", c.input, "STEP or IGES file")->required();
+  c.info->add_flag("--json", c.info_json, "print JSON instead of text");
+  c.info
+      ->add_option("--read-timeout", c.part.reading.timeout_seconds,
+                   "seconds the file may take to read (0: none)")
+      ->capture_default_str()
+      ->check(app::kNonNegative);
+}
+
+void declare_batch(CLI::App& cli, Commands& c) {
+  c.batch = cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
+  app::BatchOptions& batch = c.batch_options;
+  c.batch->add_option("INPUT", c.inputs, "files, folders (searched for STEP/IGES) or @list.txt")
+      ->required();
+  c.batch->add_option("-o,--output", batch.outdir, "output folder")
+      ->required()
+      ->check(kOutputFolder);
+  c.batch->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")
+      ->check(app::kNonNegative);
+  c.batch->add_option("--shard", c.shard,
+                      "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
+  c.batch
+      ->add_option("--timeout", batch.timeout_seconds,
+                   "seconds per part before it is stopped (0: none)")
+      ->check(app::kNonNegative);
+  c.batch
+      ->add_option("--max-memory", batch.max_memory_mb,
+                   "MB of address space per worker (0: memory / jobs)")
+      ->check(app::kNonNegative);
+  c.batch->add_flag("--force", batch.force,
+                    "redo parts whose outputs are up to date, and refused parts");
+  c.batch->add_flag("--retry-failed", batch.retry_failed,
+                    "redo parts an earlier run refused (crashes, timeouts "
+                    "and out-of-memory failures are always redone)");
+  c.batch->add_flag("--no-html", c.no_html, "write no index.html and no part pages (<stem>.html)");
+  add_part_options(c.batch, c.part, c.raw);
+}
+
+void declare_summary(CLI::App& cli, Commands& c) {
+  c.summary = cli.add_subcommand("summary", "merge the summaries of batch shards");
+  c.summary->add_option("FOLDER", c.folders, "batch output folders holding summary*.json")
+      ->required();
+  c.summary
+      ->add_option("-o,--output", c.summary_out,
+                   "where summary.json/.csv/.txt and index.html go (default: first FOLDER)")
+      ->check(kOutputFolder);
+  c.summary->add_flag("--no-html", c.no_html, "write no index.html");
+}
+
+void declare_program(CLI::App& cli, Commands& c) {
   cli.footer(
       "Examples:\n"
       "  blankflat flatten part.step -o out/                 out/part.dxf, part.svg, part.json\n"
@@ -178,86 +257,121 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", kVersion);
   cli.require_subcommand(1);
   cli.fallthrough();  // -q and -v work after the subcommand too
-  bool quiet = false;
-  bool verbose = false;
-  cli.add_flag("-q,--quiet", quiet, "print errors only");
+  cli.add_flag("-q,--quiet", c.quiet, "print errors only");
   cli.add_flag(
-      "-v,--verbose", verbose,
+      "-v,--verbose", c.verbose,
       "tell each stage, and let OpenCASCADE print its messages (it has some for damaged files)");
+  declare_flatten(cli, c);
+  declare_info(cli, c);
+  declare_batch(cli, c);
+  declare_summary(cli, c);
+  c.nest = app::add_nest_command(cli, c.nest_options);
+}
 
-  app::PartOptions part;
-  app::RawPartOptions raw;
+int run_info(const Commands& c) {
+  if (is_mesh_file(c.input)) {
+    fmt::print(stderr,
+               "blankflat: info describes STEP and IGES files, and '{}' is a mesh: flatten it "
+               "directly\n",
+               c.input);
+    return kExitUsage;
+  }
+  const CadInfo info = describe_isolated(c.input, c.verbose, c.part.reading);
+  if (c.info_json) {
+    json out = info;
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << app::info_text(info);
+  }
+  return kExitOk;
+}
 
-  CLI::App* flatten_cmd =
-      cli.add_subcommand("flatten",
-                         "flatten one part into OUTDIR/<stem>.dxf, .svg, .json (an assembly: a "
-                         "blank per product in OUTDIR/<stem>/)");
-  std::string input;
-  fs::path outdir = "out";
-  flatten_cmd->add_option("INPUT", input, "STEP, IGES or mesh file")->required();
-  flatten_cmd->add_option("-o,--output", outdir, "output folder")
-      ->capture_default_str()
-      ->check(kOutputFolder);
-  flatten_cmd->add_flag("--html", part.html_page,
-                        "also write <stem>.html, a page with the drawing, strains, bends, "
-                        "cut list, warnings and links to the files");
-  add_part_options(flatten_cmd, part, raw);
+int run_nest(const Commands& c) {
+  try {
+    return app::run_nest_command(c.nest_options, c.quiet);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::bad_option) throw;
+    fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
+    return kExitUsage;  // an option's value is wrong
+  }
+}
 
-  CLI::App* info_cmd = cli.add_subcommand("info", "describe what a STEP or IGES file holds");
-  bool info_json = false;
-  info_cmd->add_option("INPUT", input, "STEP or IGES file")->required();
-  info_cmd->add_flag("--json", info_json, "print JSON instead of text");
-  info_cmd
-      ->add_option("--read-timeout", part.reading.timeout_seconds,
-                   "seconds the file may take to read (0: none)")
-      ->capture_default_str()
-      ->check(app::kNonNegative);
+int run_summary(const Commands& c) {
+  const fs::path where = c.summary_out.empty() ? c.folders.front() : c.summary_out;
+  std::vector<fs::path> merged;
+  std::string counts;
+  const int code = app::merge_summaries(c.folders, where, &merged, &counts, !c.no_html);
+  if (!c.quiet) {
+    std::string names;
+    for (const fs::path& file : merged) names += (names.empty() ? "" : ", ") + file.string();
+    fmt::print("merged {}: {} -> {}\n", names, counts, (where / "summary.json").string());
+  }
+  return code;
+}
 
-  CLI::App* batch_cmd =
-      cli.add_subcommand("batch", "flatten many parts, each in its own worker process");
-  std::vector<std::string> inputs;
-  app::BatchOptions batch;
-  std::string shard;
-  batch_cmd->add_option("INPUT", inputs, "files, folders (searched for STEP/IGES) or @list.txt")
-      ->required();
-  batch_cmd->add_option("-o,--output", batch.outdir, "output folder")
-      ->required()
-      ->check(kOutputFolder);
-  batch_cmd->add_option("-j,--jobs", batch.jobs, "worker processes (default: number of cores)")
-      ->check(app::kNonNegative);
-  batch_cmd->add_option("--shard", shard,
-                        "only the K-th of N slices of the sorted parts, K/N with 1 <= K <= N");
-  batch_cmd
-      ->add_option("--timeout", batch.timeout_seconds,
-                   "seconds per part before it is stopped (0: none)")
-      ->check(app::kNonNegative);
-  batch_cmd
-      ->add_option("--max-memory", batch.max_memory_mb,
-                   "MB of address space per worker (0: memory / jobs)")
-      ->check(app::kNonNegative);
-  batch_cmd->add_flag("--force", batch.force,
-                      "redo parts whose outputs are up to date, and refused parts");
-  batch_cmd->add_flag("--retry-failed", batch.retry_failed,
-                      "redo parts an earlier run refused (crashes, timeouts "
-                      "and out-of-memory failures are always redone)");
-  bool no_html = false;
-  batch_cmd->add_flag("--no-html", no_html, "write no index.html and no part pages (<stem>.html)");
-  add_part_options(batch_cmd, part, raw);
+int run_flatten(const Commands& c) {
+  auto status = [&](const std::string& what) {
+    if (c.verbose) fmt::print(stderr, "{}: {}\n", c.input, what);
+  };
+  const json report = app::flatten_part(c.input, c.outdir, c.part, status);
+  if (report.contains("assembly"))
+    return print_assembly_lines(c.input, c.outdir, report, c.quiet) ? kExitOk : kExitFailed;
+  if (!c.quiet) print_part_line(c.input, c.outdir, report);
+  return kExitOk;
+}
 
-  CLI::App* summary_cmd = cli.add_subcommand("summary", "merge the summaries of batch shards");
-  std::vector<fs::path> folders;
-  fs::path summary_out;
-  summary_cmd->add_option("FOLDER", folders, "batch output folders holding summary*.json")
-      ->required();
-  summary_cmd
-      ->add_option("-o,--output", summary_out,
-                   "where summary.json/.csv/.txt and index.html go (default: first FOLDER)")
-      ->check(kOutputFolder);
-  summary_cmd->add_flag("--no-html", no_html, "write no index.html");
+int run_batch_command(Commands& c, int shard_k, int shard_n) {
+  app::BatchOptions& batch = c.batch_options;
+  std::vector<app::BatchPart> parts = app::collect_parts(c.inputs);
+  if (!c.shard.empty()) {
+    parts = app::shard_parts(parts, shard_k, shard_n);
+    batch.summary_name = fmt::format("summary.shard-{}-of-{}", shard_k, shard_n);
+  }
+  batch.quiet = c.quiet;
+  batch.verbose = c.verbose;
+  batch.options_fingerprint = c.part.options_fingerprint;
+  batch.options_text = given_options(c.batch);
+  batch.html = !c.no_html;
+  c.part.html_page = !c.no_html;
+  const app::PartOptions& options = c.part;
+  return app::run_batch(parts, batch,
+                        [&options](const fs::path& part_input, const fs::path& part_outdir) {
+                          return app::flatten_part(part_input, part_outdir, options);
+                        });
+}
 
-  app::NestCommand nest;
-  CLI::App* nest_cmd = app::add_nest_command(cli, nest);
+// The parsed command run; Error and the other failures are the caller's to print.
+int run_command(Commands& c) {
+  // batch handles these itself: it stops its workers and writes the summary of what finished.
+  if (!*c.batch) stop_at_once_on_interrupt();
+  if (*c.info) return run_info(c);
+  if (*c.nest) return run_nest(c);
+  if (*c.summary) return run_summary(c);
+  int shard_k = 0, shard_n = 0;
+  try {
+    finish_part_options(c.part, c.raw);
+    if (!c.shard.empty()) parse_shard(c.shard, shard_k, shard_n);
+  } catch (const Error& e) {
+    fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
+    return kExitUsage;  // an option's value is wrong: nothing was read yet
+  }
+  c.part.cad.verbose = c.verbose;
+  c.part.options_fingerprint = app::options_fingerprint(c.part, kVersion);
+  return *c.flatten ? run_flatten(c) : run_batch_command(c, shard_k, shard_n);
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+  blankflat::keep_freed_memory();
+  blankflat::numerics::run_openmp_regions_serially();
+  CLI::App cli{
+      "blankflat: flat blanks (DXF, SVG) from 3D sheet parts (STEP, IGES, OBJ, OFF, STL, PLY).\n"
+      "Exit codes: 0 all ok, 1 the part (or some batch part) failed, 2 bad command line, 130 "
+      "interrupted (Ctrl-C).",
+      "blankflat"};
+  Commands commands;
+  declare_program(cli, commands);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -265,91 +379,11 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "blankflat: {} (see --help)\n", one_line(e.what()));
     return kExitUsage;
   }
-
   // A batch restarts once for all its workers, which inherit the setting.
-  if (*batch_cmd || (*flatten_cmd && blankflat::is_large_file(input)))
+  if (*commands.batch || (*commands.flatten && blankflat::is_large_file(commands.input)))
     blankflat::use_transparent_huge_pages(argv);
-
   try {
-    // batch handles these itself: it stops its workers and writes the summary of what finished.
-    if (!*batch_cmd) stop_at_once_on_interrupt();
-    if (*info_cmd) {
-      if (is_mesh_file(input)) {
-        fmt::print(stderr,
-                   "blankflat: info describes STEP and IGES files, and '{}' is a mesh: flatten it "
-                   "directly\n",
-                   input);
-        return kExitUsage;
-      }
-      const CadInfo info = describe_isolated(input, verbose, part.reading);
-      if (info_json) {
-        json out = info;
-        std::cout << out.dump(2) << '\n';
-      } else {
-        std::cout << app::info_text(info);
-      }
-      return kExitOk;
-    }
-    if (*nest_cmd) {
-      try {
-        return app::run_nest_command(nest, quiet);
-      } catch (const Error& e) {
-        if (e.code() != ErrorCode::bad_option) throw;
-        fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
-        return kExitUsage;  // an option's value is wrong
-      }
-    }
-    if (*summary_cmd) {
-      const fs::path where = summary_out.empty() ? folders.front() : summary_out;
-      std::vector<fs::path> merged;
-      std::string counts;
-      const int code = app::merge_summaries(folders, where, &merged, &counts, !no_html);
-      if (!quiet) {
-        std::string names;
-        for (const fs::path& file : merged) names += (names.empty() ? "" : ", ") + file.string();
-        fmt::print("merged {}: {} -> {}\n", names, counts, (where / "summary.json").string());
-      }
-      return code;
-    }
-
-    int shard_k = 0, shard_n = 0;
-    try {
-      finish_part_options(part, raw);
-      if (!shard.empty()) parse_shard(shard, shard_k, shard_n);
-    } catch (const Error& e) {
-      fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
-      return kExitUsage;  // an option's value is wrong: nothing was read yet
-    }
-    part.cad.verbose = verbose;
-    part.options_fingerprint = app::options_fingerprint(part, kVersion);
-
-    if (*flatten_cmd) {
-      auto status = [&](const std::string& what) {
-        if (verbose) fmt::print(stderr, "{}: {}\n", input, what);
-      };
-      const json report = app::flatten_part(input, outdir, part, status);
-      if (report.contains("assembly"))
-        return print_assembly_lines(input, outdir, report, quiet) ? kExitOk : kExitFailed;
-      if (!quiet) print_part_line(input, outdir, report);
-      return kExitOk;
-    }
-
-    std::vector<app::BatchPart> parts = app::collect_parts(inputs);
-    if (!shard.empty()) {
-      parts = app::shard_parts(parts, shard_k, shard_n);
-      batch.summary_name = fmt::format("summary.shard-{}-of-{}", shard_k, shard_n);
-    }
-    batch.quiet = quiet;
-    batch.verbose = verbose;
-    batch.options_fingerprint = part.options_fingerprint;
-    batch.options_text = given_options(batch_cmd);
-    batch.html = !no_html;
-    part.html_page = !no_html;
-    const app::PartOptions& options = part;
-    return app::run_batch(parts, batch,
-                          [&options](const fs::path& part_input, const fs::path& part_outdir) {
-                            return app::flatten_part(part_input, part_outdir, options);
-                          });
+    return run_command(commands);
   } catch (const Error& e) {
     fmt::print(stderr, "blankflat: {}\n", one_line(e.what()));
     return e.code() == ErrorCode::interrupted ? kExitInterrupted : kExitFailed;
