@@ -171,8 +171,8 @@ void remove_assembly_outputs(const fs::path& folder, const std::vector<std::stri
   std::vector<fs::path> ours;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
-    for (const char* suffix : kPartOutputs) {
-      const std::string end = suffix;
+    for (const PartOutput& output : kPartOutputs) {
+      const std::string end = output.suffix;
       if (name.size() <= end.size() || name.compare(name.size() - end.size(), end.size(), end) != 0)
         continue;
       const std::string stem = name.substr(0, name.size() - end.size());

@@ -61,9 +61,9 @@ bool up_to_date(const fs::path& input, const fs::path& folder, const BatchOption
   std::error_code ec;
   const fs::path stem = input.stem();
   if (fs::exists(report_path, ec)) {
-    for (const char* ext : {".dxf", ".svg", ".html"}) {
-      if (ext == std::string(".html") && !options.html) continue;
-      if (!fs::exists(folder / (stem.string() + ext), ec)) return false;
+    for (const PartOutput& output : kPartOutputs) {
+      const bool wanted = output.always || (output.file == &PartFiles::html && options.html);
+      if (wanted && !fs::exists(folder / (stem.string() + output.suffix), ec)) return false;
     }
   } else {
     // An assembly: its cut list beside its parts' files (their reports say which).

@@ -266,13 +266,14 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
     const auto out = [&](const char* suffix) {
       return written.emplace_back(outdir / (stem + suffix));
     };
-    // Each output under its name, which the part page links to.
-    const auto as = [&](std::string& link, const char* suffix) {
-      link = stem + suffix;
+    // Each output under its name (kPartOutputs), which the part page links to.
+    const auto as = [&](std::string PartFiles::*file) {
+      const char* suffix = part_output(file).suffix;
+      files.*file = stem + suffix;
       return out(suffix);
     };
-    write_dxf(as(files.dxf, ".dxf"), blanks, dxf);
-    write_svg(as(files.svg, ".svg"), blanks, svg);
+    write_dxf(as(&PartFiles::dxf), blanks, dxf);
+    write_svg(as(&PartFiles::svg), blanks, svg);
     const bool formed = !flat.result.thickness.empty();  // a one-step blank
     if (options.strain_map) {
       // A drawn blank's map shows the forming's thinning, from its own strains.
@@ -285,7 +286,7 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
         for (int t = 0; t < flat.mesh.triangle_count(); ++t)
           if (is_filler(flat.mesh, t)) shown.eps1[t] = shown.eps2[t] = NAN;
       }
-      write_strain_svg(as(files.strain_svg, ".strain.svg"), flat.mesh, flat.result.uv, shown,
+      write_strain_svg(as(&PartFiles::strain_svg), flat.mesh, flat.result.uv, shown,
                        {.quantity = formed ? StrainQuantity::thinning : StrainQuantity::strain,
                         .margin = 1.0,
                         .scale_percent = 0.0,
@@ -296,21 +297,21 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
           formed_strains(flat.mesh, flat.result.major_strain, flat.result.minor_strain);
       const FormingLimitCurve curve = forming_limit_curve(
           options.forming_limits, options.flatten.material.hardening, loaded.thickness);
-      write_fld_svg(as(files.fld_svg, ".fld.svg"), strains, curve, options.forming_limits,
+      write_fld_svg(as(&PartFiles::fld_svg), strains, curve, options.forming_limits,
                     {.title = stem + " forming limit diagram"});
-      write_zone_view_svg(as(files.zones_svg, ".zones.svg"), flat.mesh, strains, curve,
+      write_zone_view_svg(as(&PartFiles::zones_svg), flat.mesh, strains, curve,
                           options.forming_limits, {.title = stem + " forming zones"});
     }
     if (options.flat_mesh) {
-      write_flat_obj(as(files.flat_obj, ".flat.obj"), flat.mesh, flat.result.uv);
-      write_flat_ply(as(files.flat_ply, ".flat.ply"), flat.mesh, flat.result.uv,
+      write_flat_obj(as(&PartFiles::flat_obj), flat.mesh, flat.result.uv);
+      write_flat_ply(as(&PartFiles::flat_ply), flat.mesh, flat.result.uv,
                      {.thickness = formed ? &flat.result.thickness : nullptr});
     }
     report["timings"]["export_seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - export_started).count();
-    files.json = stem + ".json";
-    if (options.html_page) write_part_page(out(".html"), report, files);
-    write_report(out(".json"), report);
+    files.json = stem + part_output(&PartFiles::json).suffix;
+    if (options.html_page) write_part_page(as(&PartFiles::html), report, files);
+    write_report(out(part_output(&PartFiles::json).suffix), report);
   } catch (...) {
     for (const fs::path& path : written) fs::remove(path, ec);
     throw;
@@ -517,8 +518,8 @@ json flatten_part(const fs::path& input, const fs::path& outdir, const PartOptio
 void remove_part_outputs(const fs::path& outdir, const std::string& stem,
                          const std::vector<fs::path>& keep) {
   std::error_code ec;
-  for (const char* suffix : kPartOutputs) {
-    const fs::path path = outdir / (stem + suffix);
+  for (const PartOutput& output : kPartOutputs) {
+    const fs::path path = outdir / (stem + output.suffix);
     if (std::find(keep.begin(), keep.end(), path) == keep.end()) fs::remove(path, ec);
   }
 }

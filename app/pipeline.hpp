@@ -46,13 +46,8 @@ struct PartOptions {
   std::string options_fingerprint;  ///< stored in the report so batch can tell stale outputs
 };
 
-/// The suffixes, after the input's stem, of every file flatten_part may write: the one list a
-/// run clears its part's stale files by.
-inline constexpr std::array<const char*, 9> kPartOutputs = {
-    ".dxf",      ".svg",      ".strain.svg", ".fld.svg", ".zones.svg",
-    ".flat.obj", ".flat.ply", ".html",       ".json"};
-
-/// Removes the files `stem` + kPartOutputs in `outdir` but those in `keep`.
+/// Removes the files `stem` + each suffix of kPartOutputs (export/part_outputs.hpp) in `outdir`
+/// but those in `keep`.
 void remove_part_outputs(const std::filesystem::path& outdir, const std::string& stem,
                          const std::vector<std::filesystem::path>& keep = {});
 

@@ -23,6 +23,7 @@ blankflat_library(export
   src/writers/cut_list.cpp
   src/writers/html_text.cpp
   src/writers/part_page.cpp
+  src/writers/part_outputs.cpp
   src/writers/batch_index.cpp
   src/readers/dxf_read.cpp
   src/writers/nest_view.cpp

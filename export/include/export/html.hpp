@@ -14,14 +14,10 @@
 #include <vector>
 
 #include "export/cut_list.hpp"
+#include "export/part_outputs.hpp"
 #include "export/sketch.hpp"
 
 namespace blankflat {
-
-/// The files a part page links to, as names relative to the page; empty when not written.
-struct PartFiles {
-  std::string dxf, svg, strain_svg, fld_svg, zones_svg, flat_obj, flat_ply, json;
-};
 
 struct PartPageOptions {
   /// A strain map of up to this many bytes is put into the page; a larger one is linked, so

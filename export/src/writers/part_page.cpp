@@ -325,18 +325,11 @@ void write_warnings(std::ostream& out, const json& report) {
 // Links to the files that exist, and the page's end.
 void write_files(std::ostream& out, const PartFiles& files) {
   out << "<h2>Files</h2>\n<ul id=\"files\">\n";
-  for (const auto& [file, what] :
-       {std::pair(files.dxf, "the drawing for cutting (DXF, mm)"),
-        std::pair(files.svg, "the drawing at true size (SVG)"),
-        std::pair(files.strain_svg, "the strain map (SVG)"),
-        std::pair(files.fld_svg, "the forming limit diagram (SVG)"),
-        std::pair(files.zones_svg, "the part coloured by forming zone (SVG)"),
-        std::pair(files.flat_obj, "the flat mesh (OBJ)"),
-        std::pair(files.flat_ply, "the flat mesh with strains (PLY)"),
-        std::pair(files.json, "the report (JSON)")}) {
-    if (file.empty()) continue;
+  for (const PartOutput& output : kPartOutputs) {
+    const std::string& file = files.*output.file;
+    if (file.empty() || *output.label == '\0') continue;
     out << "<li><a href=\"" << escape_markup(url_path(file)) << "\">" << escape_markup(file)
-        << "</a> " << what << "</li>\n";
+        << "</a> " << output.label << "</li>\n";
   }
   out << "</ul>\n</body>\n</html>\n";
 }
