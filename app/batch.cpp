@@ -16,18 +16,13 @@
 #include <fstream>
 #include <map>
 #include <new>
-#include <set>
-#include <sstream>
 #include <thread>
 
 #include "assembly.hpp"
 #include "batch_summary.hpp"
-#include "core/atomic_file.hpp"
 #include "core/child_process.hpp"
-#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "export/html.hpp"
-#include "mesh/file_kinds.hpp"
 #include "pipeline.hpp"
 #include "progress.hpp"
 

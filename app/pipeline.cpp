@@ -263,14 +263,11 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
     dxf.thickness = loaded.thickness;
     SvgOptions svg{.margin = 1.0, .title = stem, .content = options.dxf.content};
     svg.content.bend_labels = true;  // a picture is read by people: always say what each bend is
-    const auto out = [&](const char* suffix) {
-      return written.emplace_back(outdir / (stem + suffix));
-    };
-    // Each output under its name (kPartOutputs), which the part page links to.
+    // Each output under its name (kPartOutputs), which the part page links to; a path to
+    // write it to, remembered for the clean-up.
     const auto as = [&](std::string PartFiles::*file) {
-      const char* suffix = part_output(file).suffix;
-      files.*file = stem + suffix;
-      return out(suffix);
+      files.*file = stem + part_output(file).suffix;
+      return fs::path(written.emplace_back(outdir / files.*file));
     };
     write_dxf(as(&PartFiles::dxf), blanks, dxf);
     write_svg(as(&PartFiles::svg), blanks, svg);
@@ -309,9 +306,9 @@ void write_outputs(const std::string& stem, const fs::path& outdir, const Loaded
     }
     report["timings"]["export_seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - export_started).count();
-    files.json = stem + part_output(&PartFiles::json).suffix;
+    const fs::path report_path = as(&PartFiles::json);  // named now for the page, written last
     if (options.html_page) write_part_page(as(&PartFiles::html), report, files);
-    write_report(out(part_output(&PartFiles::json).suffix), report);
+    write_report(report_path, report);
   } catch (...) {
     for (const fs::path& path : written) fs::remove(path, ec);
     throw;
