@@ -809,6 +809,20 @@ TEST_CASE("bad input: a STEP instance number longer than any integer is read wit
           "damaged STEP file: #1 refers to #9223372036854775807, which the file does not define"));
 }
 
+TEST_CASE("bad input: a cycle among STEP instances numbered far apart is found",
+          "[bad_input][cad]") {
+  // Instance numbers need not be compact: these three are numbered as no exporter would, so the
+  // text check cannot index them by number, and must still follow #5 -> #900000000000 -> #7 -> #5.
+  const fs::path file = test::scratch_dir("bad-sparse-cycle") / "sparse.step";
+  write_bytes(file,
+              "ISO-10303-21;\nHEADER;\nENDSEC;\nDATA;\n#3=CARTESIAN_POINT('',(0.,0.,0.));\n"
+              "#5=ORIENTED_EDGE('',*,*,#900000000000,.T.);\n#900000000000=EDGE_LOOP('',(#7));\n"
+              "#7=FACE_BOUND('',#5,.T.);\nENDSEC;\nEND-ISO-10303-21;\n");
+  CHECK_THROWS_WITH(load_sheet(file),
+                    Contains("damaged STEP file: #5 refers back to itself (#5 -> #900000000000 -> "
+                             "#7 -> #5)"));
+}
+
 TEST_CASE("bad input: a STEP whose solid-angle unit is malformed, as some writers make it, is read",
           "[bad_input][cad]") {
   // Spatial InterOp writes SI_UNIT with the wrong count of parameters for the steradian unit
@@ -1044,13 +1058,14 @@ TEST_CASE(
   // regression-part-of-itself.igs (found by fuzz_cad_igs): the cylinder patch whose boundary
   // (a curve on a surface, 142) names the trimmed surface (144) it bounds as its surface.
   // OpenCASCADE's reference-counted entities never free such a cycle: a leak on every read.
+  // The cycle is named from its entity that comes first in the file.
   expect_cad_refusal("fuzz_cad_igs", "regression-part-of-itself.igs",
-                     "damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)");
+                     "damaged IGES file: directory line 1 is a part of itself (1 -> 9 -> 1)");
   // That one change by hand.
   const fs::path patch = corpus_file("fuzz_cad_igs", "cylinder_patch.igs");
   CHECK_THROWS_WITH(
       load_sheet(damaged_iges(patch, "boundary-on-itself.igs", 5, "142,0,3,", "142,0,1,")),
-      Contains("damaged IGES file: directory line 9 is a part of itself (9 -> 1 -> 9)"));
+      Contains("damaged IGES file: directory line 1 is a part of itself (1 -> 9 -> 1)"));
 }
 
 TEST_CASE("bad input: an IGES B-rep list indexed beyond its end is refused",

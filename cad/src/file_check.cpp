@@ -7,8 +7,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -25,6 +23,17 @@ std::string read_all(const fs::path& path) {
   if (!in)
     throw Error(path.string() + ": cannot open the file; check that it exists and is readable",
                 ErrorCode::unreadable);
+  // One read into a string of the file's size, where the size is known (not a pipe).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size > 0 && in) {
+    std::string text(static_cast<size_t>(size), '\0');
+    in.read(text.data(), size);
+    text.resize(static_cast<size_t>(in.gcount()));
+    return text;
+  }
+  in.clear();
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -343,41 +352,95 @@ std::string entity_fault(const IgesSections& file, size_t d, char separator, cha
   return fault.empty() ? fault : entity + fault;
 }
 
-// The instances of the first cycle of references found (a -> b -> ... -> a), or none. Shape
-// data in a STEP file refers only downwards (face to loop to edge to vertex to point), and
-// OpenCASCADE follows such a cycle until its stack overflows.
-std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& references) {
-  std::unordered_map<long, std::vector<long>> refers_to;
-  for (const auto& [from, to] : references) {
-    if (from >= 0) refers_to[from].push_back(to);
+// Numbers 0..n-1 for the ids a file gives its instances (STEP) or entities (IGES), in order of
+// id: a table when the ids are compact, as exporters write them, else a sorted list, since a
+// damaged file may hold any number. Hash sets of the ids took 20 ms of a 1.2 MB file's check.
+class IdNumbers {
+ public:
+  explicit IdNumbers(std::vector<long> ids) : sorted_(std::move(ids)) {
+    if (sorted_.empty()) return;
+    const auto [low, high] = std::minmax_element(sorted_.begin(), sorted_.end());
+    const bool compact = *low >= 0 && *high / 4 <= static_cast<long>(sorted_.size()) + 1024;
+    if (compact) {
+      table_.assign(static_cast<size_t>(*high) + 1, -1);
+      for (const long id : sorted_) table_[static_cast<size_t>(id)] = 0;
+      int number = 0;
+      for (int& slot : table_)
+        if (slot == 0) slot = number++;
+      count_ = number;
+      sorted_.clear();
+    } else {
+      std::sort(sorted_.begin(), sorted_.end());
+      sorted_.erase(std::unique(sorted_.begin(), sorted_.end()), sorted_.end());
+      count_ = static_cast<int>(sorted_.size());
+    }
   }
+  /// The id's number, or -1 when it is not among the ids.
+  int find(long id) const {
+    if (!table_.empty())
+      return id >= 0 && id < static_cast<long>(table_.size()) ? table_[static_cast<size_t>(id)]
+                                                              : -1;
+    const auto it = std::lower_bound(sorted_.begin(), sorted_.end(), id);
+    return it != sorted_.end() && *it == id ? static_cast<int>(it - sorted_.begin()) : -1;
+  }
+  int size() const { return count_; }
+
+ private:
+  std::vector<long> sorted_;
+  std::vector<int> table_;
+  int count_ = 0;
+};
+
+// The instances of the first cycle of references found (a -> b -> ... -> a), or none, searched
+// from the referring instances in file order. Shape data in a STEP file refers only downwards
+// (face to loop to edge to vertex to point), and OpenCASCADE follows such a cycle until its
+// stack overflows.
+std::vector<long> reference_cycle(const std::vector<std::pair<long, long>>& references) {
+  std::vector<long> ids;
+  ids.reserve(2 * references.size());
+  for (const auto& [from, to] : references) {
+    if (from < 0) continue;
+    ids.push_back(from);
+    ids.push_back(to);
+  }
+  const IdNumbers numbers(ids);
+  const int n = numbers.size();
+  std::vector<long> id_of(static_cast<size_t>(n));
+  for (const long id : ids) id_of[static_cast<size_t>(numbers.find(id))] = id;
+  // Each instance's references, in file order, as one array with offsets.
+  std::vector<int> first(static_cast<size_t>(n) + 1, 0), targets(ids.size() / 2);
+  for (size_t k = 0; k < ids.size(); k += 2) ++first[static_cast<size_t>(numbers.find(ids[k])) + 1];
+  for (int v = 0; v < n; ++v) first[v + 1] += first[v];
+  std::vector<int> filled(first.begin(), first.end() - 1);
+  for (size_t k = 0; k < ids.size(); k += 2)
+    targets[filled[numbers.find(ids[k])]++] = numbers.find(ids[k + 1]);
   // Depth-first, without recursion (the chains are as long as the file is deep): 1 while an
   // instance is on the path, 2 once everything below it is done.
-  std::unordered_map<long, int> state;
-  for (const auto& [root, unused] : refers_to) {
+  std::vector<unsigned char> state(static_cast<size_t>(n), 0);
+  std::vector<std::pair<int, int>> path;  // (instance, next reference to follow)
+  for (size_t k = 0; k < ids.size(); k += 2) {
+    const int root = numbers.find(ids[k]);
     if (state[root] != 0) continue;
-    std::vector<std::pair<long, size_t>> path = {
-        {root, 0}};  // (instance, next reference to follow)
+    path.assign(1, {root, first[root]});
     state[root] = 1;
     while (!path.empty()) {
-      auto& [id, next] = path.back();
-      const auto it = refers_to.find(id);
-      if (it == refers_to.end() || next == it->second.size()) {
-        state[id] = 2;
+      auto& [v, next] = path.back();
+      if (next == first[v + 1]) {
+        state[v] = 2;
         path.pop_back();
         continue;
       }
-      const long to = it->second[next++];
+      const int to = targets[next++];
       if (state[to] == 1) {
-        std::vector<long> cycle;
         size_t start = 0;
         while (path[start].first != to) ++start;
-        for (size_t k = start; k < path.size(); ++k) cycle.push_back(path[k].first);
+        std::vector<long> cycle;
+        for (size_t p = start; p < path.size(); ++p) cycle.push_back(id_of[path[p].first]);
         return cycle;
       }
       if (state[to] == 0) {
         state[to] = 1;
-        path.emplace_back(to, 0);
+        path.emplace_back(to, first[to]);
       }
     }
   }
@@ -437,7 +500,7 @@ std::string find_step_broken_reference(const fs::path& path) {
   i += 5;
 
   // One pass over the DATA section: the instances defined, and the ones each refers to.
-  std::unordered_set<long> defined;
+  std::vector<long> defined;
   std::vector<std::pair<long, long>> references;  // (referring instance, referred instance)
   // A damaged file may hold an instance number of any length: it saturates instead of overflowing.
   const auto read_number = [&s](size_t& at) {
@@ -480,7 +543,7 @@ std::string find_step_broken_reference(const fs::path& path) {
     if (s[i] == '#') {
       ++i;
       id = read_number(i);
-      defined.insert(id);
+      defined.push_back(id);
       last = id;
     }
     // Scan to the statement's ';', skipping strings ('' escapes a quote inside one).
@@ -510,8 +573,9 @@ std::string find_step_broken_reference(const fs::path& path) {
     }
     ++i;
   }
+  const IdNumbers defined_numbers(std::move(defined));
   for (const auto& [from, to] : references) {
-    if (from >= 0 && !defined.count(to)) {
+    if (from >= 0 && defined_numbers.find(to) < 0) {
       std::string message = label(from);
       message += " refers to ";
       message += label(to);
