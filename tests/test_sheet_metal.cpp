@@ -1369,7 +1369,7 @@ TEST_CASE("solids that are no sheet metal are left out and named, never the whol
   REQUIRE(report["warnings"].size() == 1);
   CHECK_THAT(report["warnings"][0].get<std::string>(), Contains("2 solids not sheet metal") &&
                                                            Contains("solid 1 (too thick") &&
-                                                           Contains("solid 2 (too thick"));
+                                                           Contains("solid 2 (its two largest"));
   // With no sheet among them, the file is refused, each solid with its reason.
   CHECK_THROWS_WITH(load_sheet(test::samples_dir() / "blocks.step"),
                     Contains("none of its 2 solids is a sheet of constant thickness") &&

@@ -147,7 +147,6 @@ CadInfo describe(const fs::path& path, bool verbose) {
       info.bbox_min = {x0, y0, z0};
       info.bbox_max = {x1, y1, z1};
     }
-    const double diagonal = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
 
     info.faces.resize(static_cast<size_t>(faces.Extent()));
     for (int i = 1; i <= faces.Extent(); ++i) {
@@ -204,7 +203,6 @@ CadInfo describe(const fs::path& path, bool verbose) {
                                  : static_cast<int>(earlier);
       }
       if (body.kind == "solid") {
-        mesh_for_analysis(bodies[b].shape, diagonal);
         const SheetSolid sheet = analyse_sheet_solid(bodies[b].shape);
         body.sheet = sheet.sheet;
         body.thickness = sheet.sheet ? sheet.thickness : 0.0;

@@ -209,7 +209,7 @@ CadParts load_parts(const fs::path& path, const CadOptions& given) {
     groups = group_solids(read, bodies, chosen, options.sewing_tolerance);
     for (const Group& group : groups) {
       const int first = group.bodies.front();
-      analysed[first] = analyse_body(bodies[static_cast<size_t>(first)].shape);
+      analysed[first] = analyse_sheet_solid(bodies[static_cast<size_t>(first)].shape);
     }
   });
   Names names;

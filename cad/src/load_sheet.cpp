@@ -1,9 +1,7 @@
 #include "cad/load_sheet.hpp"
 
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
-#include <Bnd_Box.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
@@ -320,7 +318,7 @@ void develop_solid(Loading& at, const TopoDS_Shape& solid, int number,
   if (!picked.empty() && own.empty()) return;
   const auto known = at.analysed->find(number);
   const SheetSolid analysis =
-      known != at.analysed->end() ? known->second : cad_detail::analyse_body(solid);
+      known != at.analysed->end() ? known->second : analyse_sheet_solid(solid);
   if (!analysis.sheet) {
     if (!picked.empty()) return;  // its faces are plain surfaces
     if (!at.options.bodies.empty()) refuse_named_body(at.name, number, analysis.note);
@@ -637,14 +635,6 @@ void finish_sheet(const std::string& name, CadSheet& sheet) {
 }
 
 }  // namespace
-
-SheetSolid cad_detail::analyse_body(const TopoDS_Shape& solid) {
-  // Only the faces developed are meshed finely, once the analysis has picked them.
-  Bnd_Box box;
-  BRepBndLib::Add(solid, box);
-  mesh_for_analysis(solid, box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent()));
-  return analyse_sheet_solid(solid);
-}
 
 CadSheet cad_detail::sheet_of_shape(const ReadShape& read, const fs::path& path,
                                     const CadOptions& options, const AnalysedSolids& analysed) {

@@ -50,9 +50,6 @@ std::string safe_name(const std::string& text);
 /// The warnings of the file as read, for every sheet of it.
 std::vector<std::string> file_warnings(const ReadShape& read);
 
-/// Tessellates `solid` coarsely (enough to measure it) and analyses it as a sheet-metal solid.
-SheetSolid analyse_body(const TopoDS_Shape& solid);
-
 /// What load_sheet() gives for the shape `read` of the file at `path`, but the timings: the
 /// faces or bodies `options` picks, each sheet-metal solid developed through its side, the loose
 /// faces sewn. Solids in `analysed` are not analysed again. Throws Error as load_sheet().

@@ -66,9 +66,9 @@ void store_plane_pcurves(const TopoDS_Shape& shape);
 /// Fills the triangulations of `shape` with BRepMesh (old ones are dropped first).
 void mesh_shape(const TopoDS_Shape& shape, double deflection, double angle);
 
-/// Meshes `shape` as coarsely as analyse_sheet_solid() takes it (its samples lie on the exact
-/// surfaces; it needs triangles, not fine ones): chords within 1/1000 of `size` (the part's box
-/// diagonal, mm) and 0.5 rad between neighbouring normals.
+/// Meshes `shape` as coarsely as formed_features() measures an island (how far its nodes stand
+/// out of its base): chords within 1/1000 of `size` (the solid's box diagonal, mm) and 0.5 rad
+/// between neighbouring normals.
 void mesh_for_analysis(const TopoDS_Shape& shape, double size);
 
 }  // namespace blankflat::cad_detail

@@ -4,7 +4,6 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeVertex.hxx>
-#include <BRepClass_FaceClassifier.hxx>
 #include <BRepExtrema_ExtPC.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
@@ -75,10 +74,10 @@ double step_into(const TopoDS_Face& face) {
 }
 
 // Whether the material angle at the edge between f1 and f2 exceeds 180 degrees (an inner
-// corner): a point just inside f1 (`step` off the edge, step_into(f1)) lies above f2's
-// tangent plane.
+// corner): a point just inside f1 (`step` off the edge, step_into(f1), inside f1's `domain`)
+// lies above f2's tangent plane.
 bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_Face& f2,
-                  double step) {
+                  double step, const BRepTopAdaptor_FClass2d& domain) {
   double first = 0.0, last = 0.0;
   const Handle(Geom2d_Curve) pcurve = BRep_Tool::CurveOnSurface(edge, f1, first, last);
   gp_Vec n2;
@@ -92,25 +91,38 @@ bool concave_edge(const TopoDS_Edge& edge, const TopoDS_Face& f1, const TopoDS_F
   const gp_Pnt p = surface.Value(uv.X(), uv.Y());
   for (const double side : {1.0, -1.0}) {
     const gp_Pnt2d inside(uv.X() - side * step * d.Y(), uv.Y() + side * step * d.X());
-    BRepClass_FaceClassifier classifier(f1, inside, 1e-9);
-    if (classifier.State() != TopAbs_IN) continue;
+    if (domain.Perform(inside) != TopAbs_IN) continue;
     return gp_Vec(p, surface.Value(inside.X(), inside.Y())).Dot(n2) > 0.0;
   }
   return false;
 }
 
-// Points on the face's surface at the parameter centres of a few of its triangles.
+// `wanted` points of the face's surface spread over it: the centres of the cells of a grid over
+// its parameter bounds that lie inside its domain, the grid refined until enough do, then every
+// so many of them. No tessellation is needed (meshing a solid for its samples took a tenth of a
+// 1300-edge bracket's process).
 std::vector<gp_Pnt> sample_points(const TopoDS_Face& face, int wanted) {
   std::vector<gp_Pnt> points;
-  TopLoc_Location location;
-  const Handle(Poly_Triangulation)& tri = BRep_Tool::Triangulation(face, location);
-  if (tri.IsNull() || !tri->HasUVNodes() || tri->NbTriangles() == 0) return points;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  if (!(u1 > u0 && v1 > v0)) return points;
+  const BRepTopAdaptor_FClass2d domain(face, BRep_Tool::Tolerance(face));
+  std::vector<gp_Pnt2d> inside;
+  // Up to 64 x 64 cells: a strip, or a ring with little inside its box.
+  for (int n = 4; n <= 64 && static_cast<int>(inside.size()) < wanted; n *= 2) {
+    inside.clear();
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const gp_Pnt2d uv(u0 + (i + 0.5) * (u1 - u0) / n, v0 + (j + 0.5) * (v1 - v0) / n);
+        if (domain.Perform(uv) == TopAbs_IN) inside.push_back(uv);
+      }
+    }
+  }
+  if (inside.empty()) return points;
   const BRepAdaptor_Surface surface(face, false);
-  const int count = std::min(wanted, tri->NbTriangles());
-  for (int i = 0; i < count; ++i) {
-    int a = 0, b = 0, c = 0;
-    tri->Triangle(1 + (i * tri->NbTriangles()) / count).Get(a, b, c);
-    const gp_XY uv = (tri->UVNode(a).XY() + tri->UVNode(b).XY() + tri->UVNode(c).XY()) / 3.0;
+  const size_t count = std::min(static_cast<size_t>(wanted), inside.size());
+  for (size_t k = 0; k < count; ++k) {
+    const gp_Pnt2d& uv = inside[(2 * k + 1) * inside.size() / (2 * count)];
     points.push_back(surface.Value(uv.X(), uv.Y()));
   }
   return points;
@@ -284,6 +296,9 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
   }
   std::vector<double> area(n);
   for (int i = 0; i < n; ++i) out.area_total += area[i] = face_area(oriented[i]);
+  Bnd_Box box;
+  BRepBndLib::Add(solid, box);
+  out.size = box.IsVoid() ? 1.0 : std::sqrt(box.SquareExtent());
 
   // The edges between two faces: tangent ones (bends and their flanges) and sharp ones, of
   // which the concave ones may be the inner corner of a bend without radius.
@@ -303,6 +318,16 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     if (step[i] < 0.0) step[i] = step_into(oriented[i]);
     return step[i];
   };
+  // Each face's domain likewise, for each orientation it is met in: one BRepClass_FaceClassifier
+  // per edge intersected the boundary's pcurves anew (a twentieth of a 1300-edge bracket's
+  // process).
+  std::vector<std::optional<BRepTopAdaptor_FClass2d>> domains(2 * static_cast<size_t>(n));
+  const auto domain_of_face = [&](int i,
+                                  const TopoDS_Face& face) -> const BRepTopAdaptor_FClass2d& {
+    auto& domain = domains[2 * static_cast<size_t>(i) + (face.Orientation() == TopAbs_REVERSED)];
+    if (!domain) domain.emplace(face, BRep_Tool::Tolerance(face));
+    return *domain;
+  };
   for (int e = 1; e <= edge_faces.Extent(); ++e) {
     const TopoDS_Edge& edge = TopoDS::Edge(edge_faces.FindKey(e));
     const TopTools_ListOfShape& around = edge_faces.FindFromIndex(e);
@@ -313,7 +338,8 @@ SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid) {
     if (!normal_on_edge(edge, f1, n1) || !normal_on_edge(edge, f2, n2)) continue;
     const bool tangent = n1.Dot(n2) > smooth;
     const int i1 = faces.FindIndex(f1) - 1, i2 = faces.FindIndex(f2) - 1;
-    joins.push_back({edge, i1, i2, tangent, !tangent && concave_edge(edge, f1, f2, step_of(i1))});
+    joins.push_back({edge, i1, i2, tangent,
+                     !tangent && concave_edge(edge, f1, f2, step_of(i1), domain_of_face(i1, f1))});
   }
 
   // Smooth regions: faces joined across tangent edges, and across concave ones except at the
@@ -563,10 +589,11 @@ void put_outer_side_first(SheetSolid& solid) {
   for (Crease& crease : solid.creases) crease.on_b = !crease.on_b;
 }
 
-// "face 12 near (x, y, z) mm": where a user finds a formed feature.
+// "face 12 near (x, y, z) mm": where a user finds a formed feature, the middle of its tight box
+// (the face may not be meshed yet, and a box of its surface's poles can lie far off it).
 std::string describe_feature(const TopoDS_Face& face, int tag) {
   Bnd_Box box;
-  BRepBndLib::Add(face, box);
+  BRepBndLib::AddOptimal(face, box, false, false);
   char text[120];
   if (box.IsVoid()) {
     std::snprintf(text, sizeof text, "face %d", tag);
@@ -727,6 +754,9 @@ FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS
       }
       if (!any_formed) continue;
       for (const TopoDS_Face& face : island.faces) formed[index_of(face)] = 1;
+      // Its height and foot are measured on a coarse mesh, made here: islands are few, and the
+      // analysis meshes nothing.
+      mesh_for_analysis(compound_of(island.faces), solid.size);
       Bnd_Box foot;
       for (const TopoDS_Edge& edge : island.foot) BRepBndLib::Add(edge, foot);
       island.centre = foot.CornerMin().Translated(0.5 * gp_Vec(foot.CornerMin(), foot.CornerMax()));
@@ -800,7 +830,8 @@ Development develop_side(const SheetSolid& solid, double t, const std::vector<To
   for (const Crease& crease : solid.creases) {
     if (!contains(faces, crease.f1) || !contains(faces, crease.f2)) continue;
     const TopoDS_Face* outer =
-        concave_edge(crease.edge, crease.f1, crease.f2, step_into(crease.f1))
+        concave_edge(crease.edge, crease.f1, crease.f2, step_into(crease.f1),
+                     BRepTopAdaptor_FClass2d(crease.f1, BRep_Tool::Tolerance(crease.f1)))
             ? outer_face_of(crease.edge, crease.on_b ? solid.side_a : solid.side_b, t)
             : nullptr;
     gp_Vec n1, n2;

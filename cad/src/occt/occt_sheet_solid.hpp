@@ -31,6 +31,7 @@ struct SheetSolid {
   /// the bends do not tell, the larger.
   std::vector<TopoDS_Face> side_a, side_b;
   double area_a = 0.0, area_b = 0.0, area_total = 0.0;
+  double size = 0.0;  ///< the diagonal of the solid's bounding box, mm
   std::vector<Crease> creases;
   /// Faces of a side that lie mostly off the thickness from the other side: formed features
   /// (embosses, extruded holes, bosses). They develop as meshed, never as bends.
@@ -49,8 +50,8 @@ double thickness_tolerance(double t);
 /// features. A wall that meets a side at a concave foot (a boss or standoff, an edge face at an
 /// inner corner of the outline) joins it only there: the faces are grouped again with concave
 /// edges joining only faces that lie the thickness apart from the other side, and measured
-/// anew, so such walls are no part of either side. The solid must be tessellated already
-/// (samples are taken at triangle centres on the surface).
+/// anew, so such walls are no part of either side. The samples are points of the exact
+/// surfaces: the solid need not be tessellated.
 SheetSolid analyse_sheet_solid(const TopoDS_Shape& solid);
 
 /// The inner radius of the bend that `face` (a cylinder or cone of one side of a sheet
@@ -75,8 +76,9 @@ struct FormIsland {
   TopoDS_Face base;               ///< the plane it stands in
   std::vector<TopoDS_Edge> foot;  ///< the edges it shares with the base
   gp_Pnt centre;                  ///< the middle of the foot's bounding box
-  double height = 0.0;            ///< how far its mesh nodes reach out of the base's plane, mm
-  bool outward = true;            ///< it stands out on the side the base's outward normal points to
+  double height = 0.0;  ///< how far its nodes, meshed as mesh_for_analysis() does, reach out of
+                        ///< the base's plane, mm
+  bool outward = true;  ///< it stands out on the side the base's outward normal points to
 };
 
 /// The faces of `faces` (one side of `solid`) that no flat shape fits, and the islands among
