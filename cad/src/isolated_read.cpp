@@ -322,7 +322,9 @@ std::string seconds_text(double seconds) {
 template <class Read>
 std::string read_in_child(const fs::path& path, bool verbose, const IsolationOptions& isolation,
                           Read&& read) {
-  const std::string format = check_cad_file(path) == CadFormat::step ? "STEP" : "IGES";
+  // The format names the file in the messages below; its damage checks are the child's, which
+  // refuses a damaged file with the same error (checking here too read the file twice).
+  const std::string format = detect_cad_format(path) == CadFormat::step ? "STEP" : "IGES";
   const ChildOutcome outcome = run_in_child(
       [&]() -> std::string {
         try {
