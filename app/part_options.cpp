@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "export/layers.hpp"
 #include "forming/material.hpp"
+#include "option_words.hpp"
 
 namespace blankflat::app {
 
@@ -97,12 +98,12 @@ void add_part_options(CLI::App* command, PartOptions& o, RawPartOptions& raw) {
   add("--k-factor-table", raw.k_factor_table,
       "CSV file of rows r_over_t,K: each bend's K, linear between rows");
   add("--side", raw.side, "surface of a sheet-metal solid to develop")
-      ->check(CLI::IsMember({"neutral", "inner", "outer"}));
+      ->check(CLI::IsMember(words_of(kSideWords)));
   add("--forms", raw.forms,
       "formed features standing inside one flat face (embosses, beads): stretch them flat into "
       "their foot, or outline them (left out of the blank, formed after cutting); either way "
       "their foot is drawn on layer FORMS")
-      ->check(CLI::IsMember({"stretch", "outline"}));
+      ->check(CLI::IsMember(words_of(kFormsWords)));
   add("--max-triangles", o.max_triangles, "refuse parts that tessellate into more triangles")
       ->check(kPositive);
   add("--max-strain", o.max_strain_percent,
@@ -116,7 +117,7 @@ void add_part_options(CLI::App* command, PartOptions& o, RawPartOptions& raw) {
   add("--holes", raw.holes,
       "fill holes for the solve (pierced after forming), keep them open, or auto: keep them in "
       "a sheet-metal solid, fill them in a surface")
-      ->check(CLI::IsMember({"auto", "fill", "keep"}));
+      ->check(CLI::IsMember(words_of(kHolesWords)));
   add("--gap-tolerance", o.sheet.gap_tolerance, "cracks narrower than this are stitched, mm")
       ->check(kNonNegative);
   add("--cut-edges", raw.cut_edges, "CAD edges to cut a closed sheet open along (e.g. 4,9)");
@@ -124,7 +125,7 @@ void add_part_options(CLI::App* command, PartOptions& o, RawPartOptions& raw) {
   add("--method", raw.method,
       "flattening method: blankflat's default, the paper's own choices, or onestep: the blank of "
       "a drawn part by one-step inverse forming (needs --material)")
-      ->check(CLI::IsMember({"default", "paper", "onestep"}));
+      ->check(CLI::IsMember(words_of(kMethodWords)));
   add("--material", raw.material,
       "--method onestep: the sheet's grade (DC04, DC06, HC340LA, DP600, AA5182-O, AA6016-T4, "
       "1.4301) or a material card FILE.json");
@@ -162,11 +163,11 @@ void add_part_options(CLI::App* command, PartOptions& o, RawPartOptions& raw) {
   add("--tolerance", o.contours.tolerance, "chordal tolerance of the written contours, mm")
       ->check(kPositive);
   add("--dxf-version", raw.dxf_version, "DXF flavour: R2000 (LWPOLYLINE) or R12 (POLYLINE)")
-      ->check(CLI::IsMember({"R2000", "R12"}, CLI::ignore_case));
+      ->check(CLI::IsMember(words_of(kDxfVersionWords), CLI::ignore_case));
   add("--orient", raw.orient,
       "blank rotation: min-rect (long side on X), keep (as the flattening laid it, unrotated), or "
       "direction")
-      ->check(CLI::IsMember({"min-rect", "keep", "direction"}));
+      ->check(CLI::IsMember(words_of(kOrientWords)));
   add("--rolling-direction", raw.rolling_direction,
       "3D direction X Y Z (or X,Y,Z) laid along X (implies --orient direction)")
       ->expected(3)
@@ -175,7 +176,7 @@ void add_part_options(CLI::App* command, PartOptions& o, RawPartOptions& raw) {
   add("--bend-lines", raw.bend_lines,
       "bend lines to draw: one centre line per bend (layers BEND_UP, BEND_DOWN), the "
       "two tangent lines (BEND_TANGENT), both, or none")
-      ->check(CLI::IsMember({"center", "tangent", "both", "none"}));
+      ->check(CLI::IsMember(words_of(kBendLinesWords)));
   std::string roles;
   for (int r = 0; r < kLayerRoles; ++r)
     roles += std::string(r == 0 ? "" : ", ") + role_name(static_cast<LayerRole>(r));
@@ -269,16 +270,10 @@ void finish_part_options(PartOptions& o, const RawPartOptions& raw) {
   }
   if (!raw.cut_edges.empty()) o.sheet.cut_edges = parse_index_list(raw.cut_edges, "--cut-edges");
   o.cad.refuse_closed_surfaces = o.sheet.cut_edges.empty();  // nothing will cut one open
-  o.cad.side = raw.side == "inner"   ? SolidSide::inner
-               : raw.side == "outer" ? SolidSide::outer
-                                     : SolidSide::neutral;
-  o.cad.forms = raw.forms == "outline" ? FormHandling::outline : FormHandling::stretch;
-  o.sheet.holes = raw.holes == "keep"   ? HoleHandling::keep
-                  : raw.holes == "fill" ? HoleHandling::fill
-                                        : HoleHandling::automatic;
-  o.flatten.method = raw.method == "paper"     ? FlattenMethod::paper
-                     : raw.method == "onestep" ? FlattenMethod::onestep
-                                               : FlattenMethod::standard;
+  o.cad.side = value_of(kSideWords, raw.side);
+  o.cad.forms = value_of(kFormsWords, raw.forms);
+  o.sheet.holes = value_of(kHolesWords, raw.holes);
+  o.flatten.method = value_of(kMethodWords, raw.method);
   if (o.flatten.method == FlattenMethod::onestep && raw.material.empty())
     throw Error(
         "--method onestep needs the sheet's grade: give --material (DC04, DP600, ...) or "
@@ -292,13 +287,8 @@ void finish_part_options(PartOptions& o, const RawPartOptions& raw) {
         "in mm",
         ErrorCode::bad_option);
   if (!raw.material.empty()) o.flatten.material = material_by_name_or_card(raw.material);
-  o.dxf.version =
-      (raw.dxf_version == "R12" || raw.dxf_version == "r12") ? DxfVersion::r12 : DxfVersion::r2000;
-  const std::string& lines = raw.bend_lines;
-  o.dxf.content.bend_lines = lines == "tangent" ? BendLineStyle::tangent
-                             : lines == "both"  ? BendLineStyle::both
-                             : lines == "none"  ? BendLineStyle::none
-                                                : BendLineStyle::center;
+  o.dxf.version = value_of(kDxfVersionWords, raw.dxf_version);
+  o.dxf.content.bend_lines = value_of(kBendLinesWords, raw.bend_lines);
   o.dxf.content.bend_labels = o.dxf.notes;
   o.contours.close_bend_corners = !raw.exact_corners;
   o.dxf.layers = layer_set(raw.layers);
@@ -314,7 +304,7 @@ void finish_part_options(PartOptions& o, const RawPartOptions& raw) {
       }
     }
   }
-  o.orient.orientation = raw.orient == "keep" ? Orientation::keep : Orientation::min_rectangle;
+  o.orient.orientation = value_of(kOrientWords, raw.orient);
   if (raw.orient == "direction" || !raw.rolling_direction.empty()) {
     if (raw.rolling_direction.size() != 3) {
       throw Error("--orient direction needs --rolling-direction X Y Z", ErrorCode::bad_option);

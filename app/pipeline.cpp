@@ -21,6 +21,7 @@
 #include "export/svg.hpp"
 #include "mesh/file_kinds.hpp"
 #include "mesh/io.hpp"
+#include "option_words.hpp"
 
 namespace blankflat::app {
 
@@ -119,39 +120,28 @@ json settings_json(const PartOptions& options, const LoadedPart& part, HoleHandl
                        : rule.source == KFactorRule::Source::din6935 ? "din6935"
                        : rule.source == KFactorRule::Source::table   ? "table"
                                                                      : "default";
-  const SolidSide side = options.cad.side;
   const char* thickness =
       part.solids > 0 ? (options.cad.thickness > 0 ? "given, confirmed on the solid" : "measured")
       : part.thickness > 0 ? "given"
                            : "none";
-  const BendLineStyle lines = options.dxf.content.bend_lines;
   const FlattenMethod method = options.flatten.method;
   const Orientation orientation = options.orient.orientation;
   return {
-      {"method", method == FlattenMethod::paper     ? "paper"
-                 : method == FlattenMethod::onestep ? "onestep"
-                                                    : "default"},
+      {"method", word_of(kMethodWords, method)},
       {"material",
        method == FlattenMethod::onestep ? json(options.flatten.material.name) : json(nullptr)},
       {"k_factor_source", source},
       {"k_factor", rule.source == KFactorRule::Source::value  ? json(rule.value)
                    : rule.source == KFactorRule::Source::none ? json(0.5)
                                                               : json(nullptr)},
-      {"side", side == SolidSide::inner   ? "inner"
-               : side == SolidSide::outer ? "outer"
-                                          : "neutral"},
-      {"forms", options.cad.forms == FormHandling::outline ? "outline" : "stretch"},
+      {"side", word_of(kSideWords, options.cad.side)},
+      {"forms", word_of(kFormsWords, options.cad.forms)},
       {"thickness_source", thickness},
       {"holes", holes == HoleHandling::keep ? "kept" : "filled"},
       {"density_kg_m3", options.density > 0 ? json(options.density) : json(nullptr)},
-      {"bend_lines", lines == BendLineStyle::tangent ? "tangent"
-                     : lines == BendLineStyle::both  ? "both"
-                     : lines == BendLineStyle::none  ? "none"
-                                                     : "center"},
+      {"bend_lines", word_of(kBendLinesWords, options.dxf.content.bend_lines)},
       {"outline_layer", options.dxf.layers[LayerRole::outline].name},
-      {"orientation", orientation == Orientation::keep        ? "keep"
-                      : orientation == Orientation::direction ? "direction"
-                                                              : "min-rect"},
+      {"orientation", word_of(kOrientWords, orientation)},
       {"rolling_direction", orientation == Orientation::direction
                                 ? json{options.orient.direction.x(), options.orient.direction.y(),
                                        options.orient.direction.z()}
