@@ -28,21 +28,18 @@ struct OptionWord {
 inline constexpr std::array kSideWords{OptionWord<SolidSide>{"neutral", SolidSide::neutral},
                                        OptionWord<SolidSide>{"inner", SolidSide::inner},
                                        OptionWord<SolidSide>{"outer", SolidSide::outer}};
-inline constexpr std::array kFormsWords{
-    OptionWord<FormHandling>{"stretch", FormHandling::stretch},
-    OptionWord<FormHandling>{"outline", FormHandling::outline}};
-inline constexpr std::array kHolesWords{
-    OptionWord<HoleHandling>{"auto", HoleHandling::automatic},
-    OptionWord<HoleHandling>{"fill", HoleHandling::fill},
-    OptionWord<HoleHandling>{"keep", HoleHandling::keep}};
+inline constexpr std::array kFormsWords{OptionWord<FormHandling>{"stretch", FormHandling::stretch},
+                                        OptionWord<FormHandling>{"outline", FormHandling::outline}};
+inline constexpr std::array kHolesWords{OptionWord<HoleHandling>{"auto", HoleHandling::automatic},
+                                        OptionWord<HoleHandling>{"fill", HoleHandling::fill},
+                                        OptionWord<HoleHandling>{"keep", HoleHandling::keep}};
 inline constexpr std::array kMethodWords{
     OptionWord<FlattenMethod>{"default", FlattenMethod::standard},
     OptionWord<FlattenMethod>{"paper", FlattenMethod::paper},
     OptionWord<FlattenMethod>{"onestep", FlattenMethod::onestep}};
 /// Read whatever their case.
-inline constexpr std::array kDxfVersionWords{
-    OptionWord<DxfVersion>{"R2000", DxfVersion::r2000},
-    OptionWord<DxfVersion>{"R12", DxfVersion::r12}};
+inline constexpr std::array kDxfVersionWords{OptionWord<DxfVersion>{"R2000", DxfVersion::r2000},
+                                             OptionWord<DxfVersion>{"R12", DxfVersion::r12}};
 inline constexpr std::array kOrientWords{
     OptionWord<Orientation>{"min-rect", Orientation::min_rectangle},
     OptionWord<Orientation>{"keep", Orientation::keep},
