@@ -8,8 +8,10 @@ endif()
 
 set(BLANKFLAT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
-foreach(lib core mesh sheet cad cad_iges numerics flatten export)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
+foreach(lib core mesh sheet cad cad_iges numerics numerics_sparse flatten export)
+  if(TARGET ${lib})  # numerics_sparse only where SuiteSparse was found
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${BLANKFLAT_FUZZ_SANITIZERS})
+  endif()
 endforeach()
 
 # blankflat_fuzzer(NAME SOURCE file LIBS ... [DEFINITIONS ...])

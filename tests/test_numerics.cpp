@@ -11,9 +11,11 @@
 #include <cfenv>
 #include <cmath>
 #include <complex>
+#include <fstream>
 #include <limits>
 #include <numeric>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -187,7 +189,7 @@ void check_solves_exactly(const System<Scalar>& s) {
   const auto b = multiply_out(s, want);
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<Scalar> solver(backend.cholmod, backend.solves);
+    SpdSolver<Scalar> solver(backend.cholmod, backend.solves, false, 0);
     REQUIRE(solver.factorize(a));
     const auto x = solver.solve(b);
     CHECK(relative_error(x, want) < 1e-10);
@@ -314,7 +316,7 @@ TEST_CASE("numerics: the complex SpdSolver uses the Hermitian matrix and not its
   REQUIRE(relative_error(multiply_out(transposed, want), b) > 0.1);
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<Complex> solver(backend.cholmod, backend.solves);
+    SpdSolver<Complex> solver(backend.cholmod, backend.solves, false, 0);
     REQUIRE(solver.factorize(lower(s)));
     CHECK(relative_error(solver.solve(b), want) < 1e-10);
   }
@@ -333,7 +335,7 @@ TEMPLATE_TEST_CASE("numerics: SpdSolver solve_into solves two right-hand sides a
   }
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<TestType> solver(backend.cholmod, backend.solves);
+    SpdSolver<TestType> solver(backend.cholmod, backend.solves, false, 0);
     REQUIRE(solver.factorize(lower(s)));
     Columns x;  // no rows yet: solve_into sizes it
     REQUIRE(solver.solve_into(b, x));
@@ -349,6 +351,35 @@ TEMPLATE_TEST_CASE("numerics: SpdSolver solve_into solves two right-hand sides a
   }
 }
 
+#ifdef BLANKFLAT_HAVE_CHOLMOD
+namespace {
+// Whether CHOLMOD's library is mapped into this process (each test case runs in its own).
+bool cholmod_loaded() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line))
+    if (line.find("libcholmod") != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("numerics: SpdSolver loads SuiteSparse only for a system of kCholmodFromRows unknowns",
+          "[numerics][spd]") {
+  // The program starts without SuiteSparse and its BLAS; a small sheet never loads them.
+  REQUIRE_FALSE(cholmod_loaded());
+  const auto small = path_laplacian<double>(static_cast<int>(kCholmodFromRows) - 1, 1.0);
+  SpdSolver<double> below(true, Solves::one);
+  REQUIRE(below.factorize(lower(small)));
+  const auto want = exact<double>(small.n, 0.4);
+  CHECK(relative_error(below.solve(multiply_out(small, want)), want) < 1e-10);
+  CHECK_FALSE(cholmod_loaded());
+  const auto large = path_laplacian<double>(static_cast<int>(kCholmodFromRows), 1.0);
+  SpdSolver<double> at(true, Solves::one);
+  REQUIRE(at.factorize(lower(large)));
+  CHECK(cholmod_loaded());
+}
+#endif
+
 TEST_CASE("numerics: SpdSolver on two threads solves a large system to the bit as on one",
           "[numerics][spd]") {
   // 30 000 unknowns, over the 20 000 where solve_into gives each column a thread of its own.
@@ -360,8 +391,8 @@ TEST_CASE("numerics: SpdSolver on two threads solves a large system to the bit a
   for (int c = 0; c < 2; ++c) b.col(c) = multiply_out(s, Eigen::VectorXd(want.col(c)));
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<double> one_thread(backend.cholmod, backend.solves, false);
-    SpdSolver<double> two_threads(backend.cholmod, backend.solves, true);
+    SpdSolver<double> one_thread(backend.cholmod, backend.solves, false, 0);
+    SpdSolver<double> two_threads(backend.cholmod, backend.solves, true, 0);
     REQUIRE(one_thread.factorize(a));
     REQUIRE(two_threads.factorize(a));
     SpdSolver<double>::Columns x1, x2;
@@ -390,7 +421,7 @@ TEMPLATE_TEST_CASE(
   const auto b2 = multiply_out(second, want2);
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<TestType> solver(backend.cholmod, backend.solves);
+    SpdSolver<TestType> solver(backend.cholmod, backend.solves, false, 0);
     REQUIRE(solver.factorize(lower(first)));
     CHECK(relative_error(solver.solve(b1), want1) < 1e-10);
     REQUIRE(solver.factorize(lower(second)));
@@ -432,7 +463,7 @@ TEMPLATE_TEST_CASE("numerics: SpdSolver factorize is false for a matrix not posi
     const auto want = exact<TestType>(c.good.n, 0.9);
     for (const Backend& backend : kBackends) {
       INFO(c.name << " with " << backend.name);
-      SpdSolver<TestType> solver(backend.cholmod, backend.solves);
+      SpdSolver<TestType> solver(backend.cholmod, backend.solves, false, 0);
       CHECK_FALSE(solver.factorize(lower(c.bad)));
       REQUIRE(solver.factorize(lower(c.good)));
       CHECK(relative_error(solver.solve(multiply_out(c.good, want)), want) < 1e-10);
@@ -471,7 +502,7 @@ TEST_CASE("numerics: SpdSolver keeps the caller's floating-point traps and raise
     for (size_t i = 0; i < matrices.size(); ++i) {
       INFO("matrix " << i << " with " << backend.name);
       const auto a = lower(matrices[i]);
-      SpdSolver<double> solver(backend.cholmod, backend.solves);
+      SpdSolver<double> solver(backend.cholmod, backend.solves, false, 0);
       std::feclearexcept(FE_ALL_EXCEPT);
       std::feraiseexcept(FE_INEXACT);
       feenableexcept(traps);
@@ -565,8 +596,8 @@ TEMPLATE_TEST_CASE("numerics: a system renumbered by elimination_order solves to
   for (int k = 0; k < s.n; ++k) pb[k] = b[order[k]];
   for (const Backend& backend : kBackends) {
     INFO(backend.name);
-    SpdSolver<TestType> plain(backend.cholmod, backend.solves);
-    SpdSolver<TestType> ordered(backend.cholmod, backend.solves);
+    SpdSolver<TestType> plain(backend.cholmod, backend.solves, false, 0);
+    SpdSolver<TestType> ordered(backend.cholmod, backend.solves, false, 0);
     REQUIRE(plain.factorize(lower(s)));
     REQUIRE(ordered.factorize(lower(p)));
     const auto x = plain.solve(b);

@@ -1,36 +1,28 @@
-// UMFPACK (when the library was built with CHOLMOD, SuiteSparse is there) or else Eigen's
-// SparseLU, behind a header that names neither.
+// UMFPACK, from the sparse module (sparse_module.hpp), or else Eigen's SparseLU, behind a header
+// that names neither.
 
 #include "numerics/lu_solver.hpp"
 
-#ifdef BLANKFLAT_HAVE_UMFPACK
-#include <Eigen/UmfPackSupport>
-#else
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseLU>
-#endif
+
+#include "sparse_module.hpp"
 
 namespace blankflat::numerics {
 
 struct LuSolver::Impl {
-#ifdef BLANKFLAT_HAVE_UMFPACK
-  Eigen::UmfPackLU<Matrix> lu;
-#else
-  Eigen::SparseLU<Matrix, Eigen::COLAMDOrdering<int> > lu;
-#endif
+  std::unique_ptr<UmfpackFactor> umfpack;  // when the module loads
+  Eigen::SparseLU<Matrix, Eigen::COLAMDOrdering<int>> lu;
   bool analysed = false;
 };
 
 LuSolver::LuSolver() : impl_(std::make_unique<Impl>()) {
-#ifdef BLANKFLAT_HAVE_UMFPACK
-  // No iterative refinement: Newton's next residual corrects what it would, and it doubled the
-  // time of a solve (measured: 11 ms to 2.5 ms at 30 000 unknowns).
-  impl_->lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
-#endif
+  if (const SparseModule* module = sparse_module()) impl_->umfpack = module->umfpack();
 }
 LuSolver::~LuSolver() = default;
 
 bool LuSolver::factorize(const Matrix& a) {
+  if (impl_->umfpack) return impl_->umfpack->factorize(a);
   if (!impl_->analysed) {
     impl_->lu.analyzePattern(a);
     impl_->analysed = true;
@@ -40,6 +32,7 @@ bool LuSolver::factorize(const Matrix& a) {
 }
 
 bool LuSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  if (impl_->umfpack) return impl_->umfpack->solve(b, x);
   x = impl_->lu.solve(b);
   return impl_->lu.info() == Eigen::Success && x.allFinite();
 }

@@ -1,152 +1,45 @@
 #include "numerics/spd_solver.hpp"
 
 #include <Eigen/SparseCholesky>
-#include <algorithm>
-#include <cfenv>
-#include <cmath>
 #include <memory>
-#include <type_traits>
 
-#include "core/two_threads.hpp"
-
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
-#endif
+#include "sparse_module.hpp"
 
 namespace blankflat::numerics {
-
-namespace {
-
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-/// Eigen's CHOLMOD decomposition, with solves that reuse their result and workspace
-/// (cholmod_solve2) where Eigen's allocate them afresh: flatten's release solves dozens of times
-/// with one factor, and first touches of fresh pages cost as much as the solve on large sheets.
-template <class Matrix>
-class Cholmod : public Eigen::CholmodDecomposition<Matrix, Eigen::Lower> {
- public:
-  Cholmod() = default;
-  Cholmod(const Cholmod&) = delete;
-  Cholmod& operator=(const Cholmod&) = delete;
-  ~Cholmod() {
-    drop(main_, this->cholmod());
-    if (second_) {
-      drop(*second_, second_->common);
-      cholmod_finish(&second_->common);
-    }
-  }
-  /// Both columns in one pass over the factor, or, with `two_threads` on a large system, one
-  /// column on each of two threads: each solve reads the whole factor, and one core alone
-  /// cannot read it as fast as two. Measured with bench_flatten, the release's solves: 1.04 to
-  /// 1.08 s in one pass and 0.93 to 0.99 s on two threads on the 1M-triangle fender (19 million
-  /// factor entries), 0.16 to 0.17 s and 0.145 to 0.15 s on the 250 000-triangle floor.
-  bool solve_into(const Eigen::Matrix<double, Eigen::Dynamic, 2>& b,
-                  Eigen::Matrix<double, Eigen::Dynamic, 2>& x, bool two_threads) const {
-    constexpr Eigen::Index kTwoThreadRows = 20000;  // below, a solve takes about a millisecond
-    x.resize(b.rows(), 2);
-    cholmod_common& common = const_cast<Cholmod*>(this)->cholmod();
-    if (!two_threads || b.rows() < kTwoThreadRows) return solve_columns(b, 0, 2, x, main_, common);
-    if (!second_) {
-      second_ = std::make_unique<Workspace>();
-      cholmod_start(&second_->common);
-    }
-    bool first_solved = false, second_solved = false;
-    run_beside(
-        true, [&] { first_solved = solve_columns(b, 0, 1, x, main_, common); },
-        [&] { second_solved = solve_columns(b, 1, 1, x, *second_, second_->common); });
-    return first_solved && second_solved;
-  }
-
-  /// Whether every pivot of a simplicial LDL' factor is positive. There CHOLMOD refuses only a
-  /// zero pivot (its LL' and supernodal factors refuse any that is not positive), so an
-  /// indefinite or negative definite matrix would pass as positive definite. Quiet comparisons:
-  /// a NaN pivot raises nothing.
-  bool pivots_positive() const {
-    const cholmod_factor* factor = this->m_cholmodFactor;
-    if (factor == nullptr || factor->is_super || factor->is_ll) return true;
-    const auto* column_start = static_cast<const int*>(factor->p);
-    const auto* values = static_cast<const double*>(factor->x);
-    const int stride = factor->xtype == CHOLMOD_COMPLEX ? 2 : 1;  // the real part of (re, im)
-    for (std::size_t j = 0; j < factor->n; ++j) {
-      // A column's diagonal entry, the pivot, comes first.
-      if (!std::isgreater(values[stride * column_start[j]], 0.0)) return false;
-    }
-    return true;
-  }
-
- private:
-  /// A solve's result and workspace, kept from one solve to the next.
-  struct Buffers {
-    cholmod_dense *x = nullptr, *y = nullptr, *e = nullptr;
-  };
-  struct Workspace : Buffers {
-    cholmod_common common;
-  };
-  static void drop(Buffers& b, cholmod_common& common) {
-    for (cholmod_dense** d : {&b.x, &b.y, &b.e})
-      if (*d) cholmod_free_dense(d, &common);
-  }
-
-  /// Solves columns first .. first + count - 1 of b into the same columns of x (sized).
-  bool solve_columns(const Eigen::Matrix<double, Eigen::Dynamic, 2>& b, int first, int count,
-                     Eigen::Matrix<double, Eigen::Dynamic, 2>& x, Buffers& buffers,
-                     cholmod_common& common) const {
-    cholmod_dense rhs{};
-    rhs.nrow = rhs.d = static_cast<std::size_t>(b.rows());
-    rhs.ncol = static_cast<std::size_t>(count);
-    rhs.nzmax = rhs.nrow * rhs.ncol;
-    rhs.x = const_cast<double*>(b.data() + first * b.rows());
-    rhs.xtype = CHOLMOD_REAL;
-    rhs.dtype = CHOLMOD_DOUBLE;
-    if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &rhs, nullptr, &buffers.x, nullptr,
-                        &buffers.y, &buffers.e, &common))
-      return false;
-    std::copy_n(static_cast<const double*>(buffers.x->x), count * b.rows(),
-                x.data() + first * b.rows());
-    return true;
-  }
-
-  mutable Buffers main_;
-  mutable std::unique_ptr<Workspace> second_;  // the second thread's, made on first use
-};
-#endif
-
-}  // namespace
 
 template <class Scalar>
 struct SpdSolver<Scalar>::Impl {
   using Ldlt = Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>;
-  bool analysed = false;
+  bool want_cholmod = false;
+  Solves solves = Solves::one;
   bool two_threads = false;
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-  std::unique_ptr<Cholmod<Matrix>> cholmod;
-#else
-  std::unique_ptr<Ldlt> cholmod;  // never set
-#endif
+  Eigen::Index cholmod_from_rows = 0;
+  bool analysed = false;
+  std::unique_ptr<CholmodFactor<Scalar>> cholmod;  // chosen at the first factorization
   std::unique_ptr<Ldlt> ldlt;
+
+  // CHOLMOD where it was asked for, the system is large enough and the module loads.
+  void choose(Eigen::Index rows) {
+    const SparseModule* module =
+        want_cholmod && rows >= cholmod_from_rows ? sparse_module() : nullptr;
+    if (module == nullptr) {
+      ldlt = std::make_unique<Ldlt>();
+    } else if constexpr (std::is_same_v<Scalar, double>) {
+      cholmod = module->real_cholmod(solves, two_threads);
+    } else {
+      cholmod = module->complex_cholmod(solves);
+    }
+  }
 };
 
 template <class Scalar>
-SpdSolver<Scalar>::SpdSolver(bool want_cholmod, Solves solves, bool two_threads)
+SpdSolver<Scalar>::SpdSolver(bool want_cholmod, Solves solves, bool two_threads,
+                             Eigen::Index cholmod_from_rows)
     : impl_(std::make_unique<Impl>()) {
+  impl_->want_cholmod = want_cholmod;
+  impl_->solves = solves;
   impl_->two_threads = two_threads;
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-  if (want_cholmod) {
-    impl_->cholmod = std::make_unique<Cholmod<Matrix>>();
-    cholmod_common& c = impl_->cholmod->cholmod();
-    c.nmethods = 1;
-    c.method[0].ordering = CHOLMOD_NATURAL;
-    // Measured for flatten's initial graph (a complex factor): simplicial twice as fast at 13k
-    // vertices (47 flops per factor entry), supernodal 1.45x faster at 126k (158 flops per
-    // entry); CHOLMOD's automatic choice with the switch between the two. The repeated solves
-    // of flatten's release are faster with the simplicial factor at every size measured.
-    c.supernodal = solves == Solves::one ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
-    c.supernodal_switch = 100;
-  }
-#else
-  (void)want_cholmod;
-  (void)solves;
-#endif
-  if (!impl_->cholmod) impl_->ldlt = std::make_unique<typename Impl::Ldlt>();
+  impl_->cholmod_from_rows = cholmod_from_rows;
 }
 
 template <class Scalar>
@@ -155,18 +48,10 @@ SpdSolver<Scalar>::~SpdSolver() = default;
 template <class Scalar>
 bool SpdSolver<Scalar>::factorize(const Matrix& a) {
   Impl& m = *impl_;
+  if (!m.analysed) m.choose(a.rows());
   if (m.cholmod) {
-    if (!m.analysed) m.cholmod->analyzePattern(a);
     m.analysed = true;
-    // CHOLMOD divides by a pivot before it knows the pivot is not positive, and then reports
-    // the failure; floating-point traps the caller enabled would stop the process there
-    // instead (fuzz_flatten). They are held for the factorization and restored, unraised.
-    std::fenv_t caller;
-    std::feholdexcept(&caller);
-    m.cholmod->factorize(a);
-    const bool positive = m.cholmod->info() == Eigen::Success && m.cholmod->pivots_positive();
-    std::fesetenv(&caller);
-    return positive;
+    return m.cholmod->factorize(a);
   }
   if (!m.analysed) m.ldlt->analyzePattern(a);
   m.analysed = true;
@@ -182,16 +67,7 @@ typename SpdSolver<Scalar>::Vector SpdSolver<Scalar>::solve(const Vector& b) con
 
 template <class Scalar>
 bool SpdSolver<Scalar>::solve_into(const Columns& b, Columns& x) const {
-#ifdef BLANKFLAT_HAVE_CHOLMOD
-  if (impl_->cholmod) {
-    if constexpr (std::is_same_v<Scalar, double>) {
-      return impl_->cholmod->solve_into(b, x, impl_->two_threads);
-    } else {  // no reusing solve for complex factors: no caller solves with one repeatedly
-      x = impl_->cholmod->solve(b);
-      return true;
-    }
-  }
-#endif
+  if (impl_->cholmod) return impl_->cholmod->solve_into(b, x);
   x = impl_->ldlt->solve(b);
   return true;
 }

@@ -17,6 +17,10 @@ enum class Solves {
   many,  ///< dozens of solves: the simplicial factor, whose solves are faster
 };
 
+/// Systems with fewer unknowns than this go to SimplicialLDLT even when CHOLMOD is asked for:
+/// it factors them about as fast, and they then never load SuiteSparse (see SpdSolver()).
+inline constexpr Eigen::Index kCholmodFromRows = 10000;
+
 /// Factorizes and solves A x = b for sparse A given by its lower triangle (column-major), with
 /// real or complex (Hermitian) entries. Instantiated for double and std::complex<double>.
 /// Floating-point traps the caller enabled stay enabled except inside a CHOLMOD factorization,
@@ -30,10 +34,13 @@ class SpdSolver {
   /// Two right-hand sides or solutions at once (for example x and y of a plane layout).
   using Columns = Eigen::Matrix<Scalar, Eigen::Dynamic, 2>;
 
-  /// Uses CHOLMOD when `want_cholmod` and the library has it, else SimplicialLDLT (which
-  /// ignores `solves`). With `two_threads`, solve_into solves a large real system's two columns
-  /// at once on two threads (with CHOLMOD; the results are the same to the bit).
-  SpdSolver(bool want_cholmod, Solves solves, bool two_threads = false);
+  /// Uses CHOLMOD when `want_cholmod`, the system has `cholmod_from_rows` unknowns or more and
+  /// the library has it (SuiteSparse is loaded then, on the first such system of the process),
+  /// else SimplicialLDLT (which ignores `solves`). With `two_threads`, solve_into solves a large
+  /// real system's two columns at once on two threads (with CHOLMOD; the results are the same
+  /// to the bit).
+  SpdSolver(bool want_cholmod, Solves solves, bool two_threads = false,
+            Eigen::Index cholmod_from_rows = kCholmodFromRows);
   ~SpdSolver();
   SpdSolver(const SpdSolver&) = delete;
   SpdSolver& operator=(const SpdSolver&) = delete;
