@@ -13,7 +13,7 @@ blankflat_library(cad
   src/occt/occt_weld.cpp
   src/occt/occt_sheet_solid.cpp
   src/occt/occt_countersinks.cpp
-  src/sheet_mesh_ops.cpp
+  src/welded_mesh_ops.cpp
   src/face_refine.cpp
   src/load_sheet.cpp
   src/load_parts.cpp

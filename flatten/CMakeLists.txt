@@ -7,7 +7,7 @@ blankflat_library(flatten
   src/metrics.cpp
   src/newton_release.cpp
   src/onestep.cpp
-  src/sheet_system.cpp
+  src/element_mesh.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(flatten PUBLIC blankflat::mesh blankflat::forming PRIVATE blankflat::numerics Threads::Threads)

@@ -21,8 +21,8 @@
 #include "occt_shapes.hpp"
 #include "occt_sheet_solid.hpp"
 #include "occt_weld.hpp"
-#include "sheet_mesh_ops.hpp"
 #include "sheet_of_shape.hpp"
+#include "welded_mesh_ops.hpp"
 
 namespace blankflat {
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "core/two_threads.hpp"
+#include "element_mesh.hpp"
 #include "patterns.hpp"
-#include "sheet_system.hpp"
 
 namespace blankflat::flatten_detail {
 

@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "element_mesh.hpp"
 #include "elements.hpp"
 #include "forming/hill_swift.hpp"
 #include "layouts.hpp"
@@ -19,7 +20,6 @@
 #include "onestep.hpp"
 #include "patterns.hpp"
 #include "release.hpp"
-#include "sheet_system.hpp"
 #include "triangle_geometry.hpp"
 
 namespace blankflat {

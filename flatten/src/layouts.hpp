@@ -4,9 +4,9 @@
 
 #include <utility>
 
+#include "element_mesh.hpp"
 #include "numerics/spd_solver.hpp"
 #include "patterns.hpp"
-#include "sheet_system.hpp"
 
 namespace blankflat::flatten_detail {
 

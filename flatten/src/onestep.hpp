@@ -2,9 +2,9 @@
 // The one-step inverse forming solve (FlattenMethod::onestep): the equilibrium of the part's
 // constant-strain membrane triangles in total plasticity, over the blank's flat positions.
 
+#include "element_mesh.hpp"
 #include "flatten/flatten.hpp"
 #include "release.hpp"
-#include "sheet_system.hpp"
 
 namespace blankflat::flatten_detail {
 

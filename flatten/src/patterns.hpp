@@ -11,8 +11,8 @@
 #include <complex>
 #include <vector>
 
+#include "element_mesh.hpp"
 #include "numerics/sparse_pattern.hpp"
-#include "sheet_system.hpp"
 
 namespace blankflat::flatten_detail {
 

@@ -7,10 +7,10 @@
 #include <memory>
 #include <utility>
 
+#include "element_mesh.hpp"
 #include "elements.hpp"
 #include "flatten/flatten.hpp"
 #include "numerics/spd_solver.hpp"
-#include "sheet_system.hpp"
 
 namespace blankflat::flatten_detail {
 

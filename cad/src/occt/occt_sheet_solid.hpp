@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cad/load_sheet.hpp"
-#include "sheet_mesh_ops.hpp"
+#include "welded_mesh_ops.hpp"
 
 namespace blankflat::cad_detail {
 

@@ -1,4 +1,4 @@
-#include "sheet_system.hpp"
+#include "element_mesh.hpp"
 
 #include <algorithm>
 #include <cmath>

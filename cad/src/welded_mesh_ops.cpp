@@ -1,4 +1,4 @@
-#include "sheet_mesh_ops.hpp"
+#include "welded_mesh_ops.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
