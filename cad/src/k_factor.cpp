@@ -3,22 +3,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace blankflat {
 
 namespace {
-
-std::string number(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", x);
-  return text;
-}
 
 bool k_in_range(double k) { return k > 0.0 && k <= 1.0; }
 
@@ -26,7 +20,7 @@ bool k_in_range(double k) { return k > 0.0 && k <= 1.0; }
 
 void check_k_factor_rule(const KFactorRule& rule) {
   if (rule.source == KFactorRule::Source::value && !k_in_range(rule.value)) {
-    throw Error("the K-factor must lie in (0, 1] (got " + number(rule.value) + ")",
+    throw Error("the K-factor must lie in (0, 1] (got " + number_text(rule.value, 4) + ")",
                 ErrorCode::bad_option);
   }
   if (rule.source != KFactorRule::Source::table) return;
@@ -35,12 +29,14 @@ void check_k_factor_rule(const KFactorRule& rule) {
   for (size_t i = 0; i < rule.table.size(); ++i) {
     const auto [r, k] = rule.table[i];
     if (!(r >= 0.0) || !std::isfinite(r) || !k_in_range(k)) {
-      throw Error("K-factor table row " + std::to_string(i + 1) + " (" + number(r) + ", " +
-                      number(k) + ") is out of range: r_over_t must be >= 0 and k in (0, 1]",
+      throw Error("K-factor table row " + std::to_string(i + 1) + " (" + number_text(r, 4) + ", " +
+                      number_text(k, 4) +
+                      ") is out of range: r_over_t must be >= 0 and k in (0, 1]",
                   ErrorCode::bad_option);
     }
     if (i > 0 && !(r > rule.table[i - 1][0])) {
-      throw Error("K-factor table row " + std::to_string(i + 1) + ": r_over_t " + number(r) +
+      throw Error("K-factor table row " + std::to_string(i + 1) + ": r_over_t " +
+                      number_text(r, 4) +
                       " does not rise above the row before; sort the rows by r_over_t",
                   ErrorCode::bad_option);
     }
@@ -58,8 +54,8 @@ double k_factor_for(const KFactorRule& rule, double inner_radius, double thickne
       const double k = ratio < 5.0 ? 0.65 + 0.5 * std::log10(ratio) : 1.0;
       if (!(k > 0.0)) {
         throw Error("DIN 6935 gives no K-factor for a bend of inner radius " +
-                        number(inner_radius) + " mm in " + number(thickness) + " mm sheet (R/t " +
-                        number(ratio) +
+                        number_text(inner_radius, 4) + " mm in " + number_text(thickness, 4) +
+                        " mm sheet (R/t " + number_text(ratio, 4) +
                         ": its k is not positive below R/t 0.05); give --k-factor K or a table",
                     ErrorCode::bad_option);
       }

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/union_find.hpp"
 #include "numerics/ordering.hpp"
 
@@ -68,12 +68,6 @@ int piece_count(int m, const Edges& e) {
   return pieces;
 }
 
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 }  // namespace
 
 void check_options(const FlattenOptions& o) {
@@ -81,22 +75,22 @@ void check_options(const FlattenOptions& o) {
     throw Error("flatten: " + what, ErrorCode::bad_option);
   };
   if (!(o.youngs_modulus > 0) || !std::isfinite(o.youngs_modulus))
-    fail("Young's modulus must be positive (got " + number(o.youngs_modulus) + " N/mm^2)");
+    fail("Young's modulus must be positive (got " + number_text(o.youngs_modulus) + " N/mm^2)");
   if (!(o.poisson >= 0 && o.poisson < 0.5))
-    fail("Poisson ratio must be in [0, 0.5) (got " + number(o.poisson) + ")");
+    fail("Poisson ratio must be in [0, 0.5) (got " + number_text(o.poisson) + ")");
   if (!(o.thickness > 0) || !std::isfinite(o.thickness))
-    fail("thickness must be positive (got " + number(o.thickness) + " mm)");
+    fail("thickness must be positive (got " + number_text(o.thickness) + " mm)");
   if (!(o.filler_stiffness > 0) || !std::isfinite(o.filler_stiffness))
-    fail("filler stiffness must be positive (got " + number(o.filler_stiffness) + ")");
+    fail("filler stiffness must be positive (got " + number_text(o.filler_stiffness) + ")");
   if (o.relaxation >= 0 && !(o.relaxation > 0 && o.relaxation <= 1))
-    fail("relaxation must be in (0, 1] (got " + number(o.relaxation) + ")");
+    fail("relaxation must be in (0, 1] (got " + number_text(o.relaxation) + ")");
   if (std::isnan(o.displacement_tolerance) || std::isnan(o.force_tolerance))
     fail("tolerances must be numbers");
   if (o.max_iterations < 0) fail("the iteration cap must not be negative");
   if (o.method == FlattenMethod::onestep) {
     check_material(o.material);
     if (!(o.restraint >= 0) || !std::isfinite(o.restraint))
-      fail("the draw-in restraint must be 0 or more N/mm (got " + number(o.restraint) + ")");
+      fail("the draw-in restraint must be 0 or more N/mm (got " + number_text(o.restraint) + ")");
   }
 }
 

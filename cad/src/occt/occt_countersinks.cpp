@@ -17,8 +17,9 @@
 #include <TopoDS_Iterator.hxx>
 #include <TopoDS_Wire.hxx>
 #include <cmath>
-#include <cstdio>
 #include <optional>
+
+#include "core/number_text.hpp"
 
 namespace blankflat::cad_detail {
 
@@ -323,8 +324,7 @@ NarrowedHoles cut_holes_at_narrowest(const TopoDS_Shape& solid, const SheetSolid
     out.faces[i] = narrowed;
     out.changed = true;
     if (!extruded.empty()) {
-      char diameters[64];
-      std::snprintf(diameters, sizeof diameters, "%.4g", extruded.front());
+      const std::string diameters = number_text(extruded.front(), 4);
       out.warnings.push_back(
           "face " + std::to_string(tags[i]) + " carries " + std::to_string(extruded.size()) +
           (extruded.size() == 1 ? " extruded hole" : " extruded holes") +
