@@ -10,6 +10,7 @@
 #include <complex>
 #include <memory>
 
+#include "numerics/lu_solver.hpp"
 #include "numerics/spd_solver.hpp"
 
 namespace blankflat::numerics {
@@ -18,9 +19,9 @@ namespace blankflat::numerics {
 template <class Scalar>
 class CholmodFactor {
  public:
-  using Matrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
-  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Columns = Eigen::Matrix<Scalar, Eigen::Dynamic, 2>;
+  using Matrix = typename SpdSolver<Scalar>::Matrix;
+  using Vector = typename SpdSolver<Scalar>::Vector;
+  using Columns = typename SpdSolver<Scalar>::Columns;
   virtual ~CholmodFactor() = default;
   /// Analyses the pattern on the first call. False unless positive definite.
   virtual bool factorize(const Matrix& a) = 0;
@@ -31,7 +32,7 @@ class CholmodFactor {
 /// An UMFPACK factorization (see LuSolver).
 class UmfpackFactor {
  public:
-  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  using Matrix = LuSolver::Matrix;
   virtual ~UmfpackFactor() = default;
   /// Analyses the pattern on the first call. False when singular.
   virtual bool factorize(const Matrix& a) = 0;
