@@ -15,6 +15,7 @@ blankflat_library(export
   src/geometry/sketch.cpp
   src/writers/layers.cpp
   src/writers/dxf.cpp
+  src/writers/dxf_tables.cpp
   src/writers/blank_drawing.cpp
   src/writers/fld.cpp
   src/writers/svg.cpp
