@@ -27,6 +27,7 @@ blankflat_library(export
   src/writers/part_outputs.cpp
   src/writers/batch_index.cpp
   src/readers/dxf_read.cpp
+  src/readers/dxf_groups.cpp
   src/writers/nest_view.cpp
 )
 target_link_libraries(export PUBLIC blankflat::mesh blankflat::flatten blankflat::forming nlohmann_json::nlohmann_json

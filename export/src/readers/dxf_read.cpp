@@ -4,23 +4,25 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <istream>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <string_view>
-#include <type_traits>
 
 #include "core/error.hpp"
 #include "core/geometry.hpp"
 #include "core/trimesh.hpp"
+#include "dxf_groups.hpp"
 
 namespace blankflat {
 
 using Eigen::Vector2d;
+using export_detail::DxfGroup;
+using export_detail::DxfGroups;
+using export_detail::DxfItem;
+using export_detail::trimmed;
 
 namespace {
 
@@ -28,12 +30,6 @@ namespace {
 // entity is skipped, so that no arithmetic on what is read (1.6e15 mm at most) can overflow.
 constexpr double kLargest = 1e9;
 constexpr const char* kOutOfRange = " out of range (a coordinate, size or angle beyond 1e9)";
-
-std::string_view trimmed(std::string_view s) {
-  const size_t first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
-}
 
 bool starts_with_nocase(std::string_view s, std::string_view prefix) {
   if (s.size() < prefix.size()) return false;
@@ -63,19 +59,6 @@ double millimetres_per_unit(int insunits) {
   return insunits >= 0 && insunits < 17 ? kMillimetres[static_cast<size_t>(insunits)] : 1.0;
 }
 
-struct Group {
-  int code = 0;
-  std::string value;
-  long line = 0;  // of the value
-};
-
-// An entity or table record: its group 0 and the groups up to the next group 0.
-struct Item {
-  std::string type;
-  long line = 0;
-  std::vector<Group> groups;
-};
-
 // Entity attributes every type shares.
 struct Common {
   std::string layer = "0";
@@ -87,37 +70,25 @@ struct Common {
 
 class DxfReader {
  public:
-  DxfReader(std::istream& in, const std::string& name) : in_(in), name_(name) {}
+  DxfReader(std::istream& in, const std::string& name) : groups_(in, name), name_(name) {}
 
   DxfRead read() {
-    std::string first;
-    if (!std::getline(in_, first)) {
-      throw Error(name_ + " is empty: it holds no drawing; export the DXF again",
-                  ErrorCode::unreadable);
-    }
-    if (first.rfind("AutoCAD Binary DXF", 0) == 0) {
-      throw Error(name_ +
-                      " is a binary DXF, which blankflat does not read: save it from the CAD "
-                      "program as an ASCII DXF",
-                  ErrorCode::unreadable);
-    }
-    if (first.rfind("\xEF\xBB\xBF", 0) == 0) first = first.substr(3);  // a UTF-8 byte order mark
-    pending_line_ = std::move(first);
-
     bool entities = false;
-    Item item;
-    while (next_item(item)) {
+    DxfItem item;
+    while (groups_.next_item(item)) {
       if (item.type == "EOF") break;
       if (item.type != "SECTION")
-        fail(item.line, fmt::format("'{}' where a SECTION is due", shown(item.type)));
-      const std::string section(trimmed(value_of(item, 2)));
+        groups_.fail(item.line,
+                     fmt::format("'{}' where a SECTION is due", DxfGroups::shown(item.type)));
+      const std::string section(trimmed(DxfGroups::value_of(item, 2)));
       if (section == "HEADER") header(item);
       entities = entities || section == "ENTITIES";
       Polyline polyline;
       for (;;) {
-        if (!next_item(item)) {
-          fail(line_,
-               fmt::format("the file ends inside its {} section: it is cut short", shown(section)));
+        if (!groups_.next_item(item)) {
+          groups_.fail(groups_.line(),
+                       fmt::format("the file ends inside its {} section: it is cut short",
+                                   DxfGroups::shown(section)));
         }
         if (section == "ENTITIES" && polyline.open && item.type != "VERTEX") finish(polyline);
         if (item.type == "ENDSEC") break;
@@ -146,114 +117,22 @@ class DxfReader {
     std::vector<double> bulges{};
   };
 
-  [[noreturn]] void fail(long line, const std::string& what) const {
-    throw Error(fmt::format("{}, line {}: {}; the file is damaged or no ASCII DXF: export it again "
-                            "as an ASCII DXF",
-                            name_, line, what),
-                ErrorCode::unreadable);
-  }
-
-  // A value for a message: at most 40 characters, nothing unprintable.
-  static std::string shown(std::string_view value) {
-    std::string out(value.substr(0, 40));
-    for (char& c : out) {
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) c = '?';
-    }
-    return value.size() > 40 ? out + "..." : out;
-  }
-
-  // The next line without its line end; false at the end of the file.
-  bool next_line(std::string& line) {
-    if (pending_line_) {
-      line = std::move(*pending_line_);
-      pending_line_.reset();
-    } else if (!std::getline(in_, line)) {
-      return false;
-    }
-    ++line_;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
-  }
-
-  // The next group; false at the end of the file.
-  bool next_group(Group& group) {
-    std::string code;
-    if (!next_line(code)) return false;
-    const std::string_view digits = trimmed(code);
-    const auto [end, error] =
-        std::from_chars(digits.data(), digits.data() + digits.size(), group.code);
-    if (error != std::errc() || end != digits.data() + digits.size() || digits.empty())
-      fail(line_, fmt::format("'{}' is no group code", shown(code)));
-    if (!next_line(group.value)) {
-      fail(line_, fmt::format("the file ends after group code {}: it is cut short", group.code));
-    }
-    group.line = line_;
-    return true;
-  }
-
-  bool next_item(Item& item) {
-    Group group;
-    if (pending_group_) {
-      group = std::move(*pending_group_);
-      pending_group_.reset();
-    } else if (!next_group(group)) {
-      return false;
-    }
-    if (group.code != 0)
-      fail(group.line, fmt::format("group {} where a group 0 is due", group.code));
-    item.type = std::string(trimmed(group.value));
-    item.line = group.line;
-    item.groups.clear();
-    while (next_group(group)) {
-      if (group.code == 0) {
-        pending_group_ = std::move(group);
-        break;
-      }
-      item.groups.push_back(std::move(group));
-    }
-    return true;
-  }
-
-  // The group's value as a T (an optional '+' and spaces around allowed; a double finite), or
-  // the reader fails naming `what` it needed.
-  template <class T>
-  T parsed(const Group& g, const char* what) const {
-    std::string_view v = trimmed(g.value);
-    if (!v.empty() && v.front() == '+') v.remove_prefix(1);
-    T x{};
-    const auto [end, error] = std::from_chars(v.data(), v.data() + v.size(), x);
-    bool ok = error == std::errc() && end == v.data() + v.size() && !v.empty();
-    if constexpr (std::is_floating_point_v<T>) ok = ok && is_finite(x);
-    if (!ok) fail(g.line, fmt::format("group {} needs {}, not '{}'", g.code, what, shown(g.value)));
-    return x;
-  }
-
-  double number(const Group& g) const { return parsed<double>(g, "a number"); }
-  int integer(const Group& g) const { return parsed<int>(g, "a whole number"); }
-
-  static std::string_view value_of(const Item& item, int code) {
-    for (const Group& g : item.groups) {
-      if (g.code == code) return g.value;
-    }
-    return {};
-  }
-
-  void header(const Item& section) {
+  void header(const DxfItem& section) {
     for (size_t i = 0; i + 1 < section.groups.size(); ++i) {
       if (section.groups[i].code == 9 && trimmed(section.groups[i].value) == "$INSUNITS" &&
           section.groups[i + 1].code == 70) {
-        scale_ = millimetres_per_unit(integer(section.groups[i + 1]));
+        scale_ = millimetres_per_unit(groups_.integer(section.groups[i + 1]));
       }
     }
   }
 
-  void layer_record(const Item& item) {
+  void layer_record(const DxfItem& item) {
     DrawingLayer layer;
-    for (const Group& g : item.groups) {
+    for (const DxfGroup& g : item.groups) {
       if (g.code == 2) layer.name = g.value;
       if (g.code == 6) layer.style = style_named(g.value);
       if (g.code == 62) {
-        const int colour = std::abs(integer(g));  // negative: switched off
+        const int colour = std::abs(groups_.integer(g));  // negative: switched off
         layer.colour = colour >= 1 && colour <= 255 ? colour : 7;
       }
     }
@@ -262,9 +141,9 @@ class DxfReader {
       drawing_.layers.push_back(layer);
   }
 
-  Common common_of(const Item& item) const {
+  Common common_of(const DxfItem& item) const {
     Common c;
-    for (const Group& g : item.groups) {
+    for (const DxfGroup& g : item.groups) {
       switch (g.code) {
         case 8:
           if (!g.value.empty()) c.layer = g.value;
@@ -273,17 +152,17 @@ class DxfReader {
           c.style = style_named(g.value);
           break;
         case 62: {
-          const int colour = integer(g);
+          const int colour = groups_.integer(g);
           c.colour = colour >= 1 && colour <= 255 ? colour : 0;
           break;
         }
         case 67:
-          c.paper_space = integer(g) != 0;
+          c.paper_space = groups_.integer(g) != 0;
           break;
         case 210:
         case 220:
         case 230:
-          c.normal[g.code / 10 - 21] = number(g);
+          c.normal[g.code / 10 - 21] = groups_.number(g);
           break;
         default:
           break;
@@ -294,9 +173,9 @@ class DxfReader {
 
   void skip(const std::string& what) { ++skipped_[what]; }
 
-  bool within_range(const Item& item) const {
-    return std::all_of(item.groups.begin(), item.groups.end(), [&](const Group& g) {
-      return g.code < 10 || g.code >= 60 || std::abs(number(g)) <= kLargest;
+  bool within_range(const DxfItem& item) const {
+    return std::all_of(item.groups.begin(), item.groups.end(), [&](const DxfGroup& g) {
+      return g.code < 10 || g.code >= 60 || std::abs(groups_.number(g)) <= kLargest;
     });
   }
 
@@ -311,7 +190,7 @@ class DxfReader {
     return c.normal.z() < 0.0;
   }
 
-  void entity(const Item& item, Polyline& polyline) {
+  void entity(const DxfItem& item, Polyline& polyline) {
     const std::string& type = item.type;
     if (type == "VERTEX" && polyline.open) {
       vertex(item, polyline);
@@ -350,9 +229,9 @@ class DxfReader {
       lwpolyline(item, common, *mirror);
     } else if (type == "POLYLINE") {
       polyline = {.open = true, .common = common, .mirror = *mirror};
-      for (const Group& g : item.groups) {
+      for (const DxfGroup& g : item.groups) {
         if (g.code != 70) continue;
-        const int flags = integer(g);
+        const int flags = groups_.integer(g);
         polyline.closed = (flags & 1) != 0;
         if ((flags & (8 | 16 | 64)) != 0) {
           polyline.skip = true;  // 3-D polyline, polygon mesh or polyface mesh
@@ -379,30 +258,30 @@ class DxfReader {
   }
 
   // The point of groups `code` and `code` + 10 among the item's groups (0 where absent).
-  Vector2d point(const Item& item, int code) const {
+  Vector2d point(const DxfItem& item, int code) const {
     Vector2d p = Vector2d::Zero();
-    for (const Group& g : item.groups) {
-      if (g.code == code) p.x() = number(g);
-      if (g.code == code + 10) p.y() = number(g);
+    for (const DxfGroup& g : item.groups) {
+      if (g.code == code) p.x() = groups_.number(g);
+      if (g.code == code + 10) p.y() = groups_.number(g);
     }
     return p;
   }
 
-  double value(const Item& item, int code, double otherwise = 0.0) const {
-    for (const Group& g : item.groups) {
-      if (g.code == code) otherwise = number(g);
+  double value(const DxfItem& item, int code, double otherwise = 0.0) const {
+    for (const DxfGroup& g : item.groups) {
+      if (g.code == code) otherwise = groups_.number(g);
     }
     return otherwise;
   }
 
-  void line(const Item& item, const Common& common) {
+  void line(const DxfItem& item, const Common& common) {
     Contour& c = add(common, DrawingEntity::Kind::line).curve;
     c.points = {point(item, 10), point(item, 11)};
     c.bulges = {0.0};
     c.closed = false;
   }
 
-  void arc(const Item& item, const Common& common, bool mirror) {
+  void arc(const DxfItem& item, const Common& common, bool mirror) {
     const double sign = mirror ? -1.0 : 1.0;
     Vector2d centre = point(item, 10);
     const double radius = value(item, 40);
@@ -429,32 +308,32 @@ class DxfReader {
     c.closed = false;
   }
 
-  void lwpolyline(const Item& item, const Common& common, bool mirror) {
+  void lwpolyline(const DxfItem& item, const Common& common, bool mirror) {
     std::vector<Vector2d> points;
     std::vector<double> bulges;
     bool closed = false;
-    for (const Group& g : item.groups) {
-      if (g.code == 70) closed = (integer(g) & 1) != 0;
+    for (const DxfGroup& g : item.groups) {
+      if (g.code == 70) closed = (groups_.integer(g) & 1) != 0;
       if (g.code == 10) {
-        points.emplace_back(number(g), 0.0);
+        points.emplace_back(groups_.number(g), 0.0);
         bulges.push_back(0.0);
       }
       if (points.empty()) continue;
-      if (g.code == 20) points.back().y() = number(g);
-      if (g.code == 42) bulges.back() = number(g);
+      if (g.code == 20) points.back().y() = groups_.number(g);
+      if (g.code == 42) bulges.back() = groups_.number(g);
     }
     add_polyline(common, item.type, std::move(points), std::move(bulges), closed, mirror);
   }
 
-  void vertex(const Item& item, Polyline& polyline) {
+  void vertex(const DxfItem& item, Polyline& polyline) {
     if (polyline.skip) return;
     if (!within_range(item)) {
       skip("POLYLINE" + std::string(kOutOfRange));
       polyline.skip = true;
       return;
     }
-    for (const Group& g : item.groups) {
-      if (g.code == 70 && (integer(g) & 16) != 0) return;  // a spline's control point
+    for (const DxfGroup& g : item.groups) {
+      if (g.code == 70 && (groups_.integer(g) & 16) != 0) return;  // a spline's control point
     }
     polyline.points.push_back(point(item, 10));
     polyline.bulges.push_back(value(item, 42));
@@ -498,20 +377,20 @@ class DxfReader {
     add(common, DrawingEntity::Kind::curve).curve = std::move(c);
   }
 
-  void text(const Item& item, const Common& common, bool mirror) {
+  void text(const DxfItem& item, const Common& common, bool mirror) {
     DrawingEntity& e = add(common, DrawingEntity::Kind::text);
     int horizontal = 0;
-    for (const Group& g : item.groups) {
-      if (g.code == 72) horizontal = integer(g);
+    for (const DxfGroup& g : item.groups) {
+      if (g.code == 72) horizontal = groups_.integer(g);
     }
     e.centred = horizontal == 1 || horizontal == 4;  // centre, middle
     const bool aligned_point = std::any_of(item.groups.begin(), item.groups.end(),
-                                           [](const Group& g) { return g.code == 11; });
+                                           [](const DxfGroup& g) { return g.code == 11; });
     // Other alignments keep the first point, where the writer put the baseline's left end.
     e.at = point(item, e.centred && aligned_point ? 11 : 10);
     e.height = value(item, 40);
     e.angle_deg = value(item, 50);
-    e.text = std::string(value_of(item, 1));
+    e.text = std::string(DxfGroups::value_of(item, 1));
     if (mirror) {
       e.at.x() = -e.at.x();
       e.angle_deg = 180.0 - e.angle_deg;
@@ -533,11 +412,8 @@ class DxfReader {
     return out;
   }
 
-  std::istream& in_;
+  DxfGroups groups_;
   const std::string& name_;
-  std::optional<std::string> pending_line_;  // the first line, read to recognise the file
-  std::optional<Group> pending_group_;       // the group 0 that ends an item, read ahead
-  long line_ = 0;
   double scale_ = 1.0;  // mm per drawing unit
   Drawing drawing_;
   std::map<std::string, int> skipped_;
