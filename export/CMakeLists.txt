@@ -5,6 +5,7 @@ blankflat_library(export
   src/geometry/contour.cpp
   src/geometry/fit.cpp
   src/geometry/blanks.cpp
+  src/geometry/blank_check.cpp
   src/geometry/bend_lines.cpp
   src/geometry/bend_corners.cpp
   src/geometry/countersinks.cpp

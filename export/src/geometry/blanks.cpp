@@ -1,8 +1,5 @@
 #include "export/blanks.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/box_intersection_d.h>
-#include <CGAL/intersections.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -289,24 +286,9 @@ std::vector<std::vector<FaceChain>> face_boundary_chains(const TriMesh& real,
   return chains;
 }
 
-}  // namespace
-
-std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
-                                  const ContourOptions& options) {
-  export_detail::check_flat_pattern(mesh, uv, "write");
-  if (!(options.tolerance > 0.0)) {
-    throw Error(
-        fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance),
-        ErrorCode::bad_option);
-  }
-  const TriMesh real = real_triangles(mesh);
-  if (real.triangle_count() == 0) {
-    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write",
-                ErrorCode::bad_mesh);
-  }
-  int components = 0;
-  const Eigen::VectorXi comp = triangle_components(real, &components);
-
+// Refuses a sheet that lies mirrored in the flat pattern: its triangles' area adds up clockwise.
+void refuse_mirrored(const TriMesh& real, const UV& uv, const Eigen::VectorXi& comp,
+                     int components) {
   std::vector<double> area(static_cast<size_t>(components), 0.0);
   for (int t = 0; t < real.triangle_count(); ++t) area[comp(t)] += triangle_area(uv, real.F.row(t));
   for (int c = 0; c < components; ++c) {
@@ -318,29 +300,29 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
           ErrorCode::folded);
     }
   }
+}
 
+// A boundary loop in flat coordinates: `tags[k]` the CAD curve of the edge from points[k].
+struct FlatLoop {
+  std::vector<Vector2d> points;
+  std::vector<int> tags;
+  double area;
+};
+
+// The boundary loops of each blank, without flat edges of no length (below 1e-12 of `scale`).
+std::vector<std::vector<FlatLoop>> flat_loops(const TriMesh& real, const UV& uv,
+                                              const Eigen::VectorXi& comp, int components,
+                                              const LoopSimplifier& simplifier, double scale) {
   std::unordered_map<std::uint64_t, int> tri_of_halfedge;
   for (int t = 0; t < real.triangle_count(); ++t) {
     for (int k = 0; k < 3; ++k)
       tri_of_halfedge[directed_key(real.F(t, k), real.F(t, (k + 1) % 3))] = t;
   }
-
-  std::vector<Blank> blanks(static_cast<size_t>(components));
-  for (int c = 0; c < components; ++c) blanks[c].component = c;
-  const LoopSimplifier simplifier(real, options);
-
-  // Raw loops in flat coordinates, grouped per blank.
-  struct Raw {
-    std::vector<Vector2d> points;
-    std::vector<int> tags;
-    double area;
-  };
-  std::vector<std::vector<Raw>> raw(static_cast<size_t>(components));
-  const double scale = 1.0 + uv.cwiseAbs().maxCoeff();
+  std::vector<std::vector<FlatLoop>> loops(static_cast<size_t>(components));
   for (const std::vector<int>& loop : boundary_loops(real)) {
     if (loop.size() < 2) continue;
     const int c = comp(tri_of_halfedge.at(directed_key(loop[0], loop[1])));
-    Raw r;
+    FlatLoop r;
     const int n = static_cast<int>(loop.size());
     for (int k = 0; k < n; ++k) {
       const Vector2d p = uv.row(loop[k]).transpose();
@@ -365,174 +347,99 @@ std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
           ErrorCode::folded);
     }
     r.area = polygon_area(r.points);
-    raw[c].push_back(std::move(r));
+    loops[c].push_back(std::move(r));
   }
-
-  for (int c = 0; c < components; ++c) {
-    Blank& blank = blanks[c];
-    const std::string name = fmt::format("blank {}", c);
-    auto& loops = raw[c];
-    const auto outer = std::max_element(loops.begin(), loops.end(),
-                                        [](const Raw& a, const Raw& b) { return a.area < b.area; });
-    if (outer == loops.end() || !(outer->area > 0.0)) {
-      throw Error(name +
-                      " has no outer boundary in the flat pattern (is the sheet closed?); "
-                      "cut it open along a seam first",
-                  ErrorCode::closed_surface);
-    }
-    for (auto it = loops.begin(); it != loops.end(); ++it) {
-      if (it == outer) continue;
-      if (it->area >= 0.0) {
-        throw Error(
-            fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
-                        "pattern overlaps itself; it cannot be cut from one sheet",
-                        name, it->points[0].x(), it->points[0].y()),
-            ErrorCode::folded);
-      }
-    }
-    blank.outer = simplifier.simplify_closed(outer->points, outer->tags, true, blank.warnings);
-    for (auto it = loops.begin(); it != loops.end(); ++it) {
-      if (it != outer)
-        blank.holes.push_back(
-            simplifier.simplify_closed(it->points, it->tags, false, blank.warnings));
-    }
-    check_blank(blank, options.tolerance, name);
-  }
-
-  if (options.face_lines) {
-    const auto chains = face_boundary_chains(real, comp, components);
-    for (int c = 0; c < components; ++c) {
-      for (const FaceChain& chain : chains[c]) {
-        std::vector<Vector2d> points;
-        for (int v : chain.vertices) points.push_back(uv.row(v).transpose());
-        auto add = [&](std::vector<Vector2d> run) {
-          blanks[c].face_lines.push_back(
-              {simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
-        };
-        if ((points.back() - points.front()).norm() <= 1e-12 * scale && points.size() > 2) {
-          // A closed loop: written as two open halves so every run has two ends.
-          const size_t half = points.size() / 2;
-          add({points.begin(), points.begin() + half + 1});
-          add({points.begin() + half, points.end()});
-        } else {
-          add(points);
-        }
-      }
-    }
-  }
-  return blanks;
+  return loops;
 }
 
-namespace {
+// The blank's outer contour (its one counter-clockwise loop, the largest) and holes, simplified
+// and checked; `name` begins the messages.
+void simplify_contours(Blank& blank, const std::vector<FlatLoop>& loops,
+                       const LoopSimplifier& simplifier, double tolerance,
+                       const std::string& name) {
+  const auto outer =
+      std::max_element(loops.begin(), loops.end(),
+                       [](const FlatLoop& a, const FlatLoop& b) { return a.area < b.area; });
+  if (outer == loops.end() || !(outer->area > 0.0)) {
+    throw Error(name +
+                    " has no outer boundary in the flat pattern (is the sheet closed?); "
+                    "cut it open along a seam first",
+                ErrorCode::closed_surface);
+  }
+  for (auto it = loops.begin(); it != loops.end(); ++it) {
+    if (it == outer) continue;
+    if (it->area >= 0.0) {
+      throw Error(fmt::format("{}: a second outer boundary near ({:.3f}, {:.3f}) mm means the flat "
+                              "pattern overlaps itself; it cannot be cut from one sheet",
+                              name, it->points[0].x(), it->points[0].y()),
+                  ErrorCode::folded);
+    }
+  }
+  blank.outer = simplifier.simplify_closed(outer->points, outer->tags, true, blank.warnings);
+  for (auto it = loops.begin(); it != loops.end(); ++it) {
+    if (it != outer)
+      blank.holes.push_back(
+          simplifier.simplify_closed(it->points, it->tags, false, blank.warnings));
+  }
+  check_blank(blank, tolerance, name);
+}
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-
-struct Piece {
-  K::Segment_2 segment;
-  int contour;
-  int index;
-  int count;  // segments in its contour
-};
-
-// Holes are numbered from 0, like everything else the user is told of; contour 0 is the outline.
-std::string contour_name(int contour) {
-  return contour == 0 ? "the outer contour" : fmt::format("hole {}", contour - 1);
+// Each blank's face lines: the chains where two CAD faces meet, as open curves.
+void add_face_lines(std::vector<Blank>& blanks, const TriMesh& real, const UV& uv,
+                    const Eigen::VectorXi& comp, int components, const LoopSimplifier& simplifier,
+                    double scale) {
+  const auto chains = face_boundary_chains(real, comp, components);
+  for (int c = 0; c < components; ++c) {
+    for (const FaceChain& chain : chains[c]) {
+      std::vector<Vector2d> points;
+      for (int v : chain.vertices) points.push_back(uv.row(v).transpose());
+      auto add = [&](std::vector<Vector2d> run) {
+        blanks[c].face_lines.push_back(
+            {simplifier.simplify_open(run, blanks[c].warnings), chain.face_a, chain.face_b});
+      };
+      if ((points.back() - points.front()).norm() <= 1e-12 * scale && points.size() > 2) {
+        // A closed loop: written as two open halves so every run has two ends.
+        const size_t half = points.size() / 2;
+        add({points.begin(), points.begin() + half + 1});
+        add({points.begin() + half, points.end()});
+      } else {
+        add(points);
+      }
+    }
+  }
 }
 
 }  // namespace
 
-void check_blank(const Blank& blank, double tolerance, const std::string& name) {
-  if (!(signed_area(blank.outer) > 0.0)) {
-    throw Error(name +
-                    ": the flat pattern's outline runs clockwise, so the flattening turned it over "
-                    "or folded it "
-                    "onto itself and no blank of it is right; develop fewer faces at a time with "
-                    "--faces, or repair the "
-                    "surface in the CAD system",
-                ErrorCode::folded);
-  }
-  std::vector<std::vector<Vector2d>> polygons;
-  polygons.push_back(tessellate(blank.outer, tolerance / 4.0));
-  for (size_t h = 0; h < blank.holes.size(); ++h) {
-    if (!(signed_area(blank.holes[h]) < 0.0)) {
-      throw Error(
-          fmt::format("{}: hole {} does not run clockwise; the flat pattern is broken", name, h),
-          ErrorCode::folded);
-    }
-    polygons.push_back(tessellate(blank.holes[h], tolerance / 4.0));
-  }
-
-  std::vector<Piece> pieces;
-  for (size_t c = 0; c < polygons.size(); ++c) {
-    const auto& p = polygons[c];
-    const int n = static_cast<int>(p.size());
-    for (int i = 0; i < n; ++i) {
-      const Vector2d& a = p[i];
-      const Vector2d& b = p[(i + 1) % n];
-      pieces.push_back({K::Segment_2(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y())),
-                        static_cast<int>(c), i, n});
-    }
-  }
-  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, const Piece*>;
-  std::vector<Box> boxes;
-  boxes.reserve(pieces.size());
-  for (const Piece& piece : pieces) boxes.emplace_back(piece.segment.bbox(), &piece);
-
-  // Keep the first fault in contour/segment order so the message does not depend on the sweep.
-  std::optional<std::tuple<int, int, int, int>> fault;
-  K::Point_2 where;
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
-    const Piece* a = x.handle();
-    const Piece* b = y.handle();
-    if (a->contour > b->contour || (a->contour == b->contour && a->index > b->index))
-      std::swap(a, b);
-    const bool neighbours =
-        a->contour == b->contour &&
-        (b->index == a->index + 1 || (a->index == 0 && b->index == a->count - 1));
-    bool bad;
-    if (neighbours) {
-      // Consecutive segments share one end; anything more is a fold-back overlap.
-      const auto meet = CGAL::intersection(a->segment, b->segment);
-      bad = meet && boost::get<K::Segment_2>(&*meet) != nullptr;
-    } else {
-      bad = CGAL::do_intersect(a->segment, b->segment);
-    }
-    if (!bad) return;
-    const auto key = std::make_tuple(a->contour, a->index, b->contour, b->index);
-    if (!fault || key < *fault) {
-      fault = key;
-      where = a->segment.source();
-    }
-  });
-  if (fault) {
-    const int ca = std::get<0>(*fault);
-    const int cb = std::get<2>(*fault);
-    const std::string what = ca == cb
-                                 ? contour_name(ca) + " crosses itself"
-                                 : contour_name(cb) + " touches or crosses " + contour_name(ca);
+std::vector<Blank> extract_blanks(const TriMesh& mesh, const UV& uv,
+                                  const ContourOptions& options) {
+  export_detail::check_flat_pattern(mesh, uv, "write");
+  if (!(options.tolerance > 0.0)) {
     throw Error(
-        fmt::format(
-            "{}: {} near ({:.3f}, {:.3f}) mm, so the flat pattern overlaps itself and "
-            "cannot be cut from one sheet; cut the part into pieces or check the flattening",
-            name, what, CGAL::to_double(where.x()), CGAL::to_double(where.y())),
-        ErrorCode::folded);
+        fmt::format("the chordal tolerance must be positive (got {} mm)", options.tolerance),
+        ErrorCode::bad_option);
   }
-  // Without crossings, one point decides whether a hole is inside the outline and not nested.
-  for (size_t h = 1; h < polygons.size(); ++h) {
-    if (!inside(polygons[h][0], polygons[0])) {
-      throw Error(fmt::format("{}: {} lies outside the outer contour; the flat pattern is broken",
-                              name, contour_name(static_cast<int>(h))),
-                  ErrorCode::folded);
-    }
-    for (size_t g = 1; g < polygons.size(); ++g) {
-      if (g != h && inside(polygons[h][0], polygons[g])) {
-        throw Error(
-            fmt::format("{}: {} lies inside {}; the flat pattern is broken", name,
-                        contour_name(static_cast<int>(h)), contour_name(static_cast<int>(g))),
-            ErrorCode::folded);
-      }
-    }
+  const TriMesh real = real_triangles(mesh);
+  if (real.triangle_count() == 0) {
+    throw Error("the mesh has no triangles besides hole fillers, so there is no blank to write",
+                ErrorCode::bad_mesh);
   }
+  int components = 0;
+  const Eigen::VectorXi comp = triangle_components(real, &components);
+  refuse_mirrored(real, uv, comp, components);
+
+  std::vector<Blank> blanks(static_cast<size_t>(components));
+  for (int c = 0; c < components; ++c) blanks[c].component = c;
+  const LoopSimplifier simplifier(real, options);
+  const double scale = 1.0 + uv.cwiseAbs().maxCoeff();
+  const std::vector<std::vector<FlatLoop>> loops =
+      flat_loops(real, uv, comp, components, simplifier, scale);
+  for (int c = 0; c < components; ++c) {
+    simplify_contours(blanks[c], loops[c], simplifier, options.tolerance,
+                      fmt::format("blank {}", c));
+  }
+  if (options.face_lines) add_face_lines(blanks, real, uv, comp, components, simplifier, scale);
+  return blanks;
 }
 
 }  // namespace blankflat
