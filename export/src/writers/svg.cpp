@@ -145,16 +145,12 @@ std::string percent(double v) {
 
 }  // namespace
 
-void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options) {
-  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
-  for (const Blank& b : blanks) {
-    const auto [lo, hi] = bounding_box(b.outer);
-    f.lo = f.lo.cwiseMin(lo);
-    f.hi = f.hi.cwiseMax(hi);
-  }
-  if (blanks.empty()) f.lo = f.hi = Vector2d::Zero();
-  export_detail::open_svg(out, f.width(), f.height(), options.title);
-  const DrawingContent& content = options.content;
+namespace {
+
+// The drawing's lines, one group per role in a colour and dash of its own; empty groups but the
+// outline and the holes are left out.
+void write_line_groups(std::ostream& out, const std::vector<Blank>& blanks, const Frame& f,
+                       const DrawingContent& content) {
   const bool centres = draws_centre_lines(content.bend_lines);
   const bool tangents = draws_tangent_lines(content.bend_lines);
   const double size = std::max((f.hi - f.lo).maxCoeff(), 1.0);
@@ -217,53 +213,70 @@ void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOpt
                        groups[g].id, groups[g].stroke, num(width), groups[g].extra)
         << paths << "</g>\n";
   }
-  if (content.bend_labels) {
-    std::string labels;
-    for (const Blank& b : blanks) {
-      const auto places = place_bend_labels(b);
-      for (size_t i = 0; i < b.bend_lines.size(); ++i) {
-        const BendLine& bend = b.bend_lines[i];
-        const auto& place = places[i];
-        if (!place) continue;
-        const Vector2d at = f.map(place->at);
-        // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
-        labels += fmt::format(
-            "<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} "
-            "{1})\">{5}</text>\n",
-            num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
-            num(-place->angle_deg), escape_markup(bend.label));
-      }
-    }
-    if (!labels.empty()) {
-      out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n"
-          << labels << "</g>\n";
-    }
-    std::string notes;
-    for (const CountersinkMark& mark : marks_of(blanks)) {
-      const double height = countersink_label_height(mark), r = 0.5 * mark.diameter;
-      const Vector2d at = f.map(mark.centre + Vector2d(r, r) + Vector2d::Constant(0.3 * height));
-      notes += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
-                           num(at.y()), num(height), escape_markup(mark.label));
-    }
-    if (!notes.empty()) {
-      out << "<g id=\"countersink-labels\" font-family=\"sans-serif\" fill=\"#e08000\">\n"
-          << notes << "</g>\n";
-    }
-    std::string forms;
-    for (const Blank& b : blanks) {
-      for (const FormMark& mark : b.forms) {
-        const double height = form_label_height(mark);
-        const Vector2d at = f.map(mark.centre - Vector2d(0.0, 0.5 * height));
-        forms += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
-                             num(at.y()), num(height), escape_markup(mark.label));
-      }
-    }
-    if (!forms.empty()) {
-      out << "<g id=\"form-labels\" font-family=\"sans-serif\" text-anchor=\"middle\" "
-             "fill=\"#c000c0\">\n"
-          << forms << "</g>\n";
+}
+
+// The labels: each bend's (where it has room), each countersink's and each form's.
+void write_labels(std::ostream& out, const std::vector<Blank>& blanks, const Frame& f) {
+  std::string labels;
+  for (const Blank& b : blanks) {
+    const auto places = place_bend_labels(b);
+    for (size_t i = 0; i < b.bend_lines.size(); ++i) {
+      const BendLine& bend = b.bend_lines[i];
+      const auto& place = places[i];
+      if (!place) continue;
+      const Vector2d at = f.map(place->at);
+      // SVG's y runs down, so a counter-clockwise turn in the blank is a negative rotation.
+      labels += fmt::format(
+          "<text x=\"{0}\" y=\"{1}\" font-size=\"{2}\" fill=\"{3}\" transform=\"rotate({4} {0} "
+          "{1})\">{5}</text>\n",
+          num(at.x()), num(at.y()), num(place->height), bend.up ? "#1a9850" : "#2166ac",
+          num(-place->angle_deg), escape_markup(bend.label));
     }
   }
+  if (!labels.empty()) {
+    out << "<g id=\"bend-labels\" font-family=\"sans-serif\" text-anchor=\"middle\">\n"
+        << labels << "</g>\n";
+  }
+  std::string notes;
+  for (const CountersinkMark& mark : marks_of(blanks)) {
+    const double height = countersink_label_height(mark), r = 0.5 * mark.diameter;
+    const Vector2d at = f.map(mark.centre + Vector2d(r, r) + Vector2d::Constant(0.3 * height));
+    notes += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
+                         num(at.y()), num(height), escape_markup(mark.label));
+  }
+  if (!notes.empty()) {
+    out << "<g id=\"countersink-labels\" font-family=\"sans-serif\" fill=\"#e08000\">\n"
+        << notes << "</g>\n";
+  }
+  std::string forms;
+  for (const Blank& b : blanks) {
+    for (const FormMark& mark : b.forms) {
+      const double height = form_label_height(mark);
+      const Vector2d at = f.map(mark.centre - Vector2d(0.0, 0.5 * height));
+      forms += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", num(at.x()),
+                           num(at.y()), num(height), escape_markup(mark.label));
+    }
+  }
+  if (!forms.empty()) {
+    out << "<g id=\"form-labels\" font-family=\"sans-serif\" text-anchor=\"middle\" "
+           "fill=\"#c000c0\">\n"
+        << forms << "</g>\n";
+  }
+}
+
+}  // namespace
+
+void write_svg(std::ostream& out, const std::vector<Blank>& blanks, const SvgOptions& options) {
+  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
+  for (const Blank& b : blanks) {
+    const auto [lo, hi] = bounding_box(b.outer);
+    f.lo = f.lo.cwiseMin(lo);
+    f.hi = f.hi.cwiseMax(hi);
+  }
+  if (blanks.empty()) f.lo = f.hi = Vector2d::Zero();
+  export_detail::open_svg(out, f.width(), f.height(), options.title);
+  write_line_groups(out, blanks, f, options.content);
+  if (options.content.bend_labels) write_labels(out, blanks, f);
   out << "</svg>\n";
 }
 
@@ -272,92 +285,101 @@ void write_svg(const std::filesystem::path& path, const std::vector<Blank>& blan
   write_file_atomically(path, [&](std::ostream& out) { write_svg(out, blanks, options); });
 }
 
-void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv,
-                      const Distortion& distortion, const StrainMapOptions& options) {
-  if (uv.rows() != mesh.V.rows()) {
-    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
-                            uv.rows(), mesh.V.rows()));
-  }
-  if (distortion.eps1.size() != mesh.F.rows() || distortion.eps2.size() != mesh.F.rows()) {
-    throw Error(
-        "the strain map needs the principal strains of every triangle; measure the distortion of "
-        "this mesh first");
-  }
-  const bool thinning = options.quantity == StrainQuantity::thinning;
-  const auto corner = [&](int t, int k) -> Vector2d { return uv.row(mesh.F(t, k)).transpose(); };
+namespace {
+
+Vector2d flat_corner(const TriMesh& mesh, const UV& uv, int t, int k) {
+  return uv.row(mesh.F(t, k)).transpose();
+}
+
+// The triangles the map colours, each with its value in percent, that value's magnitude and its
+// flat area; and the largest and smallest value.
+struct StrainSamples {
   std::vector<int> tris;
   std::vector<double> value, magnitude, area;
   double largest = -INFINITY, smallest = INFINITY;
+};
+
+StrainSamples strain_samples(const TriMesh& mesh, const UV& uv, const Distortion& distortion,
+                             bool thinning) {
+  StrainSamples s;
   for (int t = 0; t < mesh.triangle_count(); ++t) {
     const double e1 = distortion.eps1(t);
     const double e2 = distortion.eps2(t);
     if (std::isnan(e1) || std::isnan(e2)) continue;  // filler triangles carry no strain
     const double v = 100.0 * (thinning ? e1 + e2 : std::max(std::abs(e1), std::abs(e2)));
-    tris.push_back(t);
-    value.push_back(v);
-    magnitude.push_back(std::abs(v));
-    const Vector2d a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-    area.push_back(0.5 * std::abs(orient2d(a, b, c)));
-    largest = std::max(largest, v);
-    smallest = std::min(smallest, v);
+    s.tris.push_back(t);
+    s.value.push_back(v);
+    s.magnitude.push_back(std::abs(v));
+    const Vector2d a = flat_corner(mesh, uv, t, 0), b = flat_corner(mesh, uv, t, 1),
+                   c = flat_corner(mesh, uv, t, 2);
+    s.area.push_back(0.5 * std::abs(orient2d(a, b, c)));
+    s.largest = std::max(s.largest, v);
+    s.smallest = std::min(s.smallest, v);
   }
-  // An automatic scale tops where 99 % of the area is below, so a few wild slivers do not turn
-  // the rest into one colour; and at least at the floor, so an exact development (strains of
-  // solver noise) shows as no strain at all, not as noise stretched over the whole scale.
-  const double top = options.scale_percent > 0.0
-                         ? options.scale_percent
-                         : std::max(percentile99(magnitude, area), kSmallestStrainScalePercent);
-  const bool above = largest > top;
-  const bool below = thinning && smallest < -top;
+  return s;
+}
 
-  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
-  for (int t : tris) {
-    for (int k = 0; k < 3; ++k) {
-      f.lo = f.lo.cwiseMin(corner(t, k));
-      f.hi = f.hi.cwiseMax(corner(t, k));
-    }
-  }
-  if (tris.empty()) f.lo = f.hi = Vector2d::Zero();
+// The colour scale: up to `top` percent in kStrainColourBands bands (thinning from -top).
+struct StrainScale {
+  bool thinning;
+  double top;
 
   // Sequential ramp for strain magnitude (viridis anchors), diverging blue-white-red for
   // thinning: thickening blue, thinning red. Each band takes one colour, the bottom band the
   // ramp's first and the top band its last.
-  const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c),
-                                                     rgb(0x5ec962), rgb(0xfde725)};
-  const std::array<Eigen::Vector3d, 3> diverging = {rgb(0x2166ac), rgb(0xf7f7f7), rgb(0xb2182b)};
-  const auto band_colour = [&](int b) {
-    const double t = b / (kStrainColourBands - 1.0);
+  std::string colour(int band) const {
+    const std::array<Eigen::Vector3d, 5> sequential = {rgb(0x440154), rgb(0x3b528b), rgb(0x21918c),
+                                                       rgb(0x5ec962), rgb(0xfde725)};
+    const std::array<Eigen::Vector3d, 3> diverging = {rgb(0x2166ac), rgb(0xf7f7f7), rgb(0xb2182b)};
+    const double t = band / (kStrainColourBands - 1.0);
     return hex(thinning ? ramp(diverging, t) : ramp(sequential, t));
-  };
+  }
+
   // Values beyond the scale (and infinite ones) take the end bands; written so NaN cannot
   // reach the integer conversion.
-  const auto band_of = [&](double v) {
+  int band_of(double v) const {
     const double t = thinning ? 0.5 + 0.5 * v / top : v / top;
     return t >= 1.0  ? kStrainColourBands - 1
            : t > 0.0 ? static_cast<int>(t * kStrainColourBands)
                      : 0;
-  };
+  }
+};
 
-  const double size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
-  const double font = size / 30.0;
-  const double bar = size / 25.0;
-  const int notes = thinning ? 2 : 1;       // "max" (and "min") lines under the bar
-  const double legend = bar + 10.0 * font;  // bar, then tick labels like "≤ -0.0075 %"
-  const double below_bar = (0.6 + 1.3 * notes) * font;
+// The sizes of the picture beside the map's frame: its font, the legend's bar and width, the
+// room under the bar, and the picture's height.
+struct StrainLegendSize {
+  double size, font, bar, legend, below_bar, height;
+};
+
+StrainLegendSize strain_legend_size(const Frame& f, double margin, bool thinning) {
+  StrainLegendSize s;
+  s.size = std::max({f.hi.x() - f.lo.x(), f.hi.y() - f.lo.y(), 1.0});
+  s.font = s.size / 30.0;
+  s.bar = s.size / 25.0;
+  const int notes = thinning ? 2 : 1;  // "max" (and "min") lines under the bar
+  s.legend = s.bar + 10.0 * s.font;    // bar, then tick labels like "≤ -0.0075 %"
+  s.below_bar = (0.6 + 1.3 * notes) * s.font;
   // Room for the legend (title, a bar of 6 font sizes, the notes) on flat strips.
-  const double height = std::max(f.height(), 2.0 * options.margin + 8.2 * font + below_bar);
-  export_detail::open_svg(out, f.width() + legend, height, options.title);
+  s.height = std::max(f.height(), 2.0 * margin + 8.2 * s.font + s.below_bar);
+  return s;
+}
 
-  // One path per band: the outlines of the band's triangles as one region, every edge two of its
-  // triangles share cancelled. Each triangle is taken counter-clockwise, so the region's winding
-  // is the number of its triangles over a point and the nonzero fill paints exactly them, even
-  // where a flipped triangle overlaps. Corners on a micrometre grid: shared corners stay shared.
-  std::vector<std::map<std::pair<int, int>, int>> edges(kStrainColourBands);
-  for (size_t i = 0; i < tris.size(); ++i) {
-    const int t = tris[i];
+// Each band's outline: the edges of its triangles with every edge two of them share cancelled,
+// as (from, to) vertex pairs with their count. Each triangle is taken counter-clockwise, so the
+// region's winding is the number of its triangles over a point and the nonzero fill paints
+// exactly them, even where a flipped triangle overlaps.
+using BandEdges = std::map<std::pair<int, int>, int>;
+
+std::vector<BandEdges> band_outlines(const TriMesh& mesh, const UV& uv, const StrainSamples& s,
+                                     const StrainScale& scale) {
+  std::vector<BandEdges> edges(kStrainColourBands);
+  for (size_t i = 0; i < s.tris.size(); ++i) {
+    const int t = s.tris[i];
     std::array<int, 3> v = {mesh.F(t, 0), mesh.F(t, 1), mesh.F(t, 2)};
-    if (orient2d(corner(t, 0), corner(t, 1), corner(t, 2)) < 0.0) std::swap(v[1], v[2]);
-    auto& band = edges[band_of(value[i])];
+    if (orient2d(flat_corner(mesh, uv, t, 0), flat_corner(mesh, uv, t, 1),
+                 flat_corner(mesh, uv, t, 2)) < 0.0)
+      std::swap(v[1], v[2]);
+    auto& band = edges[scale.band_of(s.value[i])];
     for (int k = 0; k < 3; ++k) {
       const std::pair<int, int> e(v[k], v[(k + 1) % 3]);
       const auto twin = band.find({e.second, e.first});
@@ -368,61 +390,63 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv,
       }
     }
   }
+  return edges;
+}
+
+// A band's outline as path data, corners on a micrometre grid so shared corners stay shared.
+// Every corner has as many edges in as out, so a walk from any corner comes back to it.
+// Relative moves and lines throughout (after "z" the pen is back at the loop's start).
+std::string outline_path(const BandEdges& edges, const Frame& f, const UV& uv) {
   const auto grid = [&](int vertex) -> std::array<std::int64_t, 2> {
     const Vector2d p = f.map(uv.row(vertex).transpose());
     return {std::llround(1000.0 * p.x()), std::llround(1000.0 * p.y())};
   };
-  const double stroke = line_width(size);
-  // A same-colour stroke on each band's outline covers the anti-aliasing seams between bands.
-  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n",
-                     num(stroke));
-  for (int b = 0; b < kStrainColourBands; ++b) {
-    if (edges[b].empty()) continue;
-    std::map<int, std::vector<int>> next;
-    for (const auto& [e, count] : edges[b])
-      next[e.first].insert(next[e.first].end(), count, e.second);
-    // Every corner has as many edges in as out, so a walk from any corner comes back to it.
-    // Relative moves and lines throughout (after "z" the pen is back at the loop's start).
-    std::string d;
-    std::array<std::int64_t, 2> pen = {0, 0};
-    for (auto& [start, outgoing] : next) {
-      while (!outgoing.empty()) {
-        std::array<std::int64_t, 2> at = grid(start);
-        const bool first = d.empty();
-        d += first ? 'M' : 'm';
-        append_number(d, at[0] - pen[0]);
-        append_number(d, at[1] - pen[1]);
-        pen = at;
-        if (first) d += 'l';  // pairs after M are absolute lines, after m relative ones
-        for (int v = start;;) {
-          auto& from = next[v];
-          v = from.back();
-          from.pop_back();
-          if (v == start) break;
-          const std::array<std::int64_t, 2> q = grid(v);
-          append_number(d, q[0] - at[0]);
-          append_number(d, q[1] - at[1]);
-          at = q;
-        }
-        d += 'z';
+  std::map<int, std::vector<int>> next;
+  for (const auto& [e, count] : edges) next[e.first].insert(next[e.first].end(), count, e.second);
+  std::string d;
+  std::array<std::int64_t, 2> pen = {0, 0};
+  for (auto& [start, outgoing] : next) {
+    while (!outgoing.empty()) {
+      std::array<std::int64_t, 2> at = grid(start);
+      const bool first = d.empty();
+      d += first ? 'M' : 'm';
+      append_number(d, at[0] - pen[0]);
+      append_number(d, at[1] - pen[1]);
+      pen = at;
+      if (first) d += 'l';  // pairs after M are absolute lines, after m relative ones
+      for (int v = start;;) {
+        auto& from = next[v];
+        v = from.back();
+        from.pop_back();
+        if (v == start) break;
+        const std::array<std::int64_t, 2> q = grid(v);
+        append_number(d, q[0] - at[0]);
+        append_number(d, q[1] - at[1]);
+        at = q;
       }
+      d += 'z';
     }
-    const std::string c = band_colour(b);
-    out << fmt::format("<path fill=\"{0}\" stroke=\"{0}\" d=\"{1}\"/>\n", c, d);
   }
-  out << "</g>\n";
+  return d;
+}
 
-  // Legend: its name, then a vertical bar from the bottom of the scale up to its top in the
-  // map's bands, five labels, and the extreme values under it.
+// Legend: its name, then a vertical bar from the bottom of the scale up to its top in the
+// map's bands, five labels, and the extreme values under it.
+void write_strain_legend(std::ostream& out, const Frame& f, const StrainLegendSize& size,
+                         const StrainScale& scale, const StrainSamples& s, double stroke) {
+  const double font = size.font, bar = size.bar, top = scale.top, margin = f.margin;
+  const bool thinning = scale.thinning;
+  const bool above = s.largest > top;
+  const bool below = thinning && s.smallest < -top;
   const double x0 = f.width() + font;
-  const double y_top = options.margin + 2.2 * font;
-  const double y_bottom = height - options.margin - below_bar;
+  const double y_top = margin + 2.2 * font;
+  const double y_bottom = size.height - margin - size.below_bar;
   const double lo = thinning ? -top : 0.0;
   out << "<defs><linearGradient id=\"scale\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
   for (int b = 0; b < kStrainColourBands; ++b) {
     for (const int edge : {b, b + 1}) {
       out << fmt::format("<stop offset=\"{}\" stop-color=\"{}\"/>\n",
-                         num(static_cast<double>(edge) / kStrainColourBands), band_colour(b));
+                         num(static_cast<double>(edge) / kStrainColourBands), scale.colour(b));
     }
   }
   out << "</linearGradient></defs>\n";
@@ -442,12 +466,63 @@ void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv,
     const char* clip = k == 4 && above ? "\u2265 " : k == 0 && below ? "\u2264 " : "";
     text(x0 + bar + 0.5 * font, y + 0.36 * font, fmt::format("{}{} %", clip, percent(v)));
   }
-  text(x0, options.margin + font, thinning ? "thinning" : "strain");
-  if (!tris.empty()) {
-    text(x0, y_bottom + 1.6 * font, fmt::format("max {} %", percent(largest)));
-    if (thinning) text(x0, y_bottom + 2.9 * font, fmt::format("min {} %", percent(smallest)));
+  text(x0, margin + font, thinning ? "thinning" : "strain");
+  if (!s.tris.empty()) {
+    text(x0, y_bottom + 1.6 * font, fmt::format("max {} %", percent(s.largest)));
+    if (thinning) text(x0, y_bottom + 2.9 * font, fmt::format("min {} %", percent(s.smallest)));
   }
-  out << "</g>\n</svg>\n";
+  out << "</g>\n";
+}
+
+}  // namespace
+
+void write_strain_svg(std::ostream& out, const TriMesh& mesh, const UV& uv,
+                      const Distortion& distortion, const StrainMapOptions& options) {
+  if (uv.rows() != mesh.V.rows()) {
+    throw Error(fmt::format("the flat positions have {} rows but the mesh has {} vertices",
+                            uv.rows(), mesh.V.rows()));
+  }
+  if (distortion.eps1.size() != mesh.F.rows() || distortion.eps2.size() != mesh.F.rows()) {
+    throw Error(
+        "the strain map needs the principal strains of every triangle; measure the distortion of "
+        "this mesh first");
+  }
+  const bool thinning = options.quantity == StrainQuantity::thinning;
+  const StrainSamples samples = strain_samples(mesh, uv, distortion, thinning);
+  // An automatic scale tops where 99 % of the area is below, so a few wild slivers do not turn
+  // the rest into one colour; and at least at the floor, so an exact development (strains of
+  // solver noise) shows as no strain at all, not as noise stretched over the whole scale.
+  const double top =
+      options.scale_percent > 0.0
+          ? options.scale_percent
+          : std::max(percentile99(samples.magnitude, samples.area), kSmallestStrainScalePercent);
+  const StrainScale scale{thinning, top};
+
+  Frame f{Vector2d::Constant(INFINITY), Vector2d::Constant(-INFINITY), options.margin};
+  for (int t : samples.tris) {
+    for (int k = 0; k < 3; ++k) {
+      f.lo = f.lo.cwiseMin(flat_corner(mesh, uv, t, k));
+      f.hi = f.hi.cwiseMax(flat_corner(mesh, uv, t, k));
+    }
+  }
+  if (samples.tris.empty()) f.lo = f.hi = Vector2d::Zero();
+  const StrainLegendSize size = strain_legend_size(f, options.margin, thinning);
+  export_detail::open_svg(out, f.width() + size.legend, size.height, options.title);
+
+  // One path per band; a same-colour stroke on each band's outline covers the anti-aliasing
+  // seams between bands.
+  const std::vector<BandEdges> edges = band_outlines(mesh, uv, samples, scale);
+  const double stroke = line_width(size.size);
+  out << fmt::format("<g id=\"strain\" stroke-width=\"{}\" stroke-linejoin=\"round\">\n",
+                     num(stroke));
+  for (int b = 0; b < kStrainColourBands; ++b) {
+    if (edges[b].empty()) continue;
+    out << fmt::format("<path fill=\"{0}\" stroke=\"{0}\" d=\"{1}\"/>\n", scale.colour(b),
+                       outline_path(edges[b], f, uv));
+  }
+  out << "</g>\n";
+  write_strain_legend(out, f, size, scale, samples, stroke);
+  out << "</svg>\n";
 }
 
 void write_strain_svg(const std::filesystem::path& path, const TriMesh& mesh, const UV& uv,
