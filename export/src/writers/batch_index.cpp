@@ -175,18 +175,23 @@ constexpr const char* kIndexScript = R"(<script>
 
 }  // namespace
 
-void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
-                       const BatchFacts& facts, const IndexOptions& options) {
-  int ok = 0, skipped = 0, failed = 0, ran = 0;
-  double work = 0.0;
-  for (const IndexRow& row : rows) {
-    ++(row.status == "ok" ? ok : row.status == "skipped" ? skipped : failed);
-    if (row.status != "skipped" && row.seconds > 0.0) ++ran;
-    work += row.seconds;
-  }
+namespace {
+
+// A numeric cell: data-v holds the value to sort by, "" (and a dash shown) when it is unknown.
+std::string number_cell(std::optional<double> v, int decimals) {
+  if (!v) return std::string("<td class=\"n\" data-v=\"\">\u2014</td>");
+  return fmt::format("<td class=\"n\" data-v=\"{}\">{:.{}f}</td>", short_number(*v, 6), *v,
+                     decimals);
+}
+
+std::string count_cell(std::optional<int> v) {
+  return number_cell(v ? std::optional<double>(*v) : std::nullopt, 0);
+}
+
+void write_index_head(std::ostream& out, const std::string& title) {
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-      << "<title>" << escape_markup(facts.title) << "</title>\n<style>\n"
+      << "<title>" << escape_markup(title) << "</title>\n<style>\n"
       << export_detail::kPageStyle
       << "#parts th[data-key]{cursor:pointer;user-select:none}#parts "
          "th[aria-sort=ascending]::after{content:\" \\25B2\"}"
@@ -202,7 +207,19 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
          "dl.facts{display:grid;grid-template-columns:max-content auto;gap:.2em 1em;margin:.5em "
          "0}dl.facts dt{color:#57606a}"
          "dl.facts dd{margin:0}\n</style>\n</head>\n<body>\n";
-  out << "<h1>" << escape_markup(facts.title) << "</h1>\n";
+  out << "<h1>" << escape_markup(title) << "</h1>\n";
+}
+
+// The parts counted by their status, and the run's figures: its time, its rate and options.
+void write_run_facts(std::ostream& out, const std::vector<IndexRow>& rows,
+                     const BatchFacts& facts) {
+  int ok = 0, skipped = 0, failed = 0, ran = 0;
+  double work = 0.0;
+  for (const IndexRow& row : rows) {
+    ++(row.status == "ok" ? ok : row.status == "skipped" ? skipped : failed);
+    if (row.status != "skipped" && row.seconds > 0.0) ++ran;
+    work += row.seconds;
+  }
   // Skipped (up to date) is a batch's rerun; an assembly's page is of one run.
   out << "<p class=\"counts\"><strong>" << rows.size() << " parts:</strong> <span class=\"st ok\">"
       << ok << " ok</span>"
@@ -225,16 +242,10 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
         << escape_markup(facts.options.empty() ? "defaults" : facts.options) << "</code></dd>\n";
   }
   out << "</dl>\n";
-  out << "<div id=\"controls\" hidden><label>status <select id=\"status\"><option "
-         "value=\"\">all</option>"
-         "<option value=\"ok\">ok</option><option value=\"skipped\">skipped</option>"
-         "<option value=\"failed\">failed</option></select></label> "
-         "<label>find <input id=\"search\" type=\"search\" placeholder=\"part name or "
-         "message\"></label></div>\n";
-  // Forming columns only where a one-step blank needs them.
-  const bool forming = std::any_of(rows.begin(), rows.end(), [](const IndexRow& row) {
-    return row.thickening_max_percent || row.crack_percent || row.marginal_percent;
-  });
+}
+
+// The parts table's head; `forming` adds the columns of one-step blanks.
+void write_parts_head(std::ostream& out, bool forming) {
   out << "<table id=\"parts\">\n<thead><tr><th>blank</th><th data-key=\"name\" "
          "data-type=\"text\">part</th>"
          "<th data-key=\"status\" data-type=\"text\">status</th>"
@@ -255,66 +266,59 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
       << "<th data-key=\"warnings\" class=\"n\">warnings</th><th data-key=\"seconds\" "
          "class=\"n\">s</th></tr></thead>\n"
          "<tbody>\n";
-  const auto number = [](std::optional<double> v, int decimals) {
-    if (!v) return std::string("<td class=\"n\" data-v=\"\">\u2014</td>");
-    return fmt::format("<td class=\"n\" data-v=\"{}\">{:.{}f}</td>", short_number(*v, 6), *v,
-                       decimals);
-  };
-  const auto count = [&](std::optional<int> v) {
-    return number(v ? std::optional<double>(*v) : std::nullopt, 0);
-  };
-  for (const IndexRow& row : rows) {
-    const std::string status =
-        row.status == "ok" || row.status == "skipped" ? row.status : "failed";
-    const std::string href = row.link.empty() ? std::string() : escape_markup(url_path(row.link));
-    out << "<tr class=\"part\" data-status=\"" << status << "\"";
-    if (!href.empty()) out << " data-href=\"" << href << "\"";
-    out << "><td class=\"thumb\">" << thumbnail_svg(row.sketch, options)
-        << "</td><td class=\"name\">";
-    // A long path breaks after a folder's slash, never inside a file name's extension.
-    std::string name;
-    for (const char c : escape_markup(row.name))
-      name += c == '/' ? std::string("/<wbr>") : std::string(1, c);
-    if (href.empty()) {
-      out << name;
-    } else {
-      out << "<a href=\"" << href << "\">" << name << "</a>";
-    }
-    out << "</td><td data-v=\"" << status << "\"><span class=\"st " << status << "\">" << status
-        << "</span>";
-    if (!row.error.empty() || !row.code.empty()) {
-      out << "<div class=\"reason\">";
-      if (!row.code.empty()) out << "<code>" << escape_markup(row.code) << "</code> ";
-      out << escape_markup(row.error) << "</div>";
-    }
-    out << "</td>" << count(row.quantity) << number(row.thickness_mm, 2) << "<td data-v=\""
-        << escape_markup(row.material) << "\">" << escape_markup(row.material) << "</td>";
-    if (row.width_mm && row.height_mm) {
-      out << fmt::format("<td class=\"n\" data-v=\"{}\">{:.1f} \u00d7 {:.1f}</td>",
-                         short_number(*row.width_mm * *row.height_mm, 3), *row.width_mm,
-                         *row.height_mm);
-    } else {
-      out << number(std::nullopt, 0);
-    }
-    out << number(row.area_mm2, 1) << number(row.cut_length_mm, 1) << count(row.bends)
-        << number(row.strain_rms_percent, 4) << number(row.strain_max_percent, 4)
-        << number(row.thinning_max_percent, 4);
-    if (forming)
-      out << number(row.thickening_max_percent, 2) << number(row.crack_percent, 2)
-          << number(row.marginal_percent, 2);
-    out << count(row.warnings) << number(row.seconds, 1) << "</tr>\n";
+}
+
+void write_part_row(std::ostream& out, const IndexRow& row, bool forming,
+                    const IndexOptions& options) {
+  const std::string status = row.status == "ok" || row.status == "skipped" ? row.status : "failed";
+  const std::string href = row.link.empty() ? std::string() : escape_markup(url_path(row.link));
+  out << "<tr class=\"part\" data-status=\"" << status << "\"";
+  if (!href.empty()) out << " data-href=\"" << href << "\"";
+  out << "><td class=\"thumb\">" << thumbnail_svg(row.sketch, options)
+      << "</td><td class=\"name\">";
+  // A long path breaks after a folder's slash, never inside a file name's extension.
+  std::string name;
+  for (const char c : escape_markup(row.name))
+    name += c == '/' ? std::string("/<wbr>") : std::string(1, c);
+  if (href.empty()) {
+    out << name;
+  } else {
+    out << "<a href=\"" << href << "\">" << name << "</a>";
   }
-  out << "</tbody>\n</table>\n"
-      << "<p class=\"muted\">Click a column's head to sort, a row to open the part's page. "
-         "Thumbnails are simplified; "
-         "the DXF is what to cut.</p>\n";
+  out << "</td><td data-v=\"" << status << "\"><span class=\"st " << status << "\">" << status
+      << "</span>";
+  if (!row.error.empty() || !row.code.empty()) {
+    out << "<div class=\"reason\">";
+    if (!row.code.empty()) out << "<code>" << escape_markup(row.code) << "</code> ";
+    out << escape_markup(row.error) << "</div>";
+  }
+  out << "</td>" << count_cell(row.quantity) << number_cell(row.thickness_mm, 2) << "<td data-v=\""
+      << escape_markup(row.material) << "\">" << escape_markup(row.material) << "</td>";
+  if (row.width_mm && row.height_mm) {
+    out << fmt::format("<td class=\"n\" data-v=\"{}\">{:.1f} \u00d7 {:.1f}</td>",
+                       short_number(*row.width_mm * *row.height_mm, 3), *row.width_mm,
+                       *row.height_mm);
+  } else {
+    out << number_cell(std::nullopt, 0);
+  }
+  out << number_cell(row.area_mm2, 1) << number_cell(row.cut_length_mm, 1) << count_cell(row.bends)
+      << number_cell(row.strain_rms_percent, 4) << number_cell(row.strain_max_percent, 4)
+      << number_cell(row.thinning_max_percent, 4);
+  if (forming)
+    out << number_cell(row.thickening_max_percent, 2) << number_cell(row.crack_percent, 2)
+        << number_cell(row.marginal_percent, 2);
+  out << count_cell(row.warnings) << number_cell(row.seconds, 1) << "</tr>\n";
+}
+
+// The tables under the parts: the totals per thickness, and the bodies that gave no blank.
+void write_totals(std::ostream& out, const BatchFacts& facts) {
   if (!facts.totals.empty()) {
     out << "<h2>Per thickness</h2>\n<table id=\"totals\">\n<thead><tr><th class=\"n\">t "
            "mm</th><th class=\"n\">pieces</th><th class=\"n\">area mm\u00b2</th><th "
            "class=\"n\">mass kg</th></tr></thead>\n<tbody>\n";
     for (const ThicknessTotal& total : facts.totals) {
-      out << "<tr>" << number(total.thickness_mm, 2) << count(total.pieces)
-          << number(total.area_mm2, 1) << number(total.mass_kg, 3) << "</tr>\n";
+      out << "<tr>" << number_cell(total.thickness_mm, 2) << count_cell(total.pieces)
+          << number_cell(total.area_mm2, 1) << number_cell(total.mass_kg, 3) << "</tr>\n";
     }
     out << "</tbody>\n</table>\n";
   }
@@ -322,11 +326,36 @@ void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
     out << "<h2>No blank</h2>\n<table id=\"skipped\">\n<thead><tr><th>body</th><th "
            "class=\"n\">qty</th><th>why</th></tr></thead>\n<tbody>\n";
     for (const CutListSkipped& body : facts.skipped) {
-      out << "<tr><td>" << escape_markup(body.name) << "</td>" << count(body.quantity) << "<td>"
-          << escape_markup(body.reason) << "</td></tr>\n";
+      out << "<tr><td>" << escape_markup(body.name) << "</td>" << count_cell(body.quantity)
+          << "<td>" << escape_markup(body.reason) << "</td></tr>\n";
     }
     out << "</tbody>\n</table>\n";
   }
+}
+
+}  // namespace
+
+void write_batch_index(std::ostream& out, const std::vector<IndexRow>& rows,
+                       const BatchFacts& facts, const IndexOptions& options) {
+  write_index_head(out, facts.title);
+  write_run_facts(out, rows, facts);
+  out << "<div id=\"controls\" hidden><label>status <select id=\"status\"><option "
+         "value=\"\">all</option>"
+         "<option value=\"ok\">ok</option><option value=\"skipped\">skipped</option>"
+         "<option value=\"failed\">failed</option></select></label> "
+         "<label>find <input id=\"search\" type=\"search\" placeholder=\"part name or "
+         "message\"></label></div>\n";
+  // Forming columns only where a one-step blank needs them.
+  const bool forming = std::any_of(rows.begin(), rows.end(), [](const IndexRow& row) {
+    return row.thickening_max_percent || row.crack_percent || row.marginal_percent;
+  });
+  write_parts_head(out, forming);
+  for (const IndexRow& row : rows) write_part_row(out, row, forming, options);
+  out << "</tbody>\n</table>\n"
+      << "<p class=\"muted\">Click a column's head to sort, a row to open the part's page. "
+         "Thumbnails are simplified; "
+         "the DXF is what to cut.</p>\n";
+  write_totals(out, facts);
   out << kIndexScript << "</body>\n</html>\n";
 }
 
