@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -316,6 +317,143 @@ std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank) {
   return places;
 }
 
+namespace {
+
+// The bends in groups, one per bend: the faces of one bend have the same angle and radius about
+// the same axis. Each group has the chart of its first face.
+struct BendGroups {
+  std::vector<std::vector<int>> members;
+  std::vector<const FaceChart*> charts;
+};
+
+BendGroups group_bends(const TriMesh& mesh, const std::vector<SheetBend>& bends,
+                       const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
+  BendGroups groups;
+  for (size_t b = 0; b < bends.size(); ++b) {
+    const auto chart = std::find_if(mesh.charts.begin(), mesh.charts.end(),
+                                    [&](const FaceChart& c) { return c.face == bends[b].face; });
+    if (chart == mesh.charts.end() || !triangles_of_face.count(bends[b].face)) continue;
+    size_t g = 0;
+    for (; g < groups.members.size(); ++g) {
+      if (same_bend(*groups.charts[g], *chart, bends[groups.members[g].front()], bends[b])) break;
+    }
+    if (g == groups.members.size()) {
+      groups.members.emplace_back();
+      groups.charts.push_back(&*chart);
+    }
+    groups.members[g].push_back(static_cast<int>(b));
+  }
+  return groups;
+}
+
+// A group's line in the flat pattern, with its width, direction and label: fitted to the points
+// where the middle of the bend crosses its flat triangles' edges. None when the group has no
+// extent across the bend or the middle crosses fewer than two edges.
+std::optional<BendLine> measure_bend_line(
+    const std::vector<int>& group, const FaceChart& chart, const std::vector<SheetBend>& bends,
+    const TriMesh& mesh, const UV& uv,
+    const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
+  const SheetBend& bend = bends[group.front()];
+  std::vector<int> triangles;
+  for (int b : group) {
+    const std::vector<int>& own = triangles_of_face.at(bends[b].face);
+    triangles.insert(triangles.end(), own.begin(), own.end());
+  }
+  std::unordered_set<int> unique;
+  for (int t : triangles) {
+    for (int k = 0; k < 3; ++k) unique.insert(mesh.F(t, k));
+  }
+  const std::vector<int> vertices(unique.begin(), unique.end());
+  const std::unordered_map<int, double> across = across_bend(mesh, chart, vertices);
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& [v, s] : across) {
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  const double middle = 0.5 * (lo + hi);
+  if (!(hi > lo)) return std::nullopt;
+
+  // Where the middle iso-line crosses the flat triangles' edges.
+  std::vector<Vector2d> cut;
+  for (int t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(t, k), c = mesh.F(t, (k + 1) % 3);
+      const double fa = across.at(a) - middle, fc = across.at(c) - middle;
+      if ((fa < 0.0) == (fc < 0.0)) continue;
+      const double s = fa / (fa - fc);
+      cut.push_back(uv.row(a).transpose() + s * (uv.row(c) - uv.row(a)).transpose());
+    }
+  }
+  if (cut.size() < 2) return std::nullopt;
+  Vector2d mean = Vector2d::Zero();
+  for (const Vector2d& p : cut) mean += p / static_cast<double>(cut.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Vector2d& p : cut) scatter += (p - mean) * (p - mean).transpose();
+  // The principal direction of a symmetric 2x2 matrix, in closed form.
+  const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
+  const Vector2d direction(std::cos(angle), std::sin(angle));
+  double first = INFINITY, last = -INFINITY;
+  for (const Vector2d& p : cut) {
+    first = std::min(first, (p - mean).dot(direction));
+    last = std::max(last, (p - mean).dot(direction));
+  }
+
+  BendLine line;
+  line.bends = group;
+  for (int b : group) line.faces.push_back(bends[b].face);
+  line.start = mean + first * direction;
+  line.end = mean + last * direction;
+  const Vector2d normal(-direction.y(), direction.x());
+  double near = INFINITY, far = -INFINITY;
+  for (int v : vertices) {
+    near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
+    far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
+  }
+  line.width = far - near;
+  line.up = bends_up(mesh, chart, triangles, across, middle);
+  line.label = label_of(bend, line.up);
+  return line;
+}
+
+// A line whose middle lies on no blank, of one face whose zone notches cut (a bend trimmed short
+// over part of its length): its pieces on the blank that holds most of it, if one holds 1 um.
+void place_notched_line(BendLine line, const std::vector<std::vector<Vector2d>>& outlines,
+                        std::vector<Blank>& blanks) {
+  size_t best = outlines.size();
+  double most = 0.0;
+  std::vector<std::array<double, 2>> spans;
+  for (size_t o = 0; o < outlines.size(); ++o) {
+    const auto own = spans_inside(line.start, line.end, outlines[o]);
+    double inside_length = 0.0;
+    for (const auto& [s0, s1] : own) inside_length += s1 - s0;
+    if (inside_length > most) {
+      most = inside_length;
+      best = o;
+      spans = own;
+    }
+  }
+  if (best == outlines.size() || most * (line.end - line.start).norm() < 1e-3) return;
+  for (const auto& [s0, s1] : spans) {
+    line.pieces.push_back(
+        {line.start + s0 * (line.end - line.start), line.start + s1 * (line.end - line.start)});
+  }
+  blanks[best].bend_lines.push_back(line);
+}
+
+// Each blank's bend lines in the order of their middles, by x and then by y.
+void order_bend_lines(std::vector<Blank>& blanks) {
+  for (Blank& blank : blanks) {
+    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
+              [](const BendLine& p, const BendLine& q) {
+                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
+                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
+                return a.y() < b.y();
+              });
+  }
+}
+
+}  // namespace
+
 void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV& uv,
                        const std::vector<SheetBend>& bends) {
   if (uv.rows() != mesh.V.rows()) {
@@ -327,138 +465,38 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
   for (int t = 0; t < mesh.triangle_count(); ++t) triangles_of_face[mesh.face_tags(t)].push_back(t);
   std::vector<std::vector<Vector2d>> outlines;
   for (const Blank& blank : blanks) outlines.push_back(tessellate(blank.outer, 1e-3));
-
-  // The faces of one bend: the same angle and radius about the same axis.
-  std::vector<std::vector<int>> groups;
-  std::vector<const FaceChart*> group_chart;
-  for (size_t b = 0; b < bends.size(); ++b) {
-    const auto chart = std::find_if(mesh.charts.begin(), mesh.charts.end(),
-                                    [&](const FaceChart& c) { return c.face == bends[b].face; });
-    if (chart == mesh.charts.end() || !triangles_of_face.count(bends[b].face)) continue;
-    size_t g = 0;
-    for (; g < groups.size(); ++g) {
-      if (same_bend(*group_chart[g], *chart, bends[groups[g].front()], bends[b])) break;
-    }
-    if (g == groups.size()) {
-      groups.emplace_back();
-      group_chart.push_back(&*chart);
-    }
-    groups[g].push_back(static_cast<int>(b));
-  }
+  BendGroups groups = group_bends(mesh, bends, triangles_of_face);
 
   // Groups grow as they are worked: a group whose line falls outside every blank is split into
   // the pieces that touch, each a bend of its own, once.
-  std::vector<char> split(groups.size(), 0);
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const std::vector<int> group = groups[g];
-    const SheetBend& bend = bends[group.front()];
-    const FaceChart* chart = group_chart[g];
-    std::vector<int> triangles;
-    for (int b : group) {
-      const std::vector<int>& own = triangles_of_face.at(bends[b].face);
-      triangles.insert(triangles.end(), own.begin(), own.end());
-    }
-    std::unordered_set<int> unique;
-    for (int t : triangles) {
-      for (int k = 0; k < 3; ++k) unique.insert(mesh.F(t, k));
-    }
-    const std::vector<int> vertices(unique.begin(), unique.end());
-    const std::unordered_map<int, double> across = across_bend(mesh, *chart, vertices);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& [v, s] : across) {
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
-    const double middle = 0.5 * (lo + hi);
-    if (!(hi > lo)) continue;
-
-    // Where the middle iso-line crosses the flat triangles' edges.
-    std::vector<Vector2d> cut;
-    for (int t : triangles) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = mesh.F(t, k), c = mesh.F(t, (k + 1) % 3);
-        const double fa = across.at(a) - middle, fc = across.at(c) - middle;
-        if ((fa < 0.0) == (fc < 0.0)) continue;
-        const double s = fa / (fa - fc);
-        cut.push_back(uv.row(a).transpose() + s * (uv.row(c) - uv.row(a)).transpose());
-      }
-    }
-    if (cut.size() < 2) continue;
-    Vector2d mean = Vector2d::Zero();
-    for (const Vector2d& p : cut) mean += p / static_cast<double>(cut.size());
-    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (const Vector2d& p : cut) scatter += (p - mean) * (p - mean).transpose();
-    // The principal direction of a symmetric 2x2 matrix, in closed form.
-    const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
-    const Vector2d direction(std::cos(angle), std::sin(angle));
-    double first = INFINITY, last = -INFINITY;
-    for (const Vector2d& p : cut) {
-      first = std::min(first, (p - mean).dot(direction));
-      last = std::max(last, (p - mean).dot(direction));
-    }
-
-    BendLine line;
-    line.bends = group;
-    for (int b : group) line.faces.push_back(bends[b].face);
-    line.start = mean + first * direction;
-    line.end = mean + last * direction;
-    const Vector2d normal(-direction.y(), direction.x());
-    double near = INFINITY, far = -INFINITY;
-    for (int v : vertices) {
-      near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
-      far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
-    }
-    line.width = far - near;
-    line.up = bends_up(mesh, *chart, triangles, across, middle);
-    line.label = label_of(bend, line.up);
-    const Vector2d midpoint = 0.5 * (line.start + line.end);
+  std::vector<char> split(groups.members.size(), 0);
+  for (size_t g = 0; g < groups.members.size(); ++g) {
+    const std::vector<int> group = groups.members[g];
+    const FaceChart* chart = groups.charts[g];
+    const std::optional<BendLine> line =
+        measure_bend_line(group, *chart, bends, mesh, uv, triangles_of_face);
+    if (!line) continue;
+    const Vector2d midpoint = 0.5 * (line->start + line->end);
     const auto blank = std::find_if(outlines.begin(), outlines.end(),
                                     [&](const auto& outline) { return inside(midpoint, outline); });
     if (blank != outlines.end()) {
-      blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(line);
+      blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(*line);
       continue;
     }
     if (!split[g] && group.size() > 1) {
       const auto pieces = connected_pieces(group, bends, mesh, triangles_of_face);
       if (pieces.size() > 1) {
         for (const std::vector<int>& piece : pieces) {
-          groups.push_back(piece);
-          group_chart.push_back(chart);
+          groups.members.push_back(piece);
+          groups.charts.push_back(chart);
           split.push_back(1);
         }
         continue;
       }
     }
-    // One face whose zone notches cut (a bend trimmed short over part of its length): the
-    // line's pieces on the blank that holds most of it.
-    size_t best = outlines.size();
-    double most = 0.0;
-    std::vector<std::array<double, 2>> spans;
-    for (size_t o = 0; o < outlines.size(); ++o) {
-      const auto own = spans_inside(line.start, line.end, outlines[o]);
-      double inside_length = 0.0;
-      for (const auto& [s0, s1] : own) inside_length += s1 - s0;
-      if (inside_length > most) {
-        most = inside_length;
-        best = o;
-        spans = own;
-      }
-    }
-    if (best == outlines.size() || most * (line.end - line.start).norm() < 1e-3) continue;
-    for (const auto& [s0, s1] : spans) {
-      line.pieces.push_back(
-          {line.start + s0 * (line.end - line.start), line.start + s1 * (line.end - line.start)});
-    }
-    blanks[best].bend_lines.push_back(line);
+    place_notched_line(*line, outlines, blanks);
   }
-  for (Blank& blank : blanks) {
-    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
-              [](const BendLine& p, const BendLine& q) {
-                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
-                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
-                return a.y() < b.y();
-              });
-  }
+  order_bend_lines(blanks);
 }
 
 std::vector<std::array<Vector2d, 2>> drawn_pieces(const BendLine& line) {
