@@ -101,8 +101,15 @@ json bend_json(const SheetBend& bend, const BendLine* line, int blank, double th
 
 }  // namespace
 
-nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
-                           const std::vector<Blank>& blanks, const ReportInfo& info) {
+namespace {
+
+// The hole fillers: their triangles, and the holes they fill (their components).
+struct Fillers {
+  int triangles = 0;
+  int holes = 0;
+};
+
+Fillers count_fillers(const TriMesh& mesh) {
   TriMesh filler;
   filler.V = mesh.V;
   std::vector<int> filler_rows;
@@ -112,9 +119,15 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
   filler.F.resize(static_cast<Eigen::Index>(filler_rows.size()), 3);
   for (size_t i = 0; i < filler_rows.size(); ++i)
     filler.F.row(static_cast<Eigen::Index>(i)) = mesh.F.row(filler_rows[i]);
-  int filled_holes = 0;
-  if (!filler_rows.empty()) triangle_components(filler, &filled_holes);
+  Fillers fillers;
+  fillers.triangles = static_cast<int>(filler_rows.size());
+  if (!filler_rows.empty()) triangle_components(filler, &fillers.holes);
+  return fillers;
+}
 
+// The caller's warnings, the flattening's, then each blank's (named when there are several).
+std::vector<std::string> report_warnings(const FlatResult& flat, const std::vector<Blank>& blanks,
+                                         const ReportInfo& info) {
   std::vector<std::string> warnings = info.warnings;
   if (!flat.converged) {
     warnings.push_back(
@@ -127,14 +140,25 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
         fmt::format("{} flat triangles are flipped; the blank outline may be wrong near them",
                     flat.distortion.flipped_triangles));
   }
-  nlohmann::json per_blank = nlohmann::json::array();
   for (size_t b = 0; b < blanks.size(); ++b) {
-    per_blank.push_back(figures_json(measure_blanks({blanks[b]}, info.tolerance)));
-    per_blank.back()["bend_count"] = blanks[b].bend_lines.size();
     for (const std::string& w : blanks[b].warnings) {
       warnings.push_back(blanks.size() > 1 ? fmt::format("blank {}: {}", b, w) : w);
     }
   }
+  return warnings;
+}
+
+json per_blank_json(const std::vector<Blank>& blanks, double tolerance) {
+  json per_blank = json::array();
+  for (const Blank& blank : blanks) {
+    per_blank.push_back(figures_json(measure_blanks({blank}, tolerance)));
+    per_blank.back()["bend_count"] = blank.bend_lines.size();
+  }
+  return per_blank;
+}
+
+// The part's bends: those drawn, blank by blank, then those no blank shows.
+json bends_json(const std::vector<Blank>& blanks, const ReportInfo& info) {
   json bends = json::array();
   std::vector<char> drawn(info.bends.size(), 0);
   for (size_t b = 0; b < blanks.size(); ++b) {
@@ -148,6 +172,11 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
   for (size_t i = 0; i < info.bends.size(); ++i) {
     if (!drawn[i]) bends.push_back(bend_json(info.bends[i], nullptr, -1, info.thickness));
   }
+  return bends;
+}
+
+// The part's countersinks, each with the blank and the place its mark has, if any.
+json countersinks_json(const std::vector<Blank>& blanks, const ReportInfo& info) {
   json countersinks = json::array();
   for (const Countersink& c : info.countersinks) {
     countersinks.push_back({{"blank", nullptr},
@@ -167,6 +196,11 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       entry["centre_mm"] = {mark.centre.x(), mark.centre.y()};
     }
   }
+  return countersinks;
+}
+
+// The part's formed features, each with the blank, the place and the size its mark has, if any.
+json forms_json(const std::vector<Blank>& blanks, const ReportInfo& info) {
   json forms = json::array();
   for (const FormFeature& f : info.forms) {
     forms.push_back({{"blank", nullptr},
@@ -187,12 +221,44 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       entry["size_mm"] = {mark.size.x(), mark.size.y()};
     }
   }
-  const BlankFigures all = measure_blanks(blanks, info.tolerance);
+  return forms;
+}
+
+// What the cutting takes: the counts of bends, holes and marks, the cut lengths, the sheet and
+// its mass.
+json cut_list_json(const std::vector<Blank>& blanks, const BlankFigures& all, const json& bends,
+                   const json& countersinks, const json& forms, size_t warnings,
+                   const ReportInfo& info) {
   int round_holes = 0, cutouts = 0;
   for (const Blank& blank : blanks) {
     for (const Contour& hole : blank.holes) ++(hole.is_circle ? round_holes : cutouts);
   }
   const bool weighed = info.density > 0.0 && info.thickness > 0.0;
+  return {{"bends", bends.size()},
+          {"holes", round_holes},
+          {"cutouts", cutouts},
+          {"countersinks", countersinks.size()},
+          {"forms", forms.size()},
+          {"outer_cut_mm", all.perimeter_mm},
+          {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
+          {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},
+          {"area_mm2", all.area_mm2},
+          {"thickness_mm", or_null(info.thickness > 0.0, info.thickness)},
+          // mm^2 x mm = 1e-9 m^3
+          {"mass_kg", or_null(weighed, all.area_mm2 * info.thickness * 1e-9 * info.density)},
+          {"warnings", warnings}};
+}
+
+}  // namespace
+
+nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
+                           const std::vector<Blank>& blanks, const ReportInfo& info) {
+  const Fillers fillers = count_fillers(mesh);
+  const std::vector<std::string> warnings = report_warnings(flat, blanks, info);
+  const json bends = bends_json(blanks, info);
+  const json countersinks = countersinks_json(blanks, info);
+  const json forms = forms_json(blanks, info);
+  const BlankFigures all = measure_blanks(blanks, info.tolerance);
   json figures = figures_json(all);
   figures["bend_count"] = bends.size();
   const Distortion& d = flat.distortion;
@@ -201,9 +267,9 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
       {"units", "mm"},
       {"mesh",
        {{"vertices", mesh.vertex_count()},
-        {"triangles", mesh.triangle_count() - static_cast<int>(filler_rows.size())},
-        {"filled_holes", filled_holes},
-        {"filler_triangles", static_cast<int>(filler_rows.size())}}},
+        {"triangles", mesh.triangle_count() - fillers.triangles},
+        {"filled_holes", fillers.holes},
+        {"filler_triangles", fillers.triangles}}},
       {"flatten",
        {{"iterations", flat.iterations},
         {"converged", flat.converged},
@@ -218,24 +284,11 @@ nlohmann::json make_report(const TriMesh& mesh, const FlatResult& flat,
         {"thinning_max_percent", d.thinning_max_percent},
         {"flipped_triangles", d.flipped_triangles}}},
       {"blank", figures},
-      {"blanks", per_blank},
+      {"blanks", per_blank_json(blanks, info.tolerance)},
       {"bends", bends},
       {"countersinks", countersinks},
       {"forms", forms},
-      {"cut_list",
-       {{"bends", bends.size()},
-        {"holes", round_holes},
-        {"cutouts", cutouts},
-        {"countersinks", countersinks.size()},
-        {"forms", forms.size()},
-        {"outer_cut_mm", all.perimeter_mm},
-        {"inner_cut_mm", all.cut_length_mm - all.perimeter_mm},
-        {"min_rect_mm", {all.min_rect.width, all.min_rect.height}},
-        {"area_mm2", all.area_mm2},
-        {"thickness_mm", or_null(info.thickness > 0.0, info.thickness)},
-        // mm^2 x mm = 1e-9 m^3
-        {"mass_kg", or_null(weighed, all.area_mm2 * info.thickness * 1e-9 * info.density)},
-        {"warnings", warnings.size()}}},
+      {"cut_list", cut_list_json(blanks, all, bends, countersinks, forms, warnings.size(), info)},
       {"warnings", warnings},
   };
 }
