@@ -180,27 +180,33 @@ void write_fld_svg(const std::filesystem::path& path, const FormedStrains& strai
       path, [&](std::ostream& out) { write_fld_svg(out, strains, curve, limits, options); });
 }
 
-void write_zone_view_svg(std::ostream& out, const TriMesh& mesh, const FormedStrains& strains,
-                         const FormingLimitCurve& curve, const FormingLimitOptions& limits,
-                         const ZoneViewOptions& options) {
-  std::vector<int> shown;
-  for (int t = 0; t < mesh.triangle_count() && t < static_cast<int>(strains.area.size()); ++t)
-    if (strains.area[static_cast<size_t>(t)] > 0) shown.push_back(t);
-  const auto corner = [&](int t, int k) -> Eigen::Vector3d { return mesh.V.row(mesh.F(t, k)); };
-  const auto centre = [&](int t) -> Eigen::Vector3d {
-    return (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
-  };
-  // The part's axes: the principal directions of its area, least spread first.
+namespace {
+
+Eigen::Vector3d corner(const TriMesh& mesh, int t, int k) { return mesh.V.row(mesh.F(t, k)); }
+
+Eigen::Vector3d centre(const TriMesh& mesh, int t) {
+  return (corner(mesh, t, 0) + corner(mesh, t, 1) + corner(mesh, t, 2)) / 3.0;
+}
+
+// The directions of the picture's right and up, and the one towards the eye.
+struct ZoneView {
+  Eigen::Vector3d right, up, towards_eye;
+};
+
+// The part's axes are the principal directions of its area, least spread first; it is seen
+// along the first, tilted by `tilt_deg` towards the last.
+ZoneView zone_view(const TriMesh& mesh, const FormedStrains& strains, const std::vector<int>& shown,
+                   double tilt_deg) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   double total = 0.0;
   for (int t : shown) {
-    mean += strains.area[static_cast<size_t>(t)] * centre(t);
+    mean += strains.area[static_cast<size_t>(t)] * centre(mesh, t);
     total += strains.area[static_cast<size_t>(t)];
   }
   if (total > 0) mean /= total;
   Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
   for (int t : shown) {
-    const Eigen::Vector3d d = centre(t) - mean;
+    const Eigen::Vector3d d = centre(mesh, t) - mean;
     spread += strains.area[static_cast<size_t>(t)] * d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(spread);
@@ -219,15 +225,49 @@ void write_zone_view_svg(std::ostream& out, const TriMesh& mesh, const FormedStr
     i = j;
   }
   if (rim.dot(draw) < 0) draw = -draw;
-  const double tilt = options.tilt_deg * std::numbers::pi / 180.0;
-  const Eigen::Vector3d towards_eye = std::cos(tilt) * draw + std::sin(tilt) * across;
-  const Eigen::Vector3d up = (draw - draw.dot(towards_eye) * towards_eye).normalized();
-  const Eigen::Vector3d right = up.cross(towards_eye);
+  const double tilt = tilt_deg * std::numbers::pi / 180.0;
+  ZoneView view;
+  view.towards_eye = std::cos(tilt) * draw + std::sin(tilt) * across;
+  view.up = (draw - draw.dot(view.towards_eye) * view.towards_eye).normalized();
+  view.right = view.up.cross(view.towards_eye);
+  return view;
+}
+
+// A style class per zone and shade, z<zone><shade>: the zone's colour, `shades` levels of light.
+// A stroke of the fill's colour closes the hairlines antialiasing leaves between triangles.
+void write_zone_styles(std::ostream& out, int shades) {
+  out << "<style>path{stroke-width:0.12;stroke-linejoin:round}";
+  for (int z = 0; z < kFormingZoneCount; ++z) {
+    unsigned rgb = 0;
+    std::sscanf(zone_colour(static_cast<FormingZone>(z)) + 1, "%x", &rgb);
+    for (int k = 0; k < shades; ++k) {
+      const double light = 0.45 + 0.55 * (k + 0.5) / shades;
+      const auto channel = [&](int shift) {
+        return static_cast<int>(std::lround(((rgb >> shift) & 0xff) * light));
+      };
+      const std::string colour =
+          fmt::format("#{:02x}{:02x}{:02x}", channel(16), channel(8), channel(0));
+      out << fmt::format(".z{}{}{{fill:{};stroke:{}}}", z, k, colour, colour);
+    }
+  }
+  out << "</style>\n";
+}
+
+}  // namespace
+
+void write_zone_view_svg(std::ostream& out, const TriMesh& mesh, const FormedStrains& strains,
+                         const FormingLimitCurve& curve, const FormingLimitOptions& limits,
+                         const ZoneViewOptions& options) {
+  std::vector<int> shown;
+  for (int t = 0; t < mesh.triangle_count() && t < static_cast<int>(strains.area.size()); ++t)
+    if (strains.area[static_cast<size_t>(t)] > 0) shown.push_back(t);
+  const ZoneView view = zone_view(mesh, strains, shown, options.tilt_deg);
+  const Eigen::Vector3d &right = view.right, &up = view.up, &towards_eye = view.towards_eye;
   // Projected, the box of the view.
   Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
   for (int t : shown)
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d p(corner(t, k).dot(right), corner(t, k).dot(up));
+      const Eigen::Vector2d p(corner(mesh, t, k).dot(right), corner(mesh, t, k).dot(up));
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
@@ -238,29 +278,14 @@ void write_zone_view_svg(std::ostream& out, const TriMesh& mesh, const FormedStr
                height = std::max((hi.y() - lo.y()) * scale, 60.0) + 2 * pad;
   // Back to front, each in its zone's colour at one of a few shades of its slope to the view.
   std::vector<double> depth(static_cast<size_t>(mesh.triangle_count()), 0.0);
-  for (int t : shown) depth[static_cast<size_t>(t)] = centre(t).dot(towards_eye);
+  for (int t : shown) depth[static_cast<size_t>(t)] = centre(mesh, t).dot(towards_eye);
   std::sort(shown.begin(), shown.end(), [&](int a, int b) {
     return depth[static_cast<size_t>(a)] < depth[static_cast<size_t>(b)];
   });
   constexpr int kShades = 8;
   export_detail::open_svg(out, width, height, options.title,
                           "font-family=\"sans-serif\" font-size=\"3.5\"");
-  // A stroke of the fill's colour closes the hairlines antialiasing leaves between triangles.
-  out << "<style>path{stroke-width:0.12;stroke-linejoin:round}";
-  for (int z = 0; z < kFormingZoneCount; ++z) {
-    unsigned rgb = 0;
-    std::sscanf(zone_colour(static_cast<FormingZone>(z)) + 1, "%x", &rgb);
-    for (int k = 0; k < kShades; ++k) {
-      const double light = 0.45 + 0.55 * (k + 0.5) / kShades;
-      const auto channel = [&](int shift) {
-        return static_cast<int>(std::lround(((rgb >> shift) & 0xff) * light));
-      };
-      const std::string colour =
-          fmt::format("#{:02x}{:02x}{:02x}", channel(16), channel(8), channel(0));
-      out << fmt::format(".z{}{}{{fill:{};stroke:{}}}", z, k, colour, colour);
-    }
-  }
-  out << "</style>\n";
+  write_zone_styles(out, kShades);
   out << fmt::format("<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"white\"/>\n<g>\n",
                      num(width), num(height));
   std::array<double, kFormingZoneCount> area{};
@@ -270,13 +295,14 @@ void write_zone_view_svg(std::ostream& out, const TriMesh& mesh, const FormedStr
     const auto u = static_cast<size_t>(t);
     const FormingZone zone = forming_zone(strains.major[u], strains.minor[u], curve, limits);
     area[static_cast<size_t>(zone)] += strains.area[u];
-    const Eigen::Vector3d normal = (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0));
+    const Eigen::Vector3d normal =
+        (corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0));
     const double facing = normal.norm() > 0 ? std::abs(normal.normalized().dot(towards_eye)) : 0;
     const int shade = std::min(kShades - 1, static_cast<int>(facing * kShades));
     out << fmt::format(
         "<path class=\"z{}{}\" d=\"M{:.1f} {:.1f}L{:.1f} {:.1f}L{:.1f} {:.1f}z\"/>\n",
-        static_cast<int>(zone), shade, X(corner(t, 0)), Y(corner(t, 0)), X(corner(t, 1)),
-        Y(corner(t, 1)), X(corner(t, 2)), Y(corner(t, 2)));
+        static_cast<int>(zone), shade, X(corner(mesh, t, 0)), Y(corner(mesh, t, 0)),
+        X(corner(mesh, t, 1)), Y(corner(mesh, t, 1)), X(corner(mesh, t, 2)), Y(corner(mesh, t, 2)));
   }
   out << "</g>\n";
   write_legend(out, pad + options.width_mm + 6, pad, area, curve.flc0);
