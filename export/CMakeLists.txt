@@ -7,6 +7,7 @@ blankflat_library(export
   src/geometry/blanks.cpp
   src/geometry/blank_check.cpp
   src/geometry/bend_lines.cpp
+  src/geometry/bend_labels.cpp
   src/geometry/bend_corners.cpp
   src/geometry/countersinks.cpp
   src/geometry/forms.cpp
