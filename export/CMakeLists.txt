@@ -21,6 +21,7 @@ blankflat_library(export
   src/writers/blank_drawing.cpp
   src/writers/fld.cpp
   src/writers/svg.cpp
+  src/writers/strain_svg.cpp
   src/writers/flat_mesh.cpp
   src/writers/report.cpp
   src/writers/cut_list.cpp
