@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -115,15 +116,6 @@ std::string label_of(const SheetBend& bend, bool up) {
                      std::round(bend.inner_radius * 1e3) / 1e3 + 0.0);
 }
 
-// Inside the outer contour and outside every hole.
-bool on_sheet(const std::vector<std::vector<Vector2d>>& outer_then_holes, const Vector2d& p) {
-  if (!inside(p, outer_then_holes[0])) return false;
-  for (size_t h = 1; h < outer_then_holes.size(); ++h) {
-    if (inside(p, outer_then_holes[h])) return false;
-  }
-  return true;
-}
-
 // The pieces of a group of bends on one axis that touch each other (the faces of one bend
 // that a cut splits touch; two tabs bent on one line, either side of a gap, do not).
 // The parts of segment a-b inside the closed polygon, as parameters [s0, s1] along it, in order.
@@ -188,133 +180,140 @@ bool is_bend_tangent(const Blank& blank, const FaceLine& line) {
 
 namespace {
 
-// The area a label covers: its baseline's middle, reading direction, up direction and size.
-struct LabelBox {
-  Vector2d at, u, v;
-  double half_width, height;
-  bool covers(const Vector2d& p) const {
-    const Vector2d d = p - at;
-    return std::abs(d.dot(u)) <= half_width && d.dot(v) >= 0.0 && d.dot(v) <= height;
-  }
-  std::array<Vector2d, 5> points() const {
-    return {at - u * half_width, at + u * half_width, at - u * half_width + v * height,
-            at + u * half_width + v * height, at + v * (0.5 * height)};
-  }
+// The bends in groups, one per bend: the faces of one bend have the same angle and radius about
+// the same axis. Each group has the chart of its first face.
+struct BendGroups {
+  std::vector<std::vector<int>> members;
+  std::vector<const FaceChart*> charts;
 };
 
-// `lines` are the blank's bend lines drawn, which no label may cover either.
-std::optional<LabelPlace> place_label(const Blank& blank, const BendLine& line,
-                                      const std::vector<std::vector<Vector2d>>& sheet,
-                                      const std::vector<std::array<Vector2d, 2>>& lines,
-                                      std::vector<LabelBox>& taken) {
-  // UTF-8 characters: every byte but continuation bytes starts one.
-  const auto characters =
-      static_cast<int>(std::count_if(line.label.begin(), line.label.end(), [](char c) {
-        return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-      }));
-  Vector2d along = line.end - line.start;
-  const double length = along.norm();
-  if (!(length > 0.0) || characters <= 0) return std::nullopt;
-  along /= length;
-  const Vector2d across(-along.y(), along.x());
-  const auto [lo, hi] = bounding_box(blank.outer);
-  constexpr double kWidthPerCharacter = 0.65;  // of the height, a little wider than most sans fonts
-  // Reads left to right, or upwards where it runs within a micro-radian of vertical.
-  const auto readable = [](Vector2d u) {
-    return (std::abs(u.x()) <= 1e-6 ? u.y() < 0.0 : u.x() < 0.0) ? Vector2d(-u) : u;
-  };
-  // Whether a label of `height` whose baseline runs along `u` from its middle `at`, its top
-  // towards `v`, lies on the sheet, clear of every contour and of the labels placed before
-  // (then it takes its place).
-  const auto fits = [&](const Vector2d& at, const Vector2d& u, const Vector2d& v, double height) {
-    const LabelBox box{at, u, v, 0.5 * kWidthPerCharacter * characters * height, height};
-    for (int i = 0; i <= 4; ++i) {
-      for (int j = 0; j <= 2; ++j) {
-        const Vector2d p = at + u * box.half_width * (i / 2.0 - 1.0) + v * height * (j / 2.0);
-        if (!on_sheet(sheet, p)) return false;
-        for (const LabelBox& other : taken) {
-          if (other.covers(p)) return false;
-        }
-      }
+BendGroups group_bends(const TriMesh& mesh, const std::vector<SheetBend>& bends,
+                       const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
+  BendGroups groups;
+  for (size_t b = 0; b < bends.size(); ++b) {
+    const auto chart = std::find_if(mesh.charts.begin(), mesh.charts.end(),
+                                    [&](const FaceChart& c) { return c.face == bends[b].face; });
+    if (chart == mesh.charts.end() || !triangles_of_face.count(bends[b].face)) continue;
+    size_t g = 0;
+    for (; g < groups.members.size(); ++g) {
+      if (same_bend(*groups.charts[g], *chart, bends[groups.members[g].front()], bends[b])) break;
     }
-    for (const LabelBox& other : taken) {
-      for (const Vector2d& p : other.points()) {
-        if (box.covers(p)) return false;
-      }
+    if (g == groups.members.size()) {
+      groups.members.emplace_back();
+      groups.charts.push_back(&*chart);
     }
-    for (const std::vector<Vector2d>& contour : sheet) {
-      for (const Vector2d& p : contour) {
-        if (box.covers(p)) return false;
-      }
-    }
-    // Points a quarter of the height apart: no line crosses the box between two of them.
-    for (const auto& [from, to] : lines) {
-      const int steps = 1 + static_cast<int>((to - from).norm() / (0.25 * height));
-      for (int k = 0; k <= steps; ++k) {
-        if (box.covers(from + (to - from) * (static_cast<double>(k) / steps))) return false;
-      }
-    }
-    taken.push_back(box);
-    return true;
-  };
-  // As large as a note of the part, and at least 2.5 mm (the smallest lettering drawings use)
-  // where it fits: along the line, else across it, at its middle or nearer an end (a hole may
-  // lie across the middle), on either side; smaller than 2.5 mm only where neither fits.
-  const double largest = std::clamp(0.03 * (hi - lo).maxCoeff(), 2.5, 20.0);
-  constexpr double kReadable = 2.5;
-  const Vector2d middle = 0.5 * (line.start + line.end);
-  const auto place = [&](bool parallel, double height) -> std::optional<LabelPlace> {
-    const double half_width = 0.5 * kWidthPerCharacter * characters * height;
-    const double clear = 0.5 * line.width + 0.4 * height;  // beyond the bend's tangent lines
-    for (const double shift : {0.0, -0.25, 0.25, -0.4, 0.4}) {
-      const Vector2d on_line = middle + along * shift * length;
-      for (const double side : {1.0, -1.0}) {
-        // The text's top lies a quarter turn counter-clockwise from its reading direction, as
-        // every drawing program sets it.
-        const Vector2d u = parallel ? readable(along) : readable(across * side);
-        const Vector2d v(-u.y(), u.x());
-        Vector2d at;
-        if (parallel) {
-          // The baseline clears the tangent line by 0.4 of the height on one side; on the
-          // other, the top does.
-          at = on_line + v * (side > 0.0 ? clear : -clear - height);
-        } else {
-          at = on_line + across * side * (clear + half_width) - v * (0.5 * height);
-        }
-        if (fits(at, u, v, height))
-          return LabelPlace{at, std::atan2(u.y(), u.x()) * 180.0 / M_PI, height};
-      }
-    }
-    return std::nullopt;
-  };
-  for (const bool parallel : {true, false}) {
-    for (double height = largest; height >= kReadable - 1e-9; height *= 0.9) {
-      if (const auto found = place(parallel, height)) return found;
+    groups.members[g].push_back(static_cast<int>(b));
+  }
+  return groups;
+}
+
+// A group's line in the flat pattern, with its width, direction and label: fitted to the points
+// where the middle of the bend crosses its flat triangles' edges. None when the group has no
+// extent across the bend or the middle crosses fewer than two edges.
+std::optional<BendLine> measure_bend_line(
+    const std::vector<int>& group, const FaceChart& chart, const std::vector<SheetBend>& bends,
+    const TriMesh& mesh, const UV& uv,
+    const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
+  const SheetBend& bend = bends[group.front()];
+  std::vector<int> triangles;
+  for (int b : group) {
+    const std::vector<int>& own = triangles_of_face.at(bends[b].face);
+    triangles.insert(triangles.end(), own.begin(), own.end());
+  }
+  std::unordered_set<int> unique;
+  for (int t : triangles) {
+    for (int k = 0; k < 3; ++k) unique.insert(mesh.F(t, k));
+  }
+  const std::vector<int> vertices(unique.begin(), unique.end());
+  const std::unordered_map<int, double> across = across_bend(mesh, chart, vertices);
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& [v, s] : across) {
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  const double middle = 0.5 * (lo + hi);
+  if (!(hi > lo)) return std::nullopt;
+
+  // Where the middle iso-line crosses the flat triangles' edges.
+  std::vector<Vector2d> cut;
+  for (int t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(t, k), c = mesh.F(t, (k + 1) % 3);
+      const double fa = across.at(a) - middle, fc = across.at(c) - middle;
+      if ((fa < 0.0) == (fc < 0.0)) continue;
+      const double s = fa / (fa - fc);
+      cut.push_back(uv.row(a).transpose() + s * (uv.row(c) - uv.row(a)).transpose());
     }
   }
-  for (double height = kReadable * 0.9; height >= 0.2 * kReadable; height *= 0.9) {
-    for (const bool parallel : {true, false}) {
-      if (const auto found = place(parallel, height)) return found;
+  if (cut.size() < 2) return std::nullopt;
+  Vector2d mean = Vector2d::Zero();
+  for (const Vector2d& p : cut) mean += p / static_cast<double>(cut.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Vector2d& p : cut) scatter += (p - mean) * (p - mean).transpose();
+  // The principal direction of a symmetric 2x2 matrix, in closed form.
+  const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
+  const Vector2d direction(std::cos(angle), std::sin(angle));
+  double first = INFINITY, last = -INFINITY;
+  for (const Vector2d& p : cut) {
+    first = std::min(first, (p - mean).dot(direction));
+    last = std::max(last, (p - mean).dot(direction));
+  }
+
+  BendLine line;
+  line.bends = group;
+  for (int b : group) line.faces.push_back(bends[b].face);
+  line.start = mean + first * direction;
+  line.end = mean + last * direction;
+  const Vector2d normal(-direction.y(), direction.x());
+  double near = INFINITY, far = -INFINITY;
+  for (int v : vertices) {
+    near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
+    far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
+  }
+  line.width = far - near;
+  line.up = bends_up(mesh, chart, triangles, across, middle);
+  line.label = label_of(bend, line.up);
+  return line;
+}
+
+// A line whose middle lies on no blank, of one face whose zone notches cut (a bend trimmed short
+// over part of its length): its pieces on the blank that holds most of it, if one holds 1 um.
+void place_notched_line(BendLine line, const std::vector<std::vector<Vector2d>>& outlines,
+                        std::vector<Blank>& blanks) {
+  size_t best = outlines.size();
+  double most = 0.0;
+  std::vector<std::array<double, 2>> spans;
+  for (size_t o = 0; o < outlines.size(); ++o) {
+    const auto own = spans_inside(line.start, line.end, outlines[o]);
+    double inside_length = 0.0;
+    for (const auto& [s0, s1] : own) inside_length += s1 - s0;
+    if (inside_length > most) {
+      most = inside_length;
+      best = o;
+      spans = own;
     }
   }
-  return std::nullopt;
+  if (best == outlines.size() || most * (line.end - line.start).norm() < 1e-3) return;
+  for (const auto& [s0, s1] : spans) {
+    line.pieces.push_back(
+        {line.start + s0 * (line.end - line.start), line.start + s1 * (line.end - line.start)});
+  }
+  blanks[best].bend_lines.push_back(line);
+}
+
+// Each blank's bend lines in the order of their middles, by x and then by y.
+void order_bend_lines(std::vector<Blank>& blanks) {
+  for (Blank& blank : blanks) {
+    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
+              [](const BendLine& p, const BendLine& q) {
+                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
+                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
+                return a.y() < b.y();
+              });
+  }
 }
 
 }  // namespace
-
-std::vector<std::optional<LabelPlace>> place_bend_labels(const Blank& blank) {
-  std::vector<std::vector<Vector2d>> sheet = {tessellate(blank.outer, 1e-3)};
-  for (const Contour& hole : blank.holes) sheet.push_back(tessellate(hole, 1e-3));
-  std::vector<std::array<Vector2d, 2>> lines;
-  for (const BendLine& line : blank.bend_lines) {
-    for (const auto& piece : drawn_pieces(line)) lines.push_back(piece);
-  }
-  std::vector<LabelBox> taken;
-  std::vector<std::optional<LabelPlace>> places;
-  for (const BendLine& line : blank.bend_lines)
-    places.push_back(place_label(blank, line, sheet, lines, taken));
-  return places;
-}
 
 void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV& uv,
                        const std::vector<SheetBend>& bends) {
@@ -327,138 +326,38 @@ void locate_bend_lines(std::vector<Blank>& blanks, const TriMesh& mesh, const UV
   for (int t = 0; t < mesh.triangle_count(); ++t) triangles_of_face[mesh.face_tags(t)].push_back(t);
   std::vector<std::vector<Vector2d>> outlines;
   for (const Blank& blank : blanks) outlines.push_back(tessellate(blank.outer, 1e-3));
-
-  // The faces of one bend: the same angle and radius about the same axis.
-  std::vector<std::vector<int>> groups;
-  std::vector<const FaceChart*> group_chart;
-  for (size_t b = 0; b < bends.size(); ++b) {
-    const auto chart = std::find_if(mesh.charts.begin(), mesh.charts.end(),
-                                    [&](const FaceChart& c) { return c.face == bends[b].face; });
-    if (chart == mesh.charts.end() || !triangles_of_face.count(bends[b].face)) continue;
-    size_t g = 0;
-    for (; g < groups.size(); ++g) {
-      if (same_bend(*group_chart[g], *chart, bends[groups[g].front()], bends[b])) break;
-    }
-    if (g == groups.size()) {
-      groups.emplace_back();
-      group_chart.push_back(&*chart);
-    }
-    groups[g].push_back(static_cast<int>(b));
-  }
+  BendGroups groups = group_bends(mesh, bends, triangles_of_face);
 
   // Groups grow as they are worked: a group whose line falls outside every blank is split into
   // the pieces that touch, each a bend of its own, once.
-  std::vector<char> split(groups.size(), 0);
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const std::vector<int> group = groups[g];
-    const SheetBend& bend = bends[group.front()];
-    const FaceChart* chart = group_chart[g];
-    std::vector<int> triangles;
-    for (int b : group) {
-      const std::vector<int>& own = triangles_of_face.at(bends[b].face);
-      triangles.insert(triangles.end(), own.begin(), own.end());
-    }
-    std::unordered_set<int> unique;
-    for (int t : triangles) {
-      for (int k = 0; k < 3; ++k) unique.insert(mesh.F(t, k));
-    }
-    const std::vector<int> vertices(unique.begin(), unique.end());
-    const std::unordered_map<int, double> across = across_bend(mesh, *chart, vertices);
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& [v, s] : across) {
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
-    const double middle = 0.5 * (lo + hi);
-    if (!(hi > lo)) continue;
-
-    // Where the middle iso-line crosses the flat triangles' edges.
-    std::vector<Vector2d> cut;
-    for (int t : triangles) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = mesh.F(t, k), c = mesh.F(t, (k + 1) % 3);
-        const double fa = across.at(a) - middle, fc = across.at(c) - middle;
-        if ((fa < 0.0) == (fc < 0.0)) continue;
-        const double s = fa / (fa - fc);
-        cut.push_back(uv.row(a).transpose() + s * (uv.row(c) - uv.row(a)).transpose());
-      }
-    }
-    if (cut.size() < 2) continue;
-    Vector2d mean = Vector2d::Zero();
-    for (const Vector2d& p : cut) mean += p / static_cast<double>(cut.size());
-    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (const Vector2d& p : cut) scatter += (p - mean) * (p - mean).transpose();
-    // The principal direction of a symmetric 2x2 matrix, in closed form.
-    const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
-    const Vector2d direction(std::cos(angle), std::sin(angle));
-    double first = INFINITY, last = -INFINITY;
-    for (const Vector2d& p : cut) {
-      first = std::min(first, (p - mean).dot(direction));
-      last = std::max(last, (p - mean).dot(direction));
-    }
-
-    BendLine line;
-    line.bends = group;
-    for (int b : group) line.faces.push_back(bends[b].face);
-    line.start = mean + first * direction;
-    line.end = mean + last * direction;
-    const Vector2d normal(-direction.y(), direction.x());
-    double near = INFINITY, far = -INFINITY;
-    for (int v : vertices) {
-      near = std::min(near, (uv.row(v).transpose() - mean).dot(normal));
-      far = std::max(far, (uv.row(v).transpose() - mean).dot(normal));
-    }
-    line.width = far - near;
-    line.up = bends_up(mesh, *chart, triangles, across, middle);
-    line.label = label_of(bend, line.up);
-    const Vector2d midpoint = 0.5 * (line.start + line.end);
+  std::vector<char> split(groups.members.size(), 0);
+  for (size_t g = 0; g < groups.members.size(); ++g) {
+    const std::vector<int> group = groups.members[g];
+    const FaceChart* chart = groups.charts[g];
+    const std::optional<BendLine> line =
+        measure_bend_line(group, *chart, bends, mesh, uv, triangles_of_face);
+    if (!line) continue;
+    const Vector2d midpoint = 0.5 * (line->start + line->end);
     const auto blank = std::find_if(outlines.begin(), outlines.end(),
                                     [&](const auto& outline) { return inside(midpoint, outline); });
     if (blank != outlines.end()) {
-      blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(line);
+      blanks[static_cast<size_t>(blank - outlines.begin())].bend_lines.push_back(*line);
       continue;
     }
     if (!split[g] && group.size() > 1) {
       const auto pieces = connected_pieces(group, bends, mesh, triangles_of_face);
       if (pieces.size() > 1) {
         for (const std::vector<int>& piece : pieces) {
-          groups.push_back(piece);
-          group_chart.push_back(chart);
+          groups.members.push_back(piece);
+          groups.charts.push_back(chart);
           split.push_back(1);
         }
         continue;
       }
     }
-    // One face whose zone notches cut (a bend trimmed short over part of its length): the
-    // line's pieces on the blank that holds most of it.
-    size_t best = outlines.size();
-    double most = 0.0;
-    std::vector<std::array<double, 2>> spans;
-    for (size_t o = 0; o < outlines.size(); ++o) {
-      const auto own = spans_inside(line.start, line.end, outlines[o]);
-      double inside_length = 0.0;
-      for (const auto& [s0, s1] : own) inside_length += s1 - s0;
-      if (inside_length > most) {
-        most = inside_length;
-        best = o;
-        spans = own;
-      }
-    }
-    if (best == outlines.size() || most * (line.end - line.start).norm() < 1e-3) continue;
-    for (const auto& [s0, s1] : spans) {
-      line.pieces.push_back(
-          {line.start + s0 * (line.end - line.start), line.start + s1 * (line.end - line.start)});
-    }
-    blanks[best].bend_lines.push_back(line);
+    place_notched_line(*line, outlines, blanks);
   }
-  for (Blank& blank : blanks) {
-    std::sort(blank.bend_lines.begin(), blank.bend_lines.end(),
-              [](const BendLine& p, const BendLine& q) {
-                const Vector2d a = 0.5 * (p.start + p.end), b = 0.5 * (q.start + q.end);
-                if (std::abs(a.x() - b.x()) > 1e-6) return a.x() < b.x();
-                return a.y() < b.y();
-              });
-  }
+  order_bend_lines(blanks);
 }
 
 std::vector<std::array<Vector2d, 2>> drawn_pieces(const BendLine& line) {
