@@ -116,8 +116,6 @@ std::string label_of(const SheetBend& bend, bool up) {
                      std::round(bend.inner_radius * 1e3) / 1e3 + 0.0);
 }
 
-// The pieces of a group of bends on one axis that touch each other (the faces of one bend
-// that a cut splits touch; two tabs bent on one line, either side of a gap, do not).
 // The parts of segment a-b inside the closed polygon, as parameters [s0, s1] along it, in order.
 std::vector<std::array<double, 2>> spans_inside(const Vector2d& a, const Vector2d& b,
                                                 const std::vector<Vector2d>& polygon) {
@@ -145,6 +143,8 @@ std::vector<std::array<double, 2>> spans_inside(const Vector2d& a, const Vector2
   return spans;
 }
 
+// The pieces of a group of bends on one axis that touch each other (the faces of one bend
+// that a cut splits touch; two tabs bent on one line, either side of a gap, do not).
 std::vector<std::vector<int>> connected_pieces(
     const std::vector<int>& group, const std::vector<SheetBend>& bends, const TriMesh& mesh,
     const std::unordered_map<int, std::vector<int>>& triangles_of_face) {
