@@ -48,8 +48,12 @@ void add_list(const fs::path& list, std::vector<BatchPart>& parts) {
     std::error_code ec;
     if (!fs::exists(entry, ec)) {
       // One missing entry is one failed part, not a failed batch.
-      parts.push_back({entry, part_folder(entry.filename()),
-                       "'" + list.string() + "' line " + std::to_string(number)});
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "'" + std::string&&.
+      std::string where = "'";
+      where += list.string();
+      where += "' line ";
+      where += std::to_string(number);
+      parts.push_back({entry, part_folder(entry.filename()), where});
       continue;
     }
     add_input(entry, {}, parts);
