@@ -285,7 +285,8 @@ void record_forms(Loading& at, const SheetSolid& analysis, std::vector<TopoDS_Fa
                   std::vector<TopoDS_Face>& meshed, std::vector<int>& tags) {
   const bool outline = at.options.forms == FormHandling::outline;
   std::vector<TopoDS_Face> left_out;
-  for (const FormIsland& island : formed_features(analysis, faces).islands) {
+  for (FormIsland& island : formed_features(analysis, faces).islands) {
+    measure_island(island, analysis.size);
     FormFeature form;
     form.base = at.tag_of(island.base);
     for (const TopoDS_Face& face : island.faces) form.faces.push_back(at.tag_of(face));

@@ -754,35 +754,37 @@ FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS
       }
       if (!any_formed) continue;
       for (const TopoDS_Face& face : island.faces) formed[index_of(face)] = 1;
-      // Its height and foot are measured on a coarse mesh, made here: islands are few, and the
-      // analysis meshes nothing.
-      mesh_for_analysis(compound_of(island.faces), solid.size);
-      Bnd_Box foot;
-      for (const TopoDS_Edge& edge : island.foot) BRepBndLib::Add(edge, foot);
-      island.centre = foot.CornerMin().Translated(0.5 * gp_Vec(foot.CornerMin(), foot.CornerMax()));
-      const gp_Pln plane = BRepAdaptor_Surface(island.base, false).Plane();
-      gp_Vec normal(plane.Axis().Direction());
-      if (island.base.Orientation() == TopAbs_REVERSED) normal.Reverse();
-      double out_most = 0.0, in_most = 0.0;
-      for (const TopoDS_Face& face : island.faces) {
-        TopLoc_Location where;
-        const Handle(Poly_Triangulation) mesh = BRep_Tool::Triangulation(face, where);
-        if (mesh.IsNull()) continue;
-        for (int i = 1; i <= mesh->NbNodes(); ++i) {
-          const gp_Pnt p = mesh->Node(i).Transformed(where.Transformation());
-          const double d = gp_Vec(plane.Location(), p).Dot(normal);
-          out_most = std::max(out_most, d);
-          in_most = std::min(in_most, d);
-        }
-      }
-      island.outward = out_most >= -in_most;
-      island.height = island.outward ? out_most : -in_most;
       out.islands.push_back(island);
     }
   }
   for (size_t i = 0; i < faces.size(); ++i)
     if (formed[i]) out.faces.push_back(faces[i]);
   return out;
+}
+
+void measure_island(FormIsland& island, double size) {
+  // On a coarse mesh of its own faces, made here: islands are few, and only this needs one.
+  mesh_for_analysis(compound_of(island.faces), size);
+  Bnd_Box foot;
+  for (const TopoDS_Edge& edge : island.foot) BRepBndLib::Add(edge, foot);
+  island.centre = foot.CornerMin().Translated(0.5 * gp_Vec(foot.CornerMin(), foot.CornerMax()));
+  const gp_Pln plane = BRepAdaptor_Surface(island.base, false).Plane();
+  gp_Vec normal(plane.Axis().Direction());
+  if (island.base.Orientation() == TopAbs_REVERSED) normal.Reverse();
+  double out_most = 0.0, in_most = 0.0;
+  for (const TopoDS_Face& face : island.faces) {
+    TopLoc_Location where;
+    const Handle(Poly_Triangulation) mesh = BRep_Tool::Triangulation(face, where);
+    if (mesh.IsNull()) continue;
+    for (int i = 1; i <= mesh->NbNodes(); ++i) {
+      const gp_Pnt p = mesh->Node(i).Transformed(where.Transformation());
+      const double d = gp_Vec(plane.Location(), p).Dot(normal);
+      out_most = std::max(out_most, d);
+      in_most = std::min(in_most, d);
+    }
+  }
+  island.outward = out_most >= -in_most;
+  island.height = island.outward ? out_most : -in_most;
 }
 
 Development develop_side(const SheetSolid& solid, double t, const std::vector<TopoDS_Face>& faces,

@@ -75,7 +75,8 @@ struct FormIsland {
   std::vector<TopoDS_Face> faces;
   TopoDS_Face base;               ///< the plane it stands in
   std::vector<TopoDS_Edge> foot;  ///< the edges it shares with the base
-  gp_Pnt centre;                  ///< the middle of the foot's bounding box
+  // Set by measure_island():
+  gp_Pnt centre;        ///< the middle of the foot's bounding box
   double height = 0.0;  ///< how far its nodes, meshed as mesh_for_analysis() does, reach out of
                         ///< the base's plane, mm
   bool outward = true;  ///< it stands out on the side the base's outward normal points to
@@ -90,6 +91,10 @@ struct FormedFeatures {
   std::vector<FormIsland> islands;
 };
 FormedFeatures formed_features(const SheetSolid& solid, const std::vector<TopoDS_Face>& faces);
+
+/// Sets `island`'s centre, height and outward side, measured on a mesh of its faces as
+/// mesh_for_analysis() makes it for a solid `size` across (SheetSolid::size).
+void measure_island(FormIsland& island, double size);
 
 /// How a set of faces develops: the charts of its curved faces, its bends, and the sharp
 /// bends to open into strips after meshing.
